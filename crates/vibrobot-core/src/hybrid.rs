@@ -1,0 +1,87 @@
+//! Hybrid dynamical systems: smooth flows in discrete modes, switched by guards.
+//!
+//! In mode `q` the state follows `y' = f_q(t, y)`. Each mode declares guard functions
+//! `g_{q,i}(t, y)` with a crossing direction; when one crosses zero in its direction the
+//! driver locates the instant, and the system's jump map gives the new mode and may reset
+//! the state (`v1 := 0` when a clutch locks). Piecewise-defined forcing adds *breakpoints*:
+//! instants, known in advance, where the right-hand side jumps; steps end exactly there and
+//! the system may change its mode (the active level of a square wave).
+//!
+//! Conventions every model follows: the state starts with the body position `x1` and
+//! velocity `v1` (`y[0]`, `y[1]`); `f_q` writes all components of `dy`.
+
+use std::fmt::Debug;
+
+/// Which sign change of a guard counts as a crossing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Direction {
+    /// From `g < 0` (or `g = 0` at the start of a step) to `g > 0`.
+    Up,
+    /// From `g > 0` (or `g = 0` at the start of a step) to `g < 0`.
+    Down,
+}
+
+impl Direction {
+    /// Whether going from `before` to `after` is a crossing in this direction.
+    /// `before` may be exactly zero (a surface just left); `after` must be strictly past.
+    pub fn crossed(self, before: f64, after: f64) -> bool {
+        match self {
+            Direction::Up => before <= 0.0 && after > 0.0,
+            Direction::Down => before >= 0.0 && after < 0.0,
+        }
+    }
+}
+
+/// A guard of a mode: its name (the same surface keeps its name across modes) and direction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Guard {
+    pub name: &'static str,
+    pub direction: Direction,
+}
+
+/// Result of a jump: the new mode and the name of the event as it appears in the log
+/// (`None`: the crossing needed no action and is not logged).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Jump<M> {
+    pub mode: M,
+    pub kind: Option<&'static str>,
+}
+
+/// A hybrid system the [`crate::driver`] can integrate.
+pub trait HybridSystem {
+    type Mode: Copy + PartialEq + Debug;
+
+    /// Dimension of the continuous state.
+    fn dim(&self) -> usize;
+
+    /// Right-hand side of mode `mode`.
+    fn rhs(&self, mode: &Self::Mode, t: f64, y: &[f64], dy: &mut [f64]);
+
+    /// Guards active in `mode`, in the order used to break ties between simultaneous events.
+    fn guards(&self, mode: &Self::Mode) -> &'static [Guard];
+
+    /// Values of all guards of `mode` at `(t, y)`, in the order of [`Self::guards`].
+    fn guard_values(&self, mode: &Self::Mode, t: f64, y: &[f64], out: &mut [f64]);
+
+    /// Jump map for guard `index` of `mode` crossing at `(t, y)`; may reset `y`.
+    fn jump(&self, mode: &Self::Mode, index: usize, t: f64, y: &mut [f64]) -> Jump<Self::Mode>;
+
+    /// Mode for a consistent start at `(t, y)`.
+    fn initial_mode(&self, t: f64, y: &[f64]) -> Self::Mode;
+
+    /// Largest step the driver may take (the excitation period bounds it, so that a guard
+    /// that depends on time explicitly cannot be stepped over).
+    fn max_step(&self) -> f64 {
+        f64::INFINITY
+    }
+
+    /// First instant strictly after `t` at which the right-hand side jumps.
+    fn next_breakpoint(&self, _t: f64) -> f64 {
+        f64::INFINITY
+    }
+
+    /// Mode to use on the smooth piece that starts at breakpoint `t`.
+    fn mode_after_breakpoint(&self, mode: &Self::Mode, _t: f64) -> Self::Mode {
+        *mode
+    }
+}

@@ -1,0 +1,28 @@
+//! # vibrobot-core
+//!
+//! Physics and numerics of vibration-driven robots, with no file I/O.
+//!
+//! The layers, bottom up:
+//! - [`tableau`]: Butcher tableaux of DOPRI5 and DOP853, as data;
+//! - [`stepper`]: one Runge–Kutta step, its error norm and its dense output;
+//! - [`hybrid`]: what a hybrid system (modes, guards, jumps, breakpoints) provides;
+//! - [`driver`]: step-size control, event location on the dense output, mode transitions;
+//! - [`clutch`], [`excitation`]: the pieces the robots share;
+//! - [`models`]: the paper's two robots, one file each;
+//! - [`analysis`]: running a model and summarising its motion;
+//! - [`reference`]: closed-form solutions used as oracles.
+
+pub mod analysis;
+pub mod clutch;
+pub mod driver;
+pub mod error;
+pub mod excitation;
+pub mod hybrid;
+pub mod models;
+pub mod reference;
+pub mod stepper;
+pub mod tableau;
+
+pub use analysis::{run, RecordOptions, Run, Summary, Trajectory};
+pub use driver::{simulate, Event, Options, SimError, Stats, StopReason};
+pub use stepper::Method;

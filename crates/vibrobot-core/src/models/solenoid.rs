@@ -1,0 +1,280 @@
+//! Robot 2: solenoid exciter with impacts (vibro-impact), paper Fig. 3, eqs (1)–(4).
+//!
+//! Body `x1`, plunger `x2` (absolute), relative displacement `d = x2 - x1`. The return
+//! spring `k1` joins plunger and body; the rubber buffer is a one-sided spring `k2` (with
+//! optional Kelvin–Voigt damping `c2`) that acts while the contact is closed, i.e. from the
+//! instant `d` rises through the gap `delta0` until it falls back through it. The solenoid
+//! force `F(t)` acts on the body with `+` and on the plunger with `-`:
+//!
+//! ```text
+//! contact = k2 (d - delta0) + c2 (v2 - v1)   while closed, else 0     (3)
+//! N(t, y) = F(t) + k1 d + contact                                     net active body force
+//! Roll:   M_b a1 = N                                                  (1)
+//!         m2 a2  = -F(t) - k1 d - contact                             (2)
+//! Stuck:  a1 = 0,  plunger as in (2)                                  (4)
+//! ```
+//!
+//! `M_b` is the body inertia of eq. (1): the paper prints `m1 + m2`, which counts the
+//! plunger twice (it has its own equation, (2)); [`BodyInertia`] offers both. Eq. (4) prints
+//! the `k2` term with the sign flipped against eq. (1); the text ("the sum of all the active
+//! forces exerted on the robot's body") gives `N` above, which is what is used.
+//!
+//! State `[x1, v1, x2, v2]`; modes `(Clutch, Contact, Level)`.
+
+use crate::clutch::{Clutch, FORCE_GUARD, LOCK_GUARD};
+use crate::error::{check, non_negative, positive, ParamError};
+use crate::excitation::{Excitation, Level, Waveform};
+use crate::hybrid::{Direction, Guard, HybridSystem, Jump};
+use crate::models::Robot;
+
+/// Body inertia `M_b` in eq. (1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BodyInertia {
+    /// `M_b = m1 + m2`, as printed in the paper (reproduces its figures).
+    Paper,
+    /// `M_b = m1`: the plunger's inertia appears once, in eq. (2).
+    Physical,
+}
+
+/// Buffer contact state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Contact {
+    Open,
+    Closed,
+}
+
+/// Mode of the solenoid robot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SolenoidMode {
+    pub clutch: Clutch,
+    pub contact: Contact,
+    /// Active level of a piecewise waveform.
+    pub level: Level,
+}
+
+/// Parameters of the solenoid robot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolenoidParams {
+    /// Body mass `m1`, kg. Paper: 1.05. Range: > 0.
+    pub m1: f64,
+    /// Plunger mass `m2`, kg. Paper: 0.1. Range: > 0.
+    pub m2: f64,
+    /// Return spring stiffness `k1`, N/m. Paper: 22. Range: >= 0.
+    pub k1: f64,
+    /// Buffer (impact) stiffness `k2`, N/m. Paper: 1000. Range: > 0.
+    pub k2: f64,
+    /// Buffer damping `c2`, N s/m (Kelvin–Voigt; not in the paper). Default 0. Range: >= 0.
+    pub c2: f64,
+    /// Impact gap `delta0`, m. Paper: 0.009. Range: >= 0.
+    pub delta0: f64,
+    pub body_inertia: BodyInertia,
+    /// Solenoid force amplitude `F0`, N. Paper: `m2_rotor r w^2` = 3.979 N at 6 Hz. Range: > 0.
+    pub amplitude_n: f64,
+    /// Excitation frequency `f`, Hz. Paper: 6. Range: > 0.
+    pub frequency_hz: f64,
+    /// Excitation phase, rad. Default 0. Any finite value.
+    pub phase_rad: f64,
+    /// Force waveform (duty in (0, 1] for square and pulse).
+    pub waveform: Waveform,
+    /// Clutch graze threshold, m/s (see [`crate::clutch`]). Default 1e-8. Range: >= 0.
+    pub graze_speed: f64,
+}
+
+impl Default for SolenoidParams {
+    fn default() -> Self {
+        SolenoidParams {
+            m1: 1.05,
+            m2: 0.1,
+            k1: 22.0,
+            k2: 1000.0,
+            c2: 0.0,
+            delta0: 0.009,
+            body_inertia: BodyInertia::Paper,
+            amplitude_n: 0.1 * 0.028 * (std::f64::consts::TAU * 6.0).powi(2),
+            frequency_hz: 6.0,
+            phase_rad: 0.0,
+            waveform: Waveform::Harmonic,
+            graze_speed: 1e-8,
+        }
+    }
+}
+
+/// The solenoid robot as a hybrid system.
+#[derive(Debug, Clone)]
+pub struct SolenoidRobot {
+    pub params: SolenoidParams,
+    /// Body inertia `M_b`, kg.
+    pub body_mass: f64,
+    excitation: Excitation,
+}
+
+pub const CONTACT_CLOSE: &str = "contact_close";
+pub const CONTACT_OPEN: &str = "contact_open";
+
+/// Guard of an open contact: the gap closing (`d - delta0` rising through 0).
+pub const CLOSE_GUARD: Guard = Guard { name: "contact_gap", direction: Direction::Up };
+/// Guard of a closed contact: the buffer released (`d - delta0` falling through 0).
+pub const OPEN_GUARD: Guard = Guard { name: "contact_gap", direction: Direction::Down };
+
+// The clutch's guards (see `Clutch::guards`) followed by the contact's.
+static ROLL_OPEN: [Guard; 3] = [LOCK_GUARD, FORCE_GUARD, CLOSE_GUARD];
+static ROLL_CLOSED: [Guard; 3] = [LOCK_GUARD, FORCE_GUARD, OPEN_GUARD];
+static HELD_OPEN: [Guard; 2] = [FORCE_GUARD, CLOSE_GUARD];
+static HELD_CLOSED: [Guard; 2] = [FORCE_GUARD, OPEN_GUARD];
+
+impl SolenoidRobot {
+    pub fn new(params: SolenoidParams) -> Result<Self, ParamError> {
+        positive("m1", params.m1)?;
+        positive("m2", params.m2)?;
+        non_negative("k1", params.k1)?;
+        positive("k2", params.k2)?;
+        non_negative("c2", params.c2)?;
+        non_negative("delta0", params.delta0)?;
+        positive("amplitude_n", params.amplitude_n)?;
+        positive("frequency_hz", params.frequency_hz)?;
+        check("phase_rad", params.phase_rad, true, "a finite number")?;
+        non_negative("graze_speed", params.graze_speed)?;
+        if let Waveform::Square { duty } | Waveform::Pulse { duty } = params.waveform {
+            check("duty", duty, duty > 0.0 && duty <= 1.0, "in (0, 1]")?;
+        }
+        let body_mass = match params.body_inertia {
+            BodyInertia::Paper => params.m1 + params.m2,
+            BodyInertia::Physical => params.m1,
+        };
+        let excitation = Excitation {
+            amplitude: params.amplitude_n,
+            frequency_hz: params.frequency_hz,
+            phase_rad: params.phase_rad,
+            waveform: params.waveform,
+        };
+        Ok(SolenoidRobot { params, body_mass, excitation })
+    }
+
+    /// Buffer force on the body (and minus that on the plunger), N.
+    fn contact(&self, mode: &SolenoidMode, y: &[f64]) -> f64 {
+        match mode.contact {
+            Contact::Open => 0.0,
+            Contact::Closed => {
+                let p = &self.params;
+                p.k2 * (y[2] - y[0] - p.delta0) + p.c2 * (y[3] - y[1])
+            }
+        }
+    }
+
+    /// Net active force on the body `N = F + k1 d + contact`, N.
+    pub fn net_body_force(&self, mode: &SolenoidMode, t: f64, y: &[f64]) -> f64 {
+        self.excitation.force(t, mode.level) + self.params.k1 * (y[2] - y[0]) + self.contact(mode, y)
+    }
+
+    /// `dN/dt` along the flow (for the clutch graze rule).
+    fn net_body_force_rate(&self, mode: &SolenoidMode, t: f64, y: &[f64]) -> f64 {
+        let p = &self.params;
+        let dv = y[3] - y[1];
+        let contact_rate = match mode.contact {
+            Contact::Open => 0.0,
+            // c2 d(dv)/dt is left out: the rule only needs the sign and size of the trend.
+            Contact::Closed => p.k2 * dv,
+        };
+        self.excitation.force_rate(t, mode.level) + p.k1 * dv + contact_rate
+    }
+
+    /// Which contact state is consistent with relative displacement `d`.
+    fn contact_for(&self, d: f64) -> Contact {
+        if d >= self.params.delta0 {
+            Contact::Closed
+        } else {
+            Contact::Open
+        }
+    }
+}
+
+impl HybridSystem for SolenoidRobot {
+    type Mode = SolenoidMode;
+
+    fn dim(&self) -> usize {
+        4
+    }
+
+    fn rhs(&self, mode: &SolenoidMode, t: f64, y: &[f64], dy: &mut [f64]) {
+        let f = self.excitation.force(t, mode.level);
+        let spring = self.params.k1 * (y[2] - y[0]) + self.contact(mode, y);
+        dy[0] = y[1];
+        dy[1] = mode.clutch.body_accel(f + spring, self.body_mass);
+        dy[2] = y[3];
+        dy[3] = (-f - spring) / self.params.m2;
+    }
+
+    fn guards(&self, mode: &SolenoidMode) -> &'static [Guard] {
+        match (mode.clutch, mode.contact) {
+            (Clutch::Roll, Contact::Open) => &ROLL_OPEN,
+            (Clutch::Roll, Contact::Closed) => &ROLL_CLOSED,
+            (Clutch::Stuck | Clutch::Touch, Contact::Open) => &HELD_OPEN,
+            (Clutch::Stuck | Clutch::Touch, Contact::Closed) => &HELD_CLOSED,
+        }
+    }
+
+    fn guard_values(&self, mode: &SolenoidMode, t: f64, y: &[f64], out: &mut [f64]) {
+        let nc = mode.clutch.guards().len();
+        mode.clutch.guard_values(y[1], self.net_body_force(mode, t, y), &mut out[..nc]);
+        out[nc] = y[2] - y[0] - self.params.delta0;
+    }
+
+    fn jump(&self, mode: &SolenoidMode, index: usize, t: f64, y: &mut [f64]) -> Jump<SolenoidMode> {
+        let mut next = *mode;
+        let kind = if index < mode.clutch.guards().len() {
+            let n = self.net_body_force(mode, t, y);
+            let rate = self.net_body_force_rate(mode, t, y);
+            let (clutch, kind) =
+                mode.clutch.jump(index, &mut y[1], n, rate, self.body_mass, self.params.graze_speed);
+            next.clutch = clutch;
+            kind
+        } else {
+            match mode.contact {
+                Contact::Open => {
+                    next.contact = Contact::Closed;
+                    Some(CONTACT_CLOSE)
+                }
+                Contact::Closed => {
+                    next.contact = Contact::Open;
+                    Some(CONTACT_OPEN)
+                }
+            }
+        };
+        Jump { mode: next, kind }
+    }
+
+    fn initial_mode(&self, t: f64, y: &[f64]) -> SolenoidMode {
+        let level = self.excitation.level_after(t);
+        let mut mode = SolenoidMode { clutch: Clutch::Roll, contact: self.contact_for(y[2] - y[0]), level };
+        mode.clutch = Clutch::initial(y[1], self.net_body_force(&mode, t, y));
+        mode
+    }
+
+    fn max_step(&self) -> f64 {
+        0.25 * self.excitation.period()
+    }
+
+    fn next_breakpoint(&self, t: f64) -> f64 {
+        self.excitation.next_breakpoint(t)
+    }
+
+    fn mode_after_breakpoint(&self, mode: &SolenoidMode, t: f64) -> SolenoidMode {
+        SolenoidMode { level: self.excitation.level_after(t), ..*mode }
+    }
+}
+
+impl Robot for SolenoidRobot {
+    const KIND: &'static str = "solenoid";
+
+    fn state_names(&self) -> &'static [&'static str] {
+        &["x1", "v1", "x2", "v2"]
+    }
+
+    fn excitation(&self) -> &Excitation {
+        &self.excitation
+    }
+
+    fn rest_state(&self) -> Vec<f64> {
+        vec![0.0; 4]
+    }
+}

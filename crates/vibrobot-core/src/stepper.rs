@@ -1,0 +1,342 @@
+//! One explicit Runge–Kutta step, its error norm and its dense output.
+//!
+//! The stepper knows nothing of step-size control, events or modes: it takes a step of a
+//! given size from `(t0, y0)` with `k_1 = f(t0, y0)` already known, and reports the scaled
+//! error norm of Hairer's codes,
+//!
+//! ```text
+//! sc_i = atol + rtol * max(|y0_i|, |y1_i|)
+//! DOPRI5: err = sqrt( mean_i (err4_i / sc_i)^2 )
+//! DOP853: err = |h| E5 / sqrt(n (E5 + 0.01 E3)),  E_q = sum_i (err_q_i / sc_i)^2
+//! ```
+//!
+//! and, on request, the coefficients of the continuous extension (see [`Dense`]).
+
+use crate::tableau::{Tableau, DOP853, DOPRI5};
+
+/// Which Runge–Kutta pair to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// Dormand–Prince 5(4), 4th-order dense output (`ode45`, SciPy `RK45`).
+    Dopri5,
+    /// Dormand–Prince 8(5,3), 7th-order dense output (SciPy `DOP853`).
+    Dop853,
+}
+
+impl Method {
+    pub fn tableau(self) -> &'static Tableau {
+        match self {
+            Method::Dopri5 => &DOPRI5,
+            Method::Dop853 => &DOP853,
+        }
+    }
+
+    /// Exponent order used by the step-size controller (`q + 1`, `q` the lower order).
+    pub fn error_exponent(self) -> f64 {
+        match self {
+            Method::Dopri5 => 5.0,
+            Method::Dop853 => 8.0,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        self.tableau().name
+    }
+}
+
+/// Continuous extension of one step, in the nested form of Hairer's codes:
+///
+/// ```text
+/// y(t0 + th h) = r1 + th (r2 + (1-th) (r3 + th (r4 + (1-th) (r5 + ...))))
+/// ```
+///
+/// with `r1 = y0`, `r2 = y1 - y0`, `r3 = h f0 - r2`, `r4 = r2 - h f1 - r3`, and the remaining
+/// rows `h * sum_j d_j k_j` from the tableau. The factors alternate `th`, `1 - th`.
+#[derive(Debug, Clone)]
+pub struct Dense {
+    pub t0: f64,
+    pub h: f64,
+    /// End of the interval on which the interpolant is used (`t0 + h`, or an event time).
+    pub t_end: f64,
+    n: usize,
+    rows: usize,
+    r: Vec<f64>,
+}
+
+impl Dense {
+    fn new(n: usize) -> Self {
+        Dense { t0: 0.0, h: 0.0, t_end: 0.0, n, rows: 0, r: vec![0.0; 8 * n] }
+    }
+
+    pub fn t1(&self) -> f64 {
+        self.t_end
+    }
+
+    /// Interpolated state at `t` (meant for `t0 <= t <= t0 + h`).
+    pub fn eval(&self, t: f64, out: &mut [f64]) {
+        let th = if self.h == 0.0 { 0.0 } else { (t - self.t0) / self.h };
+        let th1 = 1.0 - th;
+        for (i, o) in out.iter_mut().enumerate().take(self.n) {
+            let mut acc = self.r[(self.rows - 1) * self.n + i];
+            for j in (0..self.rows - 1).rev() {
+                // Row j (0-based) is multiplied into the bracket by th (j even) or 1-th (j odd).
+                let fac = if j % 2 == 0 { th } else { th1 };
+                acc = self.r[j * self.n + i] + fac * acc;
+            }
+            *o = acc;
+        }
+    }
+}
+
+/// Work space and results of one Runge–Kutta step.
+pub struct Stepper {
+    pub method: Method,
+    n: usize,
+    /// Stage derivatives, `k[i]` of length `n`; `k[0] = f(t0, y0)`.
+    k: Vec<Vec<f64>>,
+    ytmp: Vec<f64>,
+    /// Solution at the end of the last step.
+    pub y1: Vec<f64>,
+    /// `f(t0 + h, y1)` after the last step (the next step's `k[0]`).
+    pub f1: Vec<f64>,
+    err: Vec<Vec<f64>>,
+    pub dense: Dense,
+    t0: f64,
+    h: f64,
+    /// Right-hand-side evaluations made by this stepper.
+    pub rhs_evals: u64,
+}
+
+impl Stepper {
+    pub fn new(method: Method, n: usize) -> Self {
+        let tab = method.tableau();
+        Stepper {
+            method,
+            n,
+            k: vec![vec![0.0; n]; tab.c.len()],
+            ytmp: vec![0.0; n],
+            y1: vec![0.0; n],
+            f1: vec![0.0; n],
+            err: vec![vec![0.0; n]; tab.errors.len()],
+            dense: Dense::new(n),
+            t0: 0.0,
+            h: 0.0,
+            rhs_evals: 0,
+        }
+    }
+
+    /// Stage combination `ytmp = y0 + h * sum_j a_j k_j`.
+    fn combine(&mut self, y0: &[f64], h: f64, a: &[f64]) {
+        for i in 0..self.n {
+            let mut s = 0.0;
+            for (j, aj) in a.iter().enumerate() {
+                if *aj != 0.0 {
+                    s += aj * self.k[j][i];
+                }
+            }
+            self.ytmp[i] = y0[i] + h * s;
+        }
+    }
+
+    /// Takes one step of size `h` from `(t0, y0)` where `f0 = f(t0, y0)`. Leaves `y1`,
+    /// `f1 = f(t0 + h, y1)` and the error estimate; returns the scaled error norm
+    /// (accept when `<= 1`).
+    pub fn step<F>(&mut self, f: &mut F, t0: f64, y0: &[f64], f0: &[f64], h: f64, rtol: f64, atol: f64) -> f64
+    where
+        F: FnMut(f64, &[f64], &mut [f64]),
+    {
+        let tab = self.method.tableau();
+        self.t0 = t0;
+        self.h = h;
+        self.k[0].copy_from_slice(f0);
+        let s = tab.stages;
+        let main = if tab.fsal_last_stage { s - 1 } else { s };
+        for st in 1..main {
+            self.combine(y0, h, tab.a[st]);
+            let mut kst = std::mem::take(&mut self.k[st]);
+            f(t0 + tab.c[st] * h, &self.ytmp, &mut kst);
+            self.k[st] = kst;
+            self.rhs_evals += 1;
+        }
+        for i in 0..self.n {
+            let mut acc = 0.0;
+            for (j, bj) in tab.b.iter().enumerate() {
+                if *bj != 0.0 {
+                    acc += bj * self.k[j][i];
+                }
+            }
+            self.y1[i] = y0[i] + h * acc;
+        }
+        // FSAL stage: f(t0 + h, y1). For DOPRI5 it is stage 7 of the method.
+        let fsal_index = if tab.fsal_last_stage { s - 1 } else { s };
+        let mut kf = std::mem::take(&mut self.k[fsal_index]);
+        f(t0 + h, &self.y1, &mut kf);
+        self.rhs_evals += 1;
+        self.f1.copy_from_slice(&kf);
+        self.k[fsal_index] = kf;
+
+        for (e, (_, w)) in self.err.iter_mut().zip(tab.errors) {
+            for (i, ei) in e.iter_mut().enumerate() {
+                let mut acc = 0.0;
+                for (j, wj) in w.iter().enumerate() {
+                    if *wj != 0.0 {
+                        acc += wj * self.k[j][i];
+                    }
+                }
+                *ei = h * acc;
+            }
+        }
+        self.error_norm(y0, rtol, atol)
+    }
+
+    fn error_norm(&self, y0: &[f64], rtol: f64, atol: f64) -> f64 {
+        let n = self.n as f64;
+        let scale = |i: usize| atol + rtol * y0[i].abs().max(self.y1[i].abs());
+        match self.method {
+            Method::Dopri5 => {
+                let s: f64 = (0..self.n).map(|i| (self.err[0][i] / scale(i)).powi(2)).sum();
+                (s / n).sqrt()
+            }
+            Method::Dop853 => {
+                let mut e5 = 0.0;
+                let mut e3 = 0.0;
+                for i in 0..self.n {
+                    let sc = scale(i);
+                    e5 += (self.err[0][i] / sc).powi(2);
+                    e3 += (self.err[1][i] / sc).powi(2);
+                }
+                let den = e5 + 0.01 * e3;
+                if den <= 0.0 {
+                    return 0.0;
+                }
+                // err vectors already carry the factor h; Hairer's formula divides it out
+                // once: |h| * (E5/h^2) / sqrt(n (E5 + 0.01 E3)/h^2) = E5 / sqrt(n den).
+                e5 / (n * den).sqrt()
+            }
+        }
+    }
+
+    /// Builds the continuous extension of the last step (DOP853 spends three more
+    /// right-hand-side evaluations here).
+    pub fn build_dense<F>(&mut self, f: &mut F, y0: &[f64])
+    where
+        F: FnMut(f64, &[f64], &mut [f64]),
+    {
+        let tab = self.method.tableau();
+        let (t0, h, n) = (self.t0, self.h, self.n);
+        if self.method == Method::Dop853 {
+            for st in 13..16 {
+                self.combine(y0, h, tab.a[st]);
+                let mut kst = std::mem::take(&mut self.k[st]);
+                f(t0 + tab.c[st] * h, &self.ytmp, &mut kst);
+                self.k[st] = kst;
+                self.rhs_evals += 1;
+            }
+        }
+        let d = &mut self.dense;
+        d.t0 = t0;
+        d.h = h;
+        d.t_end = t0 + h;
+        d.rows = 4 + tab.dense.len();
+        for i in 0..n {
+            let dy = self.y1[i] - y0[i];
+            let bspl = h * self.k[0][i] - dy;
+            d.r[i] = y0[i];
+            d.r[n + i] = dy;
+            d.r[2 * n + i] = bspl;
+            d.r[3 * n + i] = dy - h * self.f1[i] - bspl;
+            for (row, w) in tab.dense.iter().enumerate() {
+                let mut acc = 0.0;
+                for (j, wj) in w.iter().enumerate() {
+                    if *wj != 0.0 {
+                        acc += wj * self.k[j][i];
+                    }
+                }
+                d.r[(4 + row) * n + i] = h * acc;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Convergence order at fixed step size on a smooth non-autonomous problem with a known
+    //! solution: `x'' = -x + cos(2t)` from rest, `x = (cos t - cos 2t) / 3`.
+    use super::*;
+
+    fn rhs(t: f64, y: &[f64], dy: &mut [f64]) {
+        dy[0] = y[1];
+        dy[1] = -y[0] + (2.0 * t).cos();
+    }
+
+    fn exact(t: f64) -> [f64; 2] {
+        [(t.cos() - (2.0 * t).cos()) / 3.0, (-t.sin() + 2.0 * (2.0 * t).sin()) / 3.0]
+    }
+
+    /// Max error at step ends and at step midpoints (via dense output) over [0, 4].
+    fn run(method: Method, steps: usize) -> (f64, f64) {
+        let mut st = Stepper::new(method, 2);
+        let mut f = rhs;
+        let h = 4.0 / steps as f64;
+        let mut y = vec![0.0, 0.0];
+        let mut f0 = vec![0.0; 2];
+        rhs(0.0, &y, &mut f0);
+        let (mut e_end, mut e_mid) = (0.0f64, 0.0f64);
+        let mut mid = [0.0; 2];
+        for s in 0..steps {
+            let t0 = s as f64 * h;
+            st.step(&mut f, t0, &y, &f0, h, 1e-6, 1e-6);
+            st.build_dense(&mut f, &y);
+            st.dense.eval(t0 + 0.5 * h, &mut mid);
+            let ex = exact(t0 + 0.5 * h);
+            e_mid = e_mid.max((mid[0] - ex[0]).abs()).max((mid[1] - ex[1]).abs());
+            y.copy_from_slice(&st.y1);
+            f0.copy_from_slice(&st.f1);
+            let ex = exact(t0 + h);
+            e_end = e_end.max((y[0] - ex[0]).abs()).max((y[1] - ex[1]).abs());
+        }
+        (e_end, e_mid)
+    }
+
+    fn observed_order(method: Method, n1: usize) -> (f64, f64) {
+        let (a_end, a_mid) = run(method, n1);
+        let (b_end, b_mid) = run(method, 2 * n1);
+        ((a_end / b_end).log2(), (a_mid / b_mid).log2())
+    }
+
+    #[test]
+    fn dopri5_converges_with_order_5() {
+        let (p, pd) = observed_order(Method::Dopri5, 40);
+        assert!((p - 5.0).abs() <= 0.3, "observed order {p}");
+        // Shampine's dense output is locally O(h^5): the interpolant converges like y.
+        assert!((pd - 5.0).abs() <= 0.3, "observed dense order {pd}");
+    }
+
+    #[test]
+    fn dop853_converges_with_order_8() {
+        let (p, pd) = observed_order(Method::Dop853, 10);
+        assert!((p - 8.0).abs() <= 0.3, "observed order {p}");
+        // The 7th-order continuous extension has local error O(h^8).
+        assert!((pd - 8.0).abs() <= 0.3, "observed dense order {pd}");
+    }
+
+    #[test]
+    fn dense_output_hits_both_ends() {
+        for m in [Method::Dopri5, Method::Dop853] {
+            let mut st = Stepper::new(m, 2);
+            let mut f = rhs;
+            let y0 = [0.3, -0.2];
+            let mut f0 = [0.0; 2];
+            rhs(0.1, &y0, &mut f0);
+            st.step(&mut f, 0.1, &y0, &f0, 0.25, 1e-6, 1e-6);
+            st.build_dense(&mut f, &y0);
+            let mut out = [0.0; 2];
+            st.dense.eval(0.1, &mut out);
+            assert_eq!(out, y0);
+            st.dense.eval(0.35, &mut out);
+            for i in 0..2 {
+                assert!((out[i] - st.y1[i]).abs() < 1e-15);
+            }
+        }
+    }
+}
