@@ -216,7 +216,15 @@ struct Crossing {
 
 /// Illinois search for the crossing in `[a, b]` where `fa` is before the surface (or on it)
 /// and `fb` past it. Returns the end of the final bracket past the surface.
-fn locate(g: &mut impl FnMut(f64) -> f64, dir: Direction, mut a: f64, mut fa: f64, mut b: f64, mut fb: f64, tol: f64) -> f64 {
+fn locate(
+    g: &mut impl FnMut(f64) -> f64,
+    dir: Direction,
+    mut a: f64,
+    mut fa: f64,
+    mut b: f64,
+    mut fb: f64,
+    tol: f64,
+) -> f64 {
     let past = |v: f64| match dir {
         Direction::Up => v > 0.0,
         Direction::Down => v < 0.0,
@@ -256,11 +264,22 @@ fn locate(g: &mut impl FnMut(f64) -> f64, dir: Direction, mut a: f64, mut fa: f6
 
 /// For guards that keep their name across a jump, the value to compare with at restart:
 /// the last value known to be before the surface.
-fn carry(old: &[Guard], before: &[f64], at: &[f64], skip: Option<usize>, new: &[Guard], fresh: &[f64]) -> Vec<f64> {
+fn carry(
+    old: &[Guard],
+    before: &[f64],
+    at: &[f64],
+    skip: Option<usize>,
+    new: &[Guard],
+    fresh: &[f64],
+) -> Vec<f64> {
     new.iter()
         .zip(fresh)
         .map(|(g, &now)| {
-            match old.iter().enumerate().find(|(j, o)| Some(*j) != skip && o.name == g.name && o.direction == g.direction) {
+            match old
+                .iter()
+                .enumerate()
+                .find(|(j, o)| Some(*j) != skip && o.name == g.name && o.direction == g.direction)
+            {
                 Some((j, o)) => {
                     if o.direction.crossed(before[j], at[j]) {
                         before[j]
@@ -292,7 +311,8 @@ fn first_crossing(
         let mut found: Option<Crossing> = None;
         for (i, guard) in guards.iter().enumerate() {
             let dir = guard.direction;
-            let Some(j) = (0..ts.len() - 1).find(|&j| dir.crossed(gs[j * ng + i], gs[(j + 1) * ng + i])) else {
+            let Some(j) = (0..ts.len() - 1).find(|&j| dir.crossed(gs[j * ng + i], gs[(j + 1) * ng + i]))
+            else {
                 continue;
             };
             if found.as_ref().is_some_and(|c| c.t <= ts[j]) {
@@ -386,7 +406,12 @@ pub fn simulate<S: HybridSystem, O: Observer<S>>(
                 if t - last_event_t <= opts.zeno_window {
                     burst += 1;
                     if burst > opts.zeno_events {
-                        return Err(SimError::Chattering { t, guard: name, events: burst, window: opts.zeno_window });
+                        return Err(SimError::Chattering {
+                            t,
+                            guard: name,
+                            events: burst,
+                            window: opts.zeno_window,
+                        });
                     }
                 } else {
                     burst = 0;

@@ -19,9 +19,13 @@ use std::f64::consts::TAU;
 pub enum Waveform {
     Harmonic,
     /// Push-pull square wave: `+F0` for a fraction `duty` of each period, `-F0` otherwise.
-    Square { duty: f64 },
+    Square {
+        duty: f64,
+    },
     /// One-way pulses: `F0` for a fraction `duty` of each period, `0` otherwise.
-    Pulse { duty: f64 },
+    Pulse {
+        duty: f64,
+    },
 }
 
 impl Waveform {
@@ -147,7 +151,12 @@ mod tests {
     use super::*;
 
     fn square(duty: f64, phase: f64) -> Excitation {
-        Excitation { amplitude: 2.0, frequency_hz: 4.0, phase_rad: phase, waveform: Waveform::Square { duty } }
+        Excitation {
+            amplitude: 2.0,
+            frequency_hz: 4.0,
+            phase_rad: phase,
+            waveform: Waveform::Square { duty },
+        }
     }
 
     #[test]
@@ -172,7 +181,8 @@ mod tests {
 
     #[test]
     fn harmonic_rate_is_the_derivative() {
-        let e = Excitation { amplitude: 3.0, frequency_hz: 6.0, phase_rad: 0.3, waveform: Waveform::Harmonic };
+        let e =
+            Excitation { amplitude: 3.0, frequency_hz: 6.0, phase_rad: 0.3, waveform: Waveform::Harmonic };
         let (t, d) = (0.123, 1e-6);
         let fd = (e.force(t + d, Level::Smooth) - e.force(t - d, Level::Smooth)) / (2.0 * d);
         assert!((fd - e.force_rate(t, Level::Smooth)).abs() < 1e-6);

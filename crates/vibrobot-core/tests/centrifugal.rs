@@ -73,7 +73,8 @@ fn non_paper_parameters() {
 #[test]
 fn first_lock_and_release_at_closed_form_times() {
     for f in [3.0, 6.0, 9.0, 13.7] {
-        let robot = CentrifugalRobot::new(CentrifugalParams { frequency_hz: f, ..Default::default() }).unwrap();
+        let robot =
+            CentrifugalRobot::new(CentrifugalParams { frequency_hz: f, ..Default::default() }).unwrap();
         let out = run(&robot, 1.0, &Options::default(), &rec(100.0)).unwrap();
         let (lock, release) = reference::centrifugal_first_stick(f);
         let ev: Vec<_> = out.events.iter().filter(|e| e.kind != GRAZE && e.kind != GRAZE_END).collect();

@@ -2,13 +2,16 @@
 
 use vibrobot_core::clutch::{GRAZE, GRAZE_END, LOCK, RELEASE};
 use vibrobot_core::excitation::Waveform;
-use vibrobot_core::models::solenoid::{BodyInertia, SolenoidParams, SolenoidRobot, CONTACT_CLOSE, CONTACT_OPEN};
+use vibrobot_core::models::solenoid::{
+    BodyInertia, SolenoidParams, SolenoidRobot, CONTACT_CLOSE, CONTACT_OPEN,
+};
 use vibrobot_core::{run, Method, Options, RecordOptions, Run};
 
 fn simulate(p: SolenoidParams, t_end: f64, method: Method, rtol: f64) -> Run {
     let robot = SolenoidRobot::new(p).unwrap();
     let opts = Options { method, rtol, atol: rtol * 1e-3, ..Options::default() };
-    run(&robot, t_end, &opts, &RecordOptions { sample_hz: 2000.0, keep_samples: true, keep_events: true }).unwrap()
+    run(&robot, t_end, &opts, &RecordOptions { sample_hz: 2000.0, keep_samples: true, keep_events: true })
+        .unwrap()
 }
 
 fn variants() -> Vec<(&'static str, SolenoidParams)> {
@@ -28,14 +31,21 @@ fn self_convergence_of_final_displacement() {
         for m in [Method::Dop853, Method::Dopri5] {
             let coarse = simulate(p, 3.0, m, 1e-8).summary;
             let fine = simulate(p, 3.0, m, 1e-11).summary;
-            let rel = (coarse.final_displacement_m - fine.final_displacement_m).abs() / fine.final_displacement_m.abs();
+            let rel = (coarse.final_displacement_m - fine.final_displacement_m).abs()
+                / fine.final_displacement_m.abs();
             println!(
                 "{name} {m:?}: x(3) = {:.9} m, rel diff {rel:.2e}, steps {} / {}, events {:?}",
-                fine.final_displacement_m, coarse.stats.accepted_steps, fine.stats.accepted_steps, fine.stats.events
+                fine.final_displacement_m,
+                coarse.stats.accepted_steps,
+                fine.stats.accepted_steps,
+                fine.stats.events
             );
             assert!(fine.final_displacement_m > 0.0, "{name}: the robot moves forward");
             assert!(rel < 1e-6, "{name} {m:?}: rtol 1e-8 vs 1e-11 differ by {rel:e}");
-            assert_eq!(coarse.stats.events, fine.stats.events, "{name} {m:?}: same events at both tolerances");
+            assert_eq!(
+                coarse.stats.events, fine.stats.events,
+                "{name} {m:?}: same events at both tolerances"
+            );
         }
     }
 }
@@ -89,14 +99,19 @@ fn energy_balance_of_the_physical_model() {
     let out = run(&robot, 1.0, &opts, &rec).unwrap();
     assert!(out.summary.stats.event_count(LOCK) >= 1 && out.summary.stats.event_count(CONTACT_CLOSE) >= 1);
     let tr = &out.trajectory;
-    let (x1, v1, x2, v2) =
-        (tr.column("x1").unwrap(), tr.column("v1").unwrap(), tr.column("x2").unwrap(), tr.column("v2").unwrap());
+    let (x1, v1, x2, v2) = (
+        tr.column("x1").unwrap(),
+        tr.column("v1").unwrap(),
+        tr.column("x2").unwrap(),
+        tr.column("v2").unwrap(),
+    );
     let energy = |k: usize| {
         let d = x2[k] - x1[k];
         let pen = (d - p.delta0).max(0.0);
         0.5 * p.m1 * v1[k].powi(2) + 0.5 * p.m2 * v2[k].powi(2) + 0.5 * p.k1 * d * d + 0.5 * p.k2 * pen * pen
     };
-    let power = |k: usize| p.amplitude_n * (std::f64::consts::TAU * p.frequency_hz * tr.t[k]).cos() * (v1[k] - v2[k]);
+    let power =
+        |k: usize| p.amplitude_n * (std::f64::consts::TAU * p.frequency_hz * tr.t[k]).cos() * (v1[k] - v2[k]);
     let (mut work, mut worst, mut e_max) = (0.0, 0.0f64, 0.0f64);
     for k in 1..tr.len() {
         work += 0.5 * (power(k - 1) + power(k)) * (tr.t[k] - tr.t[k - 1]);

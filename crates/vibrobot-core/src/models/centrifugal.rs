@@ -36,7 +36,14 @@ pub struct CentrifugalParams {
 
 impl Default for CentrifugalParams {
     fn default() -> Self {
-        CentrifugalParams { m1: 1.05, m2: 0.1, r: 0.028, frequency_hz: 6.0, phase_rad: 0.0, graze_speed: 1e-8 }
+        CentrifugalParams {
+            m1: 1.05,
+            m2: 0.1,
+            r: 0.028,
+            frequency_hz: 6.0,
+            phase_rad: 0.0,
+            graze_speed: 1e-8,
+        }
     }
 }
 

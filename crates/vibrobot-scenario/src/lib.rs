@@ -1,0 +1,15 @@
+//! # vibrobot-scenario
+//!
+//! The layer between the physics and the command line:
+//! - [`scenario`]: the TOML scenario file as plain data, `--set` overrides and validation;
+//! - [`registry`]: which model a scenario's `robot.kind` builds, and running it;
+//! - [`output`]: the files a run writes (`timeseries.csv`, `events.csv`, `summary.json`);
+//! - [`outdir`]: an output directory that appears whole or not at all.
+
+pub mod outdir;
+pub mod output;
+pub mod registry;
+pub mod scenario;
+
+pub use registry::Model;
+pub use scenario::{Scenario, ScenarioError};
