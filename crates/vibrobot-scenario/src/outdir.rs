@@ -35,6 +35,11 @@ impl OutDir {
         Ok(OutDir { target: target.to_path_buf(), tmp, committed: false })
     }
 
+    /// The (temporary) directory to write into.
+    pub fn root(&self) -> &Path {
+        &self.tmp
+    }
+
     /// Path of a file inside the (temporary) directory.
     pub fn path(&self, file: &str) -> PathBuf {
         self.tmp.join(file)

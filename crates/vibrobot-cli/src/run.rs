@@ -1,0 +1,51 @@
+//! `vibrobot run`.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use vibrobot_scenario::outdir::OutDir;
+use vibrobot_scenario::{Model, Scenario};
+
+use crate::files;
+
+pub fn run(path: &Path, sets: &[String], out: Option<PathBuf>) -> Result<()> {
+    let scenario = Scenario::load(path, sets)?;
+    let (model, notes) = Model::from_scenario(&scenario)?;
+    for n in notes {
+        eprintln!("note: {n}");
+    }
+    let target = out.unwrap_or_else(|| {
+        Path::new("out").join(path.file_stem().map_or("run".into(), |s| s.to_string_lossy().into_owned()))
+    });
+    let started = Instant::now();
+    let run = model.run(&scenario).context("simulation failed")?;
+    let compute = started.elapsed();
+    let dir =
+        OutDir::create(&target).with_context(|| format!("creating output directory {}", target.display()))?;
+    files::write_run(dir.root(), &scenario, &model, &run)?;
+    let written = dir.commit().with_context(|| format!("moving output into {}", target.display()))?;
+    let s = &run.summary;
+    println!(
+        "{} robot, {} s: x1 = {:.6} m, mean speed {:.6} m/s, steady {:.6} m/s",
+        model.kind(),
+        s.t_end_s,
+        s.final_displacement_m,
+        s.mean_speed_m_s,
+        s.steady_mean_speed_m_s
+    );
+    println!(
+        "  speed {:.6} .. {:.6} m/s, acceleration {:.4} .. {:.4} m/s^2",
+        s.min_speed_m_s, s.max_speed_m_s, s.min_accel_m_s2, s.max_accel_m_s2
+    );
+    println!(
+        "  {} steps ({} rejected), {} RHS evaluations, events {:?}, {:.3} ms",
+        s.stats.accepted_steps,
+        s.stats.rejected_steps,
+        s.stats.rhs_evals,
+        s.stats.events,
+        compute.as_secs_f64() * 1e3
+    );
+    println!("  wrote {}", written.display());
+    Ok(())
+}
