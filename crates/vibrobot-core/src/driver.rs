@@ -588,3 +588,173 @@ pub fn simulate<S: HybridSystem, O: Observer<S>>(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hybrid::Jump;
+
+    /// Recording observer.
+    #[derive(Default)]
+    struct Log {
+        events: Vec<Event>,
+    }
+
+    impl<S: HybridSystem> Observer<S> for Log {
+        fn on_step(&mut self, _: &S, _: &S::Mode, _: &Dense) -> ControlFlow<()> {
+            ControlFlow::Continue(())
+        }
+        fn on_event(&mut self, e: &Event) {
+            self.events.push(e.clone());
+        }
+    }
+
+    /// A ball dropped from height 1 m on a floor with restitution `e`.
+    struct Ball {
+        e: f64,
+    }
+    const G: f64 = 9.81;
+    static FLOOR: [Guard; 1] = [Guard { name: "floor", direction: Direction::Down }];
+
+    impl HybridSystem for Ball {
+        type Mode = ();
+        fn dim(&self) -> usize {
+            2
+        }
+        fn rhs(&self, _: &(), _: f64, y: &[f64], dy: &mut [f64]) {
+            dy[0] = y[1];
+            dy[1] = -G;
+        }
+        fn guards(&self, _: &()) -> &'static [Guard] {
+            &FLOOR
+        }
+        fn guard_values(&self, _: &(), _: f64, y: &[f64], out: &mut [f64]) {
+            out[0] = y[0];
+        }
+        fn jump(&self, _: &(), _: usize, _: f64, y: &mut [f64]) -> Jump<()> {
+            y[1] = -self.e * y[1];
+            Jump { mode: (), kind: Some("bounce") }
+        }
+        fn initial_mode(&self, _: f64, _: &[f64]) {}
+    }
+
+    #[test]
+    fn bounce_times_are_located_to_1e_12() {
+        let ball = Ball { e: 0.8 };
+        let mut log = Log::default();
+        for method in [Method::Dop853, Method::Dopri5] {
+            log.events.clear();
+            let opts = Options { method, rtol: 1e-10, atol: 1e-12, ..Options::default() };
+            simulate(&ball, 0.0, &[1.0, 0.0], 3.0, &opts, &mut log).unwrap();
+            // Impact k at t_k = t_1 (1 + 2 (e + ... + e^(k-1))), t_1 = sqrt(2/g).
+            let t1 = (2.0 / G).sqrt();
+            let mut expect = t1;
+            let mut dt = 2.0 * t1;
+            for (k, ev) in log.events.iter().take(8).enumerate() {
+                if k > 0 {
+                    dt *= ball.e;
+                    expect += dt;
+                }
+                assert!((ev.t - expect).abs() < 1e-12, "{method:?} bounce {k}: {} vs {expect}", ev.t);
+            }
+        }
+    }
+
+    /// A surface the flow pushes straight back through after every reset: Zeno in the limit.
+    struct Chatter;
+    static WALL: [Guard; 1] = [Guard { name: "wall", direction: Direction::Down }];
+    impl HybridSystem for Chatter {
+        type Mode = ();
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&self, _: &(), _: f64, _: &[f64], dy: &mut [f64]) {
+            dy[0] = -1.0;
+        }
+        fn guards(&self, _: &()) -> &'static [Guard] {
+            &WALL
+        }
+        fn guard_values(&self, _: &(), _: f64, y: &[f64], out: &mut [f64]) {
+            out[0] = y[0];
+        }
+        fn jump(&self, _: &(), _: usize, _: f64, y: &mut [f64]) -> Jump<()> {
+            y[0] = 0.0;
+            Jump { mode: (), kind: Some("hit") }
+        }
+        fn initial_mode(&self, _: f64, _: &[f64]) {}
+    }
+
+    #[test]
+    fn chattering_stops_with_time_and_guard() {
+        let err = simulate(&Chatter, 0.0, &[0.5], 2.0, &Options::default(), &mut NoObserver).unwrap_err();
+        match err {
+            SimError::Chattering { t, guard, events, .. } => {
+                assert_eq!(guard, "wall");
+                assert!((t - 0.5).abs() < 1e-9, "t = {t}");
+                assert!(events > Options::default().zeno_events);
+            }
+            other => panic!("expected chattering, got {other:?}"),
+        }
+        let msg = simulate(&Chatter, 0.0, &[0.5], 2.0, &Options::default(), &mut NoObserver).unwrap_err().to_string();
+        assert!(msg.starts_with("chattering at t = 0.5"), "{msg}");
+    }
+
+    #[test]
+    fn step_cap_is_an_error() {
+        let opts = Options { max_steps: 5, ..Options::default() };
+        let err = simulate(&Ball { e: 0.8 }, 0.0, &[1.0, 0.0], 3.0, &opts, &mut NoObserver).unwrap_err();
+        assert!(matches!(err, SimError::TooManySteps { max_steps: 5, .. }), "{err:?}");
+    }
+
+    /// Two surfaces crossed at the same instant: both fire, in guard order, at that instant,
+    /// and neither fires again.
+    struct Twin;
+    static TWIN: [Guard; 2] = [
+        Guard { name: "a", direction: Direction::Up },
+        Guard { name: "b", direction: Direction::Down },
+    ];
+    static AFTER_A: [Guard; 1] = [Guard { name: "b", direction: Direction::Down }];
+    static NONE: [Guard; 0] = [];
+    impl HybridSystem for Twin {
+        type Mode = u8;
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&self, _: &u8, _: f64, _: &[f64], dy: &mut [f64]) {
+            dy[0] = 1.0;
+        }
+        fn guards(&self, m: &u8) -> &'static [Guard] {
+            match m {
+                0 => &TWIN,
+                1 => &AFTER_A,
+                _ => &NONE,
+            }
+        }
+        fn guard_values(&self, m: &u8, _: f64, y: &[f64], out: &mut [f64]) {
+            match m {
+                0 => {
+                    out[0] = y[0] - 0.5;
+                    out[1] = 0.5 - y[0];
+                }
+                1 => out[0] = 0.5 - y[0],
+                _ => {}
+            }
+        }
+        fn jump(&self, m: &u8, i: usize, _: f64, _: &mut [f64]) -> Jump<u8> {
+            let kind = self.guards(m)[i].name;
+            Jump { mode: m + 1, kind: Some(kind) }
+        }
+        fn initial_mode(&self, _: f64, _: &[f64]) -> u8 {
+            0
+        }
+    }
+
+    #[test]
+    fn simultaneous_events_fire_once_each_in_order() {
+        let mut log = Log::default();
+        simulate(&Twin, 0.0, &[0.0], 1.0, &Options::default(), &mut log).unwrap();
+        let kinds: Vec<_> = log.events.iter().map(|e| e.kind).collect();
+        assert_eq!(kinds, ["a", "b"]);
+        assert!(log.events.iter().all(|e| (e.t - 0.5).abs() < 1e-12));
+    }
+}

@@ -282,7 +282,7 @@ impl Scenario {
     pub fn parse(text: &str, origin: &str, sets: &[String]) -> Result<Scenario, ScenarioError> {
         let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| ScenarioError::Syntax {
             origin: origin.to_string(),
-            message: e.message().to_string() + &line_of(text, e.span()),
+            message: e.message().trim().replace('\n', "; ") + &line_of(text, e.span()),
         })?;
         for s in sets {
             apply_override(&mut table, s)?;

@@ -1,0 +1,226 @@
+//! The `vibrobot` binary on the shipped scenarios and on bad input.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_vibrobot"))
+}
+
+fn scenario(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name)
+}
+
+fn run_ok(args: &[&str]) -> Output {
+    let out = bin().args(args).output().unwrap();
+    assert!(out.status.success(), "vibrobot {args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
+    out
+}
+
+struct Csv {
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
+}
+
+fn read_csv(path: &Path) -> Csv {
+    let text = fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines.map(|l| l.split(',').map(String::from).collect()).collect();
+    Csv { header, rows }
+}
+
+fn summary(dir: &Path) -> Value {
+    serde_json::from_str(&fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn every_shipped_scenario_runs_and_writes_its_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut names: Vec<String> = fs::read_dir(scenario(""))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".toml"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 7);
+    for name in names {
+        let out = tmp.path().join(&name);
+        run_ok(&["run", scenario(&name).to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        let s = summary(&out);
+        let t_end = s["t_end_s"].as_f64().unwrap();
+        let ts = read_csv(&out.join("timeseries.csv"));
+        let solenoid = s["robot"] == "solenoid";
+        let expect: Vec<&str> =
+            if solenoid { vec!["t", "x1", "v1", "a1", "x2", "v2"] } else { vec!["t", "x1", "v1", "a1"] };
+        assert_eq!(ts.header, expect, "{name}");
+        // Uniform samples at 2000 Hz from 0 to t_end inclusive.
+        assert_eq!(ts.rows.len(), (t_end * 2000.0).round() as usize + 1, "{name}");
+        let col = |c: usize| ts.rows.iter().map(move |r| r[c].parse::<f64>().unwrap());
+        assert!(col(2).all(|v| v >= -1e-15), "{name}: clutch invariant on every sample");
+        let x_last = col(1).last().unwrap();
+        let x_end = s["final_displacement_m"].as_f64().unwrap();
+        assert!((x_last - x_end).abs() < 1e-12, "{name}: last sample is the final state");
+        let mean = s["mean_speed_m_s"].as_f64().unwrap();
+        assert!((mean - x_end / t_end).abs() < 1e-15);
+        for key in ["steady_mean_speed_m_s", "min_speed_m_s", "max_speed_m_s", "min_accel_m_s2", "max_accel_m_s2"] {
+            assert!(s[key].is_f64(), "{name}: summary has {key}");
+        }
+        assert!(s["integrator"]["accepted_steps"].as_u64().unwrap() > 0);
+        let ev = read_csv(&out.join("events.csv"));
+        assert_eq!(&ev.header[..3], ["t", "kind", "guard"]);
+        let counted: u64 = s["events"].as_object().unwrap().values().map(|v| v.as_u64().unwrap()).sum();
+        assert_eq!(ev.rows.len() as u64, counted, "{name}: events.csv holds every counted event");
+        for f in ["figure.png", "figure.svg", "scenario.toml"] {
+            assert!(out.join(f).metadata().unwrap().len() > 100, "{name}: {f}");
+        }
+        if !solenoid {
+            let p = &s["parameters"];
+            let (m1, m2, r, f) = (p["m1_kg"].as_f64().unwrap(), p["m2_kg"].as_f64().unwrap(), p["r_m"].as_f64().unwrap(), p["frequency_hz"].as_f64().unwrap());
+            let exact = vibrobot_core::reference::centrifugal(m1, m2, r, f, t_end).0;
+            assert!((x_end - exact).abs() / exact < 1e-7, "{name}: {x_end} vs closed form {exact}");
+        }
+    }
+}
+
+#[test]
+fn set_overrides_a_value_and_output_is_deterministic() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sc = scenario("fig6_centrifugal_6hz_1s.toml");
+    let a = tmp.path().join("a");
+    let b = tmp.path().join("b");
+    for d in [&a, &b] {
+        run_ok(&["run", sc.to_str().unwrap(), "--set", "excitation.frequency_hz=9", "--out", d.to_str().unwrap()]);
+    }
+    assert_eq!(summary(&a)["parameters"]["frequency_hz"], 9.0);
+    for f in ["timeseries.csv", "events.csv", "summary.json"] {
+        assert_eq!(fs::read(a.join(f)).unwrap(), fs::read(b.join(f)).unwrap(), "{f} differs between runs");
+    }
+    // The resolved scenario written beside the data reproduces the run.
+    let c = tmp.path().join("c");
+    run_ok(&["run", a.join("scenario.toml").to_str().unwrap(), "--out", c.to_str().unwrap()]);
+    assert_eq!(fs::read(a.join("timeseries.csv")).unwrap(), fs::read(c.join("timeseries.csv")).unwrap());
+}
+
+#[test]
+fn reproduce_writes_figures_and_report() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("repro");
+    run_ok(&["reproduce", "--out", out.to_str().unwrap()]);
+    for f in ["fig5_solenoid", "fig6_centrifugal", "fig7_solenoid", "fig8_centrifugal"] {
+        assert!(out.join(format!("{f}.png")).exists() && out.join(format!("{f}.svg")).exists(), "{f}");
+    }
+    let report = fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("| Fig. | quantity | paper | vibrobot |"));
+    // The closed-form values appear in the table: 6 Hz acceleration +-m2 r w^2 / (m1 + m2).
+    assert!(report.contains("-3.460 … 3.460 m/s²"), "{report}");
+    assert!(report.contains("## Notes"));
+    let fig6 = summary(&out.join("fig6_centrifugal_9hz_1s"));
+    assert_eq!(fig6["parameters"]["frequency_hz"], 9.0);
+}
+
+#[test]
+fn keys_lists_every_key() {
+    let out = run_ok(&["keys"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    for k in ["robot.kind", "robot.delta0", "excitation.duty", "simulation.rtol", "output.sample_hz"] {
+        assert!(text.contains(&format!("`{k}`")), "{k}");
+    }
+}
+
+#[test]
+fn help_shows_examples() {
+    let out = run_ok(&["run", "--help"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("Examples:") && text.contains("--set excitation.frequency_hz=9"));
+}
+
+/// Runs `vibrobot run` on bad input: must fail, say `message`, and leave `--out` untouched.
+fn rejects(file: Option<&str>, sets: &[&str], message: &str) {
+    let tmp = tempfile::tempdir().unwrap();
+    let path = match file {
+        Some(text) => {
+            let p = tmp.path().join("bad.toml");
+            fs::write(&p, text).unwrap();
+            p
+        }
+        None => tmp.path().join("missing.toml"),
+    };
+    let out_dir = tmp.path().join("out");
+    let mut args = vec!["run".to_string(), path.to_string_lossy().into_owned()];
+    for s in sets {
+        args.push("--set".into());
+        args.push(s.to_string());
+    }
+    args.push("--out".into());
+    args.push(out_dir.to_string_lossy().into_owned());
+    let out = bin().args(&args).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "accepted: {args:?}");
+    assert!(stderr.contains(message), "for {args:?}\n expected: {message}\n got: {stderr}");
+    assert_eq!(stderr.lines().count(), 1, "one clear message: {stderr}");
+    assert!(!out_dir.exists(), "no output directory after an error");
+    let leftovers: Vec<_> = fs::read_dir(tmp.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert!(leftovers.len() <= 1, "nothing half-written: {leftovers:?}");
+}
+
+const OK: &str = "[robot]\nkind = \"centrifugal\"\n";
+
+#[test]
+fn bad_input_is_rejected_with_a_clear_message() {
+    rejects(None, &[], "cannot read scenario file");
+    rejects(Some("[robot\nkind = \"centrifugal\"\n"), &[], "TOML syntax error: invalid table header");
+    rejects(Some("[robot]\nkind = \"centrifugal\"\nmass = 2\n"), &[], "robot.mass: unknown field `mass`");
+    rejects(Some("[robot]\nkind = \"centrifugal\"\n[extra]\n"), &[], "extra: unknown field `extra`");
+    rejects(Some("[robot]\nkind = \"centrifugal\"\nm1 = \"heavy\"\n"), &[], "robot.m1: invalid type: string \"heavy\", expected f64");
+    rejects(Some("[robot]\nkind = \"tank\"\n"), &[], "robot.kind: unknown variant `tank`");
+    rejects(Some("[robot]\nm1 = 1.0\n"), &[], "robot: missing field `kind`");
+    rejects(Some("[robot]\nkind = \"centrifugal\"\nm1 = -1.0\n"), &[], "robot.m1 = -1: must be a finite number > 0");
+    rejects(Some("[robot]\nkind = \"solenoid\"\nm2 = 0.0\n"), &[], "robot.m2 = 0: must be a finite number > 0");
+    rejects(Some("[robot]\nkind = \"centrifugal\"\nr = nan\n"), &[], "robot.r = NaN: must be a finite number > 0");
+    rejects(Some(OK), &["robot.m1=inf"], "robot.m1 = inf: must be a finite number > 0");
+    rejects(Some(OK), &["excitation.frequency_hz=0"], "excitation.frequency_hz = 0: must be a finite number > 0");
+    rejects(Some(OK), &["excitation.frequency_hz=-6"], "excitation.frequency_hz = -6: must be a finite number > 0");
+    rejects(Some(OK), &["simulation.t_end_s=0"], "simulation.t_end_s = 0: must be a finite number > 0");
+    rejects(Some(OK), &["simulation.t_end_s=-1"], "simulation.t_end_s = -1: must be a finite number > 0");
+    rejects(Some(OK), &["simulation.rtol=0"], "simulation.rtol = 0: must be in (0, 0.1]");
+    rejects(Some(OK), &["simulation.method=rk4"], "simulation.method: unknown variant `rk4`");
+    let sol = "[robot]\nkind = \"solenoid\"\n[excitation]\nwaveform = \"square\"\n";
+    rejects(Some(sol), &["excitation.duty=0"], "excitation.duty = 0: must be in (0, 1]");
+    rejects(Some(sol), &["excitation.duty=1.5"], "excitation.duty = 1.5: must be in (0, 1]");
+    rejects(Some(OK), &["excitation.waveform=square"], "excitation.waveform = square: must be harmonic for the centrifugal robot");
+    rejects(Some(OK), &["robot.mass=2"], "--set robot.mass=2: no such key `robot.mass`");
+    rejects(Some(OK), &["frequency=2"], "--set frequency=2: no such key `frequency`");
+    rejects(Some(OK), &["excitation.frequency_hz"], "--set excitation.frequency_hz: expected key.path=value");
+    rejects(Some(OK), &["excitation.frequency_hz=fast"], "excitation.frequency_hz: invalid type: string \"fast\", expected f64");
+}
+
+#[test]
+fn a_failed_run_leaves_an_existing_output_alone() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("keep");
+    let sc = scenario("fig6_centrifugal_3hz_1s.toml");
+    run_ok(&["run", sc.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let before = fs::read(out.join("summary.json")).unwrap();
+    let bad = bin().args(["run", sc.to_str().unwrap(), "--set", "robot.m1=-2", "--out", out.to_str().unwrap()]).output().unwrap();
+    assert!(!bad.status.success());
+    assert_eq!(fs::read(out.join("summary.json")).unwrap(), before);
+}
+
+#[test]
+fn step_limit_is_reported() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sc = scenario("fig7_solenoid_6hz_3s.toml");
+    let out = bin()
+        .args(["run", sc.to_str().unwrap(), "--set", "simulation.max_steps=50", "--out"])
+        .arg(tmp.path().join("x"))
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("simulation failed: step limit of 50 steps reached at t = "), "{err}");
+    assert!(!tmp.path().join("x").exists());
+}
