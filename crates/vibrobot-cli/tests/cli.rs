@@ -61,12 +61,14 @@ fn every_shipped_scenario_runs_and_writes_its_files() {
         assert_eq!(ts.rows.len(), (t_end * 2000.0).round() as usize + 1, "{name}");
         let col = |c: usize| ts.rows.iter().map(move |r| r[c].parse::<f64>().unwrap());
         assert!(col(2).all(|v| v >= -1e-15), "{name}: clutch invariant on every sample");
-        let x_last = col(1).last().unwrap();
+        let x_last = col(1).next_back().unwrap();
         let x_end = s["final_displacement_m"].as_f64().unwrap();
         assert!((x_last - x_end).abs() < 1e-12, "{name}: last sample is the final state");
         let mean = s["mean_speed_m_s"].as_f64().unwrap();
         assert!((mean - x_end / t_end).abs() < 1e-15);
-        for key in ["steady_mean_speed_m_s", "min_speed_m_s", "max_speed_m_s", "min_accel_m_s2", "max_accel_m_s2"] {
+        for key in
+            ["steady_mean_speed_m_s", "min_speed_m_s", "max_speed_m_s", "min_accel_m_s2", "max_accel_m_s2"]
+        {
             assert!(s[key].is_f64(), "{name}: summary has {key}");
         }
         assert!(s["integrator"]["accepted_steps"].as_u64().unwrap() > 0);
@@ -79,7 +81,12 @@ fn every_shipped_scenario_runs_and_writes_its_files() {
         }
         if !solenoid {
             let p = &s["parameters"];
-            let (m1, m2, r, f) = (p["m1_kg"].as_f64().unwrap(), p["m2_kg"].as_f64().unwrap(), p["r_m"].as_f64().unwrap(), p["frequency_hz"].as_f64().unwrap());
+            let (m1, m2, r, f) = (
+                p["m1_kg"].as_f64().unwrap(),
+                p["m2_kg"].as_f64().unwrap(),
+                p["r_m"].as_f64().unwrap(),
+                p["frequency_hz"].as_f64().unwrap(),
+            );
             let exact = vibrobot_core::reference::centrifugal(m1, m2, r, f, t_end).0;
             assert!((x_end - exact).abs() / exact < 1e-7, "{name}: {x_end} vs closed form {exact}");
         }
@@ -93,7 +100,14 @@ fn set_overrides_a_value_and_output_is_deterministic() {
     let a = tmp.path().join("a");
     let b = tmp.path().join("b");
     for d in [&a, &b] {
-        run_ok(&["run", sc.to_str().unwrap(), "--set", "excitation.frequency_hz=9", "--out", d.to_str().unwrap()]);
+        run_ok(&[
+            "run",
+            sc.to_str().unwrap(),
+            "--set",
+            "excitation.frequency_hz=9",
+            "--out",
+            d.to_str().unwrap(),
+        ]);
     }
     assert_eq!(summary(&a)["parameters"]["frequency_hz"], 9.0);
     for f in ["timeseries.csv", "events.csv", "summary.json"] {
@@ -175,15 +189,39 @@ fn bad_input_is_rejected_with_a_clear_message() {
     rejects(Some("[robot\nkind = \"centrifugal\"\n"), &[], "TOML syntax error: invalid table header");
     rejects(Some("[robot]\nkind = \"centrifugal\"\nmass = 2\n"), &[], "robot.mass: unknown field `mass`");
     rejects(Some("[robot]\nkind = \"centrifugal\"\n[extra]\n"), &[], "extra: unknown field `extra`");
-    rejects(Some("[robot]\nkind = \"centrifugal\"\nm1 = \"heavy\"\n"), &[], "robot.m1: invalid type: string \"heavy\", expected f64");
+    rejects(
+        Some("[robot]\nkind = \"centrifugal\"\nm1 = \"heavy\"\n"),
+        &[],
+        "robot.m1: invalid type: string \"heavy\", expected f64",
+    );
     rejects(Some("[robot]\nkind = \"tank\"\n"), &[], "robot.kind: unknown variant `tank`");
     rejects(Some("[robot]\nm1 = 1.0\n"), &[], "robot: missing field `kind`");
-    rejects(Some("[robot]\nkind = \"centrifugal\"\nm1 = -1.0\n"), &[], "robot.m1 = -1: must be a finite number > 0");
-    rejects(Some("[robot]\nkind = \"solenoid\"\nm2 = 0.0\n"), &[], "robot.m2 = 0: must be a finite number > 0");
-    rejects(Some("[robot]\nkind = \"centrifugal\"\nr = nan\n"), &[], "robot.r = NaN: must be a finite number > 0");
+    rejects(
+        Some("[robot]\nkind = \"centrifugal\"\nm1 = -1.0\n"),
+        &[],
+        "robot.m1 = -1: must be a finite number > 0",
+    );
+    rejects(
+        Some("[robot]\nkind = \"solenoid\"\nm2 = 0.0\n"),
+        &[],
+        "robot.m2 = 0: must be a finite number > 0",
+    );
+    rejects(
+        Some("[robot]\nkind = \"centrifugal\"\nr = nan\n"),
+        &[],
+        "robot.r = NaN: must be a finite number > 0",
+    );
     rejects(Some(OK), &["robot.m1=inf"], "robot.m1 = inf: must be a finite number > 0");
-    rejects(Some(OK), &["excitation.frequency_hz=0"], "excitation.frequency_hz = 0: must be a finite number > 0");
-    rejects(Some(OK), &["excitation.frequency_hz=-6"], "excitation.frequency_hz = -6: must be a finite number > 0");
+    rejects(
+        Some(OK),
+        &["excitation.frequency_hz=0"],
+        "excitation.frequency_hz = 0: must be a finite number > 0",
+    );
+    rejects(
+        Some(OK),
+        &["excitation.frequency_hz=-6"],
+        "excitation.frequency_hz = -6: must be a finite number > 0",
+    );
     rejects(Some(OK), &["simulation.t_end_s=0"], "simulation.t_end_s = 0: must be a finite number > 0");
     rejects(Some(OK), &["simulation.t_end_s=-1"], "simulation.t_end_s = -1: must be a finite number > 0");
     rejects(Some(OK), &["simulation.rtol=0"], "simulation.rtol = 0: must be in (0, 0.1]");
@@ -191,11 +229,19 @@ fn bad_input_is_rejected_with_a_clear_message() {
     let sol = "[robot]\nkind = \"solenoid\"\n[excitation]\nwaveform = \"square\"\n";
     rejects(Some(sol), &["excitation.duty=0"], "excitation.duty = 0: must be in (0, 1]");
     rejects(Some(sol), &["excitation.duty=1.5"], "excitation.duty = 1.5: must be in (0, 1]");
-    rejects(Some(OK), &["excitation.waveform=square"], "excitation.waveform = square: must be harmonic for the centrifugal robot");
+    rejects(
+        Some(OK),
+        &["excitation.waveform=square"],
+        "excitation.waveform = square: must be harmonic for the centrifugal robot",
+    );
     rejects(Some(OK), &["robot.mass=2"], "--set robot.mass=2: no such key `robot.mass`");
     rejects(Some(OK), &["frequency=2"], "--set frequency=2: no such key `frequency`");
     rejects(Some(OK), &["excitation.frequency_hz"], "--set excitation.frequency_hz: expected key.path=value");
-    rejects(Some(OK), &["excitation.frequency_hz=fast"], "excitation.frequency_hz: invalid type: string \"fast\", expected f64");
+    rejects(
+        Some(OK),
+        &["excitation.frequency_hz=fast"],
+        "excitation.frequency_hz: invalid type: string \"fast\", expected f64",
+    );
 }
 
 #[test]
@@ -205,7 +251,10 @@ fn a_failed_run_leaves_an_existing_output_alone() {
     let sc = scenario("fig6_centrifugal_3hz_1s.toml");
     run_ok(&["run", sc.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     let before = fs::read(out.join("summary.json")).unwrap();
-    let bad = bin().args(["run", sc.to_str().unwrap(), "--set", "robot.m1=-2", "--out", out.to_str().unwrap()]).output().unwrap();
+    let bad = bin()
+        .args(["run", sc.to_str().unwrap(), "--set", "robot.m1=-2", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
     assert!(!bad.status.success());
     assert_eq!(fs::read(out.join("summary.json")).unwrap(), before);
 }
@@ -223,4 +272,11 @@ fn step_limit_is_reported() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("simulation failed: step limit of 50 steps reached at t = "), "{err}");
     assert!(!tmp.path().join("x").exists());
+}
+
+#[test]
+fn readme_scenario_reference_is_current() {
+    let readme = fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../README.md")).unwrap();
+    let keys = String::from_utf8(run_ok(&["keys"]).stdout).unwrap();
+    assert!(readme.contains(&keys), "README's scenario reference differs from `vibrobot keys`");
 }

@@ -363,7 +363,7 @@ pub fn simulate<S: HybridSystem, O: Observer<S>>(
     let hmax = opts.max_step.unwrap_or_else(|| sys.max_step());
 
     let mut stats = Stats::default();
-    let mut st = Stepper::new(method, n);
+    let mut st = Stepper::new(method, n, opts.rtol, opts.atol);
     let mut t = t0;
     let mut y = y0.to_vec();
     let mut mode = sys.initial_mode(t, &y);
@@ -469,7 +469,7 @@ pub fn simulate<S: HybridSystem, O: Observer<S>>(
 
         let err = {
             let mut f = |tt: f64, yy: &[f64], dy: &mut [f64]| sys.rhs(&mode, tt, yy, dy);
-            st.step(&mut f, t, &y, &f0, hs, opts.rtol, opts.atol)
+            st.step(&mut f, t, &y, &f0, hs)
         };
         if !err.is_finite() || err > 1.0 {
             stats.rejected_steps += 1;
@@ -632,7 +632,7 @@ mod tests {
             out[0] = y[0];
         }
         fn jump(&self, _: &(), _: usize, _: f64, y: &mut [f64]) -> Jump<()> {
-            y[1] = -self.e * y[1];
+            y[1] *= -self.e;
             Jump { mode: (), kind: Some("bounce") }
         }
         fn initial_mode(&self, _: f64, _: &[f64]) {}
@@ -695,7 +695,9 @@ mod tests {
             }
             other => panic!("expected chattering, got {other:?}"),
         }
-        let msg = simulate(&Chatter, 0.0, &[0.5], 2.0, &Options::default(), &mut NoObserver).unwrap_err().to_string();
+        let msg = simulate(&Chatter, 0.0, &[0.5], 2.0, &Options::default(), &mut NoObserver)
+            .unwrap_err()
+            .to_string();
         assert!(msg.starts_with("chattering at t = 0.5"), "{msg}");
     }
 
@@ -709,10 +711,8 @@ mod tests {
     /// Two surfaces crossed at the same instant: both fire, in guard order, at that instant,
     /// and neither fires again.
     struct Twin;
-    static TWIN: [Guard; 2] = [
-        Guard { name: "a", direction: Direction::Up },
-        Guard { name: "b", direction: Direction::Down },
-    ];
+    static TWIN: [Guard; 2] =
+        [Guard { name: "a", direction: Direction::Up }, Guard { name: "b", direction: Direction::Down }];
     static AFTER_A: [Guard; 1] = [Guard { name: "b", direction: Direction::Down }];
     static NONE: [Guard; 0] = [];
     impl HybridSystem for Twin {

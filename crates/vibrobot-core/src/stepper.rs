@@ -12,6 +12,9 @@
 //!
 //! and, on request, the coefficients of the continuous extension (see [`Dense`]).
 
+// The stage loops index several arrays in step with the formulas; zipped iterators would hide them.
+#![allow(clippy::needless_range_loop)]
+
 use crate::tableau::{Tableau, DOP853, DOPRI5};
 
 /// Which Runge–Kutta pair to use.
@@ -103,12 +106,15 @@ pub struct Stepper {
     pub dense: Dense,
     t0: f64,
     h: f64,
+    rtol: f64,
+    atol: f64,
     /// Right-hand-side evaluations made by this stepper.
     pub rhs_evals: u64,
 }
 
 impl Stepper {
-    pub fn new(method: Method, n: usize) -> Self {
+    /// A stepper for `n` components with error norm tolerances `rtol`, `atol`.
+    pub fn new(method: Method, n: usize, rtol: f64, atol: f64) -> Self {
         let tab = method.tableau();
         Stepper {
             method,
@@ -121,6 +127,8 @@ impl Stepper {
             dense: Dense::new(n),
             t0: 0.0,
             h: 0.0,
+            rtol,
+            atol,
             rhs_evals: 0,
         }
     }
@@ -141,7 +149,7 @@ impl Stepper {
     /// Takes one step of size `h` from `(t0, y0)` where `f0 = f(t0, y0)`. Leaves `y1`,
     /// `f1 = f(t0 + h, y1)` and the error estimate; returns the scaled error norm
     /// (accept when `<= 1`).
-    pub fn step<F>(&mut self, f: &mut F, t0: f64, y0: &[f64], f0: &[f64], h: f64, rtol: f64, atol: f64) -> f64
+    pub fn step<F>(&mut self, f: &mut F, t0: f64, y0: &[f64], f0: &[f64], h: f64) -> f64
     where
         F: FnMut(f64, &[f64], &mut [f64]),
     {
@@ -186,12 +194,12 @@ impl Stepper {
                 *ei = h * acc;
             }
         }
-        self.error_norm(y0, rtol, atol)
+        self.error_norm(y0)
     }
 
-    fn error_norm(&self, y0: &[f64], rtol: f64, atol: f64) -> f64 {
+    fn error_norm(&self, y0: &[f64]) -> f64 {
         let n = self.n as f64;
-        let scale = |i: usize| atol + rtol * y0[i].abs().max(self.y1[i].abs());
+        let scale = |i: usize| self.atol + self.rtol * y0[i].abs().max(self.y1[i].abs());
         match self.method {
             Method::Dopri5 => {
                 let s: f64 = (0..self.n).map(|i| (self.err[0][i] / scale(i)).powi(2)).sum();
@@ -275,7 +283,7 @@ mod tests {
 
     /// Max error at step ends and at step midpoints (via dense output) over [0, 4].
     fn run(method: Method, steps: usize) -> (f64, f64) {
-        let mut st = Stepper::new(method, 2);
+        let mut st = Stepper::new(method, 2, 1e-6, 1e-6);
         let mut f = rhs;
         let h = 4.0 / steps as f64;
         let mut y = vec![0.0, 0.0];
@@ -285,7 +293,7 @@ mod tests {
         let mut mid = [0.0; 2];
         for s in 0..steps {
             let t0 = s as f64 * h;
-            st.step(&mut f, t0, &y, &f0, h, 1e-6, 1e-6);
+            st.step(&mut f, t0, &y, &f0, h);
             st.build_dense(&mut f, &y);
             st.dense.eval(t0 + 0.5 * h, &mut mid);
             let ex = exact(t0 + 0.5 * h);
@@ -323,12 +331,12 @@ mod tests {
     #[test]
     fn dense_output_hits_both_ends() {
         for m in [Method::Dopri5, Method::Dop853] {
-            let mut st = Stepper::new(m, 2);
+            let mut st = Stepper::new(m, 2, 1e-6, 1e-6);
             let mut f = rhs;
             let y0 = [0.3, -0.2];
             let mut f0 = [0.0; 2];
             rhs(0.1, &y0, &mut f0);
-            st.step(&mut f, 0.1, &y0, &f0, 0.25, 1e-6, 1e-6);
+            st.step(&mut f, 0.1, &y0, &f0, 0.25);
             st.build_dense(&mut f, &y0);
             let mut out = [0.0; 2];
             st.dense.eval(0.1, &mut out);
