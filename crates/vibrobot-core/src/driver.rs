@@ -379,6 +379,10 @@ pub fn simulate<S: HybridSystem, O: Observer<S>>(
         initial_step(&mut f, t, &y, &f0, q, opts, hmax.min((t_end - t).max(f64::MIN_POSITIVE)))
     };
     let mut err_prev: f64 = 1e-4;
+    // Step proposal of the last step with non-trivial dynamics: a mode whose flow is exactly
+    // polynomial (a held body) lets the proposal grow to `hmax`, which must not carry over
+    // into the next mode.
+    let mut h_active = h;
     let mut last_rejected = false;
     let mut next_bp = sys.next_breakpoint(t);
     let mut restart = false;
@@ -488,6 +492,9 @@ pub fn simulate<S: HybridSystem, O: Observer<S>>(
             (SAFETY * err.powf(-alpha) * err_prev.powf(BETA)).clamp(FAC_MIN, FAC_MAX)
         };
         let h_next = if last_rejected { hs * fac.min(1.0) } else { hs * fac };
+        if err > 0.0 {
+            h_active = h_next;
+        }
         err_prev = err.max(1e-4);
         last_rejected = false;
         {
@@ -546,7 +553,7 @@ pub fn simulate<S: HybridSystem, O: Observer<S>>(
                 stats.rhs_evals += st.rhs_evals;
                 st.rhs_evals = 0;
                 fire!(c.index, &before, &at);
-                h = h_next;
+                h = h_next.min(h_active);
             }
             None => {
                 if obs.on_step(sys, &mode, &st.dense).is_break() {

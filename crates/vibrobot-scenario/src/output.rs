@@ -15,6 +15,20 @@ use vibrobot_core::{Options, Run};
 
 use crate::registry::Model;
 
+/// A number in shortest round-trip form: plain between 1e-4 and 1e6, scientific elsewhere.
+struct Num(f64);
+
+impl std::fmt::Display for Num {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let a = self.0.abs();
+        if a == 0.0 || (1e-4..1e6).contains(&a) || !a.is_finite() {
+            write!(f, "{}", self.0)
+        } else {
+            write!(f, "{:e}", self.0)
+        }
+    }
+}
+
 /// Writes `timeseries.csv`.
 pub fn write_timeseries(path: &Path, run: &Run) -> io::Result<()> {
     let tr = &run.trajectory;
@@ -27,9 +41,9 @@ pub fn write_timeseries(path: &Path, run: &Run) -> io::Result<()> {
     }
     writeln!(w)?;
     for k in 0..tr.len() {
-        write!(w, "{},{},{},{}", tr.t[k], tr.y[0][k], tr.y[1][k], tr.a1[k])?;
+        write!(w, "{},{},{},{}", Num(tr.t[k]), Num(tr.y[0][k]), Num(tr.y[1][k]), Num(tr.a1[k]))?;
         for &i in &extra {
-            write!(w, ",{}", tr.y[i][k])?;
+            write!(w, ",{}", Num(tr.y[i][k]))?;
         }
         writeln!(w)?;
     }
@@ -45,9 +59,9 @@ pub fn write_events(path: &Path, run: &Run) -> io::Result<()> {
     }
     writeln!(w)?;
     for e in &run.events {
-        write!(w, "{},{},{}", e.t, e.kind, e.guard)?;
+        write!(w, "{},{},{}", Num(e.t), e.kind, e.guard)?;
         for v in &e.y {
-            write!(w, ",{v}")?;
+            write!(w, ",{}", Num(*v))?;
         }
         writeln!(w)?;
     }
@@ -90,4 +104,19 @@ pub fn write_summary(path: &Path, model: &Model, opts: &Options, run: &Run) -> i
     serde_json::to_writer_pretty(&mut w, &summary_json(model, opts, run))?;
     writeln!(w)?;
     w.flush()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Num;
+
+    #[test]
+    fn numbers_round_trip() {
+        for v in [0.0, 1.0, -0.5, 4.3248503970491287e-7, 0.0005, 123456.789, 2.5e9, -1e-300, 0.1 + 0.2] {
+            let s = Num(v).to_string();
+            assert_eq!(s.parse::<f64>().unwrap(), v, "{s}");
+        }
+        assert_eq!(Num(4.3248503970491287e-7).to_string(), "4.3248503970491287e-7");
+        assert_eq!(Num(0.0005).to_string(), "0.0005");
+    }
 }

@@ -1,8 +1,9 @@
 //! The model registry: what each `robot.kind` builds, from which keys.
 //!
-//! A new model registers here: a [`Kind`] variant, a [`Model`] variant, and a builder that
-//! maps scenario keys to its parameters. Keys that belong to another kind are accepted (one
-//! file may carry both robots' values) and reported as ignored.
+//! A new model registers here: a [`Kind`] variant, a [`Model`] variant (and its line in
+//! `each_model!`), a builder arm that maps scenario keys to its parameters, and its
+//! `parameters()` for `summary.json`. Keys that belong to another kind are accepted (one file
+//! may carry both robots' values) and reported as ignored.
 
 use serde_json::{json, Value};
 use vibrobot_core::error::ParamError;
@@ -19,6 +20,16 @@ use crate::scenario::{BodyInertiaKey, Kind, Scenario, ScenarioError, WaveformKey
 pub enum Model {
     Centrifugal(CentrifugalRobot),
     Solenoid(SolenoidRobot),
+}
+
+/// Runs `$body` with `$m` bound to the robot inside any [`Model`].
+macro_rules! each_model {
+    ($model:expr, $m:ident => $body:expr) => {
+        match $model {
+            Model::Centrifugal($m) => $body,
+            Model::Solenoid($m) => $body,
+        }
+    };
 }
 
 /// Scenario key of a model parameter named `param` by `vibrobot-core`.
@@ -124,35 +135,16 @@ impl Model {
     }
 
     pub fn kind(&self) -> &'static str {
-        match self {
-            Model::Centrifugal(_) => CentrifugalRobot::KIND,
-            Model::Solenoid(_) => SolenoidRobot::KIND,
+        fn kind_of<R: Robot>(_: &R) -> &'static str {
+            R::KIND
         }
+        each_model!(self, m => kind_of(m))
     }
 
     /// Runs the scenario's time span.
     pub fn run(&self, s: &Scenario) -> Result<Run, SimError> {
         let (t_end, opts, rec) = (s.t_end(), s.options(), s.record_options());
-        match self {
-            Model::Centrifugal(m) => run(m, t_end, &opts, &rec),
-            Model::Solenoid(m) => run(m, t_end, &opts, &rec),
-        }
-    }
-
-    /// Excitation period, s.
-    pub fn period(&self) -> f64 {
-        match self {
-            Model::Centrifugal(m) => m.excitation().period(),
-            Model::Solenoid(m) => m.excitation().period(),
-        }
-    }
-
-    /// Force amplitude `F0`, N.
-    pub fn force_amplitude(&self) -> f64 {
-        match self {
-            Model::Centrifugal(m) => m.excitation().amplitude,
-            Model::Solenoid(m) => m.excitation().amplitude,
-        }
+        each_model!(self, m => run(m, t_end, &opts, &rec))
     }
 
     /// Resolved physical parameters, with units in the names, for `summary.json`.
