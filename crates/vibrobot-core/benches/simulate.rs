@@ -1,6 +1,6 @@
 //! `cargo bench -p vibrobot-core`: compute time of the paper's 3-s scenarios.
 //!
-//! Each case is run `REPS` times after a warm-up; the median and the fastest wall time are
+//! Each case is run `REPS` times after `WARMUP` untimed runs; the median and the fastest wall time are
 //! printed with the step and right-hand-side counts. "record" runs also sample the dense
 //! output at 2000 Hz into memory, as `vibrobot run` does; "bare" runs only track the summary.
 
@@ -12,12 +12,16 @@ use vibrobot_core::models::solenoid::{SolenoidParams, SolenoidRobot};
 use vibrobot_core::models::Robot;
 use vibrobot_core::{run, Method, Options, RecordOptions};
 
-const REPS: usize = 200;
+const REPS: usize = 300;
+const WARMUP: usize = 50;
 
 fn bench<R: Robot>(name: &str, robot: &R, method: Method, keep_samples: bool) {
     let opts = Options { method, rtol: 1e-9, atol: 1e-12, ..Options::default() };
     let rec = RecordOptions { sample_hz: 2000.0, keep_samples, keep_events: keep_samples };
     let first = run(robot, 3.0, &opts, &rec).expect("benchmark scenario runs");
+    for _ in 0..WARMUP {
+        black_box(run(black_box(robot), 3.0, &opts, &rec).unwrap());
+    }
     let mut times: Vec<f64> = (0..REPS)
         .map(|_| {
             let t0 = Instant::now();

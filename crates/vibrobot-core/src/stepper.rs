@@ -95,14 +95,15 @@ impl Dense {
 pub struct Stepper {
     pub method: Method,
     n: usize,
-    /// Stage derivatives, `k[i]` of length `n`; `k[0] = f(t0, y0)`.
-    k: Vec<Vec<f64>>,
+    /// Stage derivatives, stage `j` at `k[j * n .. (j + 1) * n]`; stage 0 is `f(t0, y0)`.
+    k: Vec<f64>,
     ytmp: Vec<f64>,
     /// Solution at the end of the last step.
     pub y1: Vec<f64>,
-    /// `f(t0 + h, y1)` after the last step (the next step's `k[0]`).
+    /// `f(t0 + h, y1)` after the last step (the next step's stage 0).
     pub f1: Vec<f64>,
-    err: Vec<Vec<f64>>,
+    /// Error estimates, one block of `n` per estimator of the tableau.
+    err: Vec<f64>,
     pub dense: Dense,
     t0: f64,
     h: f64,
@@ -119,11 +120,11 @@ impl Stepper {
         Stepper {
             method,
             n,
-            k: vec![vec![0.0; n]; tab.c.len()],
+            k: vec![0.0; tab.c.len() * n],
             ytmp: vec![0.0; n],
             y1: vec![0.0; n],
             f1: vec![0.0; n],
-            err: vec![vec![0.0; n]; tab.errors.len()],
+            err: vec![0.0; tab.errors.len() * n],
             dense: Dense::new(n),
             t0: 0.0,
             h: 0.0,
@@ -133,17 +134,29 @@ impl Stepper {
         }
     }
 
-    /// Stage combination `ytmp = y0 + h * sum_j a_j k_j`.
-    fn combine(&mut self, y0: &[f64], h: f64, a: &[f64]) {
-        for i in 0..self.n {
-            let mut s = 0.0;
-            for (j, aj) in a.iter().enumerate() {
-                if *aj != 0.0 {
-                    s += aj * self.k[j][i];
+    /// `out = base + h * sum_j w_j k_j` (`base = None`: zero).
+    fn weighted(k: &[f64], n: usize, base: Option<&[f64]>, h: f64, w: &[f64], out: &mut [f64]) {
+        match base {
+            Some(b) => out.copy_from_slice(b),
+            None => out.fill(0.0),
+        }
+        for (j, &wj) in w.iter().enumerate() {
+            if wj != 0.0 {
+                let c = h * wj;
+                for (o, kj) in out.iter_mut().zip(&k[j * n..(j + 1) * n]) {
+                    *o += c * kj;
                 }
             }
-            self.ytmp[i] = y0[i] + h * s;
         }
+    }
+
+    /// Evaluates stage `st` at `t0 + c_st h`, from `y0 + h sum_j a_st,j k_j`.
+    fn stage<F: FnMut(f64, &[f64], &mut [f64])>(&mut self, f: &mut F, y0: &[f64], st: usize) {
+        let tab = self.method.tableau();
+        let n = self.n;
+        Self::weighted(&self.k, n, Some(y0), self.h, tab.a[st], &mut self.ytmp);
+        f(self.t0 + tab.c[st] * self.h, &self.ytmp, &mut self.k[st * n..(st + 1) * n]);
+        self.rhs_evals += 1;
     }
 
     /// Takes one step of size `h` from `(t0, y0)` where `f0 = f(t0, y0)`. Leaves `y1`,
@@ -154,45 +167,21 @@ impl Stepper {
         F: FnMut(f64, &[f64], &mut [f64]),
     {
         let tab = self.method.tableau();
+        let n = self.n;
         self.t0 = t0;
         self.h = h;
-        self.k[0].copy_from_slice(f0);
-        let s = tab.stages;
-        let main = if tab.fsal_last_stage { s - 1 } else { s };
-        for st in 1..main {
-            self.combine(y0, h, tab.a[st]);
-            let mut kst = std::mem::take(&mut self.k[st]);
-            f(t0 + tab.c[st] * h, &self.ytmp, &mut kst);
-            self.k[st] = kst;
-            self.rhs_evals += 1;
+        self.k[..n].copy_from_slice(f0);
+        // DOPRI5's last stage is f(t0 + h, y1) itself (first same as last).
+        let fsal = if tab.fsal_last_stage { tab.stages - 1 } else { tab.stages };
+        for st in 1..fsal {
+            self.stage(f, y0, st);
         }
-        for i in 0..self.n {
-            let mut acc = 0.0;
-            for (j, bj) in tab.b.iter().enumerate() {
-                if *bj != 0.0 {
-                    acc += bj * self.k[j][i];
-                }
-            }
-            self.y1[i] = y0[i] + h * acc;
-        }
-        // FSAL stage: f(t0 + h, y1). For DOPRI5 it is stage 7 of the method.
-        let fsal_index = if tab.fsal_last_stage { s - 1 } else { s };
-        let mut kf = std::mem::take(&mut self.k[fsal_index]);
-        f(t0 + h, &self.y1, &mut kf);
+        Self::weighted(&self.k, n, Some(y0), h, tab.b, &mut self.y1);
+        f(t0 + h, &self.y1, &mut self.k[fsal * n..(fsal + 1) * n]);
         self.rhs_evals += 1;
-        self.f1.copy_from_slice(&kf);
-        self.k[fsal_index] = kf;
-
-        for (e, (_, w)) in self.err.iter_mut().zip(tab.errors) {
-            for (i, ei) in e.iter_mut().enumerate() {
-                let mut acc = 0.0;
-                for (j, wj) in w.iter().enumerate() {
-                    if *wj != 0.0 {
-                        acc += wj * self.k[j][i];
-                    }
-                }
-                *ei = h * acc;
-            }
+        self.f1.copy_from_slice(&self.k[fsal * n..(fsal + 1) * n]);
+        for (e, (_, w)) in self.err.chunks_mut(n).zip(tab.errors) {
+            Self::weighted(&self.k, n, None, h, w, e);
         }
         self.error_norm(y0)
     }
@@ -200,24 +189,16 @@ impl Stepper {
     fn error_norm(&self, y0: &[f64]) -> f64 {
         let n = self.n as f64;
         let scale = |i: usize| self.atol + self.rtol * y0[i].abs().max(self.y1[i].abs());
+        let sum_sq = |e: &[f64]| e.iter().enumerate().map(|(i, ei)| (ei / scale(i)).powi(2)).sum::<f64>();
         match self.method {
-            Method::Dopri5 => {
-                let s: f64 = (0..self.n).map(|i| (self.err[0][i] / scale(i)).powi(2)).sum();
-                (s / n).sqrt()
-            }
+            Method::Dopri5 => (sum_sq(&self.err) / n).sqrt(),
             Method::Dop853 => {
-                let mut e5 = 0.0;
-                let mut e3 = 0.0;
-                for i in 0..self.n {
-                    let sc = scale(i);
-                    e5 += (self.err[0][i] / sc).powi(2);
-                    e3 += (self.err[1][i] / sc).powi(2);
-                }
+                let (e5, e3) = (sum_sq(&self.err[..self.n]), sum_sq(&self.err[self.n..]));
                 let den = e5 + 0.01 * e3;
                 if den <= 0.0 {
                     return 0.0;
                 }
-                // err vectors already carry the factor h; Hairer's formula divides it out
+                // The estimates already carry the factor h; Hairer's formula divides it out
                 // once: |h| * (E5/h^2) / sqrt(n (E5 + 0.01 E3)/h^2) = E5 / sqrt(n den).
                 e5 / (n * den).sqrt()
             }
@@ -231,37 +212,25 @@ impl Stepper {
         F: FnMut(f64, &[f64], &mut [f64]),
     {
         let tab = self.method.tableau();
-        let (t0, h, n) = (self.t0, self.h, self.n);
-        if self.method == Method::Dop853 {
-            for st in 13..16 {
-                self.combine(y0, h, tab.a[st]);
-                let mut kst = std::mem::take(&mut self.k[st]);
-                f(t0 + tab.c[st] * h, &self.ytmp, &mut kst);
-                self.k[st] = kst;
-                self.rhs_evals += 1;
-            }
+        let (h, n) = (self.h, self.n);
+        for st in tab.stages + 1..tab.c.len() {
+            self.stage(f, y0, st);
         }
         let d = &mut self.dense;
-        d.t0 = t0;
+        d.t0 = self.t0;
         d.h = h;
-        d.t_end = t0 + h;
+        d.t_end = self.t0 + h;
         d.rows = 4 + tab.dense.len();
         for i in 0..n {
             let dy = self.y1[i] - y0[i];
-            let bspl = h * self.k[0][i] - dy;
+            let bspl = h * self.k[i] - dy;
             d.r[i] = y0[i];
             d.r[n + i] = dy;
             d.r[2 * n + i] = bspl;
             d.r[3 * n + i] = dy - h * self.f1[i] - bspl;
-            for (row, w) in tab.dense.iter().enumerate() {
-                let mut acc = 0.0;
-                for (j, wj) in w.iter().enumerate() {
-                    if *wj != 0.0 {
-                        acc += wj * self.k[j][i];
-                    }
-                }
-                d.r[(4 + row) * n + i] = h * acc;
-            }
+        }
+        for (row, w) in tab.dense.iter().enumerate() {
+            Self::weighted(&self.k, n, None, h, w, &mut d.r[(4 + row) * n..(5 + row) * n]);
         }
     }
 }
