@@ -9,6 +9,16 @@
 //! Transitions: `Roll -> Stuck` when `v1` falls to zero with `N < 0` (and `v1 := 0`);
 //! `Stuck -> Roll` when `N` crosses zero upward.
 //!
+//! Rolling resistance (not in the paper; default 0) is part of the same law: a Coulomb
+//! resistance `F_r` and a viscous one `c_r v1` oppose forward rolling, so
+//!
+//! ```text
+//! Roll:  M_b a1 = N - F_r - c_r v1,   and the clutch decisions use the drive D = N - F_r:
+//! lock when v1 falls to 0 with D < 0,  release when D rises through 0.
+//! ```
+//!
+//! (at `v1 = 0` the wheels hold the body against any `N < F_r`, forward or backward).
+//!
 //! Grazing. The centrifugal robot touches `v1 = 0` tangentially once per period in steady
 //! state (`N = 0` and rising there): the exact solution never sticks. Numerically the touch is
 //! located a hair early, with `N` slightly negative. A touch is a *graze* when `N >= 0`, or
@@ -59,14 +69,6 @@ impl Clutch {
         }
     }
 
-    /// Body acceleration in this state.
-    pub fn body_accel(self, n: f64, body_mass: f64) -> f64 {
-        match self {
-            Clutch::Roll => n / body_mass,
-            Clutch::Stuck | Clutch::Touch => 0.0,
-        }
-    }
-
     /// The guards of this state.
     pub fn guards(self) -> &'static [Guard] {
         match self {
@@ -75,29 +77,54 @@ impl Clutch {
         }
     }
 
-    /// Values of [`Self::guards`] for body velocity `v1` and net body force `n`.
-    pub fn guard_values(self, v1: f64, n: f64, out: &mut [f64]) {
-        match self {
-            Clutch::Roll => {
-                out[0] = v1;
-                out[1] = n;
-            }
-            Clutch::Stuck | Clutch::Touch => out[0] = n,
+}
+
+/// The body on its wheels: inertia, rolling resistance and the clutch's graze threshold.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Chassis {
+    /// Body inertia `M_b`, kg.
+    pub body_mass: f64,
+    /// Coulomb rolling resistance `F_r`, N.
+    pub resistance_n: f64,
+    /// Viscous rolling resistance `c_r`, N s/m.
+    pub damping_n_s_m: f64,
+    /// Graze threshold, m/s.
+    pub graze_speed: f64,
+}
+
+impl Chassis {
+    /// Body acceleration for net active body force `n` and speed `v1`.
+    pub fn accel(&self, clutch: Clutch, n: f64, v1: f64) -> f64 {
+        match clutch {
+            Clutch::Roll => (n - self.resistance_n - self.damping_n_s_m * v1) / self.body_mass,
+            Clutch::Stuck | Clutch::Touch => 0.0,
         }
     }
 
-    /// Jump when guard `index` of this state fires: the new state and the event kind (`None`:
-    /// nothing to log). Resets `v1` when the body comes to rest against the clutch.
-    pub fn jump(
-        self,
-        index: usize,
-        v1: &mut f64,
-        n: f64,
-        n_rate: f64,
-        body_mass: f64,
-        graze_speed: f64,
-    ) -> (Clutch, Option<&'static str>) {
-        match (self, index) {
+    /// Consistent clutch state for speed `v1` and net active body force `n`.
+    pub fn initial(&self, v1: f64, n: f64) -> Clutch {
+        Clutch::initial(v1, n - self.resistance_n)
+    }
+
+    /// Values of `clutch.guards()`: `[v1, M_b a1]` while rolling, `[D]` while held.
+    pub fn guard_values(&self, clutch: Clutch, v1: f64, n: f64, out: &mut [f64]) {
+        let drive = n - self.resistance_n;
+        match clutch {
+            Clutch::Roll => {
+                out[0] = v1;
+                out[1] = drive - self.damping_n_s_m * v1;
+            }
+            Clutch::Stuck | Clutch::Touch => out[0] = drive,
+        }
+    }
+
+    /// Jump when guard `index` of `clutch` fires, for net active body force `n` rising at
+    /// `n_rate`: the new state and the event kind (`None`: nothing to log). Resets `v1` when
+    /// the body comes to rest against the clutch.
+    pub fn jump(&self, clutch: Clutch, index: usize, v1: &mut f64, n: f64, n_rate: f64) -> (Clutch, Option<&'static str>) {
+        let drive = n - self.resistance_n;
+        let (body_mass, graze_speed) = (self.body_mass, self.graze_speed);
+        match (clutch, index) {
             (Clutch::Stuck, _) => (Clutch::Roll, Some(RELEASE)),
             (Clutch::Touch, _) => (Clutch::Roll, Some(GRAZE_END)),
             // Velocity minimum while rolling: only a dip below zero needs the constraint.
@@ -108,9 +135,9 @@ impl Clutch {
             (Clutch::Roll, 1) => (Clutch::Roll, None),
             (Clutch::Roll, _) => {
                 *v1 = 0.0;
-                if n >= 0.0 {
+                if drive >= 0.0 {
                     (Clutch::Roll, Some(GRAZE))
-                } else if n_rate > 0.0 && n * n / (2.0 * body_mass * n_rate) <= graze_speed {
+                } else if n_rate > 0.0 && drive * drive / (2.0 * body_mass * n_rate) <= graze_speed {
                     (Clutch::Touch, Some(GRAZE))
                 } else {
                     (Clutch::Stuck, Some(LOCK))
@@ -126,7 +153,8 @@ mod tests {
 
     #[test]
     fn lock_resets_velocity_and_graze_does_not() {
-        let roll = |v: &mut f64, n, rate| Clutch::Roll.jump(0, v, n, rate, 1.0, 1e-8);
+        let ch = Chassis { body_mass: 1.0, resistance_n: 0.0, damping_n_s_m: 0.0, graze_speed: 1e-8 };
+        let roll = |v: &mut f64, n, rate| ch.jump(Clutch::Roll, 0, v, n, rate);
         let mut v = -1e-15;
         assert_eq!(roll(&mut v, -1.0, 0.0), (Clutch::Stuck, Some(LOCK)));
         assert_eq!(v, 0.0);
@@ -134,19 +162,33 @@ mod tests {
         // N = -1e-5 N rising at 150 N/s: dv = 1e-10 / 300 ~ 3e-13 m/s, a graze, held briefly.
         assert_eq!(roll(&mut v, -1e-5, 150.0), (Clutch::Touch, Some(GRAZE)));
         assert_eq!(v, 0.0);
-        assert_eq!(Clutch::Touch.jump(0, &mut v, 0.0, 150.0, 1.0, 1e-8), (Clutch::Roll, Some(GRAZE_END)));
+        assert_eq!(ch.jump(Clutch::Touch, 0, &mut v, 0.0, 150.0), (Clutch::Roll, Some(GRAZE_END)));
         // Touching with N >= 0: keeps rolling.
         assert_eq!(roll(&mut v, 1e-9, 150.0), (Clutch::Roll, Some(GRAZE)));
         // The same force falling: a real lock.
         assert_eq!(roll(&mut v, -1e-5, -150.0).0, Clutch::Stuck);
-        assert_eq!(Clutch::Stuck.jump(0, &mut v, 0.0, 1.0, 1.0, 1e-8), (Clutch::Roll, Some(RELEASE)));
+        assert_eq!(ch.jump(Clutch::Stuck, 0, &mut v, 0.0, 1.0), (Clutch::Roll, Some(RELEASE)));
         // Velocity minimum: silent above zero, a projected graze below.
         let mut v = 0.02;
-        assert_eq!(Clutch::Roll.jump(1, &mut v, 0.0, 1.0, 1.0, 1e-8), (Clutch::Roll, None));
+        assert_eq!(ch.jump(Clutch::Roll, 1, &mut v, 0.0, 1.0), (Clutch::Roll, None));
         assert_eq!(v, 0.02);
         let mut v = -1e-12;
-        assert_eq!(Clutch::Roll.jump(1, &mut v, 0.0, 1.0, 1.0, 1e-8), (Clutch::Roll, Some(GRAZE)));
+        assert_eq!(ch.jump(Clutch::Roll, 1, &mut v, 0.0, 1.0), (Clutch::Roll, Some(GRAZE)));
         assert_eq!(v, 0.0);
+    }
+
+    #[test]
+    fn coulomb_resistance_holds_the_body_below_its_threshold() {
+        let ch = Chassis { body_mass: 2.0, resistance_n: 0.5, damping_n_s_m: 1.0, graze_speed: 1e-8 };
+        assert_eq!(ch.initial(0.0, 0.4), Clutch::Stuck);
+        assert_eq!(ch.initial(0.0, 0.6), Clutch::Roll);
+        assert_eq!(ch.accel(Clutch::Roll, 1.5, 0.5), (1.5 - 0.5 - 0.5) / 2.0);
+        let mut g = [0.0; 2];
+        ch.guard_values(Clutch::Stuck, 0.0, 0.4, &mut g);
+        assert!((g[0] + 0.1).abs() < 1e-15);
+        // Touching zero with a positive N below the resistance: the wheels hold the body.
+        let mut v = 0.0;
+        assert_eq!(ch.jump(Clutch::Roll, 0, &mut v, 0.3, -1.0), (Clutch::Stuck, Some(LOCK)));
     }
 
     #[test]

@@ -10,6 +10,7 @@
 //! - [`clutch`], [`excitation`]: the pieces the robots share;
 //! - [`models`]: the paper's two robots, one file each;
 //! - [`analysis`]: running a model and summarising its motion;
+//! - [`steady`]: transient length, steady mean speed and periodicity (stroboscopic map);
 //! - [`reference`]: closed-form solutions used as oracles.
 
 pub mod analysis;
@@ -20,6 +21,7 @@ pub mod excitation;
 pub mod hybrid;
 pub mod models;
 pub mod reference;
+pub mod steady;
 pub mod stepper;
 pub mod tableau;
 

@@ -37,6 +37,8 @@ fn key_of(param: &str) -> String {
     match param {
         "frequency_hz" | "phase_rad" | "amplitude_n" | "duty" => format!("excitation.{param}"),
         "graze_speed" => "simulation.graze_speed_m_s".to_string(),
+        "resistance_n" => "robot.rolling_resistance_n".to_string(),
+        "damping_n_s_m" => "robot.rolling_damping_n_s_m".to_string(),
         _ => format!("robot.{param}"),
     }
 }
@@ -59,10 +61,13 @@ impl Model {
         let graze = s.simulation.graze_speed_m_s.unwrap_or(1e-8);
         let frequency_hz = s.frequency_hz();
         let phase_rad = e.phase_rad.unwrap_or(0.0);
+        let resistance_n = r.rolling_resistance_n.unwrap_or(0.0);
+        let damping_n_s_m = r.rolling_damping_n_s_m.unwrap_or(0.0);
         let model = match r.kind {
             Kind::Centrifugal => {
                 let only_solenoid = "it applies to the solenoid robot only";
                 ignore("robot.k1", r.k1.is_some(), only_solenoid);
+                ignore("robot.c1", r.c1.is_some(), only_solenoid);
                 ignore("robot.k2", r.k2.is_some(), only_solenoid);
                 ignore("robot.c2", r.c2.is_some(), only_solenoid);
                 ignore("robot.delta0", r.delta0.is_some(), only_solenoid);
@@ -87,6 +92,8 @@ impl Model {
                     r: r.r.unwrap_or(d.r),
                     frequency_hz,
                     phase_rad,
+                    resistance_n,
+                    damping_n_s_m,
                     graze_speed: graze,
                 };
                 Model::Centrifugal(CentrifugalRobot::new(p).map_err(param_error)?)
@@ -115,6 +122,7 @@ impl Model {
                     m1: r.m1.unwrap_or(d.m1),
                     m2,
                     k1: r.k1.unwrap_or(d.k1),
+                    c1: r.c1.unwrap_or(d.c1),
                     k2: r.k2.unwrap_or(d.k2),
                     c2: r.c2.unwrap_or(d.c2),
                     delta0: r.delta0.unwrap_or(d.delta0),
@@ -126,6 +134,8 @@ impl Model {
                     frequency_hz,
                     phase_rad,
                     waveform,
+                    resistance_n,
+                    damping_n_s_m,
                     graze_speed: graze,
                 };
                 Model::Solenoid(SolenoidRobot::new(p).map_err(param_error)?)
@@ -155,6 +165,7 @@ impl Model {
                 json!({
                     "m1_kg": p.m1, "m2_kg": p.m2, "r_m": p.r, "frequency_hz": p.frequency_hz,
                     "phase_rad": p.phase_rad, "total_mass_kg": m.total_mass,
+                    "rolling_resistance_n": p.resistance_n, "rolling_damping_n_s_m": p.damping_n_s_m,
                     "force_amplitude_n": m.excitation().amplitude, "waveform": "harmonic",
                 })
             }
@@ -165,7 +176,8 @@ impl Model {
                     Waveform::Square { duty } | Waveform::Pulse { duty } => json!(duty),
                 };
                 json!({
-                    "m1_kg": p.m1, "m2_kg": p.m2, "k1_n_m": p.k1, "k2_n_m": p.k2, "c2_n_s_m": p.c2,
+                    "m1_kg": p.m1, "m2_kg": p.m2, "k1_n_m": p.k1, "c1_n_s_m": p.c1, "k2_n_m": p.k2, "c2_n_s_m": p.c2,
+                    "rolling_resistance_n": p.resistance_n, "rolling_damping_n_s_m": p.damping_n_s_m,
                     "delta0_m": p.delta0,
                     "body_inertia": match p.body_inertia { BodyInertia::Paper => "paper", BodyInertia::Physical => "physical" },
                     "body_mass_kg": m.body_mass, "frequency_hz": p.frequency_hz, "phase_rad": p.phase_rad,

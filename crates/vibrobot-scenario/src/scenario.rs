@@ -65,6 +65,8 @@ pub struct RobotSection {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub k1: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    pub c1: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub k2: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub c2: Option<f64>,
@@ -72,6 +74,10 @@ pub struct RobotSection {
     pub delta0: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub body_inertia: Option<BodyInertiaKey>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rolling_resistance_n: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rolling_damping_n_s_m: Option<f64>,
 }
 
 /// `[excitation]`: the driving force.
@@ -163,6 +169,7 @@ pub const KEYS: &[KeyDoc] = &[
         "rotor eccentricity (centrifugal); solenoid: sets the default amplitude m2 r w^2"
     ),
     key!("robot.k1", "N/m", "22", ">= 0", "plunger return spring (solenoid)"),
+    key!("robot.c1", "N s/m", "0", ">= 0", "plunger damping parallel to k1 (solenoid; not in the paper)"),
     key!("robot.k2", "N/m", "1000", "> 0", "rubber buffer stiffness (solenoid)"),
     key!("robot.c2", "N s/m", "0", ">= 0", "buffer damping, Kelvin-Voigt (solenoid; not in the paper)"),
     key!("robot.delta0", "m", "0.009", ">= 0", "impact gap between plunger and buffer at rest (solenoid)"),
@@ -172,6 +179,20 @@ pub const KEYS: &[KeyDoc] = &[
         "paper",
         "paper, physical",
         "body inertia of eq. (1): paper = m1 + m2 as printed, physical = m1 (solenoid)"
+    ),
+    key!(
+        "robot.rolling_resistance_n",
+        "N",
+        "0",
+        ">= 0",
+        "Coulomb rolling resistance F_r against forward motion (not in the paper)"
+    ),
+    key!(
+        "robot.rolling_damping_n_s_m",
+        "N s/m",
+        "0",
+        ">= 0",
+        "viscous rolling resistance c_r v1 against forward motion (not in the paper)"
     ),
     key!("excitation.frequency_hz", "Hz", "6", "> 0", "excitation (rotor or solenoid) frequency f"),
     key!("excitation.phase_rad", "rad", "0", "finite", "phase phi0 of the force at t = 0"),
@@ -400,10 +421,13 @@ m1 = 1.05
 m2 = 0.1
 r = 0.028
 k1 = 22.0
+c1 = 0.0
 k2 = 1000.0
 c2 = 0.0
 delta0 = 0.009
 body_inertia = "paper"
+rolling_resistance_n = 0.0
+rolling_damping_n_s_m = 0.0
 [excitation]
 frequency_hz = 6.0
 phase_rad = 0.0

@@ -9,9 +9,12 @@
 //! Stuck: a1 = 0                                        (7): the clutch reaction cancels F_c
 //! ```
 //!
+//! With rolling resistance (an extension, default 0; see [`crate::clutch`]) the rolling
+//! equation reads `M a1 = F_c(t) - F_r - c_r v1`.
+//!
 //! State `[x1, v1]`. Closed-form solution from rest: [`crate::reference::centrifugal`].
 
-use crate::clutch::Clutch;
+use crate::clutch::{Chassis, Clutch};
 use crate::error::{non_negative, positive, ParamError};
 use crate::excitation::{Excitation, Level, Waveform};
 use crate::hybrid::{Guard, HybridSystem, Jump};
@@ -30,6 +33,10 @@ pub struct CentrifugalParams {
     pub frequency_hz: f64,
     /// Initial rotor phase `phi0`, rad. Paper: 0. Any finite value.
     pub phase_rad: f64,
+    /// Coulomb rolling resistance `F_r`, N. Not in the paper: default 0. Range: >= 0.
+    pub resistance_n: f64,
+    /// Viscous rolling resistance `c_r`, N s/m. Not in the paper: default 0. Range: >= 0.
+    pub damping_n_s_m: f64,
     /// Clutch graze threshold, m/s (see [`crate::clutch`]). Default 1e-8. Range: >= 0.
     pub graze_speed: f64,
 }
@@ -42,6 +49,8 @@ impl Default for CentrifugalParams {
             r: 0.028,
             frequency_hz: 6.0,
             phase_rad: 0.0,
+            resistance_n: 0.0,
+            damping_n_s_m: 0.0,
             graze_speed: 1e-8,
         }
     }
@@ -53,6 +62,7 @@ pub struct CentrifugalRobot {
     pub params: CentrifugalParams,
     /// Total mass `M = m1 + m2`, kg.
     pub total_mass: f64,
+    chassis: Chassis,
     excitation: Excitation,
 }
 
@@ -63,6 +73,8 @@ impl CentrifugalRobot {
         positive("r", params.r)?;
         positive("frequency_hz", params.frequency_hz)?;
         crate::error::check("phase_rad", params.phase_rad, true, "a finite number")?;
+        non_negative("resistance_n", params.resistance_n)?;
+        non_negative("damping_n_s_m", params.damping_n_s_m)?;
         non_negative("graze_speed", params.graze_speed)?;
         let w = std::f64::consts::TAU * params.frequency_hz;
         let excitation = Excitation {
@@ -71,7 +83,14 @@ impl CentrifugalRobot {
             phase_rad: params.phase_rad,
             waveform: Waveform::Harmonic,
         };
-        Ok(CentrifugalRobot { params, total_mass: params.m1 + params.m2, excitation })
+        let total_mass = params.m1 + params.m2;
+        let chassis = Chassis {
+            body_mass: total_mass,
+            resistance_n: params.resistance_n,
+            damping_n_s_m: params.damping_n_s_m,
+            graze_speed: params.graze_speed,
+        };
+        Ok(CentrifugalRobot { params, total_mass, chassis, excitation })
     }
 
     /// Centrifugal force `F_c(t)`, N.
@@ -89,7 +108,7 @@ impl HybridSystem for CentrifugalRobot {
 
     fn rhs(&self, mode: &Clutch, t: f64, y: &[f64], dy: &mut [f64]) {
         dy[0] = y[1];
-        dy[1] = mode.body_accel(self.force(t), self.total_mass);
+        dy[1] = self.chassis.accel(*mode, self.force(t), y[1]);
     }
 
     fn guards(&self, mode: &Clutch) -> &'static [Guard] {
@@ -97,18 +116,17 @@ impl HybridSystem for CentrifugalRobot {
     }
 
     fn guard_values(&self, mode: &Clutch, t: f64, y: &[f64], out: &mut [f64]) {
-        mode.guard_values(y[1], self.force(t), out);
+        self.chassis.guard_values(*mode, y[1], self.force(t), out);
     }
 
     fn jump(&self, mode: &Clutch, index: usize, t: f64, y: &mut [f64]) -> Jump<Clutch> {
         let rate = self.excitation.force_rate(t, Level::Smooth);
-        let (mode, kind) =
-            mode.jump(index, &mut y[1], self.force(t), rate, self.total_mass, self.params.graze_speed);
+        let (mode, kind) = self.chassis.jump(*mode, index, &mut y[1], self.force(t), rate);
         Jump { mode, kind }
     }
 
     fn initial_mode(&self, t: f64, y: &[f64]) -> Clutch {
-        Clutch::initial(y[1], self.force(t))
+        self.chassis.initial(y[1], self.force(t))
     }
 
     fn max_step(&self) -> f64 {
@@ -129,5 +147,13 @@ impl Robot for CentrifugalRobot {
 
     fn rest_state(&self) -> Vec<f64> {
         vec![0.0, 0.0]
+    }
+
+    fn relative_names(&self) -> &'static [&'static str] {
+        &["v1"]
+    }
+
+    fn relative_state(&self, y: &[f64]) -> Vec<f64> {
+        vec![y[1]]
     }
 }

@@ -19,4 +19,9 @@ pub trait Robot: HybridSystem + Sync {
     fn excitation(&self) -> &Excitation;
     /// State at rest at `t = 0`.
     fn rest_state(&self) -> Vec<f64>;
+    /// Names of [`Self::relative_state`]'s components.
+    fn relative_names(&self) -> &'static [&'static str];
+    /// The components of `y` that repeat in a periodic motion (all but the drifting
+    /// positions): the stroboscopic map works on these.
+    fn relative_state(&self, y: &[f64]) -> Vec<f64>;
 }

@@ -1,18 +1,22 @@
 //! Robot 2: solenoid exciter with impacts (vibro-impact), paper Fig. 3, eqs (1)–(4).
 //!
 //! Body `x1`, plunger `x2` (absolute), relative displacement `d = x2 - x1`. The return
-//! spring `k1` joins plunger and body; the rubber buffer is a one-sided spring `k2` (with
-//! optional Kelvin–Voigt damping `c2`) that acts while the contact is closed, i.e. from the
-//! instant `d` rises through the gap `delta0` until it falls back through it. The solenoid
-//! force `F(t)` acts on the body with `+` and on the plunger with `-`:
+//! spring `k1` (with optional damping `c1`, the plunger's guide friction) joins plunger and
+//! body; the rubber buffer is a one-sided spring `k2` (with optional Kelvin–Voigt damping
+//! `c2`) that acts while the contact is closed, i.e. from the instant `d` rises through the
+//! gap `delta0` until it falls back through it. The solenoid force `F(t)` acts on the body
+//! with `+` and on the plunger with `-`:
 //!
 //! ```text
 //! contact = k2 (d - delta0) + c2 (v2 - v1)   while closed, else 0     (3)
-//! N(t, y) = F(t) + k1 d + contact                                     net active body force
-//! Roll:   M_b a1 = N                                                  (1)
-//!         m2 a2  = -F(t) - k1 d - contact                             (2)
+//! N(t, y) = F(t) + k1 d + c1 (v2 - v1) + contact                      net active body force
+//! Roll:   M_b a1 = N - F_r - c_r v1                                   (1), F_r = c_r = 0 in the paper
+//!         m2 a2  = -F(t) - k1 d - c1 (v2 - v1) - contact              (2)
 //! Stuck:  a1 = 0,  plunger as in (2)                                  (4)
 //! ```
+//!
+//! `c1`, `c2`, `F_r` and `c_r` are extensions (default 0). Without any damping the plunger's
+//! free oscillation never decays, and the motion never becomes periodic.
 //!
 //! `M_b` is the body inertia of eq. (1): the paper prints `m1 + m2`, which counts the
 //! plunger twice (it has its own equation, (2)); [`BodyInertia`] offers both. Eq. (4) prints
@@ -21,7 +25,7 @@
 //!
 //! State `[x1, v1, x2, v2]`; modes `(Clutch, Contact, Level)`.
 
-use crate::clutch::{Clutch, FORCE_GUARD, LOCK_GUARD};
+use crate::clutch::{Chassis, Clutch, FORCE_GUARD, LOCK_GUARD};
 use crate::error::{check, non_negative, positive, ParamError};
 use crate::excitation::{Excitation, Level, Waveform};
 use crate::hybrid::{Direction, Guard, HybridSystem, Jump};
@@ -61,6 +65,8 @@ pub struct SolenoidParams {
     pub m2: f64,
     /// Return spring stiffness `k1`, N/m. Paper: 22. Range: >= 0.
     pub k1: f64,
+    /// Plunger damping `c1` (parallel to `k1`), N s/m. Not in the paper: default 0. Range: >= 0.
+    pub c1: f64,
     /// Buffer (impact) stiffness `k2`, N/m. Paper: 1000. Range: > 0.
     pub k2: f64,
     /// Buffer damping `c2`, N s/m (Kelvin–Voigt; not in the paper). Default 0. Range: >= 0.
@@ -76,6 +82,10 @@ pub struct SolenoidParams {
     pub phase_rad: f64,
     /// Force waveform (duty in (0, 1] for square and pulse).
     pub waveform: Waveform,
+    /// Coulomb rolling resistance `F_r`, N. Not in the paper: default 0. Range: >= 0.
+    pub resistance_n: f64,
+    /// Viscous rolling resistance `c_r`, N s/m. Not in the paper: default 0. Range: >= 0.
+    pub damping_n_s_m: f64,
     /// Clutch graze threshold, m/s (see [`crate::clutch`]). Default 1e-8. Range: >= 0.
     pub graze_speed: f64,
 }
@@ -86,6 +96,7 @@ impl Default for SolenoidParams {
             m1: 1.05,
             m2: 0.1,
             k1: 22.0,
+            c1: 0.0,
             k2: 1000.0,
             c2: 0.0,
             delta0: 0.009,
@@ -94,6 +105,8 @@ impl Default for SolenoidParams {
             frequency_hz: 6.0,
             phase_rad: 0.0,
             waveform: Waveform::Harmonic,
+            resistance_n: 0.0,
+            damping_n_s_m: 0.0,
             graze_speed: 1e-8,
         }
     }
@@ -105,6 +118,7 @@ pub struct SolenoidRobot {
     pub params: SolenoidParams,
     /// Body inertia `M_b`, kg.
     pub body_mass: f64,
+    chassis: Chassis,
     excitation: Excitation,
 }
 
@@ -127,6 +141,9 @@ impl SolenoidRobot {
         positive("m1", params.m1)?;
         positive("m2", params.m2)?;
         non_negative("k1", params.k1)?;
+        non_negative("c1", params.c1)?;
+        non_negative("resistance_n", params.resistance_n)?;
+        non_negative("damping_n_s_m", params.damping_n_s_m)?;
         positive("k2", params.k2)?;
         non_negative("c2", params.c2)?;
         non_negative("delta0", params.delta0)?;
@@ -147,7 +164,13 @@ impl SolenoidRobot {
             phase_rad: params.phase_rad,
             waveform: params.waveform,
         };
-        Ok(SolenoidRobot { params, body_mass, excitation })
+        let chassis = Chassis {
+            body_mass,
+            resistance_n: params.resistance_n,
+            damping_n_s_m: params.damping_n_s_m,
+            graze_speed: params.graze_speed,
+        };
+        Ok(SolenoidRobot { params, body_mass, chassis, excitation })
     }
 
     /// Buffer force on the body (and minus that on the plunger), N.
@@ -161,9 +184,15 @@ impl SolenoidRobot {
         }
     }
 
-    /// Net active force on the body `N = F + k1 d + contact`, N.
+    /// Spring, damper and buffer force of the plunger on the body, N.
+    fn coupling(&self, mode: &SolenoidMode, y: &[f64]) -> f64 {
+        let p = &self.params;
+        p.k1 * (y[2] - y[0]) + p.c1 * (y[3] - y[1]) + self.contact(mode, y)
+    }
+
+    /// Net active force on the body `N = F + k1 d + c1 (v2 - v1) + contact`, N.
     pub fn net_body_force(&self, mode: &SolenoidMode, t: f64, y: &[f64]) -> f64 {
-        self.excitation.force(t, mode.level) + self.params.k1 * (y[2] - y[0]) + self.contact(mode, y)
+        self.excitation.force(t, mode.level) + self.coupling(mode, y)
     }
 
     /// `dN/dt` along the flow (for the clutch graze rule).
@@ -172,7 +201,7 @@ impl SolenoidRobot {
         let dv = y[3] - y[1];
         let contact_rate = match mode.contact {
             Contact::Open => 0.0,
-            // c2 d(dv)/dt is left out: the rule only needs the sign and size of the trend.
+            // The damping terms' rates are left out: the rule needs the trend, not its digits.
             Contact::Closed => p.k2 * dv,
         };
         self.excitation.force_rate(t, mode.level) + p.k1 * dv + contact_rate
@@ -197,11 +226,11 @@ impl HybridSystem for SolenoidRobot {
 
     fn rhs(&self, mode: &SolenoidMode, t: f64, y: &[f64], dy: &mut [f64]) {
         let f = self.excitation.force(t, mode.level);
-        let spring = self.params.k1 * (y[2] - y[0]) + self.contact(mode, y);
+        let coupling = self.coupling(mode, y);
         dy[0] = y[1];
-        dy[1] = mode.clutch.body_accel(f + spring, self.body_mass);
+        dy[1] = self.chassis.accel(mode.clutch, f + coupling, y[1]);
         dy[2] = y[3];
-        dy[3] = (-f - spring) / self.params.m2;
+        dy[3] = (-f - coupling) / self.params.m2;
     }
 
     fn guards(&self, mode: &SolenoidMode) -> &'static [Guard] {
@@ -215,7 +244,7 @@ impl HybridSystem for SolenoidRobot {
 
     fn guard_values(&self, mode: &SolenoidMode, t: f64, y: &[f64], out: &mut [f64]) {
         let nc = mode.clutch.guards().len();
-        mode.clutch.guard_values(y[1], self.net_body_force(mode, t, y), &mut out[..nc]);
+        self.chassis.guard_values(mode.clutch, y[1], self.net_body_force(mode, t, y), &mut out[..nc]);
         out[nc] = y[2] - y[0] - self.params.delta0;
     }
 
@@ -224,8 +253,7 @@ impl HybridSystem for SolenoidRobot {
         let kind = if index < mode.clutch.guards().len() {
             let n = self.net_body_force(mode, t, y);
             let rate = self.net_body_force_rate(mode, t, y);
-            let (clutch, kind) =
-                mode.clutch.jump(index, &mut y[1], n, rate, self.body_mass, self.params.graze_speed);
+            let (clutch, kind) = self.chassis.jump(mode.clutch, index, &mut y[1], n, rate);
             next.clutch = clutch;
             kind
         } else {
@@ -246,7 +274,7 @@ impl HybridSystem for SolenoidRobot {
     fn initial_mode(&self, t: f64, y: &[f64]) -> SolenoidMode {
         let level = self.excitation.level_after(t);
         let mut mode = SolenoidMode { clutch: Clutch::Roll, contact: self.contact_for(y[2] - y[0]), level };
-        mode.clutch = Clutch::initial(y[1], self.net_body_force(&mode, t, y));
+        mode.clutch = self.chassis.initial(y[1], self.net_body_force(&mode, t, y));
         mode
     }
 
@@ -276,5 +304,13 @@ impl Robot for SolenoidRobot {
 
     fn rest_state(&self) -> Vec<f64> {
         vec![0.0; 4]
+    }
+
+    fn relative_names(&self) -> &'static [&'static str] {
+        &["v1", "d", "v2"]
+    }
+
+    fn relative_state(&self, y: &[f64]) -> Vec<f64> {
+        vec![y[1], y[2] - y[0], y[3]]
     }
 }

@@ -1,0 +1,290 @@
+//! Steady state: transient length, steady mean speed and periodicity, from the
+//! stroboscopic map.
+//!
+//! The run is sampled at `t_k = k T` (`T` the excitation period): the body position
+//! `x_k = x1(t_k)` and the *relative state* `S_k` (the components that repeat in a periodic
+//! motion: `v1`, and for the solenoid robot `x2 - x1`, `v2`). After each sample:
+//!
+//! ```text
+//! periodic, period nT:  |S_(k-j) - S_(k-j-n)|_i <= state_tol * scale_i   for j = 0 .. K-1
+//!                       (smallest n <= max_multiple; scale_i = max_k |S_k,i|, at least 1e-9)
+//! mean converged:       |u_(k-j) - u_(k-j-1)| <= tol * |u_k|             for j = 0 .. K-1,
+//!                       u_k = (x_k - x_(k-1)) / T  (the per-period mean speed)
+//! ```
+//!
+//! The run stops at the first periodic detection, or `K * max_multiple` periods after the
+//! mean speed converged without the states repeating (then: not periodic), or at the time
+//! limit. The transient ends at the first sample of the window that satisfied the test; the
+//! steady mean speed is `(x_k - x_(k-n)) / (nT)` for period-n motion, else the mean over the
+//! last `K` periods (converged) or over the last half of the run (time limit).
+//! Speed and acceleration extrema are taken at `sample_hz` over the steady window only.
+
+use std::collections::BTreeMap;
+use std::ops::ControlFlow;
+
+use crate::driver::{simulate, Event, Observer, Options, SimError, Stats, StopReason};
+use crate::hybrid::HybridSystem;
+use crate::models::Robot;
+use crate::stepper::Dense;
+
+/// Settings of the steady-state search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteadyOptions {
+    /// Relative tolerance on the per-period mean speed.
+    pub tol: f64,
+    /// Consecutive periods `K` the tests must hold for.
+    pub periods: usize,
+    /// Relative tolerance on the stroboscopic relative state.
+    pub state_tol: f64,
+    /// Largest period multiple `n` looked for.
+    pub max_multiple: usize,
+    /// Time limit, s.
+    pub t_max: f64,
+    /// Rate at which speed and acceleration extrema are sampled, Hz.
+    pub sample_hz: f64,
+}
+
+impl Default for SteadyOptions {
+    fn default() -> Self {
+        SteadyOptions { tol: 1e-6, periods: 5, state_tol: 1e-6, max_multiple: 8, t_max: 100.0, sample_hz: 2000.0 }
+    }
+}
+
+/// How the steady motion repeats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Periodicity {
+    /// The stroboscopic map repeats every `n` periods.
+    Periodic(usize),
+    /// The mean speed converged but the states did not repeat within `max_multiple` periods.
+    NotPeriodic,
+    /// Neither test held before the time limit.
+    Undecided,
+}
+
+impl Periodicity {
+    pub fn label(&self) -> String {
+        match self {
+            Periodicity::Periodic(n) => format!("period-{n}"),
+            Periodicity::NotPeriodic => "not periodic".into(),
+            Periodicity::Undecided => "undecided".into(),
+        }
+    }
+}
+
+/// Result of a steady-state search.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SteadyState {
+    pub periodicity: Periodicity,
+    /// Whether the mean speed converged (always true for a periodic motion).
+    pub converged: bool,
+    /// End of the transient, s.
+    pub transient_s: f64,
+    pub steady_mean_speed_m_s: f64,
+    pub min_speed_m_s: f64,
+    pub max_speed_m_s: f64,
+    pub min_accel_m_s2: f64,
+    pub max_accel_m_s2: f64,
+    /// Events per excitation period in the steady window, by kind.
+    pub events_per_period: BTreeMap<&'static str, f64>,
+    /// Simulated time, s.
+    pub t_end_s: f64,
+    pub stats: Stats,
+    /// Stroboscopic samples `(t_k, state)` kept when asked for (bifurcation diagrams).
+    pub strobe: Vec<(f64, Vec<f64>)>,
+    /// State at the last stroboscopic sample `t = k T` (a start in phase with the forcing,
+    /// to continue the attractor from).
+    pub strobe_state: Vec<f64>,
+}
+
+/// Observer of a steady-state search.
+struct Stroboscope<'r, R: Robot> {
+    robot: &'r R,
+    opts: SteadyOptions,
+    period: f64,
+    next_k: u64,
+    x: Vec<f64>,
+    rel: Vec<Vec<f64>>,
+    scale: Vec<f64>,
+    /// Per period: (min v, max v, min a, max a) over the samples inside it.
+    extrema: Vec<[f64; 4]>,
+    next_sample: u64,
+    events: Vec<(f64, &'static str)>,
+    decided: Option<(Periodicity, usize, usize)>,
+    converged_at: Option<usize>,
+    /// Full state at the last stroboscopic sample.
+    last: Vec<f64>,
+    y: Vec<f64>,
+    dy: Vec<f64>,
+}
+
+impl<R: Robot> Stroboscope<'_, R> {
+    fn u(&self, k: usize) -> f64 {
+        (self.x[k] - self.x[k - 1]) / self.period
+    }
+
+    /// Tests after sample `k`; sets `decided` to (periodicity, window start, n).
+    fn decide(&mut self) {
+        let k = self.rel.len() - 1;
+        let kk = self.opts.periods;
+        for n in 1..=self.opts.max_multiple {
+            if k + 1 < kk + n {
+                break;
+            }
+            let repeats = (0..kk).all(|j| {
+                let (a, b) = (&self.rel[k - j], &self.rel[k - j - n]);
+                a.iter().zip(b).zip(&self.scale).all(|((a, b), s)| (a - b).abs() <= self.opts.state_tol * s)
+            });
+            if repeats {
+                self.decided = Some((Periodicity::Periodic(n), k + 1 - kk - n, n));
+                return;
+            }
+        }
+        if self.converged_at.is_none() && k > kk {
+            let uk = self.u(k).abs();
+            if (0..kk).all(|j| (self.u(k - j) - self.u(k - j - 1)).abs() <= self.opts.tol * uk) {
+                self.converged_at = Some(k);
+            }
+        }
+        if let Some(c) = self.converged_at {
+            if k >= c + kk * self.opts.max_multiple {
+                self.decided = Some((Periodicity::NotPeriodic, c - kk, kk));
+            }
+        }
+    }
+}
+
+impl<R: Robot> Observer<R> for Stroboscope<'_, R> {
+    fn on_step(&mut self, sys: &R, mode: &<R as HybridSystem>::Mode, dense: &Dense) -> ControlFlow<()> {
+        let t1 = dense.t1();
+        let dt = 1.0 / self.opts.sample_hz;
+        loop {
+            let ts = self.next_sample as f64 * dt;
+            if ts > t1 {
+                break;
+            }
+            dense.eval(ts, &mut self.y);
+            sys.rhs(mode, ts, &self.y, &mut self.dy);
+            let p = ((ts / self.period) as usize).min(self.extrema.len());
+            if p == self.extrema.len() {
+                self.extrema.push([f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY]);
+            }
+            let e = &mut self.extrema[p];
+            *e = [e[0].min(self.y[1]), e[1].max(self.y[1]), e[2].min(self.dy[1]), e[3].max(self.dy[1])];
+            self.next_sample += 1;
+        }
+        loop {
+            let tk = self.next_k as f64 * self.period;
+            if tk > t1 {
+                break;
+            }
+            dense.eval(tk, &mut self.y);
+            let rel = self.robot.relative_state(&self.y);
+            for (s, r) in self.scale.iter_mut().zip(&rel) {
+                *s = s.max(r.abs());
+            }
+            self.x.push(self.y[0]);
+            self.rel.push(rel);
+            self.last.copy_from_slice(&self.y);
+            self.next_k += 1;
+            self.decide();
+            if self.decided.is_some() {
+                return ControlFlow::Break(());
+            }
+        }
+        ControlFlow::Continue(())
+    }
+
+    fn on_event(&mut self, e: &Event) {
+        self.events.push((e.t, e.kind));
+    }
+}
+
+/// Runs `robot` from `y0` (at rest when `None`) until its motion is steady or `t_max` is
+/// reached. With `keep_strobe`, the stroboscopic samples of the steady window are returned.
+pub fn steady_state<R: Robot>(
+    robot: &R,
+    y0: Option<&[f64]>,
+    opts: &Options,
+    sopts: &SteadyOptions,
+    keep_strobe: bool,
+) -> Result<SteadyState, SimError> {
+    if !(sopts.t_max > 0.0 && sopts.t_max.is_finite() && sopts.sample_hz > 0.0 && sopts.periods >= 1) {
+        return Err(SimError::InvalidOption(format!("steady-state options {sopts:?}")));
+    }
+    let period = robot.excitation().period();
+    let n = robot.dim();
+    let nrel = robot.relative_state(&vec![0.0; n]).len();
+    let mut obs = Stroboscope {
+        robot,
+        opts: *sopts,
+        period,
+        next_k: 0,
+        x: Vec::new(),
+        rel: Vec::new(),
+        scale: vec![1e-9; nrel],
+        extrema: Vec::new(),
+        next_sample: 0,
+        events: Vec::new(),
+        decided: None,
+        converged_at: None,
+        last: vec![0.0; n],
+        y: vec![0.0; n],
+        dy: vec![0.0; n],
+    };
+    let start = y0.map_or_else(|| robot.rest_state(), <[f64]>::to_vec);
+    let out = simulate(robot, 0.0, &start, sopts.t_max, opts, &mut obs)?;
+    let k_last = obs.x.len().saturating_sub(1);
+    let (periodicity, converged, window_start, speed) = match (out.stop, obs.decided) {
+        (StopReason::Observer, Some((p @ Periodicity::Periodic(m), start, _))) => {
+            (p, true, start, (obs.x[k_last] - obs.x[k_last - m]) / (m as f64 * period))
+        }
+        (StopReason::Observer, Some((p, start, kk))) => {
+            (p, true, start, (obs.x[k_last] - obs.x[k_last - kk]) / (kk as f64 * period))
+        }
+        _ => {
+            // Time limit: the last half of the run, in whole periods.
+            let half = (k_last / 2).max(1).min(k_last);
+            let start = k_last - half;
+            let speed = if half > 0 {
+                (obs.x[k_last] - obs.x[start]) / (half as f64 * period)
+            } else {
+                out.y[0] / out.t
+            };
+            (Periodicity::Undecided, false, start, speed)
+        }
+    };
+    let transient_s = window_start as f64 * period;
+    let steady_periods = (k_last - window_start).max(1) as f64;
+    let mut ext = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
+    for e in obs.extrema.iter().take(k_last.max(1)).skip(window_start) {
+        ext = [ext[0].min(e[0]), ext[1].max(e[1]), ext[2].min(e[2]), ext[3].max(e[3])];
+    }
+    let t_window_end = k_last as f64 * period;
+    let mut counts: BTreeMap<&'static str, u64> = BTreeMap::new();
+    for &(t, kind) in &obs.events {
+        if t >= transient_s && t < t_window_end {
+            *counts.entry(kind).or_insert(0) += 1;
+        }
+    }
+    let events_per_period = counts.into_iter().map(|(k, c)| (k, c as f64 / steady_periods)).collect();
+    let strobe = if keep_strobe {
+        (window_start..=k_last).map(|k| (k as f64 * period, obs.rel[k].clone())).collect()
+    } else {
+        Vec::new()
+    };
+    Ok(SteadyState {
+        periodicity,
+        converged,
+        transient_s,
+        steady_mean_speed_m_s: speed,
+        min_speed_m_s: ext[0],
+        max_speed_m_s: ext[1],
+        min_accel_m_s2: ext[2],
+        max_accel_m_s2: ext[3],
+        events_per_period,
+        t_end_s: out.t,
+        stats: out.stats,
+        strobe,
+        strobe_state: obs.last,
+    })
+}
