@@ -76,7 +76,6 @@ impl Clutch {
             Clutch::Stuck | Clutch::Touch => &HELD_GUARDS,
         }
     }
-
 }
 
 /// The body on its wheels: inertia, rolling resistance and the clutch's graze threshold.
@@ -121,7 +120,14 @@ impl Chassis {
     /// Jump when guard `index` of `clutch` fires, for net active body force `n` rising at
     /// `n_rate`: the new state and the event kind (`None`: nothing to log). Resets `v1` when
     /// the body comes to rest against the clutch.
-    pub fn jump(&self, clutch: Clutch, index: usize, v1: &mut f64, n: f64, n_rate: f64) -> (Clutch, Option<&'static str>) {
+    pub fn jump(
+        &self,
+        clutch: Clutch,
+        index: usize,
+        v1: &mut f64,
+        n: f64,
+        n_rate: f64,
+    ) -> (Clutch, Option<&'static str>) {
         let drive = n - self.resistance_n;
         let (body_mass, graze_speed) = (self.body_mass, self.graze_speed);
         match (clutch, index) {

@@ -46,7 +46,14 @@ pub struct SteadyOptions {
 
 impl Default for SteadyOptions {
     fn default() -> Self {
-        SteadyOptions { tol: 1e-6, periods: 5, state_tol: 1e-6, max_multiple: 8, t_max: 100.0, sample_hz: 2000.0 }
+        SteadyOptions {
+            tol: 1e-6,
+            periods: 5,
+            state_tol: 1e-6,
+            max_multiple: 8,
+            t_max: 100.0,
+            sample_hz: 2000.0,
+        }
     }
 }
 
@@ -287,4 +294,59 @@ pub fn steady_state<R: Robot>(
         strobe,
         strobe_state: obs.last,
     })
+}
+
+/// Observer of [`stroboscope`].
+struct Strobe<'r, R: Robot> {
+    robot: &'r R,
+    period: f64,
+    skip: u64,
+    next_k: u64,
+    samples: Vec<Vec<f64>>,
+    last: Vec<f64>,
+    y: Vec<f64>,
+}
+
+impl<R: Robot> Observer<R> for Strobe<'_, R> {
+    fn on_step(&mut self, _: &R, _: &<R as HybridSystem>::Mode, dense: &Dense) -> ControlFlow<()> {
+        loop {
+            let tk = self.next_k as f64 * self.period;
+            if tk > dense.t1() {
+                return ControlFlow::Continue(());
+            }
+            if self.next_k >= self.skip {
+                dense.eval(tk, &mut self.y);
+                self.samples.push(self.robot.relative_state(&self.y));
+                self.last.copy_from_slice(&self.y);
+            }
+            self.next_k += 1;
+        }
+    }
+}
+
+/// Stroboscopic map for a bifurcation diagram: from `y0` (at rest when `None`), discards
+/// `skip` periods, then returns the relative state at the next `count` instants `t = kT`
+/// and the full state at the last of them (to continue the attractor from).
+pub fn stroboscope<R: Robot>(
+    robot: &R,
+    y0: Option<&[f64]>,
+    opts: &Options,
+    skip: usize,
+    count: usize,
+) -> Result<(Vec<Vec<f64>>, Vec<f64>), SimError> {
+    let period = robot.excitation().period();
+    let start = y0.map_or_else(|| robot.rest_state(), <[f64]>::to_vec);
+    let n = start.len();
+    let mut obs = Strobe {
+        robot,
+        period,
+        skip: skip as u64,
+        next_k: 0,
+        samples: Vec::with_capacity(count),
+        last: start.clone(),
+        y: vec![0.0; n],
+    };
+    let t_end = (skip + count.max(1) - 1) as f64 * period;
+    simulate(robot, 0.0, &start, t_end, opts, &mut obs)?;
+    Ok((obs.samples, obs.last))
 }

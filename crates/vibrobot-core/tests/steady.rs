@@ -10,19 +10,33 @@ use vibrobot_core::Options;
 fn centrifugal_motion_is_period_one_after_about_a_period() {
     for f in [3.0, 6.0, 9.0, 17.0] {
         let p = CentrifugalParams { frequency_hz: f, ..Default::default() };
-        let s = steady_state(&CentrifugalRobot::new(p).unwrap(), None, &Options::default(), &SteadyOptions::default(), false)
-            .unwrap();
+        let s = steady_state(
+            &CentrifugalRobot::new(p).unwrap(),
+            None,
+            &Options::default(),
+            &SteadyOptions::default(),
+            false,
+        )
+        .unwrap();
         assert_eq!(s.periodicity, Periodicity::Periodic(1), "{f} Hz");
         // The closed form is periodic from 3T/4 on; the first strobe sample after that is T.
         let period = 1.0 / f;
-        assert!(s.transient_s >= 0.5 * period && s.transient_s <= 2.0 * period, "{f} Hz: transient {}", s.transient_s);
+        assert!(
+            s.transient_s >= 0.5 * period && s.transient_s <= 2.0 * period,
+            "{f} Hz: transient {}",
+            s.transient_s
+        );
         let exact = reference::centrifugal_mean_speed(p.m1, p.m2, p.r, f);
         assert!((s.steady_mean_speed_m_s - exact).abs() / exact < 1e-9, "{f} Hz");
         // Extrema are sampled at 2000 Hz: near the graze v1 = (A/w)(1 + sin wt) is quadratic,
         // so the smallest sample lies within (A/w) (w dt)^2 / 2 of zero; likewise the peak.
         let sampling = 0.5 * (std::f64::consts::TAU * f / 2000.0).powi(2);
         assert!(s.min_speed_m_s >= 0.0 && s.min_speed_m_s <= exact * sampling, "{f} Hz: {}", s.min_speed_m_s);
-        assert!((s.max_speed_m_s - 2.0 * exact).abs() <= 2.0 * exact * sampling, "{f} Hz: {}", s.max_speed_m_s);
+        assert!(
+            (s.max_speed_m_s - 2.0 * exact).abs() <= 2.0 * exact * sampling,
+            "{f} Hz: {}",
+            s.max_speed_m_s
+        );
         assert_eq!(s.events_per_period.get("clutch_lock"), None, "no sticking in steady state");
     }
 }
@@ -31,7 +45,8 @@ fn centrifugal_motion_is_period_one_after_about_a_period() {
 /// the paper's values) has a period-doubling cascade in frequency; these regimes were found
 /// with `vibrobot bifurcation` (see `scenarios/solenoid_damped.toml`) and are pinned here.
 fn damped(f: f64) -> SolenoidRobot {
-    SolenoidRobot::new(SolenoidParams { frequency_hz: f, c1: 0.5, damping_n_s_m: 2.0, ..Default::default() }).unwrap()
+    SolenoidRobot::new(SolenoidParams { frequency_hz: f, c1: 0.5, damping_n_s_m: 2.0, ..Default::default() })
+        .unwrap()
 }
 
 #[test]
@@ -58,6 +73,13 @@ fn damped_solenoid_regimes() {
 fn undamped_solenoid_never_settles() {
     // No dissipation: the plunger's free oscillation persists and the motion stays aperiodic.
     let r = SolenoidRobot::new(SolenoidParams::default()).unwrap();
-    let s = steady_state(&r, None, &Options::default(), &SteadyOptions { t_max: 20.0, ..Default::default() }, false).unwrap();
+    let s = steady_state(
+        &r,
+        None,
+        &Options::default(),
+        &SteadyOptions { t_max: 20.0, ..Default::default() },
+        false,
+    )
+    .unwrap();
     assert_eq!(s.periodicity, Periodicity::Undecided);
 }

@@ -1,9 +1,17 @@
 //! # vibrobot-plot
 //!
-//! Figures in the style of the paper's Figs. 5–8: body acceleration, speed and displacement
-//! against time in three stacked panels, SI units, several runs overlaid (Fig. 6), as PNG and
-//! SVG. Text is drawn with DejaVu Sans, bundled in `assets/` (its licence beside it), so
-//! figures come out the same on a machine with no fonts.
+//! Figures as PNG and SVG, text in DejaVu Sans bundled in `assets/` (its licence beside it),
+//! so figures come out the same on a machine with no fonts:
+//! - [`kinematics`]: the paper's Figs. 5–8, acceleration, speed and displacement against time
+//!   in three stacked panels, several runs overlaid (Fig. 6);
+//! - [`xy`]: curves and markers against a parameter (speed against frequency);
+//! - [`heatmap`]: a value over a 2-D grid, with a colour bar (design maps);
+//! - [`scatter`]: stroboscopic samples against a parameter (bifurcation diagrams).
+
+mod heatmap;
+mod kinematics;
+mod scatter;
+mod xy;
 
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -13,6 +21,11 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::{register_font, FontStyle};
 use thiserror::Error;
+
+pub use heatmap::heatmap;
+pub use kinematics::{kinematics, Series};
+pub use scatter::{scatter, Panel};
+pub use xy::{xy, Curve, Style};
 
 static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
@@ -25,20 +38,8 @@ pub struct PlotError {
     pub message: String,
 }
 
-/// One run to draw: its samples and the legend label.
-pub struct Series<'a> {
-    pub label: String,
-    pub t: &'a [f64],
-    /// Body acceleration, m/s².
-    pub a: &'a [f64],
-    /// Body speed, m/s.
-    pub v: &'a [f64],
-    /// Body displacement, m.
-    pub x: &'a [f64],
-}
-
 /// Line colours, chosen to stay apart in print and for colour-blind readers (Okabe–Ito).
-const COLOURS: [RGBColor; 6] = [
+pub(crate) const COLOURS: [RGBColor; 6] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
     RGBColor(0, 158, 115),
@@ -48,7 +49,7 @@ const COLOURS: [RGBColor; 6] = [
 ];
 
 /// Registers the bundled font as `sans-serif` (once per process).
-fn register() -> Result<(), String> {
+pub(crate) fn register() -> Result<(), String> {
     REGISTERED
         .get_or_init(|| {
             register_font("sans-serif", FontStyle::Normal, FONT)
@@ -57,8 +58,39 @@ fn register() -> Result<(), String> {
         .clone()
 }
 
+/// A figure that can draw itself on any backend.
+pub(crate) trait Figure {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
+}
+
+/// Maps a plotters drawing error to its message.
+pub(crate) fn msg<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> String {
+    e.to_string()
+}
+
+/// Writes `STEM.png` and `STEM.svg` of `fig` (size in pixels).
+pub(crate) fn both(stem: &Path, size: (u32, u32), fig: &impl Figure) -> Result<Vec<PathBuf>, PlotError> {
+    let png = stem.with_extension("png");
+    let svg = stem.with_extension("svg");
+    let fail = |path: &Path, message: String| PlotError { path: path.to_path_buf(), message };
+    register().map_err(|m| fail(&png, m))?;
+    {
+        let root = BitMapBackend::new(&png, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| fail(&png, msg(e)))?;
+        fig.draw(&root).map_err(|m| fail(&png, m))?;
+        root.present().map_err(|e| fail(&png, msg(e)))?;
+    }
+    {
+        let root = SVGBackend::new(&svg, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| fail(&svg, msg(e)))?;
+        fig.draw(&root).map_err(|m| fail(&svg, m))?;
+        root.present().map_err(|e| fail(&svg, msg(e)))?;
+    }
+    Ok(vec![png, svg])
+}
+
 /// Data range with a 5 % margin (and a non-empty span for constant data).
-fn padded(values: impl Iterator<Item = f64>) -> Range<f64> {
+pub(crate) fn padded(values: impl Iterator<Item = f64>) -> Range<f64> {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
@@ -67,73 +99,6 @@ fn padded(values: impl Iterator<Item = f64>) -> Range<f64> {
     }
     let span = (hi - lo).max(1e-12 * lo.abs().max(1.0));
     (lo - 0.05 * span)..(hi + 0.05 * span)
-}
-
-fn draw<DB: DrawingBackend>(
-    root: DrawingArea<DB, Shift>,
-    title: &str,
-    series: &[Series],
-) -> Result<(), String> {
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-    root.fill(&WHITE).map_err(err)?;
-    let root = root.titled(title, ("sans-serif", 24)).map_err(err)?;
-    let panels = root.split_evenly((3, 1));
-    let t_range = padded(series.iter().flat_map(|s| s.t.iter().copied()));
-    let t_range = t_range.start.max(0.0)..t_range.end;
-    type Pick = for<'s> fn(&Series<'s>) -> &'s [f64];
-    let rows: [(&str, Pick); 3] =
-        [("acceleration a₁, m/s²", |s| s.a), ("speed v₁, m/s", |s| s.v), ("displacement x₁, m", |s| s.x)];
-    for (panel, (y_desc, pick)) in panels.iter().zip(rows) {
-        let y_range = padded(series.iter().flat_map(|s| pick(s).iter().copied()));
-        let mut chart = ChartBuilder::on(panel)
-            .margin(12)
-            .x_label_area_size(42)
-            .y_label_area_size(78)
-            .build_cartesian_2d(t_range.clone(), y_range)
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc("time t, s")
-            .y_desc(y_desc)
-            .label_style(("sans-serif", 15))
-            .axis_desc_style(("sans-serif", 17))
-            .light_line_style(RGBColor(235, 235, 235))
-            .bold_line_style(RGBColor(205, 205, 205))
-            .draw()
-            .map_err(err)?;
-        for (i, s) in series.iter().enumerate() {
-            let colour = COLOURS[i % COLOURS.len()];
-            let points = s.t.iter().copied().zip(pick(s).iter().copied());
-            chart
-                .draw_series(LineSeries::new(points, colour.stroke_width(2)))
-                .map_err(err)?
-                .label(s.label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], colour.stroke_width(3)));
-        }
-        if series.len() > 1 {
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperLeft)
-                .label_font(("sans-serif", 15))
-                .background_style(WHITE.mix(0.85))
-                .border_style(RGBColor(150, 150, 150))
-                .draw()
-                .map_err(err)?;
-        }
-    }
-    root.present().map_err(err)
-}
-
-/// Writes `STEM.png` and `STEM.svg`: acceleration, speed and displacement against time.
-pub fn kinematics(stem: &Path, title: &str, series: &[Series]) -> Result<Vec<PathBuf>, PlotError> {
-    let size = (1100, 1000);
-    let png = stem.with_extension("png");
-    let svg = stem.with_extension("svg");
-    let fail = |path: &Path, message: String| PlotError { path: path.to_path_buf(), message };
-    register().map_err(|m| fail(&png, m))?;
-    draw(BitMapBackend::new(&png, size).into_drawing_area(), title, series).map_err(|m| fail(&png, m))?;
-    draw(SVGBackend::new(&svg, size).into_drawing_area(), title, series).map_err(|m| fail(&svg, m))?;
-    Ok(vec![png, svg])
 }
 
 #[cfg(test)]

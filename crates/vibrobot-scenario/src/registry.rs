@@ -11,6 +11,7 @@ use vibrobot_core::excitation::Waveform;
 use vibrobot_core::models::centrifugal::{CentrifugalParams, CentrifugalRobot};
 use vibrobot_core::models::solenoid::{BodyInertia, SolenoidParams, SolenoidRobot};
 use vibrobot_core::models::Robot;
+use vibrobot_core::steady::{steady_state, stroboscope, SteadyOptions, SteadyState};
 use vibrobot_core::{run, Run, SimError};
 
 use crate::scenario::{BodyInertiaKey, Kind, Scenario, ScenarioError, WaveformKey};
@@ -155,6 +156,43 @@ impl Model {
     pub fn run(&self, s: &Scenario) -> Result<Run, SimError> {
         let (t_end, opts, rec) = (s.t_end(), s.options(), s.record_options());
         each_model!(self, m => run(m, t_end, &opts, &rec))
+    }
+
+    /// Steady-state search from `y0` (at rest when `None`), with the scenario's integrator.
+    pub fn steady(
+        &self,
+        s: &Scenario,
+        sopts: &SteadyOptions,
+        y0: Option<&[f64]>,
+        keep_strobe: bool,
+    ) -> Result<SteadyState, SimError> {
+        let opts = s.options();
+        each_model!(self, m => steady_state(m, y0, &opts, sopts, keep_strobe))
+    }
+
+    /// Stroboscopic samples after `skip` periods (see [`stroboscope`]).
+    pub fn stroboscope(
+        &self,
+        s: &Scenario,
+        y0: Option<&[f64]>,
+        skip: usize,
+        count: usize,
+    ) -> Result<(Vec<Vec<f64>>, Vec<f64>), SimError> {
+        let opts = s.options();
+        each_model!(self, m => stroboscope(m, y0, &opts, skip, count))
+    }
+
+    /// Names of the stroboscopic (relative) state components.
+    pub fn relative_names(&self) -> &'static [&'static str] {
+        each_model!(self, m => m.relative_names())
+    }
+
+    /// Closed-form steady mean speed, where the model has one (the ideal centrifugal robot).
+    pub fn reference_mean_speed(&self) -> Option<f64> {
+        match self {
+            Model::Centrifugal(m) => m.ideal_mean_speed(),
+            Model::Solenoid(_) => None,
+        }
     }
 
     /// Resolved physical parameters, with units in the names, for `summary.json`.

@@ -294,17 +294,20 @@ fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), ScenarioErro
 impl Scenario {
     /// Reads a scenario file and applies `--set` overrides.
     pub fn load(path: &Path, sets: &[String]) -> Result<Scenario, ScenarioError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ScenarioError::Read { path: path.display().to_string(), message: e.to_string() })?;
-        Scenario::parse(&text, &path.display().to_string(), sets)
+        Scenario::from_table(read_table(path)?, &path.display().to_string(), sets)
     }
 
     /// Parses scenario text (`origin` names it in messages) and applies `--set` overrides.
     pub fn parse(text: &str, origin: &str, sets: &[String]) -> Result<Scenario, ScenarioError> {
-        let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| ScenarioError::Syntax {
-            origin: origin.to_string(),
-            message: e.message().trim().replace('\n', "; ") + &line_of(text, e.span()),
-        })?;
+        Scenario::from_table(parse_table(text, origin)?, origin, sets)
+    }
+
+    /// Builds a scenario from a parsed TOML table and applies `--set` overrides.
+    pub fn from_table(
+        mut table: toml::Table,
+        origin: &str,
+        sets: &[String],
+    ) -> Result<Scenario, ScenarioError> {
         for s in sets {
             apply_override(&mut table, s)?;
         }
@@ -398,6 +401,21 @@ impl Scenario {
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("a scenario always serialises")
     }
+}
+
+/// Reads a scenario file as a TOML table, without validating it (for grids of scenarios).
+pub fn read_table(path: &Path) -> Result<toml::Table, ScenarioError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| ScenarioError::Read { path: path.display().to_string(), message: e.to_string() })?;
+    parse_table(&text, &path.display().to_string())
+}
+
+/// Parses scenario text as a TOML table.
+pub fn parse_table(text: &str, origin: &str) -> Result<toml::Table, ScenarioError> {
+    text.parse().map_err(|e: toml::de::Error| ScenarioError::Syntax {
+        origin: origin.to_string(),
+        message: e.message().trim().replace('\n', "; ") + &line_of(text, e.span()),
+    })
 }
 
 /// ` (line L: <text>)` for a byte span of `text`, to point at a syntax error.

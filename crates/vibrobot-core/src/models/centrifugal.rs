@@ -93,6 +93,14 @@ impl CentrifugalRobot {
         Ok(CentrifugalRobot { params, total_mass, chassis, excitation })
     }
 
+    /// The closed-form steady mean speed `m2 r w / (m1 + m2)`, m/s, when it applies (no
+    /// rolling resistance).
+    pub fn ideal_mean_speed(&self) -> Option<f64> {
+        let p = &self.params;
+        (p.resistance_n == 0.0 && p.damping_n_s_m == 0.0)
+            .then(|| crate::reference::centrifugal_mean_speed(p.m1, p.m2, p.r, p.frequency_hz))
+    }
+
     /// Centrifugal force `F_c(t)`, N.
     pub fn force(&self, t: f64) -> f64 {
         self.excitation.force(t, Level::Smooth)

@@ -1,0 +1,126 @@
+//! A value over a 2-D grid with a colour bar: design maps.
+
+use std::path::{Path, PathBuf};
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::{both, msg, Figure, PlotError};
+
+/// Viridis-like colour ramp (perceptually ordered, readable in grey), `u` in `[0, 1]`.
+fn ramp(u: f64) -> RGBColor {
+    const STOPS: [(f64, [f64; 3]); 5] = [
+        (0.0, [68.0, 1.0, 84.0]),
+        (0.25, [59.0, 82.0, 139.0]),
+        (0.5, [33.0, 145.0, 140.0]),
+        (0.75, [94.0, 201.0, 98.0]),
+        (1.0, [253.0, 231.0, 37.0]),
+    ];
+    let u = u.clamp(0.0, 1.0);
+    let i = STOPS.iter().position(|s| s.0 >= u).unwrap_or(4).max(1);
+    let (a, b) = (STOPS[i - 1], STOPS[i]);
+    let w = (u - a.0) / (b.0 - a.0);
+    let c = |k: usize| (a.1[k] + w * (b.1[k] - a.1[k])).round() as u8;
+    RGBColor(c(0), c(1), c(2))
+}
+
+struct Heatmap<'a> {
+    title: &'a str,
+    x_label: &'a str,
+    y_label: &'a str,
+    value_label: &'a str,
+    xs: &'a [f64],
+    ys: &'a [f64],
+    values: &'a [Option<f64>],
+}
+
+/// Cell edges around sorted centres (midpoints, extended at both ends).
+fn edges(c: &[f64]) -> Vec<f64> {
+    if c.len() == 1 {
+        let h = if c[0] == 0.0 { 0.5 } else { 0.05 * c[0].abs() };
+        return vec![c[0] - h, c[0] + h];
+    }
+    let mut e = vec![c[0] - 0.5 * (c[1] - c[0])];
+    e.extend(c.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+    e.push(c[c.len() - 1] + 0.5 * (c[c.len() - 1] - c[c.len() - 2]));
+    e
+}
+
+impl Figure for Heatmap<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let root = root.titled(self.title, ("sans-serif", 24)).map_err(msg)?;
+        let (main, bar) = root.split_horizontally(root.dim_in_pixel().0 - 150);
+        let finite = self.values.iter().flatten().copied().filter(|v| v.is_finite());
+        let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+        let (lo, hi) = if lo.is_finite() { (lo, if hi > lo { hi } else { lo + 1.0 }) } else { (0.0, 1.0) };
+        let (ex, ey) = (edges(self.xs), edges(self.ys));
+        let mut chart = ChartBuilder::on(&main)
+            .margin(12)
+            .x_label_area_size(48)
+            .y_label_area_size(84)
+            .build_cartesian_2d(ex[0]..ex[ex.len() - 1], ey[0]..ey[ey.len() - 1])
+            .map_err(msg)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(self.x_label)
+            .y_desc(self.y_label)
+            .label_style(("sans-serif", 16))
+            .axis_desc_style(("sans-serif", 18))
+            .draw()
+            .map_err(msg)?;
+        let nx = self.xs.len();
+        let cells = self.values.iter().enumerate().map(|(k, v)| {
+            let (iy, ix) = (k / nx, k % nx);
+            let colour = match v {
+                Some(v) if v.is_finite() => ramp((v - lo) / (hi - lo)).filled(),
+                _ => RGBColor(200, 200, 200).filled(),
+            };
+            Rectangle::new([(ex[ix], ey[iy]), (ex[ix + 1], ey[iy + 1])], colour)
+        });
+        chart.draw_series(cells).map_err(msg)?;
+
+        let mut cb = ChartBuilder::on(&bar)
+            .margin_top(12)
+            .margin_bottom(60)
+            .margin_right(70)
+            .y_label_area_size(0)
+            .right_y_label_area_size(60)
+            .build_cartesian_2d(0.0..1.0, lo..hi)
+            .map_err(msg)?;
+        cb.configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_desc(self.value_label)
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 16))
+            .draw()
+            .map_err(msg)?;
+        let steps = 200;
+        cb.draw_series((0..steps).map(|i| {
+            let a = lo + (hi - lo) * i as f64 / steps as f64;
+            let b = lo + (hi - lo) * (i + 1) as f64 / steps as f64;
+            Rectangle::new([(0.0, a), (1.0, b)], ramp((i as f64 + 0.5) / steps as f64).filled())
+        }))
+        .map_err(msg)?;
+        Ok(())
+    }
+}
+
+/// Writes `STEM.png` and `STEM.svg`: `values[iy * xs.len() + ix]` at `(xs[ix], ys[iy])`
+/// (grey where `None`: a failed point), with a colour bar labelled `value_label`.
+pub fn heatmap(
+    stem: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    value_label: &str,
+    xs: &[f64],
+    ys: &[f64],
+    values: &[Option<f64>],
+) -> Result<Vec<PathBuf>, PlotError> {
+    if xs.is_empty() || ys.is_empty() || values.len() != xs.len() * ys.len() {
+        return Err(PlotError { path: stem.to_path_buf(), message: "grid and values do not match".into() });
+    }
+    both(stem, (1200, 900), &Heatmap { title, x_label, y_label, value_label, xs, ys, values })
+}

@@ -1,0 +1,208 @@
+//! The grid of a study: one axis per varied scenario key, points in row-major order (the
+//! first axis varies slowest).
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+use vibrobot_scenario::scenario::KEYS;
+
+/// A bad `--vary` specification.
+#[derive(Debug, Error, PartialEq)]
+pub enum GridError {
+    #[error(
+        "--vary {spec}: expected key.path=START:STOP:N, key.path=START:STOP:N:log or key.path=v1,v2,..."
+    )]
+    Syntax { spec: String },
+    #[error("--vary {spec}: no such key `{key}` (see `vibrobot keys`)")]
+    UnknownKey { spec: String, key: String },
+    #[error("--vary {spec}: `{value}` is not a number")]
+    NotNumeric { spec: String, value: String },
+    #[error("--vary {spec}: N = {n} points; N must be a whole number of at least 1")]
+    Count { spec: String, n: String },
+    #[error("--vary {spec}: a log scale needs START and STOP > 0 (got {start} and {stop})")]
+    LogRange { spec: String, start: f64, stop: f64 },
+    #[error("--vary {spec}: `{key}` is varied twice")]
+    Duplicate { spec: String, key: String },
+    #[error("the grid has {points} points; at most {max} are allowed")]
+    TooLarge { points: u128, max: usize },
+}
+
+/// One varied key and its values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Axis {
+    pub key: String,
+    pub values: Vec<f64>,
+}
+
+fn number(spec: &str, s: &str) -> Result<f64, GridError> {
+    let v: f64 =
+        s.trim().parse().map_err(|_| GridError::NotNumeric { spec: spec.into(), value: s.trim().into() })?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(GridError::NotNumeric { spec: spec.into(), value: s.trim().into() })
+    }
+}
+
+impl Axis {
+    /// Parses `key=START:STOP:N`, `key=START:STOP:N:log` (or any range with `log`), or an
+    /// explicit list `key=a,b,c`.
+    pub fn parse(spec: &str, log: bool) -> Result<Axis, GridError> {
+        let (key, rest) = spec.split_once('=').ok_or_else(|| GridError::Syntax { spec: spec.into() })?;
+        let key = key.trim();
+        if !KEYS.iter().any(|k| k.path == key) {
+            return Err(GridError::UnknownKey { spec: spec.into(), key: key.into() });
+        }
+        let parts: Vec<&str> = rest.split(':').collect();
+        let values = match parts.as_slice() {
+            [list] => list.split(',').map(|v| number(spec, v)).collect::<Result<Vec<_>, _>>()?,
+            [start, stop, n] | [start, stop, n, _] => {
+                let log = log || parts.get(3).is_some_and(|s| s.trim() == "log");
+                if parts.len() == 4 && parts[3].trim() != "log" {
+                    return Err(GridError::Syntax { spec: spec.into() });
+                }
+                let (a, b) = (number(spec, start)?, number(spec, stop)?);
+                let count: usize = n
+                    .trim()
+                    .parse()
+                    .ok()
+                    .filter(|&c| c >= 1)
+                    .ok_or_else(|| GridError::Count { spec: spec.into(), n: n.trim().into() })?;
+                if log && !(a > 0.0 && b > 0.0) {
+                    return Err(GridError::LogRange { spec: spec.into(), start: a, stop: b });
+                }
+                (0..count)
+                    .map(|i| {
+                        let u = if count == 1 { 0.0 } else { i as f64 / (count - 1) as f64 };
+                        if log {
+                            (a.ln() + u * (b.ln() - a.ln())).exp()
+                        } else {
+                            a + u * (b - a)
+                        }
+                    })
+                    .collect()
+            }
+            _ => return Err(GridError::Syntax { spec: spec.into() }),
+        };
+        Ok(Axis { key: key.to_string(), values })
+    }
+}
+
+/// The full grid: the Cartesian product of its axes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Grid {
+    pub axes: Vec<Axis>,
+}
+
+/// The largest grid accepted (its table must fit in memory).
+pub const MAX_POINTS: usize = 50_000_000;
+
+impl Grid {
+    /// Parses every `--vary` spec (`log` applies to all ranges).
+    pub fn parse(specs: &[String], log: bool) -> Result<Grid, GridError> {
+        let mut axes: Vec<Axis> = Vec::new();
+        for s in specs {
+            let a = Axis::parse(s, log)?;
+            if axes.iter().any(|b| b.key == a.key) {
+                return Err(GridError::Duplicate { spec: s.clone(), key: a.key });
+            }
+            axes.push(a);
+        }
+        if axes.is_empty() {
+            return Err(GridError::Syntax { spec: String::new() });
+        }
+        let points: u128 = axes.iter().map(|a| a.values.len() as u128).product();
+        if points > MAX_POINTS as u128 {
+            return Err(GridError::TooLarge { points, max: MAX_POINTS });
+        }
+        Ok(Grid { axes })
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.axes.iter().map(|a| a.values.len()).product()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Values of point `index` (row-major: the last axis varies fastest).
+    pub fn point(&self, index: usize) -> Vec<f64> {
+        let mut rest = index;
+        let mut out = vec![0.0; self.axes.len()];
+        for (o, axis) in out.iter_mut().zip(&self.axes).rev() {
+            let n = axis.values.len();
+            *o = axis.values[rest % n];
+            rest /= n;
+        }
+        out
+    }
+}
+
+/// A value as a `--set` override: integers without a fraction (so integer keys take them).
+pub fn override_value(v: f64) -> String {
+    if v.fract() == 0.0 && v.abs() < 9e15 {
+        format!("{}", v as i64)
+    } else {
+        format!("{v:?}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_lists_and_logs() {
+        let a = Axis::parse("excitation.frequency_hz=1:3:5", false).unwrap();
+        assert_eq!(a.values, vec![1.0, 1.5, 2.0, 2.5, 3.0]);
+        let l = Axis::parse("robot.k2=10:1000:3:log", false).unwrap();
+        assert!((l.values[1] - 100.0).abs() < 1e-9 && (l.values[2] - 1000.0).abs() < 1e-9);
+        let e = Axis::parse("robot.delta0=0.001, 0.002,0.005", false).unwrap();
+        assert_eq!(e.values, vec![0.001, 0.002, 0.005]);
+        let d = Axis::parse("excitation.frequency_hz=9:3:3", false).unwrap();
+        assert_eq!(d.values, vec![9.0, 6.0, 3.0], "descending ranges are allowed");
+    }
+
+    #[test]
+    fn row_major_points() {
+        let g = Grid::parse(&["robot.m1=1,2".into(), "robot.m2=10,20,30".into()], false).unwrap();
+        assert_eq!(g.len(), 6);
+        assert_eq!(g.point(0), vec![1.0, 10.0]);
+        assert_eq!(g.point(2), vec![1.0, 30.0]);
+        assert_eq!(g.point(3), vec![2.0, 10.0]);
+    }
+
+    #[test]
+    fn bad_specs_name_the_problem() {
+        let e = |s: &str| Axis::parse(s, false).unwrap_err().to_string();
+        assert_eq!(
+            e("excitation.frequency_hz=1:2:0"),
+            "--vary excitation.frequency_hz=1:2:0: N = 0 points; N must be a whole number of at least 1"
+        );
+        assert_eq!(
+            e("excitation.frequency_hz=1:2:2.5"),
+            "--vary excitation.frequency_hz=1:2:2.5: N = 2.5 points; N must be a whole number of at least 1"
+        );
+        assert_eq!(
+            e("robot.mass=1:2:3"),
+            "--vary robot.mass=1:2:3: no such key `robot.mass` (see `vibrobot keys`)"
+        );
+        assert_eq!(e("robot.m1=a:2:3"), "--vary robot.m1=a:2:3: `a` is not a number");
+        assert_eq!(e("robot.m1=1,x"), "--vary robot.m1=1,x: `x` is not a number");
+        assert_eq!(e("robot.m1"), "--vary robot.m1: expected key.path=START:STOP:N, key.path=START:STOP:N:log or key.path=v1,v2,...");
+        assert_eq!(
+            Axis::parse("robot.m1=0:2:3", true).unwrap_err().to_string(),
+            "--vary robot.m1=0:2:3: a log scale needs START and STOP > 0 (got 0 and 2)"
+        );
+        assert!(Grid::parse(&["robot.m1=1,2".into(), "robot.m1=3".into()], false).is_err());
+    }
+
+    #[test]
+    fn override_values_round_trip() {
+        assert_eq!(override_value(6.0), "6");
+        assert_eq!(override_value(0.1), "0.1");
+        assert_eq!(override_value(1e-7), "1e-7");
+        assert_eq!(override_value(1e-7).parse::<f64>().unwrap(), 1e-7);
+    }
+}

@@ -1,0 +1,21 @@
+//! # vibrobot-study
+//!
+//! Parameter studies over thousands of designs:
+//! - [`grid`]: the varied keys and their values (`key=START:STOP:N[:log]`, `key=a,b,c`);
+//! - [`sweep`]: steady-state runs at every grid point, in parallel, in grid order;
+//! - [`table`]: the result table as CSV, one row per point;
+//! - [`shard`]: a deterministic part of a grid for one cluster task, its manifest, and merging;
+//! - [`bifurcation`]: stroboscopic samples against a parameter.
+//!
+//! Results do not depend on the number of threads: every point is an independent,
+//! deterministic run, and rows are kept in grid order. Memory is bounded by the table: a
+//! point keeps its summary, never its trajectory.
+
+pub mod bifurcation;
+pub mod grid;
+pub mod shard;
+pub mod sweep;
+pub mod table;
+
+pub use grid::{Axis, Grid, GridError};
+pub use sweep::{Row, Study, StudyOptions};

@@ -1,0 +1,220 @@
+//! Cluster runs: a deterministic part of a grid per task, a manifest per part, and merging.
+//!
+//! Shard `i` of `N` holds the points whose index is `i` modulo `N` (round-robin, so every
+//! shard gets a similar mix of cheap and expensive points). Its part file
+//! `part-IIII-of-NNNN.csv` has the same columns as the full table, and
+//! `part-IIII-of-NNNN.json` its [`Manifest`]: the scenario hash, the grid, the settings and
+//! the vibrobot version. Merging checks that the manifests agree and that every shard is
+//! there once, then joins the rows in grid order: the result equals the unsharded table.
+
+use std::collections::BTreeMap;
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+use thiserror::Error;
+
+use crate::grid::Grid;
+use crate::sweep::{Study, StudyOptions};
+
+/// Shard `index` of `count`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+/// Errors of shard specs and merging.
+#[derive(Debug, Error, PartialEq)]
+pub enum ShardError {
+    #[error("--shard {spec}: expected I/N with whole numbers 0 <= I < N")]
+    Syntax { spec: String },
+    #[error("--shard {spec}: shard index {index} must be below the shard count {count}")]
+    Range { spec: String, index: usize, count: usize },
+    #[error("cannot read {path}: {message}")]
+    Read { path: String, message: String },
+    #[error("{path}: not a part manifest: {message}")]
+    Manifest { path: String, message: String },
+    #[error("{path} does not match {first}: different {what}")]
+    Mismatch { path: String, first: String, what: &'static str },
+    #[error("no part files given (part-*.csv with their .json manifests)")]
+    Empty,
+    #[error("shard {index} of {count} is {problem}")]
+    Coverage { index: usize, count: usize, problem: &'static str },
+}
+
+impl Shard {
+    pub fn parse(spec: &str) -> Result<Shard, ShardError> {
+        let err = || ShardError::Syntax { spec: spec.into() };
+        let (i, n) = spec.split_once('/').ok_or_else(err)?;
+        let index: usize = i.trim().parse().map_err(|_| err())?;
+        let count: usize = n.trim().parse().map_err(|_| err())?;
+        if count == 0 || index >= count {
+            return Err(ShardError::Range { spec: spec.into(), index, count });
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// The grid indices of this shard, ascending.
+    pub fn indices(&self, points: usize) -> Vec<usize> {
+        (self.index..points).step_by(self.count).collect()
+    }
+
+    /// File stem of this shard's part: `part-IIII-of-NNNN`.
+    pub fn stem(&self) -> String {
+        format!("part-{:04}-of-{:04}", self.index, self.count)
+    }
+}
+
+/// What a table was computed from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    pub vibrobot_version: String,
+    /// SHA-256 of the base scenario, the overrides, the grid and the settings.
+    pub scenario_hash: String,
+    /// The base scenario as given.
+    pub scenario: String,
+    pub sets: Vec<String>,
+    pub grid: Grid,
+    pub options: StudyOptions,
+    pub points: usize,
+    pub shard: Option<Shard>,
+    /// Rows in this table.
+    pub rows: usize,
+    /// Whether the run was interrupted before every point of it had finished.
+    pub interrupted: bool,
+}
+
+impl Manifest {
+    pub fn new(study: &Study, shard: Option<Shard>, rows: usize, interrupted: bool) -> Manifest {
+        let scenario = toml::to_string(&study.base).expect("a TOML table serialises");
+        let identity = serde_json::json!({
+            "scenario": scenario, "sets": study.sets, "grid": study.grid, "options": study.options,
+        });
+        let digest = Sha256::digest(identity.to_string().as_bytes());
+        Manifest {
+            vibrobot_version: env!("CARGO_PKG_VERSION").to_string(),
+            scenario_hash: digest.iter().map(|b| format!("{b:02x}")).collect(),
+            scenario,
+            sets: study.sets.clone(),
+            grid: study.grid.clone(),
+            options: study.options,
+            points: study.grid.len(),
+            shard,
+            rows,
+            interrupted,
+        }
+    }
+
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a manifest serialises") + "\n"
+    }
+}
+
+fn read(path: &Path) -> Result<String, ShardError> {
+    fs::read_to_string(path)
+        .map_err(|e| ShardError::Read { path: path.display().to_string(), message: e.to_string() })
+}
+
+/// Part CSV files named by `inputs`: files as given, directories searched for `part-*.csv`.
+pub fn part_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, ShardError> {
+    let mut out = Vec::new();
+    for p in inputs {
+        if p.is_dir() {
+            let entries = fs::read_dir(p)
+                .map_err(|e| ShardError::Read { path: p.display().to_string(), message: e.to_string() })?;
+            let mut found: Vec<PathBuf> = entries
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|f| {
+                    let name = f.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+                    name.starts_with("part-") && name.ends_with(".csv")
+                })
+                .collect();
+            found.sort();
+            out.extend(found);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    if out.is_empty() {
+        return Err(ShardError::Empty);
+    }
+    Ok(out)
+}
+
+/// Checks and joins part files; returns the merged manifest and table text.
+pub fn merge(parts: &[PathBuf]) -> Result<(Manifest, String), ShardError> {
+    let mut first: Option<(PathBuf, Manifest, String)> = None;
+    let mut lines: BTreeMap<usize, String> = BTreeMap::new();
+    let mut seen: BTreeMap<usize, PathBuf> = BTreeMap::new();
+    for csv in parts {
+        let json = csv.with_extension("json");
+        let m: Manifest = serde_json::from_str(&read(&json)?)
+            .map_err(|e| ShardError::Manifest { path: json.display().to_string(), message: e.to_string() })?;
+        let text = read(csv)?;
+        let mut it = text.lines();
+        let header = it.next().unwrap_or("").to_string();
+        let shard = m.shard.ok_or(ShardError::Manifest {
+            path: json.display().to_string(),
+            message: "it names no shard".into(),
+        })?;
+        if let Some((p0, m0, h0)) = &first {
+            let mismatch = |what| ShardError::Mismatch {
+                path: json.display().to_string(),
+                first: p0.with_extension("json").display().to_string(),
+                what,
+            };
+            if m.vibrobot_version != m0.vibrobot_version {
+                return Err(mismatch("vibrobot version"));
+            }
+            if m.scenario_hash != m0.scenario_hash || m.grid != m0.grid {
+                return Err(mismatch("scenario, grid or settings (scenario hash)"));
+            }
+            if m.shard.map(|s| s.count) != m0.shard.map(|s| s.count) {
+                return Err(mismatch("shard count"));
+            }
+            if &header != h0 {
+                return Err(mismatch("table columns"));
+            }
+        }
+        if seen.insert(shard.index, csv.clone()).is_some() {
+            return Err(ShardError::Coverage {
+                index: shard.index,
+                count: shard.count,
+                problem: "given twice",
+            });
+        }
+        if m.interrupted || it.clone().count() != shard.indices(m.points).len() {
+            return Err(ShardError::Coverage {
+                index: shard.index,
+                count: shard.count,
+                problem: "incomplete (interrupted run)",
+            });
+        }
+        for l in it {
+            let idx: usize =
+                l.split(',').next().and_then(|v| v.parse().ok()).ok_or(ShardError::Manifest {
+                    path: csv.display().to_string(),
+                    message: format!("row without a point index: {l}"),
+                })?;
+            lines.insert(idx, l.to_string());
+        }
+        if first.is_none() {
+            first = Some((csv.clone(), m, header));
+        }
+    }
+    let (_, m0, header) = first.ok_or(ShardError::Empty)?;
+    let count = m0.shard.expect("checked above").count;
+    if let Some(missing) = (0..count).find(|i| !seen.contains_key(i)) {
+        return Err(ShardError::Coverage { index: missing, count, problem: "missing" });
+    }
+    let mut text = header;
+    text.push('\n');
+    for l in lines.values() {
+        text += l;
+        text.push('\n');
+    }
+    let merged = Manifest { shard: None, rows: lines.len(), ..m0 };
+    Ok((merged, text))
+}

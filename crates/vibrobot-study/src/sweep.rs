@@ -1,0 +1,142 @@
+//! Steady-state runs at every point of a grid, in parallel and in grid order.
+//!
+//! A point is the base scenario with the `--set` overrides and then the point's values
+//! applied; it is validated, built and run through [`Model::steady`]. A point that fails
+//! (an invalid value, a simulation error) gives a row with its error message; it never stops
+//! the study.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use vibrobot_core::steady::{Periodicity, SteadyOptions, SteadyState};
+use vibrobot_scenario::{Model, Scenario, ScenarioError};
+
+use crate::grid::{override_value, Grid};
+
+/// Settings of the steady-state search at each point (the time limit is the scenario's
+/// `simulation.t_end_s`, the extrema rate its `output.sample_hz`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StudyOptions {
+    /// Relative tolerance on the per-period mean speed.
+    pub tol: f64,
+    /// Consecutive periods the tests must hold for.
+    pub periods: usize,
+    /// Relative tolerance on the stroboscopic state.
+    pub state_tol: f64,
+    /// Largest period multiple looked for.
+    pub max_multiple: usize,
+}
+
+impl Default for StudyOptions {
+    fn default() -> Self {
+        let d = SteadyOptions::default();
+        StudyOptions { tol: d.tol, periods: d.periods, state_tol: d.state_tol, max_multiple: d.max_multiple }
+    }
+}
+
+impl StudyOptions {
+    pub fn steady(&self, s: &Scenario) -> SteadyOptions {
+        SteadyOptions {
+            tol: self.tol,
+            periods: self.periods,
+            state_tol: self.state_tol,
+            max_multiple: self.max_multiple,
+            t_max: s.t_end(),
+            sample_hz: s.sample_hz(),
+        }
+    }
+}
+
+/// A study: a base scenario, overrides, a grid and the steady-state settings.
+#[derive(Debug, Clone)]
+pub struct Study {
+    pub base: toml::Table,
+    /// Name of the base scenario in messages.
+    pub origin: String,
+    pub sets: Vec<String>,
+    pub grid: Grid,
+    pub options: StudyOptions,
+}
+
+/// What one point gave.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointResult {
+    pub steady: SteadyState,
+    /// Closed-form steady mean speed, where the model has one.
+    pub reference_mean_speed: Option<f64>,
+}
+
+/// One row of the result table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    pub index: usize,
+    pub values: Vec<f64>,
+    pub outcome: Result<PointResult, String>,
+}
+
+impl Study {
+    /// The scenario at point `index` (base, overrides, then the point's values).
+    pub fn scenario(&self, index: usize) -> Result<Scenario, ScenarioError> {
+        let mut sets = self.sets.clone();
+        for (axis, v) in self.grid.axes.iter().zip(self.grid.point(index)) {
+            sets.push(format!("{}={}", axis.key, override_value(v)));
+        }
+        Scenario::from_table(self.base.clone(), &self.origin, &sets)
+    }
+
+    /// Checks the base scenario, and that every varied key takes a number, before a run.
+    pub fn check(&self) -> Result<(), ScenarioError> {
+        Scenario::from_table(self.base.clone(), &self.origin, &self.sets)?;
+        for axis in &self.grid.axes {
+            let mut sets = self.sets.clone();
+            sets.push(format!("{}=1", axis.key));
+            if let Err(e @ ScenarioError::Field { .. }) =
+                Scenario::from_table(self.base.clone(), &self.origin, &sets)
+            {
+                return Err(e);
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs point `index`.
+    pub fn run_point(&self, index: usize) -> Row {
+        let values = self.grid.point(index);
+        let outcome = (|| {
+            let s = self.scenario(index).map_err(|e| e.to_string())?;
+            let (model, _) = Model::from_scenario(&s).map_err(|e| e.to_string())?;
+            let steady =
+                model.steady(&s, &self.options.steady(&s), None, false).map_err(|e| e.to_string())?;
+            Ok(PointResult { steady, reference_mean_speed: model.reference_mean_speed() })
+        })();
+        Row { index, values, outcome }
+    }
+
+    /// Runs the points `indices` on the current rayon pool, calling `done` after each.
+    /// Points not started when `cancel` is set are skipped; the rows come in the order of
+    /// `indices`.
+    pub fn run(&self, indices: &[usize], cancel: &AtomicBool, done: &(dyn Fn() + Sync)) -> Vec<Row> {
+        let rows: Vec<Option<Row>> = indices
+            .par_iter()
+            .map(|&i| {
+                if cancel.load(Ordering::Relaxed) {
+                    return None;
+                }
+                let row = self.run_point(i);
+                done();
+                Some(row)
+            })
+            .collect();
+        rows.into_iter().flatten().collect()
+    }
+}
+
+/// `period-n`, `not periodic` or `undecided`, and `n` when periodic.
+pub fn periodicity_columns(p: &Periodicity) -> (String, Option<usize>) {
+    let n = match p {
+        Periodicity::Periodic(n) => Some(*n),
+        _ => None,
+    };
+    (p.label(), n)
+}
