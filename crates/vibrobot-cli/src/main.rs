@@ -4,6 +4,7 @@ mod files;
 mod report;
 mod reproduce;
 mod run;
+mod study;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -16,6 +17,12 @@ Examples:
   vibrobot run scenarios/fig6_centrifugal_6hz_1s.toml  # one scenario into out/fig6_centrifugal_6hz_1s
   vibrobot run scenarios/fig8_centrifugal_6hz_3s.toml --set excitation.frequency_hz=9 --out out/nine
   vibrobot run scenarios/fig7_solenoid_6hz_3s.toml --set robot.body_inertia=physical
+  vibrobot steady scenarios/solenoid_damped.toml        # transient, steady speed, periodicity
+  vibrobot sweep scenarios/fig6_centrifugal_6hz_1s.toml --vary excitation.frequency_hz=1:20:1000 --set simulation.t_end_s=10
+  vibrobot sweep scenarios/solenoid_damped.toml --vary excitation.frequency_hz=2:12:100 --vary robot.delta0=0.002:0.02:100
+  vibrobot sweep scenarios/solenoid_damped.toml --vary excitation.frequency_hz=2:12:400 --shard 3/10 --out parts
+  vibrobot sweep merge parts --out out/merged
+  vibrobot bifurcation scenarios/solenoid_damped.toml --vary excitation.frequency_hz=2:12:300
   vibrobot keys                                        # every scenario key with unit, default and range";
 
 #[derive(Parser)]
@@ -51,8 +58,46 @@ enum Command {
         #[arg(long, value_name = "DIR", default_value = "out/reproduce")]
         out: PathBuf,
     },
+    /// Run until the motion is steady: transient length, steady mean speed, periodicity.
+    #[command(after_help = EXAMPLES)]
+    Steady {
+        /// Scenario file (TOML); `simulation.t_end_s` is the time limit.
+        scenario: PathBuf,
+        /// Override a scenario value (repeatable).
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+        set: Vec<String>,
+        #[command(flatten)]
+        steady: study::SteadyArgs,
+        /// Output directory [default: out/<scenario>-steady].
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+    },
+    /// Steady-state runs over a grid of scenario values: a table, a curve or a design map.
+    #[command(after_help = EXAMPLES, args_conflicts_with_subcommands = true)]
+    Sweep {
+        #[command(subcommand)]
+        merge: Option<SweepCommand>,
+        #[command(flatten)]
+        args: study::SweepArgs,
+    },
+    /// Stroboscopic samples against a parameter: the bifurcation diagram.
+    #[command(after_help = EXAMPLES)]
+    Bifurcation(study::BifurcationArgs),
     /// List every scenario key with its unit, default, valid range and meaning.
     Keys,
+}
+
+#[derive(Subcommand)]
+enum SweepCommand {
+    /// Check the manifests of shard part files and join them into one table.
+    Merge {
+        /// Part files (part-*.csv, each with its .json manifest) or directories holding them.
+        #[arg(required = true)]
+        parts: Vec<PathBuf>,
+        /// Output directory of the merged table.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -60,6 +105,10 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run { scenario, set, out } => run::run(&scenario, &set, out),
         Command::Reproduce { out } => reproduce::reproduce(&out),
+        Command::Steady { scenario, set, steady, out } => study::steady(&scenario, &set, &steady, out),
+        Command::Sweep { merge: Some(SweepCommand::Merge { parts, out }), .. } => study::merge(&parts, &out),
+        Command::Sweep { args, .. } => study::sweep(&args),
+        Command::Bifurcation(args) => study::bifurcation_cmd(&args),
         Command::Keys => {
             print!("{}", files::keys_table());
             Ok(())

@@ -22,7 +22,7 @@
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
-use crate::driver::{simulate, Event, Observer, Options, SimError, Stats, StopReason};
+use crate::driver::{simulate, Event, Observer, Options, SimError, Stats};
 use crate::hybrid::HybridSystem;
 use crate::models::Robot;
 use crate::stepper::Dense;
@@ -42,6 +42,9 @@ pub struct SteadyOptions {
     pub t_max: f64,
     /// Rate at which speed and acceleration extrema are sampled, Hz.
     pub sample_hz: f64,
+    /// Stop as soon as the motion is classified (else run to `t_max`, classify at the first
+    /// detection and measure over everything after it).
+    pub stop_early: bool,
 }
 
 impl Default for SteadyOptions {
@@ -53,6 +56,7 @@ impl Default for SteadyOptions {
             max_multiple: 8,
             t_max: 100.0,
             sample_hz: 2000.0,
+            stop_early: true,
         }
     }
 }
@@ -193,9 +197,11 @@ impl<R: Robot> Observer<R> for Stroboscope<'_, R> {
             self.rel.push(rel);
             self.last.copy_from_slice(&self.y);
             self.next_k += 1;
-            self.decide();
-            if self.decided.is_some() {
-                return ControlFlow::Break(());
+            if self.decided.is_none() {
+                self.decide();
+                if self.decided.is_some() && self.opts.stop_early {
+                    return ControlFlow::Break(());
+                }
             }
         }
         ControlFlow::Continue(())
@@ -241,14 +247,12 @@ pub fn steady_state<R: Robot>(
     let start = y0.map_or_else(|| robot.rest_state(), <[f64]>::to_vec);
     let out = simulate(robot, 0.0, &start, sopts.t_max, opts, &mut obs)?;
     let k_last = obs.x.len().saturating_sub(1);
-    let (periodicity, converged, window_start, speed) = match (out.stop, obs.decided) {
-        (StopReason::Observer, Some((p @ Periodicity::Periodic(m), start, _))) => {
+    let (periodicity, converged, window_start, speed) = match obs.decided {
+        Some((p @ Periodicity::Periodic(m), start, _)) => {
             (p, true, start, (obs.x[k_last] - obs.x[k_last - m]) / (m as f64 * period))
         }
-        (StopReason::Observer, Some((p, start, kk))) => {
-            (p, true, start, (obs.x[k_last] - obs.x[k_last - kk]) / (kk as f64 * period))
-        }
-        _ => {
+        Some((p, start, kk)) => (p, true, start, (obs.x[k_last] - obs.x[k_last - kk]) / (kk as f64 * period)),
+        None => {
             // Time limit: the last half of the run, in whole periods.
             let half = (k_last / 2).max(1).min(k_last);
             let start = k_last - half;

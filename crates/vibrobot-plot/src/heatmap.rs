@@ -24,14 +24,21 @@ fn ramp(u: f64) -> RGBColor {
     RGBColor(c(0), c(1), c(2))
 }
 
+/// A value over a 2-D grid: `values[iy * xs.len() + ix]` at `(xs[ix], ys[iy])`, `None`
+/// where a point failed (drawn grey).
+pub struct Map<'a> {
+    pub x_label: &'a str,
+    pub y_label: &'a str,
+    /// Label of the colour bar.
+    pub value_label: &'a str,
+    pub xs: &'a [f64],
+    pub ys: &'a [f64],
+    pub values: &'a [Option<f64>],
+}
+
 struct Heatmap<'a> {
     title: &'a str,
-    x_label: &'a str,
-    y_label: &'a str,
-    value_label: &'a str,
-    xs: &'a [f64],
-    ys: &'a [f64],
-    values: &'a [Option<f64>],
+    map: &'a Map<'a>,
 }
 
 /// Cell edges around sorted centres (midpoints, extended at both ends).
@@ -48,12 +55,13 @@ fn edges(c: &[f64]) -> Vec<f64> {
 
 impl Figure for Heatmap<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let m = self.map;
         let root = root.titled(self.title, ("sans-serif", 24)).map_err(msg)?;
         let (main, bar) = root.split_horizontally(root.dim_in_pixel().0 - 150);
-        let finite = self.values.iter().flatten().copied().filter(|v| v.is_finite());
+        let finite = m.values.iter().flatten().copied().filter(|v| v.is_finite());
         let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
         let (lo, hi) = if lo.is_finite() { (lo, if hi > lo { hi } else { lo + 1.0 }) } else { (0.0, 1.0) };
-        let (ex, ey) = (edges(self.xs), edges(self.ys));
+        let (ex, ey) = (edges(m.xs), edges(m.ys));
         let mut chart = ChartBuilder::on(&main)
             .margin(12)
             .x_label_area_size(48)
@@ -63,14 +71,14 @@ impl Figure for Heatmap<'_> {
         chart
             .configure_mesh()
             .disable_mesh()
-            .x_desc(self.x_label)
-            .y_desc(self.y_label)
+            .x_desc(m.x_label)
+            .y_desc(m.y_label)
             .label_style(("sans-serif", 16))
             .axis_desc_style(("sans-serif", 18))
             .draw()
             .map_err(msg)?;
-        let nx = self.xs.len();
-        let cells = self.values.iter().enumerate().map(|(k, v)| {
+        let nx = m.xs.len();
+        let cells = m.values.iter().enumerate().map(|(k, v)| {
             let (iy, ix) = (k / nx, k % nx);
             let colour = match v {
                 Some(v) if v.is_finite() => ramp((v - lo) / (hi - lo)).filled(),
@@ -91,7 +99,7 @@ impl Figure for Heatmap<'_> {
         cb.configure_mesh()
             .disable_mesh()
             .disable_x_axis()
-            .y_desc(self.value_label)
+            .y_desc(m.value_label)
             .label_style(("sans-serif", 14))
             .axis_desc_style(("sans-serif", 16))
             .draw()
@@ -107,20 +115,10 @@ impl Figure for Heatmap<'_> {
     }
 }
 
-/// Writes `STEM.png` and `STEM.svg`: `values[iy * xs.len() + ix]` at `(xs[ix], ys[iy])`
-/// (grey where `None`: a failed point), with a colour bar labelled `value_label`.
-pub fn heatmap(
-    stem: &Path,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    value_label: &str,
-    xs: &[f64],
-    ys: &[f64],
-    values: &[Option<f64>],
-) -> Result<Vec<PathBuf>, PlotError> {
-    if xs.is_empty() || ys.is_empty() || values.len() != xs.len() * ys.len() {
+/// Writes `STEM.png` and `STEM.svg`: the map with a colour bar.
+pub fn heatmap(stem: &Path, title: &str, map: &Map) -> Result<Vec<PathBuf>, PlotError> {
+    if map.xs.is_empty() || map.ys.is_empty() || map.values.len() != map.xs.len() * map.ys.len() {
         return Err(PlotError { path: stem.to_path_buf(), message: "grid and values do not match".into() });
     }
-    both(stem, (1200, 900), &Heatmap { title, x_label, y_label, value_label, xs, ys, values })
+    both(stem, (1200, 900), &Heatmap { title, map })
 }

@@ -22,7 +22,7 @@ use plotters::prelude::*;
 use plotters::style::{register_font, FontStyle};
 use thiserror::Error;
 
-pub use heatmap::heatmap;
+pub use heatmap::{heatmap, Map};
 pub use kinematics::{kinematics, Series};
 pub use scatter::{scatter, Panel};
 pub use xy::{xy, Curve, Style};
@@ -105,8 +105,25 @@ pub(crate) fn padded(values: impl Iterator<Item = f64>) -> Range<f64> {
 mod tests {
     use super::*;
 
+    /// Dark pixels in the top `rows` rows of a PNG (the title band, above all axes).
+    fn ink(png: &Path, rows: u32) -> usize {
+        let img = image::open(png).unwrap().to_luma8();
+        (0..img.width())
+            .flat_map(|x| (0..rows).map(move |y| (x, y)))
+            .filter(|&(x, y)| img.get_pixel(x, y)[0] < 128)
+            .count()
+    }
+
+    fn check(files: &[PathBuf], title: &str, label: &str) {
+        assert_eq!(&std::fs::read(&files[0]).unwrap()[1..4], b"PNG");
+        let svg = std::fs::read_to_string(&files[1]).unwrap();
+        assert!(svg.contains(title) && svg.contains(label), "svg text");
+        // Text was rasterised with the bundled font: the title band has ink.
+        assert!(ink(&files[0], 30) > 200, "title band is blank");
+    }
+
     #[test]
-    fn writes_png_and_svg_with_text() {
+    fn kinematics_figure() {
         let dir = tempfile::tempdir().unwrap();
         let t: Vec<f64> = (0..200).map(|k| k as f64 * 0.005).collect();
         let v: Vec<f64> = t.iter().map(|t| (1.0 + (12.0 * t).sin()) * 0.05).collect();
@@ -114,16 +131,36 @@ mod tests {
         let x: Vec<f64> = t.iter().map(|t| 0.05 * t).collect();
         let s = |label: &str| Series { label: label.into(), t: &t, a: &a, v: &v, x: &x };
         let files = kinematics(&dir.path().join("fig"), "Test figure", &[s("one"), s("two")]).unwrap();
-        let png = std::fs::read(&files[0]).unwrap();
-        assert_eq!(&png[1..4], b"PNG");
-        let svg = std::fs::read_to_string(&files[1]).unwrap();
-        assert!(svg.contains("Test figure") && svg.contains("speed v₁, m/s") && svg.contains("time t, s"));
-        // Text was rasterised with the bundled font: the title band, above all axes, has ink.
-        let img = image::load_from_memory(&png).unwrap().to_luma8();
-        let ink = (0..img.width())
-            .flat_map(|x| (0..30).map(move |y| (x, y)))
-            .filter(|&(x, y)| img.get_pixel(x, y)[0] < 128)
-            .count();
-        assert!(ink > 200, "title band has {ink} dark pixels");
+        check(&files, "Test figure", "speed v₁, m/s");
+    }
+
+    #[test]
+    fn xy_heatmap_and_scatter_figures() {
+        let dir = tempfile::tempdir().unwrap();
+        let x: Vec<f64> = (1..=20).map(f64::from).collect();
+        let y: Vec<f64> = x.iter().map(|f| 0.015 * f).collect();
+        let curves = [
+            Curve { label: "data".into(), x: &x, y: &y, style: Style::Markers },
+            Curve { label: "closed form".into(), x: &x, y: &y, style: Style::Reference },
+        ];
+        for log in [false, true] {
+            let files =
+                xy(&dir.path().join(format!("xy{log}")), "Speed sweep", "f, Hz", "speed, m/s", &curves, log)
+                    .unwrap();
+            check(&files, "Speed sweep", "closed form");
+        }
+        let ys = [0.1, 0.2, 0.3];
+        let values: Vec<Option<f64>> = (0..60).map(|k| if k == 7 { None } else { Some(k as f64) }).collect();
+        let map =
+            Map { x_label: "f", y_label: "gap", value_label: "speed, m/s", xs: &x, ys: &ys, values: &values };
+        check(&heatmap(&dir.path().join("map"), "Design map", &map).unwrap(), "Design map", "speed, m/s");
+        let bad = Map { values: &values[..10], ..map };
+        assert!(heatmap(&dir.path().join("bad"), "x", &bad).is_err());
+        let panels = [Panel { y_label: "v1(kT)".into(), points: x.iter().map(|&f| (f, f.sin())).collect() }];
+        check(
+            &scatter(&dir.path().join("bif"), "Bifurcation", "f, Hz", &panels).unwrap(),
+            "Bifurcation",
+            "v1(kT)",
+        );
     }
 }

@@ -16,7 +16,7 @@ use vibrobot_core::{Options, Run};
 use crate::registry::Model;
 
 /// A number in shortest round-trip form: plain between 1e-4 and 1e6, scientific elsewhere.
-struct Num(f64);
+pub struct Num(pub f64);
 
 impl std::fmt::Display for Num {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {

@@ -8,6 +8,7 @@
 //! sweep is run up and down).
 
 use rayon::prelude::*;
+use vibrobot_scenario::output::Num;
 use vibrobot_scenario::Model;
 
 use crate::grid::{override_value, Axis};
@@ -77,8 +78,8 @@ pub fn render(key: &str, names: &[&str], columns: &[Column]) -> String {
         match &c.outcome {
             Ok(samples) => {
                 for (k, s) in samples.iter().enumerate() {
-                    let vals: Vec<String> = s.iter().map(|v| format!("{v}")).collect();
-                    out += &format!("{},{k},{},\n", c.value, vals.join(","));
+                    let vals: Vec<String> = s.iter().map(|v| Num(*v).to_string()).collect();
+                    out += &format!("{},{k},{},\n", Num(c.value), vals.join(","));
                 }
             }
             Err(e) => {

@@ -26,12 +26,20 @@ pub struct StudyOptions {
     pub state_tol: f64,
     /// Largest period multiple looked for.
     pub max_multiple: usize,
+    /// Stop each point once its motion is classified (else every point runs to its time limit).
+    pub stop_early: bool,
 }
 
 impl Default for StudyOptions {
     fn default() -> Self {
         let d = SteadyOptions::default();
-        StudyOptions { tol: d.tol, periods: d.periods, state_tol: d.state_tol, max_multiple: d.max_multiple }
+        StudyOptions {
+            tol: d.tol,
+            periods: d.periods,
+            state_tol: d.state_tol,
+            max_multiple: d.max_multiple,
+            stop_early: d.stop_early,
+        }
     }
 }
 
@@ -44,6 +52,7 @@ impl StudyOptions {
             max_multiple: self.max_multiple,
             t_max: s.t_end(),
             sample_hz: s.sample_hz(),
+            stop_early: self.stop_early,
         }
     }
 }

@@ -7,6 +7,8 @@
 //! `locks_per_period`, `grazes_per_period`, `impacts_per_period`, `accepted_steps`,
 //! `rejected_steps`, `rhs_evals`, and `error` (empty unless the point failed).
 
+use vibrobot_scenario::output::Num;
+
 use crate::grid::Grid;
 use crate::sweep::{periodicity_columns, Row};
 
@@ -51,24 +53,25 @@ fn field(s: &str) -> String {
 /// One table line (no newline).
 pub fn line(row: &Row) -> String {
     let mut f: Vec<String> = vec![row.index.to_string()];
-    f.extend(row.values.iter().map(|v| format!("{v}")));
+    f.extend(row.values.iter().map(|v| Num(*v).to_string()));
     match &row.outcome {
         Ok(p) => {
             let s = &p.steady;
             let (label, n) = periodicity_columns(&s.periodicity);
-            let per = |k: &str| format!("{}", s.events_per_period.get(k).copied().unwrap_or(0.0));
+            let num = |v: f64| Num(v).to_string();
+            let per = |k: &str| num(s.events_per_period.get(k).copied().unwrap_or(0.0));
             f.extend([
-                format!("{}", s.steady_mean_speed_m_s),
-                p.reference_mean_speed.map_or(String::new(), |v| format!("{v}")),
-                format!("{}", s.min_speed_m_s),
-                format!("{}", s.max_speed_m_s),
-                format!("{}", s.min_accel_m_s2),
-                format!("{}", s.max_accel_m_s2),
+                num(s.steady_mean_speed_m_s),
+                p.reference_mean_speed.map_or(String::new(), num),
+                num(s.min_speed_m_s),
+                num(s.max_speed_m_s),
+                num(s.min_accel_m_s2),
+                num(s.max_accel_m_s2),
                 label,
                 n.map_or(String::new(), |n| n.to_string()),
                 s.converged.to_string(),
-                format!("{}", s.transient_s),
-                format!("{}", s.t_end_s),
+                num(s.transient_s),
+                num(s.t_end_s),
                 per("clutch_lock"),
                 per("clutch_graze"),
                 per("contact_close"),

@@ -1,0 +1,421 @@
+//! `vibrobot steady`, `vibrobot sweep` (and `sweep merge`), `vibrobot bifurcation`.
+
+use std::fs;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use vibrobot_plot::{heatmap, scatter, xy, Curve, Map, Panel, Style};
+use vibrobot_scenario::outdir::OutDir;
+use vibrobot_scenario::scenario::read_table;
+use vibrobot_scenario::{Model, Scenario};
+use vibrobot_study::bifurcation::{self, BifurcationOptions};
+use vibrobot_study::shard::{self, Manifest, Shard};
+use vibrobot_study::table::{self, Table};
+use vibrobot_study::{Grid, Study, StudyOptions};
+
+/// Steady-state settings shared by `steady` and `sweep`.
+#[derive(Args, Debug, Clone)]
+pub struct SteadyArgs {
+    /// Relative tolerance on the per-period mean speed.
+    #[arg(long, default_value_t = StudyOptions::default().tol)]
+    pub tol: f64,
+    /// Consecutive periods K the steady-state tests must hold for.
+    #[arg(long, default_value_t = StudyOptions::default().periods)]
+    pub periods: usize,
+    /// Relative tolerance on the stroboscopic state (periodicity test).
+    #[arg(long, default_value_t = StudyOptions::default().state_tol)]
+    pub state_tol: f64,
+    /// Largest period multiple n looked for.
+    #[arg(long, default_value_t = StudyOptions::default().max_multiple)]
+    pub max_multiple: usize,
+    /// Run to the time limit (simulation.t_end_s) even once the motion is classified.
+    #[arg(long)]
+    pub full: bool,
+}
+
+impl SteadyArgs {
+    fn options(&self) -> Result<StudyOptions> {
+        let ok = |v: f64| v.is_finite() && v > 0.0;
+        if !ok(self.tol) {
+            bail!("--tol {}: must be a finite number > 0", self.tol);
+        }
+        if !ok(self.state_tol) {
+            bail!("--state-tol {}: must be a finite number > 0", self.state_tol);
+        }
+        if self.periods < 1 || self.max_multiple < 1 {
+            bail!("--periods and --max-multiple must be at least 1");
+        }
+        Ok(StudyOptions {
+            tol: self.tol,
+            periods: self.periods,
+            state_tol: self.state_tol,
+            max_multiple: self.max_multiple,
+            stop_early: !self.full,
+        })
+    }
+}
+
+fn default_out(scenario: &Path, suffix: &str) -> PathBuf {
+    let stem = scenario.file_stem().map_or("run".into(), |s| s.to_string_lossy().into_owned());
+    Path::new("out").join(format!("{stem}-{suffix}"))
+}
+
+/// `vibrobot steady`.
+pub fn steady(path: &Path, sets: &[String], args: &SteadyArgs, out: Option<PathBuf>) -> Result<()> {
+    let options = args.options()?;
+    let s = Scenario::load(path, sets)?;
+    let (model, notes) = Model::from_scenario(&s)?;
+    for n in notes {
+        eprintln!("note: {n}");
+    }
+    let st = model.steady(&s, &options.steady(&s), None, true).context("simulation failed")?;
+    let target = out.unwrap_or_else(|| default_out(path, "steady"));
+    let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;
+    let names = model.relative_names();
+    let mut strobe = format!("t,{}\n", names.join(","));
+    for (t, v) in &st.strobe {
+        let vals: Vec<String> = v.iter().map(|x| format!("{x}")).collect();
+        strobe += &format!("{t},{}\n", vals.join(","));
+    }
+    fs::write(dir.path("strobe.csv"), strobe)?;
+    let json = serde_json::json!({
+        "robot": model.kind(),
+        "parameters": model.parameters(),
+        "periodicity": st.periodicity.label(),
+        "converged": st.converged,
+        "transient_s": st.transient_s,
+        "steady_mean_speed_m_s": st.steady_mean_speed_m_s,
+        "reference_mean_speed_m_s": model.reference_mean_speed(),
+        "min_speed_m_s": st.min_speed_m_s,
+        "max_speed_m_s": st.max_speed_m_s,
+        "min_accel_m_s2": st.min_accel_m_s2,
+        "max_accel_m_s2": st.max_accel_m_s2,
+        "events_per_period": st.events_per_period,
+        "t_end_s": st.t_end_s,
+        "time_limit_s": s.t_end(),
+        "settings": options,
+        "integrator": {
+            "accepted_steps": st.stats.accepted_steps,
+            "rejected_steps": st.stats.rejected_steps,
+            "rhs_evals": st.stats.rhs_evals,
+        },
+    });
+    fs::write(dir.path("steady.json"), serde_json::to_string_pretty(&json)? + "\n")?;
+    let written = dir.commit()?;
+    println!(
+        "{}: {} after a transient of {:.4} s; steady mean speed {:.6} m/s (speed {:.6} .. {:.6} m/s)",
+        model.kind(),
+        st.periodicity.label(),
+        st.transient_s,
+        st.steady_mean_speed_m_s,
+        st.min_speed_m_s,
+        st.max_speed_m_s
+    );
+    if !st.converged {
+        println!(
+            "  not steady within simulation.t_end_s = {} s; the speed is the mean over the last half",
+            s.t_end()
+        );
+    }
+    println!("  simulated {:.3} s; wrote {}", st.t_end_s, written.display());
+    Ok(())
+}
+
+/// Arguments of `vibrobot sweep`.
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    /// Scenario file (TOML); `simulation.t_end_s` is each point's time limit.
+    pub scenario: Option<PathBuf>,
+    /// A varied key: KEY=START:STOP:N, KEY=START:STOP:N:log, or KEY=V1,V2,... (repeatable: a grid).
+    #[arg(long = "vary", value_name = "KEY=SPEC")]
+    pub vary: Vec<String>,
+    /// Space every START:STOP:N range logarithmically.
+    #[arg(long)]
+    pub log: bool,
+    /// Override a scenario value for every point (repeatable).
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    pub set: Vec<String>,
+    /// Output directory [default: out/<scenario>-sweep]. With --shard: the shared directory
+    /// that receives this shard's part file.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Run only shard I of N of the grid (points whose index is I mod N), e.g. 3/10.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Worker threads [default: all cores].
+    #[arg(long)]
+    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub steady: SteadyArgs,
+}
+
+fn progress(n: usize) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(n as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} points  {per_sec}  eta {eta}")
+            .expect("valid progress template"),
+    );
+    bar
+}
+
+/// Ctrl-C sets the flag (a second Ctrl-C exits at once).
+fn cancel_flag() -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let f = flag.clone();
+    let _ = ctrlc::set_handler(move || {
+        if f.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+        eprintln!("\ninterrupted: finishing the points under way, then writing what is done");
+    });
+    flag
+}
+
+fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
+    let mut b = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        if n == 0 {
+            bail!("--threads 0: must be at least 1");
+        }
+        b = b.num_threads(n);
+    }
+    Ok(b.build()?)
+}
+
+fn study(path: &Path, vary: &[String], log: bool, sets: &[String], options: StudyOptions) -> Result<Study> {
+    let grid = Grid::parse(vary, log)?;
+    let study = Study {
+        base: read_table(path)?,
+        origin: path.display().to_string(),
+        sets: sets.to_vec(),
+        grid,
+        options,
+    };
+    study.check()?;
+    Ok(study)
+}
+
+/// Writes `text` to `path` through a temporary file in the same directory.
+fn write_atomic(path: &Path, text: &str) -> Result<()> {
+    let tmp = path.with_extension(format!("tmp-{}", std::process::id()));
+    fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
+    fs::rename(&tmp, path).with_context(|| format!("moving {} into place", path.display()))
+}
+
+/// `vibrobot sweep`.
+pub fn sweep(a: &SweepArgs) -> Result<()> {
+    let Some(scenario) = &a.scenario else {
+        bail!("vibrobot sweep needs a scenario file (or `vibrobot sweep merge`; see --help)");
+    };
+    if a.vary.is_empty() {
+        bail!("vibrobot sweep needs at least one --vary KEY=SPEC");
+    }
+    let options = a.steady.options()?;
+    let shard = a.shard.as_deref().map(Shard::parse).transpose()?;
+    let study = study(scenario, &a.vary, a.log, &a.set, options)?;
+    let total = study.grid.len();
+    let indices = match shard {
+        Some(s) => s.indices(total),
+        None => (0..total).collect(),
+    };
+    let target = a.out.clone().unwrap_or_else(|| default_out(scenario, "sweep"));
+    let cancel = cancel_flag();
+    let bar = progress(indices.len());
+    let started = Instant::now();
+    let rows = pool(a.threads)?.install(|| study.run(&indices, &cancel, &|| bar.inc(1)));
+    bar.finish_and_clear();
+    let interrupted = rows.len() < indices.len();
+    let failed = rows.iter().filter(|r| r.outcome.is_err()).count();
+    let text = table::render(&study.grid, &rows);
+    let manifest = Manifest::new(&study, shard, rows.len(), interrupted);
+    let written = match shard {
+        Some(s) => {
+            fs::create_dir_all(&target).with_context(|| format!("creating {}", target.display()))?;
+            write_atomic(&target.join(format!("{}.csv", s.stem())), &text)?;
+            write_atomic(&target.join(format!("{}.json", s.stem())), &manifest.to_json())?;
+            target.join(format!("{}.csv", s.stem()))
+        }
+        None => write_table(&target, &manifest, &text)?,
+    };
+    println!(
+        "{} of {} points in {:.2} s ({} failed); wrote {}",
+        rows.len(),
+        indices.len(),
+        started.elapsed().as_secs_f64(),
+        failed,
+        written.display()
+    );
+    if interrupted {
+        bail!(
+            "interrupted after {} of {} points; the finished rows are in {}",
+            rows.len(),
+            indices.len(),
+            written.display()
+        );
+    }
+    Ok(())
+}
+
+/// `vibrobot sweep merge`.
+pub fn merge(parts: &[PathBuf], out: &Path) -> Result<()> {
+    let files = shard::part_files(parts)?;
+    let (manifest, text) = shard::merge(&files)?;
+    let written = write_table(out, &manifest, &text)?;
+    println!("merged {} parts, {} points; wrote {}", files.len(), manifest.rows, written.display());
+    Ok(())
+}
+
+/// Writes `sweep.csv`, `manifest.json` and the figure into a new directory `target`.
+fn write_table(target: &Path, manifest: &Manifest, text: &str) -> Result<PathBuf> {
+    let dir = OutDir::create(target).with_context(|| format!("creating {}", target.display()))?;
+    fs::write(dir.path("sweep.csv"), text)?;
+    fs::write(dir.path("manifest.json"), manifest.to_json())?;
+    sweep_figure(&dir.path("sweep"), &manifest.grid, &Table::parse(text))?;
+    Ok(dir.commit()?)
+}
+
+/// Mean speed against the varied key (1-D), or a map over two keys (2-D).
+fn sweep_figure(stem: &Path, grid: &Grid, t: &Table) -> Result<()> {
+    let speed = t.column("steady_mean_speed_m_s").context("table has no speed column")?;
+    let label = "steady mean speed, m/s";
+    match grid.axes.as_slice() {
+        [ax] => {
+            let x: Vec<f64> = t
+                .column(&ax.key)
+                .context("axis column")?
+                .into_iter()
+                .map(|v| v.unwrap_or(f64::NAN))
+                .collect();
+            let y: Vec<f64> = speed.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
+            let r: Vec<f64> = t
+                .column("reference_mean_speed_m_s")
+                .unwrap_or_default()
+                .into_iter()
+                .map(|v| v.unwrap_or(f64::NAN))
+                .collect();
+            let mut curves = vec![Curve { label: "vibrobot".into(), x: &x, y: &y, style: Style::Markers }];
+            if r.iter().any(|v| v.is_finite()) {
+                curves.push(Curve {
+                    label: "closed form m₂ r ω / (m₁ + m₂)".into(),
+                    x: &x,
+                    y: &r,
+                    style: Style::Reference,
+                });
+            }
+            let positive = ax.values.iter().all(|v| *v > 0.0);
+            let geometric = positive && ax.values.len() > 2 && {
+                let q = ax.values[1] / ax.values[0];
+                ax.values.windows(2).all(|w| ((w[1] / w[0]) / q - 1.0).abs() < 1e-9) && (q - 1.0).abs() > 1e-9
+            };
+            xy(stem, &format!("Steady mean speed against {}", ax.key), &ax.key, label, &curves, geometric)?;
+        }
+        [ax, ay] => {
+            // Rows are in grid order (x slowest); the map wants rows of constant y.
+            let (nx, ny) = (ax.values.len(), ay.values.len());
+            let mut values = vec![None; nx * ny];
+            let point = t.column("point").context("point column")?;
+            for (p, v) in point.iter().zip(&speed) {
+                if let Some(p) = p {
+                    let p = *p as usize;
+                    values[(p % ny) * nx + p / ny] = *v;
+                }
+            }
+            let title = format!("Steady mean speed over {} and {}", ax.key, ay.key);
+            let map = Map {
+                x_label: &ax.key,
+                y_label: &ay.key,
+                value_label: label,
+                xs: &ax.values,
+                ys: &ay.values,
+                values: &values,
+            };
+            heatmap(stem, &title, &map)?;
+        }
+        _ => eprintln!("note: no figure for a grid of {} keys", grid.axes.len()),
+    }
+    Ok(())
+}
+
+/// Arguments of `vibrobot bifurcation`.
+#[derive(Args, Debug)]
+pub struct BifurcationArgs {
+    /// Scenario file (TOML).
+    pub scenario: PathBuf,
+    /// The varied key: KEY=START:STOP:N (or :log, or a list).
+    #[arg(long = "vary", value_name = "KEY=SPEC")]
+    pub vary: String,
+    /// Space the range logarithmically.
+    #[arg(long)]
+    pub log: bool,
+    /// Override a scenario value (repeatable).
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    pub set: Vec<String>,
+    /// Start each value from the previous value's final state (continuation) instead of rest.
+    #[arg(long = "continue")]
+    pub continuation: bool,
+    /// Excitation periods discarded as transient at each value.
+    #[arg(long, default_value_t = 200)]
+    pub skip: usize,
+    /// Stroboscopic samples kept at each value.
+    #[arg(long, default_value_t = 40)]
+    pub samples: usize,
+    /// Output directory [default: out/<scenario>-bifurcation].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+/// `vibrobot bifurcation`.
+pub fn bifurcation_cmd(a: &BifurcationArgs) -> Result<()> {
+    if a.samples == 0 {
+        bail!("--samples 0: must be at least 1");
+    }
+    let study = study(&a.scenario, std::slice::from_ref(&a.vary), a.log, &a.set, StudyOptions::default())?;
+    let names = bifurcation::component_names(&study).map_err(anyhow::Error::msg)?;
+    let opts = BifurcationOptions { skip: a.skip, samples: a.samples, continuation: a.continuation };
+    let started = Instant::now();
+    let cols = bifurcation::bifurcation(&study, &opts);
+    let key = &study.grid.axes[0].key;
+    let target = a.out.clone().unwrap_or_else(|| default_out(&a.scenario, "bifurcation"));
+    let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;
+    fs::write(dir.path("bifurcation.csv"), bifurcation::render(key, names, &cols))?;
+    let label = |n: &str| match n {
+        "v1" => "body speed v₁(kT), m/s".to_string(),
+        "d" => "relative displacement x₂ − x₁ (kT), m".to_string(),
+        "v2" => "plunger speed v₂(kT), m/s".to_string(),
+        other => other.to_string(),
+    };
+    let panels: Vec<Panel> = names
+        .iter()
+        .enumerate()
+        .map(|(i, n)| Panel {
+            y_label: label(n),
+            points: cols
+                .iter()
+                .filter_map(|c| c.outcome.as_ref().ok().map(|s| (c.value, s)))
+                .flat_map(|(v, s)| s.iter().map(move |row| (v, row[i])))
+                .collect(),
+        })
+        .collect();
+    let how = if a.continuation { "continued" } else { "from rest" };
+    scatter(&dir.path("bifurcation"), &format!("Stroboscopic map against {key} ({how})"), key, &panels)?;
+    let failed = cols.iter().filter(|c| c.outcome.is_err()).count();
+    let written = dir.commit()?;
+    println!(
+        "{} values x {} samples in {:.2} s ({} failed); wrote {}",
+        cols.len(),
+        a.samples,
+        started.elapsed().as_secs_f64(),
+        failed,
+        written.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,170 @@
+//! Sweeps against the closed form, thread-count independence, shards and merging.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+
+use vibrobot_scenario::scenario::parse_table;
+use vibrobot_study::bifurcation::{bifurcation, BifurcationOptions};
+use vibrobot_study::shard::{merge, Manifest, Shard, ShardError};
+use vibrobot_study::table;
+use vibrobot_study::{Grid, Study, StudyOptions};
+
+fn study(base: &str, vary: &[&str]) -> Study {
+    let vary: Vec<String> = vary.iter().map(|s| s.to_string()).collect();
+    Study {
+        base: parse_table(base, "test").unwrap(),
+        origin: "test".into(),
+        sets: vec![],
+        grid: Grid::parse(&vary, false).unwrap(),
+        options: StudyOptions::default(),
+    }
+}
+
+const CENTRIFUGAL: &str = "[robot]\nkind = \"centrifugal\"\n[simulation]\nt_end_s = 10.0\n";
+const DAMPED: &str =
+    "[robot]\nkind = \"solenoid\"\nc1 = 0.5\nrolling_damping_n_s_m = 2.0\n[simulation]\nt_end_s = 20.0\n";
+
+#[test]
+fn centrifugal_sweep_matches_the_closed_form_everywhere() {
+    let s = study(CENTRIFUGAL, &["excitation.frequency_hz=1:20:60", "robot.r=0.01,0.05"]);
+    let rows = s.run(&(0..s.grid.len()).collect::<Vec<_>>(), &AtomicBool::new(false), &|| {});
+    assert_eq!(rows.len(), 120);
+    for r in &rows {
+        let p = r.outcome.as_ref().unwrap();
+        let exact = p.reference_mean_speed.unwrap();
+        let rel = (p.steady.steady_mean_speed_m_s - exact).abs() / exact;
+        assert!(rel < 1e-6, "point {} {:?}: {rel:e}", r.index, r.values);
+        assert_eq!(p.steady.periodicity, vibrobot_core::steady::Periodicity::Periodic(1));
+    }
+}
+
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let s = study(DAMPED, &["excitation.frequency_hz=4:11:12"]);
+    let all: Vec<usize> = (0..s.grid.len()).collect();
+    let text = |threads| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        table::render(&s.grid, &pool.install(|| s.run(&all, &AtomicBool::new(false), &|| {})))
+    };
+    let one = text(1);
+    assert_eq!(one, text(3));
+    assert_eq!(one, text(2));
+    // Some points are periodic with period > 1 here: the grid is not trivial.
+    assert!(one.contains("period-2"), "{one}");
+}
+
+#[test]
+fn a_failed_point_gives_an_error_row_and_the_rest_run() {
+    let s = study(CENTRIFUGAL, &["excitation.frequency_hz=3,0,-1,6"]);
+    let rows = s.run(&[0, 1, 2, 3], &AtomicBool::new(false), &|| {});
+    assert!(rows[0].outcome.is_ok() && rows[3].outcome.is_ok());
+    assert_eq!(
+        rows[1].outcome.as_ref().unwrap_err(),
+        "excitation.frequency_hz = 0: must be a finite number > 0"
+    );
+    let text = table::render(&s.grid, &rows);
+    assert!(text
+        .lines()
+        .nth(2)
+        .unwrap()
+        .ends_with(",excitation.frequency_hz = 0: must be a finite number > 0"));
+}
+
+#[test]
+fn cancelled_points_are_skipped() {
+    let s = study(CENTRIFUGAL, &["excitation.frequency_hz=1:2:5"]);
+    let rows = s.run(&[0, 1, 2, 3, 4], &AtomicBool::new(true), &|| {});
+    assert!(rows.is_empty());
+}
+
+fn write_parts(dir: &Path, s: &Study, count: usize) -> Vec<PathBuf> {
+    (0..count)
+        .map(|i| {
+            let shard = Shard { index: i, count };
+            let rows = s.run(&shard.indices(s.grid.len()), &AtomicBool::new(false), &|| {});
+            let csv = dir.join(format!("{}.csv", shard.stem()));
+            std::fs::write(&csv, table::render(&s.grid, &rows)).unwrap();
+            std::fs::write(
+                csv.with_extension("json"),
+                Manifest::new(s, Some(shard), rows.len(), false).to_json(),
+            )
+            .unwrap();
+            csv
+        })
+        .collect()
+}
+
+#[test]
+fn merged_shards_equal_the_unsharded_sweep() {
+    let s = study(DAMPED, &["excitation.frequency_hz=4:9:7", "robot.delta0=0.005,0.01"]);
+    let whole = table::render(
+        &s.grid,
+        &s.run(&(0..s.grid.len()).collect::<Vec<_>>(), &AtomicBool::new(false), &|| {}),
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let parts = write_parts(dir.path(), &s, 3);
+    let (manifest, merged) = merge(&parts).unwrap();
+    assert_eq!(merged, whole);
+    assert_eq!(manifest.rows, 14);
+    assert_eq!(manifest.shard, None);
+    // Missing and doubled shards are refused.
+    assert_eq!(
+        merge(&parts[..2]).unwrap_err(),
+        ShardError::Coverage { index: 2, count: 3, problem: "missing" }
+    );
+    let doubled = vec![parts[0].clone(), parts[1].clone(), parts[0].clone()];
+    assert_eq!(
+        merge(&doubled).unwrap_err(),
+        ShardError::Coverage { index: 0, count: 3, problem: "given twice" }
+    );
+}
+
+#[test]
+fn parts_of_different_studies_do_not_merge() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = study(CENTRIFUGAL, &["excitation.frequency_hz=1:3:4"]);
+    let b = study(CENTRIFUGAL, &["excitation.frequency_hz=1:3:5"]);
+    let pa = write_parts(dir.path(), &a, 2);
+    let sub = dir.path().join("b");
+    std::fs::create_dir(&sub).unwrap();
+    let pb = write_parts(&sub, &b, 2);
+    let err = merge(&[pa[0].clone(), pb[1].clone()]).unwrap_err();
+    assert!(
+        matches!(err, ShardError::Mismatch { what: "scenario, grid or settings (scenario hash)", .. }),
+        "{err}"
+    );
+}
+
+#[test]
+fn shard_specs_are_checked() {
+    assert_eq!(Shard::parse("3/10").unwrap(), Shard { index: 3, count: 10 });
+    assert_eq!(
+        Shard::parse("10/10").unwrap_err().to_string(),
+        "--shard 10/10: shard index 10 must be below the shard count 10"
+    );
+    assert_eq!(
+        Shard::parse("1/0").unwrap_err().to_string(),
+        "--shard 1/0: shard index 1 must be below the shard count 0"
+    );
+    assert_eq!(
+        Shard::parse("a/3").unwrap_err().to_string(),
+        "--shard a/3: expected I/N with whole numbers 0 <= I < N"
+    );
+    assert_eq!(Shard { index: 1, count: 3 }.indices(8), vec![1, 4, 7]);
+}
+
+#[test]
+fn bifurcation_shows_period_two_as_two_branches() {
+    let s = study(DAMPED, &["excitation.frequency_hz=5,6"]);
+    for continuation in [false, true] {
+        let cols = bifurcation(&s, &BifurcationOptions { skip: 150, samples: 12, continuation });
+        let distinct = |i: usize| {
+            let mut v: Vec<f64> = cols[i].outcome.as_ref().unwrap().iter().map(|r| r[0]).collect();
+            v.sort_by(f64::total_cmp);
+            v.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
+            v.len()
+        };
+        assert_eq!(distinct(0), 1, "5 Hz is period-1");
+        assert_eq!(distinct(1), 2, "6 Hz is period-2");
+    }
+}
