@@ -14,6 +14,15 @@ use vibrobot_scenario::{Model, Scenario, ScenarioError};
 
 use crate::grid::{override_value, Grid};
 
+/// A study that cannot start.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum StudyError {
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    #[error("--vary {key}: this key does not take a number ({message})")]
+    NotNumeric { key: String, message: String },
+}
+
 /// Settings of the steady-state search at each point (the time limit is the scenario's
 /// `simulation.t_end_s`, the extrema rate its `output.sample_hz`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -95,15 +104,15 @@ impl Study {
     }
 
     /// Checks the base scenario, and that every varied key takes a number, before a run.
-    pub fn check(&self) -> Result<(), ScenarioError> {
+    pub fn check(&self) -> Result<(), StudyError> {
         Scenario::from_table(self.base.clone(), &self.origin, &self.sets)?;
         for axis in &self.grid.axes {
             let mut sets = self.sets.clone();
             sets.push(format!("{}=1", axis.key));
-            if let Err(e @ ScenarioError::Field { .. }) =
+            if let Err(ScenarioError::Field { message, .. }) =
                 Scenario::from_table(self.base.clone(), &self.origin, &sets)
             {
-                return Err(e);
+                return Err(StudyError::NotNumeric { key: axis.key.clone(), message });
             }
         }
         Ok(())

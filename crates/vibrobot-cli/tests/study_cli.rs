@@ -1,0 +1,181 @@
+//! `vibrobot steady`, `sweep`, `sweep merge` and `bifurcation` from the command line.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn vibrobot(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vibrobot")).args(args).output().unwrap()
+}
+
+fn ok(args: &[&str]) -> Output {
+    let out = vibrobot(args);
+    assert!(out.status.success(), "vibrobot {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    out
+}
+
+fn scenario(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name).to_string_lossy().into_owned()
+}
+
+fn p(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+#[test]
+fn sweep_writes_table_manifest_and_figure() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("sw");
+    let sc = scenario("fig6_centrifugal_6hz_1s.toml");
+    ok(&[
+        "sweep",
+        &sc,
+        "--vary",
+        "excitation.frequency_hz=2:20:10",
+        "--set",
+        "simulation.t_end_s=5",
+        "--out",
+        p(&out),
+    ]);
+    let text = fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 11);
+    assert!(
+        lines[0].starts_with("point,excitation.frequency_hz,steady_mean_speed_m_s,reference_mean_speed_m_s,")
+    );
+    for l in &lines[1..] {
+        let f: Vec<&str> = l.split(',').collect();
+        let (v, r): (f64, f64) = (f[2].parse().unwrap(), f[3].parse().unwrap());
+        assert!((v - r).abs() / r < 1e-6, "{l}");
+        assert_eq!(f[8], "period-1");
+    }
+    let manifest: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(manifest["points"], 10);
+    assert_eq!(manifest["scenario_hash"].as_str().unwrap().len(), 64);
+    assert!(out.join("sweep.png").exists() && out.join("sweep.svg").exists());
+    // One thread or two: the same bytes.
+    let one = tmp.path().join("one");
+    ok(&[
+        "sweep",
+        &sc,
+        "--vary",
+        "excitation.frequency_hz=2:20:10",
+        "--set",
+        "simulation.t_end_s=5",
+        "--threads",
+        "1",
+        "--out",
+        p(&one),
+    ]);
+    assert_eq!(fs::read(one.join("sweep.csv")).unwrap(), text.as_bytes());
+}
+
+#[test]
+fn shards_merge_into_the_unsharded_table() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sc = scenario("solenoid_damped.toml");
+    let grid = [
+        "--vary",
+        "excitation.frequency_hz=4:10:5",
+        "--vary",
+        "robot.delta0=0.006,0.012",
+        "--set",
+        "simulation.t_end_s=15",
+    ];
+    let whole = tmp.path().join("whole");
+    let mut args = vec!["sweep", &sc];
+    args.extend(grid);
+    ok(&[&args[..], &["--out", p(&whole)]].concat());
+    let parts = tmp.path().join("parts");
+    for i in 0..3 {
+        let shard = format!("{i}/3");
+        ok(&[&args[..], &["--shard", &shard, "--out", p(&parts)]].concat());
+    }
+    assert!(parts.join("part-0002-of-0003.json").exists());
+    let merged = tmp.path().join("merged");
+    ok(&["sweep", "merge", p(&parts), "--out", p(&merged)]);
+    assert_eq!(fs::read(merged.join("sweep.csv")).unwrap(), fs::read(whole.join("sweep.csv")).unwrap());
+    assert!(merged.join("sweep.png").exists(), "2-D map drawn");
+    // A missing shard is refused, and nothing is written.
+    fs::remove_file(parts.join("part-0001-of-0003.csv")).unwrap();
+    let bad = tmp.path().join("bad");
+    let out = vibrobot(&["sweep", "merge", p(&parts), "--out", p(&bad)]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("shard 1 of 3 is missing"));
+    assert!(!bad.exists());
+}
+
+#[test]
+fn steady_and_bifurcation_commands() {
+    let tmp = tempfile::tempdir().unwrap();
+    let st = tmp.path().join("st");
+    let out = ok(&["steady", &scenario("solenoid_damped.toml"), "--out", p(&st)]);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("period-2"));
+    let json: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(st.join("steady.json")).unwrap()).unwrap();
+    assert_eq!(json["periodicity"], "period-2");
+    assert!(fs::read_to_string(st.join("strobe.csv")).unwrap().starts_with("t,v1,d,v2\n"));
+    let bif = tmp.path().join("bif");
+    ok(&[
+        "bifurcation",
+        &scenario("solenoid_damped.toml"),
+        "--vary",
+        "excitation.frequency_hz=5:7:3",
+        "--skip",
+        "100",
+        "--samples",
+        "8",
+        "--continue",
+        "--out",
+        p(&bif),
+    ]);
+    let csv = fs::read_to_string(bif.join("bifurcation.csv")).unwrap();
+    assert!(csv.starts_with("excitation.frequency_hz,sample,v1,d,v2,error\n"));
+    assert_eq!(csv.lines().count(), 1 + 3 * 8);
+    assert!(bif.join("bifurcation.png").exists() && bif.join("bifurcation.svg").exists());
+}
+
+fn rejects(args: &[&str], message: &str) {
+    let tmp = tempfile::tempdir().unwrap();
+    let out_dir: PathBuf = tmp.path().join("out");
+    let mut all: Vec<&str> = args.to_vec();
+    all.extend(["--out", p(&out_dir)]);
+    let out = vibrobot(&all);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "accepted {args:?}");
+    assert!(err.contains(message), "{args:?}\n expected: {message}\n got: {err}");
+    assert!(!out_dir.exists(), "{args:?} left output behind");
+}
+
+#[test]
+fn bad_sweep_input_is_rejected() {
+    let sc = scenario("fig6_centrifugal_6hz_1s.toml");
+    let sc = sc.as_str();
+    rejects(
+        &["sweep", sc, "--vary", "excitation.frequency_hz=1:2:0"],
+        "N = 0 points; N must be a whole number of at least 1",
+    );
+    rejects(
+        &["sweep", sc, "--vary", "excitation.frequency_hz=0:2:5", "--log"],
+        "a log scale needs START and STOP > 0 (got 0 and 2)",
+    );
+    rejects(&["sweep", sc, "--vary", "robot.mass=1:2:3"], "no such key `robot.mass`");
+    rejects(&["sweep", sc, "--vary", "robot.m1=1:heavy:3"], "`heavy` is not a number");
+    rejects(
+        &["sweep", sc, "--vary", "robot.kind=1:2:3"],
+        "--vary robot.kind: this key does not take a number",
+    );
+    rejects(
+        &["sweep", sc, "--vary", "robot.m1=1:2:3", "--shard", "4/4"],
+        "--shard 4/4: shard index 4 must be below the shard count 4",
+    );
+    rejects(&["sweep", sc, "--vary", "robot.m1=1:2:3", "--shard", "x"], "--shard x: expected I/N");
+    rejects(&["sweep", sc], "needs at least one --vary");
+    rejects(&["sweep", "missing.toml", "--vary", "robot.m1=1:2:3"], "cannot read scenario file missing.toml");
+    rejects(&["sweep", "merge", "nowhere"], "cannot read nowhere.json");
+    rejects(
+        &["bifurcation", sc, "--vary", "excitation.frequency_hz=1:2:3", "--samples", "0"],
+        "--samples 0: must be at least 1",
+    );
+}
