@@ -10,7 +10,7 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use vibrobot_plot::{heatmap, scatter, xy, Curve, Map, Panel, Style};
+use vibrobot_plot::{heatmap, scatter, xy, Curve, Map, Panel, Scale, Style};
 use vibrobot_scenario::outdir::OutDir;
 use vibrobot_scenario::scenario::read_table;
 use vibrobot_scenario::{Model, Scenario};
@@ -316,7 +316,8 @@ fn sweep_figure(stem: &Path, grid: &Grid, t: &Table) -> Result<()> {
                 let q = ax.values[1] / ax.values[0];
                 ax.values.windows(2).all(|w| ((w[1] / w[0]) / q - 1.0).abs() < 1e-9) && (q - 1.0).abs() > 1e-9
             };
-            xy(stem, &format!("Steady mean speed against {}", ax.key), &ax.key, label, &curves, geometric)?;
+            let scale = Scale { log_x: geometric, log_y: false };
+            xy(stem, &format!("Steady mean speed against {}", ax.key), &ax.key, label, &curves, scale)?;
         }
         [ax, ay] => {
             // Rows are in grid order (x slowest); the map wants rows of constant y.

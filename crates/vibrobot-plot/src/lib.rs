@@ -25,7 +25,7 @@ use thiserror::Error;
 pub use heatmap::{heatmap, Map};
 pub use kinematics::{kinematics, Series};
 pub use scatter::{scatter, Panel};
-pub use xy::{xy, Curve, Style};
+pub use xy::{xy, Curve, Scale, Style};
 
 static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
@@ -143,10 +143,10 @@ mod tests {
             Curve { label: "data".into(), x: &x, y: &y, style: Style::Markers },
             Curve { label: "closed form".into(), x: &x, y: &y, style: Style::Reference },
         ];
-        for log in [false, true] {
-            let files =
-                xy(&dir.path().join(format!("xy{log}")), "Speed sweep", "f, Hz", "speed, m/s", &curves, log)
-                    .unwrap();
+        for (log_x, log_y) in [(false, false), (true, false), (true, true)] {
+            let scale = Scale { log_x, log_y };
+            let stem = dir.path().join(format!("xy{log_x}{log_y}"));
+            let files = xy(&stem, "Speed sweep", "f, Hz", "speed, m/s", &curves, scale).unwrap();
             check(&files, "Speed sweep", "closed form");
         }
         let ys = [0.1, 0.2, 0.3];

@@ -25,21 +25,40 @@ pub struct Curve<'a> {
     pub style: Style,
 }
 
+/// Linear or logarithmic axes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Scale {
+    pub log_x: bool,
+    pub log_y: bool,
+}
+
 struct Xy<'a> {
     title: &'a str,
     x_label: &'a str,
     y_label: &'a str,
     curves: &'a [Curve<'a>],
-    log_x: bool,
+    scale: Scale,
+}
+
+/// Range of the positive values, widened by 5 % on a log scale.
+fn log_range(values: impl Iterator<Item = f64>) -> Result<std::ops::Range<f64>, String> {
+    let (lo, hi) = values
+        .filter(|v| *v > 0.0 && v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if !(lo.is_finite() && hi > lo) {
+        return Err("a log axis needs positive, distinct values".into());
+    }
+    Ok(lo / 1.2..hi * 1.2)
 }
 
 impl Xy<'_> {
-    fn chart<DB: DrawingBackend, X>(&self, root: &DrawingArea<DB, Shift>, x: X) -> Result<(), String>
+    fn chart<DB: DrawingBackend, X, Y>(&self, root: &DrawingArea<DB, Shift>, x: X, y: Y) -> Result<(), String>
     where
         X: AsRangedCoord<Value = f64>,
         X::CoordDescType: ValueFormatter<f64>,
+        Y: AsRangedCoord<Value = f64>,
+        Y::CoordDescType: ValueFormatter<f64>,
     {
-        let y = padded(self.curves.iter().flat_map(|c| c.y.iter().copied()));
         let mut chart = ChartBuilder::on(root)
             .caption(self.title, ("sans-serif", 24))
             .margin(16)
@@ -47,9 +66,16 @@ impl Xy<'_> {
             .y_label_area_size(84)
             .build_cartesian_2d(x, y)
             .map_err(msg)?;
-        chart
-            .configure_mesh()
-            .x_desc(self.x_label)
+        // Log axes label their decades as 1e-9, 1e-8, ... (plotters prints the raw float).
+        let decade = |v: &f64| format!("{v:.0e}");
+        let mut mesh = chart.configure_mesh();
+        if self.scale.log_x {
+            mesh.x_label_formatter(&decade);
+        }
+        if self.scale.log_y {
+            mesh.y_label_formatter(&decade);
+        }
+        mesh.x_desc(self.x_label)
             .y_desc(self.y_label)
             .label_style(("sans-serif", 16))
             .axis_desc_style(("sans-serif", 18))
@@ -95,15 +121,12 @@ impl Xy<'_> {
 impl Figure for Xy<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let xs = || self.curves.iter().flat_map(|c| c.x.iter().copied());
-        if self.log_x {
-            let lo = xs().filter(|v| *v > 0.0).fold(f64::INFINITY, f64::min);
-            let hi = xs().fold(f64::NEG_INFINITY, f64::max);
-            if !(lo.is_finite() && hi > lo) {
-                return Err("log axis needs positive, distinct x values".into());
-            }
-            self.chart(root, (lo / 1.05..hi * 1.05).log_scale())
-        } else {
-            self.chart(root, padded(xs()))
+        let ys = || self.curves.iter().flat_map(|c| c.y.iter().copied());
+        match (self.scale.log_x, self.scale.log_y) {
+            (false, false) => self.chart(root, padded(xs()), padded(ys())),
+            (true, false) => self.chart(root, log_range(xs())?.log_scale(), padded(ys())),
+            (false, true) => self.chart(root, padded(xs()), log_range(ys())?.log_scale()),
+            (true, true) => self.chart(root, log_range(xs())?.log_scale(), log_range(ys())?.log_scale()),
         }
     }
 }
@@ -115,7 +138,7 @@ pub fn xy(
     x_label: &str,
     y_label: &str,
     curves: &[Curve],
-    log_x: bool,
+    scale: Scale,
 ) -> Result<Vec<PathBuf>, PlotError> {
-    both(stem, (1100, 700), &Xy { title, x_label, y_label, curves, log_x })
+    both(stem, (1100, 700), &Xy { title, x_label, y_label, curves, scale })
 }
