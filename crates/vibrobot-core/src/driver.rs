@@ -210,12 +210,15 @@ fn initial_step<F: FnMut(f64, &[f64], &mut [f64])>(
 
 /// Where guard `i` of the current step first crosses, refined on the interpolant.
 struct Crossing {
+    /// End of the final bracket, past the surface: the event time.
     t: f64,
+    /// Start of the final bracket, before the surface.
+    before: f64,
     index: usize,
 }
 
 /// Illinois search for the crossing in `[a, b]` where `fa` is before the surface (or on it)
-/// and `fb` past it. Returns the end of the final bracket past the surface.
+/// and `fb` past it. Returns the final bracket `(before, past)`.
 fn locate(
     g: &mut impl FnMut(f64) -> f64,
     dir: Direction,
@@ -224,7 +227,7 @@ fn locate(
     mut b: f64,
     mut fb: f64,
     tol: f64,
-) -> f64 {
+) -> (f64, f64) {
     let past = |v: f64| match dir {
         Direction::Up => v > 0.0,
         Direction::Down => v < 0.0,
@@ -259,7 +262,7 @@ fn locate(
             break;
         }
     }
-    b
+    (a, b)
 }
 
 /// For guards that keep their name across a jump, the value to compare with at restart:
@@ -322,9 +325,10 @@ fn first_crossing(
                 eval(tt, &mut row);
                 row[i]
             };
-            let te = locate(&mut g, dir, ts[j], gs[j * ng + i], ts[j + 1], gs[(j + 1) * ng + i], tol);
+            let (before, te) =
+                locate(&mut g, dir, ts[j], gs[j * ng + i], ts[j + 1], gs[(j + 1) * ng + i], tol);
             if found.as_ref().is_none_or(|c| te < c.t) {
-                found = Some(Crossing { t: te, index: i });
+                found = Some(Crossing { t: te, before, index: i });
             }
         }
         let Some(c) = found else {
@@ -538,8 +542,10 @@ pub fn simulate<S: HybridSystem, O: Observer<S>>(
         match crossing {
             Some(c) => {
                 // Truncate the step at the event: the state there comes from the interpolant,
-                // so the guards see exactly the values the location found.
-                st.dense.t_end = c.t;
+                // so the guards see exactly the values the location found. The observer gets
+                // the step up to the last instant known to be before the surface; the final
+                // bracket (under `event_tol` wide) belongs to the next mode.
+                st.dense.t_end = c.before;
                 if obs.on_step(sys, &mode, &st.dense).is_break() {
                     stats.rhs_evals += st.rhs_evals;
                     st.dense.eval(c.t, &mut y);

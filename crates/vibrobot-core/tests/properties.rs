@@ -1,0 +1,167 @@
+//! Randomised checks over valid parameters of both robots.
+
+use proptest::prelude::*;
+use vibrobot_core::clutch::{LOCK, RELEASE};
+use vibrobot_core::models::centrifugal::{CentrifugalParams, CentrifugalRobot};
+use vibrobot_core::models::solenoid::{BodyInertia, SolenoidParams, SolenoidRobot, CONTACT_CLOSE};
+use vibrobot_core::{reference, run, Event, Options, RecordOptions, Run};
+
+fn record(sample_hz: f64) -> RecordOptions {
+    RecordOptions { sample_hz, keep_samples: true, keep_events: true }
+}
+
+/// Invariants of every run: the clutch holds, events are logged once each, the run repeats.
+fn invariants(out: &Run, again: &Run) {
+    let v1 = out.trajectory.column("v1").unwrap();
+    assert!(v1.iter().all(|&v| v >= -1e-15), "v1 below zero: {:e}", v1.iter().copied().fold(0.0, f64::min));
+    for w in out.events.windows(2) {
+        let same = w[0].kind == w[1].kind && w[0].t == w[1].t;
+        assert!(!same, "event fired twice: {:?}", w);
+    }
+    // Locks and releases alternate (a run that starts held begins with a release).
+    let clutch: Vec<&Event> = out.events.iter().filter(|e| e.kind == LOCK || e.kind == RELEASE).collect();
+    for w in clutch.windows(2) {
+        assert_ne!(w[0].kind, w[1].kind, "two {} in a row at t = {}", w[1].kind, w[1].t);
+    }
+    assert_eq!(out.trajectory, again.trajectory, "deterministic");
+    assert_eq!(out.events, again.events, "deterministic events");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    /// Any masses, eccentricity and frequency: the closed form (phase 0).
+    #[test]
+    fn centrifugal_matches_closed_form(
+        m1 in 0.1f64..10.0, m2 in 0.005f64..2.0, r in 0.001f64..0.1, f in 0.5f64..30.0, periods in 1.0f64..25.0,
+    ) {
+        let p = CentrifugalParams { m1, m2, r, frequency_hz: f, ..Default::default() };
+        let robot = CentrifugalRobot::new(p).unwrap();
+        let t_end = periods / f;
+        let opts = Options { rtol: 1e-10, atol: 1e-13, ..Options::default() };
+        let out = run(&robot, t_end, &opts, &record(50.0 * f)).unwrap();
+        let again = run(&robot, t_end, &opts, &record(50.0 * f)).unwrap();
+        invariants(&out, &again);
+        let (x_exact, _) = reference::centrifugal(m1, m2, r, f, t_end);
+        let rel = (out.summary.final_displacement_m - x_exact).abs() / x_exact;
+        prop_assert!(rel < 1e-8, "x1 rel error {rel:e}");
+        let vscale = 2.0 * reference::centrifugal_mean_speed(m1, m2, r, f);
+        for (k, &t) in out.trajectory.t.iter().enumerate() {
+            let (x, v) = reference::centrifugal(m1, m2, r, f, t);
+            prop_assert!((out.trajectory.y[0][k] - x).abs() <= 1e-8 * x_exact.max(1e-12), "x1 at {t}");
+            prop_assert!((out.trajectory.y[1][k] - v).abs() <= 1e-8 * vscale, "v1 at {t}");
+        }
+        // One stick from T/2 to 3T/4 when the run reaches it; grazes only after.
+        let locks = out.summary.stats.event_count(LOCK);
+        prop_assert_eq!(locks, u64::from(t_end > 0.5 / f));
+    }
+
+    /// Any phase: the invariants (the closed form above is for phase 0).
+    #[test]
+    fn centrifugal_invariants_for_any_phase(phase in -10.0f64..10.0, f in 1.0f64..20.0) {
+        let p = CentrifugalParams { phase_rad: phase, frequency_hz: f, ..Default::default() };
+        let robot = CentrifugalRobot::new(p).unwrap();
+        let out = run(&robot, 8.0 / f, &Options::default(), &record(100.0 * f)).unwrap();
+        let again = run(&robot, 8.0 / f, &Options::default(), &record(100.0 * f)).unwrap();
+        invariants(&out, &again);
+        // Steady mean speed does not depend on the phase.
+        let vm = reference::centrifugal_mean_speed(p.m1, p.m2, p.r, f);
+        prop_assert!((out.summary.steady_mean_speed_m_s - vm).abs() / vm < 1e-7);
+    }
+}
+
+/// Brute-force reference for the solenoid robot: classical RK4 at a fixed, small step, with
+/// the contact force as the plain function `k2 max(0, d - delta0)` and the clutch handled by
+/// exact projection at the end of each step (lock: `v1 := 0` once it turns negative with
+/// `N < 0`; release once `N > 0`). Returns the final state, the contact closings, and the
+/// locks that held for more than `hold` seconds.
+fn brute_force(p: &SolenoidParams, t_end: f64, h: f64, hold: f64) -> ([f64; 4], u32, u32) {
+    let robot = SolenoidRobot::new(*p).unwrap();
+    let mb = robot.body_mass;
+    let force = |t: f64| p.amplitude_n * (std::f64::consts::TAU * p.frequency_hz * t).cos();
+    let net = |t: f64, y: &[f64; 4]| {
+        let d = y[2] - y[0];
+        force(t) + p.k1 * d + p.k2 * (d - p.delta0).max(0.0)
+    };
+    // The plunger feels -F - k1 d - contact = -N.
+    let f = |t: f64, y: &[f64; 4], stuck: bool| {
+        let n = net(t, y);
+        [y[1], if stuck { 0.0 } else { n / mb }, y[3], -n / p.m2]
+    };
+    let (mut y, mut t, mut stuck) = ([0.0f64; 4], 0.0f64, false);
+    let (mut closings, mut long_locks, mut lock_t) = (0u32, 0u32, 0.0f64);
+    let steps = (t_end / h).round() as usize;
+    for _ in 0..steps {
+        let k1 = f(t, &y, stuck);
+        let add = |a: &[f64; 4], k: &[f64; 4], s: f64| {
+            [a[0] + s * k[0], a[1] + s * k[1], a[2] + s * k[2], a[3] + s * k[3]]
+        };
+        let k2 = f(t + 0.5 * h, &add(&y, &k1, 0.5 * h), stuck);
+        let k3 = f(t + 0.5 * h, &add(&y, &k2, 0.5 * h), stuck);
+        let k4 = f(t + h, &add(&y, &k3, h), stuck);
+        let open_before = y[2] - y[0] < p.delta0;
+        for i in 0..4 {
+            y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        t += h;
+        if open_before && y[2] - y[0] >= p.delta0 {
+            closings += 1;
+        }
+        if !stuck && y[1] < 0.0 {
+            y[1] = 0.0;
+            if net(t, &y) < 0.0 {
+                stuck = true;
+                lock_t = t;
+            }
+        } else if stuck && net(t, &y) > 0.0 {
+            stuck = false;
+            if t - lock_t > hold {
+                long_locks += 1;
+            }
+        }
+    }
+    if stuck && t - lock_t > hold {
+        long_locks += 1;
+    }
+    (y, closings, long_locks)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+    /// Any solenoid robot on a short run: the same impacts and sticks as the brute-force
+    /// reference, and the same final state.
+    ///
+    /// Tolerance: RK4 at h = 2 µs is accurate to ~1e-12 between switches; each switch it
+    /// detects only at the end of a step, i.e. up to h late. A late lock lets v1 undershoot by
+    /// at most h max|a1| before the projection, moving x1 by ~h² max|a1| (< 1e-9 m here) per
+    /// lock; a late contact changes the plunger's force by at most k2 h |v2 - v1| during one
+    /// step. Over the ~30 switches of a 0.6-s run that bounds the differences by about 1e-7 m
+    /// in x1 and x2 and 1e-5 m/s in v1 and v2; the test allows ten times that.
+    #[test]
+    fn solenoid_matches_brute_force(
+        m1 in 0.5f64..3.0, m2 in 0.03f64..0.4, k1 in 5.0f64..60.0, k2 in 300.0f64..3000.0,
+        delta0 in 0.002f64..0.02, amplitude in 1.0f64..8.0, f in 3.0f64..12.0, physical in any::<bool>(),
+    ) {
+        let p = SolenoidParams {
+            m1, m2, k1, k2, delta0, amplitude_n: amplitude, frequency_hz: f,
+            body_inertia: if physical { BodyInertia::Physical } else { BodyInertia::Paper },
+            ..Default::default()
+        };
+        let t_end = 0.6;
+        let robot = SolenoidRobot::new(p).unwrap();
+        let opts = Options { rtol: 1e-11, atol: 1e-14, ..Options::default() };
+        let out = run(&robot, t_end, &opts, &record(1000.0)).unwrap();
+        let again = run(&robot, t_end, &opts, &record(1000.0)).unwrap();
+        invariants(&out, &again);
+        // Grazes hold the body for well under a microsecond; real locks for milliseconds.
+        let (y, closings, locks) = brute_force(&p, t_end, 2e-6, 1e-4);
+        let s = &out.summary;
+        prop_assert_eq!(u64::from(closings), s.stats.event_count(CONTACT_CLOSE));
+        let long_locks = out.events.iter().filter(|e| e.kind == LOCK).count();
+        prop_assert_eq!(locks as usize, long_locks, "events {:?}", s.stats.events);
+        for (i, tol) in [(0, 1e-6), (1, 1e-4), (2, 1e-6), (3, 1e-4)] {
+            prop_assert!((s.final_state[i] - y[i]).abs() < tol, "component {i}: {} vs {}", s.final_state[i], y[i]);
+        }
+    }
+}
