@@ -285,7 +285,8 @@ minimum is {min6:.4} m/s at 6 Hz and {min9:.4} m/s at 9 Hz. The paper's positive
 (0.04 m/s at 6 Hz, 0.086 m/s at 9 Hz, 38 mm/s in Fig. 8) cannot occur in eqs (5)–(7) for any
 m1, m2, r or f: they need a force that never pulls the body back, or a clutch that slips.
 
-**F — frequency scaling.** The model's mean speed m2 r w / (m1 + m2) is proportional to f:
+**F — frequency scaling** (figure `speed_vs_frequency.png`). The model's mean speed
+m2 r w / (m1 + m2) is proportional to f:
 {v3:.4}, {v6:.4} and {v9:.4} m/s at 3, 6 and 9 Hz. The paper's 1-s displacements 0.014, 0.056
 and 0.126 m grow as 1 : 4 : 9, i.e. like f², like the force amplitude, not like the rolling
 speed F0/(M w) of the clutch model. So the 9-Hz displacement agrees ({x9:.4} m against 0.126 m)

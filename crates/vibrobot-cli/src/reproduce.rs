@@ -6,8 +6,8 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use vibrobot_core::Run;
-use vibrobot_plot::kinematics;
+use vibrobot_core::{reference, Run};
+use vibrobot_plot::{kinematics, xy, Curve, Scale, Style};
 use vibrobot_scenario::outdir::OutDir;
 use vibrobot_scenario::{Model, Scenario};
 
@@ -59,6 +59,42 @@ fn simulate(name: &str, toml: &str, sets: &[String]) -> Result<Done> {
     Ok(Done { name: name.to_string(), scenario, model, run })
 }
 
+/// Beyond the paper's three frequencies: the centrifugal robot's steady mean speed from
+/// vibrobot (steady-state runs, 1–12 Hz) and its closed form, and the 1-s displacements at
+/// 3, 6 and 9 Hz of vibrobot (`one_second`) and of the paper's Fig. 6.
+fn speed_against_frequency(stem: &Path, one_second: &[f64]) -> Result<()> {
+    let f: Vec<f64> = (0..=44).map(|i| 1.0 + 0.25 * i as f64).collect();
+    let mut measured = Vec::with_capacity(f.len());
+    for &fi in &f {
+        let toml = format!("[robot]\nkind = \"centrifugal\"\n[excitation]\nfrequency_hz = {fi}\n[simulation]\nt_end_s = 20.0\n");
+        let s = Scenario::parse(&toml, "speed_vs_frequency", &[])?;
+        let (model, _) = Model::from_scenario(&s)?;
+        let st = model.steady(&s, &vibrobot_study::StudyOptions::default().steady(&s), None, false)?;
+        measured.push(st.steady_mean_speed_m_s);
+    }
+    let exact: Vec<f64> =
+        f.iter().map(|&fi| reference::centrifugal_mean_speed(1.05, 0.1, 0.028, fi)).collect();
+    let (pf, pv) = ([3.0, 6.0, 9.0], [0.014, 0.056, 0.126]);
+    let curves = [
+        Curve { label: "vibrobot, steady mean speed".into(), x: &f, y: &measured, style: Style::Markers },
+        Curve {
+            label: "closed form m₂ r ω / (m₁ + m₂)".into(), x: &f, y: &exact, style: Style::Reference
+        },
+        Curve { label: "vibrobot, displacement in 1 s".into(), x: &pf, y: one_second, style: Style::Line },
+        Curve { label: "paper Fig. 6, displacement in 1 s".into(), x: &pf, y: &pv, style: Style::Line },
+    ];
+    let title = "Centrifugal robot: mean speed against frequency";
+    xy(
+        stem,
+        title,
+        "frequency f, Hz",
+        "mean speed, m/s (displacement in 1 s, m)",
+        &curves,
+        Scale::default(),
+    )?;
+    Ok(())
+}
+
 pub fn reproduce(out: &Path) -> Result<()> {
     let dir = OutDir::create(out).with_context(|| format!("creating output directory {}", out.display()))?;
     let mut done = Vec::new();
@@ -97,6 +133,13 @@ pub fn reproduce(out: &Path) -> Result<()> {
         })
         .collect();
     kinematics(&dir.path("fig6_centrifugal"), "Centrifugal robot at 3, 6 and 9 Hz (paper Fig. 6)", &fig6)?;
+
+    let one_second: Vec<f64> =
+        ["fig6_centrifugal_3hz_1s", "fig6_centrifugal_6hz_1s", "fig6_centrifugal_9hz_1s"]
+            .iter()
+            .map(|n| by(n).run.summary.final_displacement_m)
+            .collect();
+    speed_against_frequency(&dir.path("speed_vs_frequency"), &one_second)?;
 
     std::fs::write(dir.path("report.md"), report::render(&done, &variants)).context("writing report.md")?;
     let written = dir.commit().with_context(|| format!("moving output into {}", out.display()))?;

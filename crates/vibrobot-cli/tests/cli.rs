@@ -124,7 +124,8 @@ fn reproduce_writes_figures_and_report() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("repro");
     run_ok(&["reproduce", "--out", out.to_str().unwrap()]);
-    for f in ["fig5_solenoid", "fig6_centrifugal", "fig7_solenoid", "fig8_centrifugal"] {
+    for f in ["fig5_solenoid", "fig6_centrifugal", "fig7_solenoid", "fig8_centrifugal", "speed_vs_frequency"]
+    {
         assert!(out.join(format!("{f}.png")).exists() && out.join(format!("{f}.svg")).exists(), "{f}");
     }
     let report = fs::read_to_string(out.join("report.md")).unwrap();
