@@ -179,3 +179,38 @@ fn bad_sweep_input_is_rejected() {
         "--samples 0: must be at least 1",
     );
 }
+
+#[test]
+fn ctrl_c_keeps_the_finished_rows() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("partial");
+    let sc = scenario("fig6_centrifugal_6hz_1s.toml");
+    let child = Command::new(env!("CARGO_BIN_EXE_vibrobot"))
+        .args([
+            "sweep",
+            &sc,
+            "--vary",
+            "excitation.frequency_hz=1:20:20000",
+            "--set",
+            "simulation.t_end_s=10",
+            "--full",
+        ])
+        .args(["--out", p(&out)])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let killed = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(killed.success());
+    let result = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&result.stderr);
+    assert!(!result.status.success(), "an interrupted sweep exits non-zero");
+    assert!(err.contains("interrupted after"), "{err}");
+    let text = fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let rows = text.lines().count() - 1;
+    assert!(rows > 0 && rows < 20000, "{rows} rows kept");
+    let manifest: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(manifest["interrupted"], true);
+    assert_eq!(manifest["rows"], rows);
+}
