@@ -24,6 +24,8 @@ pub const WHEELS: [&str; 4] = ["fl", "fr", "rl", "rr"];
 const FRAME_HALF: (f64, f64, f64) = (0.08, 0.02, 0.05);
 /// Height of the frame's centre above the axles, m.
 const AXLE_OFFSET: f64 = 0.01;
+/// Settling time before a run starts, s.
+const SETTLE_S: f64 = 0.05;
 /// Radius of the (collision-free) rotor and plunger spheres, m.
 const SMALL: f64 = 0.004;
 
@@ -142,7 +144,26 @@ impl Robot3d {
             }
         };
         let excitation = Excitation { amplitude, frequency_hz: p.frequency_hz, phase_rad: p.phase_rad, waveform };
-        Robot3d { world, frame, wheels, ground, mover, params: *p, excitation, step: 0 }
+        let mut robot = Robot3d { world, frame, wheels, ground, mover, params: *p, excitation, step: 0 };
+        robot.settle();
+        robot
+    }
+
+    /// Lets the robot settle onto its wheels with the exciter off, so that the run starts from
+    /// the static equilibrium (the contacts are compliant and the bodies start just touching).
+    fn settle(&mut self) {
+        let steps = (SETTLE_S / self.params.time_step_s).ceil() as usize;
+        for _ in 0..steps {
+            self.rebase_clutches();
+            self.world.step();
+        }
+        // Start at rest: drop what is left of the settling motion.
+        let handles: Vec<RigidBodyHandle> = self.world.bodies.iter().map(|(h, _)| h).collect();
+        for h in handles {
+            let b = &mut self.world.bodies[h];
+            b.set_linvel(Vector::ZERO, true);
+            b.set_angvel(Vector::ZERO, true);
+        }
     }
 
     /// Simulated time, s.

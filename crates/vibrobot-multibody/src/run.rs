@@ -22,7 +22,7 @@ pub struct Frame {
 pub struct MultibodyRun {
     /// Samples, with the columns of the lumped runs and `height`, `pitch`, `load_*`, `slip_*`.
     pub run: Run,
-    /// Fraction of the steps with no wheel touching the ground.
+    /// Fraction of the steps with no wheel load (counted from the first contact).
     pub airborne_fraction: f64,
     /// Largest backward rotation any clutch let through in one step, rad.
     pub max_backward_slip_rad: f64,
@@ -52,7 +52,7 @@ pub fn simulate(p: &MultibodyParams, t_end: f64, sample_hz: f64, fps: f64) -> Re
     let frame_stride = ((1.0 / (fps * dt)).round() as u64).max(1);
     let mut robot = Robot3d::new(p);
     let mut frames = Vec::new();
-    let (mut airborne, mut max_slip, mut v_prev) = (0u64, 0.0f64, 0.0f64);
+    let (mut airborne, mut max_slip, mut v_prev, mut touched) = (0u64, 0.0f64, 0.0f64, false);
     let push = |tr: &mut Trajectory, t: f64, a1: f64, values: &[f64]| {
         tr.t.push(t);
         tr.a1.push(a1);
@@ -80,7 +80,10 @@ pub fn simulate(p: &MultibodyParams, t_end: f64, sample_hz: f64, fps: f64) -> Re
         }
         let a1 = (m.v1 - v_prev) / dt;
         v_prev = m.v1;
-        if m.loads.iter().all(|&l| l <= 0.0) {
+        // The engine creates the resting contacts during the first step; airborne time counts
+        // from the first step with a wheel load.
+        touched |= m.loads.iter().any(|&l| l > 0.0);
+        if touched && m.loads.iter().all(|&l| l <= 0.0) {
             airborne += 1;
         }
         max_slip = m.slips.iter().copied().fold(max_slip, f64::max);
