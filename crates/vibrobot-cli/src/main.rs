@@ -1,6 +1,8 @@
 //! `vibrobot`: simulate vibration-driven robots from scenario files.
 
 mod files;
+#[cfg(feature = "multibody")]
+mod multibody;
 mod report;
 mod reproduce;
 mod run;
@@ -23,6 +25,8 @@ Examples:
   vibrobot sweep scenarios/solenoid_damped.toml --vary excitation.frequency_hz=2:12:400 --shard 3/10 --out parts
   vibrobot sweep merge parts --out out/merged
   vibrobot bifurcation scenarios/solenoid_damped.toml --vary excitation.frequency_hz=2:12:300
+  vibrobot run scenarios/fig8_centrifugal_6hz_3s.toml --set robot.model=multibody   # rapier model, animation.svg
+  vibrobot compare                                     # lumped against multibody, out/compare/compare.md
   vibrobot keys                                        # every scenario key with unit, default and range";
 
 #[derive(Parser)]
@@ -83,6 +87,14 @@ enum Command {
     /// Stroboscopic samples against a parameter: the bifurcation diagram.
     #[command(after_help = EXAMPLES)]
     Bifurcation(study::BifurcationArgs),
+    /// Lumped against multibody for the paper's cases (3, 6, 9 Hz centrifugal; 6 Hz solenoid).
+    #[cfg(feature = "multibody")]
+    #[command(after_help = EXAMPLES)]
+    Compare {
+        /// Output directory. Written whole or not at all.
+        #[arg(long, value_name = "DIR", default_value = "out/compare")]
+        out: PathBuf,
+    },
     /// List every scenario key with its unit, default, valid range and meaning.
     Keys,
 }
@@ -109,6 +121,8 @@ fn main() -> ExitCode {
         Command::Sweep { merge: Some(SweepCommand::Merge { parts, out }), .. } => study::merge(&parts, &out),
         Command::Sweep { args, .. } => study::sweep(&args),
         Command::Bifurcation(args) => study::bifurcation_cmd(&args),
+        #[cfg(feature = "multibody")]
+        Command::Compare { out } => multibody::compare(&out),
         Command::Keys => {
             print!("{}", files::keys_table());
             Ok(())

@@ -11,13 +11,19 @@ use crate::files;
 
 pub fn run(path: &Path, sets: &[String], out: Option<PathBuf>) -> Result<()> {
     let scenario = Scenario::load(path, sets)?;
+    let target = out.clone().unwrap_or_else(|| {
+        Path::new("out").join(path.file_stem().map_or("run".into(), |s| s.to_string_lossy().into_owned()))
+    });
+    if scenario.is_multibody() {
+        #[cfg(feature = "multibody")]
+        return crate::multibody::run(&scenario, &target);
+        #[cfg(not(feature = "multibody"))]
+        anyhow::bail!("robot.model = multibody: this vibrobot was built without the `multibody` feature");
+    }
     let (model, notes) = Model::from_scenario(&scenario)?;
     for n in notes {
         eprintln!("note: {n}");
     }
-    let target = out.unwrap_or_else(|| {
-        Path::new("out").join(path.file_stem().map_or("run".into(), |s| s.to_string_lossy().into_owned()))
-    });
     let started = Instant::now();
     let run = model.run(&scenario).context("simulation failed")?;
     let compute = started.elapsed();

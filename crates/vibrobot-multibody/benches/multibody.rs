@@ -8,7 +8,10 @@ use vibrobot_multibody::{simulate, Exciter, MultibodyParams, RotorModel};
 
 fn main() {
     let cases = [
-        ("centrifugal 6 Hz", MultibodyParams::new(Exciter::Centrifugal { m2: 0.1, r: 0.028, rotor: RotorModel::Full }, 6.0)),
+        (
+            "centrifugal 6 Hz",
+            MultibodyParams::new(Exciter::Centrifugal { m2: 0.1, r: 0.028, rotor: RotorModel::Full }, 6.0),
+        ),
         (
             "solenoid 6 Hz",
             MultibodyParams::new(

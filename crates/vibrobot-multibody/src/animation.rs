@@ -48,7 +48,11 @@ pub fn side_view_svg(p: &MultibodyParams, frames: &[Frame], title: &str) -> Stri
     let _ = writeln!(s, "<text x=\"12\" y=\"44\" font-size=\"12\" fill=\"#555\">side view, to scale ({:.0} px = 1 cm); exciter motion ×{EXCITER_ZOOM}; loops every {t_end} s</text>", SCALE * 0.01);
     let _ = writeln!(s, "<line x1=\"0\" y1=\"{ground_y}\" x2=\"{width:.0}\" y2=\"{ground_y}\" stroke=\"#333\" stroke-width=\"2\"/>");
     // Frame: translate to its centre, pitch about it.
-    let _ = writeln!(s, "<g>{}", anim("translate", values(frames, |f| format!("{:.2} {:.2}", px(f.x1), py(f.height)))));
+    let _ = writeln!(
+        s,
+        "<g>{}",
+        anim("translate", values(frames, |f| format!("{:.2} {:.2}", px(f.x1), py(f.height))))
+    );
     let _ = writeln!(s, "<g>{}", anim("rotate", values(frames, |f| format!("{:.3}", -f.pitch.to_degrees()))));
     let _ = writeln!(
         s,
@@ -59,21 +63,43 @@ pub fn side_view_svg(p: &MultibodyParams, frames: &[Frame], title: &str) -> Stri
         2.0 * hy
     );
     for sx in [-1.0, 1.0] {
-        let _ = writeln!(s, "<g transform=\"translate({:.1} {:.1})\"><g>{}", sx * dx, axle_y, anim("rotate", values(frames, |f| format!("{:.2}", (f.x1 / p.wheel_radius_m).to_degrees()))));
+        let _ = writeln!(
+            s,
+            "<g transform=\"translate({:.1} {:.1})\"><g>{}",
+            sx * dx,
+            axle_y,
+            anim("rotate", values(frames, |f| format!("{:.2}", (f.x1 / p.wheel_radius_m).to_degrees())))
+        );
         let _ = writeln!(s, "<circle r=\"{rw:.1}\" fill=\"#555\" stroke=\"#222\" stroke-width=\"2\"/><line x1=\"0\" y1=\"0\" x2=\"{rw:.1}\" y2=\"0\" stroke=\"#eee\" stroke-width=\"3\"/>");
         let _ = writeln!(s, "</g></g>");
     }
     match p.exciter {
         Exciter::Centrifugal { r, .. } => {
             let arm = r * SCALE;
-            let _ = writeln!(s, "<g transform=\"translate(0 {exciter_y:.1})\"><circle r=\"4\" fill=\"#333\"/><g>{}", anim("rotate", values(frames, |f| format!("{:.2}", -f.exciter.to_degrees()))));
+            let _ = writeln!(
+                s,
+                "<g transform=\"translate(0 {exciter_y:.1})\"><circle r=\"4\" fill=\"#333\"/><g>{}",
+                anim("rotate", values(frames, |f| format!("{:.2}", -f.exciter.to_degrees())))
+            );
             let _ = writeln!(s, "<line x1=\"0\" y1=\"0\" x2=\"{arm:.1}\" y2=\"0\" stroke=\"#b33\" stroke-width=\"3\"/><circle cx=\"{arm:.1}\" cy=\"0\" r=\"9\" fill=\"#d55e00\"/>");
             let _ = writeln!(s, "</g></g>");
         }
         Exciter::Solenoid { delta0, .. } => {
             let gap = delta0 * SCALE * EXCITER_ZOOM;
-            let _ = writeln!(s, "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"6\" height=\"24\" fill=\"#222\"/>", gap + 12.0, exciter_y - 12.0);
-            let _ = writeln!(s, "<g>{}", anim("translate", values(frames, |f| format!("{:.2} {exciter_y:.1}", f.exciter * SCALE * EXCITER_ZOOM))));
+            let _ = writeln!(
+                s,
+                "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"6\" height=\"24\" fill=\"#222\"/>",
+                gap + 12.0,
+                exciter_y - 12.0
+            );
+            let _ = writeln!(
+                s,
+                "<g>{}",
+                anim(
+                    "translate",
+                    values(frames, |f| format!("{:.2} {exciter_y:.1}", f.exciter * SCALE * EXCITER_ZOOM))
+                )
+            );
             let _ = writeln!(s, "<rect x=\"-12\" y=\"-7\" width=\"24\" height=\"14\" fill=\"#0072b2\"/></g>");
         }
     }

@@ -107,7 +107,13 @@ impl MultibodyParams {
     /// mass `m1 + m2`: `(m1 + m2) / (m1 + m2 + 4 m_w (1 + 2/5))` (solid-sphere wheels).
     pub fn wheel_inertia_factor(&self) -> f64 {
         let m = self.m1 + self.m2();
-        m / (m + 4.0 * self.wheel_mass_kg * 1.4)
+        m / (m + self.rolling_wheels_kg())
+    }
+
+    /// The inertia the four rolling wheels add to the body's, `4 m_w (1 + 2/5)`, kg: their
+    /// mass plus their spin (solid spheres, `I = 2/5 m_w r_w^2`, rolling without slip).
+    pub fn rolling_wheels_kg(&self) -> f64 {
+        4.0 * self.wheel_mass_kg * 1.4
     }
 
     pub fn validate(&self) -> Result<(), MultibodyError> {
@@ -128,13 +134,25 @@ impl MultibodyParams {
         pos("friction", self.friction)?;
         pos("time_step_s", self.time_step_s)?;
         if !self.phase_rad.is_finite() || !self.exciter_height_m.is_finite() {
-            return Err(MultibodyError::Param { name: "phase_rad", value: self.phase_rad, expected: "finite" });
+            return Err(MultibodyError::Param {
+                name: "phase_rad",
+                value: self.phase_rad,
+                expected: "finite",
+            });
         }
         if self.time_step_s > 1e-2 {
-            return Err(MultibodyError::Param { name: "time_step_s", value: self.time_step_s, expected: "at most 0.01" });
+            return Err(MultibodyError::Param {
+                name: "time_step_s",
+                value: self.time_step_s,
+                expected: "at most 0.01",
+            });
         }
         if self.solver_iterations == 0 {
-            return Err(MultibodyError::Param { name: "solver_iterations", value: 0.0, expected: "at least 1" });
+            return Err(MultibodyError::Param {
+                name: "solver_iterations",
+                value: 0.0,
+                expected: "at least 1",
+            });
         }
         match self.exciter {
             Exciter::Centrifugal { r, .. } => pos("r", r)?,
@@ -143,7 +161,11 @@ impl MultibodyParams {
                 pos("amplitude_n", amplitude_n)?;
                 for (name, v) in [("k1", k1), ("c1", c1), ("c2", c2), ("delta0", delta0)] {
                     if !(v.is_finite() && v >= 0.0) {
-                        return Err(MultibodyError::Param { name, value: v, expected: "a finite number >= 0" });
+                        return Err(MultibodyError::Param {
+                            name,
+                            value: v,
+                            expected: "a finite number >= 0",
+                        });
                     }
                 }
             }

@@ -78,18 +78,21 @@ impl Robot3d {
         world.integration_parameters.dt = p.time_step_s;
         world.integration_parameters.num_solver_iterations = p.solver_iterations;
         let rw = p.wheel_radius_m;
-        let ground_body = world.bodies.insert(RigidBodyBuilder::fixed().translation(Vector::new(0.0, -0.05, 0.0)));
+        let ground_body =
+            world.bodies.insert(RigidBodyBuilder::fixed().translation(Vector::new(0.0, -0.05, 0.0)));
         let ground = world.colliders.insert_with_parent(
-            ColliderBuilder::cuboid(1000.0, 0.05, 10.0)
-                .friction(p.friction)
-                .collision_groups(InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And)),
+            ColliderBuilder::cuboid(1000.0, 0.05, 10.0).friction(p.friction).collision_groups(
+                InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And),
+            ),
             ground_body,
             &mut world.bodies,
         );
         let (hx, hy, hz) = FRAME_HALF;
         let frame_y = rw + AXLE_OFFSET;
         let frame_mass = p.m1;
-        let frame = world.bodies.insert(RigidBodyBuilder::dynamic().translation(Vector::new(0.0, frame_y, 0.0)).can_sleep(false));
+        let frame = world
+            .bodies
+            .insert(RigidBodyBuilder::dynamic().translation(Vector::new(0.0, frame_y, 0.0)).can_sleep(false));
         world.colliders.insert_with_parent(
             ColliderBuilder::cuboid(hx, hy, hz).mass(frame_mass).collision_groups(chassis_groups()),
             frame,
@@ -99,7 +102,10 @@ impl Robot3d {
         if let Exciter::Centrifugal { m2, .. } = p.exciter {
             // The rotor's mass rides on the frame at its axle.
             world.colliders.insert_with_parent(
-                ColliderBuilder::ball(SMALL).translation(axle).mass(m2).collision_groups(InteractionGroups::none()),
+                ColliderBuilder::ball(SMALL)
+                    .translation(axle)
+                    .mass(m2)
+                    .collision_groups(InteractionGroups::none()),
                 frame,
                 &mut world.bodies,
             );
@@ -107,11 +113,14 @@ impl Robot3d {
         let (dx, dz) = (0.5 * p.wheelbase_m, 0.5 * p.track_m);
         let mut wheels = Vec::new();
         for (sx, sz) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
-            let body = world
-                .bodies
-                .insert(RigidBodyBuilder::dynamic().translation(Vector::new(sx * dx, rw, sz * dz)).can_sleep(false));
+            let body = world.bodies.insert(
+                RigidBodyBuilder::dynamic().translation(Vector::new(sx * dx, rw, sz * dz)).can_sleep(false),
+            );
             let collider = world.colliders.insert_with_parent(
-                ColliderBuilder::ball(rw).mass(p.wheel_mass_kg).friction(p.friction).collision_groups(chassis_groups()),
+                ColliderBuilder::ball(rw)
+                    .mass(p.wheel_mass_kg)
+                    .friction(p.friction)
+                    .collision_groups(chassis_groups()),
                 body,
                 &mut world.bodies,
             );
@@ -128,7 +137,9 @@ impl Robot3d {
             Exciter::Centrifugal { m2, r, .. } => (None, m2 * r * w * w, Waveform::Harmonic),
             Exciter::Solenoid { m2, amplitude_n, waveform, .. } => {
                 let body = world.bodies.insert(
-                    RigidBodyBuilder::dynamic().translation(Vector::new(0.0, frame_y, 0.0) + axle).can_sleep(false),
+                    RigidBodyBuilder::dynamic()
+                        .translation(Vector::new(0.0, frame_y, 0.0) + axle)
+                        .can_sleep(false),
                 );
                 world.colliders.insert_with_parent(
                     ColliderBuilder::ball(SMALL).mass(m2).collision_groups(InteractionGroups::none()),
@@ -143,7 +154,8 @@ impl Robot3d {
                 (Some(body), amplitude_n, waveform)
             }
         };
-        let excitation = Excitation { amplitude, frequency_hz: p.frequency_hz, phase_rad: p.phase_rad, waveform };
+        let excitation =
+            Excitation { amplitude, frequency_hz: p.frequency_hz, phase_rad: p.phase_rad, waveform };
         let mut robot = Robot3d { world, frame, wheels, ground, mover, params: *p, excitation, step: 0 };
         robot.settle();
         robot
@@ -201,7 +213,8 @@ impl Robot3d {
                 let f0 = self.excitation.amplitude;
                 let vertical = if rotor == RotorModel::Full { f0 * phase.sin() } else { 0.0 };
                 let fb = &mut self.world.bodies[self.frame];
-                let at = fb.translation() + *fb.rotation() * Vector::new(0.0, self.params.exciter_height_m, 0.0);
+                let at =
+                    fb.translation() + *fb.rotation() * Vector::new(0.0, self.params.exciter_height_m, 0.0);
                 fb.add_force_at_point(Vector::new(f0 * phase.cos(), vertical, 0.0), at, true);
             }
             Exciter::Solenoid { k1, c1, k2, c2, delta0, .. } => {
@@ -269,7 +282,8 @@ impl Robot3d {
             m.v2 = b.linvel().x;
             m.exciter = self.plunger_relative().0;
         } else {
-            m.exciter = std::f64::consts::TAU * self.params.frequency_hz * self.time() + self.params.phase_rad;
+            m.exciter =
+                std::f64::consts::TAU * self.params.frequency_hz * self.time() + self.params.phase_rad;
         }
         m
     }

@@ -32,19 +32,27 @@ pub struct MultibodyRun {
     pub frames: Vec<Frame>,
 }
 
-const NAMES_CENTRIFUGAL: [&str; 12] =
-    ["x1", "v1", "height", "pitch", "load_fl", "load_fr", "load_rl", "load_rr", "slip_fl", "slip_fr", "slip_rl", "slip_rr"];
-const NAMES_SOLENOID: [&str; 14] = [
-    "x1", "v1", "x2", "v2", "height", "pitch", "load_fl", "load_fr", "load_rl", "load_rr", "slip_fl", "slip_fr",
+const NAMES_CENTRIFUGAL: [&str; 12] = [
+    "x1", "v1", "height", "pitch", "load_fl", "load_fr", "load_rl", "load_rr", "slip_fl", "slip_fr",
     "slip_rl", "slip_rr",
+];
+const NAMES_SOLENOID: [&str; 14] = [
+    "x1", "v1", "x2", "v2", "height", "pitch", "load_fl", "load_fr", "load_rl", "load_rr", "slip_fl",
+    "slip_fr", "slip_rl", "slip_rr",
 ];
 
 /// Simulates `p` from rest for `t_end` seconds, sampling every step closest to `sample_hz`
 /// and drawing animation frames at `fps`.
-pub fn simulate(p: &MultibodyParams, t_end: f64, sample_hz: f64, fps: f64) -> Result<MultibodyRun, MultibodyError> {
+pub fn simulate(
+    p: &MultibodyParams,
+    t_end: f64,
+    sample_hz: f64,
+    fps: f64,
+) -> Result<MultibodyRun, MultibodyError> {
     p.validate()?;
     let solenoid = matches!(p.exciter, Exciter::Solenoid { .. });
-    let names: Vec<&'static str> = if solenoid { NAMES_SOLENOID.to_vec() } else { NAMES_CENTRIFUGAL.to_vec() };
+    let names: Vec<&'static str> =
+        if solenoid { NAMES_SOLENOID.to_vec() } else { NAMES_CENTRIFUGAL.to_vec() };
     let mut tr = Trajectory { names: names.clone(), y: vec![Vec::new(); names.len()], ..Default::default() };
     let dt = p.time_step_s;
     let steps = (t_end / dt).round() as u64;
@@ -72,7 +80,13 @@ pub fn simulate(p: &MultibodyParams, t_end: f64, sample_hz: f64, fps: f64) -> Re
     };
     let start = robot.step_zero();
     push(&mut tr, 0.0, 0.0, &row(&start));
-    frames.push(Frame { t: 0.0, x1: start.x1, height: start.height, pitch: start.pitch, exciter: start.exciter });
+    frames.push(Frame {
+        t: 0.0,
+        x1: start.x1,
+        height: start.height,
+        pitch: start.pitch,
+        exciter: start.exciter,
+    });
     for k in 1..=steps {
         let m = robot.step();
         if !(m.x1.is_finite() && m.v1.is_finite()) {
@@ -111,7 +125,8 @@ fn summarise(tr: &Trajectory, t_end: f64, period: f64, steps: u64) -> Summary {
     let last = tr.len() - 1;
     let t_s = steady_window_start(t_end, period);
     let k_s = tr.t.partition_point(|&t| t < t_s - 1e-12).min(last);
-    let range = |c: &[f64]| c.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    let range =
+        |c: &[f64]| c.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
     let (vmin, vmax) = range(v);
     let (amin, amax) = range(&tr.a1);
     let steady = if tr.t[last] > tr.t[k_s] { (x[last] - x[k_s]) / (tr.t[last] - tr.t[k_s]) } else { 0.0 };

@@ -54,7 +54,7 @@ fn light_wheels_approach_the_closed_form() {
         assert!((v / closed - 1.0).abs() < 0.03, "{f} Hz: {v} against {closed}");
         let corrected = closed * p.wheel_inertia_factor();
         assert!((v / corrected - 1.0).abs() < 0.005, "{f} Hz: {v} against {corrected} (wheel inertia)");
-        assert_eq!(r.airborne_fraction < 0.01, true);
+        assert!(r.airborne_fraction < 0.01, "airborne {}", r.airborne_fraction);
     }
 }
 
@@ -117,8 +117,14 @@ fn runs_are_deterministic_and_drawable() {
 fn bad_parameters_are_named() {
     let mut p = solenoid();
     p.time_step_s = 0.0;
-    assert_eq!(simulate(&p, 1.0, 100.0, 10.0).unwrap_err().to_string(), "time_step_s = 0: must be a finite number > 0");
+    assert_eq!(
+        simulate(&p, 1.0, 100.0, 10.0).unwrap_err().to_string(),
+        "time_step_s = 0: must be a finite number > 0"
+    );
     let mut p = centrifugal(RotorModel::Full, 6.0);
     p.wheel_radius_m = f64::NAN;
-    assert_eq!(simulate(&p, 1.0, 100.0, 10.0).unwrap_err().to_string(), "wheel_radius_m = NaN: must be a finite number > 0");
+    assert_eq!(
+        simulate(&p, 1.0, 100.0, 10.0).unwrap_err().to_string(),
+        "wheel_radius_m = NaN: must be a finite number > 0"
+    );
 }

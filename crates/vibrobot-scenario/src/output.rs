@@ -68,14 +68,12 @@ pub fn write_events(path: &Path, run: &Run) -> io::Result<()> {
     w.flush()
 }
 
-/// The content of `summary.json`.
-pub fn summary_json(model: &Model, opts: &Options, run: &Run) -> Value {
+/// The motion figures of `summary.json`, common to every model.
+pub fn motion_json(run: &Run) -> serde_json::Map<String, Value> {
     let s = &run.summary;
     let final_state: serde_json::Map<String, Value> =
         run.trajectory.names.iter().zip(&s.final_state).map(|(n, v)| (n.to_string(), json!(v))).collect();
-    json!({
-        "robot": model.kind(),
-        "parameters": model.parameters(),
+    let v = json!({
         "t_end_s": s.t_end_s,
         "final_displacement_m": s.final_displacement_m,
         "mean_speed_m_s": s.mean_speed_m_s,
@@ -87,23 +85,45 @@ pub fn summary_json(model: &Model, opts: &Options, run: &Run) -> Value {
         "max_accel_m_s2": s.max_accel_m_s2,
         "final_state": final_state,
         "events": s.stats.events,
-        "integrator": {
+    });
+    match v {
+        Value::Object(m) => m,
+        _ => unreachable!("a JSON object literal"),
+    }
+}
+
+/// The content of `summary.json` of a lumped run.
+pub fn summary_json(model: &Model, opts: &Options, run: &Run) -> Value {
+    let s = &run.summary;
+    let mut m = motion_json(run);
+    m.insert("robot".into(), json!(model.kind()));
+    m.insert("model".into(), json!("lumped"));
+    m.insert("parameters".into(), model.parameters());
+    m.insert(
+        "integrator".into(),
+        json!({
             "method": opts.method.name(),
             "rtol": opts.rtol,
             "atol": opts.atol,
             "accepted_steps": s.stats.accepted_steps,
             "rejected_steps": s.stats.rejected_steps,
             "rhs_evals": s.stats.rhs_evals,
-        },
-    })
+        }),
+    );
+    Value::Object(m)
+}
+
+/// Writes `value` as pretty JSON.
+pub fn write_json(path: &Path, value: &Value) -> io::Result<()> {
+    let mut w = BufWriter::new(File::create(path)?);
+    serde_json::to_writer_pretty(&mut w, value)?;
+    writeln!(w)?;
+    w.flush()
 }
 
 /// Writes `summary.json`.
 pub fn write_summary(path: &Path, model: &Model, opts: &Options, run: &Run) -> io::Result<()> {
-    let mut w = BufWriter::new(File::create(path)?);
-    serde_json::to_writer_pretty(&mut w, &summary_json(model, opts, run))?;
-    writeln!(w)?;
-    w.flush()
+    write_json(path, &summary_json(model, opts, run))
 }
 
 #[cfg(test)]

@@ -51,6 +51,19 @@ fn param_error(e: ParamError) -> ScenarioError {
 impl Model {
     /// Builds the model of `s`; also returns notes on keys that do not apply to its kind.
     pub fn from_scenario(s: &Scenario) -> Result<(Model, Vec<String>), ScenarioError> {
+        if s.is_multibody() {
+            return Err(ScenarioError::invalid(
+                "robot.model",
+                "multibody",
+                "runs in `vibrobot run` and `vibrobot compare` only; this command needs the lumped model",
+            ));
+        }
+        Model::lumped_counterpart(s)
+    }
+
+    /// The lumped model of `s`, whatever `robot.model` says (the multibody model takes its
+    /// physical parameters from it).
+    pub fn lumped_counterpart(s: &Scenario) -> Result<(Model, Vec<String>), ScenarioError> {
         let r = &s.robot;
         let e = &s.excitation;
         let mut notes = Vec::new();

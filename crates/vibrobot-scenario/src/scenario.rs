@@ -29,6 +29,22 @@ impl fmt::Display for Kind {
     }
 }
 
+/// Lumped equations or the multibody model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ModelKey {
+    Lumped,
+    Multibody,
+}
+
+/// How the multibody rotor acts on the frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RotorKey {
+    Full,
+    HorizontalForce,
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum BodyInertiaKey {
@@ -56,6 +72,8 @@ pub enum MethodKey {
 #[serde(deny_unknown_fields)]
 pub struct RobotSection {
     pub kind: Kind,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub model: Option<ModelKey>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub m1: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -118,6 +136,30 @@ pub struct SimulationSection {
     pub graze_speed_m_s: Option<f64>,
 }
 
+/// `[multibody]`: geometry and numerics of the multibody model (`robot.model = "multibody"`).
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MultibodySection {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wheel_radius_m: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wheel_mass_kg: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wheelbase_m: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub track_m: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exciter_height_m: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub friction: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time_step_s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub solver_iterations: Option<u32>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rotor: Option<RotorKey>,
+}
+
 /// `[output]`: what a run writes.
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -139,6 +181,8 @@ pub struct Scenario {
     pub simulation: SimulationSection,
     #[serde(default)]
     pub output: OutputSection,
+    #[serde(default)]
+    pub multibody: MultibodySection,
 }
 
 /// One documented scenario key.
@@ -159,6 +203,13 @@ macro_rules! key {
 /// Every key of a scenario file.
 pub const KEYS: &[KeyDoc] = &[
     key!("robot.kind", "-", "(required)", "centrifugal, solenoid", "which robot model to run"),
+    key!(
+        "robot.model",
+        "-",
+        "lumped",
+        "lumped, multibody",
+        "the paper's lumped equations, or the 3-D multibody model (vibrobot run only)"
+    ),
     key!("robot.m1", "kg", "1.05", "> 0", "body mass"),
     key!("robot.m2", "kg", "0.1", "> 0", "rotor unbalanced mass (centrifugal) or plunger mass (solenoid)"),
     key!(
@@ -233,6 +284,27 @@ pub const KEYS: &[KeyDoc] = &[
     ),
     key!("output.sample_hz", "Hz", "2000", "> 0", "rate of the uniform samples in timeseries.csv"),
     key!("output.title", "-", "(from kind and f)", "any text", "figure title"),
+    key!("multibody.wheel_radius_m", "m", "0.02", "> 0", "wheel radius"),
+    key!("multibody.wheel_mass_kg", "kg", "0.02", "> 0", "mass of one wheel (a solid sphere)"),
+    key!("multibody.wheelbase_m", "m", "0.12", "> 0", "distance between front and rear axles"),
+    key!("multibody.track_m", "m", "0.10", "> 0", "distance between left and right wheels"),
+    key!(
+        "multibody.exciter_height_m",
+        "m",
+        "0.03",
+        "finite",
+        "rotor axle / plunger line above the frame's centre"
+    ),
+    key!("multibody.friction", "-", "0.9", "> 0", "wheel-ground friction coefficient"),
+    key!("multibody.time_step_s", "s", "1e-4", "(0, 0.01]", "time step of the physics engine"),
+    key!("multibody.solver_iterations", "-", "4", ">= 1", "constraint solver iterations per step"),
+    key!(
+        "multibody.rotor",
+        "-",
+        "full",
+        "full, horizontal_force",
+        "rotor bearing force with its vertical component, or the horizontal one only"
+    ),
 ];
 
 /// What went wrong with a scenario.
@@ -271,7 +343,7 @@ fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), ScenarioErro
         let known = keys_of(section);
         return Err(fail(if known.is_empty() {
             format!(
-                "no such key `{path}` (sections: robot, excitation, simulation, output; see `vibrobot keys`)"
+                "no such key `{path}` (sections: robot, excitation, simulation, output, multibody; see `vibrobot keys`)"
             )
         } else {
             format!("no such key `{path}` (keys of [{section}]: {})", known.join(", "))
@@ -320,6 +392,11 @@ impl Scenario {
             })?;
         scenario.check()?;
         Ok(scenario)
+    }
+
+    /// Whether the scenario asks for the multibody model.
+    pub fn is_multibody(&self) -> bool {
+        self.robot.model == Some(ModelKey::Multibody)
     }
 
     /// Checks the keys that are not model parameters (those are checked by the models).
@@ -435,6 +512,7 @@ mod tests {
         r#"
 [robot]
 kind = "solenoid"
+model = "lumped"
 m1 = 1.05
 m2 = 0.1
 r = 0.028
@@ -464,6 +542,16 @@ graze_speed_m_s = 1e-8
 [output]
 sample_hz = 2000
 title = "x"
+[multibody]
+wheel_radius_m = 0.02
+wheel_mass_kg = 0.02
+wheelbase_m = 0.12
+track_m = 0.1
+exciter_height_m = 0.03
+friction = 0.9
+time_step_s = 1e-4
+solver_iterations = 4
+rotor = "full"
 "#
         .to_string()
     }

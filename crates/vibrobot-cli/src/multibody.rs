@@ -1,0 +1,256 @@
+//! The multibody model from the command line: `vibrobot run` with `robot.model = "multibody"`,
+//! and `vibrobot compare` (lumped against multibody, as the paper's Section 8 compares
+//! Mathematica and SolidWorks Motion).
+
+use std::fmt::Write as _;
+use std::fs;
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use serde_json::json;
+use vibrobot_core::Run;
+use vibrobot_multibody::animation::side_view_svg;
+use vibrobot_multibody::{simulate, Exciter, MultibodyError, MultibodyParams, MultibodyRun, RotorModel};
+use vibrobot_plot::kinematics;
+use vibrobot_scenario::outdir::OutDir;
+use vibrobot_scenario::output::{motion_json, write_events, write_json, write_timeseries};
+use vibrobot_scenario::scenario::RotorKey;
+use vibrobot_scenario::{Model, Scenario, ScenarioError};
+
+use crate::files;
+
+/// Animation frame rate of `animation.svg`, frames per second.
+const FPS: f64 = 25.0;
+
+/// The multibody parameters of `s`: the physics of its lumped model, the `[multibody]` keys,
+/// and notes on what the multibody model does not use.
+pub fn params(s: &Scenario) -> Result<(MultibodyParams, Vec<String>)> {
+    let (lumped, mut notes) = Model::lumped_counterpart(s)?;
+    let r = &s.robot;
+    if r.rolling_resistance_n.is_some() || r.rolling_damping_n_s_m.is_some() {
+        notes.push(
+            "robot.rolling_resistance_n and rolling_damping_n_s_m are ignored by the multibody model".into(),
+        );
+    }
+    let (exciter, m1, f, phase) = match &lumped {
+        Model::Centrifugal(m) => {
+            let p = &m.params;
+            let rotor = match s.multibody.rotor.unwrap_or(RotorKey::Full) {
+                RotorKey::Full => RotorModel::Full,
+                RotorKey::HorizontalForce => RotorModel::HorizontalForce,
+            };
+            (Exciter::Centrifugal { m2: p.m2, r: p.r, rotor }, p.m1, p.frequency_hz, p.phase_rad)
+        }
+        Model::Solenoid(m) => {
+            let p = &m.params;
+            if r.body_inertia.is_some() {
+                notes
+                    .push("robot.body_inertia is ignored: the multibody plunger is a body of its own".into());
+            }
+            let ex = Exciter::Solenoid {
+                m2: p.m2,
+                k1: p.k1,
+                c1: p.c1,
+                k2: p.k2,
+                c2: p.c2,
+                delta0: p.delta0,
+                amplitude_n: p.amplitude_n,
+                waveform: p.waveform,
+            };
+            (ex, p.m1, p.frequency_hz, p.phase_rad)
+        }
+    };
+    let mut p = MultibodyParams::new(exciter, f);
+    p.m1 = m1;
+    p.phase_rad = phase;
+    let mb = &s.multibody;
+    p.wheel_radius_m = mb.wheel_radius_m.unwrap_or(p.wheel_radius_m);
+    p.wheel_mass_kg = mb.wheel_mass_kg.unwrap_or(p.wheel_mass_kg);
+    p.wheelbase_m = mb.wheelbase_m.unwrap_or(p.wheelbase_m);
+    p.track_m = mb.track_m.unwrap_or(p.track_m);
+    p.exciter_height_m = mb.exciter_height_m.unwrap_or(p.exciter_height_m);
+    p.friction = mb.friction.unwrap_or(p.friction);
+    p.time_step_s = mb.time_step_s.unwrap_or(p.time_step_s);
+    p.solver_iterations = mb.solver_iterations.map_or(p.solver_iterations, |n| n as usize);
+    p.validate().map_err(|e| match e {
+        MultibodyError::Param { name, value, expected } => {
+            ScenarioError::invalid(&format!("multibody.{name}"), value, format!("must be {expected}"))
+        }
+        other => ScenarioError::invalid("multibody", "?", other.to_string()),
+    })?;
+    Ok((p, notes))
+}
+
+/// `summary.json` of a multibody run.
+fn summary(p: &MultibodyParams, s: &Scenario, mb: &MultibodyRun) -> serde_json::Value {
+    let mut m = motion_json(&mb.run);
+    m.insert("robot".into(), json!(s.robot.kind.to_string()));
+    m.insert("model".into(), json!("multibody"));
+    m.insert(
+        "parameters".into(),
+        json!({
+            "m1_kg": p.m1, "m2_kg": p.m2(), "frequency_hz": p.frequency_hz, "phase_rad": p.phase_rad,
+            "wheel_radius_m": p.wheel_radius_m, "wheel_mass_kg": p.wheel_mass_kg, "wheelbase_m": p.wheelbase_m,
+            "track_m": p.track_m, "exciter_height_m": p.exciter_height_m, "friction": p.friction,
+            "exciter": format!("{:?}", p.exciter),
+        }),
+    );
+    m.insert("airborne_fraction".into(), json!(mb.airborne_fraction));
+    m.insert("max_backward_slip_rad".into(), json!(mb.max_backward_slip_rad));
+    m.insert("wheel_inertia_factor".into(), json!(p.wheel_inertia_factor()));
+    m.insert(
+        "integrator".into(),
+        json!({"engine": "rapier3d-f64 0.36", "time_step_s": p.time_step_s, "steps": mb.steps}),
+    );
+    serde_json::Value::Object(m)
+}
+
+fn write(dir: &Path, s: &Scenario, p: &MultibodyParams, mb: &MultibodyRun, title: &str) -> Result<()> {
+    fs::create_dir_all(dir)?;
+    write_timeseries(&dir.join("timeseries.csv"), &mb.run)?;
+    write_events(&dir.join("events.csv"), &mb.run)?;
+    write_json(&dir.join("summary.json"), &summary(p, s, mb))?;
+    fs::write(dir.join("scenario.toml"), s.to_toml())?;
+    kinematics(&dir.join("figure"), title, &[files::series(title.to_string(), &mb.run)])?;
+    fs::write(dir.join("animation.svg"), side_view_svg(p, &mb.frames, title))?;
+    Ok(())
+}
+
+fn title(s: &Scenario) -> String {
+    format!("{} robot (multibody), f = {} Hz", s.robot.kind, s.frequency_hz())
+}
+
+/// `vibrobot run` of a multibody scenario.
+pub fn run(s: &Scenario, target: &Path) -> Result<()> {
+    let (p, notes) = params(s)?;
+    for n in notes {
+        eprintln!("note: {n}");
+    }
+    let started = Instant::now();
+    let mb = simulate(&p, s.t_end(), s.sample_hz(), FPS).context("multibody simulation failed")?;
+    let compute = started.elapsed();
+    let dir =
+        OutDir::create(target).with_context(|| format!("creating output directory {}", target.display()))?;
+    write(dir.root(), s, &p, &mb, &title(s))?;
+    let written = dir.commit()?;
+    let sm = &mb.run.summary;
+    println!(
+        "{} robot (multibody), {} s: x1 = {:.6} m, mean speed {:.6} m/s, steady {:.6} m/s",
+        s.robot.kind, sm.t_end_s, sm.final_displacement_m, sm.mean_speed_m_s, sm.steady_mean_speed_m_s
+    );
+    println!(
+        "  speed {:.6} .. {:.6} m/s, airborne {:.2} % of the time, largest clutch slip {:.1e} rad",
+        sm.min_speed_m_s,
+        sm.max_speed_m_s,
+        100.0 * mb.airborne_fraction,
+        mb.max_backward_slip_rad
+    );
+    println!(
+        "  {} steps of {} s, {:.3} s; wrote {}",
+        mb.steps,
+        p.time_step_s,
+        compute.as_secs_f64(),
+        written.display()
+    );
+    Ok(())
+}
+
+/// The cases of `vibrobot compare`: the paper's, 3 s each.
+const CASES: [(&str, &str, f64); 4] = [
+    ("centrifugal_3hz", include_str!("../../../scenarios/fig8_centrifugal_6hz_3s.toml"), 3.0),
+    ("centrifugal_6hz", include_str!("../../../scenarios/fig8_centrifugal_6hz_3s.toml"), 6.0),
+    ("centrifugal_9hz", include_str!("../../../scenarios/fig8_centrifugal_6hz_3s.toml"), 9.0),
+    ("solenoid_6hz", include_str!("../../../scenarios/fig7_solenoid_6hz_3s.toml"), 6.0),
+];
+
+fn row(md: &mut String, case: &str, model: &str, run: &Run, extra: &str) {
+    let s = &run.summary;
+    let _ = writeln!(
+        md,
+        "| {case} | {model} | {:.4} | {:.4} | {:.4} … {:.4} | {:.3} … {:.3} | {extra} |",
+        s.mean_speed_m_s,
+        s.steady_mean_speed_m_s,
+        s.min_speed_m_s,
+        s.max_speed_m_s,
+        s.min_accel_m_s2,
+        s.max_accel_m_s2
+    );
+}
+
+/// `vibrobot compare`.
+pub fn compare(out: &Path) -> Result<()> {
+    let dir = OutDir::create(out).with_context(|| format!("creating output directory {}", out.display()))?;
+    let mut md =
+        String::from("# Lumped against multibody (3 s each)\n\nGenerated by `vibrobot compare`.\n\n");
+    md += "| case | model | mean speed, m/s | steady mean speed, m/s | speed range, m/s | acceleration range, m/s² | notes |\n";
+    md += "|---|---|---|---|---|---|---|\n";
+    let mut factor = 1.0;
+    let (mut mb_inertia, mut paper_inertia) = (0.0, 0.0);
+    for (name, toml, f) in CASES {
+        let sets = vec![format!("excitation.frequency_hz={f}")];
+        let lumped_s = Scenario::parse(toml, name, &sets)?;
+        let (lumped, _) = Model::from_scenario(&lumped_s)?;
+        let lumped_run = lumped.run(&lumped_s)?;
+        let mut mb_sets = sets.clone();
+        mb_sets.push("robot.model=multibody".into());
+        let mb_s = Scenario::parse(toml, name, &mb_sets)?;
+        let (p, _) = params(&mb_s)?;
+        match p.exciter {
+            Exciter::Centrifugal { .. } => factor = p.wheel_inertia_factor(),
+            Exciter::Solenoid { m2, .. } => {
+                mb_inertia = p.m1 + p.rolling_wheels_kg();
+                paper_inertia = p.m1 + m2;
+            }
+        }
+        let mb = simulate(&p, mb_s.t_end(), mb_s.sample_hz(), FPS)?;
+        let title = format!("{} at {f} Hz: lumped and multibody", lumped.kind());
+        let series =
+            [files::series("lumped".into(), &lumped_run), files::series("multibody".into(), &mb.run)];
+        kinematics(&dir.path(name), &title, &series)?;
+        fs::write(dir.path(&format!("{name}_animation.svg")), side_view_svg(&p, &mb.frames, &title))?;
+        write(&dir.root().join(name), &mb_s, &p, &mb, &title)?;
+        row(&mut md, name, "lumped", &lumped_run, "");
+        let extra = format!(
+            "airborne {:.1} %, clutch slip ≤ {:.1e} rad",
+            100.0 * mb.airborne_fraction,
+            mb.max_backward_slip_rad
+        );
+        row(&mut md, name, "multibody", &mb.run, &extra);
+        println!(
+            "{name:<16} lumped {:.4} m, multibody {:.4} m",
+            lumped_run.summary.final_displacement_m, mb.run.summary.final_displacement_m
+        );
+    }
+    let _ = write!(
+        md,
+        "
+## Why they differ
+
+- **Wheel inertia.** The multibody wheels (4 × 20 g solid spheres, radius 20 mm) must be spun
+  up with the body: rolling, they add `4 m_w (1 + 2/5)` to the inertia the exciter drives, so
+  the centrifugal robot's speeds are `(m1 + m2) / (m1 + m2 + 4 m_w 7/5)` = {factor:.4} of the
+  lumped ones, as the table shows. With 5-g wheels and the vertical force off the multibody
+  steady speed matches the closed form to 2.3 %, and the closed form times this factor to 0.1 %
+  (`crates/vibrobot-multibody/tests/multibody.rs`).
+- **The vertical force.** Below lift-off the rotor's vertical component only modulates the
+  wheel loads; with enough friction it changes the speed by well under 1 % (centrifugal rows).
+  The robot leaves the ground once `m2 r w^2` exceeds the weight of everything it lifts, at
+  10.4 Hz here; the 3, 6 and 9 Hz cases stay on the ground.
+- **Pitching and compliance.** The body's centre of mass rocks on its compliant contacts, so its
+  speed dips slightly below zero (a few mm/s) although no clutch turns backward (the largest
+  backward slip per step is in the last column), and the acceleration shows contact ripple.
+- **Solenoid.** The multibody plunger is a body of its own, so the inertia the forces drive is
+  the physical `m1` plus the rolling wheels, `m1 + 4 m_w 7/5` = {mb_inertia:.3} kg, where the
+  lumped scenario uses the paper's `m1 + m2` = {paper_inertia:.3} kg (`body_inertia = \"paper\"`).
+  The two nearly coincide with the default wheels, which is why the solenoid rows agree so
+  closely; with `body_inertia = \"physical\"` the lumped model would drive only `m1`. The
+  spring and buffer forces are applied once per time step, which converges at first order in
+  the step (0.3 % of the 3-s displacement at 1e-4 s).
+"
+    );
+    fs::write(dir.path("compare.md"), md)?;
+    let written = dir.commit()?;
+    println!("wrote {} (compare.md, overlaid figures, animations)", written.display());
+    Ok(())
+}
