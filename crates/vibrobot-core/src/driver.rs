@@ -11,7 +11,7 @@
 //! (no growth right after a rejection). After an accepted step on `[t0, t1]` the guards of
 //! the current mode are evaluated at `t0`, at `guard_samples` interior points of the dense
 //! output and at `t1`; the first sub-interval where a guard changes sign in its direction is
-//! refined by an Illinois (modified regula falsi) bracketing search on the interpolant until
+//! refined by an ITP (interpolate, truncate, project) bracketing search on the interpolant until
 //! the bracket is narrower than `event_tol`. The earliest crossing wins; ties go to the guard
 //! listed first. The step is truncated at the event time, the state there is taken from the
 //! interpolant (so every guard sees exactly the values the search saw), the jump map is
@@ -217,48 +217,59 @@ struct Crossing {
     index: usize,
 }
 
-/// Illinois search for the crossing in `[a, b]` where `fa` is before the surface (or on it)
-/// and `fb` past it. Returns the final bracket `(before, past)`.
+/// ITP search (Oliveira & Takahashi, ACM TOMS 47(1), 2021) for the crossing in `[a, b]`
+/// where `fa` is before the surface (or on it) and `fb` past it. Returns the final bracket
+/// `(before, past)`, at most `tol` wide.
+///
+/// ITP interpolates like regula falsi, truncates the step towards the midpoint and projects
+/// it into a shrinking window around the midpoint, so it converges superlinearly on simple
+/// roots and never needs more than one evaluation beyond bisection's count, also at the
+/// nearly tangent crossings of a graze where regula falsi stalls.
 fn locate(
     g: &mut impl FnMut(f64) -> f64,
     dir: Direction,
     mut a: f64,
-    mut fa: f64,
+    fa: f64,
     mut b: f64,
-    mut fb: f64,
+    fb: f64,
     tol: f64,
 ) -> (f64, f64) {
-    let past = |v: f64| match dir {
-        Direction::Up => v > 0.0,
-        Direction::Down => v < 0.0,
+    // Oriented so that "before" is <= 0 and "past" is > 0.
+    let orient = |v: f64| match dir {
+        Direction::Up => v,
+        Direction::Down => -v,
     };
-    let mut side = 0i8;
-    let mut iter = 0u32;
+    let (mut fa, mut fb) = (orient(fa), orient(fb));
+    let eps = 0.5 * tol;
+    if b - a <= tol {
+        return (a, b);
+    }
+    let kappa1 = 0.2 / (b - a);
+    let n_max = ((b - a) / tol).log2().ceil() as i32 + 1;
+    let mut j = 0;
     while b - a > tol {
-        iter += 1;
-        let mut m = if iter % 4 == 0 || fb == fa { 0.5 * (a + b) } else { b - fb * (b - a) / (fb - fa) };
+        let mid = 0.5 * (a + b);
+        let radius = eps * 2f64.powi(n_max - j) - 0.5 * (b - a);
+        let delta = kappa1 * (b - a) * (b - a);
+        let xf = (b * fa - a * fb) / (fa - fb);
+        let sigma = (mid - xf).signum();
+        let xt = if delta <= (mid - xf).abs() { xf + sigma * delta } else { mid };
+        let mut x = if (xt - mid).abs() <= radius { xt } else { mid - sigma * radius };
         // Keep the probe strictly inside, at least a quarter tolerance from either end.
         let margin = 0.25 * tol;
-        if !(m > a + margin && m < b - margin) {
-            m = 0.5 * (a + b);
+        if !(x > a + margin && x < b - margin) {
+            x = mid;
         }
-        let fm = g(m);
-        if past(fm) {
-            b = m;
-            fb = fm;
-            if side == 1 {
-                fa *= 0.5;
-            }
-            side = 1;
+        let fx = orient(g(x));
+        if fx > 0.0 {
+            b = x;
+            fb = fx;
         } else {
-            a = m;
-            fa = fm;
-            if side == -1 {
-                fb *= 0.5;
-            }
-            side = -1;
+            a = x;
+            fa = fx;
         }
-        if iter > 400 {
+        j += 1;
+        if j > 200 {
             break;
         }
     }
@@ -337,12 +348,16 @@ fn first_crossing(
         if best.as_ref().is_some_and(|b| b.t == c.t && b.index == c.index) {
             return best;
         }
-        let pos = ts.partition_point(|&s| s < c.t);
-        if ts.get(pos) != Some(&c.t) {
-            eval(c.t, &mut row);
-            ts.insert(pos, c.t);
-            let at = pos * ng;
-            gs.splice(at..at, row.iter().copied());
+        // Both ends of the final bracket become samples, so the rescan sees this crossing
+        // again on a bracket already narrower than `tol` and needs no new search.
+        for tc in [c.before, c.t] {
+            let pos = ts.partition_point(|&s| s < tc);
+            if ts.get(pos) != Some(&tc) {
+                eval(tc, &mut row);
+                ts.insert(pos, tc);
+                let at = pos * ng;
+                gs.splice(at..at, row.iter().copied());
+            }
         }
         best = Some(c);
     }

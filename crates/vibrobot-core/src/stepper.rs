@@ -79,25 +79,63 @@ impl Dense {
     pub fn eval(&self, t: f64, out: &mut [f64]) {
         let th = if self.h == 0.0 { 0.0 } else { (t - self.t0) / self.h };
         let th1 = 1.0 - th;
-        for (i, o) in out.iter_mut().enumerate().take(self.n) {
-            let mut acc = self.r[(self.rows - 1) * self.n + i];
+        // Row j (0-based) is multiplied into the bracket by th (j even) or 1-th (j odd).
+        let fac = [th, th1];
+        let n = self.n;
+        for (i, o) in out.iter_mut().enumerate().take(n) {
+            let mut acc = self.r[(self.rows - 1) * n + i];
             for j in (0..self.rows - 1).rev() {
-                // Row j (0-based) is multiplied into the bracket by th (j even) or 1-th (j odd).
-                let fac = if j % 2 == 0 { th } else { th1 };
-                acc = self.r[j * self.n + i] + fac * acc;
+                acc = self.r[j * n + i] + fac[j & 1] * acc;
             }
             *o = acc;
         }
     }
 }
 
+/// `sum_j w_j k_j` over the leading `w.len()` entries, in four interleaved partial sums so
+/// that the compiler vectorises it.
+#[inline(always)]
+fn dot(w: &[f64], k: &[f64]) -> f64 {
+    let k = &k[..w.len()];
+    let (wc, kc) = (w.chunks_exact(4), k.chunks_exact(4));
+    let (wr, kr) = (wc.remainder(), kc.remainder());
+    let mut acc = [0.0; 4];
+    for (a, b) in wc.zip(kc) {
+        for l in 0..4 {
+            acc[l] += a[l] * b[l];
+        }
+    }
+    let mut sum = (acc[0] + acc[2]) + (acc[1] + acc[3]);
+    for (a, b) in wr.iter().zip(kr) {
+        sum += a * b;
+    }
+    sum
+}
+
+/// A weight vector over the stages, cut after its last non-zero entry.
+fn trimmed(w: &[f64]) -> Vec<f64> {
+    let len = w.iter().rposition(|&x| x != 0.0).map_or(0, |i| i + 1);
+    w[..len].to_vec()
+}
+
 /// Work space and results of one Runge–Kutta step.
+///
+/// The stage derivatives are stored by component (`k[i * s + j]` is component `i` of stage
+/// `j`), so that every linear combination `y0_i + h sum_j w_j k_ij` is one short dot product
+/// over contiguous memory.
 pub struct Stepper {
     pub method: Method,
     n: usize,
-    /// Stage derivatives, stage `j` at `k[j * n .. (j + 1) * n]`; stage 0 is `f(t0, y0)`.
+    /// Stride of `k`: the number of stages, main and dense.
+    s: usize,
     k: Vec<f64>,
+    /// Rows `a_st` of the tableau, trimmed (see [`trimmed`]).
+    a: Vec<Vec<f64>>,
+    b: Vec<f64>,
+    errors: Vec<Vec<f64>>,
+    dense_rows: Vec<Vec<f64>>,
     ytmp: Vec<f64>,
+    dytmp: Vec<f64>,
     /// Solution at the end of the last step.
     pub y1: Vec<f64>,
     /// `f(t0 + h, y1)` after the last step (the next step's stage 0).
@@ -117,11 +155,18 @@ impl Stepper {
     /// A stepper for `n` components with error norm tolerances `rtol`, `atol`.
     pub fn new(method: Method, n: usize, rtol: f64, atol: f64) -> Self {
         let tab = method.tableau();
+        let s = tab.c.len();
         Stepper {
             method,
             n,
-            k: vec![0.0; tab.c.len() * n],
+            s,
+            k: vec![0.0; s * n],
+            a: tab.a.iter().map(|row| trimmed(row)).collect(),
+            b: trimmed(tab.b),
+            errors: tab.errors.iter().map(|(_, e)| trimmed(e)).collect(),
+            dense_rows: tab.dense.iter().map(|row| trimmed(row)).collect(),
             ytmp: vec![0.0; n],
+            dytmp: vec![0.0; n],
             y1: vec![0.0; n],
             f1: vec![0.0; n],
             err: vec![0.0; tab.errors.len() * n],
@@ -134,28 +179,25 @@ impl Stepper {
         }
     }
 
-    /// `out = base + h * sum_j w_j k_j` (`base = None`: zero).
-    fn weighted(k: &[f64], n: usize, base: Option<&[f64]>, h: f64, w: &[f64], out: &mut [f64]) {
-        match base {
-            Some(b) => out.copy_from_slice(b),
-            None => out.fill(0.0),
-        }
-        for (j, &wj) in w.iter().enumerate() {
-            if wj != 0.0 {
-                let c = h * wj;
-                for (o, kj) in out.iter_mut().zip(&k[j * n..(j + 1) * n]) {
-                    *o += c * kj;
-                }
-            }
+    /// Stores `dy` as stage `st`.
+    #[inline(always)]
+    fn set_stage(&mut self, st: usize, dy: &[f64]) {
+        for (k_i, &d) in self.k.chunks_exact_mut(self.s).zip(dy) {
+            k_i[st] = d;
         }
     }
 
     /// Evaluates stage `st` at `t0 + c_st h`, from `y0 + h sum_j a_st,j k_j`.
     fn stage<F: FnMut(f64, &[f64], &mut [f64])>(&mut self, f: &mut F, y0: &[f64], st: usize) {
-        let tab = self.method.tableau();
-        let n = self.n;
-        Self::weighted(&self.k, n, Some(y0), self.h, tab.a[st], &mut self.ytmp);
-        f(self.t0 + tab.c[st] * self.h, &self.ytmp, &mut self.k[st * n..(st + 1) * n]);
+        let c = self.method.tableau().c[st];
+        let (s, h, w) = (self.s, self.h, self.a[st].as_slice());
+        for ((yt, y), k_i) in self.ytmp.iter_mut().zip(y0).zip(self.k.chunks_exact(s)) {
+            *yt = y + h * dot(w, k_i);
+        }
+        f(self.t0 + c * h, &self.ytmp, &mut self.dytmp);
+        let dy = std::mem::take(&mut self.dytmp);
+        self.set_stage(st, &dy);
+        self.dytmp = dy;
         self.rhs_evals += 1;
     }
 
@@ -170,18 +212,24 @@ impl Stepper {
         let n = self.n;
         self.t0 = t0;
         self.h = h;
-        self.k[..n].copy_from_slice(f0);
+        self.set_stage(0, f0);
         // DOPRI5's last stage is f(t0 + h, y1) itself (first same as last).
         let fsal = if tab.fsal_last_stage { tab.stages - 1 } else { tab.stages };
         for st in 1..fsal {
             self.stage(f, y0, st);
         }
-        Self::weighted(&self.k, n, Some(y0), h, tab.b, &mut self.y1);
-        f(t0 + h, &self.y1, &mut self.k[fsal * n..(fsal + 1) * n]);
+        for ((y1, y), k_i) in self.y1.iter_mut().zip(y0).zip(self.k.chunks_exact(self.s)) {
+            *y1 = y + h * dot(&self.b, k_i);
+        }
+        f(t0 + h, &self.y1, &mut self.f1);
         self.rhs_evals += 1;
-        self.f1.copy_from_slice(&self.k[fsal * n..(fsal + 1) * n]);
-        for (e, (_, w)) in self.err.chunks_mut(n).zip(tab.errors) {
-            Self::weighted(&self.k, n, None, h, w, e);
+        let f1 = std::mem::take(&mut self.f1);
+        self.set_stage(fsal, &f1);
+        self.f1 = f1;
+        for (err, w) in self.err.chunks_exact_mut(n).zip(&self.errors) {
+            for (e, k_i) in err.iter_mut().zip(self.k.chunks_exact(self.s)) {
+                *e = h * dot(w, k_i);
+            }
         }
         self.error_norm(y0)
     }
@@ -222,15 +270,16 @@ impl Stepper {
         d.t_end = self.t0 + h;
         d.rows = 4 + tab.dense.len();
         for i in 0..n {
+            let k_i = &self.k[i * self.s..(i + 1) * self.s];
             let dy = self.y1[i] - y0[i];
-            let bspl = h * self.k[i] - dy;
+            let bspl = h * k_i[0] - dy;
             d.r[i] = y0[i];
             d.r[n + i] = dy;
             d.r[2 * n + i] = bspl;
             d.r[3 * n + i] = dy - h * self.f1[i] - bspl;
-        }
-        for (row, w) in tab.dense.iter().enumerate() {
-            Self::weighted(&self.k, n, None, h, w, &mut d.r[(4 + row) * n..(5 + row) * n]);
+            for (row, w) in self.dense_rows.iter().enumerate() {
+                d.r[(4 + row) * n + i] = h * dot(w, k_i);
+            }
         }
     }
 }

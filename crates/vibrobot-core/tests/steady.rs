@@ -30,8 +30,14 @@ fn centrifugal_motion_is_period_one_after_about_a_period() {
         assert!((s.steady_mean_speed_m_s - exact).abs() / exact < 1e-9, "{f} Hz");
         // Extrema are sampled at 2000 Hz: near the graze v1 = (A/w)(1 + sin wt) is quadratic,
         // so the smallest sample lies within (A/w) (w dt)^2 / 2 of zero; likewise the peak.
+        // Non-negative to round-off (1e-15 m/s, as in the clutch-invariant tests): at the graze
+        // the interpolated speed can land a few 1e-31 m/s below zero.
         let sampling = 0.5 * (std::f64::consts::TAU * f / 2000.0).powi(2);
-        assert!(s.min_speed_m_s >= 0.0 && s.min_speed_m_s <= exact * sampling, "{f} Hz: {}", s.min_speed_m_s);
+        assert!(
+            s.min_speed_m_s >= -1e-15 && s.min_speed_m_s <= exact * sampling,
+            "{f} Hz: {}",
+            s.min_speed_m_s
+        );
         assert!(
             (s.max_speed_m_s - 2.0 * exact).abs() <= 2.0 * exact * sampling,
             "{f} Hz: {}",
