@@ -92,50 +92,51 @@ impl Dense {
     }
 }
 
-/// `sum_j w_j k_j` over the leading `w.len()` entries, in four interleaved partial sums so
-/// that the compiler vectorises it.
-#[inline(always)]
-fn dot(w: &[f64], k: &[f64]) -> f64 {
-    let k = &k[..w.len()];
-    let (wc, kc) = (w.chunks_exact(4), k.chunks_exact(4));
-    let (wr, kr) = (wc.remainder(), kc.remainder());
-    let mut acc = [0.0; 4];
-    for (a, b) in wc.zip(kc) {
-        for l in 0..4 {
-            acc[l] += a[l] * b[l];
-        }
-    }
-    let mut sum = (acc[0] + acc[2]) + (acc[1] + acc[3]);
-    for (a, b) in wr.iter().zip(kr) {
-        sum += a * b;
-    }
-    sum
+/// Width of the component blocks the combination loops work on (the state is padded to a
+/// multiple of it, so each block is a fixed-size loop the compiler vectorises).
+const BLOCK: usize = 4;
+
+/// The non-zero weights of a row of the tableau, as `(stage, weight)`.
+fn nonzero(w: &[f64]) -> Vec<(usize, f64)> {
+    w.iter().copied().enumerate().filter(|&(_, x)| x != 0.0).collect()
 }
 
-/// A weight vector over the stages, cut after its last non-zero entry.
-fn trimmed(w: &[f64]) -> Vec<f64> {
-    let len = w.iter().rposition(|&x| x != 0.0).map_or(0, |i| i + 1);
-    w[..len].to_vec()
+/// `out_i = base_i + h sum_j w_j k_ji` (`base = None`: zero) for every component `i` of `out`,
+/// where stage `j` occupies `k[j * stride ..]`.
+#[inline(always)]
+fn combine(k: &[f64], stride: usize, row: &[(usize, f64)], h: f64, base: Option<&[f64]>, out: &mut [f64]) {
+    for (blk, o) in out.chunks_mut(BLOCK).enumerate() {
+        let off = blk * BLOCK;
+        let mut acc = [0.0; BLOCK];
+        for &(j, w) in row {
+            let kj = &k[j * stride + off..j * stride + off + BLOCK];
+            for l in 0..BLOCK {
+                acc[l] += w * kj[l];
+            }
+        }
+        for (l, o) in o.iter_mut().enumerate() {
+            *o = base.map_or(0.0, |b| b[off + l]) + h * acc[l];
+        }
+    }
 }
 
 /// Work space and results of one Runge–Kutta step.
 ///
-/// The stage derivatives are stored by component (`k[i * s + j]` is component `i` of stage
-/// `j`), so that every linear combination `y0_i + h sum_j w_j k_ij` is one short dot product
-/// over contiguous memory.
+/// Stage `j` is stored at `k[j * stride ..][.. n]`, the stride being `n` rounded up to whole
+/// blocks of four (the padding stays zero), and each linear combination
+/// `y0 + h sum_j w_j k_j` runs over the non-zero weights only, four components at a time.
 pub struct Stepper {
     pub method: Method,
     n: usize,
-    /// Stride of `k`: the number of stages, main and dense.
-    s: usize,
+    stride: usize,
     k: Vec<f64>,
-    /// Rows `a_st` of the tableau, trimmed (see [`trimmed`]).
-    a: Vec<Vec<f64>>,
-    b: Vec<f64>,
-    errors: Vec<Vec<f64>>,
-    dense_rows: Vec<Vec<f64>>,
+    /// Non-zero weights of the rows `a_st`, of `b`, of the error estimators and of the dense
+    /// output rows.
+    a: Vec<Vec<(usize, f64)>>,
+    b: Vec<(usize, f64)>,
+    errors: Vec<Vec<(usize, f64)>>,
+    dense_rows: Vec<Vec<(usize, f64)>>,
     ytmp: Vec<f64>,
-    dytmp: Vec<f64>,
     /// Solution at the end of the last step.
     pub y1: Vec<f64>,
     /// `f(t0 + h, y1)` after the last step (the next step's stage 0).
@@ -155,18 +156,17 @@ impl Stepper {
     /// A stepper for `n` components with error norm tolerances `rtol`, `atol`.
     pub fn new(method: Method, n: usize, rtol: f64, atol: f64) -> Self {
         let tab = method.tableau();
-        let s = tab.c.len();
+        let stride = n.div_ceil(BLOCK) * BLOCK;
         Stepper {
             method,
             n,
-            s,
-            k: vec![0.0; s * n],
-            a: tab.a.iter().map(|row| trimmed(row)).collect(),
-            b: trimmed(tab.b),
-            errors: tab.errors.iter().map(|(_, e)| trimmed(e)).collect(),
-            dense_rows: tab.dense.iter().map(|row| trimmed(row)).collect(),
+            stride,
+            k: vec![0.0; tab.c.len() * stride],
+            a: tab.a.iter().map(|row| nonzero(row)).collect(),
+            b: nonzero(tab.b),
+            errors: tab.errors.iter().map(|(_, e)| nonzero(e)).collect(),
+            dense_rows: tab.dense.iter().map(|row| nonzero(row)).collect(),
             ytmp: vec![0.0; n],
-            dytmp: vec![0.0; n],
             y1: vec![0.0; n],
             f1: vec![0.0; n],
             err: vec![0.0; tab.errors.len() * n],
@@ -179,25 +179,17 @@ impl Stepper {
         }
     }
 
-    /// Stores `dy` as stage `st`.
-    #[inline(always)]
-    fn set_stage(&mut self, st: usize, dy: &[f64]) {
-        for (k_i, &d) in self.k.chunks_exact_mut(self.s).zip(dy) {
-            k_i[st] = d;
-        }
+    /// Stage `st`'s derivative.
+    fn k_mut(&mut self, st: usize) -> &mut [f64] {
+        &mut self.k[st * self.stride..st * self.stride + self.n]
     }
 
     /// Evaluates stage `st` at `t0 + c_st h`, from `y0 + h sum_j a_st,j k_j`.
     fn stage<F: FnMut(f64, &[f64], &mut [f64])>(&mut self, f: &mut F, y0: &[f64], st: usize) {
         let c = self.method.tableau().c[st];
-        let (s, h, w) = (self.s, self.h, self.a[st].as_slice());
-        for ((yt, y), k_i) in self.ytmp.iter_mut().zip(y0).zip(self.k.chunks_exact(s)) {
-            *yt = y + h * dot(w, k_i);
-        }
-        f(self.t0 + c * h, &self.ytmp, &mut self.dytmp);
-        let dy = std::mem::take(&mut self.dytmp);
-        self.set_stage(st, &dy);
-        self.dytmp = dy;
+        combine(&self.k, self.stride, &self.a[st], self.h, Some(y0), &mut self.ytmp);
+        let (t, n, at) = (self.t0 + c * self.h, self.n, st * self.stride);
+        f(t, &self.ytmp, &mut self.k[at..at + n]);
         self.rhs_evals += 1;
     }
 
@@ -212,24 +204,20 @@ impl Stepper {
         let n = self.n;
         self.t0 = t0;
         self.h = h;
-        self.set_stage(0, f0);
+        self.k_mut(0).copy_from_slice(f0);
         // DOPRI5's last stage is f(t0 + h, y1) itself (first same as last).
         let fsal = if tab.fsal_last_stage { tab.stages - 1 } else { tab.stages };
         for st in 1..fsal {
             self.stage(f, y0, st);
         }
-        for ((y1, y), k_i) in self.y1.iter_mut().zip(y0).zip(self.k.chunks_exact(self.s)) {
-            *y1 = y + h * dot(&self.b, k_i);
-        }
+        combine(&self.k, self.stride, &self.b, h, Some(y0), &mut self.y1);
         f(t0 + h, &self.y1, &mut self.f1);
         self.rhs_evals += 1;
         let f1 = std::mem::take(&mut self.f1);
-        self.set_stage(fsal, &f1);
+        self.k_mut(fsal).copy_from_slice(&f1);
         self.f1 = f1;
         for (err, w) in self.err.chunks_exact_mut(n).zip(&self.errors) {
-            for (e, k_i) in err.iter_mut().zip(self.k.chunks_exact(self.s)) {
-                *e = h * dot(w, k_i);
-            }
+            combine(&self.k, self.stride, w, h, None, err);
         }
         self.error_norm(y0)
     }
@@ -270,16 +258,15 @@ impl Stepper {
         d.t_end = self.t0 + h;
         d.rows = 4 + tab.dense.len();
         for i in 0..n {
-            let k_i = &self.k[i * self.s..(i + 1) * self.s];
             let dy = self.y1[i] - y0[i];
-            let bspl = h * k_i[0] - dy;
+            let bspl = h * self.k[i] - dy;
             d.r[i] = y0[i];
             d.r[n + i] = dy;
             d.r[2 * n + i] = bspl;
             d.r[3 * n + i] = dy - h * self.f1[i] - bspl;
-            for (row, w) in self.dense_rows.iter().enumerate() {
-                d.r[(4 + row) * n + i] = h * dot(w, k_i);
-            }
+        }
+        for (row, w) in self.dense_rows.iter().enumerate() {
+            combine(&self.k, self.stride, w, h, None, &mut d.r[(4 + row) * n..(5 + row) * n]);
         }
     }
 }
