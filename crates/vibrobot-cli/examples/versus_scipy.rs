@@ -6,7 +6,9 @@
 //! problem (median over repeated runs, summary only), takes the error of the final
 //! displacement against the closed form (centrifugal) or a DOP853 run at `rtol = 1e-13`
 //! (solenoid), prints the table at `rtol = 1e-9`, and draws work-precision diagrams. The cost
-//! floor is the RHS evaluations times the measured cost of one evaluation.
+//! floor is the RHS evaluations times the measured cost of one evaluation, with independent
+//! inputs (throughput); the table also gives the ratio to the latency floor, where each
+//! evaluation waits for the previous one as the stages of a Runge–Kutta step do.
 
 use std::collections::BTreeMap;
 use std::hint::black_box;
@@ -33,9 +35,13 @@ fn median_time(mut f: impl FnMut()) -> f64 {
     times[times.len() / 2]
 }
 
-/// Cost of one right-hand-side evaluation in the rolling mode, s.
-fn rhs_cost<R: Robot>(robot: &R) -> f64 {
-    let y: Vec<f64> = (0..robot.dim()).map(|i| 0.01 * (i as f64 + 1.0)).collect();
+/// Cost of one right-hand-side evaluation in the rolling mode, s: `(throughput, latency)`.
+///
+/// Throughput: evaluations with independent inputs, which the processor may overlap.
+/// Latency: each evaluation's time and state depend on the previous result, as every stage
+/// of a Runge–Kutta step depends on the stages before it.
+fn rhs_cost<R: Robot>(robot: &R) -> (f64, f64) {
+    let mut y: Vec<f64> = (0..robot.dim()).map(|i| 0.01 * (i as f64 + 1.0)).collect();
     let mode = robot.initial_mode(0.0, &robot.rest_state());
     let mut dy = vec![0.0; y.len()];
     let n = 2_000_000;
@@ -44,7 +50,20 @@ fn rhs_cost<R: Robot>(robot: &R) -> f64 {
         robot.rhs(&mode, black_box(k as f64 * 1e-7), black_box(&y), &mut dy);
         black_box(&dy);
     }
-    t0.elapsed().as_secs_f64() / n as f64
+    let throughput = t0.elapsed().as_secs_f64() / n as f64;
+    // The 1e-30 factors keep the inputs numerically unchanged but make them depend on `dy`.
+    let mut t = 0.0;
+    let t0 = Instant::now();
+    for _ in 0..n {
+        robot.rhs(&mode, t, &y, &mut dy);
+        t += 1e-7 + 1e-30 * dy[1];
+        for (yi, di) in y.iter_mut().zip(&dy) {
+            *yi += 1e-30 * di;
+        }
+    }
+    let latency = t0.elapsed().as_secs_f64() / n as f64;
+    black_box((&y, t));
+    (throughput, latency)
 }
 
 struct Point {
@@ -108,7 +127,7 @@ fn main() {
     for name in &names {
         let c = case(name);
         let t_end = results.iter().find(|r| r["case"] == name.as_str()).unwrap()["t_end"].as_f64().unwrap();
-        let (exact, cost) = match &c {
+        let (exact, (cost, latency)) = match &c {
             Case::Centrifugal(r, f) => {
                 let p = &r.params;
                 (reference::centrifugal(p.m1, p.m2, p.r, *f, t_end).0, rhs_cost(r))
@@ -128,6 +147,7 @@ fn main() {
             let theirs_x = r["x_end"].as_f64().unwrap();
             let err = |x: f64| ((x - exact) / exact).abs().max(1e-16);
             let floor = ours.nfev as f64 * cost;
+            let latency_floor = ours.nfev as f64 * latency;
             csv += &format!(
                 "{name},{method},{rtol:e},{:e},{theirs_t:e},{},{},{:e},{:e},{floor:e}\n",
                 ours.time,
@@ -153,7 +173,7 @@ fn main() {
                 let ratio = theirs_t / ours.time;
                 min_ratio = min_ratio.min(ratio);
                 rows.push(format!(
-                    "| {name} | {method} | {:.3} ms | {:.2} ms | {ratio:.0}x | {} | {} | {:.1e} | {:.1e} | {:.3} ms | {:.1}x |",
+                    "| {name} | {method} | {:.3} ms | {:.2} ms | {ratio:.0}x | {} | {} | {:.1e} | {:.1e} | {:.3} ms | {:.1}x | {:.1}x |",
                     ours.time * 1e3,
                     theirs_t * 1e3,
                     ours.nfev,
@@ -161,7 +181,8 @@ fn main() {
                     err(ours.x_end),
                     err(theirs_x),
                     floor * 1e3,
-                    ours.time / floor
+                    ours.time / floor,
+                    ours.time / latency_floor
                 ));
             }
         }
@@ -184,12 +205,16 @@ fn main() {
             Scale { log_x: true, log_y: true },
         )
         .expect("work-precision figure");
-        println!("{name}: one RHS evaluation costs {:.1} ns", cost * 1e9);
+        println!(
+            "{name}: one RHS evaluation costs {:.1} ns (throughput), {:.1} ns (latency)",
+            cost * 1e9,
+            latency * 1e9
+        );
     }
     std::fs::write(out.join("versus_scipy.csv"), csv).expect("csv");
     println!("\nrtol = 1e-9, atol = 1e-12 (SciPy {}, Python {})\n", peer["scipy"], peer["python"]);
-    println!("| case | method | vibrobot | SciPy | speed-up | vibrobot RHS | SciPy RHS | vibrobot error | SciPy error | cost floor | vibrobot / floor |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("| case | method | vibrobot | SciPy | speed-up | vibrobot RHS | SciPy RHS | vibrobot error | SciPy error | cost floor | vibrobot / floor | vibrobot / latency floor |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     for r in rows {
         println!("{r}");
     }

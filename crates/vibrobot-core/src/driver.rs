@@ -246,10 +246,13 @@ fn locate(
     }
     let kappa1 = 0.2 / (b - a);
     let n_max = ((b - a) / tol).log2().ceil() as i32 + 1;
+    // eps 2^(n_max - j) at iteration j.
+    let mut reach = eps * 2f64.powi(n_max);
     let mut j = 0;
     while b - a > tol {
         let mid = 0.5 * (a + b);
-        let radius = eps * 2f64.powi(n_max - j) - 0.5 * (b - a);
+        let radius = reach - 0.5 * (b - a);
+        reach *= 0.5;
         let delta = kappa1 * (b - a) * (b - a);
         let xf = (b * fa - a * fb) / (fa - fb);
         let sigma = (mid - xf).signum();
@@ -317,10 +320,11 @@ fn first_crossing(
     gs: &mut Vec<f64>,
     eval: &mut impl FnMut(f64, &mut [f64]),
     tol: f64,
+    row: &mut [f64],
 ) -> Option<Crossing> {
     let ng = guards.len();
     let mut best: Option<Crossing> = None;
-    let mut row = vec![0.0; ng];
+    let row = &mut row[..ng];
     for _ in 0..8 {
         let mut found: Option<Crossing> = None;
         for (i, guard) in guards.iter().enumerate() {
@@ -333,7 +337,7 @@ fn first_crossing(
                 continue;
             }
             let mut g = |tt: f64| {
-                eval(tt, &mut row);
+                eval(tt, &mut *row);
                 row[i]
             };
             let (before, te) =
@@ -353,7 +357,7 @@ fn first_crossing(
         for tc in [c.before, c.t] {
             let pos = ts.partition_point(|&s| s < tc);
             if ts.get(pos) != Some(&tc) {
-                eval(tc, &mut row);
+                eval(tc, &mut *row);
                 ts.insert(pos, tc);
                 let at = pos * ng;
                 gs.splice(at..at, row.iter().copied());
@@ -414,6 +418,7 @@ pub fn simulate<S: HybridSystem, O: Observer<S>>(
     // Guard value buffers; no mode has more than a few guards.
     let mut gbuf = vec![0.0; 16];
     let mut g_end = vec![0.0; 8];
+    let mut g_row = vec![0.0; 8];
     let mut steps_taken: u64 = 0;
 
     // Applies the jump of guard `index` at the current (t, y); updates the mode bookkeeping.
@@ -551,7 +556,8 @@ pub fn simulate<S: HybridSystem, O: Observer<S>>(
                 sys.guard_values(&mode, tt, &ybuf, out);
             };
             let tol = opts.event_tol.max(4.0 * f64::EPSILON * t1.abs());
-            first_crossing(guards, &mut samples_t, &mut samples_g, &mut eval, tol)
+            g_row.resize(ng, 0.0);
+            first_crossing(guards, &mut samples_t, &mut samples_g, &mut eval, tol, &mut g_row)
         };
 
         match crossing {

@@ -63,12 +63,16 @@ pub struct Dense {
     pub t_end: f64,
     n: usize,
     rows: usize,
+    /// Row `j` at `r[j * stride ..][.. n]`, `stride` being `n` rounded up to whole blocks (the
+    /// padding stays zero).
+    stride: usize,
     r: Vec<f64>,
 }
 
 impl Dense {
     fn new(n: usize) -> Self {
-        Dense { t0: 0.0, h: 0.0, t_end: 0.0, n, rows: 0, r: vec![0.0; 8 * n] }
+        let stride = n.div_ceil(BLOCK) * BLOCK;
+        Dense { t0: 0.0, h: 0.0, t_end: 0.0, n, rows: 0, stride, r: vec![0.0; 8 * stride] }
     }
 
     pub fn t1(&self) -> f64 {
@@ -81,13 +85,19 @@ impl Dense {
         let th1 = 1.0 - th;
         // Row j (0-based) is multiplied into the bracket by th (j even) or 1-th (j odd).
         let fac = [th, th1];
-        let n = self.n;
-        for (i, o) in out.iter_mut().enumerate().take(n) {
-            let mut acc = self.r[(self.rows - 1) * n + i];
-            for j in (0..self.rows - 1).rev() {
-                acc = self.r[j * n + i] + fac[j & 1] * acc;
+        let (n, stride, last) = (self.n, self.stride, self.rows - 1);
+        // Blocks of four components, each accumulated in registers.
+        for (blk, o) in out[..n].chunks_mut(BLOCK).enumerate() {
+            let off = blk * BLOCK;
+            let mut acc = [0.0; BLOCK];
+            acc.copy_from_slice(&self.r[last * stride + off..last * stride + off + BLOCK]);
+            for j in (0..last).rev() {
+                let (f, r) = (fac[j & 1], &self.r[j * stride + off..j * stride + off + BLOCK]);
+                for l in 0..BLOCK {
+                    acc[l] = r[l] + f * acc[l];
+                }
             }
-            *o = acc;
+            o.copy_from_slice(&acc[..o.len()]);
         }
     }
 }
@@ -260,13 +270,15 @@ impl Stepper {
         for i in 0..n {
             let dy = self.y1[i] - y0[i];
             let bspl = h * self.k[i] - dy;
+            let st = d.stride;
             d.r[i] = y0[i];
-            d.r[n + i] = dy;
-            d.r[2 * n + i] = bspl;
-            d.r[3 * n + i] = dy - h * self.f1[i] - bspl;
+            d.r[st + i] = dy;
+            d.r[2 * st + i] = bspl;
+            d.r[3 * st + i] = dy - h * self.f1[i] - bspl;
         }
         for (row, w) in self.dense_rows.iter().enumerate() {
-            combine(&self.k, self.stride, w, h, None, &mut d.r[(4 + row) * n..(5 + row) * n]);
+            let at = (4 + row) * d.stride;
+            combine(&self.k, self.stride, w, h, None, &mut d.r[at..at + n]);
         }
     }
 }
