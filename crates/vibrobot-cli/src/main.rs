@@ -27,6 +27,7 @@ Examples:
   vibrobot bifurcation scenarios/solenoid_damped.toml --vary excitation.frequency_hz=2:12:300
   vibrobot run scenarios/fig8_centrifugal_6hz_3s.toml --set robot.model=multibody   # rapier model, animation.svg
   vibrobot compare                                     # lumped against multibody, out/compare/compare.md
+  vibrobot compare scenarios/fig8_centrifugal_6hz_3s.toml --set excitation.frequency_hz=12   # one scenario
   vibrobot keys                                        # every scenario key with unit, default and range";
 
 #[derive(Parser)]
@@ -87,10 +88,15 @@ enum Command {
     /// Stroboscopic samples against a parameter: the bifurcation diagram.
     #[command(after_help = EXAMPLES)]
     Bifurcation(study::BifurcationArgs),
-    /// Lumped against multibody for the paper's cases (3, 6, 9 Hz centrifugal; 6 Hz solenoid).
+    /// Lumped against multibody: one scenario, or the paper's cases (3, 6, 9 Hz centrifugal; 6 Hz solenoid).
     #[cfg(feature = "multibody")]
     #[command(after_help = EXAMPLES)]
     Compare {
+        /// Scenario file (TOML) to compare; without it, the paper's cases.
+        scenario: Option<PathBuf>,
+        /// Override a scenario value (repeatable), e.g. `excitation.frequency_hz=12`.
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE", requires = "scenario")]
+        sets: Vec<String>,
         /// Output directory. Written whole or not at all.
         #[arg(long, value_name = "DIR", default_value = "out/compare")]
         out: PathBuf,
@@ -122,7 +128,7 @@ fn main() -> ExitCode {
         Command::Sweep { args, .. } => study::sweep(&args),
         Command::Bifurcation(args) => study::bifurcation_cmd(&args),
         #[cfg(feature = "multibody")]
-        Command::Compare { out } => multibody::compare(&out),
+        Command::Compare { scenario, sets, out } => multibody::compare(scenario.as_deref(), &sets, &out),
         Command::Keys => {
             print!("{}", files::keys_table());
             Ok(())

@@ -66,7 +66,7 @@ fn multibody_bad_input() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("x");
     let sc = scenario("fig8_centrifugal_6hz_3s.toml");
-    let cases: [(&[&str], &str); 3] = [
+    let cases: [(&[&str], &str); 5] = [
         (
             &["run", &sc, "--set", "robot.model=multibody", "--set", "multibody.time_step_s=0"],
             "multibody.time_step_s = 0: must be a finite number > 0",
@@ -75,6 +75,11 @@ fn multibody_bad_input() {
         (
             &["steady", &sc, "--set", "robot.model=multibody"],
             "robot.model = multibody: runs in `vibrobot run` and `vibrobot compare` only",
+        ),
+        (&["compare", &sc, "--set", "robot.m1=-1"], "robot.m1 = -1: must be a finite number > 0"),
+        (
+            &["compare", &sc, "--set", "multibody.friction=0"],
+            "multibody.friction = 0: must be a finite number > 0",
         ),
     ];
     for (args, message) in cases {
@@ -85,4 +90,34 @@ fn multibody_bad_input() {
         assert!(!o.status.success() && err.contains(message), "{args:?}: {err}");
         assert!(!out.exists());
     }
+}
+
+#[test]
+fn compare_one_scenario_above_lift_off() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("one");
+    let sc = scenario("fig8_centrifugal_6hz_3s.toml");
+    let o = vibrobot(&[
+        "compare",
+        &sc,
+        "--set",
+        "excitation.frequency_hz=12",
+        "--set",
+        "simulation.t_end_s=1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let md = fs::read_to_string(out.join("compare.md")).unwrap();
+    let rows: Vec<&str> = md.lines().filter(|l| l.starts_with("| fig8_centrifugal_6hz_3s |")).collect();
+    assert_eq!(rows.len(), 2, "{md}");
+    for r in &rows {
+        assert_eq!(r.split('|').count(), 10, "eight columns: {r}");
+        assert_eq!(r.split('|').nth(3).unwrap().trim(), "1", "duration column: {r}");
+    }
+    // 12 Hz is above the 10.4-Hz lift-off: the explanation says so, the table shows it.
+    assert!(md.contains("at 12 Hz it hops"), "{md}");
+    assert!(!rows[1].contains("airborne 0.0 %"), "{}", rows[1]);
+    assert!(!md.contains("**Solenoid.**"), "no solenoid case, no solenoid paragraph");
+    assert!(out.join("fig8_centrifugal_6hz_3s.png").exists());
 }

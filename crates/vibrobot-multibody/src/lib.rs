@@ -17,5 +17,5 @@ pub mod params;
 pub mod robot;
 pub mod run;
 
-pub use params::{Exciter, MultibodyError, MultibodyParams, RotorModel};
+pub use params::{Exciter, MultibodyError, MultibodyParams, RotorModel, GRAVITY};
 pub use run::{simulate, MultibodyRun};

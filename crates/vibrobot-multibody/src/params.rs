@@ -3,6 +3,9 @@
 use thiserror::Error;
 use vibrobot_core::excitation::Waveform;
 
+/// Gravitational acceleration, m/s².
+pub const GRAVITY: f64 = 9.81;
+
 /// How the unbalanced rotor acts on the frame.
 ///
 /// The rotor is driven at exactly constant speed (a kinematic drive, as a motor with a speed
@@ -100,6 +103,18 @@ impl MultibodyParams {
     pub fn m2(&self) -> f64 {
         match self.exciter {
             Exciter::Centrifugal { m2, .. } | Exciter::Solenoid { m2, .. } => m2,
+        }
+    }
+
+    /// Frequency, Hz, at which the rotor's vertical force `m2 r w^2` equals the weight of
+    /// everything it lifts, `(m1 + m2 + 4 m_w) g` (centrifugal robot only).
+    pub fn lift_off_frequency_hz(&self) -> Option<f64> {
+        match self.exciter {
+            Exciter::Centrifugal { m2, r, .. } => {
+                let weight = (self.m1 + m2 + 4.0 * self.wheel_mass_kg) * GRAVITY;
+                Some((weight / (m2 * r)).sqrt() / std::f64::consts::TAU)
+            }
+            Exciter::Solenoid { .. } => None,
         }
     }
 

@@ -15,7 +15,7 @@
 use rapier3d_f64::prelude::*;
 use vibrobot_core::excitation::{Excitation, Waveform};
 
-use crate::params::{Exciter, MultibodyParams, RotorModel};
+use crate::params::{Exciter, MultibodyParams, RotorModel, GRAVITY};
 
 /// The wheels, in the order front-left, front-right, rear-left, rear-right.
 pub const WHEELS: [&str; 4] = ["fl", "fr", "rl", "rr"];
@@ -75,6 +75,7 @@ fn chassis_groups() -> InteractionGroups {
 impl Robot3d {
     pub fn new(p: &MultibodyParams) -> Robot3d {
         let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, -GRAVITY, 0.0);
         world.integration_parameters.dt = p.time_step_s;
         world.integration_parameters.num_solver_iterations = p.solver_iterations;
         let rw = p.wheel_radius_m;
