@@ -49,16 +49,7 @@ pub fn params(s: &Scenario) -> Result<(MultibodyParams, Vec<String>)> {
                 notes
                     .push("robot.body_inertia is ignored: the multibody plunger is a body of its own".into());
             }
-            let ex = Exciter::Solenoid {
-                m2: p.m2,
-                k1: p.k1,
-                c1: p.c1,
-                k2: p.k2,
-                c2: p.c2,
-                delta0: p.delta0,
-                amplitude_n: p.amplitude_n,
-                waveform: p.waveform,
-            };
+            let ex = Exciter::solenoid(p);
             (ex, p.m1, p.frequency_hz, p.phase_rad)
         }
     };

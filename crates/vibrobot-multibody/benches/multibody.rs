@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use vibrobot_core::excitation::Waveform;
+use vibrobot_core::models::solenoid::SolenoidParams;
 use vibrobot_multibody::{simulate, Exciter, MultibodyParams, RotorModel};
 
 fn main() {
@@ -15,16 +15,7 @@ fn main() {
         (
             "solenoid 6 Hz",
             MultibodyParams::new(
-                Exciter::Solenoid {
-                    m2: 0.1,
-                    k1: 22.0,
-                    c1: 0.0,
-                    k2: 1000.0,
-                    c2: 0.0,
-                    delta0: 0.009,
-                    amplitude_n: 3.979,
-                    waveform: Waveform::Harmonic,
-                },
+                Exciter::solenoid(&SolenoidParams { amplitude_n: 3.979, ..Default::default() }),
                 6.0,
             ),
         ),

@@ -2,6 +2,7 @@
 
 use thiserror::Error;
 use vibrobot_core::excitation::Waveform;
+use vibrobot_core::models::solenoid::SolenoidParams;
 
 /// Gravitational acceleration, m/s².
 pub const GRAVITY: f64 = 9.81;
@@ -50,6 +51,22 @@ pub enum Exciter {
         amplitude_n: f64,
         waveform: Waveform,
     },
+}
+
+impl Exciter {
+    /// The solenoid exciter of a lumped solenoid robot with parameters `p`.
+    pub fn solenoid(p: &SolenoidParams) -> Exciter {
+        Exciter::Solenoid {
+            m2: p.m2,
+            k1: p.k1,
+            c1: p.c1,
+            k2: p.k2,
+            c2: p.c2,
+            delta0: p.delta0,
+            amplitude_n: p.amplitude_n,
+            waveform: p.waveform,
+        }
+    }
 }
 
 /// A multibody robot: frame, four wheels on one-way clutches, and its exciter.
@@ -148,12 +165,10 @@ impl MultibodyParams {
         pos("track_m", self.track_m)?;
         pos("friction", self.friction)?;
         pos("time_step_s", self.time_step_s)?;
-        if !self.phase_rad.is_finite() || !self.exciter_height_m.is_finite() {
-            return Err(MultibodyError::Param {
-                name: "phase_rad",
-                value: self.phase_rad,
-                expected: "finite",
-            });
+        for (name, v) in [("phase_rad", self.phase_rad), ("exciter_height_m", self.exciter_height_m)] {
+            if !v.is_finite() {
+                return Err(MultibodyError::Param { name, value: v, expected: "finite" });
+            }
         }
         if self.time_step_s > 1e-2 {
             return Err(MultibodyError::Param {

@@ -1,7 +1,7 @@
 //! The multibody robots against the lumped closed form, lift-off, time-step convergence,
 //! the clutches' one-way behaviour and determinism.
 
-use vibrobot_core::excitation::Waveform;
+use vibrobot_core::models::solenoid::SolenoidParams;
 use vibrobot_core::reference;
 use vibrobot_multibody::animation::side_view_svg;
 use vibrobot_multibody::{simulate, Exciter, MultibodyParams, MultibodyRun, RotorModel};
@@ -18,18 +18,9 @@ fn centrifugal(rotor: RotorModel, f: f64) -> MultibodyParams {
     MultibodyParams::new(Exciter::Centrifugal { m2: 0.1, r: 0.028, rotor }, f)
 }
 
+/// The paper's solenoid robot at 6 Hz, with the paper scenario's force amplitude 3.979 N.
 fn solenoid() -> MultibodyParams {
-    let ex = Exciter::Solenoid {
-        m2: 0.1,
-        k1: 22.0,
-        c1: 0.0,
-        k2: 1000.0,
-        c2: 0.0,
-        delta0: 0.009,
-        amplitude_n: 3.979,
-        waveform: Waveform::Harmonic,
-    };
-    MultibodyParams::new(ex, 6.0)
+    MultibodyParams::new(Exciter::solenoid(&SolenoidParams { amplitude_n: 3.979, ..Default::default() }), 6.0)
 }
 
 fn run(p: &MultibodyParams) -> MultibodyRun {
