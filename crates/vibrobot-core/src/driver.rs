@@ -311,9 +311,10 @@ fn carry(
 }
 
 /// Earliest guard crossing on the sampled step (`ts` sorted, `gs` row-major, one row of guard
-/// values per sample), refined by [`locate`]. Each located time is added as a sample and the
-/// scan repeated: a guard that crossed and came back between two samples (a shallow dip, as
-/// of `v1` at a graze) shows up against the new sample, and its earlier crossing wins.
+/// values per sample), refined by [`locate`]. Both ends of each located bracket are added as
+/// samples and the scan repeated: a guard that crossed and came back between two samples (a
+/// shallow dip, as of `v1` at a graze) shows up against the new samples, and its earlier
+/// crossing wins.
 fn first_crossing(
     guards: &[Guard],
     ts: &mut Vec<f64>,
