@@ -225,7 +225,10 @@ pub fn compare(scenario: Option<&Path>, sets: &[String], out: &Path) -> Result<(
         let lumped_s = source.scenario(name, "robot.model=lumped")?;
         let (lumped, _) = Model::from_scenario(&lumped_s)?;
         let mb_s = source.scenario(name, "robot.model=multibody")?;
-        let (p, _) = params(&mb_s)?;
+        let (p, notes) = params(&mb_s)?;
+        for n in notes {
+            eprintln!("note: {name}: {n}");
+        }
         runs.push((name, lumped_s, lumped, mb_s, p));
     }
     let dir = OutDir::create(out).with_context(|| format!("creating output directory {}", out.display()))?;
