@@ -333,3 +333,34 @@ fn explanation(found: &Findings) -> String {
     }
     md
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use vibrobot_scenario::scenario::KEYS;
+
+    /// The defaults `vibrobot keys` and the README document are the ones the model uses.
+    #[test]
+    fn documented_multibody_defaults_are_the_models() {
+        for kind in ["centrifugal", "solenoid"] {
+            let s =
+                Scenario::parse(&format!("[robot]\nkind = \"{kind}\"\nmodel = \"multibody\"\n"), "t", &[])
+                    .unwrap();
+            let (p, _) = params(&s).unwrap();
+            let used = [
+                ("multibody.wheel_radius_m", p.wheel_radius_m),
+                ("multibody.wheel_mass_kg", p.wheel_mass_kg),
+                ("multibody.wheelbase_m", p.wheelbase_m),
+                ("multibody.track_m", p.track_m),
+                ("multibody.exciter_height_m", p.exciter_height_m),
+                ("multibody.friction", p.friction),
+                ("multibody.time_step_s", p.time_step_s),
+                ("multibody.solver_iterations", p.solver_iterations as f64),
+            ];
+            for (key, value) in used {
+                let doc = KEYS.iter().find(|k| k.path == key).unwrap_or_else(|| panic!("{key} undocumented"));
+                assert_eq!(doc.default.parse::<f64>().unwrap(), value, "{kind}: {key}");
+            }
+        }
+    }
+}

@@ -208,7 +208,7 @@ pub const KEYS: &[KeyDoc] = &[
         "-",
         "lumped",
         "lumped, multibody",
-        "the paper's lumped equations, or the 3-D multibody model (vibrobot run only)"
+        "the paper's lumped equations, or the 3-D multibody model (vibrobot run and compare only)"
     ),
     key!("robot.m1", "kg", "1.05", "> 0", "body mass"),
     key!("robot.m2", "kg", "0.1", "> 0", "rotor unbalanced mass (centrifugal) or plunger mass (solenoid)"),
