@@ -9,6 +9,14 @@
 //! Transitions: `Roll -> Stuck` when `v1` falls to zero with `N < 0` (and `v1 := 0`);
 //! `Stuck -> Roll` when `N` crosses zero upward.
 //!
+//! Releases while held. The held body's right-hand side is trivial, so steps grow to the
+//! driver's bound while `N(t)` keeps oscillating: a positive window of `N` shorter than the
+//! spacing of the guard samples would fall between them. While held, the maximum of `D`
+//! (its rate `dD/dt` falling through zero) is a guard too, so every local maximum is located
+//! and `D` is tested there; a window between samples shows up as a crossing of the release
+//! guard before the maximum, and is located like any other. Detection is independent of the
+//! window's length.
+//!
 //! Rolling resistance (not in the paper; default 0) is part of the same law: a Coulomb
 //! resistance `F_r` and a viscous one `c_r v1` oppose forward rolling, so
 //!
@@ -51,8 +59,12 @@ pub const LOCK_GUARD: Guard = Guard { name: "clutch_velocity", direction: Direct
 /// same surface marks the minimum of `v1`.
 pub const FORCE_GUARD: Guard = Guard { name: "clutch_force", direction: Direction::Up };
 
+/// Guard of `Stuck` and `Touch`: the rate of the drive `dD/dt` falling through zero (a local
+/// maximum of `D`, where a short release window is tested).
+pub const PEAK_GUARD: Guard = Guard { name: "clutch_force_peak", direction: Direction::Down };
+
 static ROLL_GUARDS: [Guard; 2] = [LOCK_GUARD, FORCE_GUARD];
-static HELD_GUARDS: [Guard; 1] = [FORCE_GUARD];
+static HELD_GUARDS: [Guard; 2] = [FORCE_GUARD, PEAK_GUARD];
 
 pub const LOCK: &str = "clutch_lock";
 pub const RELEASE: &str = "clutch_release";
@@ -69,8 +81,8 @@ impl Clutch {
         }
     }
 
-    /// The guards of this state.
-    pub fn guards(self) -> &'static [Guard] {
+    /// The guards of this state (two in every state).
+    pub const fn guards(self) -> &'static [Guard] {
         match self {
             Clutch::Roll => &ROLL_GUARDS,
             Clutch::Stuck | Clutch::Touch => &HELD_GUARDS,
@@ -105,15 +117,26 @@ impl Chassis {
         Clutch::initial(v1, n - self.resistance_n)
     }
 
-    /// Values of `clutch.guards()`: `[v1, M_b a1]` while rolling, `[D]` while held.
-    pub fn guard_values(&self, clutch: Clutch, v1: f64, n: f64, out: &mut [f64]) {
+    /// Values of `clutch.guards()`: `[v1, M_b a1]` while rolling, `[D, dD/dt]` while held;
+    /// `n_rate` gives `dN/dt` along the held flow (asked for only while held).
+    pub fn guard_values(
+        &self,
+        clutch: Clutch,
+        v1: f64,
+        n: f64,
+        n_rate: impl FnOnce() -> f64,
+        out: &mut [f64],
+    ) {
         let drive = n - self.resistance_n;
         match clutch {
             Clutch::Roll => {
                 out[0] = v1;
                 out[1] = drive - self.damping_n_s_m * v1;
             }
-            Clutch::Stuck | Clutch::Touch => out[0] = drive,
+            Clutch::Stuck | Clutch::Touch => {
+                out[0] = drive;
+                out[1] = n_rate();
+            }
         }
     }
 
@@ -131,6 +154,8 @@ impl Chassis {
         let drive = n - self.resistance_n;
         let (body_mass, graze_speed) = (self.body_mass, self.graze_speed);
         match (clutch, index) {
+            // A maximum of the drive below zero: still held, nothing to log.
+            (Clutch::Stuck | Clutch::Touch, 1) => (clutch, None),
             (Clutch::Stuck, _) => (Clutch::Roll, Some(RELEASE)),
             (Clutch::Touch, _) => (Clutch::Roll, Some(GRAZE_END)),
             // Velocity minimum while rolling: only a dip below zero needs the constraint.
@@ -190,8 +215,13 @@ mod tests {
         assert_eq!(ch.initial(0.0, 0.6), Clutch::Roll);
         assert_eq!(ch.accel(Clutch::Roll, 1.5, 0.5), (1.5 - 0.5 - 0.5) / 2.0);
         let mut g = [0.0; 2];
-        ch.guard_values(Clutch::Stuck, 0.0, 0.4, &mut g);
+        ch.guard_values(Clutch::Stuck, 0.0, 0.4, || -3.0, &mut g);
         assert!((g[0] + 0.1).abs() < 1e-15);
+        assert_eq!(g[1], -3.0);
+        // A maximum of the drive while held changes nothing.
+        let mut v = 0.0;
+        assert_eq!(ch.jump(Clutch::Stuck, 1, &mut v, 0.4, 0.0), (Clutch::Stuck, None));
+        assert_eq!(ch.jump(Clutch::Touch, 1, &mut v, 0.4, 0.0), (Clutch::Touch, None));
         // Touching zero with a positive N below the resistance: the wheels hold the body.
         let mut v = 0.0;
         assert_eq!(ch.jump(Clutch::Roll, 0, &mut v, 0.3, -1.0), (Clutch::Stuck, Some(LOCK)));

@@ -88,7 +88,9 @@ fn first_lock_and_release_at_closed_form_times() {
 }
 
 /// The release guard depends on time only; in `Stuck` the flow is trivial, so an integrator
-/// that neither bounds its step nor samples guards inside a step strides over releases.
+/// that samples the release guard alone strides over releases (before the drive's maxima were
+/// guards, a run with no step bound and no interior guard samples lost 3.4 % of the
+/// displacement here). With the maxima located, even that run finds every release.
 #[test]
 fn time_dependent_release_is_never_stepped_over_at_9_hz() {
     let p = CentrifugalParams { frequency_hz: 9.0, ..Default::default() };
@@ -98,8 +100,7 @@ fn time_dependent_release_is_never_stepped_over_at_9_hz() {
     assert!((guarded.summary.final_displacement_m - exact).abs() / exact < 1e-8);
     let naive = Options { max_step: Some(f64::INFINITY), guard_samples: 0, ..Options::default() };
     let blind = run(&robot, 10.0, &naive, &rec(10.0)).unwrap();
-    // Measured: the blind run loses 3.4 % of the displacement (each missed release keeps the
-    // robot stuck until a step happens to end where the force is positive).
-    let lost = 1.0 - blind.summary.final_displacement_m / exact;
-    assert!(lost > 0.01, "naive stepping lost only {lost} of the displacement");
+    let err = (blind.summary.final_displacement_m - exact).abs() / exact;
+    assert!(err < 1e-8, "unbounded steps with end-point guards only: relative error {err:e}");
+    assert_eq!(blind.summary.stats.event_count(RELEASE), 1, "{:?}", blind.summary.stats.events);
 }

@@ -71,80 +71,107 @@ proptest! {
 }
 
 /// Brute-force reference for the solenoid robot: classical RK4 at a fixed, small step, with
-/// the contact force as the plain function `k2 max(0, d - delta0)` and the clutch handled by
-/// exact projection at the end of each step (lock: `v1 := 0` once it turns negative with
-/// `N < 0`; release once `N > 0`). Returns the final state, the contact closings, and the
-/// locks that held for more than `hold` seconds.
+/// the contact force as the plain function `max(0, k2 delta + c2 delta')` while
+/// `delta = d - delta0 > 0` (the clamped Kelvin-Voigt law), the damper `c1 d'`, and the clutch
+/// handled by exact projection at the end of each step (lock: `v1 := 0` once it turns negative
+/// with `N < 0`; release once `N > 0`). A step across which the regime changes (contact,
+/// clamp, clutch) is retaken as `REFINE` substeps, so a switch costs an error of order
+/// `h / REFINE` instead of `h` (the damped buffer's force jumps by `c2 delta'` at an impact).
+/// Returns the final state, the contact closings, and the locks that held for more than
+/// `hold` seconds.
 fn brute_force(p: &SolenoidParams, t_end: f64, h: f64, hold: f64) -> ([f64; 4], u32, u32) {
-    let robot = SolenoidRobot::new(*p).unwrap();
-    let mb = robot.body_mass;
+    const REFINE: usize = 256;
+    let mb = SolenoidRobot::new(*p).unwrap().body_mass;
     let force = |t: f64| p.amplitude_n * (std::f64::consts::TAU * p.frequency_hz * t).cos();
+    let buffer_law = |y: &[f64; 4]| p.k2 * (y[2] - y[0] - p.delta0) + p.c2 * (y[3] - y[1]);
     let net = |t: f64, y: &[f64; 4]| {
-        let d = y[2] - y[0];
-        force(t) + p.k1 * d + p.k2 * (d - p.delta0).max(0.0)
+        let (d, dv) = (y[2] - y[0], y[3] - y[1]);
+        let buffer = if d > p.delta0 { buffer_law(y).max(0.0) } else { 0.0 };
+        force(t) + p.k1 * d + p.c1 * dv + buffer
     };
-    // The plunger feels -F - k1 d - contact = -N.
+    // The plunger feels -F - k1 d - c1 d' - contact = -N.
     let f = |t: f64, y: &[f64; 4], stuck: bool| {
         let n = net(t, y);
         [y[1], if stuck { 0.0 } else { n / mb }, y[3], -n / p.m2]
     };
-    let (mut y, mut t, mut stuck) = ([0.0f64; 4], 0.0f64, false);
-    let (mut closings, mut long_locks, mut lock_t) = (0u32, 0u32, 0.0f64);
-    let steps = (t_end / h).round() as usize;
-    for _ in 0..steps {
-        let k1 = f(t, &y, stuck);
-        let add = |a: &[f64; 4], k: &[f64; 4], s: f64| {
-            [a[0] + s * k[0], a[1] + s * k[1], a[2] + s * k[2], a[3] + s * k[3]]
+    #[derive(Clone, Copy)]
+    struct State {
+        t: f64,
+        y: [f64; 4],
+        stuck: bool,
+        closings: u32,
+        long_locks: u32,
+        lock_t: f64,
+    }
+    let regime = |s: &State| (s.y[2] - s.y[0] > p.delta0, buffer_law(&s.y) > 0.0, s.stuck);
+    let step = |s: &mut State, h: f64| {
+        let add = |a: &[f64; 4], k: &[f64; 4], c: f64| {
+            [a[0] + c * k[0], a[1] + c * k[1], a[2] + c * k[2], a[3] + c * k[3]]
         };
-        let k2 = f(t + 0.5 * h, &add(&y, &k1, 0.5 * h), stuck);
-        let k3 = f(t + 0.5 * h, &add(&y, &k2, 0.5 * h), stuck);
-        let k4 = f(t + h, &add(&y, &k3, h), stuck);
+        let (t, y) = (s.t, s.y);
+        let k1 = f(t, &y, s.stuck);
+        let k2 = f(t + 0.5 * h, &add(&y, &k1, 0.5 * h), s.stuck);
+        let k3 = f(t + 0.5 * h, &add(&y, &k2, 0.5 * h), s.stuck);
+        let k4 = f(t + h, &add(&y, &k3, h), s.stuck);
         let open_before = y[2] - y[0] < p.delta0;
         for i in 0..4 {
-            y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            s.y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
-        t += h;
-        if open_before && y[2] - y[0] >= p.delta0 {
-            closings += 1;
+        s.t += h;
+        if open_before && s.y[2] - s.y[0] >= p.delta0 {
+            s.closings += 1;
         }
-        if !stuck && y[1] < 0.0 {
-            y[1] = 0.0;
-            if net(t, &y) < 0.0 {
-                stuck = true;
-                lock_t = t;
+        if !s.stuck && s.y[1] < 0.0 {
+            s.y[1] = 0.0;
+            if net(s.t, &s.y) < 0.0 {
+                s.stuck = true;
+                s.lock_t = s.t;
             }
-        } else if stuck && net(t, &y) > 0.0 {
-            stuck = false;
-            if t - lock_t > hold {
-                long_locks += 1;
+        } else if s.stuck && net(s.t, &s.y) > 0.0 {
+            s.stuck = false;
+            if s.t - s.lock_t > hold {
+                s.long_locks += 1;
+            }
+        }
+    };
+    let mut s = State { t: 0.0, y: [0.0; 4], stuck: false, closings: 0, long_locks: 0, lock_t: 0.0 };
+    for _ in 0..(t_end / h).round() as usize {
+        let before = s;
+        step(&mut s, h);
+        if regime(&before) != regime(&s) {
+            s = before;
+            for _ in 0..REFINE {
+                step(&mut s, h / REFINE as f64);
             }
         }
     }
-    if stuck && t - lock_t > hold {
-        long_locks += 1;
+    if s.stuck && s.t - s.lock_t > hold {
+        s.long_locks += 1;
     }
-    (y, closings, long_locks)
+    (s.y, s.closings, s.long_locks)
 }
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
 
-    /// Any solenoid robot on a short run: the same impacts and sticks as the brute-force
-    /// reference, and the same final state.
+    /// Any solenoid robot on a short run, with or without dampers (the buffer's clamped):
+    /// the same impacts and sticks as the brute-force reference, and the same final state.
     ///
     /// Tolerance: RK4 at h = 2 µs is accurate to ~1e-12 between switches; each switch it
-    /// detects only at the end of a step, i.e. up to h late. A late lock lets v1 undershoot by
-    /// at most h max|a1| before the projection, moving x1 by ~h² max|a1| (< 1e-9 m here) per
-    /// lock; a late contact changes the plunger's force by at most k2 h |v2 - v1| during one
-    /// step. Over the ~30 switches of a 0.6-s run that bounds the differences by about 1e-7 m
-    /// in x1 and x2 and 1e-5 m/s in v1 and v2; the test allows ten times that.
+    /// detects only at the end of a substep, i.e. up to h / 256 late. A late lock lets v1
+    /// undershoot by at most that times max|a1| before the projection; a late contact changes
+    /// the plunger's force by at most k2 h |v2 - v1| / 256 (plus the jump c2 |v2 - v1| of the
+    /// damped buffer) during one substep. Over the ~30 switches of a 0.6-s run that bounds the
+    /// differences by about 1e-7 m in x1 and x2 and 1e-5 m/s in v1 and v2; the test allows ten
+    /// times that.
     #[test]
     fn solenoid_matches_brute_force(
         m1 in 0.5f64..3.0, m2 in 0.03f64..0.4, k1 in 5.0f64..60.0, k2 in 300.0f64..3000.0,
         delta0 in 0.002f64..0.02, amplitude in 1.0f64..8.0, f in 3.0f64..12.0, physical in any::<bool>(),
+        c1 in prop_oneof![Just(0.0), 0.0f64..1.0], c2 in prop_oneof![Just(0.0), 0.0f64..15.0],
     ) {
         let p = SolenoidParams {
-            m1, m2, k1, k2, delta0, amplitude_n: amplitude, frequency_hz: f,
+            m1, m2, k1, k2, c1, c2, delta0, amplitude_n: amplitude, frequency_hz: f,
             body_inertia: if physical { BodyInertia::Physical } else { BodyInertia::Paper },
             ..Default::default()
         };

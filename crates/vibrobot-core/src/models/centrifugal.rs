@@ -124,7 +124,8 @@ impl HybridSystem for CentrifugalRobot {
     }
 
     fn guard_values(&self, mode: &Clutch, t: f64, y: &[f64], out: &mut [f64]) {
-        self.chassis.guard_values(*mode, y[1], self.force(t), out);
+        let rate = || self.excitation.force_rate(t, Level::Smooth);
+        self.chassis.guard_values(*mode, y[1], self.force(t), rate, out);
     }
 
     fn jump(&self, mode: &Clutch, index: usize, t: f64, y: &mut [f64]) -> Jump<Clutch> {

@@ -8,7 +8,7 @@
 //! with `+` and on the plunger with `-`:
 //!
 //! ```text
-//! contact = k2 (d - delta0) + c2 (v2 - v1)   while closed, else 0     (3)
+//! contact = k2 (d - delta0) + c2 (v2 - v1)   while closed, else 0     (3), never < 0
 //! N(t, y) = F(t) + k1 d + c1 (v2 - v1) + contact                      net active body force
 //! Roll:   M_b a1 = N - F_r - c_r v1                                   (1), F_r = c_r = 0 in the paper
 //!         m2 a2  = -F(t) - k1 d - c1 (v2 - v1) - contact              (2)
@@ -18,6 +18,13 @@
 //! `c1`, `c2`, `F_r` and `c_r` are extensions (default 0). Without any damping the plunger's
 //! free oscillation never decays, and the motion never becomes periodic.
 //!
+//! The buffer never pulls (extensions spec, section 2): with `delta = d - delta0` its force is
+//! `max(0, k2 delta + c2 delta')`. With `c2 > 0` the damped force reaches zero before the gap
+//! reopens (the plunger leaves faster than the rubber recovers): the clamp engages
+//! (`contact_clamp`, contact [`Contact::Clamped`], no buffer force while `delta > 0`) and lets
+//! go if `k2 delta + c2 delta'` rises through zero again (`contact_unclamp`) or the gap reopens
+//! (`contact_open`). With `c2 = 0` the clamp and the gap coincide and no clamp guard exists.
+//!
 //! `M_b` is the body inertia of eq. (1): the paper prints `m1 + m2`, which counts the
 //! plunger twice (it has its own equation, (2)); [`BodyInertia`] offers both. Eq. (4) prints
 //! the `k2` term with the sign flipped against eq. (1); the text ("the sum of all the active
@@ -25,7 +32,7 @@
 //!
 //! State `[x1, v1, x2, v2]`; modes `(Clutch, Contact, Level)`.
 
-use crate::clutch::{Chassis, Clutch, FORCE_GUARD, LOCK_GUARD};
+use crate::clutch::{Chassis, Clutch};
 use crate::error::{check, non_negative, positive, ParamError};
 use crate::excitation::{Excitation, Level, Waveform};
 use crate::hybrid::{Direction, Guard, HybridSystem, Jump};
@@ -43,8 +50,13 @@ pub enum BodyInertia {
 /// Buffer contact state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Contact {
+    /// `d < delta0`: no buffer force.
     Open,
+    /// `d >= delta0` and the buffer pushes with `k2 delta + c2 delta' >= 0`.
     Closed,
+    /// `d >= delta0` but `k2 delta + c2 delta' < 0`: the buffer cannot pull, its force is 0
+    /// (only with `c2 > 0`).
+    Clamped,
 }
 
 /// Mode of the solenoid robot.
@@ -124,17 +136,40 @@ pub struct SolenoidRobot {
 
 pub const CONTACT_CLOSE: &str = "contact_close";
 pub const CONTACT_OPEN: &str = "contact_open";
+pub const CONTACT_CLAMP: &str = "contact_clamp";
+pub const CONTACT_UNCLAMP: &str = "contact_unclamp";
 
 /// Guard of an open contact: the gap closing (`d - delta0` rising through 0).
 pub const CLOSE_GUARD: Guard = Guard { name: "contact_gap", direction: Direction::Up };
-/// Guard of a closed contact: the buffer released (`d - delta0` falling through 0).
+/// Guard of a closed or clamped contact: the buffer released (`d - delta0` falling through 0).
 pub const OPEN_GUARD: Guard = Guard { name: "contact_gap", direction: Direction::Down };
+/// Guard of a closed, damped contact: the buffer force `k2 delta + c2 delta'` falling through 0.
+pub const CLAMP_GUARD: Guard = Guard { name: "contact_force", direction: Direction::Down };
+/// Guard of a clamped contact: the buffer force rising through 0 again.
+pub const UNCLAMP_GUARD: Guard = Guard { name: "contact_force", direction: Direction::Up };
 
-// The clutch's guards (see `Clutch::guards`) followed by the contact's.
-static ROLL_OPEN: [Guard; 3] = [LOCK_GUARD, FORCE_GUARD, CLOSE_GUARD];
-static ROLL_CLOSED: [Guard; 3] = [LOCK_GUARD, FORCE_GUARD, OPEN_GUARD];
-static HELD_OPEN: [Guard; 2] = [FORCE_GUARD, CLOSE_GUARD];
-static HELD_CLOSED: [Guard; 2] = [FORCE_GUARD, OPEN_GUARD];
+/// The clutch's guards (see [`Clutch::guards`]; two in every clutch state) followed by the
+/// contact's.
+const fn join<const N: usize>(clutch: &[Guard], contact: &[Guard]) -> [Guard; N] {
+    let mut out = [clutch[0]; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = if i < clutch.len() { clutch[i] } else { contact[i - clutch.len()] };
+        i += 1;
+    }
+    out
+}
+const CLUTCH_GUARDS: usize = 2;
+const ROLL: &[Guard] = Clutch::Roll.guards();
+const HELD: &[Guard] = Clutch::Stuck.guards();
+static ROLL_OPEN: [Guard; 3] = join(ROLL, &[CLOSE_GUARD]);
+static ROLL_CLOSED: [Guard; 3] = join(ROLL, &[OPEN_GUARD]);
+static ROLL_CLOSED_DAMPED: [Guard; 4] = join(ROLL, &[OPEN_GUARD, CLAMP_GUARD]);
+static ROLL_CLAMPED: [Guard; 4] = join(ROLL, &[OPEN_GUARD, UNCLAMP_GUARD]);
+static HELD_OPEN: [Guard; 3] = join(HELD, &[CLOSE_GUARD]);
+static HELD_CLOSED: [Guard; 3] = join(HELD, &[OPEN_GUARD]);
+static HELD_CLOSED_DAMPED: [Guard; 4] = join(HELD, &[OPEN_GUARD, CLAMP_GUARD]);
+static HELD_CLAMPED: [Guard; 4] = join(HELD, &[OPEN_GUARD, UNCLAMP_GUARD]);
 
 impl SolenoidRobot {
     pub fn new(params: SolenoidParams) -> Result<Self, ParamError> {
@@ -173,14 +208,22 @@ impl SolenoidRobot {
         Ok(SolenoidRobot { params, body_mass, chassis, excitation })
     }
 
+    /// Penetration `delta = d - delta0` and its rate, m and m/s.
+    fn penetration(&self, y: &[f64]) -> (f64, f64) {
+        (y[2] - y[0] - self.params.delta0, y[3] - y[1])
+    }
+
+    /// The unclamped buffer law `k2 delta + c2 delta'`, N.
+    fn buffer_law(&self, y: &[f64]) -> f64 {
+        let (delta, rate) = self.penetration(y);
+        self.params.k2 * delta + self.params.c2 * rate
+    }
+
     /// Buffer force on the body (and minus that on the plunger), N.
     fn contact(&self, mode: &SolenoidMode, y: &[f64]) -> f64 {
         match mode.contact {
-            Contact::Open => 0.0,
-            Contact::Closed => {
-                let p = &self.params;
-                p.k2 * (y[2] - y[0] - p.delta0) + p.c2 * (y[3] - y[1])
-            }
+            Contact::Open | Contact::Clamped => 0.0,
+            Contact::Closed => self.buffer_law(y),
         }
     }
 
@@ -195,24 +238,27 @@ impl SolenoidRobot {
         self.excitation.force(t, mode.level) + self.coupling(mode, y)
     }
 
-    /// `dN/dt` along the flow (for the clutch graze rule).
+    /// `dN/dt` along the flow of `mode`:
+    /// `F' + (k1 + k2 [closed]) d' + (c1 + c2 [closed]) d''`, with `d'' = a2 - a1`.
     fn net_body_force_rate(&self, mode: &SolenoidMode, t: f64, y: &[f64]) -> f64 {
         let p = &self.params;
-        let dv = y[3] - y[1];
-        let contact_rate = match mode.contact {
-            Contact::Open => 0.0,
-            // The damping terms' rates are left out: the rule needs the trend, not its digits.
-            Contact::Closed => p.k2 * dv,
+        let mut dy = [0.0; 4];
+        self.rhs(mode, t, y, &mut dy);
+        let (k, c) = match mode.contact {
+            Contact::Open | Contact::Clamped => (p.k1, p.c1),
+            Contact::Closed => (p.k1 + p.k2, p.c1 + p.c2),
         };
-        self.excitation.force_rate(t, mode.level) + p.k1 * dv + contact_rate
+        self.excitation.force_rate(t, mode.level) + k * (y[3] - y[1]) + c * (dy[3] - dy[1])
     }
 
-    /// Which contact state is consistent with relative displacement `d`.
-    fn contact_for(&self, d: f64) -> Contact {
-        if d >= self.params.delta0 {
-            Contact::Closed
-        } else {
+    /// Which contact state is consistent with the state `y`.
+    fn contact_for(&self, y: &[f64]) -> Contact {
+        if self.penetration(y).0 < 0.0 {
             Contact::Open
+        } else if self.buffer_law(y) < 0.0 {
+            Contact::Clamped
+        } else {
+            Contact::Closed
         }
     }
 }
@@ -234,46 +280,53 @@ impl HybridSystem for SolenoidRobot {
     }
 
     fn guards(&self, mode: &SolenoidMode) -> &'static [Guard] {
+        let damped = self.params.c2 > 0.0;
         match (mode.clutch, mode.contact) {
             (Clutch::Roll, Contact::Open) => &ROLL_OPEN,
+            (Clutch::Roll, Contact::Closed) if damped => &ROLL_CLOSED_DAMPED,
             (Clutch::Roll, Contact::Closed) => &ROLL_CLOSED,
+            (Clutch::Roll, Contact::Clamped) => &ROLL_CLAMPED,
             (Clutch::Stuck | Clutch::Touch, Contact::Open) => &HELD_OPEN,
+            (Clutch::Stuck | Clutch::Touch, Contact::Closed) if damped => &HELD_CLOSED_DAMPED,
             (Clutch::Stuck | Clutch::Touch, Contact::Closed) => &HELD_CLOSED,
+            (Clutch::Stuck | Clutch::Touch, Contact::Clamped) => &HELD_CLAMPED,
         }
     }
 
     fn guard_values(&self, mode: &SolenoidMode, t: f64, y: &[f64], out: &mut [f64]) {
-        let nc = mode.clutch.guards().len();
-        self.chassis.guard_values(mode.clutch, y[1], self.net_body_force(mode, t, y), &mut out[..nc]);
-        out[nc] = y[2] - y[0] - self.params.delta0;
+        let n = self.net_body_force(mode, t, y);
+        let rate = || self.net_body_force_rate(mode, t, y);
+        self.chassis.guard_values(mode.clutch, y[1], n, rate, &mut out[..CLUTCH_GUARDS]);
+        out[CLUTCH_GUARDS] = self.penetration(y).0;
+        if let Some(force) = out.get_mut(CLUTCH_GUARDS + 1) {
+            *force = self.buffer_law(y);
+        }
     }
 
     fn jump(&self, mode: &SolenoidMode, index: usize, t: f64, y: &mut [f64]) -> Jump<SolenoidMode> {
         let mut next = *mode;
-        let kind = if index < mode.clutch.guards().len() {
+        let kind = if index < CLUTCH_GUARDS {
             let n = self.net_body_force(mode, t, y);
             let rate = self.net_body_force_rate(mode, t, y);
             let (clutch, kind) = self.chassis.jump(mode.clutch, index, &mut y[1], n, rate);
             next.clutch = clutch;
             kind
         } else {
-            match mode.contact {
-                Contact::Open => {
-                    next.contact = Contact::Closed;
-                    Some(CONTACT_CLOSE)
-                }
-                Contact::Closed => {
-                    next.contact = Contact::Open;
-                    Some(CONTACT_OPEN)
-                }
-            }
+            let (contact, kind) = match (mode.contact, index - CLUTCH_GUARDS) {
+                (Contact::Open, _) => (Contact::Closed, CONTACT_CLOSE),
+                (Contact::Closed | Contact::Clamped, 0) => (Contact::Open, CONTACT_OPEN),
+                (Contact::Closed, _) => (Contact::Clamped, CONTACT_CLAMP),
+                (Contact::Clamped, _) => (Contact::Closed, CONTACT_UNCLAMP),
+            };
+            next.contact = contact;
+            Some(kind)
         };
         Jump { mode: next, kind }
     }
 
     fn initial_mode(&self, t: f64, y: &[f64]) -> SolenoidMode {
         let level = self.excitation.level_after(t);
-        let mut mode = SolenoidMode { clutch: Clutch::Roll, contact: self.contact_for(y[2] - y[0]), level };
+        let mut mode = SolenoidMode { clutch: Clutch::Roll, contact: self.contact_for(y), level };
         mode.clutch = self.chassis.initial(y[1], self.net_body_force(&mode, t, y));
         mode
     }
