@@ -12,7 +12,16 @@
 //!                       u_k = (x_k - x_(k-1)) / T  (the per-period mean speed)
 //! ```
 //!
-//! The run stops at the first periodic detection, or `K * max_multiple` periods after the
+//! Minimal period. A decaying deviation that rotates (complex multipliers) can make a
+//! multiple of the period pass the test before the period itself. So when `n` passes, each
+//! proper divisor `m` of `n` must be decided too: it is the period once it passes the same
+//! test; it is ruled out once its residual stays above `SEPARATION * state_tol * scale_i`
+//! (in some component) for `K` consecutive samples, i.e. the points `m` periods apart are
+//! distinct. Sampling goes on until every divisor is decided (at most `K * max_multiple`
+//! periods; then `n` stands). For a genuine period-`n` motion the divisors are usually ruled
+//! out on the very samples that accepted `n`, so this costs nothing there.
+//!
+//! The run stops at the periodic decision, or `K * max_multiple` periods after the
 //! mean speed converged without the states repeating (then: not periodic), or at the time
 //! limit. The transient ends at the first sample of the window that satisfied the test; the
 //! steady mean speed is `(x_k - x_(k-n)) / (nT)` for period-n motion, else the mean over the
@@ -107,6 +116,18 @@ pub struct SteadyState {
     pub strobe_state: Vec<f64>,
 }
 
+/// A divisor `m` of an accepted period `n` is ruled out when its stroboscopic residual stays
+/// above this many `state_tol` (relative to the component's scale) for `K` samples.
+pub const SEPARATION: f64 = 100.0;
+
+/// A period that passed the test while a divisor of it is still undecided.
+#[derive(Debug, Clone, Copy)]
+struct Candidate {
+    n: usize,
+    window_start: usize,
+    accepted_at: usize,
+}
+
 /// Observer of a steady-state search.
 struct Stroboscope<'r, R: Robot> {
     robot: &'r R,
@@ -121,6 +142,7 @@ struct Stroboscope<'r, R: Robot> {
     next_sample: u64,
     events: Vec<(f64, &'static str)>,
     decided: Option<(Periodicity, usize, usize)>,
+    candidate: Option<Candidate>,
     converged_at: Option<usize>,
     /// Full state at the last stroboscopic sample.
     last: Vec<f64>,
@@ -133,22 +155,60 @@ impl<R: Robot> Stroboscope<'_, R> {
         (self.x[k] - self.x[k - 1]) / self.period
     }
 
+    /// Largest relative residual `|S_i - S_(i-n)|_c / scale_c` over the components.
+    fn residual(&self, i: usize, n: usize) -> f64 {
+        let (a, b) = (&self.rel[i], &self.rel[i - n]);
+        a.iter().zip(b).zip(&self.scale).map(|((a, b), s)| (a - b).abs() / s).fold(0.0, f64::max)
+    }
+
+    /// Whether the last `K` samples up to `k` repeat with period `n` (to `state_tol`).
+    fn repeats(&self, k: usize, n: usize) -> bool {
+        let kk = self.opts.periods;
+        k + 1 >= kk + n
+            && (0..kk).all(|j| {
+                let (a, b) = (&self.rel[k - j], &self.rel[k - j - n]);
+                a.iter().zip(b).zip(&self.scale).all(|((a, b), s)| (a - b).abs() <= self.opts.state_tol * s)
+            })
+    }
+
+    /// Whether the last `K` samples up to `k` are `m` periods apart from distinct points.
+    fn separated(&self, k: usize, m: usize) -> bool {
+        let kk = self.opts.periods;
+        k + 1 >= kk + m && (0..kk).all(|j| self.residual(k - j, m) > SEPARATION * self.opts.state_tol)
+    }
+
+    /// Decides an accepted period `n` against its proper divisors at sample `k`: the smallest
+    /// divisor that repeats, or `n` once every divisor is ruled out or the budget is spent;
+    /// `None` while some divisor is undecided.
+    fn minimal_period(&self, k: usize, c: Candidate) -> Option<(Periodicity, usize, usize)> {
+        let kk = self.opts.periods;
+        let divisors = (1..c.n).filter(|m| c.n % m == 0);
+        if let Some(m) = divisors.clone().find(|&m| self.repeats(k, m)) {
+            return Some((Periodicity::Periodic(m), k + 1 - kk - m, m));
+        }
+        let budget_spent = k >= c.accepted_at + kk * self.opts.max_multiple;
+        (budget_spent || divisors.into_iter().all(|m| self.separated(k, m))).then_some((
+            Periodicity::Periodic(c.n),
+            c.window_start,
+            c.n,
+        ))
+    }
+
     /// Tests after sample `k`; sets `decided` to (periodicity, window start, n).
     fn decide(&mut self) {
         let k = self.rel.len() - 1;
         let kk = self.opts.periods;
-        for n in 1..=self.opts.max_multiple {
-            if k + 1 < kk + n {
-                break;
+        if let Some(c) = self.candidate {
+            self.decided = self.minimal_period(k, c);
+            return;
+        }
+        if let Some(n) = (1..=self.opts.max_multiple).find(|&n| self.repeats(k, n)) {
+            let c = Candidate { n, window_start: k + 1 - kk - n, accepted_at: k };
+            self.decided = self.minimal_period(k, c);
+            if self.decided.is_none() {
+                self.candidate = Some(c);
             }
-            let repeats = (0..kk).all(|j| {
-                let (a, b) = (&self.rel[k - j], &self.rel[k - j - n]);
-                a.iter().zip(b).zip(&self.scale).all(|((a, b), s)| (a - b).abs() <= self.opts.state_tol * s)
-            });
-            if repeats {
-                self.decided = Some((Periodicity::Periodic(n), k + 1 - kk - n, n));
-                return;
-            }
+            return;
         }
         if self.converged_at.is_none() && k > kk {
             let uk = self.u(k).abs();
@@ -239,6 +299,7 @@ pub fn steady_state<R: Robot>(
         next_sample: 0,
         events: Vec::new(),
         decided: None,
+        candidate: None,
         converged_at: None,
         last: vec![0.0; n],
         y: vec![0.0; n],

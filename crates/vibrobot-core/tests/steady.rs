@@ -89,3 +89,45 @@ fn undamped_solenoid_never_settles() {
     .unwrap();
     assert_eq!(s.periodicity, Periodicity::Undecided);
 }
+
+/// `scenarios/solenoid_damped.toml` at frequency `f` (its amplitude is fixed at 3.979 N).
+fn damped_scenario(f: f64) -> SolenoidRobot {
+    let p = SolenoidParams {
+        frequency_hz: f,
+        amplitude_n: 3.979,
+        c1: 0.5,
+        damping_n_s_m: 2.0,
+        ..Default::default()
+    };
+    SolenoidRobot::new(p).unwrap()
+}
+
+/// The reported period is the minimal one (issue 15). At 10 Hz the attractor is period 3
+/// (an independent Newton solution of the 3-period map: multipliers of modulus 0.730, 0.730
+/// and 0); its rotating transient makes the 6-period residual pass first (1.35e-6 against
+/// 8.2e-7 at that sample), which was reported as period 6.
+#[test]
+fn damped_solenoid_reports_the_minimal_period() {
+    let sopts = SteadyOptions { t_max: 200.0, ..Default::default() };
+    let opts = Options::default();
+    for (f, n) in [(3.0, 1), (4.0, 1), (5.0, 1), (6.0, 2), (7.0, 2), (8.0, 2), (9.0, 2), (10.0, 3), (11.0, 3)]
+    {
+        let s = steady_state(&damped_scenario(f), None, &opts, &sopts, false).unwrap();
+        assert_eq!(s.periodicity, Periodicity::Periodic(n), "{f} Hz");
+    }
+    let s = steady_state(&damped_scenario(10.0), None, &opts, &sopts, false).unwrap();
+    assert!((s.steady_mean_speed_m_s - 0.0837004).abs() < 1e-7, "{}", s.steady_mean_speed_m_s);
+}
+
+/// A genuine period-6 attractor (the doubling of the period-3 orbit, found by a sweep over
+/// 10.3-10.6 Hz) still reports 6: its samples three periods apart stay distinct.
+#[test]
+fn damped_solenoid_genuine_period_six() {
+    let sopts = SteadyOptions { t_max: 200.0, ..Default::default() };
+    let s = steady_state(&damped_scenario(10.3), None, &Options::default(), &sopts, true).unwrap();
+    assert_eq!(s.periodicity, Periodicity::Periodic(6));
+    let strobe: Vec<&Vec<f64>> = s.strobe.iter().map(|(_, y)| y).collect();
+    let k = strobe.len() - 1;
+    let gap = |n: usize| strobe[k].iter().zip(strobe[k - n]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(gap(6) < 1e-6 && gap(3) > 1e-4, "6-residual {:e}, 3-residual {:e}", gap(6), gap(3));
+}
