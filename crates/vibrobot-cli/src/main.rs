@@ -1,6 +1,7 @@
 //! `vibrobot`: simulate vibration-driven robots from scenario files.
 
 mod files;
+mod interrupt;
 #[cfg(feature = "multibody")]
 mod multibody;
 mod report;
@@ -120,6 +121,7 @@ enum SweepCommand {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    interrupt::install();
     let result = match cli.command {
         Command::Run { scenario, set, out } => run::run(&scenario, &set, out),
         Command::Reproduce { out } => reproduce::reproduce(&out),

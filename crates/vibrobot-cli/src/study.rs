@@ -3,8 +3,6 @@
 use std::fs;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
@@ -167,19 +165,6 @@ fn progress(n: usize) -> ProgressBar {
     bar
 }
 
-/// Ctrl-C sets the flag (a second Ctrl-C exits at once).
-fn cancel_flag() -> Arc<AtomicBool> {
-    let flag = Arc::new(AtomicBool::new(false));
-    let f = flag.clone();
-    let _ = ctrlc::set_handler(move || {
-        if f.swap(true, Ordering::SeqCst) {
-            std::process::exit(130);
-        }
-        eprintln!("\ninterrupted: finishing the points under way, then writing what is done");
-    });
-    flag
-}
-
 fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
     let mut b = rayon::ThreadPoolBuilder::new();
     if let Some(n) = threads {
@@ -228,10 +213,10 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
         None => (0..total).collect(),
     };
     let target = a.out.clone().unwrap_or_else(|| default_out(scenario, "sweep"));
-    let cancel = cancel_flag();
+    let cancel = crate::interrupt::first_signal_cancels();
     let bar = progress(indices.len());
     let started = Instant::now();
-    let rows = pool(a.threads)?.install(|| study.run(&indices, &cancel, &|| bar.inc(1)));
+    let rows = pool(a.threads)?.install(|| study.run(&indices, cancel, &|| bar.inc(1)));
     bar.finish_and_clear();
     let interrupted = rows.len() < indices.len();
     let failed = rows.iter().filter(|r| r.outcome.is_err()).count();
