@@ -155,15 +155,20 @@ fn spawn_long_run(out: &Path) -> Child {
         .unwrap()
 }
 
+/// Waits until `path` exists.
+fn wait_for(path: &Path) {
+    let started = Instant::now();
+    while fs::symlink_metadata(path).is_err() {
+        assert!(started.elapsed() < Duration::from_secs(60), "{} never appeared", path.display());
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
 /// Waits until `child` has created its temporary directory `.NAME.tmp-PID` next to `out`.
 fn temp_dir_of(child: &Child, out: &Path) -> PathBuf {
     let name = out.file_name().unwrap().to_string_lossy();
     let tmp = out.with_file_name(format!(".{name}.tmp-{}", child.id()));
-    let started = Instant::now();
-    while !tmp.join(".vibrobot").exists() {
-        assert!(started.elapsed() < Duration::from_secs(60), "{} never appeared", tmp.display());
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    wait_for(&tmp);
     tmp
 }
 
@@ -181,8 +186,8 @@ fn a_run_stopped_by_sigterm_or_sigint_leaves_no_temporary_directory() {
         let dir = temp_dir_of(&child, &out);
         signal(&child, sig);
         let status = child.wait().unwrap();
-        assert_eq!(status.code(), Some(130), "{sig}");
         assert!(!dir.exists(), "{sig}: {} left behind", dir.display());
+        assert_eq!(status.code(), Some(130), "{sig}");
         assert!(names(tmp.path()).is_empty(), "{sig}: {:?}", names(tmp.path()));
     }
 }
@@ -194,6 +199,7 @@ fn stale_temporaries_are_removed_by_the_next_run_unless_their_process_lives() {
     let killed_out = tmp.path().join("killed");
     let mut killed = spawn_long_run(&killed_out);
     let stale = temp_dir_of(&killed, &killed_out);
+    wait_for(&stale.join(".vibrobot"));
     signal(&killed, "-KILL");
     killed.wait().unwrap();
     assert!(stale.exists());
