@@ -348,7 +348,7 @@ mod tests {
         let target = root.path().join("run");
         let d = OutDir::create(&target).unwrap();
         fs::write(&target, "written meanwhile").unwrap();
-        let err = d.commit().err().expect("refused").to_string();
+        let err = d.commit().expect_err("refused").to_string();
         assert!(err.contains("exists and is a file"), "{err}");
         assert_eq!(fs::read(&target).unwrap(), b"written meanwhile");
         assert_eq!(names(root.path()), ["run"], "the temporary directory is gone");
