@@ -227,6 +227,22 @@ fn bad_input_is_rejected_with_a_clear_message() {
     rejects(Some(OK), &["simulation.t_end_s=-1"], "simulation.t_end_s = -1: must be a finite number > 0");
     rejects(Some(OK), &["simulation.rtol=0"], "simulation.rtol = 0: must be in (0, 0.1]");
     rejects(Some(OK), &["simulation.method=rk4"], "simulation.method: unknown variant `rk4`");
+    // Accepted once, silently wrong (issue 8, part 5).
+    rejects(
+        Some(OK),
+        &["simulation.rtol=1e-16"],
+        "simulation.rtol = 0.0000000000000001: must be at least 2.2e-15",
+    );
+    rejects(
+        Some(OK),
+        &["excitation.phase_rad=1e17"],
+        "excitation.phase_rad = 100000000000000000: must be a finite number with |phase| <= 1e6 rad",
+    );
+    rejects(
+        Some("[robot]\nkind = \"solenoid\"\n"),
+        &["excitation.amplitude_n=1e300"],
+        "the rate of v1 reached 8.695652173913043e299 at t = 0 s, beyond what the integrator can represent",
+    );
     let sol = "[robot]\nkind = \"solenoid\"\n[excitation]\nwaveform = \"square\"\n";
     rejects(Some(sol), &["excitation.duty=0"], "excitation.duty = 0: must be in (0, 1]");
     rejects(Some(sol), &["excitation.duty=1.5"], "excitation.duty = 1.5: must be in (0, 1]");

@@ -122,6 +122,12 @@ pub enum SimError {
     Chattering { t: f64, guard: &'static str, events: u32, window: f64 },
     #[error("state became non-finite at t = {t} s")]
     NonFinite { t: f64 },
+    #[error(
+        "{what} reached {value:e} at t = {t} s, beyond what the integrator can represent (|value| > \
+         1e150): a parameter is implausibly large (a force amplitude, a stiffness) or a mass \
+         implausibly small"
+    )]
+    Overflow { t: f64, what: String, value: f64 },
     #[error("invalid integrator option: {0}")]
     InvalidOption(String),
 }
@@ -158,10 +164,24 @@ const FAC_MIN: f64 = 0.2;
 const FAC_MAX: f64 = 10.0;
 const BETA: f64 = 0.04;
 
+/// Smallest relative tolerance: below ten machine epsilons the error estimate is round-off
+/// (Hairer's DOPRI5 and DOP853 codes refuse such tolerances too).
+pub const MIN_RTOL: f64 = 10.0 * f64::EPSILON;
+
+/// Magnitude of a state component or rate beyond which the integration is meaningless: the
+/// error norm squares scaled components, which overflows f64 near 1e154.
+pub const OVERFLOW: f64 = 1e150;
+
 fn validate(opts: &Options, t0: f64, t_end: f64) -> Result<(), SimError> {
     let bad = |what: String| Err(SimError::InvalidOption(what));
     if !(opts.rtol > 0.0 && opts.rtol.is_finite()) {
         return bad(format!("rtol = {} must be positive", opts.rtol));
+    }
+    if opts.rtol < MIN_RTOL {
+        return bad(format!(
+            "rtol = {:e} is below 10 machine epsilons ({MIN_RTOL:e}): f64 cannot deliver it",
+            opts.rtol
+        ));
     }
     if !(opts.atol > 0.0 && opts.atol.is_finite()) {
         return bad(format!("atol = {} must be positive", opts.atol));
@@ -174,6 +194,20 @@ fn validate(opts: &Options, t0: f64, t_end: f64) -> Result<(), SimError> {
     }
     if opts.max_steps == 0 {
         return bad("max_steps must be at least 1".into());
+    }
+    Ok(())
+}
+
+/// The first state component or rate beyond [`OVERFLOW`] (or not finite), as an error.
+fn overflow<S: HybridSystem>(sys: &S, t: f64, y: &[f64], dy: &[f64]) -> Result<(), SimError> {
+    let bad = |v: f64| !(v.abs() <= OVERFLOW);
+    let name =
+        |i: usize| sys.state_names().get(i).map_or_else(|| format!("state component {i}"), |n| n.to_string());
+    if let Some(i) = y.iter().position(|&v| bad(v)) {
+        return Err(SimError::Overflow { t, what: name(i), value: y[i] });
+    }
+    if let Some(i) = dy.iter().position(|&v| bad(v)) {
+        return Err(SimError::Overflow { t, what: format!("the rate of {}", name(i)), value: dy[i] });
     }
     Ok(())
 }
@@ -397,6 +431,7 @@ pub fn simulate<S: HybridSystem, O: Observer<S>>(
     let mut f0 = vec![0.0; n];
     sys.rhs(&mode, t, &y, &mut f0);
     stats.rhs_evals += 1;
+    overflow(sys, t, &y, &f0)?;
     let mut h = {
         let mut f = |tt: f64, yy: &[f64], dy: &mut [f64]| sys.rhs(&mode, tt, yy, dy);
         stats.rhs_evals += 1;
@@ -493,6 +528,7 @@ pub fn simulate<S: HybridSystem, O: Observer<S>>(
         }
         let hmin = 16.0 * f64::EPSILON * t.abs().max(1e-3);
         if hs < hmin && !lands {
+            overflow(sys, t, &y, &f0)?;
             return Err(SimError::StepSizeTooSmall { t, h: hs });
         }
 
@@ -506,6 +542,7 @@ pub fn simulate<S: HybridSystem, O: Observer<S>>(
             h = hs * fac;
             last_rejected = true;
             if !err.is_finite() && hs <= hmin {
+                overflow(sys, t, &y, &f0)?;
                 return Err(SimError::NonFinite { t });
             }
             continue;
@@ -528,6 +565,7 @@ pub fn simulate<S: HybridSystem, O: Observer<S>>(
         }
         let t1 = if lands { t_stop } else { t + hs };
         if !st.y1.iter().all(|v| v.is_finite()) {
+            overflow(sys, t1, &st.y1, &st.f1)?;
             return Err(SimError::NonFinite { t: t1 });
         }
 
@@ -734,6 +772,20 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(msg.starts_with("chattering at t = 0.5"), "{msg}");
+    }
+
+    #[test]
+    fn tolerances_f64_cannot_deliver_are_refused() {
+        let opts = Options { rtol: 1e-16, ..Options::default() };
+        let err = simulate(&Ball { e: 0.8 }, 0.0, &[1.0, 0.0], 1.0, &opts, &mut NoObserver).unwrap_err();
+        assert!(matches!(&err, SimError::InvalidOption(m) if m.contains("10 machine epsilons")), "{err:?}");
+    }
+
+    #[test]
+    fn runaway_state_names_what_grew() {
+        let err = simulate(&Ball { e: 0.8 }, 0.0, &[1.0, 1e200], 1.0, &Options::default(), &mut NoObserver)
+            .unwrap_err();
+        assert_eq!(err, SimError::Overflow { t: 0.0, what: "state component 1".into(), value: 1e200 });
     }
 
     #[test]

@@ -14,6 +14,25 @@
 
 use std::f64::consts::TAU;
 
+use crate::error::{check, ParamError};
+
+/// Largest accepted `|phi0|`, rad. Beyond it an f64 cannot carry a phase usefully: the
+/// reduction below is off by `k (2 pi - TAU)`, `TAU` the f64 nearest `2 pi`, and `ulp(phi0)`
+/// grows; at `1e6` rad both stay below `1.2e-10` rad. (At `1e17` rad, one ulp is 16 rad.)
+pub const MAX_PHASE_RAD: f64 = 1e6;
+
+/// Checks an initial phase and reduces it modulo `2 pi`: `fmod(phi0, TAU)`, which is exact in
+/// floating point, in `(-2 pi, 2 pi)` with the sign of `phi0`.
+pub fn reduced_phase(phase_rad: f64) -> Result<f64, ParamError> {
+    check(
+        "phase_rad",
+        phase_rad,
+        phase_rad.abs() <= MAX_PHASE_RAD,
+        "a finite number with |phase| <= 1e6 rad",
+    )?;
+    Ok(phase_rad % TAU)
+}
+
 /// Shape of the driving force over one period.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Waveform {
@@ -56,7 +75,7 @@ pub struct Excitation {
     pub amplitude: f64,
     /// Frequency `f`, Hz.
     pub frequency_hz: f64,
-    /// Phase `phi`, rad.
+    /// Phase `phi`, rad (see [`reduced_phase`]).
     pub phase_rad: f64,
     pub waveform: Waveform,
 }
@@ -187,5 +206,17 @@ mod tests {
         let fd = (e.force(t + d, Level::Smooth) - e.force(t - d, Level::Smooth)) / (2.0 * d);
         assert!((fd - e.force_rate(t, Level::Smooth)).abs() < 1e-6);
         assert_eq!(e.next_breakpoint(0.0), f64::INFINITY);
+    }
+
+    #[test]
+    fn phase_is_reduced_exactly_and_bounded() {
+        assert_eq!(reduced_phase(0.0), Ok(0.0));
+        assert_eq!(reduced_phase(-7.0), Ok(-7.0 % TAU));
+        let big = 0.3 + 1000.0 * TAU;
+        assert!((reduced_phase(big).unwrap() - 0.3).abs() < 1e-12);
+        assert!(reduced_phase(MAX_PHASE_RAD).is_ok());
+        let err = reduced_phase(1e17).unwrap_err();
+        assert_eq!((err.param, err.value), ("phase_rad", 1e17));
+        assert!(reduced_phase(f64::NAN).is_err());
     }
 }

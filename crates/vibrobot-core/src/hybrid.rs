@@ -54,6 +54,12 @@ pub trait HybridSystem {
     /// Dimension of the continuous state.
     fn dim(&self) -> usize;
 
+    /// Names of the state components, in order (`x1`, `v1`, ...): CSV column headers, and
+    /// the names errors use. Empty: errors number the components instead.
+    fn state_names(&self) -> &'static [&'static str] {
+        &[]
+    }
+
     /// Right-hand side of mode `mode`.
     fn rhs(&self, mode: &Self::Mode, t: f64, y: &[f64], dy: &mut [f64]);
 

@@ -1,7 +1,7 @@
 //! Parameters of the multibody robots: the lumped model's physics plus geometry and inertias.
 
 use thiserror::Error;
-use vibrobot_core::excitation::Waveform;
+use vibrobot_core::excitation::{reduced_phase, Waveform};
 use vibrobot_core::models::solenoid::SolenoidParams;
 
 /// Gravitational acceleration, m/s².
@@ -165,10 +165,15 @@ impl MultibodyParams {
         pos("track_m", self.track_m)?;
         pos("friction", self.friction)?;
         pos("time_step_s", self.time_step_s)?;
-        for (name, v) in [("phase_rad", self.phase_rad), ("exciter_height_m", self.exciter_height_m)] {
-            if !v.is_finite() {
-                return Err(MultibodyError::Param { name, value: v, expected: "finite" });
-            }
+        if let Err(e) = reduced_phase(self.phase_rad) {
+            return Err(MultibodyError::Param { name: "phase_rad", value: e.value, expected: e.expected });
+        }
+        if !self.exciter_height_m.is_finite() {
+            return Err(MultibodyError::Param {
+                name: "exciter_height_m",
+                value: self.exciter_height_m,
+                expected: "finite",
+            });
         }
         if self.time_step_s > 1e-2 {
             return Err(MultibodyError::Param {

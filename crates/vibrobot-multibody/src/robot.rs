@@ -13,7 +13,7 @@
 //! Impulse joints are used (not multibody joints, whose default damping jams light wheels).
 
 use rapier3d_f64::prelude::*;
-use vibrobot_core::excitation::{Excitation, Waveform};
+use vibrobot_core::excitation::{reduced_phase, Excitation, Waveform};
 
 use crate::params::{Exciter, MultibodyParams, RotorModel, GRAVITY};
 
@@ -155,8 +155,9 @@ impl Robot3d {
                 (Some(body), amplitude_n, waveform)
             }
         };
-        let excitation =
-            Excitation { amplitude, frequency_hz: p.frequency_hz, phase_rad: p.phase_rad, waveform };
+        // The phase as the lumped models take it (validated by `MultibodyParams::validate`).
+        let phase_rad = reduced_phase(p.phase_rad).unwrap_or(p.phase_rad);
+        let excitation = Excitation { amplitude, frequency_hz: p.frequency_hz, phase_rad, waveform };
         let mut robot = Robot3d { world, frame, wheels, ground, mover, params: *p, excitation, step: 0 };
         robot.settle();
         robot
@@ -210,7 +211,7 @@ impl Robot3d {
         match self.params.exciter {
             Exciter::Centrifugal { rotor, .. } => {
                 // Bearing force of the constant-speed rotor, at its axle.
-                let phase = self.excitation.omega() * t + self.params.phase_rad;
+                let phase = self.excitation.omega() * t + self.excitation.phase_rad;
                 let f0 = self.excitation.amplitude;
                 let vertical = if rotor == RotorModel::Full { f0 * phase.sin() } else { 0.0 };
                 let fb = &mut self.world.bodies[self.frame];
@@ -283,8 +284,7 @@ impl Robot3d {
             m.v2 = b.linvel().x;
             m.exciter = self.plunger_relative().0;
         } else {
-            m.exciter =
-                std::f64::consts::TAU * self.params.frequency_hz * self.time() + self.params.phase_rad;
+            m.exciter = self.excitation.omega() * self.time() + self.excitation.phase_rad;
         }
         m
     }

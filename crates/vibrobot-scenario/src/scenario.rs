@@ -246,7 +246,13 @@ pub const KEYS: &[KeyDoc] = &[
         "viscous rolling resistance c_r v1 against forward motion (not in the paper)"
     ),
     key!("excitation.frequency_hz", "Hz", "6", "> 0", "excitation (rotor or solenoid) frequency f"),
-    key!("excitation.phase_rad", "rad", "0", "finite", "phase phi0 of the force at t = 0"),
+    key!(
+        "excitation.phase_rad",
+        "rad",
+        "0",
+        "[-1e6, 1e6]",
+        "phase phi0 of the force at t = 0 (taken modulo 2 pi)"
+    ),
     key!(
         "excitation.waveform",
         "-",
@@ -264,7 +270,13 @@ pub const KEYS: &[KeyDoc] = &[
     key!("excitation.duty", "-", "0.5", "(0, 1]", "fraction of the period at +F0 (square, pulse)"),
     key!("simulation.t_end_s", "s", "1", "> 0", "simulated time, from rest at t = 0"),
     key!("simulation.method", "-", "dop853", "dop853, dopri5", "Runge-Kutta pair"),
-    key!("simulation.rtol", "-", "1e-9", "(0, 0.1]", "relative tolerance"),
+    key!(
+        "simulation.rtol",
+        "-",
+        "1e-9",
+        "[2.2e-15, 0.1]",
+        "relative tolerance (at least 10 machine epsilons)"
+    ),
     key!("simulation.atol", "m, m/s", "1e-12", "> 0", "absolute tolerance"),
     key!("simulation.max_step_s", "s", "T/4", "> 0", "largest step (default: a quarter excitation period)"),
     key!("simulation.max_steps", "-", "10000000", ">= 1", "hard cap on steps; exceeding it is an error"),
@@ -415,6 +427,14 @@ impl Scenario {
         if let Some(r) = sim.rtol {
             if !(r.is_finite() && r > 0.0 && r <= 0.1) {
                 return Err(ScenarioError::invalid("simulation.rtol", r, "must be in (0, 0.1]"));
+            }
+            if r < vibrobot_core::driver::MIN_RTOL {
+                return Err(ScenarioError::invalid(
+                    "simulation.rtol",
+                    r,
+                    "must be at least 2.2e-15 (10 machine epsilons): below that f64 cannot deliver \
+                     the accuracy and the error estimate is round-off",
+                ));
             }
         }
         if sim.max_steps == Some(0) {

@@ -16,7 +16,7 @@
 
 use crate::clutch::{Chassis, Clutch};
 use crate::error::{non_negative, positive, ParamError};
-use crate::excitation::{Excitation, Level, Waveform};
+use crate::excitation::{reduced_phase, Excitation, Level, Waveform};
 use crate::hybrid::{Guard, HybridSystem, Jump};
 use crate::models::Robot;
 
@@ -31,7 +31,7 @@ pub struct CentrifugalParams {
     pub r: f64,
     /// Rotation frequency `f`, Hz. Paper: 3, 6, 9. Range: > 0.
     pub frequency_hz: f64,
-    /// Initial rotor phase `phi0`, rad. Paper: 0. Any finite value.
+    /// Initial rotor phase `phi0`, rad. Paper: 0. Range: `|phi0| <= 1e6`, taken modulo `2 pi`.
     pub phase_rad: f64,
     /// Coulomb rolling resistance `F_r`, N. Not in the paper: default 0. Range: >= 0.
     pub resistance_n: f64,
@@ -72,7 +72,7 @@ impl CentrifugalRobot {
         positive("m2", params.m2)?;
         positive("r", params.r)?;
         positive("frequency_hz", params.frequency_hz)?;
-        crate::error::check("phase_rad", params.phase_rad, true, "a finite number")?;
+        let phase_rad = reduced_phase(params.phase_rad)?;
         non_negative("resistance_n", params.resistance_n)?;
         non_negative("damping_n_s_m", params.damping_n_s_m)?;
         non_negative("graze_speed", params.graze_speed)?;
@@ -80,7 +80,7 @@ impl CentrifugalRobot {
         let excitation = Excitation {
             amplitude: params.m2 * params.r * w * w,
             frequency_hz: params.frequency_hz,
-            phase_rad: params.phase_rad,
+            phase_rad,
             waveform: Waveform::Harmonic,
         };
         let total_mass = params.m1 + params.m2;
@@ -114,6 +114,10 @@ impl HybridSystem for CentrifugalRobot {
         2
     }
 
+    fn state_names(&self) -> &'static [&'static str] {
+        &["x1", "v1"]
+    }
+
     fn rhs(&self, mode: &Clutch, t: f64, y: &[f64], dy: &mut [f64]) {
         dy[0] = y[1];
         dy[1] = self.chassis.accel(*mode, self.force(t), y[1]);
@@ -145,10 +149,6 @@ impl HybridSystem for CentrifugalRobot {
 
 impl Robot for CentrifugalRobot {
     const KIND: &'static str = "centrifugal";
-
-    fn state_names(&self) -> &'static [&'static str] {
-        &["x1", "v1"]
-    }
 
     fn excitation(&self) -> &Excitation {
         &self.excitation

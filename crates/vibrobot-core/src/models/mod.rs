@@ -13,8 +13,6 @@ use crate::hybrid::HybridSystem;
 pub trait Robot: HybridSystem + Sync {
     /// Scenario `kind` of this model.
     const KIND: &'static str;
-    /// Names of the state components, in order (`x1`, `v1`, ...), as CSV column headers.
-    fn state_names(&self) -> &'static [&'static str];
     /// The periodic excitation (its period sets averaging windows and step bounds).
     fn excitation(&self) -> &Excitation;
     /// State at rest at `t = 0`.

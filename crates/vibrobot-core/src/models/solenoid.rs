@@ -34,7 +34,7 @@
 
 use crate::clutch::{Chassis, Clutch};
 use crate::error::{check, non_negative, positive, ParamError};
-use crate::excitation::{Excitation, Level, Waveform};
+use crate::excitation::{reduced_phase, Excitation, Level, Waveform};
 use crate::hybrid::{Direction, Guard, HybridSystem, Jump};
 use crate::models::Robot;
 
@@ -90,7 +90,7 @@ pub struct SolenoidParams {
     pub amplitude_n: f64,
     /// Excitation frequency `f`, Hz. Paper: 6. Range: > 0.
     pub frequency_hz: f64,
-    /// Excitation phase, rad. Default 0. Any finite value.
+    /// Excitation phase, rad. Default 0. Range: `|phi0| <= 1e6`, taken modulo `2 pi`.
     pub phase_rad: f64,
     /// Force waveform (duty in (0, 1] for square and pulse).
     pub waveform: Waveform,
@@ -184,7 +184,7 @@ impl SolenoidRobot {
         non_negative("delta0", params.delta0)?;
         positive("amplitude_n", params.amplitude_n)?;
         positive("frequency_hz", params.frequency_hz)?;
-        check("phase_rad", params.phase_rad, true, "a finite number")?;
+        let phase_rad = reduced_phase(params.phase_rad)?;
         non_negative("graze_speed", params.graze_speed)?;
         if let Waveform::Square { duty } | Waveform::Pulse { duty } = params.waveform {
             check("duty", duty, duty > 0.0 && duty <= 1.0, "in (0, 1]")?;
@@ -196,7 +196,7 @@ impl SolenoidRobot {
         let excitation = Excitation {
             amplitude: params.amplitude_n,
             frequency_hz: params.frequency_hz,
-            phase_rad: params.phase_rad,
+            phase_rad,
             waveform: params.waveform,
         };
         let chassis = Chassis {
@@ -268,6 +268,10 @@ impl HybridSystem for SolenoidRobot {
 
     fn dim(&self) -> usize {
         4
+    }
+
+    fn state_names(&self) -> &'static [&'static str] {
+        &["x1", "v1", "x2", "v2"]
     }
 
     fn rhs(&self, mode: &SolenoidMode, t: f64, y: &[f64], dy: &mut [f64]) {
@@ -346,10 +350,6 @@ impl HybridSystem for SolenoidRobot {
 
 impl Robot for SolenoidRobot {
     const KIND: &'static str = "solenoid";
-
-    fn state_names(&self) -> &'static [&'static str] {
-        &["x1", "v1", "x2", "v2"]
-    }
 
     fn excitation(&self) -> &Excitation {
         &self.excitation
