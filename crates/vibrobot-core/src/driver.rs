@@ -200,7 +200,7 @@ fn validate(opts: &Options, t0: f64, t_end: f64) -> Result<(), SimError> {
 
 /// The first state component or rate beyond [`OVERFLOW`] (or not finite), as an error.
 fn overflow<S: HybridSystem>(sys: &S, t: f64, y: &[f64], dy: &[f64]) -> Result<(), SimError> {
-    let bad = |v: f64| !(v.abs() <= OVERFLOW);
+    let bad = |v: f64| v.is_nan() || v.abs() > OVERFLOW;
     let name =
         |i: usize| sys.state_names().get(i).map_or_else(|| format!("state component {i}"), |n| n.to_string());
     if let Some(i) = y.iter().position(|&v| bad(v)) {
