@@ -6,7 +6,9 @@ use std::path::Path;
 use anyhow::{Context, Result};
 use vibrobot_core::Run;
 use vibrobot_plot::{kinematics, Series};
-use vibrobot_scenario::output::{write_events, write_summary, write_timeseries};
+use vibrobot_scenario::output::{
+    decimate, write_events, write_summary, write_timeseries, Decimated, Decimator,
+};
 use vibrobot_scenario::scenario::KEYS;
 use vibrobot_scenario::{Model, Scenario};
 
@@ -27,16 +29,35 @@ pub fn series<'a>(label: String, run: &'a Run) -> Series<'a> {
     Series { label, t: &tr.t, a: &tr.a1, v: &tr.y[1], x: &tr.y[0] }
 }
 
-/// Writes the data files, the resolved scenario and the figure of one run into `dir`.
+/// Intervals of the min/max decimation of a run's figure: the figure is 1100 px wide, so
+/// this is about two per pixel column of its plots.
+pub const FIGURE_BUCKETS: usize = 2000;
+
+/// The decimator of a run's figure, for the scenario's samples.
+pub fn figure_decimator(s: &Scenario) -> Decimator {
+    Decimator::new(0.0, s.t_end(), s.timeseries_rows() as usize, FIGURE_BUCKETS)
+}
+
+/// Writes the data files, the resolved scenario and the figure of a run that kept its samples
+/// and events into `dir`.
 pub fn write_run(dir: &Path, s: &Scenario, model: &Model, run: &Run) -> Result<()> {
     fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let ctx = |f: &str| format!("writing {}", dir.join(f).display());
     write_timeseries(&dir.join("timeseries.csv"), run).with_context(|| ctx("timeseries.csv"))?;
     write_events(&dir.join("events.csv"), run).with_context(|| ctx("events.csv"))?;
+    finish_run(dir, s, model, run, &decimate(&run.trajectory, FIGURE_BUCKETS))
+}
+
+/// Writes `summary.json`, the resolved scenario and the figure (from `figure`) of a run into
+/// `dir`, whose data files are already written.
+pub fn finish_run(dir: &Path, s: &Scenario, model: &Model, run: &Run, figure: &Decimated) -> Result<()> {
+    let ctx = |f: &str| format!("writing {}", dir.join(f).display());
     write_summary(&dir.join("summary.json"), model, &s.options(), run)
         .with_context(|| ctx("summary.json"))?;
     fs::write(dir.join("scenario.toml"), s.to_toml()).with_context(|| ctx("scenario.toml"))?;
-    kinematics(&dir.join("figure"), &title(s, model), &[series(title(s, model), run)])?;
+    let title = title(s, model);
+    let series = Series { label: title.clone(), t: &figure.t, a: &figure.a, v: &figure.v, x: &figure.x };
+    kinematics(&dir.join("figure"), &title, &[series])?;
     Ok(())
 }
 

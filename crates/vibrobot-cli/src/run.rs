@@ -5,6 +5,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use vibrobot_scenario::outdir::OutDir;
+use vibrobot_scenario::output::RunFiles;
 use vibrobot_scenario::{Model, Scenario};
 
 use crate::files;
@@ -24,12 +25,17 @@ pub fn run(path: &Path, sets: &[String], out: Option<PathBuf>) -> Result<()> {
     for n in notes {
         eprintln!("note: {n}");
     }
-    let started = Instant::now();
-    let run = model.run(&scenario).context("simulation failed")?;
-    let compute = started.elapsed();
+    scenario.check_output_size(model.state_names().len() + 2)?;
     let dir =
         OutDir::create(&target).with_context(|| format!("creating output directory {}", target.display()))?;
-    files::write_run(dir.root(), &scenario, &model, &run)?;
+    let started = Instant::now();
+    // The data files are written while the run is computed: nothing of it is kept in memory.
+    let mut sink = RunFiles::create(dir.root(), model.state_names(), files::figure_decimator(&scenario))?;
+    let run = model.run_into(&scenario, &mut sink);
+    let figure = sink.finish()?;
+    let run = run.context("simulation failed")?;
+    let compute = started.elapsed();
+    files::finish_run(dir.root(), &scenario, &model, &run, &figure)?;
     let written = dir.commit().with_context(|| format!("moving output into {}", target.display()))?;
     let s = &run.summary;
     println!(
@@ -45,7 +51,7 @@ pub fn run(path: &Path, sets: &[String], out: Option<PathBuf>) -> Result<()> {
         s.min_speed_m_s, s.max_speed_m_s, s.min_accel_m_s2, s.max_accel_m_s2
     );
     println!(
-        "  {} steps ({} rejected), {} RHS evaluations, events {:?}, {:.3} ms",
+        "  {} steps ({} rejected), {} RHS evaluations, events {:?}, {:.3} ms (with timeseries.csv)",
         s.stats.accepted_steps,
         s.stats.rejected_steps,
         s.stats.rhs_evals,

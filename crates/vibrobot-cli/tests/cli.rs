@@ -281,3 +281,109 @@ fn readme_scenario_reference_is_current() {
     let keys = String::from_utf8(run_ok(&["keys"]).stdout).unwrap();
     assert!(readme.contains(&keys), "README's scenario reference differs from `vibrobot keys`");
 }
+
+/// `timeseries.csv`, streamed while the run is computed, holds the rows of a run that kept its
+/// samples, formatted here in the file's schema: `t,x1,v1,a1`, then the other components.
+#[test]
+fn streamed_timeseries_equals_the_kept_samples() {
+    use vibrobot_scenario::output::Num;
+    use vibrobot_scenario::{Model, Scenario};
+    let tmp = tempfile::tempdir().unwrap();
+    for name in ["fig7_solenoid_6hz_3s.toml", "fig6_centrifugal_9hz_1s.toml"] {
+        let out = tmp.path().join(name);
+        run_ok(&["run", scenario(name).to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        let s = Scenario::load(&scenario(name), &[]).unwrap();
+        let tr = Model::from_scenario(&s).unwrap().0.run(&s).unwrap().trajectory;
+        let mut expected =
+            ["t", "x1", "v1", "a1"].iter().chain(&tr.names[2..]).copied().collect::<Vec<_>>().join(",");
+        for k in 0..tr.len() {
+            let row =
+                [tr.t[k], tr.y[0][k], tr.y[1][k], tr.a1[k]].into_iter().chain(tr.y[2..].iter().map(|c| c[k]));
+            expected += "\n";
+            expected += &row.map(|v| Num(v).to_string()).collect::<Vec<_>>().join(",");
+        }
+        expected += "\n";
+        assert_eq!(fs::read_to_string(out.join("timeseries.csv")).unwrap(), expected, "{name}");
+    }
+}
+
+#[test]
+fn output_size_limit_refuses_before_anything_is_written() {
+    // 1 s at 2000 Hz: 2001 rows of 4 numbers of at most 25 bytes = 200100 bytes.
+    rejects(
+        Some(OK),
+        &["output.max_bytes=200099"],
+        "output.max_bytes = 200099: timeseries.csv could take 200100 bytes (0.000 GB: 2001 rows of 4 numbers, \
+         simulation.t_end_s = 1 at output.sample_hz = 2000); shorten simulation.t_end_s, lower \
+         output.sample_hz or raise output.max_bytes",
+    );
+    rejects(
+        Some(OK),
+        &["simulation.t_end_s=5000", "output.sample_hz=4000"],
+        "output.max_bytes = 1000000000: timeseries.csv could take 2000000100 bytes (2.000 GB: 20000001 rows",
+    );
+    rejects(Some(OK), &["output.max_bytes=0"], "output.max_bytes = 0: must be at least 1");
+    rejects(
+        Some(OK),
+        &["output.max_bytes=-5"],
+        "output.max_bytes: invalid value: integer `-5`, expected u64",
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("fits");
+    let sc = scenario("fig6_centrifugal_6hz_1s.toml");
+    run_ok(&[
+        "run",
+        sc.to_str().unwrap(),
+        "--set",
+        "output.max_bytes=200100",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(fs::metadata(out.join("timeseries.csv")).unwrap().len() <= 200100);
+}
+
+/// Peak resident memory (VmHWM) of `vibrobot run`, read from /proc while it runs, MB.
+#[cfg(target_os = "linux")]
+fn peak_rss_mb(args: &[&str]) -> f64 {
+    let mut child = bin().args(args).stdout(std::process::Stdio::null()).spawn().unwrap();
+    let status_path = format!("/proc/{}/status", child.id());
+    let mut peak_kb = 0u64;
+    loop {
+        if let Ok(status) = fs::read_to_string(&status_path) {
+            let hwm = status.lines().find_map(|l| l.strip_prefix("VmHWM:"));
+            if let Some(kb) = hwm.and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok()) {
+                peak_kb = peak_kb.max(kb);
+            }
+        }
+        if let Some(status) = child.try_wait().unwrap() {
+            assert!(status.success(), "vibrobot {args:?} failed");
+            return peak_kb as f64 / 1024.0;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+}
+
+/// Memory does not grow with the run length: 40 times the samples, the same peak.
+#[cfg(target_os = "linux")]
+#[test]
+fn memory_is_flat_in_the_run_length() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sc = scenario("fig8_centrifugal_6hz_3s.toml");
+    let peak = |t_end: &str| {
+        let out = tmp.path().join(t_end);
+        let t = format!("simulation.t_end_s={t_end}");
+        peak_rss_mb(&[
+            "run",
+            sc.to_str().unwrap(),
+            "--set",
+            &t,
+            "--set",
+            "output.sample_hz=400",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    };
+    let (short, long) = (peak("50"), peak("2000"));
+    // The kept samples of the long run alone would take 800001 x 4 x 8 bytes = 25.6 MB.
+    assert!(long - short < 6.0, "peak RSS {short:.1} MB for 50 s, {long:.1} MB for 2000 s");
+}

@@ -1,7 +1,8 @@
 //! Running a robot model and summarising the motion.
 //!
-//! [`Recorder`] observes a run: it samples the dense output at a uniform rate (optional),
-//! keeps the event log, and tracks the figures of the summary:
+//! [`Recorder`] observes a run: it samples the dense output at a uniform rate into a [`Sink`]
+//! (which may keep the samples, as [`run`] does, or write them out as they come, as
+//! `vibrobot run` does), passes the events on, and tracks the figures of the summary:
 //!
 //! ```text
 //! mean_speed        = x1(t_end) / t_end
@@ -28,6 +29,11 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
+    /// A trajectory with these component names and no samples.
+    pub fn empty(names: &[&'static str]) -> Self {
+        Trajectory { names: names.to_vec(), y: vec![Vec::new(); names.len()], ..Default::default() }
+    }
+
     pub fn len(&self) -> usize {
         self.t.len()
     }
@@ -78,36 +84,67 @@ pub struct RecordOptions {
     pub keep_events: bool,
 }
 
-/// Observer behind [`run`].
-pub struct Recorder {
+/// Receives the uniform samples and the events of a run as they are produced (see
+/// [`run_into`]), so that nothing of the trajectory need be stored.
+pub trait Sink {
+    /// One uniform sample: time, state and body acceleration `a1`. `Break` stops the run.
+    fn sample(&mut self, t: f64, y: &[f64], a1: f64) -> ControlFlow<()>;
+    /// One event, after its jump.
+    fn event(&mut self, event: &Event);
+}
+
+/// The sink behind [`run`]: keeps what [`RecordOptions`] asks for in memory.
+struct Keep {
+    keep_samples: bool,
+    keep_events: bool,
+    trajectory: Trajectory,
+    events: Vec<Event>,
+}
+
+impl Sink for Keep {
+    fn sample(&mut self, t: f64, y: &[f64], a1: f64) -> ControlFlow<()> {
+        if self.keep_samples {
+            let tr = &mut self.trajectory;
+            tr.t.push(t);
+            for (col, yi) in tr.y.iter_mut().zip(y) {
+                col.push(*yi);
+            }
+            tr.a1.push(a1);
+        }
+        ControlFlow::Continue(())
+    }
+
+    fn event(&mut self, event: &Event) {
+        if self.keep_events {
+            self.events.push(event.clone());
+        }
+    }
+}
+
+/// Observer behind [`run_into`]: samples the dense output at a uniform rate into a [`Sink`],
+/// passes the events on, and tracks the extrema and the steady-window probe of the summary.
+pub struct Recorder<'s> {
     dt: f64,
     t_end: f64,
     next: u64,
-    keep_samples: bool,
-    keep_events: bool,
     probe_t: f64,
     probe_x: Option<f64>,
-    pub trajectory: Trajectory,
-    pub events: Vec<Event>,
+    sink: &'s mut dyn Sink,
     v_range: (f64, f64),
     a_range: (f64, f64),
     y: Vec<f64>,
     dy: Vec<f64>,
 }
 
-impl Recorder {
-    fn new(names: &'static [&'static str], t_end: f64, probe_t: f64, rec: &RecordOptions) -> Self {
-        let n = names.len();
+impl<'s> Recorder<'s> {
+    fn new(n: usize, t_end: f64, probe_t: f64, sample_hz: f64, sink: &'s mut dyn Sink) -> Self {
         Recorder {
-            dt: 1.0 / rec.sample_hz,
+            dt: 1.0 / sample_hz,
             t_end,
             next: 0,
-            keep_samples: rec.keep_samples,
-            keep_events: rec.keep_events,
             probe_t,
             probe_x: None,
-            trajectory: Trajectory { names: names.to_vec(), y: vec![Vec::new(); n], ..Default::default() },
-            events: Vec::new(),
+            sink,
             v_range: (f64::INFINITY, f64::NEG_INFINITY),
             a_range: (f64::INFINITY, f64::NEG_INFINITY),
             y: vec![0.0; n],
@@ -116,7 +153,7 @@ impl Recorder {
     }
 }
 
-impl<S: HybridSystem> Observer<S> for Recorder {
+impl<S: HybridSystem> Observer<S> for Recorder<'_> {
     fn on_step(&mut self, sys: &S, mode: &S::Mode, dense: &Dense) -> ControlFlow<()> {
         let t1 = dense.t1();
         if self.probe_x.is_none() && self.probe_t <= t1 {
@@ -133,22 +170,14 @@ impl<S: HybridSystem> Observer<S> for Recorder {
             let (v, a) = (self.y[1], self.dy[1]);
             self.v_range = (self.v_range.0.min(v), self.v_range.1.max(v));
             self.a_range = (self.a_range.0.min(a), self.a_range.1.max(a));
-            if self.keep_samples {
-                self.trajectory.t.push(ts);
-                for (col, yi) in self.trajectory.y.iter_mut().zip(&self.y) {
-                    col.push(*yi);
-                }
-                self.trajectory.a1.push(a);
-            }
+            self.sink.sample(ts, &self.y, a)?;
             self.next += 1;
         }
         ControlFlow::Continue(())
     }
 
     fn on_event(&mut self, event: &Event) {
-        if self.keep_events {
-            self.events.push(event.clone());
-        }
+        self.sink.event(event);
     }
 }
 
@@ -159,14 +188,36 @@ pub fn steady_window_start(t_end: f64, period: f64) -> f64 {
     (t_end - n * period).max(0.0)
 }
 
-/// Runs `robot` from rest over `[0, t_end]`.
+/// Runs `robot` from rest over `[0, t_end]`, keeping in memory what `rec` asks for.
 pub fn run<R: Robot>(robot: &R, t_end: f64, opts: &Options, rec: &RecordOptions) -> Result<Run, SimError> {
-    if !(rec.sample_hz > 0.0 && rec.sample_hz.is_finite()) {
-        return Err(SimError::InvalidOption(format!("sample_hz = {} must be positive", rec.sample_hz)));
+    let mut keep = Keep {
+        keep_samples: rec.keep_samples,
+        keep_events: rec.keep_events,
+        trajectory: Trajectory::empty(robot.state_names()),
+        events: Vec::new(),
+    };
+    let summary = run_into(robot, t_end, opts, rec.sample_hz, &mut keep)?.summary;
+    Ok(Run { trajectory: keep.trajectory, events: keep.events, summary })
+}
+
+/// Runs `robot` from rest over `[0, t_end]`, handing the uniform samples (at `sample_hz`) and
+/// the events to `sink` as they are produced, so memory does not grow with the run length.
+/// The returned [`Run`] holds the summary and the state names; its samples and events are
+/// empty. If the sink stops the run, the summary describes the run up to that point.
+pub fn run_into<R: Robot>(
+    robot: &R,
+    t_end: f64,
+    opts: &Options,
+    sample_hz: f64,
+    sink: &mut dyn Sink,
+) -> Result<Run, SimError> {
+    if !(sample_hz > 0.0 && sample_hz.is_finite()) {
+        return Err(SimError::InvalidOption(format!("sample_hz = {sample_hz} must be positive")));
     }
     let period = robot.excitation().period();
     let t_s = steady_window_start(t_end, period);
-    let mut recorder = Recorder::new(robot.state_names(), t_end, t_s, rec);
+    let names = robot.state_names();
+    let mut recorder = Recorder::new(names.len(), t_end, t_s, sample_hz, sink);
     let y0 = robot.rest_state();
     let out = simulate(robot, 0.0, &y0, t_end, opts, &mut recorder)?;
     let x_end = out.y[0];
@@ -185,5 +236,5 @@ pub fn run<R: Robot>(robot: &R, t_end: f64, opts: &Options, rec: &RecordOptions)
         final_state: out.y,
         stats: out.stats,
     };
-    Ok(Run { trajectory: recorder.trajectory, events: recorder.events, summary })
+    Ok(Run { trajectory: Trajectory::empty(names), events: Vec::new(), summary })
 }

@@ -1,17 +1,21 @@
 //! The data files of a run, in SI units.
 //!
 //! - `timeseries.csv`: `t,x1,v1,a1` (plus `x2,v2` for the solenoid robot), uniform samples of
-//!   the dense output; numbers in shortest round-trip form;
+//!   the dense output; numbers in shortest round-trip form; written row by row as the run
+//!   produces them ([`RunFiles`]), so memory does not grow with the run length;
 //! - `events.csv`: `t,kind,guard,` then the state after the event;
 //! - `summary.json`: the figures of [`vibrobot_core::Summary`], event counts, integrator
-//!   statistics and the resolved parameters.
+//!   statistics and the resolved parameters;
+//! - [`Decimator`]: the min/max-per-interval thinning of the samples that figures draw.
 
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
+use std::ops::ControlFlow;
 use std::path::Path;
 
 use serde_json::{json, Value};
-use vibrobot_core::{Options, Run};
+use vibrobot_core::analysis::Sink;
+use vibrobot_core::{Event, Options, Run, Trajectory};
 
 use crate::registry::Model;
 
@@ -29,43 +33,253 @@ impl std::fmt::Display for Num {
     }
 }
 
-/// Writes `timeseries.csv`.
-pub fn write_timeseries(path: &Path, run: &Run) -> io::Result<()> {
-    let tr = &run.trajectory;
-    let mut w = BufWriter::new(File::create(path)?);
-    // Column order: t, x1, v1, a1, then the other state components.
-    let extra: Vec<usize> = (2..tr.names.len()).collect();
-    write!(w, "t,x1,v1,a1")?;
-    for &i in &extra {
-        write!(w, ",{}", tr.names[i])?;
-    }
-    writeln!(w)?;
-    for k in 0..tr.len() {
-        write!(w, "{},{},{},{}", Num(tr.t[k]), Num(tr.y[0][k]), Num(tr.y[1][k]), Num(tr.a1[k]))?;
-        for &i in &extra {
-            write!(w, ",{}", Num(tr.y[i][k]))?;
-        }
-        writeln!(w)?;
-    }
-    w.flush()
+/// Writes `timeseries.csv` row by row: `t,x1,v1,a1`, then the other state components.
+pub struct TimeseriesWriter<W: Write> {
+    w: W,
 }
 
-/// Writes `events.csv`.
-pub fn write_events(path: &Path, run: &Run) -> io::Result<()> {
-    let mut w = BufWriter::new(File::create(path)?);
-    write!(w, "t,kind,guard")?;
-    for n in &run.trajectory.names {
-        write!(w, ",{n}")?;
-    }
-    writeln!(w)?;
-    for e in &run.events {
-        write!(w, "{},{},{}", Num(e.t), e.kind, e.guard)?;
-        for v in &e.y {
-            write!(w, ",{}", Num(*v))?;
+impl<W: Write> TimeseriesWriter<W> {
+    /// Writes the header of a run whose state components are `names`.
+    pub fn new(mut w: W, names: &[&str]) -> io::Result<Self> {
+        write!(w, "t,x1,v1,a1")?;
+        for n in names.iter().skip(2) {
+            write!(w, ",{n}")?;
         }
         writeln!(w)?;
+        Ok(TimeseriesWriter { w })
     }
-    w.flush()
+
+    /// One sample: time, state, body acceleration.
+    pub fn row(&mut self, t: f64, y: &[f64], a1: f64) -> io::Result<()> {
+        write!(self.w, "{},{},{},{}", Num(t), Num(y[0]), Num(y[1]), Num(a1))?;
+        for v in &y[2..] {
+            write!(self.w, ",{}", Num(*v))?;
+        }
+        writeln!(self.w)
+    }
+
+    /// Flushes and returns the writer.
+    pub fn finish(mut self) -> io::Result<W> {
+        self.w.flush()?;
+        Ok(self.w)
+    }
+}
+
+/// Writes `events.csv` row by row: `t,kind,guard`, then the state after the event.
+pub struct EventsWriter<W: Write> {
+    w: W,
+}
+
+impl<W: Write> EventsWriter<W> {
+    /// Writes the header of a run whose state components are `names`.
+    pub fn new(mut w: W, names: &[&str]) -> io::Result<Self> {
+        write!(w, "t,kind,guard")?;
+        for n in names {
+            write!(w, ",{n}")?;
+        }
+        writeln!(w)?;
+        Ok(EventsWriter { w })
+    }
+
+    pub fn event(&mut self, e: &Event) -> io::Result<()> {
+        write!(self.w, "{},{},{}", Num(e.t), e.kind, e.guard)?;
+        for v in &e.y {
+            write!(self.w, ",{}", Num(*v))?;
+        }
+        writeln!(self.w)
+    }
+
+    /// Flushes and returns the writer.
+    pub fn finish(mut self) -> io::Result<W> {
+        self.w.flush()?;
+        Ok(self.w)
+    }
+}
+
+fn create(path: &Path) -> io::Result<BufWriter<File>> {
+    File::create(path).map(BufWriter::new)
+}
+
+/// Writes `timeseries.csv` of a run that kept its samples.
+pub fn write_timeseries(path: &Path, run: &Run) -> io::Result<()> {
+    let tr = &run.trajectory;
+    let mut w = TimeseriesWriter::new(create(path)?, &tr.names)?;
+    let mut y = vec![0.0; tr.names.len()];
+    for k in 0..tr.len() {
+        for (yi, col) in y.iter_mut().zip(&tr.y) {
+            *yi = col[k];
+        }
+        w.row(tr.t[k], &y, tr.a1[k])?;
+    }
+    w.finish().map(drop)
+}
+
+/// Writes `events.csv` of a run that kept its events.
+pub fn write_events(path: &Path, run: &Run) -> io::Result<()> {
+    let mut w = EventsWriter::new(create(path)?, &run.trajectory.names)?;
+    for e in &run.events {
+        w.event(e)?;
+    }
+    w.finish().map(drop)
+}
+
+/// The plotted quantities of a run (time, body displacement, speed, acceleration), thinned
+/// for a figure by [`Decimator`].
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Decimated {
+    pub t: Vec<f64>,
+    pub x: Vec<f64>,
+    pub v: Vec<f64>,
+    pub a: Vec<f64>,
+}
+
+/// Min/max decimation for figures, fed one sample at a time.
+///
+/// The time span is cut into `buckets` equal intervals; of the samples in each interval it
+/// keeps those where `x`, `v` or `a` is smallest or largest (at most six, in time order), so
+/// the drawn line reaches every peak of each quantity. A series of at most `6 * buckets`
+/// samples is kept whole: decimation would not shorten it.
+pub struct Decimator {
+    t0: f64,
+    width: f64,
+    buckets: usize,
+    whole: bool,
+    bucket: usize,
+    /// Sample number and row `[t, x, v, a]` of the minimum and maximum of `x`, `v`, `a`.
+    picks: Vec<(u64, [f64; 4])>,
+    count: u64,
+    out: Decimated,
+}
+
+impl Decimator {
+    /// A decimator for about `len` samples over `[t0, t1]`, into `buckets` intervals.
+    pub fn new(t0: f64, t1: f64, len: usize, buckets: usize) -> Self {
+        let buckets = buckets.max(1);
+        let width = (t1 - t0) / buckets as f64;
+        Decimator {
+            t0,
+            width,
+            buckets,
+            whole: len <= 6 * buckets || width.is_nan() || width <= 0.0,
+            bucket: 0,
+            picks: Vec::with_capacity(6),
+            count: 0,
+            out: Decimated::default(),
+        }
+    }
+
+    pub fn push(&mut self, t: f64, x: f64, v: f64, a: f64) {
+        let row = [t, x, v, a];
+        self.count += 1;
+        if self.whole {
+            self.emit(row);
+            return;
+        }
+        let bucket = (((t - self.t0) / self.width).floor().max(0.0) as usize).min(self.buckets - 1);
+        if bucket != self.bucket || self.picks.is_empty() {
+            self.flush();
+            self.bucket = bucket;
+            self.picks.extend(std::iter::repeat_n((self.count, row), 6));
+            return;
+        }
+        for q in 1..4 {
+            if row[q] < self.picks[2 * (q - 1)].1[q] {
+                self.picks[2 * (q - 1)] = (self.count, row);
+            }
+            if row[q] > self.picks[2 * (q - 1) + 1].1[q] {
+                self.picks[2 * (q - 1) + 1] = (self.count, row);
+            }
+        }
+    }
+
+    fn flush(&mut self) {
+        let mut picks = std::mem::take(&mut self.picks);
+        picks.sort_by_key(|p| p.0);
+        picks.dedup_by_key(|p| p.0);
+        for (_, row) in picks.drain(..) {
+            self.emit(row);
+        }
+        self.picks = picks;
+    }
+
+    fn emit(&mut self, [t, x, v, a]: [f64; 4]) {
+        self.out.t.push(t);
+        self.out.x.push(x);
+        self.out.v.push(v);
+        self.out.a.push(a);
+    }
+
+    /// The decimated series.
+    pub fn finish(mut self) -> Decimated {
+        self.flush();
+        self.out
+    }
+}
+
+/// [`Decimator`] over a run that kept its samples.
+pub fn decimate(tr: &Trajectory, buckets: usize) -> Decimated {
+    let (t0, t1) = (tr.t.first().copied().unwrap_or(0.0), tr.t.last().copied().unwrap_or(0.0));
+    let mut d = Decimator::new(t0, t1, tr.len(), buckets);
+    for k in 0..tr.len() {
+        d.push(tr.t[k], tr.y[0][k], tr.y[1][k], tr.a1[k]);
+    }
+    d.finish()
+}
+
+/// The files of a run written while it is computed, as a [`Sink`]: `timeseries.csv` and
+/// `events.csv` row by row, and the decimated series of its figure. Memory stays flat
+/// whatever the run length.
+pub struct RunFiles {
+    timeseries: TimeseriesWriter<BufWriter<File>>,
+    events: EventsWriter<BufWriter<File>>,
+    figure: Decimator,
+    error: Option<io::Error>,
+}
+
+impl RunFiles {
+    /// Creates `timeseries.csv` and `events.csv` in `dir` for a run with state `names`.
+    pub fn create(dir: &Path, names: &[&str], figure: Decimator) -> io::Result<RunFiles> {
+        let open = |file: &str| create(&dir.join(file)).map_err(|e| in_file(file, e));
+        let timeseries = TimeseriesWriter::new(open("timeseries.csv")?, names)
+            .map_err(|e| in_file("timeseries.csv", e))?;
+        let events = EventsWriter::new(open("events.csv")?, names).map_err(|e| in_file("events.csv", e))?;
+        Ok(RunFiles { timeseries, events, figure, error: None })
+    }
+
+    /// Flushes the files; returns the first write error, or the figure's series.
+    pub fn finish(self) -> io::Result<Decimated> {
+        if let Some(e) = self.error {
+            return Err(e);
+        }
+        self.timeseries.finish().map_err(|e| in_file("timeseries.csv", e))?;
+        self.events.finish().map_err(|e| in_file("events.csv", e))?;
+        Ok(self.figure.finish())
+    }
+}
+
+/// An I/O error that names the file it happened in.
+fn in_file(file: &str, e: io::Error) -> io::Error {
+    io::Error::new(e.kind(), format!("writing {file}: {e}"))
+}
+
+impl Sink for RunFiles {
+    fn sample(&mut self, t: f64, y: &[f64], a1: f64) -> ControlFlow<()> {
+        if let Err(e) = self.timeseries.row(t, y, a1) {
+            self.error.get_or_insert(in_file("timeseries.csv", e));
+        }
+        self.figure.push(t, y[0], y[1], a1);
+        if self.error.is_some() {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    }
+
+    fn event(&mut self, event: &Event) {
+        if let Err(e) = self.events.event(event) {
+            self.error.get_or_insert(in_file("events.csv", e));
+        }
+    }
 }
 
 /// The motion figures of `summary.json`, common to every model.
@@ -128,7 +342,92 @@ pub fn write_summary(path: &Path, model: &Model, opts: &Options, run: &Run) -> i
 
 #[cfg(test)]
 mod tests {
-    use super::Num;
+    use super::*;
+    use crate::{Model, Scenario};
+
+    fn decimated(t: &[f64], x: &[f64], v: &[f64], a: &[f64], buckets: usize) -> Decimated {
+        let mut d = Decimator::new(t[0], *t.last().unwrap(), t.len(), buckets);
+        for k in 0..t.len() {
+            d.push(t[k], x[k], v[k], a[k]);
+        }
+        d.finish()
+    }
+
+    #[test]
+    fn decimation_keeps_every_peak_in_time_order() {
+        // 100 000 samples of a fast oscillation with isolated one-sample spikes.
+        let n = 100_000;
+        let t: Vec<f64> = (0..n).map(|k| k as f64 * 1e-3).collect();
+        let x: Vec<f64> = t.iter().map(|t| 0.01 * t).collect();
+        let mut v: Vec<f64> = t.iter().map(|t| (40.0 * t).sin()).collect();
+        let mut a: Vec<f64> = t.iter().map(|t| (37.0 * t).cos()).collect();
+        for k in [17, 31_415, 77_777, n - 1] {
+            v[k] = 5.0 + k as f64 * 1e-6;
+            a[k] = -5.0 - k as f64 * 1e-6;
+        }
+        let buckets = 500;
+        let d = decimated(&t, &x, &v, &a, buckets);
+        assert!(d.t.len() <= 6 * buckets && d.t.len() >= 2 * buckets, "{} points", d.t.len());
+        assert!(d.t.windows(2).all(|w| w[0] < w[1]), "time order");
+        for k in [17, 31_415, 77_777, n - 1] {
+            let i = d.t.iter().position(|&tk| tk == t[k]).expect("spike kept");
+            assert_eq!((d.x[i], d.v[i], d.a[i]), (x[k], v[k], a[k]), "a kept point is a whole sample");
+        }
+        // Every interval keeps the minimum and maximum of each quantity.
+        let width = t[n - 1] / buckets as f64;
+        let bucket = |t: f64| ((t / width).floor() as usize).min(buckets - 1);
+        for (col, kept) in [(&x, &d.x), (&v, &d.v), (&a, &d.a)] {
+            let mut lo = vec![f64::INFINITY; buckets];
+            let mut hi = vec![f64::NEG_INFINITY; buckets];
+            for k in 0..n {
+                let b = bucket(t[k]);
+                (lo[b], hi[b]) = (lo[b].min(col[k]), hi[b].max(col[k]));
+            }
+            let mut klo = vec![f64::INFINITY; buckets];
+            let mut khi = vec![f64::NEG_INFINITY; buckets];
+            for (i, &ti) in d.t.iter().enumerate() {
+                let b = bucket(ti);
+                (klo[b], khi[b]) = (klo[b].min(kept[i]), khi[b].max(kept[i]));
+            }
+            assert_eq!((lo, hi), (klo, khi));
+        }
+    }
+
+    #[test]
+    fn decimation_leaves_a_short_series_unchanged() {
+        let t: Vec<f64> = (0..600).map(|k| k as f64 * 0.01).collect();
+        let x: Vec<f64> = t.iter().map(|t| t * t).collect();
+        let v: Vec<f64> = t.iter().map(|t| (9.0 * t).sin()).collect();
+        let a: Vec<f64> = t.iter().map(|t| (9.0 * t).cos()).collect();
+        let d = decimated(&t, &x, &v, &a, 100);
+        assert_eq!(d, Decimated { t: t.clone(), x, v, a });
+        assert!(decimated(&t, &t, &t, &t, 99).t.len() < t.len(), "one sample more than 6 per interval thins");
+    }
+
+    /// `vibrobot run`'s streamed files are those of a run that kept its samples and events.
+    #[test]
+    fn streamed_files_equal_those_of_a_kept_run() {
+        for name in ["fig7_solenoid_6hz_3s", "fig8_centrifugal_6hz_3s"] {
+            let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../scenarios/{name}.toml"));
+            let s = Scenario::load(&path, &[]).unwrap();
+            let (model, _) = Model::from_scenario(&s).unwrap();
+            let dir = tempfile::tempdir().unwrap();
+            let kept = model.run(&s).unwrap();
+            write_timeseries(&dir.path().join("kept.csv"), &kept).unwrap();
+            write_events(&dir.path().join("kept_events.csv"), &kept).unwrap();
+            let decimator = Decimator::new(0.0, s.t_end(), kept.trajectory.len(), 2000);
+            let mut files = RunFiles::create(dir.path(), model.state_names(), decimator).unwrap();
+            let streamed = model.run_into(&s, &mut files).unwrap();
+            let figure = files.finish().unwrap();
+            let read = |f: &str| std::fs::read_to_string(dir.path().join(f)).unwrap();
+            assert_eq!(read("timeseries.csv"), read("kept.csv"), "{name}");
+            assert_eq!(read("events.csv"), read("kept_events.csv"), "{name}");
+            assert_eq!(streamed.summary, kept.summary, "{name}");
+            assert_eq!(figure, decimate(&kept.trajectory, 2000), "{name}");
+            assert!(streamed.trajectory.is_empty() && streamed.events.is_empty());
+            assert_eq!(read("timeseries.csv").lines().count() as u64, s.timeseries_rows() + 1);
+        }
+    }
 
     #[test]
     fn numbers_round_trip() {

@@ -6,6 +6,7 @@
 //! may carry both robots' values) and reported as ignored.
 
 use serde_json::{json, Value};
+use vibrobot_core::analysis::{run_into, Sink};
 use vibrobot_core::error::ParamError;
 use vibrobot_core::excitation::Waveform;
 use vibrobot_core::models::centrifugal::{CentrifugalParams, CentrifugalRobot};
@@ -169,6 +170,18 @@ impl Model {
     pub fn run(&self, s: &Scenario) -> Result<Run, SimError> {
         let (t_end, opts, rec) = (s.t_end(), s.options(), s.record_options());
         each_model!(self, m => run(m, t_end, &opts, &rec))
+    }
+
+    /// Runs the scenario's time span, handing samples and events to `sink` as they come (see
+    /// [`run_into`]).
+    pub fn run_into(&self, s: &Scenario, sink: &mut dyn Sink) -> Result<Run, SimError> {
+        let (t_end, opts, hz) = (s.t_end(), s.options(), s.sample_hz());
+        each_model!(self, m => run_into(m, t_end, &opts, hz, sink))
+    }
+
+    /// Names of the state components.
+    pub fn state_names(&self) -> &'static [&'static str] {
+        each_model!(self, m => m.state_names())
     }
 
     /// Steady-state search from `y0` (at rest when `None`), with the scenario's integrator.

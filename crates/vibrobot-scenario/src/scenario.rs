@@ -168,6 +168,8 @@ pub struct OutputSection {
     pub sample_hz: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub title: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_bytes: Option<u64>,
 }
 
 /// A whole scenario file.
@@ -184,6 +186,11 @@ pub struct Scenario {
     #[serde(default)]
     pub multibody: MultibodySection,
 }
+
+/// Most bytes one number takes in `timeseries.csv`, with its separator: a sign, 17
+/// significant digits, a point and a three-digit exponent (`-1.2345678901234567e-100`) and
+/// a comma or newline.
+pub const NUMBER_BYTES: u64 = 25;
 
 /// One documented scenario key.
 pub struct KeyDoc {
@@ -284,6 +291,13 @@ pub const KEYS: &[KeyDoc] = &[
     ),
     key!("output.sample_hz", "Hz", "2000", "> 0", "rate of the uniform samples in timeseries.csv"),
     key!("output.title", "-", "(from kind and f)", "any text", "figure title"),
+    key!(
+        "output.max_bytes",
+        "bytes",
+        "1000000000",
+        ">= 1",
+        "largest timeseries.csv a lumped run may write; a run that could exceed it is refused before it starts"
+    ),
     key!("multibody.wheel_radius_m", "m", "0.02", "> 0", "wheel radius"),
     key!("multibody.wheel_mass_kg", "kg", "0.02", "> 0", "mass of one wheel (a solid sphere)"),
     key!("multibody.wheelbase_m", "m", "0.12", "> 0", "distance between front and rear axles"),
@@ -420,6 +434,9 @@ impl Scenario {
         if sim.max_steps == Some(0) {
             return Err(ScenarioError::invalid("simulation.max_steps", 0, "must be at least 1"));
         }
+        if self.output.max_bytes == Some(0) {
+            return Err(ScenarioError::invalid("output.max_bytes", 0, "must be at least 1"));
+        }
         if let Some(g) = sim.guard_samples {
             if g > 64 {
                 return Err(ScenarioError::invalid("simulation.guard_samples", g, "must be at most 64"));
@@ -445,6 +462,37 @@ impl Scenario {
 
     pub fn sample_hz(&self) -> f64 {
         self.output.sample_hz.unwrap_or(2000.0)
+    }
+
+    pub fn max_bytes(&self) -> u64 {
+        self.output.max_bytes.unwrap_or(1_000_000_000)
+    }
+
+    /// Rows of `timeseries.csv`: the samples `t = k / sample_hz <= t_end_s`.
+    pub fn timeseries_rows(&self) -> u64 {
+        (self.t_end() * self.sample_hz()).floor() as u64 + 1
+    }
+
+    /// Refuses a run whose `timeseries.csv`, `columns` numbers a row, could exceed
+    /// `output.max_bytes`. A number takes at most [`NUMBER_BYTES`] bytes with its separator.
+    pub fn check_output_size(&self, columns: usize) -> Result<(), ScenarioError> {
+        let rows = self.timeseries_rows();
+        let bytes = rows.saturating_mul(columns as u64 * NUMBER_BYTES);
+        if bytes <= self.max_bytes() {
+            return Ok(());
+        }
+        Err(ScenarioError::invalid(
+            "output.max_bytes",
+            self.max_bytes(),
+            format!(
+                "timeseries.csv could take {bytes} bytes ({:.3} GB: {rows} rows of {columns} numbers, \
+                 simulation.t_end_s = {} at output.sample_hz = {}); shorten simulation.t_end_s, \
+                 lower output.sample_hz or raise output.max_bytes",
+                bytes as f64 / 1e9,
+                self.t_end(),
+                self.sample_hz()
+            ),
+        ))
     }
 
     pub fn frequency_hz(&self) -> f64 {
@@ -542,6 +590,7 @@ graze_speed_m_s = 1e-8
 [output]
 sample_hz = 2000
 title = "x"
+max_bytes = 1000000
 [multibody]
 wheel_radius_m = 0.02
 wheel_mass_kg = 0.02
