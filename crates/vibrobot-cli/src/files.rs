@@ -56,6 +56,13 @@ pub fn finish_run(dir: &Path, s: &Scenario, model: &Model, run: &Run, figure: &D
         .with_context(|| ctx("summary.json"))?;
     fs::write(dir.join("scenario.toml"), s.to_toml()).with_context(|| ctx("scenario.toml"))?;
     let title = title(s, model);
+    let steps;
+    let figure = if figure.thinned {
+        steps = figure.steps();
+        &steps
+    } else {
+        figure
+    };
     let series = Series { label: title.clone(), t: &figure.t, a: &figure.a, v: &figure.v, x: &figure.x };
     kinematics(&dir.join("figure"), &title, &[series])?;
     Ok(())

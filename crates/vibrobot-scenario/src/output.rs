@@ -131,6 +131,33 @@ pub struct Decimated {
     pub x: Vec<f64>,
     pub v: Vec<f64>,
     pub a: Vec<f64>,
+    /// Whether samples were left out (false: the whole series).
+    pub thinned: bool,
+}
+
+impl Decimated {
+    /// The series as steps: each point held until the next one's time (a point `(t[k+1],
+    /// values[k])` before each point `k + 1`). A decimated series zigzags between the extremes
+    /// of neighbouring intervals; drawn as steps its every join is a right angle or a
+    /// reversal, which plotters' thick-line rasteriser renders without the miter spikes that
+    /// near-reversing slanted joins give. At two intervals per pixel column the steps do not
+    /// show.
+    pub fn steps(&self) -> Decimated {
+        let mut out = Decimated { thinned: self.thinned, ..Decimated::default() };
+        for k in 0..self.t.len() {
+            if k > 0 {
+                out.t.push(self.t[k]);
+                out.x.push(self.x[k - 1]);
+                out.v.push(self.v[k - 1]);
+                out.a.push(self.a[k - 1]);
+            }
+            out.t.push(self.t[k]);
+            out.x.push(self.x[k]);
+            out.v.push(self.v[k]);
+            out.a.push(self.a[k]);
+        }
+        out
+    }
 }
 
 /// Min/max decimation for figures, fed one sample at a time.
@@ -212,6 +239,7 @@ impl Decimator {
     /// The decimated series.
     pub fn finish(mut self) -> Decimated {
         self.flush();
+        self.out.thinned = (self.out.t.len() as u64) < self.count;
         self.out
     }
 }
@@ -368,6 +396,7 @@ mod tests {
         let buckets = 500;
         let d = decimated(&t, &x, &v, &a, buckets);
         assert!(d.t.len() <= 6 * buckets && d.t.len() >= 2 * buckets, "{} points", d.t.len());
+        assert!(d.thinned);
         assert!(d.t.windows(2).all(|w| w[0] < w[1]), "time order");
         for k in [17, 31_415, 77_777, n - 1] {
             let i = d.t.iter().position(|&tk| tk == t[k]).expect("spike kept");
@@ -400,8 +429,24 @@ mod tests {
         let v: Vec<f64> = t.iter().map(|t| (9.0 * t).sin()).collect();
         let a: Vec<f64> = t.iter().map(|t| (9.0 * t).cos()).collect();
         let d = decimated(&t, &x, &v, &a, 100);
-        assert_eq!(d, Decimated { t: t.clone(), x, v, a });
+        assert_eq!(d, Decimated { t: t.clone(), x, v, a, thinned: false });
         assert!(decimated(&t, &t, &t, &t, 99).t.len() < t.len(), "one sample more than 6 per interval thins");
+    }
+
+    #[test]
+    fn steps_hold_each_point_until_the_next() {
+        let d = Decimated {
+            t: vec![0.0, 1.0, 3.0],
+            x: vec![1.0, 2.0, 0.0],
+            v: vec![4.0, 5.0, 6.0],
+            a: vec![7.0; 3],
+            thinned: true,
+        };
+        let s = d.steps();
+        assert_eq!(s.t, [0.0, 1.0, 1.0, 3.0, 3.0]);
+        assert_eq!(s.x, [1.0, 1.0, 2.0, 2.0, 0.0]);
+        assert_eq!(s.v, [4.0, 4.0, 5.0, 5.0, 6.0]);
+        assert!(s.thinned);
     }
 
     /// `vibrobot run`'s streamed files are those of a run that kept its samples and events.
