@@ -5,7 +5,9 @@
 //! `part-IIII-of-NNNN.csv` has the same columns as the full table, and
 //! `part-IIII-of-NNNN.json` its [`Manifest`]: the scenario hash, the grid, the settings and
 //! the vibrobot version. Merging checks that the manifests agree and that every shard is
-//! there once, then joins the rows in grid order: the result equals the unsharded table.
+//! there once, reads each part as CSV (its header must be the grid's, every row must have the
+//! header's field count and a point of its shard; an error names the file and the row), then
+//! writes the rows in grid order: the result equals the unsharded table byte for byte.
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -17,6 +19,7 @@ use thiserror::Error;
 
 use crate::grid::Grid;
 use crate::sweep::{Study, StudyOptions};
+use crate::table::{self, Table, TableError};
 
 /// Shard `index` of `count`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -38,6 +41,12 @@ pub enum ShardError {
     Manifest { path: String, message: String },
     #[error("{path} does not match {first}: different {what}")]
     Mismatch { path: String, first: String, what: &'static str },
+    #[error("{path}, {error}")]
+    Table { path: String, error: TableError },
+    #[error("{path}: header {found:?} is not the table's header {expected:?}")]
+    Header { path: String, expected: String, found: String },
+    #[error("{path}, row {row}: {message}")]
+    Row { path: String, row: u64, message: String },
     #[error("no part files given (part-*.csv with their .json manifests)")]
     Empty,
     #[error("shard {index} of {count} is {problem}")]
@@ -145,21 +154,18 @@ pub fn part_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, ShardError> {
 
 /// Checks and joins part files; returns the merged manifest and table text.
 pub fn merge(parts: &[PathBuf]) -> Result<(Manifest, String), ShardError> {
-    let mut first: Option<(PathBuf, Manifest, String)> = None;
-    let mut lines: BTreeMap<usize, String> = BTreeMap::new();
+    let mut first: Option<(PathBuf, Manifest)> = None;
+    let mut rows: BTreeMap<usize, Vec<String>> = BTreeMap::new();
     let mut seen: BTreeMap<usize, PathBuf> = BTreeMap::new();
     for csv in parts {
         let json = csv.with_extension("json");
         let m: Manifest = serde_json::from_str(&read(&json)?)
             .map_err(|e| ShardError::Manifest { path: json.display().to_string(), message: e.to_string() })?;
-        let text = read(csv)?;
-        let mut it = text.lines();
-        let header = it.next().unwrap_or("").to_string();
         let shard = m.shard.ok_or(ShardError::Manifest {
             path: json.display().to_string(),
             message: "it names no shard".into(),
         })?;
-        if let Some((p0, m0, h0)) = &first {
+        if let Some((p0, m0)) = &first {
             let mismatch = |what| ShardError::Mismatch {
                 path: json.display().to_string(),
                 first: p0.with_extension("json").display().to_string(),
@@ -174,9 +180,6 @@ pub fn merge(parts: &[PathBuf]) -> Result<(Manifest, String), ShardError> {
             if m.shard.map(|s| s.count) != m0.shard.map(|s| s.count) {
                 return Err(mismatch("shard count"));
             }
-            if &header != h0 {
-                return Err(mismatch("table columns"));
-            }
         }
         if seen.insert(shard.index, csv.clone()).is_some() {
             return Err(ShardError::Coverage {
@@ -185,36 +188,47 @@ pub fn merge(parts: &[PathBuf]) -> Result<(Manifest, String), ShardError> {
                 problem: "given twice",
             });
         }
-        if m.interrupted || it.clone().count() != shard.indices(m.points).len() {
+        let path = csv.display().to_string();
+        let part =
+            Table::read(&read(csv)?).map_err(|error| ShardError::Table { path: path.clone(), error })?;
+        let expected = table::header(&m.grid);
+        if part.header != expected {
+            return Err(ShardError::Header {
+                path,
+                expected: expected.join(","),
+                found: part.header.join(","),
+            });
+        }
+        if m.interrupted || part.rows.len() != shard.indices(m.points).len() {
             return Err(ShardError::Coverage {
                 index: shard.index,
                 count: shard.count,
                 problem: "incomplete (interrupted run)",
             });
         }
-        for l in it {
+        for (row, fields) in (1..).zip(part.rows) {
+            let bad = |message: String| ShardError::Row { path: path.clone(), row, message };
             let idx: usize =
-                l.split(',').next().and_then(|v| v.parse().ok()).ok_or(ShardError::Manifest {
-                    path: csv.display().to_string(),
-                    message: format!("row without a point index: {l}"),
-                })?;
-            lines.insert(idx, l.to_string());
+                fields[0].parse().map_err(|_| bad(format!("point = {:?}: not a grid index", fields[0])))?;
+            if idx >= m.points || idx % shard.count != shard.index {
+                return Err(bad(format!(
+                    "point = {idx}: not a point of shard {} of {}",
+                    shard.index, shard.count
+                )));
+            }
+            if rows.insert(idx, fields).is_some() {
+                return Err(bad(format!("point = {idx}: given twice")));
+            }
         }
         if first.is_none() {
-            first = Some((csv.clone(), m, header));
+            first = Some((csv.clone(), m));
         }
     }
-    let (_, m0, header) = first.ok_or(ShardError::Empty)?;
+    let (_, m0) = first.ok_or(ShardError::Empty)?;
     let count = m0.shard.expect("checked above").count;
     if let Some(missing) = (0..count).find(|i| !seen.contains_key(i)) {
         return Err(ShardError::Coverage { index: missing, count, problem: "missing" });
     }
-    let mut text = header;
-    text.push('\n');
-    for l in lines.values() {
-        text += l;
-        text.push('\n');
-    }
-    let merged = Manifest { shard: None, rows: lines.len(), ..m0 };
-    Ok((merged, text))
+    let merged = Table { header: table::header(&m0.grid), rows: rows.into_values().collect() };
+    Ok((Manifest { shard: None, rows: merged.rows.len(), ..m0 }, merged.to_csv()))
 }

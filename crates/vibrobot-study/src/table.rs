@@ -6,7 +6,12 @@
 //! `periodicity`, `period_multiple`, `converged`, `transient_s`, `t_end_s`,
 //! `locks_per_period`, `grazes_per_period`, `impacts_per_period`, `accepted_steps`,
 //! `rejected_steps`, `rhs_evals`, and `error` (empty unless the point failed).
+//!
+//! Written and read by the `csv` crate: numbers in the shortest round-trip form ([`Num`]),
+//! `\n` line ends, a field quoted only where it holds a comma, a quote or a line break (an
+//! error text), quotes doubled inside.
 
+use thiserror::Error;
 use vibrobot_scenario::output::Num;
 
 use crate::grid::Grid;
@@ -33,25 +38,16 @@ const RESULT_COLUMNS: [&str; 18] = [
     "error",
 ];
 
-/// Header line of the table of `grid`.
-pub fn header(grid: &Grid) -> String {
+/// Header of the table of `grid`: `point`, the varied keys, the result columns.
+pub fn header(grid: &Grid) -> Vec<String> {
     let mut cols = vec!["point".to_string()];
     cols.extend(grid.axes.iter().map(|a| a.key.clone()));
     cols.extend(RESULT_COLUMNS.iter().map(|c| c.to_string()));
-    cols.join(",")
+    cols
 }
 
-/// A CSV field, quoted when it needs to be.
-fn field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
-
-/// One table line (no newline).
-pub fn line(row: &Row) -> String {
+/// The fields of one table row.
+fn record(row: &Row) -> Vec<String> {
     let mut f: Vec<String> = vec![row.index.to_string()];
     f.extend(row.values.iter().map(|v| Num(*v).to_string()));
     match &row.outcome {
@@ -83,72 +79,81 @@ pub fn line(row: &Row) -> String {
         }
         Err(e) => {
             f.extend(std::iter::repeat_n(String::new(), RESULT_COLUMNS.len() - 1));
-            f.push(field(e));
+            f.push(e.to_string());
         }
     }
-    f.join(",")
+    f
 }
 
-/// The whole table as text.
+/// The whole table of `rows` as CSV text.
 pub fn render(grid: &Grid, rows: &[Row]) -> String {
-    let mut out = header(grid);
-    out.push('\n');
-    for r in rows {
-        out += &line(r);
-        out.push('\n');
-    }
-    out
+    Table { header: header(grid), rows: rows.iter().map(record).collect() }.to_csv()
 }
 
-/// A parsed table: header names and the text fields of each row.
+/// A table: header names and the text fields of each row.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
     pub header: Vec<String>,
     pub rows: Vec<Vec<String>>,
 }
 
-/// Splits one CSV line into fields (quotes as written by this module).
-fn split(line: &str) -> Vec<String> {
-    let mut out = Vec::new();
-    let mut cur = String::new();
-    let mut quoted = false;
-    let mut chars = line.chars().peekable();
-    while let Some(c) = chars.next() {
-        match (c, quoted) {
-            ('"', true) if chars.peek() == Some(&'"') => {
-                cur.push('"');
-                chars.next();
+/// A table that does not read: where, and what is wrong.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("row {row} (line {line}): {message}")]
+pub struct TableError {
+    /// Data row, from 1 (the header is row 0).
+    pub row: u64,
+    /// Line of the file where the row starts, from 1.
+    pub line: u64,
+    pub message: String,
+}
+
+impl From<csv::Error> for TableError {
+    fn from(e: csv::Error) -> TableError {
+        let (row, line) = e.position().map_or((0, 0), |p| (p.record(), p.line()));
+        let message = match e.kind() {
+            csv::ErrorKind::UnequalLengths { expected_len, len, .. } => {
+                format!("{len} fields where the header has {expected_len}")
             }
-            ('"', _) => quoted = !quoted,
-            (',', false) => out.push(std::mem::take(&mut cur)),
-            _ => cur.push(c),
-        }
+            _ => e.to_string(),
+        };
+        TableError { row, line, message }
     }
-    out.push(cur);
-    out
 }
 
 impl Table {
+    /// Reads CSV text: a header, then rows with as many fields as the header.
+    pub fn read(text: &str) -> Result<Table, TableError> {
+        let mut reader = csv::ReaderBuilder::new().from_reader(text.as_bytes());
+        let header = reader.headers()?.iter().map(str::to_string).collect();
+        let rows = reader
+            .records()
+            .map(|r| Ok(r?.iter().map(str::to_string).collect()))
+            .collect::<Result<_, TableError>>()?;
+        Ok(Table { header, rows })
+    }
+
+    /// Reads a table written by [`render`] or a merge.
+    ///
+    /// # Panics
+    /// If a row does not have the header's number of fields, which those never write.
     pub fn parse(text: &str) -> Table {
-        let mut lines = text.lines();
-        let header = lines.next().map(split).unwrap_or_default();
-        Table { header, rows: lines.filter(|l| !l.is_empty()).map(split).collect() }
+        Table::read(text).unwrap_or_else(|e| panic!("not a table of this module: {e}"))
+    }
+
+    /// The table as CSV text: fields quoted where they need it, `\n` after every line.
+    pub fn to_csv(&self) -> String {
+        let mut writer = csv::Writer::from_writer(Vec::new());
+        for r in std::iter::once(&self.header).chain(&self.rows) {
+            writer.write_record(r).expect("CSV into memory cannot fail");
+        }
+        let bytes = writer.into_inner().expect("CSV into memory cannot fail");
+        String::from_utf8(bytes).expect("CSV of strings is UTF-8")
     }
 
     /// Numeric column `name` (`None` for empty or missing values).
     pub fn column(&self, name: &str) -> Option<Vec<Option<f64>>> {
         let i = self.header.iter().position(|h| h == name)?;
         Some(self.rows.iter().map(|r| r.get(i).and_then(|v| v.parse().ok())).collect())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn quoted_fields_round_trip() {
-        let l = format!("1,2,{}", field("robot.m1 = -1: must be \"positive\", finite"));
-        assert_eq!(split(&l), vec!["1", "2", "robot.m1 = -1: must be \"positive\", finite"]);
     }
 }

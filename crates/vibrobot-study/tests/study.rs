@@ -6,8 +6,8 @@ use std::sync::atomic::AtomicBool;
 use vibrobot_scenario::scenario::parse_table;
 use vibrobot_study::bifurcation::{bifurcation, BifurcationOptions};
 use vibrobot_study::shard::{merge, Manifest, Shard, ShardError};
-use vibrobot_study::table;
-use vibrobot_study::{Grid, Study, StudyOptions};
+use vibrobot_study::table::{self, Table, TableError};
+use vibrobot_study::{Grid, Row, Study, StudyOptions};
 
 fn study(base: &str, vary: &[&str]) -> Study {
     let vary: Vec<String> = vary.iter().map(|s| s.to_string()).collect();
@@ -77,19 +77,20 @@ fn cancelled_points_are_skipped() {
     assert!(rows.is_empty());
 }
 
+fn write_part(dir: &Path, s: &Study, shard: Shard, rows: &[Row]) -> PathBuf {
+    let csv = dir.join(format!("{}.csv", shard.stem()));
+    std::fs::write(&csv, table::render(&s.grid, rows)).unwrap();
+    std::fs::write(csv.with_extension("json"), Manifest::new(s, Some(shard), rows.len(), false).to_json())
+        .unwrap();
+    csv
+}
+
 fn write_parts(dir: &Path, s: &Study, count: usize) -> Vec<PathBuf> {
     (0..count)
         .map(|i| {
             let shard = Shard { index: i, count };
             let rows = s.run(&shard.indices(s.grid.len()), &AtomicBool::new(false), &|| {});
-            let csv = dir.join(format!("{}.csv", shard.stem()));
-            std::fs::write(&csv, table::render(&s.grid, &rows)).unwrap();
-            std::fs::write(
-                csv.with_extension("json"),
-                Manifest::new(s, Some(shard), rows.len(), false).to_json(),
-            )
-            .unwrap();
-            csv
+            write_part(dir, s, shard, &rows)
         })
         .collect()
 }
@@ -133,6 +134,95 @@ fn parts_of_different_studies_do_not_merge() {
         matches!(err, ShardError::Mismatch { what: "scenario, grid or settings (scenario hash)", .. }),
         "{err}"
     );
+}
+
+/// Rows whose error text needs CSV quoting: a comma, a double quote and a line break.
+fn failed_rows(s: &Study, indices: &[usize]) -> Vec<Row> {
+    let error = |i| format!("point {i}: robot.m1 = -1, must be \"positive\"\nsee the README");
+    indices.iter().map(|&i| Row { index: i, values: s.grid.point(i), outcome: Err(error(i)) }).collect()
+}
+
+#[test]
+fn error_texts_with_commas_quotes_and_newlines_survive_a_merge() {
+    let s = study(CENTRIFUGAL, &["excitation.frequency_hz=0.1,3,1e-7", "robot.r=0.01,12345.678"]);
+    let dir = tempfile::tempdir().unwrap();
+    let parts: Vec<PathBuf> = (0..2)
+        .map(|i| {
+            let shard = Shard { index: i, count: 2 };
+            write_part(dir.path(), &s, shard, &failed_rows(&s, &shard.indices(s.grid.len())))
+        })
+        .collect();
+    let (manifest, merged) = merge(&parts).unwrap();
+    assert_eq!(manifest.rows, 6);
+    // The bytes: numbers in shortest round-trip form, the error quoted with its quotes doubled.
+    let mut expected = "point,excitation.frequency_hz,robot.r,steady_mean_speed_m_s,\
+        reference_mean_speed_m_s,min_speed_m_s,max_speed_m_s,min_accel_m_s2,max_accel_m_s2,\
+        periodicity,period_multiple,converged,transient_s,t_end_s,locks_per_period,\
+        grazes_per_period,impacts_per_period,accepted_steps,rejected_steps,rhs_evals,error\n"
+        .to_string();
+    let values = ["0.1,0.01", "0.1,12345.678", "3,0.01", "3,12345.678", "1e-7,0.01", "1e-7,12345.678"];
+    for (i, v) in values.iter().enumerate() {
+        let empty = ",".repeat(18);
+        expected += &format!(
+            "{i},{v}{empty}\"point {i}: robot.m1 = -1, must be \"\"positive\"\"\nsee the README\"\n"
+        );
+    }
+    assert_eq!(merged, expected);
+    let rows = failed_rows(&s, &(0..6).collect::<Vec<_>>());
+    assert_eq!(merged, table::render(&s.grid, &rows));
+    // Read back, every error text is whole again.
+    let t = Table::read(&merged).unwrap();
+    let errors: Vec<&str> = t.rows.iter().map(|r| r.last().unwrap().as_str()).collect();
+    assert_eq!(errors, rows.iter().map(|r| r.outcome.as_ref().unwrap_err().as_str()).collect::<Vec<_>>());
+    assert_eq!(t.column("robot.r").unwrap()[5], Some(12345.678));
+}
+
+#[test]
+fn a_part_with_a_wrong_column_count_is_refused_with_its_file_and_row() {
+    let s = study(CENTRIFUGAL, &["excitation.frequency_hz=1:3:6"]);
+    let dir = tempfile::tempdir().unwrap();
+    let parts = write_parts(dir.path(), &s, 2);
+    assert!(merge(&parts).is_ok());
+    let text = std::fs::read_to_string(&parts[1]).unwrap();
+    // Row 2 (point 3) of part 1 gets one field too many.
+    let broken = text.replacen("\n3,", "\n3,9,", 1);
+    assert_ne!(broken, text);
+    std::fs::write(&parts[1], broken).unwrap();
+    let err = merge(&parts).unwrap_err();
+    let path = parts[1].display().to_string();
+    assert_eq!(
+        err,
+        ShardError::Table {
+            path: path.clone(),
+            error: TableError { row: 2, line: 3, message: "21 fields where the header has 20".into() }
+        }
+    );
+    assert_eq!(err.to_string(), format!("{path}, row 2 (line 3): 21 fields where the header has 20"));
+    // A row that is short by one is refused the same way.
+    std::fs::write(&parts[1], text.replacen("\n3,", "\n", 1)).unwrap();
+    assert_eq!(
+        merge(&parts).unwrap_err().to_string(),
+        format!("{path}, row 2 (line 3): 19 fields where the header has 20")
+    );
+}
+
+#[test]
+fn a_part_with_a_foreign_header_or_point_is_refused() {
+    let s = study(CENTRIFUGAL, &["excitation.frequency_hz=1:3:6"]);
+    let dir = tempfile::tempdir().unwrap();
+    let parts = write_parts(dir.path(), &s, 2);
+    let text = std::fs::read_to_string(&parts[0]).unwrap();
+    let path = parts[0].display().to_string();
+    std::fs::write(&parts[0], text.replacen("rhs_evals", "rhs", 1)).unwrap();
+    assert!(matches!(&merge(&parts).unwrap_err(), ShardError::Header { path: p, .. } if *p == path));
+    // Point 2 belongs to shard 0 of 2; point 3 does not.
+    std::fs::write(&parts[0], text.replacen("\n2,", "\n3,", 1)).unwrap();
+    assert_eq!(
+        merge(&parts).unwrap_err().to_string(),
+        format!("{path}, row 2: point = 3: not a point of shard 0 of 2")
+    );
+    std::fs::write(&parts[0], text.replacen("\n2,", "\n0,", 1)).unwrap();
+    assert_eq!(merge(&parts).unwrap_err().to_string(), format!("{path}, row 2: point = 0: given twice"));
 }
 
 #[test]
