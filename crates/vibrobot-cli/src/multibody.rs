@@ -11,7 +11,7 @@ use anyhow::{Context, Result};
 use serde_json::json;
 use vibrobot_core::models::solenoid::BodyInertia;
 use vibrobot_core::Run;
-use vibrobot_multibody::animation::side_view_svg;
+use vibrobot_multibody::animation::{hop_exaggeration, side_view_svg};
 use vibrobot_multibody::{simulate, Exciter, MultibodyError, MultibodyParams, MultibodyRun, RotorModel};
 use vibrobot_plot::kinematics;
 use vibrobot_scenario::outdir::OutDir;
@@ -21,8 +21,20 @@ use vibrobot_scenario::{Model, Scenario, ScenarioError};
 
 use crate::files;
 
-/// Animation frame rate of `animation.svg`, frames per second.
-const FPS: f64 = 25.0;
+/// Keyframes of `animation.svg` per excitation period, so that the rotor's turn and a hop
+/// within each period play as they happen (at a fixed 25 per second a 12-Hz run had two per
+/// period, and its hop every period played as a false 0.5-Hz beat).
+const FRAMES_PER_PERIOD: f64 = 32.0;
+
+/// Keyframe rate of a run of `p`, frames per second (at least 25).
+fn frame_rate(p: &MultibodyParams) -> f64 {
+    (FRAMES_PER_PERIOD * p.frequency_hz).max(25.0)
+}
+
+/// The side view of `mb`, a hop enlarged so that it shows (the figure says by how much).
+fn animation(p: &MultibodyParams, mb: &MultibodyRun, title: &str) -> String {
+    side_view_svg(p, &mb.frames, title, hop_exaggeration(&mb.frames))
+}
 
 /// The multibody parameters of `s`: the physics of its lumped model, the `[multibody]` keys,
 /// and notes on what the multibody model does not use.
@@ -105,7 +117,7 @@ fn write(dir: &Path, s: &Scenario, p: &MultibodyParams, mb: &MultibodyRun, title
     write_json(&dir.join("summary.json"), &summary(p, s, mb))?;
     fs::write(dir.join("scenario.toml"), s.to_toml())?;
     kinematics(&dir.join("figure"), title, &[files::series(title.to_string(), &mb.run)])?;
-    fs::write(dir.join("animation.svg"), side_view_svg(p, &mb.frames, title))?;
+    fs::write(dir.join("animation.svg"), animation(p, mb, title))?;
     Ok(())
 }
 
@@ -120,7 +132,7 @@ pub fn run(s: &Scenario, target: &Path) -> Result<()> {
         eprintln!("note: {n}");
     }
     let started = Instant::now();
-    let mb = simulate(&p, s.t_end(), s.sample_hz(), FPS).context("multibody simulation failed")?;
+    let mb = simulate(&p, s.t_end(), s.sample_hz(), frame_rate(&p)).context("multibody simulation failed")?;
     let compute = started.elapsed();
     let dir =
         OutDir::create(target).with_context(|| format!("creating output directory {}", target.display()))?;
@@ -238,7 +250,7 @@ pub fn compare(scenario: Option<&Path>, sets: &[String], out: &Path) -> Result<(
     let mut found = Findings::default();
     for (name, lumped_s, lumped, mb_s, p) in runs {
         let lumped_run = lumped.run(&lumped_s).with_context(|| format!("{name}: lumped run failed"))?;
-        let mb = simulate(&p, mb_s.t_end(), mb_s.sample_hz(), FPS)
+        let mb = simulate(&p, mb_s.t_end(), mb_s.sample_hz(), frame_rate(&p))
             .with_context(|| format!("{name}: multibody run failed"))?;
         note_findings(&mut found, &p, &lumped, &mb);
         let f = p.frequency_hz;
@@ -246,7 +258,7 @@ pub fn compare(scenario: Option<&Path>, sets: &[String], out: &Path) -> Result<(
         let series =
             [files::series("lumped".into(), &lumped_run), files::series("multibody".into(), &mb.run)];
         kinematics(&dir.path(name), &title, &series)?;
-        fs::write(dir.path(&format!("{name}_animation.svg")), side_view_svg(&p, &mb.frames, &title))?;
+        fs::write(dir.path(&format!("{name}_animation.svg")), animation(&p, &mb, &title))?;
         write(&dir.root().join(name), &mb_s, &p, &mb, &title)?;
         row(&mut md, name, "lumped", &lumped_run, "");
         let extra = format!(
@@ -338,6 +350,25 @@ fn explanation(found: &Findings) -> String {
 mod tests {
     use super::*;
     use vibrobot_scenario::scenario::KEYS;
+
+    /// A 12-Hz run's animation has at least 20 keyframes per period, and its hop is enlarged.
+    #[test]
+    fn animation_follows_the_excitation() {
+        let s = Scenario::parse(
+            "[robot]\nkind = \"centrifugal\"\nmodel = \"multibody\"\n[excitation]\nfrequency_hz = 12.0\n",
+            "t",
+            &[],
+        )
+        .unwrap();
+        let (p, _) = params(&s).unwrap();
+        let t_end = 0.5;
+        let mb = simulate(&p, t_end, 100.0, frame_rate(&p)).unwrap();
+        let svg = animation(&p, &mb, "t");
+        let values = svg.split("values=\"").nth(1).unwrap().split('"').next().unwrap();
+        let per_period = values.split(';').count() as f64 / (t_end * p.frequency_hz);
+        assert!(per_period >= 20.0, "{per_period} keyframes per period");
+        assert!(svg.contains("rise above rest ×"), "the hop is not enlarged");
+    }
 
     /// The defaults `vibrobot keys` and the README document are the ones the model uses.
     #[test]

@@ -17,6 +17,17 @@ fn steady_speed_range(run: &Run) -> (f64, f64) {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (_, v)| (lo.min(*v), hi.max(*v)))
 }
 
+/// `v` to `decimals` decimals, or `0` where it rounds to zero: a minimum that is round-off
+/// (a speed of -4.7e-25 m/s) would otherwise print as "-0.0000".
+pub(crate) fn fixed(v: f64, decimals: usize) -> String {
+    let s = format!("{v:.decimals$}");
+    if s.trim_start_matches('-').trim_start_matches(['0', '.']).is_empty() {
+        "0".into()
+    } else {
+        s
+    }
+}
+
 fn peak_accel(run: &Run) -> f64 {
     run.summary.max_accel_m_s2.abs().max(run.summary.min_accel_m_s2.abs())
 }
@@ -39,9 +50,10 @@ pub fn render(done: &[Done], variants: &[(&str, Done)]) -> String {
     let c9 = by("fig6_centrifugal_9hz_1s");
     let s7 = by("fig7_solenoid_6hz_3s");
     let c8 = by("fig8_centrifugal_6hz_3s");
-    let range = |r: (f64, f64)| format!("{:.4} … {:.4} m/s", r.0, r.1);
-    let accel =
-        |run: &Run| format!("{:.3} … {:.3} m/s²", run.summary.min_accel_m_s2, run.summary.max_accel_m_s2);
+    let range = |r: (f64, f64)| format!("{} … {} m/s", fixed(r.0, 4), fixed(r.1, 4));
+    let accel = |run: &Run| {
+        format!("{} … {} m/s²", fixed(run.summary.min_accel_m_s2, 3), fixed(run.summary.max_accel_m_s2, 3))
+    };
     let disp = |run: &Run| format!("{:.4} m in {} s", run.summary.final_displacement_m, run.summary.t_end_s);
     let rows = vec![
         Row {
@@ -141,7 +153,7 @@ pub fn render(done: &[Done], variants: &[(&str, Done)]) -> String {
             paper_value: 2.0,
             model: accel(s7),
             model_value: peak_accel(s7),
-            note: "S",
+            note: "S, W",
         },
         Row {
             figure: "7",
@@ -150,7 +162,7 @@ pub fn render(done: &[Done], variants: &[(&str, Done)]) -> String {
             paper_value: 0.117,
             model: range((s7.summary.min_speed_m_s, s7.summary.max_speed_m_s)),
             model_value: s7.summary.max_speed_m_s,
-            note: "S",
+            note: "S, W",
         },
         Row {
             figure: "7",
@@ -159,7 +171,7 @@ pub fn render(done: &[Done], variants: &[(&str, Done)]) -> String {
             paper_value: 0.175,
             model: disp(s7),
             model_value: s7.summary.final_displacement_m,
-            note: "S",
+            note: "S, W",
         },
         Row {
             figure: "8",
@@ -168,7 +180,7 @@ pub fn render(done: &[Done], variants: &[(&str, Done)]) -> String {
             paper_value: 0.676,
             model: accel(c8),
             model_value: peak_accel(c8),
-            note: "A",
+            note: "A, W",
         },
         Row {
             figure: "8",
@@ -177,7 +189,7 @@ pub fn render(done: &[Done], variants: &[(&str, Done)]) -> String {
             paper_value: 0.075,
             model: range(steady_speed_range(c8)),
             model_value: steady_speed_range(c8).1,
-            note: "A, M",
+            note: "A, M, W",
         },
         Row {
             figure: "8",
@@ -186,7 +198,7 @@ pub fn render(done: &[Done], variants: &[(&str, Done)]) -> String {
             paper_value: 0.169,
             model: disp(c8),
             model_value: c8.summary.final_displacement_m,
-            note: "F",
+            note: "F, W",
         },
         Row {
             figure: "conclusions",
@@ -195,7 +207,7 @@ pub fn render(done: &[Done], variants: &[(&str, Done)]) -> String {
             paper_value: 0.056,
             model: format!("{:.4} m/s (6 Hz, steady)", c8.summary.steady_mean_speed_m_s),
             model_value: c8.summary.steady_mean_speed_m_s,
-            note: "A",
+            note: "A, W",
         },
         Row {
             figure: "conclusions",
@@ -204,7 +216,7 @@ pub fn render(done: &[Done], variants: &[(&str, Done)]) -> String {
             paper_value: 0.060,
             model: format!("{:.4} m/s (6 Hz, steady)", s7.summary.steady_mean_speed_m_s),
             model_value: s7.summary.steady_mean_speed_m_s,
-            note: "S",
+            note: "S, W",
         },
     ];
     let mut md = String::new();
@@ -231,8 +243,12 @@ pub fn render(done: &[Done], variants: &[(&str, Done)]) -> String {
         let s = &d.run.summary;
         let _ = writeln!(
             md,
-            "| {label} | {:.4} m | {:.4} … {:.4} m/s | {:.3} … {:.3} m/s² |",
-            s.final_displacement_m, s.min_speed_m_s, s.max_speed_m_s, s.min_accel_m_s2, s.max_accel_m_s2
+            "| {label} | {} m | {} … {} m/s | {} … {} m/s² |",
+            fixed(s.final_displacement_m, 4),
+            fixed(s.min_speed_m_s, 4),
+            fixed(s.max_speed_m_s, 4),
+            fixed(s.min_accel_m_s2, 3),
+            fixed(s.max_accel_m_s2, 3)
         );
     }
     md += &explanations(done, variants, c6, c9);
@@ -261,8 +277,8 @@ fn explanations(done: &[Done], variants: &[(&str, Done)], c6: &Run, c9: &Run) ->
     } else {
         format!("the smallest, {lo:.3} m, is at or below the paper's 0.06 m")
     };
-    let min6 = steady_speed_range(c6).0;
-    let min9 = steady_speed_range(c9).0;
+    let min6 = fixed(steady_speed_range(c6).0, 4);
+    let min9 = fixed(steady_speed_range(c9).0, 4);
     format!(
         "
 ## Notes
@@ -271,6 +287,12 @@ The model numbers come from the equations of `shared/spec/models.md` with the pa
 paper prints (m1 = 1.05 kg, m2 = 0.1 kg, r = 0.028 m, delta0 = 0.009 m, k1 = 22 N/m,
 k2 = 1000 N/m); nothing was tuned to match. \"paper / vibrobot\" divides the paper's number by
 the model's peak (acceleration, speed) or final (displacement, mean speed) value.
+
+**W — what Figs. 7 and 8 are.** They are the paper's SolidWorks Motion simulations
+(Section 7), not solutions of eqs (1)–(7) in Mathematica like Figs. 5 and 6, and Section 7
+states no excitation frequency. vibrobot runs them at 6 Hz, the frequency of the paper's
+Mathematica solenoid case (Section 6): an assumption, not the paper's statement. Their rows
+compare the equations with the paper's multibody simulation at that assumed frequency.
 
 **A — force amplitude.** In eqs (5)–(7) the rolling robot accelerates at
 m2 r w² cos(wt) / (m1 + m2): amplitude {a6:.3} m/s² at 6 Hz with the printed parameters (the
@@ -281,7 +303,7 @@ the printed 2.8e-3 kg·m. Speed ranges and mean speeds scale with the same facto
 **M — minimum speed.** With an ideal overrunning clutch the steady motion is
 v1 = (A/w)(1 + sin wt) (closed form of the spec): the speed touches zero once per period
 (logged as `clutch_graze` events) and its mean equals its amplitude. vibrobot's steady-window
-minimum is {min6:.4} m/s at 6 Hz and {min9:.4} m/s at 9 Hz. The paper's positive minima
+minimum is {min6} m/s at 6 Hz and {min9} m/s at 9 Hz. The paper's positive minima
 (0.04 m/s at 6 Hz, 0.086 m/s at 9 Hz, 38 mm/s in Fig. 8) cannot occur in eqs (5)–(7) for any
 m1, m2, r or f: they need a force that never pulls the body back, or a clutch that slips.
 
@@ -312,4 +334,22 @@ the impacts reach only about ±2 m/s².
         k7 = x7 / 0.175,
         amax = s7.max_accel_m_s2,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fixed;
+
+    #[test]
+    fn round_off_prints_as_zero() {
+        // The defect: a round-off minimum printed with its sign.
+        assert_eq!(format!("{:.4}", -4.7e-25), "-0.0000");
+        assert_eq!(fixed(-4.7e-25, 4), "0");
+        assert_eq!(fixed(-4e-5, 4), "0");
+        assert_eq!(fixed(0.0, 3), "0");
+        assert_eq!(fixed(-6e-5, 4), "-0.0001");
+        assert_eq!(fixed(0.07512, 4), "0.0751");
+        assert_eq!(fixed(-12.3456, 3), "-12.346");
+        assert_eq!(fixed(100.0, 0), "100");
+    }
 }

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use vibrobot_core::{reference, Run};
-use vibrobot_plot::{kinematics, xy, Curve, Scale, Style};
+use vibrobot_plot::{kinematics, stacked_xy, Axes, Curve, Scale, Style};
 use vibrobot_scenario::outdir::OutDir;
 use vibrobot_scenario::{Model, Scenario};
 
@@ -59,39 +59,42 @@ fn simulate(name: &str, toml: &str, sets: &[String]) -> Result<Done> {
     Ok(Done { name: name.to_string(), scenario, model, run })
 }
 
-/// Beyond the paper's three frequencies: the centrifugal robot's steady mean speed from
-/// vibrobot (steady-state runs, 1–12 Hz) and its closed form, and the 1-s displacements at
-/// 3, 6 and 9 Hz of vibrobot (`one_second`) and of the paper's Fig. 6.
-fn speed_against_frequency(stem: &Path, one_second: &[f64]) -> Result<()> {
+/// Beyond the paper's three frequencies, 1–12 Hz: the centrifugal robot's steady mean speed
+/// from vibrobot (steady-state runs) and its closed form, and the 1-s displacement of Fig. 6's
+/// scenario from vibrobot against the paper's three points (markers: nothing was measured
+/// between them). Speed and displacement have panels of their own.
+fn speed_against_frequency(stem: &Path) -> Result<()> {
     let f: Vec<f64> = (0..=44).map(|i| 1.0 + 0.25 * i as f64).collect();
-    let mut measured = Vec::with_capacity(f.len());
+    let (mut measured, mut one_second) = (Vec::with_capacity(f.len()), Vec::with_capacity(f.len()));
+    let fig6 = CASES.iter().find(|c| c.name == "fig6_centrifugal_6hz_1s").expect("Fig. 6 case");
     for &fi in &f {
         let toml = format!("[robot]\nkind = \"centrifugal\"\n[excitation]\nfrequency_hz = {fi}\n[simulation]\nt_end_s = 20.0\n");
         let s = Scenario::parse(&toml, "speed_vs_frequency", &[])?;
         let (model, _) = Model::from_scenario(&s)?;
         let st = model.steady(&s, &vibrobot_study::StudyOptions::default().steady(&s), None, false)?;
         measured.push(st.steady_mean_speed_m_s);
+        let d = simulate(fig6.name, fig6.toml, &[format!("excitation.frequency_hz={fi}")])?;
+        one_second.push(d.run.summary.final_displacement_m);
     }
     let exact: Vec<f64> =
         f.iter().map(|&fi| reference::centrifugal_mean_speed(1.05, 0.1, 0.028, fi)).collect();
     let (pf, pv) = ([3.0, 6.0, 9.0], [0.014, 0.056, 0.126]);
-    let curves = [
+    let speeds = [
         Curve { label: "vibrobot, steady mean speed".into(), x: &f, y: &measured, style: Style::Markers },
         Curve {
             label: "closed form m₂ r ω / (m₁ + m₂)".into(), x: &f, y: &exact, style: Style::Reference
         },
-        Curve { label: "vibrobot, displacement in 1 s".into(), x: &pf, y: one_second, style: Style::Line },
-        Curve { label: "paper Fig. 6, displacement in 1 s".into(), x: &pf, y: &pv, style: Style::Line },
     ];
-    let title = "Centrifugal robot: mean speed against frequency";
-    xy(
-        stem,
-        title,
-        "frequency f, Hz",
-        "mean speed, m/s (displacement in 1 s, m)",
-        &curves,
-        Scale::default(),
-    )?;
+    let displacements = [
+        Curve { label: "vibrobot, Fig. 6 scenario".into(), x: &f, y: &one_second, style: Style::Line },
+        Curve { label: "paper Fig. 6".into(), x: &pf, y: &pv, style: Style::Markers },
+    ];
+    let panels = [
+        Axes { y_label: "mean speed, m/s", curves: &speeds },
+        Axes { y_label: "displacement in 1 s, m", curves: &displacements },
+    ];
+    let title = "Centrifugal robot against frequency";
+    stacked_xy(stem, title, "frequency f, Hz", &panels, Scale::default())?;
     Ok(())
 }
 
@@ -114,17 +117,20 @@ pub fn reproduce(out: &Path) -> Result<()> {
     }
 
     let by = |name: &str| done.iter().find(|d| d.name == name).expect("case ran");
-    let single = |stem: &str, d: &Done| -> Result<()> {
-        kinematics(
-            &dir.path(stem),
-            &files::title(&d.scenario, &d.model),
-            &[files::series(files::title(&d.scenario, &d.model), &d.run)],
-        )?;
+    // Titles say which of the paper's figures a run stands for (and for Figs. 7-8, which are
+    // SolidWorks Motion results at a frequency the paper does not state, what was assumed).
+    let single = |stem: &str, d: &Done, paper: &str| -> Result<()> {
+        let title = format!("{} ({paper})", files::title(&d.scenario, &d.model));
+        kinematics(&dir.path(stem), &title, &[files::series(title.clone(), &d.run)])?;
         Ok(())
     };
-    single("fig5_solenoid", by("fig5_solenoid_6hz_1s"))?;
-    single("fig7_solenoid", by("fig7_solenoid_6hz_3s"))?;
-    single("fig8_centrifugal", by("fig8_centrifugal_6hz_3s"))?;
+    single("fig5_solenoid", by("fig5_solenoid_6hz_1s"), "paper Fig. 5")?;
+    single("fig7_solenoid", by("fig7_solenoid_6hz_3s"), "paper Fig. 7, SolidWorks Motion; 6 Hz assumed")?;
+    single(
+        "fig8_centrifugal",
+        by("fig8_centrifugal_6hz_3s"),
+        "paper Fig. 8, SolidWorks Motion; 6 Hz assumed",
+    )?;
     let fig6: Vec<_> = ["fig6_centrifugal_3hz_1s", "fig6_centrifugal_6hz_1s", "fig6_centrifugal_9hz_1s"]
         .iter()
         .map(|n| {
@@ -133,13 +139,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
         })
         .collect();
     kinematics(&dir.path("fig6_centrifugal"), "Centrifugal robot at 3, 6 and 9 Hz (paper Fig. 6)", &fig6)?;
-
-    let one_second: Vec<f64> =
-        ["fig6_centrifugal_3hz_1s", "fig6_centrifugal_6hz_1s", "fig6_centrifugal_9hz_1s"]
-            .iter()
-            .map(|n| by(n).run.summary.final_displacement_m)
-            .collect();
-    speed_against_frequency(&dir.path("speed_vs_frequency"), &one_second)?;
+    speed_against_frequency(&dir.path("speed_vs_frequency"))?;
 
     std::fs::write(dir.path("report.md"), report::render(&done, &variants)).context("writing report.md")?;
     let written = dir.commit().with_context(|| format!("moving output into {}", out.display()))?;

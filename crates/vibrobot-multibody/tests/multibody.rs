@@ -90,7 +90,7 @@ fn runs_are_deterministic_and_drawable() {
         let (a, b) = (run(&p), run(&p));
         assert_eq!(a.run.trajectory, b.run.trajectory);
         assert_eq!(a.frames, b.frames);
-        let svg = side_view_svg(&p, &a.frames, "test");
+        let svg = side_view_svg(&p, &a.frames, "test", 1.0);
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
         assert!(svg.matches("<animateTransform").count() >= 4);
         // Wheel loads carry the weight on average.

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::{both, msg, Figure, PlotError};
+use crate::{both, msg, tick, Figure, PlotError};
 
 /// Viridis-like colour ramp (perceptually ordered, readable in grey), `u` in `[0, 1]`.
 fn ramp(u: f64) -> RGBColor {
@@ -62,6 +62,7 @@ impl Figure for Heatmap<'_> {
         let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
         let (lo, hi) = if lo.is_finite() { (lo, if hi > lo { hi } else { lo + 1.0 }) } else { (0.0, 1.0) };
         let (ex, ey) = (edges(m.xs), edges(m.ys));
+        let (x_span, y_span) = (ex[ex.len() - 1] - ex[0], ey[ey.len() - 1] - ey[0]);
         let mut chart = ChartBuilder::on(&main)
             .margin(12)
             .x_label_area_size(48)
@@ -73,6 +74,8 @@ impl Figure for Heatmap<'_> {
             .disable_mesh()
             .x_desc(m.x_label)
             .y_desc(m.y_label)
+            .x_label_formatter(&|v| tick(*v, x_span))
+            .y_label_formatter(&|v| tick(*v, y_span))
             .label_style(("sans-serif", 16))
             .axis_desc_style(("sans-serif", 18))
             .draw()
@@ -100,6 +103,7 @@ impl Figure for Heatmap<'_> {
             .disable_mesh()
             .disable_x_axis()
             .y_desc(m.value_label)
+            .y_label_formatter(&|v| tick(*v, hi - lo))
             .label_style(("sans-serif", 14))
             .axis_desc_style(("sans-serif", 16))
             .draw()

@@ -1,11 +1,15 @@
-//! Acceleration, speed and displacement against time, in three stacked panels.
+//! Acceleration, speed and displacement against time, in three stacked panels. Several runs
+//! share one legend, in a band under the title (never over the start-up transient).
 
 use std::path::{Path, PathBuf};
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::{both, msg, padded, Figure, PlotError, COLOURS};
+use crate::{
+    both, legend, msg, padded, tick, Entry, Figure, PlotError, Style, COLOURS, GRID_MAJOR, GRID_MINOR,
+    LEGEND_BAND, MINOR_LINES,
+};
 
 /// One run to draw: its samples and the legend label.
 pub struct Series<'a> {
@@ -29,14 +33,32 @@ impl Figure for Kinematics<'_> {
         let (title, series) = (self.title, self.series);
         let err = msg;
         let root = root.titled(title, ("sans-serif", 24)).map_err(err)?;
+        let root = if series.len() > 1 {
+            let (band, rest) = root.split_vertically(LEGEND_BAND);
+            let entries: Vec<Entry> = series
+                .iter()
+                .enumerate()
+                .map(|(i, s)| Entry {
+                    label: &s.label,
+                    style: Style::Line,
+                    colour: COLOURS[i % COLOURS.len()].to_rgba(),
+                })
+                .collect();
+            legend(&band, &entries)?;
+            rest
+        } else {
+            root
+        };
         let panels = root.split_evenly((3, 1));
         let t_range = padded(series.iter().flat_map(|s| s.t.iter().copied()));
         let t_range = t_range.start.max(0.0)..t_range.end;
+        let t_span = t_range.end - t_range.start;
         type Pick = for<'s> fn(&Series<'s>) -> &'s [f64];
         let rows: [(&str, Pick); 3] =
             [("acceleration a₁, m/s²", |s| s.a), ("speed v₁, m/s", |s| s.v), ("displacement x₁, m", |s| s.x)];
         for (panel, (y_desc, pick)) in panels.iter().zip(rows) {
             let y_range = padded(series.iter().flat_map(|s| pick(s).iter().copied()));
+            let y_span = y_range.end - y_range.start;
             let mut chart = ChartBuilder::on(panel)
                 .margin(12)
                 .x_label_area_size(42)
@@ -47,32 +69,20 @@ impl Figure for Kinematics<'_> {
                 .configure_mesh()
                 .x_desc("time t, s")
                 .y_desc(y_desc)
+                .x_label_formatter(&|v| tick(*v, t_span))
+                .y_label_formatter(&|v| tick(*v, y_span))
                 .label_style(("sans-serif", 15))
                 .axis_desc_style(("sans-serif", 17))
-                .light_line_style(RGBColor(235, 235, 235))
-                .bold_line_style(RGBColor(205, 205, 205))
+                .light_line_style(GRID_MINOR)
+                .x_max_light_lines(MINOR_LINES)
+                .y_max_light_lines(MINOR_LINES)
+                .bold_line_style(GRID_MAJOR)
                 .draw()
                 .map_err(err)?;
             for (i, s) in series.iter().enumerate() {
                 let colour = COLOURS[i % COLOURS.len()];
                 let points = s.t.iter().copied().zip(pick(s).iter().copied());
-                chart
-                    .draw_series(LineSeries::new(points, colour.stroke_width(2)))
-                    .map_err(err)?
-                    .label(s.label.clone())
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 22, y)], colour.stroke_width(3))
-                    });
-            }
-            if series.len() > 1 {
-                chart
-                    .configure_series_labels()
-                    .position(SeriesLabelPosition::UpperLeft)
-                    .label_font(("sans-serif", 15))
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(RGBColor(150, 150, 150))
-                    .draw()
-                    .map_err(err)?;
+                chart.draw_series(LineSeries::new(points, colour.stroke_width(2))).map_err(err)?;
             }
         }
         Ok(())

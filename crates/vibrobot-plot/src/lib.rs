@@ -7,10 +7,15 @@
 //! - [`xy`]: curves and markers against a parameter (speed against frequency);
 //! - [`heatmap`]: a value over a 2-D grid, with a colour bar (design maps);
 //! - [`scatter`]: stroboscopic samples against a parameter (bifurcation diagrams).
+//!
+//! PNG text is set by [`text`], not by plotters' renderer (which mis-spaces glyphs). Legends
+//! sit in a band of their own above the axes, so they never cover data; tick labels carry
+//! only the decimals their spacing needs.
 
 mod heatmap;
 mod kinematics;
 mod scatter;
+mod text;
 mod xy;
 
 use std::ops::Range;
@@ -19,13 +24,14 @@ use std::sync::OnceLock;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{register_font, FontStyle};
 use thiserror::Error;
 
 pub use heatmap::{heatmap, Map};
 pub use kinematics::{kinematics, Series};
 pub use scatter::{scatter, Panel};
-pub use xy::{xy, Curve, Scale, Style};
+pub use xy::{stacked_xy, xy, Axes, Curve, Scale, Style};
 
 static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
@@ -47,6 +53,12 @@ pub(crate) const COLOURS: [RGBColor; 6] = [
     RGBColor(230, 159, 0),
     RGBColor(86, 180, 233),
 ];
+
+/// Grid lines at labelled ticks, and the finer ones between them.
+pub(crate) const GRID_MAJOR: RGBColor = RGBColor(215, 215, 215);
+pub(crate) const GRID_MINOR: RGBColor = RGBColor(244, 244, 244);
+/// Fine grid lines between two labelled ticks, at most.
+pub(crate) const MINOR_LINES: usize = 4;
 
 /// Registers the bundled font as `sans-serif` (once per process).
 pub(crate) fn register() -> Result<(), String> {
@@ -75,7 +87,7 @@ pub(crate) fn both(stem: &Path, size: (u32, u32), fig: &impl Figure) -> Result<V
     let fail = |path: &Path, message: String| PlotError { path: path.to_path_buf(), message };
     register().map_err(|m| fail(&png, m))?;
     {
-        let root = BitMapBackend::new(&png, size).into_drawing_area();
+        let root = text::Typeset(BitMapBackend::new(&png, size)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| fail(&png, msg(e)))?;
         fig.draw(&root).map_err(|m| fail(&png, m))?;
         root.present().map_err(|e| fail(&png, msg(e)))?;
@@ -101,6 +113,65 @@ pub(crate) fn padded(values: impl Iterator<Item = f64>) -> Range<f64> {
     (lo - 0.05 * span)..(hi + 0.05 * span)
 }
 
+/// A tick label of `v` on an axis spanning `span`: the decimals the tick spacing needs and
+/// no more (plotters' default prints `2.0`, `0.0` and keeps float noise), and `0`, never
+/// `-0`, at zero.
+pub(crate) fn tick(v: f64, span: f64) -> String {
+    // Labelled ticks are 1, 2 or 5 times a power of ten apart, a few dozen at most over the
+    // span: three decimals below the span's leading digit show every one of them exactly.
+    let decimals = (3.0 - span.abs().log10().floor()).clamp(0.0, 15.0) as usize;
+    let s = format!("{v:.decimals$}");
+    let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.') } else { &s };
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.into()
+    }
+}
+
+/// One entry of a legend: how its series is drawn.
+pub(crate) struct Entry<'a> {
+    pub label: &'a str,
+    pub style: Style,
+    pub colour: RGBAColor,
+}
+
+/// Height of a legend band, pixels.
+pub(crate) const LEGEND_BAND: u32 = 30;
+
+/// Draws `entries` in one centred row across `band` (a strip above the axes, so the legend
+/// covers no data), each with a sample of its line, dashes or marker.
+pub(crate) fn legend<DB: DrawingBackend>(
+    band: &DrawingArea<DB, Shift>,
+    entries: &[Entry],
+) -> Result<(), String> {
+    let anchor = Pos::new(HPos::Left, VPos::Center);
+    let font = ("sans-serif", 15).into_font().color(&BLACK).pos(anchor);
+    let (sample, gap, space) = (26, 6, 28);
+    let widths: Vec<i32> = entries
+        .iter()
+        .map(|e| band.estimate_text_size(e.label, &font).map(|(w, _)| sample + gap + w as i32))
+        .collect::<Result<_, _>>()
+        .map_err(msg)?;
+    let total = widths.iter().sum::<i32>() + space * (entries.len() as i32 - 1).max(0);
+    let (w, h) = band.dim_in_pixel();
+    let (mut x, y) = ((w as i32 - total) / 2, h as i32 / 2);
+    for (e, width) in entries.iter().zip(widths) {
+        let c = e.colour;
+        match e.style {
+            Style::Line => band.draw(&PathElement::new(vec![(x, y), (x + sample, y)], c.stroke_width(3))),
+            Style::Reference => band
+                .draw(&PathElement::new(vec![(x, y), (x + 10, y)], c.stroke_width(1)))
+                .and(band.draw(&PathElement::new(vec![(x + 16, y), (x + sample, y)], c.stroke_width(1)))),
+            Style::Markers => band.draw(&Circle::new((x + sample / 2, y), 4, c.filled())),
+        }
+        .map_err(msg)?;
+        band.draw_text(e.label, &font, (x + sample + gap, y)).map_err(msg)?;
+        x += width + space;
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -120,6 +191,63 @@ mod tests {
         assert!(svg.contains(title) && svg.contains(label), "svg text");
         // Text was rasterised with the bundled font: the title band has ink.
         assert!(ink(&files[0], 30) > 200, "title band is blank");
+    }
+
+    #[test]
+    fn tick_labels_carry_no_needless_decimals() {
+        assert_eq!(tick(2.0, 10.0), "2");
+        assert_eq!(tick(0.1 + 0.2, 1.0), "0.3");
+        assert_eq!(tick(-1e-17, 0.2), "0");
+        assert_eq!(tick(0.025, 0.1), "0.025");
+        assert_eq!(tick(-150.0, 400.0), "-150");
+        assert_eq!(tick(0.0005, 0.006), "0.0005");
+    }
+
+    /// RGB pixels of a PNG.
+    fn pixels(png: &Path) -> image::RgbImage {
+        image::open(png).unwrap().to_rgb8()
+    }
+
+    /// Two runs overlaid: the legend is in the band under the title, above every panel, and
+    /// no tick label ends in a needless ".0".
+    #[test]
+    fn kinematics_legend_stays_off_the_axes() {
+        let dir = tempfile::tempdir().unwrap();
+        let t: Vec<f64> = (0..400).map(|k| k as f64 * 0.0025).collect();
+        let v: Vec<f64> =
+            t.iter().map(|t| 0.05 * (1.0 + (12.0 * t).sin()) * (1.0 - (-10.0 * t).exp())).collect();
+        let x: Vec<f64> = t.iter().map(|t| 0.05 * t).collect();
+        let draw = |stem: &str, labels: [&str; 2]| {
+            let s = |label: &str| Series { label: label.into(), t: &t, a: &v, v: &v, x: &x };
+            kinematics(&dir.path().join(stem), "Legend", &[s(labels[0]), s(labels[1])]).unwrap()
+        };
+        let (with, without) = (draw("with", ["run one", "run two"]), draw("without", ["", ""]));
+        let (a, b) = (pixels(&with[0]), pixels(&without[0]));
+        let lowest =
+            a.enumerate_pixels().filter(|(x, y, p)| b.get_pixel(*x, *y) != *p).map(|(_, y, _)| y).max();
+        assert!(lowest.is_some_and(|y| y < 75), "legend text reaches row {lowest:?}, into the first panel");
+        let svg = std::fs::read_to_string(&with[1]).unwrap();
+        assert!(!svg.contains(".0</text>"), "a tick label ends in .0");
+    }
+
+    /// A marker series shows a marker in its legend, not a line.
+    #[test]
+    fn marker_legend_is_a_marker() {
+        let dir = tempfile::tempdir().unwrap();
+        let x = [3.0, 6.0, 9.0];
+        let y = [0.014, 0.056, 0.126];
+        let curves = [Curve { label: "paper".into(), x: &x, y: &y, style: Style::Markers }];
+        let files = xy(&dir.path().join("m"), "Markers", "f, Hz", "x, m", &curves, Scale::default()).unwrap();
+        let img = pixels(&files[0]);
+        let colour = image::Rgb([COLOURS[0].0, COLOURS[0].1, COLOURS[0].2]);
+        let longest = (0..img.height())
+            .map(|y| {
+                let row = (0..img.width()).map(|x| *img.get_pixel(x, y) == colour);
+                row.fold((0, 0), |(run, best), c| if c { (run + 1, best.max(run + 1)) } else { (0, best) }).1
+            })
+            .max()
+            .unwrap();
+        assert!(longest <= 10, "a {longest}-px line of the series colour: the legend draws a line");
     }
 
     #[test]

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::{both, msg, padded, Figure, PlotError, COLOURS};
+use crate::{both, msg, padded, tick, Figure, PlotError, COLOURS, GRID_MAJOR, GRID_MINOR, MINOR_LINES};
 
 /// One panel: a y label and the `(parameter, value)` points.
 pub struct Panel {
@@ -26,6 +26,7 @@ impl Figure for Scatter<'_> {
         let x = padded(self.panels.iter().flat_map(|p| p.points.iter().map(|q| q.0)));
         for (i, (area, panel)) in areas.iter().zip(self.panels).enumerate() {
             let y = padded(panel.points.iter().map(|q| q.1));
+            let (x_span, y_span) = (x.end - x.start, y.end - y.start);
             let mut chart = ChartBuilder::on(area)
                 .margin(12)
                 .x_label_area_size(44)
@@ -36,10 +37,14 @@ impl Figure for Scatter<'_> {
                 .configure_mesh()
                 .x_desc(self.x_label)
                 .y_desc(panel.y_label.as_str())
+                .x_label_formatter(&|v| tick(*v, x_span))
+                .y_label_formatter(&|v| tick(*v, y_span))
                 .label_style(("sans-serif", 15))
                 .axis_desc_style(("sans-serif", 17))
-                .light_line_style(RGBColor(240, 240, 240))
-                .bold_line_style(RGBColor(210, 210, 210))
+                .light_line_style(GRID_MINOR)
+                .x_max_light_lines(MINOR_LINES)
+                .y_max_light_lines(MINOR_LINES)
+                .bold_line_style(GRID_MAJOR)
                 .draw()
                 .map_err(msg)?;
             let colour = COLOURS[i % COLOURS.len()];
