@@ -65,14 +65,20 @@ fn simulate(name: &str, toml: &str, sets: &[String]) -> Result<Done> {
 /// between them). Speed and displacement have panels of their own.
 fn speed_against_frequency(stem: &Path) -> Result<()> {
     let f: Vec<f64> = (0..=44).map(|i| 1.0 + 0.25 * i as f64).collect();
-    let (mut measured, mut one_second) = (Vec::with_capacity(f.len()), Vec::with_capacity(f.len()));
-    let fig6 = CASES.iter().find(|c| c.name == "fig6_centrifugal_6hz_1s").expect("Fig. 6 case");
+    let mut measured = Vec::with_capacity(f.len());
     for &fi in &f {
         let toml = format!("[robot]\nkind = \"centrifugal\"\n[excitation]\nfrequency_hz = {fi}\n[simulation]\nt_end_s = 20.0\n");
         let s = Scenario::parse(&toml, "speed_vs_frequency", &[])?;
         let (model, _) = Model::from_scenario(&s)?;
         let st = model.steady(&s, &vibrobot_study::StudyOptions::default().steady(&s), None, false)?;
         measured.push(st.steady_mean_speed_m_s);
+    }
+    // The 1-s displacement wavers with the fraction of a period the second ends in: sampled
+    // finely enough (0.05 Hz) to draw that as a curve.
+    let fine: Vec<f64> = (0..=220).map(|i| 1.0 + 0.05 * i as f64).collect();
+    let fig6 = CASES.iter().find(|c| c.name == "fig6_centrifugal_6hz_1s").expect("Fig. 6 case");
+    let mut one_second = Vec::with_capacity(fine.len());
+    for &fi in &fine {
         let d = simulate(fig6.name, fig6.toml, &[format!("excitation.frequency_hz={fi}")])?;
         one_second.push(d.run.summary.final_displacement_m);
     }
@@ -86,7 +92,7 @@ fn speed_against_frequency(stem: &Path) -> Result<()> {
         },
     ];
     let displacements = [
-        Curve { label: "vibrobot, Fig. 6 scenario".into(), x: &f, y: &one_second, style: Style::Line },
+        Curve { label: "vibrobot, Fig. 6 scenario".into(), x: &fine, y: &one_second, style: Style::Line },
         Curve { label: "paper Fig. 6".into(), x: &pf, y: &pv, style: Style::Markers },
     ];
     let panels = [

@@ -71,7 +71,7 @@ pub fn side_view_svg(p: &MultibodyParams, frames: &[Frame], title: &str, rise_zo
     let _ = writeln!(s, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
     let _ = writeln!(s, "<text x=\"12\" y=\"24\" font-size=\"16\">{title}</text>");
     let rise = if rise_zoom == 1.0 { String::new() } else { format!(", rise above rest ×{rise_zoom}") };
-    let _ = writeln!(s, "<text x=\"12\" y=\"44\" font-size=\"12\" fill=\"#555\">side view, to scale ({:.0} px = 1 cm) but exciter motion ×{EXCITER_ZOOM}{rise}; {} keyframes, loops every {t_end} s</text>", SCALE * 0.01, frames.len());
+    let _ = writeln!(s, "<text x=\"12\" y=\"44\" font-size=\"12\" fill=\"#555\">side view, to scale ({:.0} px = 1 cm) but exciter motion ×{EXCITER_ZOOM}{rise}; {} keyframes, loops every {t_end:.3} s</text>", SCALE * 0.01, frames.len());
     let _ = writeln!(s, "<line x1=\"0\" y1=\"{ground_y}\" x2=\"{width:.0}\" y2=\"{ground_y}\" stroke=\"#333\" stroke-width=\"2\"/>");
     // Frame: translate to its centre, pitch about it.
     let _ = writeln!(

@@ -8,14 +8,15 @@
 //! - [`heatmap`]: a value over a 2-D grid, with a colour bar (design maps);
 //! - [`scatter`]: stroboscopic samples against a parameter (bifurcation diagrams).
 //!
-//! PNG text is set by [`text`], not by plotters' renderer (which mis-spaces glyphs). Legends
+//! PNGs are drawn through [`raster`], which sets text and thick lines itself (plotters
+//! mis-spaces glyphs and lets spikes in thick lines shoot past the data). Legends
 //! sit in a band of their own above the axes, so they never cover data; tick labels carry
 //! only the decimals their spacing needs.
 
 mod heatmap;
 mod kinematics;
+mod raster;
 mod scatter;
-mod text;
 mod xy;
 
 use std::ops::Range;
@@ -87,7 +88,7 @@ pub(crate) fn both(stem: &Path, size: (u32, u32), fig: &impl Figure) -> Result<V
     let fail = |path: &Path, message: String| PlotError { path: path.to_path_buf(), message };
     register().map_err(|m| fail(&png, m))?;
     {
-        let root = text::Typeset(BitMapBackend::new(&png, size)).into_drawing_area();
+        let root = raster::Raster(BitMapBackend::new(&png, size)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| fail(&png, msg(e)))?;
         fig.draw(&root).map_err(|m| fail(&png, m))?;
         root.present().map_err(|e| fail(&png, msg(e)))?;

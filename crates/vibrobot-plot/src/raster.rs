@@ -1,13 +1,19 @@
-//! Text in the PNGs, set with each glyph at its own position.
+//! The PNG backend: plotters' bitmap backend with text and thick lines drawn right.
 //!
-//! plotters' `ab_glyph` text renderer places each glyph's bitmap at the pen position with
+//! **Text.** plotters' `ab_glyph` text renderer places each glyph's bitmap at the pen position with
 //! the glyph's left side bearing dropped and the pen truncated to whole pixels, so letters
 //! with a wide bearing crowd their left neighbour and those after them drift apart
 //! ("time" reads "tim e": `i` and `m` are pulled left by their bearings, `e` less). The
-//! [`Typeset`] backend wraps the bitmap backend and sets text itself: glyphs are positioned
-//! at fractional pen positions (advance plus kerning) with their bearings, as the font
-//! intends, and rasterised with coverage. All text is set in the bundled font. SVGs keep
-//! their `<text>` elements, which the viewer sets.
+//! [`Raster`] backend sets text itself: glyphs are positioned at fractional pen positions
+//! (advance plus kerning) with their bearings, as the font intends, and rasterised with
+//! coverage. All text is set in the bundled font. SVGs keep their `<text>` elements, which
+//! the viewer sets.
+//!
+//! **Thick lines.** plotters turns a polyline wider than 1 px into one polygon with mitred
+//! joins, and where the line doubles back within a pixel column (an impact spike: up, a
+//! pixel down, back to the baseline) a join's mitre is not always capped and shoots a wedge
+//! far past the data, across the axes and the title. [`Raster`] draws such a polyline segment by
+//! segment, so there are no joins to mitre.
 
 use std::sync::OnceLock;
 
@@ -36,10 +42,11 @@ fn extent(font: &PxScaleFont<&FontRef<'static>>, text: &str) -> (f32, f32) {
     (width, font.ascent() - font.descent())
 }
 
-/// A bitmap backend whose text is set glyph by glyph (see the module doc).
-pub(crate) struct Typeset<DB>(pub DB);
+/// A bitmap backend whose text is set glyph by glyph and whose thick polylines have no
+/// mitred joins (see the module doc).
+pub(crate) struct Raster<DB>(pub DB);
 
-impl<DB: DrawingBackend> DrawingBackend for Typeset<DB> {
+impl<DB: DrawingBackend> DrawingBackend for Raster<DB> {
     type ErrorType = DB::ErrorType;
 
     fn get_size(&self) -> (u32, u32) {
@@ -86,7 +93,19 @@ impl<DB: DrawingBackend> DrawingBackend for Typeset<DB> {
         path: I,
         style: &S,
     ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        self.0.draw_path(path, style)
+        if style.stroke_width() <= 1 {
+            return self.0.draw_path(path, style);
+        }
+        let mut prev: Option<BackendCoord> = None;
+        for p in path {
+            match prev {
+                Some(q) if q == p => continue,
+                Some(q) => self.0.draw_path([q, p], style)?,
+                None => {}
+            }
+            prev = Some(p);
+        }
+        Ok(())
     }
 
     fn draw_circle<S: BackendStyle>(
@@ -192,7 +211,7 @@ mod tests {
         let (w, h, size) = (600u32, 160u32, 100.0);
         let mut buf = vec![255u8; (w * h * 3) as usize];
         {
-            let root = Typeset(BitMapBackend::with_buffer(&mut buf, (w, h))).into_drawing_area();
+            let root = Raster(BitMapBackend::with_buffer(&mut buf, (w, h))).into_drawing_area();
             root.draw_text("time", &("sans-serif", size).into_font().color(&BLACK), (20, 20)).unwrap();
             root.present().unwrap();
         }
@@ -220,5 +239,24 @@ mod tests {
             let measured = (runs[k + 1].0 - runs[k].1) as f32;
             assert!((measured - expected).abs() <= 1.5, "{pair}: gap {measured} px, font says {expected:.1}");
         }
+    }
+
+    /// A spike drawn 2 px wide (up 90 px in one pixel column, back down from the next) stays
+    /// within a few pixels of its data.
+    #[test]
+    fn a_spike_stays_on_its_data() {
+        let (w, h) = (200u32, 200u32);
+        let mut buf = vec![255u8; (w * h * 3) as usize];
+        {
+            let root = Raster(BitMapBackend::with_buffer(&mut buf, (w, h))).into_drawing_area();
+            let spike = [(60, 150), (100, 150), (101, 60), (101, 62), (102, 150), (140, 150)];
+            root.draw(&PathElement::new(spike, ShapeStyle::from(&BLACK).stroke_width(2))).unwrap();
+            root.present().unwrap();
+        }
+        let ink: Vec<(u32, u32)> =
+            (0..w * h).filter(|k| buf[(k * 3) as usize] < 128).map(|k| (k % w, k / w)).collect();
+        let top = ink.iter().map(|p| p.1).min().unwrap();
+        let bottom = ink.iter().map(|p| p.1).max().unwrap();
+        assert!(top >= 56 && bottom <= 154, "ink from row {top} to {bottom}; the data span rows 60 to 150");
     }
 }
