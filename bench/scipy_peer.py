@@ -8,16 +8,21 @@ over releases). Each restart passes the last step size as `first_step`, so SciPy
 re-run its starting-step heuristic. Right-hand sides use `math` on Python floats, the
 fastest way to evaluate a 2- or 4-component system in CPython.
 
-Run `python scipy_peer.py --json OUT.json` for the timings the comparison reads.
+The comparison (`crates/vibrobot-cli/examples/versus_scipy.rs`, started by `compare.sh`)
+runs this file as a server, so that it can interleave SciPy's repetitions with vibrobot's and
+both programs see the same machine load. Protocol, one JSON object per line: on start the peer
+writes `{"scipy", "python", "cases", "methods"}`; then for each request
+`{"case", "method", "rtol", "atol", "t_end", "reps"}` on stdin it runs the case `reps` times and
+writes `{"times": [s, ...], "nfev", "events", "x_end"}`, or `{"error": "..."}` for a bad request.
+It stops at the end of its input.
 """
 
-import argparse
 import json
 import math
-import statistics
 import sys
 import time
 
+import scipy
 from scipy.integrate import solve_ivp
 
 M1, M2, R, DELTA0, K1, K2 = 1.05, 0.1, 0.028, 0.009, 22.0, 1000.0
@@ -170,33 +175,29 @@ CASES = {
 METHODS = {"dopri5": "RK45", "dop853": "DOP853"}
 
 
+def answer(req):
+    """Runs one request: `reps` timed repetitions of one case, method and tolerance."""
+    if req.get("case") not in CASES:
+        return {"error": f"case = {req.get('case')!r} is not one of {sorted(CASES)}"}
+    if req.get("method") not in METHODS:
+        return {"error": f"method = {req.get('method')!r} is not one of {sorted(METHODS)}"}
+    reps = req.get("reps")
+    if not isinstance(reps, int) or reps < 1:
+        return {"error": f"reps = {reps!r} must be an integer >= 1"}
+    robot = CASES[req["case"]]()
+    times = []
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        y, nfev, events = simulate(robot, req["t_end"], METHODS[req["method"]], req["rtol"], req["atol"])
+        times.append(time.perf_counter() - t0)
+    return {"times": times, "nfev": nfev, "events": events, "x_end": y[0]}
+
+
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--json", required=True, help="output file")
-    ap.add_argument("--t-end", type=float, default=3.0)
-    ap.add_argument("--reps", type=int, default=5, help="timed repetitions per point (median)")
-    ap.add_argument("--rtols", default="1e-3,1e-4,1e-5,1e-6,1e-7,1e-8,1e-9,1e-10,1e-11,1e-12")
-    args = ap.parse_args()
-    rtols = [float(r) for r in args.rtols.split(",")]
-    out = []
-    for name, make in CASES.items():
-        for ours, scipy_name in METHODS.items():
-            for rtol in rtols:
-                robot = make()
-                atol = rtol * 1e-3
-                times = []
-                for _ in range(args.reps):
-                    t0 = time.perf_counter()
-                    y, nfev, events = simulate(robot, args.t_end, scipy_name, rtol, atol)
-                    times.append(time.perf_counter() - t0)
-                out.append({"case": name, "method": ours, "rtol": rtol, "atol": atol,
-                            "time_s": statistics.median(times), "nfev": nfev,
-                            "events": events, "x_end": y[0], "t_end": args.t_end})
-                print(f"{name:18} {ours:7} rtol {rtol:.0e}: {statistics.median(times) * 1e3:9.2f} ms,"
-                      f" {nfev:7} RHS, x = {y[0]:.12f}", file=sys.stderr)
-    with open(args.json, "w") as fh:
-        json.dump({"scipy": __import__("scipy").__version__, "python": sys.version.split()[0],
-                   "results": out}, fh, indent=1)
+    print(json.dumps({"scipy": scipy.__version__, "python": sys.version.split()[0],
+                      "cases": list(CASES), "methods": list(METHODS)}), flush=True)
+    for line in sys.stdin:
+        print(json.dumps(answer(json.loads(line))), flush=True)
 
 
 if __name__ == "__main__":

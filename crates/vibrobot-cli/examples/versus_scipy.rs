@@ -1,41 +1,122 @@
 //! vibrobot against the SciPy peer (`bench/scipy_peer.py`): speed, accuracy, work-precision.
 //!
-//! `bench/compare.sh` runs the peer and then this program:
-//! `cargo run --release -p vibrobot-cli --example versus_scipy -- SCIPY.json OUT_DIR`.
-//! For every case, method and tolerance of the peer's JSON it times vibrobot on the same
-//! problem (median over repeated runs, summary only), takes the error of the final
-//! displacement against the closed form (centrifugal) or a DOP853 run at `rtol = 1e-13`
-//! (solenoid), prints the table at `rtol = 1e-9`, and draws work-precision diagrams. The cost
-//! floor is the RHS evaluations times the measured cost of one evaluation, with independent
-//! inputs (throughput); the table also gives the ratio to the latency floor, where each
-//! evaluation waits for the previous one as the stages of a Runge–Kutta step do.
+//! `bench/compare.sh` builds and starts this program:
+//! `cargo run --release -p vibrobot-cli --example versus_scipy -- OUT_DIR ROUNDS REPS PEER...`,
+//! where `PEER...` is the command that starts the peer (`bench/.venv/bin/python
+//! bench/scipy_peer.py`). The peer runs as a server, so the two programs' repetitions are
+//! interleaved: in each of `ROUNDS` rounds, for every case, method and tolerance, SciPy runs
+//! the case `REPS` times and vibrobot right after (or before: the order alternates by round)
+//! as many times as fill 0.05 s (at least `REPS`), so both see the same machine load.
+//! A round's time is the median of its repetitions, a round's speed-up the ratio of the two,
+//! and the table gives the median over rounds with the range; a round whose repetitions
+//! spread by more than 10 % (interquartile range over median, either program) is flagged
+//! as noisy. Errors of the final displacement are against the closed form (centrifugal) or a
+//! DOP853 run at `rtol = 1e-13` (solenoid). The program prints the table at `rtol = 1e-9`,
+//! writes `versus_scipy.csv` (medians over rounds), `rounds.csv` (every round) and
+//! work-precision diagrams. The cost floor is the RHS evaluations times the measured cost of
+//! one evaluation, with independent inputs (throughput); the table also gives the ratio to
+//! the latency floor, where each evaluation waits for the previous one as the stages of a
+//! Runge–Kutta step do.
 
 use std::collections::BTreeMap;
 use std::hint::black_box;
+use std::io::{BufRead, BufReader, Write};
 use std::path::PathBuf;
+use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
 use std::time::Instant;
 
-use serde_json::Value;
+use serde_json::{json, Value};
 use vibrobot_core::models::centrifugal::{CentrifugalParams, CentrifugalRobot};
 use vibrobot_core::models::solenoid::{SolenoidParams, SolenoidRobot};
 use vibrobot_core::models::Robot;
 use vibrobot_core::{reference, run, Method, Options, RecordOptions};
 use vibrobot_plot::{xy, Curve, Scale, Style};
 
-/// Median wall time of `f` over enough runs to fill 0.2 s (at least 5).
-fn median_time(mut f: impl FnMut()) -> f64 {
-    let mut times = Vec::new();
-    let start = Instant::now();
-    while times.len() < 5 || (start.elapsed().as_secs_f64() < 0.2 && times.len() < 2000) {
-        let t0 = Instant::now();
-        f();
-        times.push(t0.elapsed().as_secs_f64());
-    }
-    times.sort_by(f64::total_cmp);
-    times[times.len() / 2]
+/// Tolerances of the work-precision diagrams; `atol = rtol * 1e-3`.
+const RTOLS: [f64; 10] = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12];
+/// The tolerance of the table.
+const TABLE_RTOL: f64 = 1e-9;
+/// Simulated time of every case, s.
+const T_END: f64 = 3.0;
+/// vibrobot repeats a case until its repetitions fill this much wall time in a round, s.
+const OURS_MIN_SECS: f64 = 0.05;
+/// A round is noisy when the interquartile range of either program's repetitions exceeds
+/// this fraction of their median.
+const NOISY_SPREAD: f64 = 0.10;
+
+/// Quantile `q` of sorted data, interpolating linearly between order statistics.
+fn quantile(sorted: &[f64], q: f64) -> f64 {
+    let pos = q * (sorted.len() - 1) as f64;
+    let (lo, hi) = (pos.floor() as usize, pos.ceil() as usize);
+    sorted[lo] + (pos - lo as f64) * (sorted[hi] - sorted[lo])
 }
 
-/// Cost of one right-hand-side evaluation in the rolling mode, s: `(throughput, latency)`.
+fn sorted(v: &[f64]) -> Vec<f64> {
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    s
+}
+
+fn median(v: &[f64]) -> f64 {
+    quantile(&sorted(v), 0.5)
+}
+
+/// Interquartile range over median: the spread of one round's repetitions.
+fn spread(v: &[f64]) -> f64 {
+    let s = sorted(v);
+    (quantile(&s, 0.75) - quantile(&s, 0.25)) / quantile(&s, 0.5)
+}
+
+/// The SciPy peer, running as a server (protocol in `bench/scipy_peer.py`).
+struct Peer {
+    child: Child,
+    stdin: ChildStdin,
+    stdout: BufReader<ChildStdout>,
+}
+
+impl Peer {
+    /// Starts `cmd`; returns the peer and its greeting (versions, cases, methods).
+    fn start(cmd: &[String]) -> (Peer, Value) {
+        let mut child = Command::new(&cmd[0])
+            .args(&cmd[1..])
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .spawn()
+            .unwrap_or_else(|e| panic!("cannot start the peer {cmd:?}: {e}"));
+        let stdin = child.stdin.take().expect("peer stdin");
+        let stdout = BufReader::new(child.stdout.take().expect("peer stdout"));
+        let mut peer = Peer { child, stdin, stdout };
+        let hello = peer.read();
+        (peer, hello)
+    }
+
+    fn read(&mut self) -> Value {
+        let mut line = String::new();
+        self.stdout.read_line(&mut line).expect("reading the peer");
+        assert!(!line.is_empty(), "the peer exited (its error is above)");
+        let v: Value = serde_json::from_str(&line).expect("peer answer is JSON");
+        if let Some(e) = v.get("error") {
+            panic!("the peer refused a request: {e}");
+        }
+        v
+    }
+
+    /// Ends the peer's input and waits for it to exit.
+    fn finish(self) {
+        let Peer { mut child, stdin, .. } = self;
+        drop(stdin);
+        let status = child.wait().expect("waiting for the peer");
+        assert!(status.success(), "the peer exited with {status}");
+    }
+
+    fn ask(&mut self, request: Value) -> Value {
+        writeln!(self.stdin, "{request}").and_then(|()| self.stdin.flush()).expect("writing to the peer");
+        self.read()
+    }
+}
+
+/// Cost of one right-hand-side evaluation in the rolling mode, s: `(throughput, latency)`,
+/// each the median over 20 batches of 100 000 evaluations (a preempted batch does not count).
 ///
 /// Throughput: evaluations with independent inputs, which the processor may overlap.
 /// Latency: each evaluation's time and state depend on the previous result, as every stage
@@ -44,42 +125,55 @@ fn rhs_cost<R: Robot>(robot: &R) -> (f64, f64) {
     let mut y: Vec<f64> = (0..robot.dim()).map(|i| 0.01 * (i as f64 + 1.0)).collect();
     let mode = robot.initial_mode(0.0, &robot.rest_state());
     let mut dy = vec![0.0; y.len()];
-    let n = 2_000_000;
-    let t0 = Instant::now();
-    for k in 0..n {
-        robot.rhs(&mode, black_box(k as f64 * 1e-7), black_box(&y), &mut dy);
-        black_box(&dy);
-    }
-    let throughput = t0.elapsed().as_secs_f64() / n as f64;
-    // The 1e-30 factors keep the inputs numerically unchanged but make them depend on `dy`.
-    let mut t = 0.0;
-    let t0 = Instant::now();
-    for _ in 0..n {
-        robot.rhs(&mode, t, &y, &mut dy);
-        t += 1e-7 + 1e-30 * dy[1];
-        for (yi, di) in y.iter_mut().zip(&dy) {
-            *yi += 1e-30 * di;
+    let n = 100_000;
+    let (mut throughput, mut latency) = (Vec::new(), Vec::new());
+    for _ in 0..20 {
+        let t0 = Instant::now();
+        for k in 0..n {
+            robot.rhs(&mode, black_box(k as f64 * 1e-7), black_box(&y), &mut dy);
+            black_box(&dy);
         }
+        throughput.push(t0.elapsed().as_secs_f64() / n as f64);
+        // The 1e-30 factors keep the inputs numerically unchanged but make them depend on `dy`.
+        let mut t = 0.0;
+        let t0 = Instant::now();
+        for _ in 0..n {
+            robot.rhs(&mode, t, &y, &mut dy);
+            t += 1e-7 + 1e-30 * dy[1];
+            for (yi, di) in y.iter_mut().zip(&dy) {
+                *yi += 1e-30 * di;
+            }
+        }
+        latency.push(t0.elapsed().as_secs_f64() / n as f64);
+        black_box((&y, t));
     }
-    let latency = t0.elapsed().as_secs_f64() / n as f64;
-    black_box((&y, t));
-    (throughput, latency)
+    (median(&throughput), median(&latency))
 }
 
-struct Point {
-    time: f64,
-    nfev: u64,
-    x_end: f64,
-}
-
-fn measure<R: Robot>(robot: &R, t_end: f64, method: Method, rtol: f64, atol: f64) -> Point {
+fn options(method: Method, rtol: f64, atol: f64) -> (Options, RecordOptions) {
     let opts = Options { method, rtol, atol, ..Options::default() };
-    let rec = RecordOptions { sample_hz: 1.0 / t_end, keep_samples: false, keep_events: false };
-    let first = run(robot, t_end, &opts, &rec).expect("benchmark case runs");
-    let time = median_time(|| {
-        black_box(run(black_box(robot), t_end, &opts, &rec).unwrap());
-    });
-    Point { time, nfev: first.summary.stats.rhs_evals, x_end: first.summary.final_displacement_m }
+    let rec = RecordOptions { sample_hz: 1.0 / T_END, keep_samples: false, keep_events: false };
+    (opts, rec)
+}
+
+/// One run, summary only: `(RHS evaluations, final displacement)`.
+fn once<R: Robot>(robot: &R, method: Method, rtol: f64, atol: f64) -> (u64, f64) {
+    let (opts, rec) = options(method, rtol, atol);
+    let s = run(robot, T_END, &opts, &rec).expect("benchmark case runs").summary;
+    (s.stats.rhs_evals, s.final_displacement_m)
+}
+
+/// Wall times of repeated runs: at least `min_reps`, and as many as fill [`OURS_MIN_SECS`].
+fn time_runs<R: Robot>(robot: &R, method: Method, rtol: f64, atol: f64, min_reps: usize) -> Vec<f64> {
+    let (opts, rec) = options(method, rtol, atol);
+    let mut times = Vec::new();
+    let start = Instant::now();
+    while times.len() < min_reps || (start.elapsed().as_secs_f64() < OURS_MIN_SECS && times.len() < 2000) {
+        let t0 = Instant::now();
+        black_box(run(black_box(robot), T_END, &opts, &rec).unwrap());
+        times.push(t0.elapsed().as_secs_f64());
+    }
+    times
 }
 
 enum Case {
@@ -87,103 +181,297 @@ enum Case {
     Solenoid(SolenoidRobot),
 }
 
-fn case(name: &str) -> Case {
-    match name {
-        "centrifugal 6 Hz" | "centrifugal 9 Hz" => {
-            let f = if name.contains('6') { 6.0 } else { 9.0 };
-            let p = CentrifugalParams { frequency_hz: f, ..Default::default() };
-            Case::Centrifugal(CentrifugalRobot::new(p).unwrap(), f)
+impl Case {
+    fn new(name: &str) -> Case {
+        match name {
+            "centrifugal 6 Hz" | "centrifugal 9 Hz" => {
+                let f = if name.contains('6') { 6.0 } else { 9.0 };
+                let p = CentrifugalParams { frequency_hz: f, ..Default::default() };
+                Case::Centrifugal(CentrifugalRobot::new(p).unwrap(), f)
+            }
+            // The peer's force amplitude, as in the paper scenario (3.979 N, rounded m2 r w^2).
+            "solenoid 6 Hz" => {
+                let p = SolenoidParams { amplitude_n: 3.979, ..Default::default() };
+                Case::Solenoid(SolenoidRobot::new(p).unwrap())
+            }
+            other => panic!("the peer offers case = {other:?}, which this program does not know"),
         }
-        // The peer's force amplitude, as in the paper scenario (3.979 N, rounded m2 r w^2).
-        "solenoid 6 Hz" => {
-            let p = SolenoidParams { amplitude_n: 3.979, ..Default::default() };
-            Case::Solenoid(SolenoidRobot::new(p).unwrap())
+    }
+
+    /// The reference final displacement.
+    fn exact(&self) -> f64 {
+        match self {
+            Case::Centrifugal(r, f) => {
+                reference::centrifugal(r.params.m1, r.params.m2, r.params.r, *f, T_END).0
+            }
+            Case::Solenoid(r) => once(r, Method::Dop853, 1e-13, 1e-16).1,
         }
-        other => panic!("unknown case {other}"),
+    }
+
+    fn rhs_cost(&self) -> (f64, f64) {
+        match self {
+            Case::Centrifugal(r, _) => rhs_cost(r),
+            Case::Solenoid(r) => rhs_cost(r),
+        }
+    }
+
+    fn once(&self, method: Method, rtol: f64, atol: f64) -> (u64, f64) {
+        match self {
+            Case::Centrifugal(r, _) => once(r, method, rtol, atol),
+            Case::Solenoid(r) => once(r, method, rtol, atol),
+        }
+    }
+
+    fn time_runs(&self, method: Method, rtol: f64, atol: f64, min_reps: usize) -> Vec<f64> {
+        match self {
+            Case::Centrifugal(r, _) => time_runs(r, method, rtol, atol, min_reps),
+            Case::Solenoid(r) => time_runs(r, method, rtol, atol, min_reps),
+        }
+    }
+}
+
+/// One round of one point: the medians of each program's repetitions and their spreads.
+struct Round {
+    ours: f64,
+    scipy: f64,
+    ours_spread: f64,
+    scipy_spread: f64,
+    scipy_first: bool,
+}
+
+impl Round {
+    fn speedup(&self) -> f64 {
+        self.scipy / self.ours
+    }
+
+    fn noisy(&self) -> bool {
+        self.ours_spread.max(self.scipy_spread) > NOISY_SPREAD
+    }
+}
+
+/// A case, method and tolerance, with its untimed results and its rounds.
+struct Point {
+    case: usize,
+    method: String,
+    rtol: f64,
+    atol: f64,
+    ours_nfev: u64,
+    ours_x: f64,
+    scipy_nfev: u64,
+    scipy_x: f64,
+    rounds: Vec<Round>,
+}
+
+impl Point {
+    fn request(&self, name: &str, reps: usize) -> Value {
+        json!({"case": name, "method": self.method, "rtol": self.rtol, "atol": self.atol,
+               "t_end": T_END, "reps": reps})
+    }
+
+    fn ours_median(&self) -> f64 {
+        median(&self.rounds.iter().map(|r| r.ours).collect::<Vec<_>>())
+    }
+
+    fn scipy_median(&self) -> f64 {
+        median(&self.rounds.iter().map(|r| r.scipy).collect::<Vec<_>>())
+    }
+
+    fn speedups(&self) -> Vec<f64> {
+        sorted(&self.rounds.iter().map(Round::speedup).collect::<Vec<_>>())
+    }
+
+    fn noisy_rounds(&self) -> usize {
+        self.rounds.iter().filter(|r| r.noisy()).count()
+    }
+}
+
+fn method(name: &str) -> Method {
+    if name == "dop853" {
+        Method::Dop853
+    } else {
+        Method::Dopri5
+    }
+}
+
+/// Parses a positive count argument; the error names the argument and the value.
+fn count(key: &str, value: &str) -> usize {
+    match value.parse::<usize>() {
+        Ok(n) if n >= 1 => n,
+        _ => {
+            eprintln!("versus_scipy: {key} = {value:?} must be an integer >= 1");
+            std::process::exit(2);
+        }
     }
 }
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let (json_path, out) = match args.as_slice() {
-        [_, j, o] => (PathBuf::from(j), PathBuf::from(o)),
-        _ => {
-            eprintln!("usage: versus_scipy SCIPY.json OUT_DIR");
-            std::process::exit(2);
-        }
-    };
-    let peer: Value =
-        serde_json::from_str(&std::fs::read_to_string(&json_path).expect("peer JSON")).expect("JSON");
+    if args.len() < 5 {
+        eprintln!("usage: versus_scipy OUT_DIR ROUNDS REPS PEER_COMMAND...");
+        std::process::exit(2);
+    }
+    let out = PathBuf::from(&args[1]);
+    let (n_rounds, reps) = (count("ROUNDS", &args[2]), count("REPS", &args[3]));
+    let (mut peer, hello) = Peer::start(&args[4..]);
     std::fs::create_dir_all(&out).expect("output directory");
-    let results = peer["results"].as_array().expect("results");
-    let mut names: Vec<String> = results.iter().map(|r| r["case"].as_str().unwrap().to_string()).collect();
-    names.dedup();
+    let names: Vec<String> = hello["cases"]
+        .as_array()
+        .expect("peer cases")
+        .iter()
+        .map(|c| c.as_str().unwrap().to_string())
+        .collect();
+    let methods: Vec<String> = hello["methods"]
+        .as_array()
+        .expect("peer methods")
+        .iter()
+        .map(|m| m.as_str().unwrap().to_string())
+        .collect();
+    let cases: Vec<Case> = names.iter().map(|n| Case::new(n)).collect();
+    let exact: Vec<f64> = cases.iter().map(Case::exact).collect();
 
-    let mut rows = Vec::new();
-    let mut min_ratio = f64::INFINITY;
-    let mut csv = String::from(
-        "case,method,rtol,vibrobot_s,scipy_s,vibrobot_rhs,scipy_rhs,vibrobot_err,scipy_err,floor_s\n",
-    );
-    for name in &names {
-        let c = case(name);
-        let t_end = results.iter().find(|r| r["case"] == name.as_str()).unwrap()["t_end"].as_f64().unwrap();
-        let (exact, (cost, latency)) = match &c {
-            Case::Centrifugal(r, f) => {
-                let p = &r.params;
-                (reference::centrifugal(p.m1, p.m2, p.r, *f, t_end).0, rhs_cost(r))
+    let mut points = Vec::new();
+    for (ci, c) in cases.iter().enumerate() {
+        for m in &methods {
+            for rtol in RTOLS {
+                let atol = rtol * 1e-3;
+                let (ours_nfev, ours_x) = c.once(method(m), rtol, atol);
+                let p = Point {
+                    case: ci,
+                    method: m.clone(),
+                    rtol,
+                    atol,
+                    ours_nfev,
+                    ours_x,
+                    scipy_nfev: 0,
+                    scipy_x: 0.0,
+                    rounds: Vec::new(),
+                };
+                points.push(p);
             }
-            Case::Solenoid(r) => (measure(r, t_end, Method::Dop853, 1e-13, 1e-16).x_end, rhs_cost(r)),
-        };
-        let mut curves: BTreeMap<String, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
-        for r in results.iter().filter(|r| r["case"] == name.as_str()) {
-            let method = r["method"].as_str().unwrap();
-            let m = if method == "dop853" { Method::Dop853 } else { Method::Dopri5 };
-            let (rtol, atol) = (r["rtol"].as_f64().unwrap(), r["atol"].as_f64().unwrap());
-            let ours = match &c {
-                Case::Centrifugal(robot, _) => measure(robot, t_end, m, rtol, atol),
-                Case::Solenoid(robot) => measure(robot, t_end, m, rtol, atol),
+        }
+    }
+
+    let mut costs: Vec<Vec<(f64, f64)>> = vec![Vec::new(); cases.len()];
+    for round in 0..n_rounds {
+        for (c, cost) in cases.iter().zip(&mut costs) {
+            cost.push(c.rhs_cost());
+        }
+        let scipy_first = round % 2 == 0;
+        for p in &mut points {
+            let c = &cases[p.case];
+            let request = p.request(&names[p.case], reps);
+            let (answer, ours) = if scipy_first {
+                let a = peer.ask(request);
+                (a, c.time_runs(method(&p.method), p.rtol, p.atol, reps))
+            } else {
+                let o = c.time_runs(method(&p.method), p.rtol, p.atol, reps);
+                (peer.ask(request), o)
             };
-            let theirs_t = r["time_s"].as_f64().unwrap();
-            let theirs_x = r["x_end"].as_f64().unwrap();
-            let err = |x: f64| ((x - exact) / exact).abs().max(1e-16);
-            let floor = ours.nfev as f64 * cost;
-            let latency_floor = ours.nfev as f64 * latency;
-            csv += &format!(
-                "{name},{method},{rtol:e},{:e},{theirs_t:e},{},{},{:e},{:e},{floor:e}\n",
-                ours.time,
-                ours.nfev,
-                r["nfev"],
-                err(ours.x_end),
-                err(theirs_x)
+            let scipy: Vec<f64> =
+                answer["times"].as_array().expect("times").iter().map(|t| t.as_f64().unwrap()).collect();
+            p.scipy_nfev = answer["nfev"].as_u64().expect("nfev");
+            p.scipy_x = answer["x_end"].as_f64().expect("x_end");
+            p.rounds.push(Round {
+                ours: median(&ours),
+                scipy: median(&scipy),
+                ours_spread: spread(&ours),
+                scipy_spread: spread(&scipy),
+                scipy_first,
+            });
+        }
+        let noisy = points.iter().filter(|p| p.rounds[round].noisy()).count();
+        eprintln!("round {}/{n_rounds} done: {noisy} of {} points noisy", round + 1, points.len());
+    }
+    peer.finish();
+
+    let err = |case: usize, x: f64| ((x - exact[case]) / exact[case]).abs().max(1e-16);
+    let mut csv = String::from(
+        "case,method,rtol,vibrobot_s,scipy_s,speedup_median,speedup_min,speedup_max,noisy_rounds,rounds,\
+         vibrobot_rhs,scipy_rhs,vibrobot_err,scipy_err,floor_s\n",
+    );
+    let mut rounds_csv = String::from(
+        "case,method,rtol,round,first,vibrobot_s,scipy_s,vibrobot_spread,scipy_spread,speedup,noisy\n",
+    );
+    let mut rows = Vec::new();
+    let mut noisy_lines = Vec::new();
+    let median_cost: Vec<(f64, f64)> = costs
+        .iter()
+        .map(|c| {
+            let (t, l): (Vec<f64>, Vec<f64>) = c.iter().copied().unzip();
+            (median(&t), median(&l))
+        })
+        .collect();
+    for p in &points {
+        let name = &names[p.case];
+        let (cost, latency) = median_cost[p.case];
+        let floor = p.ours_nfev as f64 * cost;
+        let (ours, theirs, s) = (p.ours_median(), p.scipy_median(), p.speedups());
+        let (e_ours, e_theirs) = (err(p.case, p.ours_x), err(p.case, p.scipy_x));
+        let (lo, hi, mid) = (s[0], s[s.len() - 1], quantile(&s, 0.5));
+        csv += &format!(
+            "{name},{},{:e},{ours:e},{theirs:e},{mid:e},{lo:e},{hi:e},{},{n_rounds},{},{},{e_ours:e},{e_theirs:e},{floor:e}\n",
+            p.method,
+            p.rtol,
+            p.noisy_rounds(),
+            p.ours_nfev,
+            p.scipy_nfev
+        );
+        for (i, r) in p.rounds.iter().enumerate() {
+            rounds_csv += &format!(
+                "{name},{},{:e},{},{},{:e},{:e},{:.4},{:.4},{:.2},{}\n",
+                p.method,
+                p.rtol,
+                i + 1,
+                if r.scipy_first { "scipy" } else { "vibrobot" },
+                r.ours,
+                r.scipy,
+                r.ours_spread,
+                r.scipy_spread,
+                r.speedup(),
+                r.noisy()
             );
-            for (label, t, e) in [
-                (format!("vibrobot {method}"), ours.time, err(ours.x_end)),
-                (
-                    format!("SciPy {}", if method == "dop853" { "DOP853" } else { "RK45" }),
-                    theirs_t,
-                    err(theirs_x),
-                ),
-                (format!("cost floor, vibrobot {method}"), floor, err(ours.x_end)),
-            ] {
-                let e2 = curves.entry(label).or_default();
-                e2.0.push(t);
-                e2.1.push(e);
-            }
-            if (rtol - 1e-9).abs() < 1e-21 {
-                let ratio = theirs_t / ours.time;
-                min_ratio = min_ratio.min(ratio);
-                rows.push(format!(
-                    "| {name} | {method} | {:.3} ms | {:.2} ms | {ratio:.0}x | {} | {} | {:.1e} | {:.1e} | {:.3} ms | {:.1}x | {:.1}x |",
-                    ours.time * 1e3,
-                    theirs_t * 1e3,
-                    ours.nfev,
-                    r["nfev"],
-                    err(ours.x_end),
-                    err(theirs_x),
-                    floor * 1e3,
-                    ours.time / floor,
-                    ours.time / latency_floor
+        }
+        if (p.rtol - TABLE_RTOL).abs() < 1e-21 {
+            rows.push(format!(
+                "| {name} | {} | {:.3} ms | {:.2} ms | {mid:.0}x | {lo:.0}–{hi:.0}x | {}/{n_rounds} | {} | {} | {e_ours:.1e} | {e_theirs:.1e} | {:.3} ms | {:.1}x | {:.1}x |",
+                p.method,
+                ours * 1e3,
+                theirs * 1e3,
+                p.noisy_rounds(),
+                p.ours_nfev,
+                p.scipy_nfev,
+                floor * 1e3,
+                ours / floor,
+                ours / (p.ours_nfev as f64 * latency)
+            ));
+            for (i, r) in p.rounds.iter().enumerate().filter(|(_, r)| r.noisy()) {
+                noisy_lines.push(format!(
+                    "noisy round {}: {name} {}: repetitions spread {:.0} % (SciPy), {:.0} % (vibrobot); speed-up {:.0}x",
+                    i + 1,
+                    p.method,
+                    100.0 * r.scipy_spread,
+                    100.0 * r.ours_spread,
+                    r.speedup()
                 ));
+            }
+        }
+    }
+    std::fs::write(out.join("versus_scipy.csv"), csv).expect("csv");
+    std::fs::write(out.join("rounds.csv"), rounds_csv).expect("rounds csv");
+
+    for (ci, name) in names.iter().enumerate() {
+        let mut curves: BTreeMap<String, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
+        for p in points.iter().filter(|p| p.case == ci) {
+            let e = err(ci, p.ours_x);
+            let scipy_label = if p.method == "dop853" { "DOP853" } else { "RK45" };
+            for (label, t, e) in [
+                (format!("vibrobot {}", p.method), p.ours_median(), e),
+                (format!("SciPy {scipy_label}"), p.scipy_median(), err(ci, p.scipy_x)),
+                (format!("cost floor, vibrobot {}", p.method), p.ours_nfev as f64 * median_cost[ci].0, e),
+            ] {
+                let c = curves.entry(label).or_default();
+                c.0.push(t);
+                c.1.push(e);
             }
         }
         let list: Vec<Curve> = curves
@@ -198,25 +486,45 @@ fn main() {
         let stem = out.join(format!("work_precision_{}", name.replace(' ', "_").to_lowercase()));
         xy(
             &stem,
-            &format!("Work-precision: {name}, {t_end} s (rtol 1e-3 … 1e-12)"),
+            &format!("Work-precision: {name}, {T_END} s (rtol 1e-3 … 1e-12, medians of {n_rounds} rounds)"),
             "wall time per simulation, s",
             "relative error of final displacement",
             &list,
             Scale { log_x: true, log_y: true },
         )
         .expect("work-precision figure");
+        let (cost, latency) = median_cost[ci];
         println!(
-            "{name}: one RHS evaluation costs {:.1} ns (throughput), {:.1} ns (latency)",
+            "{name}: one RHS evaluation costs {:.1} ns (throughput), {:.1} ns (latency), medians of {n_rounds} rounds",
             cost * 1e9,
             latency * 1e9
         );
     }
-    std::fs::write(out.join("versus_scipy.csv"), csv).expect("csv");
-    println!("\nrtol = 1e-9, atol = 1e-12 (SciPy {}, Python {})\n", peer["scipy"], peer["python"]);
-    println!("| case | method | vibrobot | SciPy | speed-up | vibrobot RHS | SciPy RHS | vibrobot error | SciPy error | cost floor | vibrobot / floor | vibrobot / latency floor |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
-    for r in rows {
+
+    println!(
+        "\nrtol = {TABLE_RTOL:e}, atol = rtol * 1e-3 (SciPy {}, Python {}); {n_rounds} rounds, SciPy {reps} \
+         repetitions per round, vibrobot at least {reps} filling {OURS_MIN_SECS} s, interleaved\n",
+        hello["scipy"].as_str().unwrap_or("?"),
+        hello["python"].as_str().unwrap_or("?")
+    );
+    println!("| case | method | vibrobot | SciPy | speed-up | range over rounds | noisy rounds | vibrobot RHS | SciPy RHS | vibrobot error | SciPy error | cost floor | vibrobot / floor | vibrobot / latency floor |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for r in &rows {
         println!("{r}");
     }
-    println!("\nmin speedup vs scipy: {min_ratio:.0}x");
+    println!(
+        "\nTimes are medians over rounds of each round's median; a round is noisy when either \
+         program's repetitions spread by more than {:.0} % (interquartile range over median).",
+        100.0 * NOISY_SPREAD
+    );
+    for l in &noisy_lines {
+        println!("{l}");
+    }
+    let table: Vec<&Point> = points.iter().filter(|p| (p.rtol - TABLE_RTOL).abs() < 1e-21).collect();
+    let all_noisy = points.iter().map(Point::noisy_rounds).sum::<usize>();
+    println!("all tolerances: {all_noisy} of {} rounds noisy (rounds.csv)", points.len() * n_rounds);
+    let min_median = table.iter().map(|p| quantile(&p.speedups(), 0.5)).fold(f64::INFINITY, f64::min);
+    let lo = table.iter().map(|p| p.speedups()[0]).fold(f64::INFINITY, f64::min);
+    let hi = table.iter().map(|p| *p.speedups().last().unwrap()).fold(0.0, f64::max);
+    println!("\nmin speedup vs scipy: {min_median:.0}x (median over rounds; single rounds of all cases {lo:.0}–{hi:.0}x)");
 }
