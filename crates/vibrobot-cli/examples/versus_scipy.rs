@@ -117,6 +117,8 @@ impl Peer {
 
 /// Cost of one right-hand-side evaluation in the rolling mode, s: `(throughput, latency)`,
 /// each the median over 20 batches of 100 000 evaluations (a preempted batch does not count).
+/// The batches continue one another's times (0 to 0.2 s, about 1.2 excitation periods), so
+/// the `cos` sees the arguments of a run, not only its small-argument fast path.
 ///
 /// Throughput: evaluations with independent inputs, which the processor may overlap.
 /// Latency: each evaluation's time and state depend on the previous result, as every stage
@@ -125,17 +127,17 @@ fn rhs_cost<R: Robot>(robot: &R) -> (f64, f64) {
     let mut y: Vec<f64> = (0..robot.dim()).map(|i| 0.01 * (i as f64 + 1.0)).collect();
     let mode = robot.initial_mode(0.0, &robot.rest_state());
     let mut dy = vec![0.0; y.len()];
-    let n = 100_000;
+    let (batches, n) = (20, 100_000);
     let (mut throughput, mut latency) = (Vec::new(), Vec::new());
-    for _ in 0..20 {
+    let mut t = 0.0;
+    for b in 0..batches {
         let t0 = Instant::now();
-        for k in 0..n {
+        for k in b * n..(b + 1) * n {
             robot.rhs(&mode, black_box(k as f64 * 1e-7), black_box(&y), &mut dy);
             black_box(&dy);
         }
         throughput.push(t0.elapsed().as_secs_f64() / n as f64);
         // The 1e-30 factors keep the inputs numerically unchanged but make them depend on `dy`.
-        let mut t = 0.0;
         let t0 = Instant::now();
         for _ in 0..n {
             robot.rhs(&mode, t, &y, &mut dy);
@@ -145,8 +147,8 @@ fn rhs_cost<R: Robot>(robot: &R) -> (f64, f64) {
             }
         }
         latency.push(t0.elapsed().as_secs_f64() / n as f64);
-        black_box((&y, t));
     }
+    black_box((&y, t));
     (median(&throughput), median(&latency))
 }
 
