@@ -116,8 +116,10 @@ impl Peer {
 }
 
 /// Cost of one right-hand-side evaluation in the rolling mode, s: `(throughput, latency)`,
-/// each the median over 20 batches of 100 000 evaluations (a preempted batch does not count).
-/// The batches continue one another's times (0 to 0.2 s, about 1.2 excitation periods), so
+/// each the median over 200 batches of 10 000 evaluations: a batch (0.1–0.7 ms) mostly fits
+/// between two preemptions of a loaded machine, as a vibrobot run does, and a preempted batch
+/// does not move the median.
+/// The batches continue one another's times (0 to 0.2 s, 1.2 periods at 6 Hz), so
 /// the `cos` sees the arguments of a run, not only its small-argument fast path.
 ///
 /// Throughput: evaluations with independent inputs, which the processor may overlap.
@@ -127,7 +129,7 @@ fn rhs_cost<R: Robot>(robot: &R) -> (f64, f64) {
     let mut y: Vec<f64> = (0..robot.dim()).map(|i| 0.01 * (i as f64 + 1.0)).collect();
     let mode = robot.initial_mode(0.0, &robot.rest_state());
     let mut dy = vec![0.0; y.len()];
-    let (batches, n) = (20, 100_000);
+    let (batches, n) = (200, 10_000);
     let (mut throughput, mut latency) = (Vec::new(), Vec::new());
     let mut t = 0.0;
     for b in 0..batches {
