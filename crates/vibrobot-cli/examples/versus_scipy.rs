@@ -10,8 +10,9 @@
 //! A round's time is the median of its repetitions, a round's speed-up the ratio of the two,
 //! and the table gives the median over rounds with the range; a round whose repetitions
 //! spread by more than 10 % (interquartile range over median, either program) is flagged
-//! as noisy. Errors of the final displacement are against the closed form (centrifugal) or a
-//! DOP853 run at `rtol = 1e-13` (solenoid). The program prints the table at `rtol = 1e-9`,
+//! as noisy, and a speed-up whose rounds range over more than 1.5x is marked wide. Errors of
+//! the final displacement are against the closed form (centrifugal) or a DOP853 run at
+//! `rtol = 1e-13` (solenoid). The program prints the table at `rtol = 1e-9`,
 //! writes `versus_scipy.csv` (medians over rounds), `rounds.csv` (every round) and
 //! work-precision diagrams. The cost floor is the RHS evaluations times the measured cost of
 //! one evaluation, with independent inputs (throughput); the table also gives the ratio to
@@ -43,6 +44,9 @@ const OURS_MIN_SECS: f64 = 0.05;
 /// A round is noisy when the interquartile range of either program's repetitions exceeds
 /// this fraction of their median.
 const NOISY_SPREAD: f64 = 0.10;
+/// A table row's speed-up is marked unsettled when its largest round exceeds its smallest by
+/// more than this factor: whole rounds ran slow (a neighbour's load, not a noisy repetition).
+const WIDE_RANGE: f64 = 1.5;
 
 /// Quantile `q` of sorted data, interpolating linearly between order statistics.
 fn quantile(sorted: &[f64], q: f64) -> f64 {
@@ -437,10 +441,11 @@ fn main() {
         }
         if (p.rtol - TABLE_RTOL).abs() < 1e-21 {
             rows.push(format!(
-                "| {name} | {} | {:.3} ms | {:.2} ms | {mid:.0}x | {lo:.0}–{hi:.0}x | {}/{n_rounds} | {} | {} | {e_ours:.1e} | {e_theirs:.1e} | {:.3} ms | {:.1}x | {:.1}x |",
+                "| {name} | {} | {:.3} ms | {:.2} ms | {mid:.0}x | {lo:.0}–{hi:.0}x{} | {}/{n_rounds} | {} | {} | {e_ours:.1e} | {e_theirs:.1e} | {:.3} ms | {:.1}x | {:.1}x |",
                 p.method,
                 ours * 1e3,
                 theirs * 1e3,
+                if hi > WIDE_RANGE * lo { " (wide)" } else { "" },
                 p.noisy_rounds(),
                 p.ours_nfev,
                 p.scipy_nfev,
@@ -520,6 +525,10 @@ fn main() {
         "\nTimes are medians over rounds of each round's median; a round is noisy when either \
          program's repetitions spread by more than {:.0} % (interquartile range over median).",
         100.0 * NOISY_SPREAD
+    );
+    println!(
+        "A range marked (wide) spans more than {WIDE_RANGE}x: whole rounds ran at different speeds; \
+         re-run when the machine is quieter (`uptime`)."
     );
     for l in &noisy_lines {
         println!("{l}");
