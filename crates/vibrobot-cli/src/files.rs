@@ -9,18 +9,11 @@ use vibrobot_plot::{kinematics, Series};
 use vibrobot_scenario::output::{
     decimate, write_events, write_summary, write_timeseries, Decimated, Decimator,
 };
-use vibrobot_scenario::scenario::KEYS;
 use vibrobot_scenario::{Model, Scenario};
 
-/// Default figure title of a scenario.
+/// Figure title of a scenario: `output.title`, else the model's.
 pub fn title(s: &Scenario, model: &Model) -> String {
-    s.output.title.clone().unwrap_or_else(|| {
-        let f = s.frequency_hz();
-        match model {
-            Model::Centrifugal(_) => format!("Centrifugal robot, f = {f} Hz"),
-            Model::Solenoid(m) => format!("Solenoid robot, f = {f} Hz, {} force", m.params.waveform.name()),
-        }
-    })
+    s.title().map_or_else(|| model.title(), str::to_owned)
 }
 
 /// The plotted series of a run.
@@ -66,13 +59,4 @@ pub fn finish_run(dir: &Path, s: &Scenario, model: &Model, run: &Run, figure: &D
     let series = Series { label: title.clone(), t: &figure.t, a: &figure.a, v: &figure.v, x: &figure.x };
     kinematics(&dir.join("figure"), &title, &[series])?;
     Ok(())
-}
-
-/// `vibrobot keys`: the scenario reference as a Markdown table.
-pub fn keys_table() -> String {
-    let mut out = String::from("| key | unit | default | valid range | meaning |\n|---|---|---|---|---|\n");
-    for k in KEYS {
-        out += &format!("| `{}` | {} | {} | {} | {} |\n", k.path, k.unit, k.default, k.range, k.meaning);
-    }
-    out
 }

@@ -132,7 +132,7 @@ fn main() -> ExitCode {
         #[cfg(feature = "multibody")]
         Command::Compare { scenario, sets, out } => multibody::compare(scenario.as_deref(), &sets, &out),
         Command::Keys => {
-            print!("{}", files::keys_table());
+            print!("{}", vibrobot_scenario::keys::table());
             Ok(())
         }
     };

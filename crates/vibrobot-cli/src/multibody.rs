@@ -8,15 +8,15 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use serde_json::json;
 use vibrobot_core::models::solenoid::BodyInertia;
+use vibrobot_core::models::Counterpart;
 use vibrobot_core::Run;
 use vibrobot_multibody::animation::{hop_exaggeration, side_view_svg};
-use vibrobot_multibody::{simulate, Exciter, MultibodyError, MultibodyParams, MultibodyRun, RotorModel};
+use vibrobot_multibody::scenario::{params, summary_json};
+use vibrobot_multibody::{simulate, Exciter, MultibodyParams, MultibodyRun};
 use vibrobot_plot::kinematics;
 use vibrobot_scenario::outdir::OutDir;
-use vibrobot_scenario::output::{motion_json, write_events, write_json, write_timeseries};
-use vibrobot_scenario::scenario::RotorKey;
+use vibrobot_scenario::output::{write_events, write_json, write_timeseries};
 use vibrobot_scenario::{Model, Scenario, ScenarioError};
 
 use crate::files;
@@ -36,85 +36,11 @@ fn animation(p: &MultibodyParams, mb: &MultibodyRun, title: &str) -> String {
     side_view_svg(p, &mb.frames, title, hop_exaggeration(&mb.frames))
 }
 
-/// The multibody parameters of `s`: the physics of its lumped model, the `[multibody]` keys,
-/// and notes on what the multibody model does not use.
-pub fn params(s: &Scenario) -> Result<(MultibodyParams, Vec<String>)> {
-    let (lumped, mut notes) = Model::lumped_counterpart(s)?;
-    let r = &s.robot;
-    if r.rolling_resistance_n.is_some() || r.rolling_damping_n_s_m.is_some() {
-        notes.push(
-            "robot.rolling_resistance_n and rolling_damping_n_s_m are ignored by the multibody model".into(),
-        );
-    }
-    let (exciter, m1, f, phase) = match &lumped {
-        Model::Centrifugal(m) => {
-            let p = &m.params;
-            let rotor = match s.multibody.rotor.unwrap_or(RotorKey::Full) {
-                RotorKey::Full => RotorModel::Full,
-                RotorKey::HorizontalForce => RotorModel::HorizontalForce,
-            };
-            (Exciter::Centrifugal { m2: p.m2, r: p.r, rotor }, p.m1, p.frequency_hz, p.phase_rad)
-        }
-        Model::Solenoid(m) => {
-            let p = &m.params;
-            if r.body_inertia.is_some() {
-                notes
-                    .push("robot.body_inertia is ignored: the multibody plunger is a body of its own".into());
-            }
-            let ex = Exciter::solenoid(p);
-            (ex, p.m1, p.frequency_hz, p.phase_rad)
-        }
-    };
-    let mut p = MultibodyParams::new(exciter, f);
-    p.m1 = m1;
-    p.phase_rad = phase;
-    let mb = &s.multibody;
-    p.wheel_radius_m = mb.wheel_radius_m.unwrap_or(p.wheel_radius_m);
-    p.wheel_mass_kg = mb.wheel_mass_kg.unwrap_or(p.wheel_mass_kg);
-    p.wheelbase_m = mb.wheelbase_m.unwrap_or(p.wheelbase_m);
-    p.track_m = mb.track_m.unwrap_or(p.track_m);
-    p.exciter_height_m = mb.exciter_height_m.unwrap_or(p.exciter_height_m);
-    p.friction = mb.friction.unwrap_or(p.friction);
-    p.time_step_s = mb.time_step_s.unwrap_or(p.time_step_s);
-    p.solver_iterations = mb.solver_iterations.map_or(p.solver_iterations, |n| n as usize);
-    p.validate().map_err(|e| match e {
-        MultibodyError::Param { name, value, expected } => {
-            ScenarioError::invalid(&format!("multibody.{name}"), value, format!("must be {expected}"))
-        }
-        other => ScenarioError::invalid("multibody", "?", other.to_string()),
-    })?;
-    Ok((p, notes))
-}
-
-/// `summary.json` of a multibody run.
-fn summary(p: &MultibodyParams, s: &Scenario, mb: &MultibodyRun) -> serde_json::Value {
-    let mut m = motion_json(&mb.run);
-    m.insert("robot".into(), json!(s.robot.kind.to_string()));
-    m.insert("model".into(), json!("multibody"));
-    m.insert(
-        "parameters".into(),
-        json!({
-            "m1_kg": p.m1, "m2_kg": p.m2(), "frequency_hz": p.frequency_hz, "phase_rad": p.phase_rad,
-            "wheel_radius_m": p.wheel_radius_m, "wheel_mass_kg": p.wheel_mass_kg, "wheelbase_m": p.wheelbase_m,
-            "track_m": p.track_m, "exciter_height_m": p.exciter_height_m, "friction": p.friction,
-            "exciter": format!("{:?}", p.exciter),
-        }),
-    );
-    m.insert("airborne_fraction".into(), json!(mb.airborne_fraction));
-    m.insert("max_backward_slip_rad".into(), json!(mb.max_backward_slip_rad));
-    m.insert("wheel_inertia_factor".into(), json!(p.wheel_inertia_factor()));
-    m.insert(
-        "integrator".into(),
-        json!({"engine": "rapier3d-f64 0.36", "time_step_s": p.time_step_s, "steps": mb.steps}),
-    );
-    serde_json::Value::Object(m)
-}
-
 fn write(dir: &Path, s: &Scenario, p: &MultibodyParams, mb: &MultibodyRun, title: &str) -> Result<()> {
     fs::create_dir_all(dir)?;
     write_timeseries(&dir.join("timeseries.csv"), &mb.run)?;
     write_events(&dir.join("events.csv"), &mb.run)?;
-    write_json(&dir.join("summary.json"), &summary(p, s, mb))?;
+    write_json(&dir.join("summary.json"), &summary_json(p, s, mb))?;
     fs::write(dir.join("scenario.toml"), s.to_toml())?;
     kinematics(&dir.join("figure"), title, &[files::series(title.to_string(), &mb.run)])?;
     fs::write(dir.join("animation.svg"), animation(p, mb, title))?;
@@ -122,7 +48,7 @@ fn write(dir: &Path, s: &Scenario, p: &MultibodyParams, mb: &MultibodyRun, title
 }
 
 fn title(s: &Scenario) -> String {
-    format!("{} robot (multibody), f = {} Hz", s.robot.kind, s.frequency_hz())
+    format!("{} robot (multibody), f = {} Hz", s.kind(), s.frequency_hz())
 }
 
 /// `vibrobot run` of a multibody scenario.
@@ -141,7 +67,11 @@ pub fn run(s: &Scenario, target: &Path) -> Result<()> {
     let sm = &mb.run.summary;
     println!(
         "{} robot (multibody), {} s: x1 = {:.6} m, mean speed {:.6} m/s, steady {:.6} m/s",
-        s.robot.kind, sm.t_end_s, sm.final_displacement_m, sm.mean_speed_m_s, sm.steady_mean_speed_m_s
+        s.kind(),
+        sm.t_end_s,
+        sm.final_displacement_m,
+        sm.mean_speed_m_s,
+        sm.steady_mean_speed_m_s
     );
     println!(
         "  speed {:.6} .. {:.6} m/s, airborne {:.2} % of the time, largest clutch slip {:.1e} rad",
@@ -280,7 +210,7 @@ pub fn compare(scenario: Option<&Path>, sets: &[String], out: &Path) -> Result<(
 }
 
 fn note_findings(found: &mut Findings, p: &MultibodyParams, lumped: &Model, mb: &MultibodyRun) {
-    match (p.exciter, lumped) {
+    match (p.exciter, lumped.counterpart()) {
         (Exciter::Centrifugal { .. }, _) => {
             let f_lift = p.lift_off_frequency_hz().unwrap_or(f64::INFINITY);
             let entry = found.centrifugal.get_or_insert((p.wheel_inertia_factor(), f_lift, vec![], vec![]));
@@ -290,8 +220,8 @@ fn note_findings(found: &mut Findings, p: &MultibodyParams, lumped: &Model, mb: 
                 entry.2.push(p.frequency_hz);
             }
         }
-        (Exciter::Solenoid { m2, .. }, Model::Solenoid(m)) => {
-            let (lumped_inertia, option) = match m.params.body_inertia {
+        (Exciter::Solenoid { m2, .. }, Some(Counterpart::Solenoid(sp))) => {
+            let (lumped_inertia, option) = match sp.body_inertia {
                 BodyInertia::Paper => (p.m1 + m2, "paper"),
                 BodyInertia::Physical => (p.m1, "physical"),
             };
@@ -349,7 +279,6 @@ fn explanation(found: &Findings) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use vibrobot_scenario::scenario::KEYS;
 
     /// A 12-Hz run's animation has at least 20 keyframes per period, and its hop is enlarged.
     #[test]
@@ -368,30 +297,5 @@ mod tests {
         let per_period = values.split(';').count() as f64 / (t_end * p.frequency_hz);
         assert!(per_period >= 20.0, "{per_period} keyframes per period");
         assert!(svg.contains("rise above rest ×"), "the hop is not enlarged");
-    }
-
-    /// The defaults `vibrobot keys` and the README document are the ones the model uses.
-    #[test]
-    fn documented_multibody_defaults_are_the_models() {
-        for kind in ["centrifugal", "solenoid"] {
-            let s =
-                Scenario::parse(&format!("[robot]\nkind = \"{kind}\"\nmodel = \"multibody\"\n"), "t", &[])
-                    .unwrap();
-            let (p, _) = params(&s).unwrap();
-            let used = [
-                ("multibody.wheel_radius_m", p.wheel_radius_m),
-                ("multibody.wheel_mass_kg", p.wheel_mass_kg),
-                ("multibody.wheelbase_m", p.wheelbase_m),
-                ("multibody.track_m", p.track_m),
-                ("multibody.exciter_height_m", p.exciter_height_m),
-                ("multibody.friction", p.friction),
-                ("multibody.time_step_s", p.time_step_s),
-                ("multibody.solver_iterations", p.solver_iterations as f64),
-            ];
-            for (key, value) in used {
-                let doc = KEYS.iter().find(|k| k.path == key).unwrap_or_else(|| panic!("{key} undocumented"));
-                assert_eq!(doc.default.parse::<f64>().unwrap(), value, "{kind}: {key}");
-            }
-        }
     }
 }

@@ -225,18 +225,18 @@ fn bad_input_is_rejected_with_a_clear_message() {
     );
     rejects(Some(OK), &["simulation.t_end_s=0"], "simulation.t_end_s = 0: must be a finite number > 0");
     rejects(Some(OK), &["simulation.t_end_s=-1"], "simulation.t_end_s = -1: must be a finite number > 0");
-    rejects(Some(OK), &["simulation.rtol=0"], "simulation.rtol = 0: must be in (0, 0.1]");
+    rejects(Some(OK), &["simulation.rtol=0"], "simulation.rtol = 0: must be in [2.2e-15, 0.1]");
     rejects(Some(OK), &["simulation.method=rk4"], "simulation.method: unknown variant `rk4`");
     // Accepted once, silently wrong (issue 8, part 5).
     rejects(
         Some(OK),
         &["simulation.rtol=1e-16"],
-        "simulation.rtol = 0.0000000000000001: must be at least 2.2e-15",
+        "simulation.rtol = 0.0000000000000001: must be in [2.2e-15, 0.1]",
     );
     rejects(
         Some(OK),
         &["excitation.phase_rad=1e17"],
-        "excitation.phase_rad = 100000000000000000: must be a finite number with |phase| <= 1e6 rad",
+        "excitation.phase_rad = 100000000000000000: must be in [-1e6, 1e6]",
     );
     rejects(
         Some("[robot]\nkind = \"solenoid\"\n"),

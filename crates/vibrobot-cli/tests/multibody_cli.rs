@@ -69,7 +69,7 @@ fn multibody_bad_input() {
     let cases: [(&[&str], &str); 5] = [
         (
             &["run", &sc, "--set", "robot.model=multibody", "--set", "multibody.time_step_s=0"],
-            "multibody.time_step_s = 0: must be a finite number > 0",
+            "multibody.time_step_s = 0: must be in (0, 0.01]",
         ),
         (&["run", &sc, "--set", "multibody.rotor=sideways"], "multibody.rotor: unknown variant `sideways`"),
         (

@@ -164,9 +164,10 @@ const FAC_MIN: f64 = 0.2;
 const FAC_MAX: f64 = 10.0;
 const BETA: f64 = 0.04;
 
-/// Smallest relative tolerance: below ten machine epsilons the error estimate is round-off
-/// (Hairer's DOPRI5 and DOP853 codes refuse such tolerances too).
-pub const MIN_RTOL: f64 = 10.0 * f64::EPSILON;
+/// Smallest relative tolerance, about ten machine epsilons (`10 eps = 2.22e-15`): below it
+/// the error estimate is round-off (Hairer's DOPRI5 and DOP853 codes refuse such tolerances
+/// too).
+pub const MIN_RTOL: f64 = 2.2e-15;
 
 /// Magnitude of a state component or rate beyond which the integration is meaningless: the
 /// error norm squares scaled components, which overflows f64 near 1e154.

@@ -14,24 +14,38 @@
 
 use std::f64::consts::TAU;
 
-use crate::error::{check, ParamError};
+use crate::error::ParamError;
+use crate::spec::{check_real, real_key, DefaultValue, Domain, Key, Range, Values, PHASE};
 
 /// Largest accepted `|phi0|`, rad. Beyond it an f64 cannot carry a phase usefully: the
 /// reduction below is off by `k (2 pi - TAU)`, `TAU` the f64 nearest `2 pi`, and `ulp(phi0)`
 /// grows; at `1e6` rad both stay below `1.2e-10` rad. (At `1e17` rad, one ulp is 16 rad.)
 pub const MAX_PHASE_RAD: f64 = 1e6;
 
-/// Checks an initial phase and reduces it modulo `2 pi`: `fmod(phi0, TAU)`, which is exact in
-/// floating point, in `(-2 pi, 2 pi)` with the sign of `phi0`.
+/// Checks an initial phase (key `excitation.phase_rad`) and reduces it modulo `2 pi`:
+/// `fmod(phi0, TAU)`, which is exact in floating point, in `(-2 pi, 2 pi)` with the sign of
+/// `phi0`.
 pub fn reduced_phase(phase_rad: f64) -> Result<f64, ParamError> {
-    check(
-        "phase_rad",
-        phase_rad,
-        phase_rad.abs() <= MAX_PHASE_RAD,
-        "a finite number with |phase| <= 1e6 rad",
-    )?;
+    check_real(&PHASE, phase_rad)?;
     Ok(phase_rad % TAU)
 }
+
+/// Key `excitation.waveform`.
+pub const WAVEFORM: Key = Key {
+    path: "excitation.waveform",
+    unit: "-",
+    default: DefaultValue::Word("harmonic"),
+    domain: Domain::Choice(&["harmonic", "square", "pulse"]),
+    meaning: "solenoid force shape; the centrifugal force is always harmonic",
+};
+real_key!(
+    DUTY,
+    "excitation.duty",
+    "-",
+    DefaultValue::Real(0.5),
+    Range::Interval { lo: 0.0, lo_open: true, hi: 1.0, hi_open: false },
+    "fraction of the period at +F0 (square, pulse)"
+);
 
 /// Shape of the driving force over one period.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -48,6 +62,23 @@ pub enum Waveform {
 }
 
 impl Waveform {
+    /// The waveform of keys `excitation.waveform` and `excitation.duty`.
+    pub fn from_values(v: &Values) -> Waveform {
+        match v.word(&WAVEFORM) {
+            "square" => Waveform::Square { duty: v.real(&DUTY) },
+            "pulse" => Waveform::Pulse { duty: v.real(&DUTY) },
+            _ => Waveform::Harmonic,
+        }
+    }
+
+    /// Checks the duty of a piecewise waveform.
+    pub fn check(&self) -> Result<(), ParamError> {
+        match *self {
+            Waveform::Harmonic => Ok(()),
+            Waveform::Square { duty } | Waveform::Pulse { duty } => check_real(&DUTY, duty),
+        }
+    }
+
     pub fn name(&self) -> &'static str {
         match self {
             Waveform::Harmonic => "harmonic",
@@ -216,7 +247,7 @@ mod tests {
         assert!((reduced_phase(big).unwrap() - 0.3).abs() < 1e-12);
         assert!(reduced_phase(MAX_PHASE_RAD).is_ok());
         let err = reduced_phase(1e17).unwrap_err();
-        assert_eq!((err.param, err.value), ("phase_rad", 1e17));
+        assert_eq!(err.to_string(), "excitation.phase_rad = 100000000000000000: must be in [-1e6, 1e6]");
         assert!(reduced_phase(f64::NAN).is_err());
     }
 }

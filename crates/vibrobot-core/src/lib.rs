@@ -8,7 +8,9 @@
 //! - [`hybrid`]: what a hybrid system (modes, guards, jumps, breakpoints) provides;
 //! - [`driver`]: step-size control, event location on the dense output, mode transitions;
 //! - [`clutch`], [`excitation`]: the pieces the robots share;
+//! - [`spec`]: every parameter key with its unit, default, range and meaning;
 //! - [`models`]: the paper's two robots, one file each;
+//! - [`registry`]: the list of model specifications, and the interface of a built model;
 //! - [`analysis`]: running a model and summarising its motion;
 //! - [`steady`]: transient length, steady mean speed and periodicity (stroboscopic map);
 //! - [`reference`]: closed-form solutions used as oracles.
@@ -21,6 +23,8 @@ pub mod excitation;
 pub mod hybrid;
 pub mod models;
 pub mod reference;
+pub mod registry;
+pub mod spec;
 pub mod steady;
 pub mod stepper;
 pub mod tableau;

@@ -10,12 +10,14 @@
 //! - [`params`]: geometry, inertias and the exciter;
 //! - [`robot`]: the rapier world, the one-way clutches, the exciter forces, measurements;
 //! - [`run`]: a run recorded as the lumped runs are, plus loads, slips and airborne time;
+//! - [`scenario`]: the multibody model of a scenario file, and its `summary.json`;
 //! - [`animation`]: an animated SVG side view.
 
 pub mod animation;
 pub mod params;
 pub mod robot;
 pub mod run;
+pub mod scenario;
 
 pub use params::{Exciter, MultibodyError, MultibodyParams, RotorModel, GRAVITY};
 pub use run::{simulate, MultibodyRun};

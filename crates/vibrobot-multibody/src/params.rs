@@ -1,8 +1,13 @@
 //! Parameters of the multibody robots: the lumped model's physics plus geometry and inertias.
 
 use thiserror::Error;
+use vibrobot_core::error::ParamError;
 use vibrobot_core::excitation::{reduced_phase, Waveform};
-use vibrobot_core::models::solenoid::SolenoidParams;
+use vibrobot_core::models::solenoid::{SolenoidParams, AMPLITUDE, C1, C2, DELTA0, K1, K2};
+use vibrobot_core::spec::{check_real, Key, Value, Values, FREQUENCY, M1, M2, R};
+use vibrobot_scenario::keys::{
+    EXCITER_HEIGHT, FRICTION, SOLVER_ITERATIONS, TIME_STEP, TRACK, WHEELBASE, WHEEL_MASS, WHEEL_RADIUS,
+};
 
 /// Gravitational acceleration, m/s².
 pub const GRAVITY: f64 = 9.81;
@@ -69,51 +74,57 @@ impl Exciter {
     }
 }
 
-/// A multibody robot: frame, four wheels on one-way clutches, and its exciter.
+/// A multibody robot: frame, four wheels on one-way clutches, and its exciter. Units,
+/// defaults and ranges: the keys named.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MultibodyParams {
     pub exciter: Exciter,
-    /// Frame (body) mass `m1`, kg. Paper: 1.05.
+    /// Frame (body) mass `m1`, kg ([`M1`]).
     pub m1: f64,
-    /// Excitation frequency, Hz.
+    /// Excitation frequency, Hz ([`FREQUENCY`]).
     pub frequency_hz: f64,
     /// Excitation phase, rad.
     pub phase_rad: f64,
-    /// Wheel radius, m. Default 0.02.
+    /// Wheel radius, m ([`WHEEL_RADIUS`]).
     pub wheel_radius_m: f64,
-    /// Mass of one wheel (a solid sphere), kg. Default 0.02.
+    /// Mass of one wheel (a solid sphere), kg ([`WHEEL_MASS`]).
     pub wheel_mass_kg: f64,
-    /// Distance between front and rear axles, m. Default 0.12.
+    /// Distance between front and rear axles, m ([`WHEELBASE`]).
     pub wheelbase_m: f64,
-    /// Distance between left and right wheels, m. Default 0.10.
+    /// Distance between left and right wheels, m ([`TRACK`]).
     pub track_m: f64,
-    /// Height of the rotor axle (or plunger line) above the frame's centre, m. Default 0.03.
+    /// Height of the rotor axle (or plunger line) above the frame's centre, m ([`EXCITER_HEIGHT`]).
     pub exciter_height_m: f64,
-    /// Wheel–ground friction coefficient. Default 0.9.
+    /// Wheel–ground friction coefficient ([`FRICTION`]).
     pub friction: f64,
-    /// Time step, s. Default 1e-4.
+    /// Time step, s ([`TIME_STEP`]).
     pub time_step_s: f64,
-    /// Solver iterations per step. Default 4 (rapier's).
+    /// Solver iterations per step ([`SOLVER_ITERATIONS`]; rapier's default).
     pub solver_iterations: usize,
 }
 
 impl MultibodyParams {
-    /// The paper's robots with the default geometry.
-    pub fn new(exciter: Exciter, frequency_hz: f64) -> Self {
+    /// The paper's robots with the geometry of `v` (absent keys at their defaults).
+    pub fn with_geometry(exciter: Exciter, frequency_hz: f64, v: &Values) -> Self {
         MultibodyParams {
             exciter,
-            m1: 1.05,
+            m1: v.real(&M1),
             frequency_hz,
             phase_rad: 0.0,
-            wheel_radius_m: 0.02,
-            wheel_mass_kg: 0.02,
-            wheelbase_m: 0.12,
-            track_m: 0.10,
-            exciter_height_m: 0.03,
-            friction: 0.9,
-            time_step_s: 1e-4,
-            solver_iterations: 4,
+            wheel_radius_m: v.real(&WHEEL_RADIUS),
+            wheel_mass_kg: v.real(&WHEEL_MASS),
+            wheelbase_m: v.real(&WHEELBASE),
+            track_m: v.real(&TRACK),
+            exciter_height_m: v.real(&EXCITER_HEIGHT),
+            friction: v.real(&FRICTION),
+            time_step_s: v.real(&TIME_STEP),
+            solver_iterations: v.count(&SOLVER_ITERATIONS) as usize,
         }
+    }
+
+    /// The paper's robots with the default geometry.
+    pub fn new(exciter: Exciter, frequency_hz: f64) -> Self {
+        MultibodyParams::with_geometry(exciter, frequency_hz, &Values::new())
     }
 
     /// Exciter mass `m2`, kg.
@@ -148,72 +159,48 @@ impl MultibodyParams {
         4.0 * self.wheel_mass_kg * 1.4
     }
 
+    /// Checks every parameter against its key.
     pub fn validate(&self) -> Result<(), MultibodyError> {
-        let pos = |name: &'static str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(MultibodyError::Param { name, value: v, expected: "a finite number > 0" })
-            }
-        };
-        pos("m1", self.m1)?;
-        pos("m2", self.m2())?;
-        pos("frequency_hz", self.frequency_hz)?;
-        pos("wheel_radius_m", self.wheel_radius_m)?;
-        pos("wheel_mass_kg", self.wheel_mass_kg)?;
-        pos("wheelbase_m", self.wheelbase_m)?;
-        pos("track_m", self.track_m)?;
-        pos("friction", self.friction)?;
-        pos("time_step_s", self.time_step_s)?;
-        if let Err(e) = reduced_phase(self.phase_rad) {
-            return Err(MultibodyError::Param { name: "phase_rad", value: e.value, expected: e.expected });
-        }
-        if !self.exciter_height_m.is_finite() {
-            return Err(MultibodyError::Param {
-                name: "exciter_height_m",
-                value: self.exciter_height_m,
-                expected: "finite",
-            });
-        }
-        if self.time_step_s > 1e-2 {
-            return Err(MultibodyError::Param {
-                name: "time_step_s",
-                value: self.time_step_s,
-                expected: "at most 0.01",
-            });
-        }
-        if self.solver_iterations == 0 {
-            return Err(MultibodyError::Param {
-                name: "solver_iterations",
-                value: 0.0,
-                expected: "at least 1",
-            });
-        }
+        let mut reals: Vec<(&'static Key, f64)> = vec![
+            (&M1, self.m1),
+            (&M2, self.m2()),
+            (&FREQUENCY, self.frequency_hz),
+            (&WHEEL_RADIUS, self.wheel_radius_m),
+            (&WHEEL_MASS, self.wheel_mass_kg),
+            (&WHEELBASE, self.wheelbase_m),
+            (&TRACK, self.track_m),
+            (&EXCITER_HEIGHT, self.exciter_height_m),
+            (&FRICTION, self.friction),
+            (&TIME_STEP, self.time_step_s),
+        ];
         match self.exciter {
-            Exciter::Centrifugal { r, .. } => pos("r", r)?,
-            Exciter::Solenoid { k1, c1, k2, c2, delta0, amplitude_n, .. } => {
-                pos("k2", k2)?;
-                pos("amplitude_n", amplitude_n)?;
-                for (name, v) in [("k1", k1), ("c1", c1), ("c2", c2), ("delta0", delta0)] {
-                    if !(v.is_finite() && v >= 0.0) {
-                        return Err(MultibodyError::Param {
-                            name,
-                            value: v,
-                            expected: "a finite number >= 0",
-                        });
-                    }
-                }
+            Exciter::Centrifugal { r, .. } => reals.push((&R, r)),
+            Exciter::Solenoid { k1, c1, k2, c2, delta0, amplitude_n, waveform, .. } => {
+                reals.extend([
+                    (&K1, k1),
+                    (&C1, c1),
+                    (&K2, k2),
+                    (&C2, c2),
+                    (&DELTA0, delta0),
+                    (&AMPLITUDE, amplitude_n),
+                ]);
+                waveform.check()?;
             }
         }
+        for (key, v) in reals {
+            check_real(key, v)?;
+        }
+        SOLVER_ITERATIONS.check(Value::Count(self.solver_iterations as u64))?;
+        reduced_phase(self.phase_rad)?;
         Ok(())
     }
 }
 
-/// A bad multibody parameter.
+/// A bad multibody parameter, or a run that failed.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum MultibodyError {
-    #[error("{name} = {value}: must be {expected}")]
-    Param { name: &'static str, value: f64, expected: &'static str },
+    #[error(transparent)]
+    Param(#[from] ParamError),
     #[error("the multibody simulation became non-finite at t = {t} s")]
     NonFinite { t: f64 },
 }

@@ -110,12 +110,12 @@ fn bad_parameters_are_named() {
     p.time_step_s = 0.0;
     assert_eq!(
         simulate(&p, 1.0, 100.0, 10.0).unwrap_err().to_string(),
-        "time_step_s = 0: must be a finite number > 0"
+        "multibody.time_step_s = 0: must be in (0, 0.01]"
     );
     let mut p = centrifugal(RotorModel::Full, 6.0);
     p.wheel_radius_m = f64::NAN;
     assert_eq!(
         simulate(&p, 1.0, 100.0, 10.0).unwrap_err().to_string(),
-        "wheel_radius_m = NaN: must be a finite number > 0"
+        "multibody.wheel_radius_m = NaN: must be a finite number > 0"
     );
 }

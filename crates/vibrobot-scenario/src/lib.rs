@@ -1,11 +1,13 @@
 //! # vibrobot-scenario
 //!
 //! The layer between the physics and the command line:
-//! - [`scenario`]: the TOML scenario file as plain data, `--set` overrides and validation;
+//! - [`keys`]: every scenario key, from the scenario's own and the registered models';
+//! - [`scenario`]: the TOML scenario file as typed values, `--set` overrides and validation;
 //! - [`registry`]: which model a scenario's `robot.kind` builds, and running it;
 //! - [`output`]: the files a run writes (`timeseries.csv`, `events.csv`, `summary.json`);
 //! - [`outdir`]: an output directory that appears whole or not at all.
 
+pub mod keys;
 pub mod outdir;
 pub mod output;
 pub mod registry;

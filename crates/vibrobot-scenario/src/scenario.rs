@@ -1,337 +1,41 @@
-//! The scenario file: plain data that maps one-to-one to TOML, with strict validation.
+//! The scenario file: typed values for the keys of [`crate::keys`], with strict validation.
 //!
-//! Every key is optional except `robot.kind`; [`KEYS`] lists them all with unit, default and
-//! valid range (the README's scenario reference is this table). Unknown keys are rejected,
-//! values are checked for type, finiteness and range, and every message names the key and
-//! the value. `--set section.key=value` overrides any key before validation.
+//! Every key is optional except `robot.kind`; [`crate::keys::all`] lists them with unit,
+//! default and valid range (the README's scenario reference is that table). Unknown keys are
+//! rejected, values are checked for type, finiteness and range, and every message names the
+//! key and the value. `--set section.key=value` overrides any key before validation (text is
+//! read at this edge only); studies set typed values with [`Scenario::set`].
 
 use std::fmt;
 use std::path::Path;
 
-use serde::{Deserialize, Serialize};
 use thiserror::Error;
+use vibrobot_core::error::ParamError;
+use vibrobot_core::registry::{self, ModelSpec};
+use vibrobot_core::spec::{Domain, Key, Value, Values};
 use vibrobot_core::{Method, Options, RecordOptions};
 
-/// Which robot model a scenario runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Kind {
-    Centrifugal,
-    Solenoid,
-}
+use crate::keys::{self, KIND, SECTIONS};
 
-impl fmt::Display for Kind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Kind::Centrifugal => "centrifugal",
-            Kind::Solenoid => "solenoid",
-        })
-    }
-}
-
-/// Lumped equations or the multibody model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ModelKey {
-    Lumped,
-    Multibody,
-}
-
-/// How the multibody rotor acts on the frame.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum RotorKey {
-    Full,
-    HorizontalForce,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum BodyInertiaKey {
-    Paper,
-    Physical,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum WaveformKey {
-    Harmonic,
-    Square,
-    Pulse,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum MethodKey {
-    Dop853,
-    Dopri5,
-}
-
-/// `[robot]`: which model, and its physical parameters.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct RobotSection {
-    pub kind: Kind,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub model: Option<ModelKey>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub m1: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub m2: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub r: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub k1: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub c1: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub k2: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub c2: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub delta0: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub body_inertia: Option<BodyInertiaKey>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub rolling_resistance_n: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub rolling_damping_n_s_m: Option<f64>,
-}
-
-/// `[excitation]`: the driving force.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct ExcitationSection {
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub frequency_hz: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub phase_rad: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub waveform: Option<WaveformKey>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub amplitude_n: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub duty: Option<f64>,
-}
-
-/// `[simulation]`: time span and integrator.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct SimulationSection {
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub t_end_s: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub method: Option<MethodKey>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub rtol: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub atol: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub max_step_s: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub max_steps: Option<u64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub guard_samples: Option<u32>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub graze_speed_m_s: Option<f64>,
-}
-
-/// `[multibody]`: geometry and numerics of the multibody model (`robot.model = "multibody"`).
-#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct MultibodySection {
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub wheel_radius_m: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub wheel_mass_kg: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub wheelbase_m: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub track_m: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub exciter_height_m: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub friction: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub time_step_s: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub solver_iterations: Option<u32>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub rotor: Option<RotorKey>,
-}
-
-/// `[output]`: what a run writes.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct OutputSection {
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub sample_hz: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub title: Option<String>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub max_bytes: Option<u64>,
-}
-
-/// A whole scenario file.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+/// A validated scenario: the model it runs and the value of every key given.
+#[derive(Debug, Clone)]
 pub struct Scenario {
-    pub robot: RobotSection,
-    #[serde(default)]
-    pub excitation: ExcitationSection,
-    #[serde(default)]
-    pub simulation: SimulationSection,
-    #[serde(default)]
-    pub output: OutputSection,
-    #[serde(default)]
-    pub multibody: MultibodySection,
+    /// The model of `robot.kind`.
+    pub model: &'static ModelSpec,
+    /// Every key given, except `robot.kind` (checked against its domain).
+    pub values: Values,
+}
+
+impl PartialEq for Scenario {
+    fn eq(&self, other: &Self) -> bool {
+        self.kind() == other.kind() && self.values == other.values
+    }
 }
 
 /// Most bytes one number takes in `timeseries.csv`, with its separator: a sign, 17
 /// significant digits, a point and a three-digit exponent (`-1.2345678901234567e-100`) and
 /// a comma or newline.
 pub const NUMBER_BYTES: u64 = 25;
-
-/// One documented scenario key.
-pub struct KeyDoc {
-    pub path: &'static str,
-    pub unit: &'static str,
-    pub default: &'static str,
-    pub range: &'static str,
-    pub meaning: &'static str,
-}
-
-macro_rules! key {
-    ($path:literal, $unit:literal, $default:literal, $range:literal, $meaning:literal) => {
-        KeyDoc { path: $path, unit: $unit, default: $default, range: $range, meaning: $meaning }
-    };
-}
-
-/// Every key of a scenario file.
-pub const KEYS: &[KeyDoc] = &[
-    key!("robot.kind", "-", "(required)", "centrifugal, solenoid", "which robot model to run"),
-    key!(
-        "robot.model",
-        "-",
-        "lumped",
-        "lumped, multibody",
-        "the paper's lumped equations, or the 3-D multibody model (vibrobot run and compare only)"
-    ),
-    key!("robot.m1", "kg", "1.05", "> 0", "body mass"),
-    key!("robot.m2", "kg", "0.1", "> 0", "rotor unbalanced mass (centrifugal) or plunger mass (solenoid)"),
-    key!(
-        "robot.r",
-        "m",
-        "0.028",
-        "> 0",
-        "rotor eccentricity (centrifugal); solenoid: sets the default amplitude m2 r w^2"
-    ),
-    key!("robot.k1", "N/m", "22", ">= 0", "plunger return spring (solenoid)"),
-    key!("robot.c1", "N s/m", "0", ">= 0", "plunger damping parallel to k1 (solenoid; not in the paper)"),
-    key!("robot.k2", "N/m", "1000", "> 0", "rubber buffer stiffness (solenoid)"),
-    key!("robot.c2", "N s/m", "0", ">= 0", "buffer damping, Kelvin-Voigt (solenoid; not in the paper)"),
-    key!("robot.delta0", "m", "0.009", ">= 0", "impact gap between plunger and buffer at rest (solenoid)"),
-    key!(
-        "robot.body_inertia",
-        "-",
-        "paper",
-        "paper, physical",
-        "body inertia of eq. (1): paper = m1 + m2 as printed, physical = m1 (solenoid)"
-    ),
-    key!(
-        "robot.rolling_resistance_n",
-        "N",
-        "0",
-        ">= 0",
-        "Coulomb rolling resistance F_r against forward motion (not in the paper)"
-    ),
-    key!(
-        "robot.rolling_damping_n_s_m",
-        "N s/m",
-        "0",
-        ">= 0",
-        "viscous rolling resistance c_r v1 against forward motion (not in the paper)"
-    ),
-    key!("excitation.frequency_hz", "Hz", "6", "> 0", "excitation (rotor or solenoid) frequency f"),
-    key!(
-        "excitation.phase_rad",
-        "rad",
-        "0",
-        "[-1e6, 1e6]",
-        "phase phi0 of the force at t = 0 (taken modulo 2 pi)"
-    ),
-    key!(
-        "excitation.waveform",
-        "-",
-        "harmonic",
-        "harmonic, square, pulse",
-        "solenoid force shape; the centrifugal force is always harmonic"
-    ),
-    key!(
-        "excitation.amplitude_n",
-        "N",
-        "m2 r (2 pi f)^2",
-        "> 0",
-        "solenoid force amplitude F0 (centrifugal: always m2 r w^2, not settable)"
-    ),
-    key!("excitation.duty", "-", "0.5", "(0, 1]", "fraction of the period at +F0 (square, pulse)"),
-    key!("simulation.t_end_s", "s", "1", "> 0", "simulated time, from rest at t = 0"),
-    key!("simulation.method", "-", "dop853", "dop853, dopri5", "Runge-Kutta pair"),
-    key!(
-        "simulation.rtol",
-        "-",
-        "1e-9",
-        "[2.2e-15, 0.1]",
-        "relative tolerance (at least 10 machine epsilons)"
-    ),
-    key!("simulation.atol", "m, m/s", "1e-12", "> 0", "absolute tolerance"),
-    key!("simulation.max_step_s", "s", "T/4", "> 0", "largest step (default: a quarter excitation period)"),
-    key!("simulation.max_steps", "-", "10000000", ">= 1", "hard cap on steps; exceeding it is an error"),
-    key!(
-        "simulation.guard_samples",
-        "-",
-        "4",
-        "0 to 64",
-        "interior points per step where guards are checked"
-    ),
-    key!(
-        "simulation.graze_speed_m_s",
-        "m/s",
-        "1e-8",
-        ">= 0",
-        "clutch touches whose backward speed would stay below this are grazes"
-    ),
-    key!("output.sample_hz", "Hz", "2000", "> 0", "rate of the uniform samples in timeseries.csv"),
-    key!("output.title", "-", "(from kind and f)", "any text", "figure title"),
-    key!(
-        "output.max_bytes",
-        "bytes",
-        "1000000000",
-        ">= 1",
-        "largest timeseries.csv a lumped run may write; a run that could exceed it is refused before it starts"
-    ),
-    key!("multibody.wheel_radius_m", "m", "0.02", "> 0", "wheel radius"),
-    key!("multibody.wheel_mass_kg", "kg", "0.02", "> 0", "mass of one wheel (a solid sphere)"),
-    key!("multibody.wheelbase_m", "m", "0.12", "> 0", "distance between front and rear axles"),
-    key!("multibody.track_m", "m", "0.10", "> 0", "distance between left and right wheels"),
-    key!(
-        "multibody.exciter_height_m",
-        "m",
-        "0.03",
-        "finite",
-        "rotor axle / plunger line above the frame's centre"
-    ),
-    key!("multibody.friction", "-", "0.9", "> 0", "wheel-ground friction coefficient"),
-    key!("multibody.time_step_s", "s", "1e-4", "(0, 0.01]", "time step of the physics engine"),
-    key!("multibody.solver_iterations", "-", "4", ">= 1", "constraint solver iterations per step"),
-    key!(
-        "multibody.rotor",
-        "-",
-        "full",
-        "full, horizontal_force",
-        "rotor bearing force with its vertical component, or the horizontal one only"
-    ),
-];
 
 /// What went wrong with a scenario.
 #[derive(Debug, Error, PartialEq)]
@@ -352,10 +56,74 @@ impl ScenarioError {
     pub fn invalid(key: &str, value: impl fmt::Display, expected: impl Into<String>) -> Self {
         ScenarioError::Invalid { key: key.to_string(), value: value.to_string(), expected: expected.into() }
     }
+
+    /// The key the error is about, where there is one.
+    pub fn key(&self) -> Option<&str> {
+        match self {
+            ScenarioError::Field { key, .. } | ScenarioError::Invalid { key, .. } => Some(key),
+            _ => None,
+        }
+    }
 }
 
-fn keys_of(section: &str) -> Vec<&'static str> {
-    KEYS.iter().filter_map(|k| k.path.strip_prefix(section)?.strip_prefix('.')).collect()
+impl From<ParamError> for ScenarioError {
+    fn from(e: ParamError) -> Self {
+        ScenarioError::Invalid {
+            key: e.key.to_string(),
+            value: e.value,
+            expected: format!("must be {}", e.expected),
+        }
+    }
+}
+
+/// `unknown field `name`, expected one of ...` for a key or section that does not exist.
+fn unknown(name: &str, known: &[&str]) -> String {
+    let list: Vec<String> = known.iter().map(|k| format!("`{k}`")).collect();
+    format!("unknown field `{name}`, expected one of {}", list.join(", "))
+}
+
+/// A TOML value in the words of a type error (`string "heavy"`).
+fn describe(v: &toml::Value) -> String {
+    match v {
+        toml::Value::String(s) => format!("string {s:?}"),
+        toml::Value::Integer(i) => format!("integer `{i}`"),
+        toml::Value::Float(f) => format!("floating point `{f}`"),
+        toml::Value::Boolean(b) => format!("boolean `{b}`"),
+        toml::Value::Datetime(d) => format!("datetime `{d}`"),
+        toml::Value::Array(_) => "sequence".into(),
+        toml::Value::Table(_) => "map".into(),
+    }
+}
+
+/// The typed value of `key` in a TOML value, or the message of a type error.
+fn typed(key: &Key, v: &toml::Value) -> Result<Value, String> {
+    match (key.domain, v) {
+        (Domain::Real(_), toml::Value::Float(f)) => Ok(Value::Real(*f)),
+        (Domain::Real(_), toml::Value::Integer(i)) => Ok(Value::Real(*i as f64)),
+        (Domain::Count { .. }, toml::Value::Integer(i)) if *i >= 0 => Ok(Value::Count(*i as u64)),
+        (Domain::Count { .. }, toml::Value::Integer(i)) => {
+            Err(format!("invalid value: integer `{i}`, expected u64"))
+        }
+        (Domain::Flag, toml::Value::Boolean(b)) => Ok(Value::Flag(*b)),
+        (Domain::Text, toml::Value::String(t)) => Ok(Value::Text(t.clone())),
+        (Domain::Choice(words), toml::Value::String(w)) => match words.iter().find(|c| *c == w) {
+            Some(c) => Ok(Value::Word(c)),
+            None => {
+                let list: Vec<String> = words.iter().map(|c| format!("`{c}`")).collect();
+                Err(format!("unknown variant `{w}`, expected one of {}", list.join(", ")))
+            }
+        },
+        (domain, other) => {
+            let expected = match domain {
+                Domain::Real(_) => "f64",
+                Domain::Count { .. } => "u64",
+                Domain::Flag => "a boolean",
+                Domain::Choice(_) => "a word",
+                Domain::Text => "a string",
+            };
+            Err(format!("invalid type: {}, expected {expected}", describe(other)))
+        }
+    }
 }
 
 /// Applies `section.key=value` to a parsed TOML table. The value is read as a TOML value
@@ -364,18 +132,16 @@ fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), ScenarioErro
     let fail = |message: String| ScenarioError::Override { arg: arg.to_string(), message };
     let (path, raw) = arg.split_once('=').ok_or_else(|| fail("expected key.path=value".into()))?;
     let path = path.trim();
-    if !KEYS.iter().any(|k| k.path == path) {
+    if keys::find(path).is_none() {
         let section = path.split('.').next().unwrap_or("");
-        let known = keys_of(section);
+        let known = keys::names_in(section);
         return Err(fail(if known.is_empty() {
-            format!(
-                "no such key `{path}` (sections: robot, excitation, simulation, output, multibody; see `vibrobot keys`)"
-            )
+            format!("no such key `{path}` (sections: {}; see `vibrobot keys`)", SECTIONS.join(", "))
         } else {
             format!("no such key `{path}` (keys of [{section}]: {})", known.join(", "))
         }));
     }
-    let (section, key) = path.split_once('.').expect("KEYS entries are section.key");
+    let (section, key) = path.split_once('.').expect("keys are section.key");
     let raw = raw.trim();
     let value = match format!("v = {raw}").parse::<toml::Table>() {
         Ok(mut t) => t.remove("v").expect("parsed key v"),
@@ -409,63 +175,74 @@ impl Scenario {
         for s in sets {
             apply_override(&mut table, s)?;
         }
-        let scenario: Scenario =
-            serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
-                let key = e.path().to_string();
-                let message = e.inner().message().to_string();
-                let key = if key == "." { "(top level)".to_string() } else { key };
-                ScenarioError::Field { origin: origin.to_string(), key, message }
-            })?;
+        let field = |key: &str, message: String| ScenarioError::Field {
+            origin: origin.to_string(),
+            key: key.to_string(),
+            message,
+        };
+        let mut kind = None;
+        let mut values = Values::new();
+        for (section, content) in &table {
+            if !SECTIONS.contains(&section.as_str()) {
+                return Err(field(section, unknown(section, &SECTIONS)));
+            }
+            let toml::Value::Table(entries) = content else {
+                return Err(field(section, format!("invalid type: {}, expected a table", describe(content))));
+            };
+            for (name, v) in entries {
+                let path = format!("{section}.{name}");
+                let key =
+                    keys::find(&path).ok_or_else(|| field(&path, unknown(name, &keys::names_in(section))))?;
+                let value = typed(key, v).map_err(|m| field(&path, m))?;
+                if key.path == KIND.path {
+                    kind = Some(value);
+                } else {
+                    values.set(key, value)?;
+                }
+            }
+        }
+        let kind = match kind {
+            Some(Value::Word(k)) => k,
+            _ if table.contains_key("robot") => return Err(field("robot", "missing field `kind`".into())),
+            _ => return Err(field("(top level)", "missing field `robot`".into())),
+        };
+        let model = registry::model(kind).expect("robot.kind's choices are the registered models");
+        let scenario = Scenario { model, values };
         scenario.check()?;
         Ok(scenario)
     }
 
-    /// Whether the scenario asks for the multibody model.
-    pub fn is_multibody(&self) -> bool {
-        self.robot.model == Some(ModelKey::Multibody)
+    /// Sets `path` to a typed value (checked against its key), as a study does for a point.
+    pub fn set(&mut self, path: &str, value: Value) -> Result<(), ScenarioError> {
+        let key =
+            keys::find(path).ok_or_else(|| ScenarioError::invalid(path, &value, "is not a scenario key"))?;
+        if key.path == KIND.path {
+            return Err(ScenarioError::invalid(
+                path,
+                &value,
+                "cannot be varied (choose the scenario instead)",
+            ));
+        }
+        self.values.set(key, value)?;
+        self.check()
     }
 
-    /// Checks the keys that are not model parameters (those are checked by the models).
+    /// `robot.kind`.
+    pub fn kind(&self) -> &'static str {
+        self.model.kind
+    }
+
+    /// Whether the scenario asks for the multibody model.
+    pub fn is_multibody(&self) -> bool {
+        self.values.word(&keys::MODEL) == "multibody"
+    }
+
+    /// Checks what involves several keys (the checks of single keys are their domains').
     fn check(&self) -> Result<(), ScenarioError> {
-        let sim = &self.simulation;
-        let positive = |key: &str, v: Option<f64>| match v {
-            Some(x) if !(x.is_finite() && x > 0.0) => {
-                Err(ScenarioError::invalid(key, x, "must be a finite number > 0"))
-            }
-            _ => Ok(()),
-        };
-        positive("simulation.t_end_s", sim.t_end_s)?;
-        positive("simulation.atol", sim.atol)?;
-        positive("simulation.max_step_s", sim.max_step_s)?;
-        positive("output.sample_hz", self.output.sample_hz)?;
-        if let Some(r) = sim.rtol {
-            if !(r.is_finite() && r > 0.0 && r <= 0.1) {
-                return Err(ScenarioError::invalid("simulation.rtol", r, "must be in (0, 0.1]"));
-            }
-            if r < vibrobot_core::driver::MIN_RTOL {
-                return Err(ScenarioError::invalid(
-                    "simulation.rtol",
-                    r,
-                    "must be at least 2.2e-15 (10 machine epsilons): below that f64 cannot deliver \
-                     the accuracy and the error estimate is round-off",
-                ));
-            }
-        }
-        if sim.max_steps == Some(0) {
-            return Err(ScenarioError::invalid("simulation.max_steps", 0, "must be at least 1"));
-        }
-        if self.output.max_bytes == Some(0) {
-            return Err(ScenarioError::invalid("output.max_bytes", 0, "must be at least 1"));
-        }
-        if let Some(g) = sim.guard_samples {
-            if g > 64 {
-                return Err(ScenarioError::invalid("simulation.guard_samples", g, "must be at most 64"));
-            }
-        }
         let samples = self.t_end() * self.sample_hz();
         if samples > 5e7 {
             return Err(ScenarioError::invalid(
-                "output.sample_hz",
+                keys::SAMPLE_HZ.path,
                 self.sample_hz(),
                 format!(
                     "gives {samples:.3e} samples over t_end_s = {}; at most 5e7 are written",
@@ -477,15 +254,23 @@ impl Scenario {
     }
 
     pub fn t_end(&self) -> f64 {
-        self.simulation.t_end_s.unwrap_or(1.0)
+        self.values.real(&keys::T_END)
     }
 
     pub fn sample_hz(&self) -> f64 {
-        self.output.sample_hz.unwrap_or(2000.0)
+        self.values.real(&keys::SAMPLE_HZ)
     }
 
     pub fn max_bytes(&self) -> u64 {
-        self.output.max_bytes.unwrap_or(1_000_000_000)
+        self.values.count(&keys::MAX_BYTES)
+    }
+
+    /// `output.title`, if given.
+    pub fn title(&self) -> Option<&str> {
+        match self.values.given(&keys::TITLE) {
+            Some(Value::Text(t)) => Some(t),
+            _ => None,
+        }
     }
 
     /// Rows of `timeseries.csv`: the samples `t = k / sample_hz <= t_end_s`.
@@ -502,7 +287,7 @@ impl Scenario {
             return Ok(());
         }
         Err(ScenarioError::invalid(
-            "output.max_bytes",
+            keys::MAX_BYTES.path,
             self.max_bytes(),
             format!(
                 "timeseries.csv could take {bytes} bytes ({:.3} GB: {rows} rows of {columns} numbers, \
@@ -516,24 +301,23 @@ impl Scenario {
     }
 
     pub fn frequency_hz(&self) -> f64 {
-        self.excitation.frequency_hz.unwrap_or(6.0)
+        self.values.real(&vibrobot_core::spec::FREQUENCY)
     }
 
     /// Integrator options of this scenario.
     pub fn options(&self) -> Options {
-        let s = &self.simulation;
-        let d = Options::default();
+        let v = &self.values;
         Options {
-            method: match s.method.unwrap_or(MethodKey::Dop853) {
-                MethodKey::Dop853 => Method::Dop853,
-                MethodKey::Dopri5 => Method::Dopri5,
+            method: match v.word(&keys::METHOD) {
+                "dopri5" => Method::Dopri5,
+                _ => Method::Dop853,
             },
-            rtol: s.rtol.unwrap_or(d.rtol),
-            atol: s.atol.unwrap_or(d.atol),
-            max_step: s.max_step_s,
-            max_steps: s.max_steps.unwrap_or(d.max_steps),
-            guard_samples: s.guard_samples.map_or(d.guard_samples, |g| g as usize),
-            ..d
+            rtol: v.real(&keys::RTOL),
+            atol: v.real(&keys::ATOL),
+            max_step: v.real_opt(&keys::MAX_STEP),
+            max_steps: v.count(&keys::MAX_STEPS),
+            guard_samples: v.count(&keys::GUARD_SAMPLES) as usize,
+            ..Options::default()
         }
     }
 
@@ -542,9 +326,34 @@ impl Scenario {
         RecordOptions { sample_hz: self.sample_hz(), keep_samples: true, keep_events: true }
     }
 
-    /// The scenario as TOML (as resolved after overrides).
+    /// The scenario as TOML (as resolved after overrides): `robot.kind` and every key
+    /// given, by section in the order of the key table.
     pub fn to_toml(&self) -> String {
-        toml::to_string(self).expect("a scenario always serialises")
+        let mut out = String::new();
+        for section in SECTIONS {
+            let mut lines = Vec::new();
+            if section == "robot" {
+                lines.push(format!("kind = {}", toml::Value::String(self.kind().into())));
+            }
+            for key in keys::all().iter().filter(|k| k.path.split('.').next() == Some(section)) {
+                let Some(v) = self.values.given(key) else { continue };
+                let v = match v {
+                    Value::Real(x) => toml::Value::Float(*x),
+                    Value::Count(n) => toml::Value::Integer(*n as i64),
+                    Value::Flag(b) => toml::Value::Boolean(*b),
+                    Value::Word(w) => toml::Value::String(w.to_string()),
+                    Value::Text(t) => toml::Value::String(t.clone()),
+                };
+                lines.push(format!("{} = {v}", &key.path[section.len() + 1..]));
+            }
+            if !lines.is_empty() {
+                if !out.is_empty() {
+                    out.push('\n');
+                }
+                out += &format!("[{section}]\n{}\n", lines.join("\n"));
+            }
+        }
+        out
     }
 }
 
@@ -636,7 +445,7 @@ rotor = "full"
             }
         }
         found.sort();
-        let mut documented: Vec<String> = KEYS.iter().map(|k| k.path.to_string()).collect();
+        let mut documented: Vec<String> = keys::all().iter().map(|k| k.path.to_string()).collect();
         documented.sort();
         assert_eq!(found, documented);
     }
@@ -651,6 +460,6 @@ rotor = "full"
         let s = Scenario::parse("[robot]\nkind = \"centrifugal\"\n", "t", &sets).unwrap();
         assert_eq!(s.frequency_hz(), 9.0);
         assert_eq!(s.options().method, Method::Dopri5);
-        assert_eq!(s.output.title.as_deref(), Some("Nine Hz"));
+        assert_eq!(s.title(), Some("Nine Hz"));
     }
 }

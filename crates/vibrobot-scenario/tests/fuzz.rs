@@ -1,7 +1,7 @@
 //! The scenario parser on arbitrary input: it parses or returns an error, and never panics.
 
 use proptest::prelude::*;
-use vibrobot_scenario::scenario::KEYS;
+use vibrobot_scenario::keys;
 use vibrobot_scenario::{Model, Scenario};
 
 /// A TOML value of any type, including the awkward ones.
@@ -23,8 +23,10 @@ fn value() -> impl Strategy<Value = String> {
 
 /// Scenario-shaped text: known and unknown keys in known and unknown sections.
 fn scenario_text() -> impl Strategy<Value = String> {
-    let key =
-        prop_oneof![(0..KEYS.len()).prop_map(|i| KEYS[i].path.to_string()), "[a-z]{1,8}\\.[a-z_]{1,10}",];
+    let key = prop_oneof![
+        (0..keys::all().len()).prop_map(|i| keys::all()[i].path.to_string()),
+        "[a-z]{1,8}\\.[a-z_]{1,10}",
+    ];
     prop::collection::vec((key, value()), 0..12).prop_map(|pairs| {
         let mut text = String::new();
         for (k, v) in pairs {
@@ -55,7 +57,7 @@ proptest! {
                 // A scenario that parses either builds a model or names the bad key.
                 if let Err(e) = Model::from_scenario(&s) {
                     let msg = e.to_string();
-                    prop_assert!(KEYS.iter().any(|k| msg.starts_with(k.path)), "{msg}");
+                    prop_assert!(keys::all().iter().any(|k| msg.starts_with(k.path)), "{msg}");
                 }
             }
             Err(e) => prop_assert!(!e.to_string().is_empty()),

@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use vibrobot_scenario::output::Num;
 use vibrobot_scenario::Model;
 
-use crate::grid::{override_value, Axis};
+use crate::grid::Axis;
 use crate::sweep::Study;
 
 /// Settings of a bifurcation diagram.
@@ -44,10 +44,7 @@ pub fn component_names(study: &Study) -> Result<&'static [&'static str], String>
 pub fn bifurcation(study: &Study, opts: &BifurcationOptions) -> Vec<Column> {
     let axis: &Axis = &study.grid.axes[0];
     let point = |i: usize, y0: Option<&[f64]>| -> Result<(Vec<Vec<f64>>, Vec<f64>), String> {
-        let mut sets = study.sets.clone();
-        sets.push(format!("{}={}", axis.key, override_value(axis.values[i])));
-        let s = vibrobot_scenario::Scenario::from_table(study.base.clone(), &study.origin, &sets)
-            .map_err(|e| e.to_string())?;
+        let s = study.scenario(i).map_err(|e| e.to_string())?;
         let (model, _) = Model::from_scenario(&s).map_err(|e| e.to_string())?;
         model.stroboscope(&s, y0, opts.skip, opts.samples).map_err(|e| e.to_string())
     };

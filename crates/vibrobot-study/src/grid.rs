@@ -3,7 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
-use vibrobot_scenario::scenario::KEYS;
+use vibrobot_core::spec::{Domain, Key, Value};
+use vibrobot_scenario::keys;
 
 /// A bad `--vary` specification.
 #[derive(Debug, Error, PartialEq)]
@@ -49,7 +50,7 @@ impl Axis {
     pub fn parse(spec: &str, log: bool) -> Result<Axis, GridError> {
         let (key, rest) = spec.split_once('=').ok_or_else(|| GridError::Syntax { spec: spec.into() })?;
         let key = key.trim();
-        if !KEYS.iter().any(|k| k.path == key) {
+        if keys::find(key).is_none() {
             return Err(GridError::UnknownKey { spec: spec.into(), key: key.into() });
         }
         let parts: Vec<&str> = rest.split(':').collect();
@@ -139,12 +140,11 @@ impl Grid {
     }
 }
 
-/// A value as a `--set` override: integers without a fraction (so integer keys take them).
-pub fn override_value(v: f64) -> String {
-    if v.fract() == 0.0 && v.abs() < 9e15 {
-        format!("{}", v as i64)
-    } else {
-        format!("{v:?}")
+/// The typed value of a grid value for `key`: a whole number for a count key, else a real.
+pub fn value_for(key: &Key, v: f64) -> Value {
+    match key.domain {
+        Domain::Count { .. } if v >= 0.0 && v.fract() == 0.0 && v < 9e15 => Value::Count(v as u64),
+        _ => Value::Real(v),
     }
 }
 
@@ -199,10 +199,12 @@ mod tests {
     }
 
     #[test]
-    fn override_values_round_trip() {
-        assert_eq!(override_value(6.0), "6");
-        assert_eq!(override_value(0.1), "0.1");
-        assert_eq!(override_value(1e-7), "1e-7");
-        assert_eq!(override_value(1e-7).parse::<f64>().unwrap(), 1e-7);
+    fn values_are_typed_for_their_keys() {
+        let count = keys::find("simulation.guard_samples").unwrap();
+        let real = keys::find("robot.m1").unwrap();
+        assert_eq!(value_for(count, 8.0), Value::Count(8));
+        assert_eq!(value_for(count, 8.5), Value::Real(8.5), "left for the key's check to refuse");
+        assert_eq!(value_for(real, 2.0), Value::Real(2.0));
+        assert_eq!(value_for(real, 1e-7), Value::Real(1e-7));
     }
 }

@@ -12,7 +12,10 @@ use serde::{Deserialize, Serialize};
 use vibrobot_core::steady::{Periodicity, SteadyOptions, SteadyState};
 use vibrobot_scenario::{Model, Scenario, ScenarioError};
 
-use crate::grid::{override_value, Grid};
+use vibrobot_core::spec::Domain;
+use vibrobot_scenario::keys;
+
+use crate::grid::{value_for, Grid};
 
 /// A study that cannot start.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -94,24 +97,23 @@ pub struct Row {
 }
 
 impl Study {
-    /// The scenario at point `index` (base, overrides, then the point's values).
+    /// The scenario at point `index` (base, overrides, then the point's values, set typed).
     pub fn scenario(&self, index: usize) -> Result<Scenario, ScenarioError> {
-        let mut sets = self.sets.clone();
+        let mut s = Scenario::from_table(self.base.clone(), &self.origin, &self.sets)?;
         for (axis, v) in self.grid.axes.iter().zip(self.grid.point(index)) {
-            sets.push(format!("{}={}", axis.key, override_value(v)));
+            let key = keys::find(&axis.key).expect("grid keys are checked when parsed");
+            s.set(key.path, value_for(key, v))?;
         }
-        Scenario::from_table(self.base.clone(), &self.origin, &sets)
+        Ok(s)
     }
 
     /// Checks the base scenario, and that every varied key takes a number, before a run.
     pub fn check(&self) -> Result<(), StudyError> {
         Scenario::from_table(self.base.clone(), &self.origin, &self.sets)?;
         for axis in &self.grid.axes {
-            let mut sets = self.sets.clone();
-            sets.push(format!("{}=1", axis.key));
-            if let Err(ScenarioError::Field { message, .. }) =
-                Scenario::from_table(self.base.clone(), &self.origin, &sets)
-            {
+            let key = keys::find(&axis.key).expect("grid keys are checked when parsed");
+            if !matches!(key.domain, Domain::Real(_) | Domain::Count { .. }) {
+                let message = format!("it takes {}", key.domain.describe());
                 return Err(StudyError::NotNumeric { key: axis.key.clone(), message });
             }
         }

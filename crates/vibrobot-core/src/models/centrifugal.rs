@@ -15,44 +15,85 @@
 //! State `[x1, v1]`. Closed-form solution from rest: [`crate::reference::centrifugal`].
 
 use crate::clutch::{Chassis, Clutch};
-use crate::error::{non_negative, positive, ParamError};
-use crate::excitation::{reduced_phase, Excitation, Level, Waveform};
+use crate::error::ParamError;
+use crate::excitation::{reduced_phase, Excitation, Level, Waveform, WAVEFORM};
 use crate::hybrid::{Guard, HybridSystem, Jump};
-use crate::models::Robot;
+use crate::models::{Counterpart, Robot};
+use crate::registry::{Built, ModelSpec};
+use crate::spec::{check_real, Key, Value, Values};
+use crate::spec::{FREQUENCY, GRAZE_SPEED, M1, M2, PHASE, R, ROLLING_DAMPING, ROLLING_RESISTANCE};
 
-/// Parameters of the centrifugal robot.
+/// The centrifugal robot in the registry: `robot.kind = "centrifugal"`.
+pub const SPEC: ModelSpec = ModelSpec {
+    kind: "centrifugal",
+    keys: &[&M1, &M2, &R, &ROLLING_RESISTANCE, &ROLLING_DAMPING, &FREQUENCY, &PHASE, &WAVEFORM, &GRAZE_SPEED],
+    build: |v| {
+        if v.word(&WAVEFORM) != "harmonic" {
+            return Err(ParamError::new(
+                WAVEFORM.path,
+                &v.word(&WAVEFORM),
+                "harmonic for the centrifugal robot (an unbalanced rotor's force is)",
+            ));
+        }
+        Ok(Built::new(CentrifugalRobot::new(CentrifugalParams::from_values(v))?))
+    },
+};
+
+/// Parameters of the centrifugal robot (units, defaults and ranges: the keys named).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CentrifugalParams {
-    /// Body mass `m1`, kg. Paper: 1.05. Range: > 0.
+    /// Body mass `m1`, kg ([`M1`]).
     pub m1: f64,
-    /// Unbalanced rotor mass `m2`, kg. Paper: 0.1. Range: > 0.
+    /// Unbalanced rotor mass `m2`, kg ([`M2`]).
     pub m2: f64,
-    /// Rotor eccentricity `r`, m. Paper: 0.028. Range: > 0.
+    /// Rotor eccentricity `r`, m ([`R`]).
     pub r: f64,
-    /// Rotation frequency `f`, Hz. Paper: 3, 6, 9. Range: > 0.
+    /// Rotation frequency `f`, Hz ([`FREQUENCY`]; paper: 3, 6, 9).
     pub frequency_hz: f64,
-    /// Initial rotor phase `phi0`, rad. Paper: 0. Range: `|phi0| <= 1e6`, taken modulo `2 pi`.
+    /// Initial rotor phase `phi0`, rad ([`PHASE`]; taken modulo `2 pi`).
     pub phase_rad: f64,
-    /// Coulomb rolling resistance `F_r`, N. Not in the paper: default 0. Range: >= 0.
+    /// Coulomb rolling resistance `F_r`, N ([`ROLLING_RESISTANCE`]; not in the paper).
     pub resistance_n: f64,
-    /// Viscous rolling resistance `c_r`, N s/m. Not in the paper: default 0. Range: >= 0.
+    /// Viscous rolling resistance `c_r`, N s/m ([`ROLLING_DAMPING`]; not in the paper).
     pub damping_n_s_m: f64,
-    /// Clutch graze threshold, m/s (see [`crate::clutch`]). Default 1e-8. Range: >= 0.
+    /// Clutch graze threshold, m/s ([`GRAZE_SPEED`]; see [`crate::clutch`]).
     pub graze_speed: f64,
 }
 
-impl Default for CentrifugalParams {
-    fn default() -> Self {
+impl CentrifugalParams {
+    /// The parameters of `v` (absent keys take their defaults).
+    pub fn from_values(v: &Values) -> Self {
         CentrifugalParams {
-            m1: 1.05,
-            m2: 0.1,
-            r: 0.028,
-            frequency_hz: 6.0,
-            phase_rad: 0.0,
-            resistance_n: 0.0,
-            damping_n_s_m: 0.0,
-            graze_speed: 1e-8,
+            m1: v.real(&M1),
+            m2: v.real(&M2),
+            r: v.real(&R),
+            frequency_hz: v.real(&FREQUENCY),
+            phase_rad: v.real(&PHASE),
+            resistance_n: v.real(&ROLLING_RESISTANCE),
+            damping_n_s_m: v.real(&ROLLING_DAMPING),
+            graze_speed: v.real(&GRAZE_SPEED),
         }
+    }
+
+    /// Each parameter with its key.
+    fn keyed(&self) -> [(&'static Key, f64); 8] {
+        [
+            (&M1, self.m1),
+            (&M2, self.m2),
+            (&R, self.r),
+            (&FREQUENCY, self.frequency_hz),
+            (&PHASE, self.phase_rad),
+            (&ROLLING_RESISTANCE, self.resistance_n),
+            (&ROLLING_DAMPING, self.damping_n_s_m),
+            (&GRAZE_SPEED, self.graze_speed),
+        ]
+    }
+}
+
+impl Default for CentrifugalParams {
+    /// The paper's robot at 6 Hz: every key at its default.
+    fn default() -> Self {
+        CentrifugalParams::from_values(&Values::new())
     }
 }
 
@@ -68,14 +109,10 @@ pub struct CentrifugalRobot {
 
 impl CentrifugalRobot {
     pub fn new(params: CentrifugalParams) -> Result<Self, ParamError> {
-        positive("m1", params.m1)?;
-        positive("m2", params.m2)?;
-        positive("r", params.r)?;
-        positive("frequency_hz", params.frequency_hz)?;
+        for (key, v) in params.keyed() {
+            check_real(key, v)?;
+        }
         let phase_rad = reduced_phase(params.phase_rad)?;
-        non_negative("resistance_n", params.resistance_n)?;
-        non_negative("damping_n_s_m", params.damping_n_s_m)?;
-        non_negative("graze_speed", params.graze_speed)?;
         let w = std::f64::consts::TAU * params.frequency_hz;
         let excitation = Excitation {
             amplitude: params.m2 * params.r * w * w,
@@ -91,14 +128,6 @@ impl CentrifugalRobot {
             graze_speed: params.graze_speed,
         };
         Ok(CentrifugalRobot { params, total_mass, chassis, excitation })
-    }
-
-    /// The closed-form steady mean speed `m2 r w / (m1 + m2)`, m/s, when it applies (no
-    /// rolling resistance).
-    pub fn ideal_mean_speed(&self) -> Option<f64> {
-        let p = &self.params;
-        (p.resistance_n == 0.0 && p.damping_n_s_m == 0.0)
-            .then(|| crate::reference::centrifugal_mean_speed(p.m1, p.m2, p.r, p.frequency_hz))
     }
 
     /// Centrifugal force `F_c(t)`, N.
@@ -148,7 +177,40 @@ impl HybridSystem for CentrifugalRobot {
 }
 
 impl Robot for CentrifugalRobot {
-    const KIND: &'static str = "centrifugal";
+    const KIND: &'static str = SPEC.kind;
+
+    fn title(&self) -> String {
+        format!("Centrifugal robot, f = {} Hz", self.params.frequency_hz)
+    }
+
+    fn parameters(&self) -> Vec<(&'static str, Option<Value>)> {
+        let p = &self.params;
+        let real = |name, v| (name, Some(Value::Real(v)));
+        vec![
+            real("m1_kg", p.m1),
+            real("m2_kg", p.m2),
+            real("r_m", p.r),
+            real("frequency_hz", p.frequency_hz),
+            real("phase_rad", p.phase_rad),
+            real("total_mass_kg", self.total_mass),
+            real("rolling_resistance_n", p.resistance_n),
+            real("rolling_damping_n_s_m", p.damping_n_s_m),
+            real("force_amplitude_n", self.excitation.amplitude),
+            ("waveform", Some(Value::Word("harmonic"))),
+        ]
+    }
+
+    /// The closed-form steady mean speed `m2 r w / (m1 + m2)`, m/s, when it applies (no
+    /// rolling resistance).
+    fn reference_mean_speed(&self) -> Option<f64> {
+        let p = &self.params;
+        (p.resistance_n == 0.0 && p.damping_n_s_m == 0.0)
+            .then(|| crate::reference::centrifugal_mean_speed(p.m1, p.m2, p.r, p.frequency_hz))
+    }
+
+    fn counterpart(&self) -> Option<Counterpart> {
+        Some(Counterpart::Centrifugal(self.params))
+    }
 
     fn excitation(&self) -> &Excitation {
         &self.excitation

@@ -1,13 +1,22 @@
 //! The robot models. Each is one file; [`Robot`] is what the rest of vibrobot needs of one.
 //!
 //! A new model: add its file here, implement [`crate::hybrid::HybridSystem`] and [`Robot`],
-//! and register its scenario kind in `vibrobot-scenario`'s `registry.rs`.
+//! declare its keys and its [`crate::registry::ModelSpec`] in that file, and list the spec in
+//! [`crate::registry::MODELS`].
 
 pub mod centrifugal;
 pub mod solenoid;
 
 use crate::excitation::Excitation;
 use crate::hybrid::HybridSystem;
+use crate::spec::Value;
+
+/// The parameters of a lumped model that a multibody model of the same robot takes over.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Counterpart {
+    Centrifugal(centrifugal::CentrifugalParams),
+    Solenoid(solenoid::SolenoidParams),
+}
 
 /// A lumped robot model: a hybrid system whose state starts with `x1, v1`.
 pub trait Robot: HybridSystem + Sync {
@@ -22,4 +31,16 @@ pub trait Robot: HybridSystem + Sync {
     /// The components of `y` that repeat in a periodic motion (all but the drifting
     /// positions): the stroboscopic map works on these.
     fn relative_state(&self, y: &[f64]) -> Vec<f64>;
+    /// Default figure title (`Centrifugal robot, f = 6 Hz`).
+    fn title(&self) -> String;
+    /// The resolved parameters, with units in the names, for `summary.json` (`None`: null).
+    fn parameters(&self) -> Vec<(&'static str, Option<Value>)>;
+    /// Closed-form steady mean speed, m/s, where the model has one.
+    fn reference_mean_speed(&self) -> Option<f64> {
+        None
+    }
+    /// What a multibody model of the same robot takes over, where one exists.
+    fn counterpart(&self) -> Option<Counterpart> {
+        None
+    }
 }

@@ -33,10 +33,104 @@
 //! State `[x1, v1, x2, v2]`; modes `(Clutch, Contact, Level)`.
 
 use crate::clutch::{Chassis, Clutch};
-use crate::error::{check, non_negative, positive, ParamError};
-use crate::excitation::{reduced_phase, Excitation, Level, Waveform};
+use crate::error::ParamError;
+use crate::excitation::{reduced_phase, Excitation, Level, Waveform, DUTY, WAVEFORM};
 use crate::hybrid::{Direction, Guard, HybridSystem, Jump};
-use crate::models::Robot;
+use crate::models::{Counterpart, Robot};
+use crate::registry::{Built, ModelSpec};
+use crate::spec::{check_real, real_key, DefaultValue, Domain, Key, Range, Value, Values};
+use crate::spec::{FREQUENCY, GRAZE_SPEED, M1, M2, PHASE, R, ROLLING_DAMPING, ROLLING_RESISTANCE};
+
+real_key!(
+    K1,
+    "robot.k1",
+    "N/m",
+    DefaultValue::Real(22.0),
+    Range::NonNegative,
+    "plunger return spring (solenoid)"
+);
+real_key!(
+    C1,
+    "robot.c1",
+    "N s/m",
+    DefaultValue::Real(0.0),
+    Range::NonNegative,
+    "plunger damping parallel to k1 (solenoid; not in the paper)"
+);
+real_key!(
+    K2,
+    "robot.k2",
+    "N/m",
+    DefaultValue::Real(1000.0),
+    Range::Positive,
+    "rubber buffer stiffness (solenoid)"
+);
+real_key!(
+    C2,
+    "robot.c2",
+    "N s/m",
+    DefaultValue::Real(0.0),
+    Range::NonNegative,
+    "buffer damping, Kelvin-Voigt, clamped so the buffer never pulls (solenoid; not in the paper)"
+);
+real_key!(
+    DELTA0,
+    "robot.delta0",
+    "m",
+    DefaultValue::Real(0.009),
+    Range::NonNegative,
+    "impact gap between plunger and buffer at rest (solenoid)"
+);
+/// Key `robot.body_inertia`.
+pub const BODY_INERTIA: Key = Key {
+    path: "robot.body_inertia",
+    unit: "-",
+    default: DefaultValue::Word("paper"),
+    domain: Domain::Choice(&["paper", "physical"]),
+    meaning: "body inertia of eq. (1): paper = m1 + m2 as printed, physical = m1 (solenoid)",
+};
+real_key!(
+    AMPLITUDE,
+    "excitation.amplitude_n",
+    "N",
+    DefaultValue::Derived("m2 r (2 pi f)^2"),
+    Range::Positive,
+    "solenoid force amplitude F0 (centrifugal: always m2 r w^2, not settable)"
+);
+
+/// The solenoid robot in the registry: `robot.kind = "solenoid"`.
+pub const SPEC: ModelSpec = ModelSpec {
+    kind: "solenoid",
+    keys: &[
+        &M1,
+        &M2,
+        &R,
+        &K1,
+        &C1,
+        &K2,
+        &C2,
+        &DELTA0,
+        &BODY_INERTIA,
+        &ROLLING_RESISTANCE,
+        &ROLLING_DAMPING,
+        &FREQUENCY,
+        &PHASE,
+        &WAVEFORM,
+        &AMPLITUDE,
+        &DUTY,
+        &GRAZE_SPEED,
+    ],
+    build: |v| {
+        let mut built = Built::new(SolenoidRobot::new(SolenoidParams::from_values(v))?);
+        if v.has(&AMPLITUDE) && v.has(&R) {
+            built.notes.push(format!("{} is ignored: {} is given", R.path, AMPLITUDE.path));
+        }
+        if v.has(&DUTY) && v.word(&WAVEFORM) == "harmonic" {
+            built.notes.push(format!("{} is ignored: the waveform is harmonic", DUTY.path));
+        }
+        Ok(built)
+    },
+};
 
 /// Body inertia `M_b` in eq. (1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -68,59 +162,94 @@ pub struct SolenoidMode {
     pub level: Level,
 }
 
-/// Parameters of the solenoid robot.
+/// Parameters of the solenoid robot (units, defaults and ranges: the keys named).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolenoidParams {
-    /// Body mass `m1`, kg. Paper: 1.05. Range: > 0.
+    /// Body mass `m1`, kg ([`M1`]).
     pub m1: f64,
-    /// Plunger mass `m2`, kg. Paper: 0.1. Range: > 0.
+    /// Plunger mass `m2`, kg ([`M2`]).
     pub m2: f64,
-    /// Return spring stiffness `k1`, N/m. Paper: 22. Range: >= 0.
+    /// Return spring stiffness `k1`, N/m ([`K1`]).
     pub k1: f64,
-    /// Plunger damping `c1` (parallel to `k1`), N s/m. Not in the paper: default 0. Range: >= 0.
+    /// Plunger damping `c1` (parallel to `k1`), N s/m ([`C1`]; not in the paper).
     pub c1: f64,
-    /// Buffer (impact) stiffness `k2`, N/m. Paper: 1000. Range: > 0.
+    /// Buffer (impact) stiffness `k2`, N/m ([`K2`]).
     pub k2: f64,
-    /// Buffer damping `c2`, N s/m (Kelvin–Voigt; not in the paper). Default 0. Range: >= 0.
+    /// Buffer damping `c2`, N s/m ([`C2`]; clamped Kelvin–Voigt, not in the paper).
     pub c2: f64,
-    /// Impact gap `delta0`, m. Paper: 0.009. Range: >= 0.
+    /// Impact gap `delta0`, m ([`DELTA0`]).
     pub delta0: f64,
+    /// [`BODY_INERTIA`].
     pub body_inertia: BodyInertia,
-    /// Solenoid force amplitude `F0`, N. Paper: `m2_rotor r w^2` = 3.979 N at 6 Hz. Range: > 0.
+    /// Solenoid force amplitude `F0`, N ([`AMPLITUDE`]; paper: `m2_rotor r w^2` = 3.979 N at 6 Hz).
     pub amplitude_n: f64,
-    /// Excitation frequency `f`, Hz. Paper: 6. Range: > 0.
+    /// Excitation frequency `f`, Hz ([`FREQUENCY`]; paper: 6).
     pub frequency_hz: f64,
-    /// Excitation phase, rad. Default 0. Range: `|phi0| <= 1e6`, taken modulo `2 pi`.
+    /// Excitation phase, rad ([`PHASE`]; taken modulo `2 pi`).
     pub phase_rad: f64,
-    /// Force waveform (duty in (0, 1] for square and pulse).
+    /// Force waveform ([`WAVEFORM`], [`DUTY`]).
     pub waveform: Waveform,
-    /// Coulomb rolling resistance `F_r`, N. Not in the paper: default 0. Range: >= 0.
+    /// Coulomb rolling resistance `F_r`, N ([`ROLLING_RESISTANCE`]; not in the paper).
     pub resistance_n: f64,
-    /// Viscous rolling resistance `c_r`, N s/m. Not in the paper: default 0. Range: >= 0.
+    /// Viscous rolling resistance `c_r`, N s/m ([`ROLLING_DAMPING`]; not in the paper).
     pub damping_n_s_m: f64,
-    /// Clutch graze threshold, m/s (see [`crate::clutch`]). Default 1e-8. Range: >= 0.
+    /// Clutch graze threshold, m/s ([`GRAZE_SPEED`]; see [`crate::clutch`]).
     pub graze_speed: f64,
 }
 
-impl Default for SolenoidParams {
-    fn default() -> Self {
+impl SolenoidParams {
+    /// The parameters of `v` (absent keys take their defaults; the amplitude's default is
+    /// the paper's "equal to that of the centrifugal force of the unbalanced rotor",
+    /// `m2 r w^2`).
+    pub fn from_values(v: &Values) -> Self {
+        let m2 = v.real(&M2);
+        let frequency_hz = v.real(&FREQUENCY);
+        let w = std::f64::consts::TAU * frequency_hz;
         SolenoidParams {
-            m1: 1.05,
-            m2: 0.1,
-            k1: 22.0,
-            c1: 0.0,
-            k2: 1000.0,
-            c2: 0.0,
-            delta0: 0.009,
-            body_inertia: BodyInertia::Paper,
-            amplitude_n: 0.1 * 0.028 * (std::f64::consts::TAU * 6.0).powi(2),
-            frequency_hz: 6.0,
-            phase_rad: 0.0,
-            waveform: Waveform::Harmonic,
-            resistance_n: 0.0,
-            damping_n_s_m: 0.0,
-            graze_speed: 1e-8,
+            m1: v.real(&M1),
+            m2,
+            k1: v.real(&K1),
+            c1: v.real(&C1),
+            k2: v.real(&K2),
+            c2: v.real(&C2),
+            delta0: v.real(&DELTA0),
+            body_inertia: match v.word(&BODY_INERTIA) {
+                "physical" => BodyInertia::Physical,
+                _ => BodyInertia::Paper,
+            },
+            amplitude_n: v.real_opt(&AMPLITUDE).unwrap_or_else(|| m2 * v.real(&R) * w * w),
+            frequency_hz,
+            phase_rad: v.real(&PHASE),
+            waveform: Waveform::from_values(v),
+            resistance_n: v.real(&ROLLING_RESISTANCE),
+            damping_n_s_m: v.real(&ROLLING_DAMPING),
+            graze_speed: v.real(&GRAZE_SPEED),
         }
+    }
+
+    /// Each real parameter with its key.
+    fn keyed(&self) -> [(&'static Key, f64); 12] {
+        [
+            (&M1, self.m1),
+            (&M2, self.m2),
+            (&K1, self.k1),
+            (&C1, self.c1),
+            (&K2, self.k2),
+            (&C2, self.c2),
+            (&DELTA0, self.delta0),
+            (&AMPLITUDE, self.amplitude_n),
+            (&FREQUENCY, self.frequency_hz),
+            (&ROLLING_RESISTANCE, self.resistance_n),
+            (&ROLLING_DAMPING, self.damping_n_s_m),
+            (&GRAZE_SPEED, self.graze_speed),
+        ]
+    }
+}
+
+impl Default for SolenoidParams {
+    /// The paper's robot at 6 Hz: every key at its default.
+    fn default() -> Self {
+        SolenoidParams::from_values(&Values::new())
     }
 }
 
@@ -173,22 +302,11 @@ static HELD_CLAMPED: [Guard; 4] = join(HELD, &[OPEN_GUARD, UNCLAMP_GUARD]);
 
 impl SolenoidRobot {
     pub fn new(params: SolenoidParams) -> Result<Self, ParamError> {
-        positive("m1", params.m1)?;
-        positive("m2", params.m2)?;
-        non_negative("k1", params.k1)?;
-        non_negative("c1", params.c1)?;
-        non_negative("resistance_n", params.resistance_n)?;
-        non_negative("damping_n_s_m", params.damping_n_s_m)?;
-        positive("k2", params.k2)?;
-        non_negative("c2", params.c2)?;
-        non_negative("delta0", params.delta0)?;
-        positive("amplitude_n", params.amplitude_n)?;
-        positive("frequency_hz", params.frequency_hz)?;
-        let phase_rad = reduced_phase(params.phase_rad)?;
-        non_negative("graze_speed", params.graze_speed)?;
-        if let Waveform::Square { duty } | Waveform::Pulse { duty } = params.waveform {
-            check("duty", duty, duty > 0.0 && duty <= 1.0, "in (0, 1]")?;
+        for (key, v) in params.keyed() {
+            check_real(key, v)?;
         }
+        let phase_rad = reduced_phase(params.phase_rad)?;
+        params.waveform.check()?;
         let body_mass = match params.body_inertia {
             BodyInertia::Paper => params.m1 + params.m2,
             BodyInertia::Physical => params.m1,
@@ -349,7 +467,47 @@ impl HybridSystem for SolenoidRobot {
 }
 
 impl Robot for SolenoidRobot {
-    const KIND: &'static str = "solenoid";
+    const KIND: &'static str = SPEC.kind;
+
+    fn title(&self) -> String {
+        format!("Solenoid robot, f = {} Hz, {} force", self.params.frequency_hz, self.params.waveform.name())
+    }
+
+    fn parameters(&self) -> Vec<(&'static str, Option<Value>)> {
+        let p = &self.params;
+        let real = |name, v| (name, Some(Value::Real(v)));
+        let duty = match p.waveform {
+            Waveform::Harmonic => None,
+            Waveform::Square { duty } | Waveform::Pulse { duty } => Some(duty),
+        };
+        let body_inertia = match p.body_inertia {
+            BodyInertia::Paper => "paper",
+            BodyInertia::Physical => "physical",
+        };
+        let mut out = vec![
+            real("m1_kg", p.m1),
+            real("m2_kg", p.m2),
+            real("k1_n_m", p.k1),
+            real("c1_n_s_m", p.c1),
+            real("k2_n_m", p.k2),
+            real("c2_n_s_m", p.c2),
+            real("rolling_resistance_n", p.resistance_n),
+            real("rolling_damping_n_s_m", p.damping_n_s_m),
+            real("delta0_m", p.delta0),
+            ("body_inertia", Some(Value::Word(body_inertia))),
+            real("body_mass_kg", self.body_mass),
+            real("frequency_hz", p.frequency_hz),
+            real("phase_rad", p.phase_rad),
+            real("force_amplitude_n", p.amplitude_n),
+            ("waveform", Some(Value::Word(p.waveform.name()))),
+        ];
+        out.push(("duty", duty.map(Value::Real)));
+        out
+    }
+
+    fn counterpart(&self) -> Option<Counterpart> {
+        Some(Counterpart::Solenoid(self.params))
+    }
 
     fn excitation(&self) -> &Excitation {
         &self.excitation

@@ -1,0 +1,189 @@
+//! The model registry: a list of model specifications.
+//!
+//! A [`ModelSpec`] says everything the rest of vibrobot needs to know of a model: its kind
+//! name (`robot.kind`), the keys it reads ([`crate::spec::Key`], with unit, default, range
+//! and meaning), and how it is built from typed values. Each model declares its spec in its own
+//! file; [`MODELS`] lists them. The scenario layer derives the key table, unknown-key
+//! rejection and the notes on keys another model reads from this list, and the studies run
+//! any built model through [`LumpedModel`], so a new model is one file plus one line below.
+
+use std::fmt::Debug;
+
+use crate::analysis::{run, run_into, RecordOptions, Run, Sink};
+use crate::driver::{Options, SimError};
+use crate::error::ParamError;
+use crate::models::{centrifugal, solenoid, Counterpart, Robot};
+use crate::spec::{Key, Value, Values};
+use crate::steady::{steady_state, stroboscope, SteadyOptions, SteadyState};
+
+/// Every lumped model, in the order the docs list them.
+pub static MODELS: &[&ModelSpec] = &[&centrifugal::SPEC, &solenoid::SPEC];
+
+/// The model registered as `kind`.
+pub fn model(kind: &str) -> Option<&'static ModelSpec> {
+    MODELS.iter().copied().find(|m| m.kind == kind)
+}
+
+/// A model's specification.
+pub struct ModelSpec {
+    /// `robot.kind` of the model.
+    pub kind: &'static str,
+    /// The keys the model reads.
+    pub keys: &'static [&'static Key],
+    /// Builds the model from checked values (absent keys at their defaults); checks the
+    /// model's own cross-key rules.
+    pub build: fn(&Values) -> Result<Built, ParamError>,
+}
+
+impl std::fmt::Debug for ModelSpec {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ModelSpec").field("kind", &self.kind).finish_non_exhaustive()
+    }
+}
+
+impl ModelSpec {
+    /// Whether the model reads `key`.
+    pub fn reads(&self, path: &str) -> bool {
+        self.keys.iter().any(|k| k.path == path)
+    }
+}
+
+/// A built model, and notes on given keys it does not use.
+pub struct Built {
+    pub model: Box<dyn LumpedModel>,
+    pub notes: Vec<String>,
+}
+
+impl Built {
+    pub fn new(model: impl LumpedModel + 'static) -> Built {
+        Built { model: Box::new(model), notes: Vec::new() }
+    }
+}
+
+/// What the studies and the command line do with a built model, whatever its equations.
+pub trait LumpedModel: Debug + Send + Sync {
+    /// `robot.kind` of the model.
+    fn kind(&self) -> &'static str;
+    /// Names of the state components (time-series columns after `t`).
+    fn state_names(&self) -> &'static [&'static str];
+    /// Names of the stroboscopic (relative) state components.
+    fn relative_names(&self) -> &'static [&'static str];
+    /// Excitation period, s.
+    fn period(&self) -> f64;
+    /// Default figure title.
+    fn title(&self) -> String;
+    /// Resolved parameters with units in their names (`summary.json`).
+    fn parameters(&self) -> Vec<(&'static str, Option<Value>)>;
+    /// Closed-form steady mean speed, where the model has one.
+    fn reference_mean_speed(&self) -> Option<f64>;
+    /// What a multibody model of the same robot takes over.
+    fn counterpart(&self) -> Option<Counterpart>;
+    /// Runs from rest over `[0, t_end]` (see [`run`]).
+    fn run(&self, t_end: f64, opts: &Options, rec: &RecordOptions) -> Result<Run, SimError>;
+    /// Runs from rest, streaming samples and events into `sink` (see [`run_into`]).
+    fn run_into(
+        &self,
+        t_end: f64,
+        opts: &Options,
+        sample_hz: f64,
+        sink: &mut dyn Sink,
+    ) -> Result<Run, SimError>;
+    /// Steady-state search (see [`steady_state`]).
+    fn steady(
+        &self,
+        y0: Option<&[f64]>,
+        opts: &Options,
+        sopts: &SteadyOptions,
+        keep_strobe: bool,
+    ) -> Result<SteadyState, SimError>;
+    /// Stroboscopic samples (see [`stroboscope`]).
+    fn stroboscope(
+        &self,
+        y0: Option<&[f64]>,
+        opts: &Options,
+        skip: usize,
+        count: usize,
+    ) -> Result<(Vec<Vec<f64>>, Vec<f64>), SimError>;
+}
+
+impl<R: Robot + Debug + Send> LumpedModel for R {
+    fn kind(&self) -> &'static str {
+        R::KIND
+    }
+    fn state_names(&self) -> &'static [&'static str] {
+        crate::hybrid::HybridSystem::state_names(self)
+    }
+    fn relative_names(&self) -> &'static [&'static str] {
+        Robot::relative_names(self)
+    }
+    fn period(&self) -> f64 {
+        self.excitation().period()
+    }
+    fn title(&self) -> String {
+        Robot::title(self)
+    }
+    fn parameters(&self) -> Vec<(&'static str, Option<Value>)> {
+        Robot::parameters(self)
+    }
+    fn reference_mean_speed(&self) -> Option<f64> {
+        Robot::reference_mean_speed(self)
+    }
+    fn counterpart(&self) -> Option<Counterpart> {
+        Robot::counterpart(self)
+    }
+    fn run(&self, t_end: f64, opts: &Options, rec: &RecordOptions) -> Result<Run, SimError> {
+        run(self, t_end, opts, rec)
+    }
+    fn run_into(
+        &self,
+        t_end: f64,
+        opts: &Options,
+        sample_hz: f64,
+        sink: &mut dyn Sink,
+    ) -> Result<Run, SimError> {
+        run_into(self, t_end, opts, sample_hz, sink)
+    }
+    fn steady(
+        &self,
+        y0: Option<&[f64]>,
+        opts: &Options,
+        sopts: &SteadyOptions,
+        keep_strobe: bool,
+    ) -> Result<SteadyState, SimError> {
+        steady_state(self, y0, opts, sopts, keep_strobe)
+    }
+    fn stroboscope(
+        &self,
+        y0: Option<&[f64]>,
+        opts: &Options,
+        skip: usize,
+        count: usize,
+    ) -> Result<(Vec<Vec<f64>>, Vec<f64>), SimError> {
+        stroboscope(self, y0, opts, skip, count)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_model_builds_from_defaults_and_names_its_kind() {
+        for spec in MODELS {
+            let built = (spec.build)(&Values::new()).unwrap();
+            assert_eq!(built.model.kind(), spec.kind);
+            assert!(built.notes.is_empty());
+            assert_eq!(&built.model.state_names()[..2], &["x1", "v1"]);
+        }
+        assert!(model("solenoid").is_some() && model("tank").is_none());
+    }
+
+    #[test]
+    fn no_key_is_declared_twice_with_different_specs() {
+        for a in MODELS.iter().flat_map(|m| m.keys) {
+            for b in MODELS.iter().flat_map(|m| m.keys) {
+                assert!(a.path != b.path || a == b, "{} declared twice", a.path);
+            }
+        }
+    }
+}
