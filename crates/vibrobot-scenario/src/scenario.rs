@@ -38,7 +38,7 @@ impl PartialEq for Scenario {
 pub const NUMBER_BYTES: u64 = 25;
 
 /// What went wrong with a scenario.
-#[derive(Debug, Error, PartialEq)]
+#[derive(Debug, Clone, Error, PartialEq)]
 pub enum ScenarioError {
     #[error("cannot read scenario file {path}: {message}")]
     Read { path: String, message: String },

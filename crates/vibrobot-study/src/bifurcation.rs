@@ -12,7 +12,7 @@ use vibrobot_scenario::output::Num;
 use vibrobot_scenario::Model;
 
 use crate::grid::Axis;
-use crate::sweep::Study;
+use crate::sweep::{PointError, Study};
 
 /// Settings of a bifurcation diagram.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,23 +30,23 @@ pub struct BifurcationOptions {
 pub struct Column {
     pub value: f64,
     /// `samples[k][i]`: component `i` of the relative state at sample `k`.
-    pub outcome: Result<Vec<Vec<f64>>, String>,
+    pub outcome: Result<Vec<Vec<f64>>, PointError>,
 }
 
 /// Component names of the relative state of the study's base model.
-pub fn component_names(study: &Study) -> Result<&'static [&'static str], String> {
-    let s = study.scenario(0).map_err(|e| e.to_string())?;
-    let (model, _) = Model::from_scenario(&s).map_err(|e| e.to_string())?;
+pub fn component_names(study: &Study) -> Result<&'static [&'static str], PointError> {
+    let s = study.scenario(0)?;
+    let (model, _) = Model::from_scenario(&s)?;
     Ok(model.relative_names())
 }
 
 /// Runs the diagram over the single axis of `study`.
 pub fn bifurcation(study: &Study, opts: &BifurcationOptions) -> Vec<Column> {
     let axis: &Axis = &study.grid.axes[0];
-    let point = |i: usize, y0: Option<&[f64]>| -> Result<(Vec<Vec<f64>>, Vec<f64>), String> {
-        let s = study.scenario(i).map_err(|e| e.to_string())?;
-        let (model, _) = Model::from_scenario(&s).map_err(|e| e.to_string())?;
-        model.stroboscope(&s, y0, opts.skip, opts.samples).map_err(|e| e.to_string())
+    let point = |i: usize, y0: Option<&[f64]>| -> Result<(Vec<Vec<f64>>, Vec<f64>), PointError> {
+        let s = study.scenario(i)?;
+        let (model, _) = Model::from_scenario(&s)?;
+        Ok(model.stroboscope(&s, y0, opts.skip, opts.samples)?)
     };
     if opts.continuation {
         let mut state: Option<Vec<f64>> = None;
@@ -80,8 +80,12 @@ pub fn render(key: &str, names: &[&str], columns: &[Column]) -> String {
                 }
             }
             Err(e) => {
-                out +=
-                    &format!("{},,{},\"{}\"\n", c.value, ",".repeat(names.len() - 1), e.replace('"', "\"\""));
+                out += &format!(
+                    "{},,{},\"{}\"\n",
+                    c.value,
+                    ",".repeat(names.len() - 1),
+                    e.to_string().replace('"', "\"\"")
+                );
             }
         }
     }

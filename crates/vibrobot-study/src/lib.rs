@@ -18,4 +18,4 @@ pub mod sweep;
 pub mod table;
 
 pub use grid::{Axis, Grid, GridError};
-pub use sweep::{Row, Study, StudyOptions};
+pub use sweep::{PointError, Row, Study, StudyOptions};

@@ -10,12 +10,23 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use vibrobot_core::steady::{Periodicity, SteadyOptions, SteadyState};
+use vibrobot_core::SimError;
 use vibrobot_scenario::{Model, Scenario, ScenarioError};
 
 use vibrobot_core::spec::Domain;
 use vibrobot_scenario::keys;
 
 use crate::grid::{value_for, Grid};
+
+/// Why one point (of a sweep or a bifurcation diagram) gave no result: its scenario was
+/// invalid, or its simulation failed. The row keeps the message; the study goes on.
+#[derive(Debug, Clone, thiserror::Error, PartialEq)]
+pub enum PointError {
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    #[error(transparent)]
+    Simulation(#[from] SimError),
+}
 
 /// A study that cannot start.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -93,7 +104,7 @@ pub struct PointResult {
 pub struct Row {
     pub index: usize,
     pub values: Vec<f64>,
-    pub outcome: Result<PointResult, String>,
+    pub outcome: Result<PointResult, PointError>,
 }
 
 impl Study {
@@ -123,11 +134,10 @@ impl Study {
     /// Runs point `index`.
     pub fn run_point(&self, index: usize) -> Row {
         let values = self.grid.point(index);
-        let outcome = (|| {
-            let s = self.scenario(index).map_err(|e| e.to_string())?;
-            let (model, _) = Model::from_scenario(&s).map_err(|e| e.to_string())?;
-            let steady =
-                model.steady(&s, &self.options.steady(&s), None, false).map_err(|e| e.to_string())?;
+        let outcome = (|| -> Result<PointResult, PointError> {
+            let s = self.scenario(index)?;
+            let (model, _) = Model::from_scenario(&s)?;
+            let steady = model.steady(&s, &self.options.steady(&s), None, false)?;
             Ok(PointResult { steady, reference_mean_speed: model.reference_mean_speed() })
         })();
         Row { index, values, outcome }

@@ -4,10 +4,11 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 
 use vibrobot_scenario::scenario::parse_table;
+use vibrobot_scenario::ScenarioError;
 use vibrobot_study::bifurcation::{bifurcation, BifurcationOptions};
 use vibrobot_study::shard::{merge, Manifest, Shard, ShardError};
 use vibrobot_study::table::{self, Table, TableError};
-use vibrobot_study::{Grid, Row, Study, StudyOptions};
+use vibrobot_study::{Grid, PointError, Row, Study, StudyOptions};
 
 fn study(base: &str, vary: &[&str]) -> Study {
     let vary: Vec<String> = vary.iter().map(|s| s.to_string()).collect();
@@ -59,7 +60,7 @@ fn a_failed_point_gives_an_error_row_and_the_rest_run() {
     let rows = s.run(&[0, 1, 2, 3], &AtomicBool::new(false), &|| {});
     assert!(rows[0].outcome.is_ok() && rows[3].outcome.is_ok());
     assert_eq!(
-        rows[1].outcome.as_ref().unwrap_err(),
+        rows[1].outcome.as_ref().unwrap_err().to_string(),
         "excitation.frequency_hz = 0: must be a finite number > 0"
     );
     let text = table::render(&s.grid, &rows);
@@ -138,7 +139,13 @@ fn parts_of_different_studies_do_not_merge() {
 
 /// Rows whose error text needs CSV quoting: a comma, a double quote and a line break.
 fn failed_rows(s: &Study, indices: &[usize]) -> Vec<Row> {
-    let error = |i| format!("point {i}: robot.m1 = -1, must be \"positive\"\nsee the README");
+    let error = |i| {
+        PointError::Scenario(ScenarioError::Invalid {
+            key: format!("point {i}: robot.m1"),
+            value: "-1, -2".into(),
+            expected: "must be \"positive\"\nsee the README".into(),
+        })
+    };
     indices.iter().map(|&i| Row { index: i, values: s.grid.point(i), outcome: Err(error(i)) }).collect()
 }
 
@@ -164,7 +171,7 @@ fn error_texts_with_commas_quotes_and_newlines_survive_a_merge() {
     for (i, v) in values.iter().enumerate() {
         let empty = ",".repeat(18);
         expected += &format!(
-            "{i},{v}{empty}\"point {i}: robot.m1 = -1, must be \"\"positive\"\"\nsee the README\"\n"
+            "{i},{v}{empty}\"point {i}: robot.m1 = -1, -2: must be \"\"positive\"\"\nsee the README\"\n"
         );
     }
     assert_eq!(merged, expected);
@@ -173,7 +180,8 @@ fn error_texts_with_commas_quotes_and_newlines_survive_a_merge() {
     // Read back, every error text is whole again.
     let t = Table::read(&merged).unwrap();
     let errors: Vec<&str> = t.rows.iter().map(|r| r.last().unwrap().as_str()).collect();
-    assert_eq!(errors, rows.iter().map(|r| r.outcome.as_ref().unwrap_err().as_str()).collect::<Vec<_>>());
+    let given: Vec<String> = rows.iter().map(|r| r.outcome.as_ref().unwrap_err().to_string()).collect();
+    assert_eq!(errors, given);
     assert_eq!(t.column("robot.r").unwrap()[5], Some(12345.678));
 }
 
