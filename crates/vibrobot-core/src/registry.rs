@@ -5,19 +5,18 @@
 //! and meaning), and how it is built from typed values. Each model declares its spec in its own
 //! file; [`MODELS`] lists them. The scenario layer derives the key table, unknown-key
 //! rejection and the notes on keys another model reads from this list, and the studies run
-//! any built model through [`LumpedModel`], so a new model is one file plus one line below.
+//! any built model through [`LumpedModel`], so a new model is one file plus its registration
+//! in [`crate::models`] (its `mod` line and its entry in [`MODELS`]).
 
 use std::fmt::Debug;
 
 use crate::analysis::{run, run_into, RecordOptions, Run, Sink};
 use crate::driver::{Options, SimError};
 use crate::error::ParamError;
-use crate::models::{centrifugal, solenoid, Counterpart, Robot};
+pub use crate::models::MODELS;
+use crate::models::{Counterpart, Robot};
 use crate::spec::{Key, Value, Values};
 use crate::steady::{steady_state, stroboscope, SteadyOptions, SteadyState};
-
-/// Every lumped model, in the order the docs list them.
-pub static MODELS: &[&ModelSpec] = &[&centrifugal::SPEC, &solenoid::SPEC];
 
 /// The model registered as `kind`.
 pub fn model(kind: &str) -> Option<&'static ModelSpec> {

@@ -1,14 +1,18 @@
 //! The robot models. Each is one file; [`Robot`] is what the rest of vibrobot needs of one.
 //!
 //! A new model: add its file here, implement [`crate::hybrid::HybridSystem`] and [`Robot`],
-//! declare its keys and its [`crate::registry::ModelSpec`] in that file, and list the spec in
-//! [`crate::registry::MODELS`].
+//! declare its keys and its [`ModelSpec`] in that file, and register it below: its `mod`
+//! line and its entry in [`MODELS`].
 
 pub mod centrifugal;
 pub mod solenoid;
 
+/// Every lumped model, in the order the docs list them.
+pub static MODELS: &[&ModelSpec] = &[&centrifugal::SPEC, &solenoid::SPEC];
+
 use crate::excitation::Excitation;
 use crate::hybrid::HybridSystem;
+use crate::registry::ModelSpec;
 use crate::spec::Value;
 
 /// The parameters of a lumped model that a multibody model of the same robot takes over.
