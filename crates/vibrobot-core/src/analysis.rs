@@ -12,10 +12,9 @@
 
 use std::ops::ControlFlow;
 
-use crate::driver::{simulate, Event, Observer, Options, SimError, Stats};
+use crate::driver::{simulate, Event, Observer, Options, Segment, SimError, Stats};
 use crate::hybrid::HybridSystem;
 use crate::models::Robot;
-use crate::stepper::Dense;
 
 /// Uniform samples of a run: `t`, each state component, and the body acceleration `a1`.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -117,10 +116,10 @@ impl Recorder {
 }
 
 impl<S: HybridSystem> Observer<S> for Recorder {
-    fn on_step(&mut self, sys: &S, mode: &S::Mode, dense: &Dense) -> ControlFlow<()> {
+    fn on_step(&mut self, sys: &S, mode: &S::Mode, dense: &impl Segment) -> ControlFlow<()> {
         let t1 = dense.t1();
         if self.probe_x.is_none() && self.probe_t <= t1 {
-            dense.eval(self.probe_t.max(dense.t0), &mut self.y);
+            dense.eval(self.probe_t.max(dense.t0()), &mut self.y);
             self.probe_x = Some(self.y[0]);
         }
         loop {

@@ -6,7 +6,8 @@
 //! - [`tableau`]: Butcher tableaux of DOPRI5 and DOP853, as data;
 //! - [`stepper`]: one Runge–Kutta step, its error norm and its dense output;
 //! - [`hybrid`]: what a hybrid system (modes, guards, jumps, breakpoints) provides;
-//! - [`driver`]: step-size control, event location on the dense output, mode transitions;
+//! - [`driver`]: step-size control, event location on the dense output, mode transitions,
+//!   and the [`driver::Segment`] through which observers see each step;
 //! - [`clutch`], [`excitation`]: the pieces the robots share;
 //! - [`models`]: the paper's two robots, one file each;
 //! - [`analysis`]: running a model and summarising its motion;
@@ -26,5 +27,5 @@ pub mod stepper;
 pub mod tableau;
 
 pub use analysis::{run, RecordOptions, Run, Summary, Trajectory};
-pub use driver::{simulate, Event, Options, SimError, Stats, StopReason};
+pub use driver::{simulate, Event, Observer, Options, Segment, SimError, Stats, StopReason};
 pub use stepper::Method;

@@ -31,10 +31,9 @@
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
-use crate::driver::{simulate, Event, Observer, Options, SimError, Stats};
+use crate::driver::{simulate, Event, Observer, Options, Segment, SimError, Stats};
 use crate::hybrid::HybridSystem;
 use crate::models::Robot;
-use crate::stepper::Dense;
 
 /// Settings of the steady-state search.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -225,7 +224,12 @@ impl<R: Robot> Stroboscope<'_, R> {
 }
 
 impl<R: Robot> Observer<R> for Stroboscope<'_, R> {
-    fn on_step(&mut self, sys: &R, mode: &<R as HybridSystem>::Mode, dense: &Dense) -> ControlFlow<()> {
+    fn on_step(
+        &mut self,
+        sys: &R,
+        mode: &<R as HybridSystem>::Mode,
+        dense: &impl Segment,
+    ) -> ControlFlow<()> {
         let t1 = dense.t1();
         let dt = 1.0 / self.opts.sample_hz;
         loop {
@@ -373,7 +377,7 @@ struct Strobe<'r, R: Robot> {
 }
 
 impl<R: Robot> Observer<R> for Strobe<'_, R> {
-    fn on_step(&mut self, _: &R, _: &<R as HybridSystem>::Mode, dense: &Dense) -> ControlFlow<()> {
+    fn on_step(&mut self, _: &R, _: &<R as HybridSystem>::Mode, dense: &impl Segment) -> ControlFlow<()> {
         loop {
             let tk = self.next_k as f64 * self.period;
             if tk > dense.t1() {

@@ -75,10 +75,6 @@ impl Dense {
         Dense { t0: 0.0, h: 0.0, t_end: 0.0, n, rows: 0, stride, r: vec![0.0; 8 * stride] }
     }
 
-    pub fn t1(&self) -> f64 {
-        self.t_end
-    }
-
     /// Interpolated state at `t` (meant for `t0 <= t <= t0 + h`).
     pub fn eval(&self, t: f64, out: &mut [f64]) {
         let th = if self.h == 0.0 { 0.0 } else { (t - self.t0) / self.h };
@@ -97,7 +93,10 @@ impl Dense {
                     acc[l] = r[l] + f * acc[l];
                 }
             }
-            o.copy_from_slice(&acc[..o.len()]);
+            // Element by element: `copy_from_slice` of these few values is a call to memcpy.
+            for (o, a) in o.iter_mut().zip(acc) {
+                *o = a;
+            }
         }
     }
 }
@@ -195,6 +194,11 @@ impl Stepper {
     }
 
     /// Evaluates stage `st` at `t0 + c_st h`, from `y0 + h sum_j a_st,j k_j`.
+    ///
+    /// Always inlined: called with the same `f` from [`Self::step`] and
+    /// [`Self::build_dense`], it is otherwise left out of line (about 2 % slower on the paper's
+    /// 3-s runs).
+    #[inline(always)]
     fn stage<F: FnMut(f64, &[f64], &mut [f64])>(&mut self, f: &mut F, y0: &[f64], st: usize) {
         let c = self.method.tableau().c[st];
         combine(&self.k, self.stride, &self.a[st], self.h, Some(y0), &mut self.ytmp);
