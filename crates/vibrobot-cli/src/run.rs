@@ -55,7 +55,7 @@ pub fn run(path: &Path, sets: &[String], out: Option<PathBuf>) -> Result<()> {
         s.stats.accepted_steps,
         s.stats.rejected_steps,
         s.stats.rhs_evals,
-        s.stats.events,
+        s.stats.events_by_name(),
         compute.as_secs_f64() * 1e3
     );
     println!("  wrote {}", written.display());

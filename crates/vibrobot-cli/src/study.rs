@@ -94,7 +94,7 @@ pub fn steady(path: &Path, sets: &[String], args: &SteadyArgs, out: Option<PathB
         "max_speed_m_s": st.max_speed_m_s,
         "min_accel_m_s2": st.min_accel_m_s2,
         "max_accel_m_s2": st.max_accel_m_s2,
-        "events_per_period": st.events_per_period,
+        "events_per_period": st.events_per_period_by_name(),
         "t_end_s": st.t_end_s,
         "time_limit_s": s.t_end(),
         "settings": options,

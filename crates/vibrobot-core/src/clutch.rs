@@ -40,6 +40,7 @@
 //! everywhere, and the event log tells grazes (`clutch_graze`, `clutch_graze_end`) from real
 //! sticking (`clutch_lock`, `clutch_release`).
 
+use crate::events::EventKind;
 use crate::hybrid::{Direction, Guard};
 
 /// Clutch state.
@@ -66,10 +67,10 @@ pub const PEAK_GUARD: Guard = Guard { name: "clutch_force_peak", direction: Dire
 static ROLL_GUARDS: [Guard; 2] = [LOCK_GUARD, FORCE_GUARD];
 static HELD_GUARDS: [Guard; 2] = [FORCE_GUARD, PEAK_GUARD];
 
-pub const LOCK: &str = "clutch_lock";
-pub const RELEASE: &str = "clutch_release";
-pub const GRAZE: &str = "clutch_graze";
-pub const GRAZE_END: &str = "clutch_graze_end";
+pub const LOCK: EventKind = EventKind::ClutchLock;
+pub const RELEASE: EventKind = EventKind::ClutchRelease;
+pub const GRAZE: EventKind = EventKind::ClutchGraze;
+pub const GRAZE_END: EventKind = EventKind::ClutchGrazeEnd;
 
 impl Clutch {
     /// Consistent clutch state for body velocity `v1` and net body force `n`.
@@ -150,7 +151,7 @@ impl Chassis {
         v1: &mut f64,
         n: f64,
         n_rate: f64,
-    ) -> (Clutch, Option<&'static str>) {
+    ) -> (Clutch, Option<EventKind>) {
         let drive = n - self.resistance_n;
         let (body_mass, graze_speed) = (self.body_mass, self.graze_speed);
         match (clutch, index) {

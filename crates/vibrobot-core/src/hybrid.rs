@@ -12,6 +12,8 @@
 
 use std::fmt::Debug;
 
+use crate::events::EventKind;
+
 /// Which sign change of a guard counts as a crossing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Direction {
@@ -44,7 +46,7 @@ pub struct Guard {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Jump<M> {
     pub mode: M,
-    pub kind: Option<&'static str>,
+    pub kind: Option<EventKind>,
 }
 
 /// A hybrid system the [`crate::driver`] can integrate.

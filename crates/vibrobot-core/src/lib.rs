@@ -20,6 +20,7 @@ pub mod analysis;
 pub mod clutch;
 pub mod driver;
 pub mod error;
+pub mod events;
 pub mod excitation;
 pub mod hybrid;
 pub mod models;

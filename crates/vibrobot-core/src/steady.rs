@@ -32,6 +32,7 @@ use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
 use crate::driver::{simulate, Event, Observer, Options, Segment, SimError, Stats};
+use crate::events::{EventClass, EventKind};
 use crate::hybrid::HybridSystem;
 use crate::models::Robot;
 
@@ -104,7 +105,7 @@ pub struct SteadyState {
     pub min_accel_m_s2: f64,
     pub max_accel_m_s2: f64,
     /// Events per excitation period in the steady window, by kind.
-    pub events_per_period: BTreeMap<&'static str, f64>,
+    pub events_per_period: BTreeMap<EventKind, f64>,
     /// Simulated time, s.
     pub t_end_s: f64,
     pub stats: Stats,
@@ -127,6 +128,19 @@ struct Candidate {
     accepted_at: usize,
 }
 
+impl SteadyState {
+    /// Events of `class` per excitation period in the steady window.
+    pub fn per_period(&self, class: EventClass) -> f64 {
+        // From +0.0, so that no events gives 0, not -0.
+        self.events_per_period.iter().filter(|(k, _)| k.class() == class).fold(0.0, |sum, (_, n)| sum + n)
+    }
+
+    /// Events per period by kind name (as `steady.json` lists them).
+    pub fn events_per_period_by_name(&self) -> BTreeMap<&'static str, f64> {
+        self.events_per_period.iter().map(|(k, n)| (k.name(), *n)).collect()
+    }
+}
+
 /// Observer of a steady-state search.
 struct Stroboscope<'r, R: Robot> {
     robot: &'r R,
@@ -139,7 +153,7 @@ struct Stroboscope<'r, R: Robot> {
     /// Per period: (min v, max v, min a, max a) over the samples inside it.
     extrema: Vec<[f64; 4]>,
     next_sample: u64,
-    events: Vec<(f64, &'static str)>,
+    events: Vec<(f64, EventKind)>,
     decided: Option<(Periodicity, usize, usize)>,
     candidate: Option<Candidate>,
     converged_at: Option<usize>,
@@ -336,7 +350,7 @@ pub fn steady_state<R: Robot>(
         ext = [ext[0].min(e[0]), ext[1].max(e[1]), ext[2].min(e[2]), ext[3].max(e[3])];
     }
     let t_window_end = k_last as f64 * period;
-    let mut counts: BTreeMap<&'static str, u64> = BTreeMap::new();
+    let mut counts: BTreeMap<EventKind, u64> = BTreeMap::new();
     for &(t, kind) in &obs.events {
         if t >= transient_s && t < t_window_end {
             *counts.entry(kind).or_insert(0) += 1;

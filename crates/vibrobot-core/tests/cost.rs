@@ -19,8 +19,9 @@ type Cost = (u64, u64, u64, Vec<(&'static str, u64)>);
 fn cost<R: Robot>(robot: &R, method: Method) -> Cost {
     let opts = Options { method, ..Options::default() };
     let out = simulate(robot, 0.0, &robot.rest_state(), 3.0, &opts, &mut NoObserver).unwrap();
-    let Stats { accepted_steps, rejected_steps, rhs_evals, events } = out.stats;
-    (accepted_steps, rejected_steps, rhs_evals, events.into_iter().collect())
+    let events = out.stats.events_by_name().into_iter().collect();
+    let Stats { accepted_steps, rejected_steps, rhs_evals, .. } = out.stats;
+    (accepted_steps, rejected_steps, rhs_evals, events)
 }
 
 fn check(case: &str, got: Cost, pinned: Cost) {

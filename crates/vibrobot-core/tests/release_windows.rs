@@ -71,7 +71,7 @@ proptest! {
         let robot = SolenoidRobot::new(p).unwrap();
         let t_end = 20.0 / f;
         let out = run(&robot, t_end, &opts(), &RECORD).unwrap();
-        prop_assert_eq!(out.summary.stats.event_count("contact_close"), 0);
+        prop_assert_eq!(out.summary.stats.event_count(vibrobot_core::events::EventKind::ContactClose), 0);
         check(&out, robot.body_mass, f0, f, ratio, t_end)?;
     }
 }

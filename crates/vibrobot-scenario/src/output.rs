@@ -326,7 +326,7 @@ pub fn motion_json(run: &Run) -> serde_json::Map<String, Value> {
         "min_accel_m_s2": s.min_accel_m_s2,
         "max_accel_m_s2": s.max_accel_m_s2,
         "final_state": final_state,
-        "events": s.stats.events,
+        "events": s.stats.events_by_name(),
     });
     match v {
         Value::Object(m) => m,

@@ -12,6 +12,7 @@
 //! error text), quotes doubled inside.
 
 use thiserror::Error;
+use vibrobot_core::events::EventClass;
 use vibrobot_scenario::output::Num;
 
 use crate::grid::Grid;
@@ -55,7 +56,7 @@ fn record(row: &Row) -> Vec<String> {
             let s = &p.steady;
             let (label, n) = periodicity_columns(&s.periodicity);
             let num = |v: f64| Num(v).to_string();
-            let per = |k: &str| num(s.events_per_period.get(k).copied().unwrap_or(0.0));
+            let per = |class| num(s.per_period(class));
             f.extend([
                 num(s.steady_mean_speed_m_s),
                 p.reference_mean_speed.map_or(String::new(), num),
@@ -68,9 +69,9 @@ fn record(row: &Row) -> Vec<String> {
                 s.converged.to_string(),
                 num(s.transient_s),
                 num(s.t_end_s),
-                per("clutch_lock"),
-                per("clutch_graze"),
-                per("contact_close"),
+                per(EventClass::Lock),
+                per(EventClass::Graze),
+                per(EventClass::Impact),
                 s.stats.accepted_steps.to_string(),
                 s.stats.rejected_steps.to_string(),
                 s.stats.rhs_evals.to_string(),

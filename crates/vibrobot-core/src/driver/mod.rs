@@ -41,6 +41,7 @@ use std::ops::ControlFlow;
 
 use thiserror::Error;
 
+use crate::events::EventKind;
 use crate::hybrid::{Guard, HybridSystem};
 use crate::stepper::{Dense, Method, Stepper};
 use control::{initial_step, Controller};
@@ -88,8 +89,8 @@ impl Default for Options {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Event {
     pub t: f64,
-    /// What happened (`clutch_lock`, `clutch_release`, `clutch_graze`, `contact_close`, ...).
-    pub kind: &'static str,
+    /// What happened.
+    pub kind: EventKind,
     /// The guard surface that was crossed.
     pub guard: &'static str,
     pub y: Vec<f64>,
@@ -101,12 +102,17 @@ pub struct Stats {
     pub accepted_steps: u64,
     pub rejected_steps: u64,
     pub rhs_evals: u64,
-    pub events: BTreeMap<&'static str, u64>,
+    pub events: BTreeMap<EventKind, u64>,
 }
 
 impl Stats {
-    pub fn event_count(&self, kind: &str) -> u64 {
-        self.events.get(kind).copied().unwrap_or(0)
+    pub fn event_count(&self, kind: EventKind) -> u64 {
+        self.events.get(&kind).copied().unwrap_or(0)
+    }
+
+    /// Events per kind, by name (as `summary.json` lists them).
+    pub fn events_by_name(&self) -> BTreeMap<&'static str, u64> {
+        self.events.iter().map(|(k, n)| (k.name(), *n)).collect()
     }
 }
 
@@ -579,7 +585,7 @@ impl<'a, S: HybridSystem, O: Observer<S>> Solver<'a, S, O> {
 
     /// Counts and reports an event at `t`; a burst of more than `zeno_events` events each
     /// within `zeno_window` of the previous one is [`SimError::Chattering`].
-    fn log_event(&mut self, kind: &'static str, guard: &'static str) -> Result<(), SimError> {
+    fn log_event(&mut self, kind: EventKind, guard: &'static str) -> Result<(), SimError> {
         let t = self.t;
         *self.stats.events.entry(kind).or_insert(0) += 1;
         self.obs.on_event(&Event { t, kind, guard, y: self.y.clone() });
@@ -674,7 +680,7 @@ mod tests {
         }
         fn jump(&self, _: &(), _: usize, _: f64, y: &mut [f64]) -> Jump<()> {
             y[1] *= -self.e;
-            Jump { mode: (), kind: Some("bounce") }
+            Jump { mode: (), kind: Some(EventKind::Other("bounce")) }
         }
         fn initial_mode(&self, _: f64, _: &[f64]) {}
     }
@@ -720,7 +726,7 @@ mod tests {
         }
         fn jump(&self, _: &(), _: usize, _: f64, y: &mut [f64]) -> Jump<()> {
             y[0] = 0.0;
-            Jump { mode: (), kind: Some("hit") }
+            Jump { mode: (), kind: Some(EventKind::Other("hit")) }
         }
         fn initial_mode(&self, _: f64, _: &[f64]) {}
     }
@@ -797,7 +803,7 @@ mod tests {
         }
         fn jump(&self, m: &u8, i: usize, _: f64, _: &mut [f64]) -> Jump<u8> {
             let kind = self.guards(m)[i].name;
-            Jump { mode: m + 1, kind: Some(kind) }
+            Jump { mode: m + 1, kind: Some(EventKind::Other(kind)) }
         }
         fn initial_mode(&self, _: f64, _: &[f64]) -> u8 {
             0
@@ -808,7 +814,7 @@ mod tests {
     fn simultaneous_events_fire_once_each_in_order() {
         let mut log = Log::default();
         simulate(&Twin, 0.0, &[0.0], 1.0, &Options::default(), &mut log).unwrap();
-        let kinds: Vec<_> = log.events.iter().map(|e| e.kind).collect();
+        let kinds: Vec<_> = log.events.iter().map(|e| e.kind.name()).collect();
         assert_eq!(kinds, ["a", "b"]);
         assert!(log.events.iter().all(|e| (e.t - 0.5).abs() < 1e-12));
     }
@@ -846,7 +852,7 @@ mod tests {
             }
         }
         fn jump(&self, _: &(), _: usize, _: f64, _: &mut [f64]) -> Jump<()> {
-            Jump { mode: (), kind: Some("rung") }
+            Jump { mode: (), kind: Some(EventKind::Other("rung")) }
         }
         fn initial_mode(&self, _: f64, _: &[f64]) {}
     }

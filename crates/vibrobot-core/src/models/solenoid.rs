@@ -34,6 +34,7 @@
 
 use crate::clutch::{Chassis, Clutch};
 use crate::error::ParamError;
+use crate::events::EventKind;
 use crate::excitation::{reduced_phase, Excitation, Level, Waveform, DUTY, WAVEFORM};
 use crate::hybrid::{Direction, Guard, HybridSystem, Jump};
 use crate::models::{Counterpart, Robot};
@@ -263,10 +264,10 @@ pub struct SolenoidRobot {
     excitation: Excitation,
 }
 
-pub const CONTACT_CLOSE: &str = "contact_close";
-pub const CONTACT_OPEN: &str = "contact_open";
-pub const CONTACT_CLAMP: &str = "contact_clamp";
-pub const CONTACT_UNCLAMP: &str = "contact_unclamp";
+pub const CONTACT_CLOSE: EventKind = EventKind::ContactClose;
+pub const CONTACT_OPEN: EventKind = EventKind::ContactOpen;
+pub const CONTACT_CLAMP: EventKind = EventKind::ContactClamp;
+pub const CONTACT_UNCLAMP: EventKind = EventKind::ContactUnclamp;
 
 /// Guard of an open contact: the gap closing (`d - delta0` rising through 0).
 pub const CLOSE_GUARD: Guard = Guard { name: "contact_gap", direction: Direction::Up };

@@ -1,0 +1,81 @@
+//! The kinds of switching events, and the classes the studies count them by.
+//!
+//! A model's jump map names what happened with an [`EventKind`]; the event log, the counts of
+//! `summary.json` and `events.csv` use its [`EventKind::name`]. Studies report events per
+//! period by [`EventClass`] (locks, grazes, impacts), so a new kind in an existing class is
+//! counted with no change elsewhere.
+
+/// What an event means for the motion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum EventClass {
+    /// The body comes to rest against the ground (a clutch locks).
+    Lock,
+    /// The body leaves rest.
+    Release,
+    /// A touch of the constraint that does not stick.
+    Graze,
+    /// An impact begins.
+    Impact,
+    /// Anything else (contacts ending, clamps, events of systems outside the registry).
+    Other,
+}
+
+/// A kind of switching event.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum EventKind {
+    /// The clutch locks: the body stops with `v1 := 0`.
+    ClutchLock,
+    /// The locked clutch lets go.
+    ClutchRelease,
+    /// The speed touches zero without sticking.
+    ClutchGraze,
+    /// The end of the instant a graze holds the body.
+    ClutchGrazeEnd,
+    /// The plunger reaches the buffer.
+    ContactClose,
+    /// The plunger leaves the buffer.
+    ContactOpen,
+    /// The damped buffer's force reaches zero before the gap reopens (it cannot pull).
+    ContactClamp,
+    /// The damped buffer pushes again.
+    ContactUnclamp,
+    /// An event of a hybrid system outside the registry (tests, users' own systems).
+    Other(&'static str),
+}
+
+impl EventKind {
+    /// The name in the event log, `events.csv` and `summary.json`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            EventKind::ClutchLock => "clutch_lock",
+            EventKind::ClutchRelease => "clutch_release",
+            EventKind::ClutchGraze => "clutch_graze",
+            EventKind::ClutchGrazeEnd => "clutch_graze_end",
+            EventKind::ContactClose => "contact_close",
+            EventKind::ContactOpen => "contact_open",
+            EventKind::ContactClamp => "contact_clamp",
+            EventKind::ContactUnclamp => "contact_unclamp",
+            EventKind::Other(name) => name,
+        }
+    }
+
+    pub fn class(&self) -> EventClass {
+        match self {
+            EventKind::ClutchLock => EventClass::Lock,
+            EventKind::ClutchRelease => EventClass::Release,
+            EventKind::ClutchGraze => EventClass::Graze,
+            EventKind::ContactClose => EventClass::Impact,
+            EventKind::ClutchGrazeEnd
+            | EventKind::ContactOpen
+            | EventKind::ContactClamp
+            | EventKind::ContactUnclamp
+            | EventKind::Other(_) => EventClass::Other,
+        }
+    }
+}
+
+impl std::fmt::Display for EventKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
