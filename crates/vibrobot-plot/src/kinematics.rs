@@ -7,8 +7,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::{
-    both, legend, msg, padded, tick, Entry, Figure, PlotError, Style, COLOURS, GRID_MAJOR, GRID_MINOR,
-    LEGEND_BAND, MINOR_LINES,
+    both, envelope, legend, msg, padded, tick, Entry, Figure, PlotError, Style, COLOURS, GRID_MAJOR,
+    GRID_MINOR, LEGEND_BAND, MINOR_LINES,
 };
 
 /// One run to draw: its samples and the legend label.
@@ -82,7 +82,7 @@ impl Figure for Kinematics<'_> {
             for (i, s) in series.iter().enumerate() {
                 let colour = COLOURS[i % COLOURS.len()];
                 let points = s.t.iter().copied().zip(pick(s).iter().copied());
-                chart.draw_series(LineSeries::new(points, colour.stroke_width(2))).map_err(err)?;
+                envelope::curve(&mut chart, points, colour, 2)?;
             }
         }
         Ok(())

@@ -9,10 +9,12 @@
 //! - [`scatter`]: stroboscopic samples against a parameter (bifurcation diagrams).
 //!
 //! PNGs are drawn through [`raster`], which sets text and thick lines itself (plotters
-//! mis-spaces glyphs and lets spikes in thick lines shoot past the data). Legends
+//! mis-spaces glyphs and lets spikes in thick lines shoot past the data). A time series
+//! denser than the pixel columns (a long run) is drawn as its solid band by [`envelope`]. Legends
 //! sit in a band of their own above the axes, so they never cover data; tick labels carry
 //! only the decimals their spacing needs.
 
+mod envelope;
 mod heatmap;
 mod kinematics;
 mod raster;
@@ -249,6 +251,68 @@ mod tests {
             .max()
             .unwrap();
         assert!(longest <= 10, "a {longest}-px line of the series colour: the legend draws a line");
+    }
+
+    /// A long run as `vibrobot run` hands it over: per time interval the minimum and maximum
+    /// of an oscillation between -1 and 1, as steps (each point held until the next), 2000
+    /// intervals over 5000 s.
+    fn decimated_run() -> (Vec<f64>, Vec<f64>) {
+        let (mut t, mut y) = (Vec::new(), Vec::new());
+        for k in 0..4000 {
+            let (tk, yk) = (1.25 * k as f64 + 0.4, if k % 2 == 0 { -1.0 } else { 1.0 });
+            if let Some(&prev) = y.last() {
+                t.push(tk);
+                y.push(prev);
+            }
+            t.push(tk);
+            y.push(yk);
+        }
+        (t, y)
+    }
+
+    /// Per pixel column of `rows` of a PNG: the first and last row in colour `c`, and how
+    /// many rows between them are not (columns without the colour are left out).
+    fn columns(
+        img: &image::RgbImage,
+        rows: std::ops::Range<u32>,
+        c: RGBColor,
+    ) -> Vec<(u32, u32, u32, usize)> {
+        let colour = image::Rgb([c.0, c.1, c.2]);
+        (0..img.width())
+            .filter_map(|x| {
+                let hit: Vec<u32> = rows.clone().filter(|&y| *img.get_pixel(x, y) == colour).collect();
+                let (&top, &bottom) = (hit.first()?, hit.last()?);
+                Some((x, top, bottom, (bottom - top + 1) as usize - hit.len()))
+            })
+            .collect()
+    }
+
+    /// A dense series reads as a solid band: in every pixel column it reaches both extremes of
+    /// the data, with no white gap inside and no notch in its edges.
+    #[test]
+    fn a_dense_series_is_a_solid_band() {
+        let dir = tempfile::tempdir().unwrap();
+        let (t, y) = decimated_run();
+        let x: Vec<f64> = t.iter().map(|t| 0.09 * t).collect();
+        let s = Series { label: "long".into(), t: &t, a: &y, v: &y, x: &x };
+        let files = kinematics(&dir.path().join("long"), "Long run", &[s]).unwrap();
+        let img = pixels(&files[0]);
+        // The acceleration panel: the top third, below the title.
+        let cols = columns(&img, 0..img.height() / 3, COLOURS[0]);
+        assert!(cols.len() > 900, "the band spans {} columns", cols.len());
+        let (top, bottom) =
+            (cols.iter().map(|c| c.1).min().unwrap(), cols.iter().map(|c| c.2).max().unwrap());
+        // The band's first and last columns may round either way; every column between
+        // holds the band whole.
+        for &(x, t, b, gaps) in &cols[1..cols.len() - 1] {
+            assert!(
+                (t, b, gaps) == (top, bottom, 0),
+                "column {x}: rows {t}..={b} with {gaps} white, the band spans rows {top}..={bottom}"
+            );
+        }
+        // The band is one polygon per panel; the old polylines of 8000 points made 226 kB.
+        let svg = std::fs::metadata(&files[1]).unwrap().len();
+        assert!(svg < 150_000, "figure.svg is {svg} bytes");
     }
 
     #[test]
