@@ -99,9 +99,13 @@ impl Figure for Heatmap<'_> {
             .right_y_label_area_size(60)
             .build_cartesian_2d(0.0..1.0, lo..hi)
             .map_err(msg)?;
+        // plotters sizes tick marks by the plotting area (1 px on a bar 20 px wide) and sets
+        // labels two tick lengths out: ticks as long as the map's leave a gap of 5 px, so a
+        // tick does not read as a minus sign.
         cb.configure_mesh()
             .disable_mesh()
             .disable_x_axis()
+            .set_tick_mark_size(LabelAreaPosition::Right, 5)
             .y_desc(m.value_label)
             .y_label_formatter(&|v| tick(*v, hi - lo))
             .label_style(("sans-serif", 14))
@@ -125,4 +129,46 @@ pub fn heatmap(stem: &Path, title: &str, map: &Map) -> Result<Vec<PathBuf>, Plot
         return Err(PlotError { path: stem.to_path_buf(), message: "grid and values do not match".into() });
     }
     both(stem, (1200, 900), &Heatmap { title, map })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The colour bar's tick marks stand clear of their labels ("0.18" must not read as
+    /// "-0.18"): in every row right of the bar's axis, a tick is followed by blank columns
+    /// before any ink of a label.
+    #[test]
+    fn colour_bar_ticks_keep_clear_of_their_labels() {
+        let dir = tempfile::tempdir().unwrap();
+        let (xs, ys) = ([2.0, 7.0, 12.0], [0.002, 0.02]);
+        let values: Vec<Option<f64>> = [0.05, 0.47, 0.2, 0.1, 0.3, 0.18].map(Some).to_vec();
+        let map = Map {
+            x_label: "f",
+            y_label: "gap",
+            value_label: "speed, m/s",
+            xs: &xs,
+            ys: &ys,
+            values: &values,
+        };
+        let files = heatmap(&dir.path().join("map"), "Map", &map).unwrap();
+        let img = image::open(&files[0]).unwrap().to_luma8();
+        let ink = |x: u32, y: u32| img.get_pixel(x, y)[0] < 200;
+        // The bar's axis: the column right of the map with the longest run of ink.
+        let axis = (img.width() - 150..img.width())
+            .max_by_key(|&x| (0..img.height()).filter(|&y| ink(x, y)).count())
+            .unwrap();
+        let mut ticks = 0;
+        for y in 0..img.height() {
+            let tick = (axis + 1..img.width()).take_while(|&x| ink(x, y)).count() as u32;
+            if tick == 0 {
+                continue;
+            }
+            ticks += 1;
+            let end = axis + tick;
+            let gap = (end + 1..img.width()).take_while(|&x| !ink(x, y)).count();
+            assert!(gap >= 3, "row {y}: a {tick}-px tick, then {gap} blank px before the label");
+        }
+        assert!(ticks >= 4, "{ticks} tick marks found on the colour bar");
+    }
 }
