@@ -26,6 +26,7 @@ pub mod hybrid;
 pub mod models;
 pub mod reference;
 pub mod registry;
+pub mod sensitivity;
 pub mod spec;
 pub mod steady;
 pub mod stepper;

@@ -1,0 +1,267 @@
+//! Sensitivities of a hybrid trajectory to its initial state, through every event.
+//!
+//! The state transition matrix `S(t) = dy(t) / dy(t0)` obeys the variational equation
+//! `S' = J S`, `J = df_q/dy` of the current mode, integrated on the same steps as the state
+//! (the system is augmented to `[y, S]` and run by the same driver, so error control covers
+//! both). At an event where guard `h(t, y) = 0` is crossed and the jump map `y+ = g(y-)` (and
+//! the new mode) applies, `S` jumps by the saltation matrix (Aizerman & Gantmacher; Leine &
+//! Nijmeijer, *Dynamics and Bifurcations of Non-smooth Mechanical Systems*, 2004, sec. 7.1):
+//!
+//! ```text
+//! S+ = G S- + (f+ - G f-) (grad h . S-) / h',   G = dg/dy,   h' = grad h . f- + dh/dt
+//! ```
+//!
+//! with `f-`, `f+` the right-hand sides before and after. A clutch lock (`v1 := 0`) makes the
+//! `v1` row of `G` zero, so the direction of `v1` is forgotten: a multiplier 0. A crossing
+//! with `h'` near zero (a graze) has no saltation matrix: the flow is not differentiable there;
+//! such events are counted in [`Sensitivity::tangential_events`].
+//!
+//! `J s`, `grad h`, `dh/dt` and `G` are central differences of the model's own functions
+//! (the models are piecewise linear in the state within a mode, so the differences of `J s`
+//! are exact up to round-off; for a nonlinear model their error is of order `eps^2`).
+
+use std::cell::Cell;
+
+use crate::driver::{simulate, NoObserver, Options, SimError};
+use crate::hybrid::{Guard, HybridSystem, Jump};
+
+/// Relative size of the difference steps.
+const EPS: f64 = 1e-7;
+/// `|h'|` below this (relative to `|grad h| |f-|`) is a tangential crossing.
+const TANGENTIAL: f64 = 1e-9;
+
+/// A hybrid system augmented with its state transition matrix (column-major after `y`).
+pub struct Variational<'a, S: HybridSystem> {
+    sys: &'a S,
+    n: usize,
+    tangential: Cell<u64>,
+}
+
+impl<'a, S: HybridSystem> Variational<'a, S> {
+    pub fn new(sys: &'a S) -> Self {
+        Variational { sys, n: sys.dim(), tangential: Cell::new(0) }
+    }
+
+    /// `[y0, I]`: the augmented start at `y0`.
+    pub fn start(&self, y0: &[f64]) -> Vec<f64> {
+        let n = self.n;
+        let mut z = vec![0.0; n + n * n];
+        z[..n].copy_from_slice(y0);
+        for j in 0..n {
+            z[n + j * n + j] = 1.0;
+        }
+        z
+    }
+
+    /// `J s` by a central difference along `s`.
+    fn jacobian_times(&self, mode: &S::Mode, t: f64, y: &[f64], s: &[f64], out: &mut [f64]) {
+        let norm = s.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if norm == 0.0 {
+            out.fill(0.0);
+            return;
+        }
+        let scale = y.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        let h = EPS * scale / norm;
+        let (mut yp, mut ym) = (y.to_vec(), y.to_vec());
+        for i in 0..self.n {
+            yp[i] += h * s[i];
+            ym[i] -= h * s[i];
+        }
+        let (mut fp, mut fm) = (vec![0.0; self.n], vec![0.0; self.n]);
+        self.sys.rhs(mode, t, &yp, &mut fp);
+        self.sys.rhs(mode, t, &ym, &mut fm);
+        for i in 0..self.n {
+            out[i] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+    }
+
+    /// Guard `index` of `mode` at `(t, y)`.
+    fn guard(&self, mode: &S::Mode, index: usize, t: f64, y: &[f64]) -> f64 {
+        let mut g = vec![0.0; self.sys.guards(mode).len()];
+        self.sys.guard_values(mode, t, y, &mut g);
+        g[index]
+    }
+}
+
+/// Sensitivities of one run: the final state and `S(t_end)`.
+#[derive(Debug, Clone)]
+pub struct Sensitivity {
+    pub y: Vec<f64>,
+    /// `dy(t_end) / dy(t0)`, row-major: `matrix[i][j] = dy_i / dy0_j`.
+    pub matrix: Vec<Vec<f64>>,
+    /// Events crossed (almost) tangentially, where the flow is not differentiable.
+    pub tangential_events: u64,
+}
+
+impl<S: HybridSystem> HybridSystem for Variational<'_, S> {
+    type Mode = S::Mode;
+
+    fn dim(&self) -> usize {
+        self.n + self.n * self.n
+    }
+
+    fn rhs(&self, mode: &S::Mode, t: f64, z: &[f64], dz: &mut [f64]) {
+        let n = self.n;
+        let (y, s) = z.split_at(n);
+        let (dy, ds) = dz.split_at_mut(n);
+        self.sys.rhs(mode, t, y, dy);
+        for (col, dcol) in s.chunks(n).zip(ds.chunks_mut(n)) {
+            self.jacobian_times(mode, t, y, col, dcol);
+        }
+    }
+
+    fn guards(&self, mode: &S::Mode) -> &'static [Guard] {
+        self.sys.guards(mode)
+    }
+
+    fn guard_values(&self, mode: &S::Mode, t: f64, z: &[f64], out: &mut [f64]) {
+        self.sys.guard_values(mode, t, &z[..self.n], out);
+    }
+
+    fn jump(&self, mode: &S::Mode, index: usize, t: f64, z: &mut [f64]) -> Jump<S::Mode> {
+        let n = self.n;
+        let before: Vec<f64> = z[..n].to_vec();
+        let jump = self.sys.jump(mode, index, t, &mut z[..n]);
+        let after: Vec<f64> = z[..n].to_vec();
+        if jump.mode == *mode && before == after {
+            return jump;
+        }
+        // Gradient of the guard and its time derivative.
+        let mut grad = vec![0.0; n];
+        for (i, g) in grad.iter_mut().enumerate() {
+            let h = EPS * before[i].abs().max(1.0);
+            let (mut yp, mut ym) = (before.clone(), before.clone());
+            yp[i] += h;
+            ym[i] -= h;
+            *g = (self.guard(mode, index, t, &yp) - self.guard(mode, index, t, &ym)) / (2.0 * h);
+        }
+        let ht = EPS * t.abs().max(1e-3);
+        let dh_dt = (self.guard(mode, index, t + ht, &before) - self.guard(mode, index, t - ht, &before))
+            / (2.0 * ht);
+        let (mut f_minus, mut f_plus) = (vec![0.0; n], vec![0.0; n]);
+        self.sys.rhs(mode, t, &before, &mut f_minus);
+        self.sys.rhs(&jump.mode, t, &after, &mut f_plus);
+        let h_dot: f64 = grad.iter().zip(&f_minus).map(|(a, b)| a * b).sum::<f64>() + dh_dt;
+        let size = grad.iter().map(|v| v * v).sum::<f64>().sqrt()
+            * f_minus.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if h_dot.abs() <= TANGENTIAL * size.max(f64::MIN_POSITIVE) {
+            self.tangential.set(self.tangential.get() + 1);
+        }
+        // Jacobian of the jump map, column by column.
+        let mut g_mat = vec![vec![0.0; n]; n];
+        for j in 0..n {
+            let h = EPS * before[j].abs().max(1.0);
+            let (mut yp, mut ym) = (before.clone(), before.clone());
+            yp[j] += h;
+            ym[j] -= h;
+            self.sys.jump(mode, index, t, &mut yp);
+            self.sys.jump(mode, index, t, &mut ym);
+            for i in 0..n {
+                g_mat[i][j] = (yp[i] - ym[i]) / (2.0 * h);
+            }
+        }
+        let g_times =
+            |v: &[f64]| -> Vec<f64> { (0..n).map(|i| (0..n).map(|j| g_mat[i][j] * v[j]).sum()).collect() };
+        let gf = g_times(&f_minus);
+        let jump_dir: Vec<f64> = (0..n).map(|i| f_plus[i] - gf[i]).collect();
+        for col in z[n..].chunks_mut(n) {
+            let dh: f64 = grad.iter().zip(col.iter()).map(|(a, b)| a * b).sum();
+            let gs = g_times(col);
+            for i in 0..n {
+                col[i] = gs[i] + jump_dir[i] * dh / h_dot;
+            }
+        }
+        jump
+    }
+
+    fn initial_mode(&self, t: f64, z: &[f64]) -> S::Mode {
+        self.sys.initial_mode(t, &z[..self.n])
+    }
+
+    fn max_step(&self) -> f64 {
+        self.sys.max_step()
+    }
+
+    fn next_breakpoint(&self, t: f64) -> f64 {
+        self.sys.next_breakpoint(t)
+    }
+
+    fn mode_after_breakpoint(&self, mode: &S::Mode, t: f64) -> S::Mode {
+        self.sys.mode_after_breakpoint(mode, t)
+    }
+}
+
+/// Integrates `sys` from `(t0, y0)` to `t_end` with its state transition matrix.
+pub fn sensitivity<S: HybridSystem>(
+    sys: &S,
+    t0: f64,
+    y0: &[f64],
+    t_end: f64,
+    opts: &Options,
+) -> Result<Sensitivity, SimError> {
+    let var = Variational::new(sys);
+    let n = sys.dim();
+    let out = simulate(&var, t0, &var.start(y0), t_end, opts, &mut NoObserver)?;
+    let matrix = (0..n).map(|i| (0..n).map(|j| out.y[n + j * n + i]).collect()).collect();
+    Ok(Sensitivity { y: out.y[..n].to_vec(), matrix, tangential_events: var.tangential.get() })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::events::EventKind;
+    use crate::hybrid::Direction;
+
+    /// A ball bouncing with restitution `e` on a floor: `h = y`, `g(y, v) = (y, -e v)`.
+    struct Ball {
+        e: f64,
+    }
+    static FLOOR: [Guard; 1] = [Guard { name: "floor", direction: Direction::Down }];
+    impl HybridSystem for Ball {
+        type Mode = ();
+        fn dim(&self) -> usize {
+            2
+        }
+        fn rhs(&self, _: &(), _: f64, y: &[f64], dy: &mut [f64]) {
+            dy[0] = y[1];
+            dy[1] = -9.81;
+        }
+        fn guards(&self, _: &()) -> &'static [Guard] {
+            &FLOOR
+        }
+        fn guard_values(&self, _: &(), _: f64, y: &[f64], out: &mut [f64]) {
+            out[0] = y[0];
+        }
+        fn jump(&self, _: &(), _: usize, _: f64, y: &mut [f64]) -> Jump<()> {
+            y[1] *= -self.e;
+            Jump { mode: (), kind: Some(EventKind::Other("bounce")) }
+        }
+        fn initial_mode(&self, _: f64, _: &[f64]) {}
+    }
+
+    /// Through a bounce, against central differences of whole runs.
+    #[test]
+    fn matches_finite_differences_through_impacts() {
+        let ball = Ball { e: 0.7 };
+        let opts = Options { rtol: 1e-11, atol: 1e-13, ..Options::default() };
+        let (y0, t_end) = ([1.0, 0.3], 1.2);
+        let s = sensitivity(&ball, 0.0, &y0, t_end, &opts).unwrap();
+        let end = |y: [f64; 2]| sensitivity(&ball, 0.0, &y, t_end, &opts).unwrap().y;
+        for j in 0..2 {
+            let h = 1e-6;
+            let (mut p, mut m) = (y0, y0);
+            p[j] += h;
+            m[j] -= h;
+            let (yp, ym) = (end(p), end(m));
+            for i in 0..2 {
+                let fd = (yp[i] - ym[i]) / (2.0 * h);
+                assert!(
+                    (s.matrix[i][j] - fd).abs() <= 1e-6 * fd.abs().max(1.0),
+                    "S[{i}][{j}] {} vs {fd}",
+                    s.matrix[i][j]
+                );
+            }
+        }
+        assert_eq!(s.tangential_events, 0);
+    }
+}
