@@ -8,11 +8,12 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use vibrobot_plot::{heatmap, scatter, xy, Curve, Map, Panel, Scale, Style};
 use vibrobot_scenario::outdir::OutDir;
 use vibrobot_scenario::scenario::read_table;
 use vibrobot_scenario::{Model, Scenario};
 use vibrobot_study::bifurcation::{self, BifurcationOptions};
+use vibrobot_study::figure::{bifurcation_figure, sweep_figure, Drawn};
+use vibrobot_study::output;
 use vibrobot_study::shard::{self, Manifest, Shard};
 use vibrobot_study::table::{self, Table};
 use vibrobot_study::{Grid, Study, StudyOptions};
@@ -75,35 +76,8 @@ pub fn steady(path: &Path, sets: &[String], args: &SteadyArgs, out: Option<PathB
     let st = model.steady(&s, &options.steady(&s), None, true).context("simulation failed")?;
     let target = out.unwrap_or_else(|| default_out(path, "steady"));
     let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;
-    let names = model.relative_names();
-    let mut strobe = format!("t,{}\n", names.join(","));
-    for (t, v) in &st.strobe {
-        let vals: Vec<String> = v.iter().map(|x| format!("{x}")).collect();
-        strobe += &format!("{t},{}\n", vals.join(","));
-    }
-    fs::write(dir.path("strobe.csv"), strobe)?;
-    let json = serde_json::json!({
-        "robot": model.kind(),
-        "parameters": model.parameters(),
-        "periodicity": st.periodicity.label(),
-        "converged": st.converged,
-        "transient_s": st.transient_s,
-        "steady_mean_speed_m_s": st.steady_mean_speed_m_s,
-        "reference_mean_speed_m_s": model.reference_mean_speed(),
-        "min_speed_m_s": st.min_speed_m_s,
-        "max_speed_m_s": st.max_speed_m_s,
-        "min_accel_m_s2": st.min_accel_m_s2,
-        "max_accel_m_s2": st.max_accel_m_s2,
-        "events_per_period": st.events_per_period,
-        "t_end_s": st.t_end_s,
-        "time_limit_s": s.t_end(),
-        "settings": options,
-        "integrator": {
-            "accepted_steps": st.stats.accepted_steps,
-            "rejected_steps": st.stats.rejected_steps,
-            "rhs_evals": st.stats.rhs_evals,
-        },
-    });
+    fs::write(dir.path("strobe.csv"), output::strobe_csv(&model, &st))?;
+    let json = output::steady_json(&model, &s, &options, &st);
     fs::write(dir.path("steady.json"), serde_json::to_string_pretty(&json)? + "\n")?;
     let written = dir.commit()?;
     println!(
@@ -220,7 +194,8 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
     bar.finish_and_clear();
     let interrupted = rows.len() < indices.len();
     let failed = rows.iter().filter(|r| r.outcome.is_err()).count();
-    let text = table::render(&study.grid, &rows);
+    let results = table::table(&study.grid, &rows);
+    let text = results.to_csv();
     let manifest = Manifest::new(&study, shard, rows.len(), interrupted);
     let written = match shard {
         Some(s) => {
@@ -229,7 +204,7 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
             write_atomic(&target.join(format!("{}.json", s.stem())), &manifest.to_json())?;
             target.join(format!("{}.csv", s.stem()))
         }
-        None => write_table(&target, &manifest, &text)?,
+        None => write_table(&target, &manifest, &results)?,
     };
     println!(
         "{} of {} points in {:.2} s ({} failed); wrote {}",
@@ -254,81 +229,20 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
 pub fn merge(parts: &[PathBuf], out: &Path) -> Result<()> {
     let files = shard::part_files(parts)?;
     let (manifest, text) = shard::merge(&files)?;
-    let written = write_table(out, &manifest, &text)?;
+    let written = write_table(out, &manifest, &Table::parse(&text))?;
     println!("merged {} parts, {} points; wrote {}", files.len(), manifest.rows, written.display());
     Ok(())
 }
 
 /// Writes `sweep.csv`, `manifest.json` and the figure into a new directory `target`.
-fn write_table(target: &Path, manifest: &Manifest, text: &str) -> Result<PathBuf> {
+fn write_table(target: &Path, manifest: &Manifest, results: &Table) -> Result<PathBuf> {
     let dir = OutDir::create(target).with_context(|| format!("creating {}", target.display()))?;
-    fs::write(dir.path("sweep.csv"), text)?;
+    fs::write(dir.path("sweep.csv"), results.to_csv())?;
     fs::write(dir.path("manifest.json"), manifest.to_json())?;
-    sweep_figure(&dir.path("sweep"), &manifest.grid, &Table::parse(text))?;
-    Ok(dir.commit()?)
-}
-
-/// Mean speed against the varied key (1-D), or a map over two keys (2-D).
-fn sweep_figure(stem: &Path, grid: &Grid, t: &Table) -> Result<()> {
-    let speed = t.column("steady_mean_speed_m_s").context("table has no speed column")?;
-    let label = "steady mean speed, m/s";
-    match grid.axes.as_slice() {
-        [ax] => {
-            let x: Vec<f64> = t
-                .column(&ax.key)
-                .context("axis column")?
-                .into_iter()
-                .map(|v| v.unwrap_or(f64::NAN))
-                .collect();
-            let y: Vec<f64> = speed.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
-            let r: Vec<f64> = t
-                .column("reference_mean_speed_m_s")
-                .unwrap_or_default()
-                .into_iter()
-                .map(|v| v.unwrap_or(f64::NAN))
-                .collect();
-            let mut curves = vec![Curve { label: "vibrobot".into(), x: &x, y: &y, style: Style::Markers }];
-            if r.iter().any(|v| v.is_finite()) {
-                curves.push(Curve {
-                    label: "closed form m₂ r ω / (m₁ + m₂)".into(),
-                    x: &x,
-                    y: &r,
-                    style: Style::Reference,
-                });
-            }
-            let positive = ax.values.iter().all(|v| *v > 0.0);
-            let geometric = positive && ax.values.len() > 2 && {
-                let q = ax.values[1] / ax.values[0];
-                ax.values.windows(2).all(|w| ((w[1] / w[0]) / q - 1.0).abs() < 1e-9) && (q - 1.0).abs() > 1e-9
-            };
-            let scale = Scale { log_x: geometric, log_y: false };
-            xy(stem, &format!("Steady mean speed against {}", ax.key), &ax.key, label, &curves, scale)?;
-        }
-        [ax, ay] => {
-            // Rows are in grid order (x slowest); the map wants rows of constant y.
-            let (nx, ny) = (ax.values.len(), ay.values.len());
-            let mut values = vec![None; nx * ny];
-            let point = t.column("point").context("point column")?;
-            for (p, v) in point.iter().zip(&speed) {
-                if let Some(p) = p {
-                    let p = *p as usize;
-                    values[(p % ny) * nx + p / ny] = *v;
-                }
-            }
-            let title = format!("Steady mean speed over {} and {}", ax.key, ay.key);
-            let map = Map {
-                x_label: &ax.key,
-                y_label: &ay.key,
-                value_label: label,
-                xs: &ax.values,
-                ys: &ay.values,
-                values: &values,
-            };
-            heatmap(stem, &title, &map)?;
-        }
-        _ => eprintln!("note: no figure for a grid of {} keys", grid.axes.len()),
+    if let Drawn::None(n) = sweep_figure(&dir.path("sweep"), &manifest.grid, results)? {
+        eprintln!("note: no figure for a grid of {n} keys");
     }
-    Ok(())
+    Ok(dir.commit()?)
 }
 
 /// Arguments of `vibrobot bifurcation`.
@@ -373,26 +287,7 @@ pub fn bifurcation_cmd(a: &BifurcationArgs) -> Result<()> {
     let target = a.out.clone().unwrap_or_else(|| default_out(&a.scenario, "bifurcation"));
     let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;
     fs::write(dir.path("bifurcation.csv"), bifurcation::render(key, names, &cols))?;
-    let label = |n: &str| match n {
-        "v1" => "body speed v₁(kT), m/s".to_string(),
-        "d" => "relative displacement x₂ − x₁ (kT), m".to_string(),
-        "v2" => "plunger speed v₂(kT), m/s".to_string(),
-        other => other.to_string(),
-    };
-    let panels: Vec<Panel> = names
-        .iter()
-        .enumerate()
-        .map(|(i, n)| Panel {
-            y_label: label(n),
-            points: cols
-                .iter()
-                .filter_map(|c| c.outcome.as_ref().ok().map(|s| (c.value, s)))
-                .flat_map(|(v, s)| s.iter().map(move |row| (v, row[i])))
-                .collect(),
-        })
-        .collect();
-    let how = if a.continuation { "continued" } else { "from rest" };
-    scatter(&dir.path("bifurcation"), &format!("Stroboscopic map against {key} ({how})"), key, &panels)?;
+    bifurcation_figure(&dir.path("bifurcation"), key, names, &cols, a.continuation)?;
     let failed = cols.iter().filter(|c| c.outcome.is_err()).count();
     let written = dir.commit()?;
     println!(

@@ -5,14 +5,18 @@
 //! - [`sweep`]: steady-state runs at every grid point, in parallel, in grid order;
 //! - [`table`]: the result table as CSV, one row per point;
 //! - [`shard`]: a deterministic part of a grid for one cluster task, its manifest, and merging;
-//! - [`bifurcation`]: stroboscopic samples against a parameter.
+//! - [`bifurcation`]: stroboscopic samples against a parameter;
+//! - [`output`]: the files of a steady-state run (`steady.json`, `strobe.csv`);
+//! - [`figure`]: the sweep curve or map and the bifurcation diagram, from the results in memory.
 //!
 //! Results do not depend on the number of threads: every point is an independent,
 //! deterministic run, and rows are kept in grid order. Memory is bounded by the table: a
 //! point keeps its summary, never its trajectory.
 
 pub mod bifurcation;
+pub mod figure;
 pub mod grid;
+pub mod output;
 pub mod shard;
 pub mod sweep;
 pub mod table;

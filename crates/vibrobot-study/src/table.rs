@@ -85,9 +85,14 @@ fn record(row: &Row) -> Vec<String> {
     f
 }
 
+/// The table of `rows` over `grid`.
+pub fn table(grid: &Grid, rows: &[Row]) -> Table {
+    Table { header: header(grid), rows: rows.iter().map(record).collect() }
+}
+
 /// The whole table of `rows` as CSV text.
 pub fn render(grid: &Grid, rows: &[Row]) -> String {
-    Table { header: header(grid), rows: rows.iter().map(record).collect() }.to_csv()
+    table(grid, rows).to_csv()
 }
 
 /// A table: header names and the text fields of each row.
