@@ -17,6 +17,7 @@ use vibrobot_multibody::{simulate, Exciter, MultibodyParams, MultibodyRun};
 use vibrobot_plot::kinematics;
 use vibrobot_scenario::outdir::OutDir;
 use vibrobot_scenario::output::{write_events, write_json, write_timeseries};
+use vibrobot_scenario::paper::{self, Comparison};
 use vibrobot_scenario::{Model, Scenario, ScenarioError};
 
 use crate::files;
@@ -92,8 +93,8 @@ pub fn run(s: &Scenario, target: &Path) -> Result<()> {
 
 /// Where a case of `vibrobot compare` comes from.
 enum Source {
-    /// A shipped scenario with its frequency set: the paper's cases.
-    Paper(&'static str, f64),
+    /// A paper case at a frequency.
+    Paper(&'static Comparison),
     /// A scenario file with the user's `--set` overrides.
     File(PathBuf, Vec<String>),
 }
@@ -102,9 +103,11 @@ impl Source {
     /// The case's scenario with `extra` overrides on top.
     fn scenario(&self, name: &str, extra: &str) -> Result<Scenario, ScenarioError> {
         match self {
-            Source::Paper(text, f) => {
-                Scenario::parse(text, name, &[format!("excitation.frequency_hz={f}"), extra.into()])
-            }
+            Source::Paper(c) => Scenario::parse(
+                c.case.toml,
+                name,
+                &[format!("excitation.frequency_hz={}", c.frequency_hz), extra.into()],
+            ),
             Source::File(path, sets) => {
                 let mut all = sets.clone();
                 all.push(extra.into());
@@ -112,18 +115,6 @@ impl Source {
             }
         }
     }
-}
-
-/// The paper's cases, 3 s each: centrifugal at 3, 6 and 9 Hz, solenoid at 6 Hz.
-fn paper_cases() -> Vec<(String, Source)> {
-    let centrifugal = include_str!("../../../scenarios/fig8_centrifugal_6hz_3s.toml");
-    let solenoid = include_str!("../../../scenarios/fig7_solenoid_6hz_3s.toml");
-    vec![
-        ("centrifugal_3hz".into(), Source::Paper(centrifugal, 3.0)),
-        ("centrifugal_6hz".into(), Source::Paper(centrifugal, 6.0)),
-        ("centrifugal_9hz".into(), Source::Paper(centrifugal, 9.0)),
-        ("solenoid_6hz".into(), Source::Paper(solenoid, 6.0)),
-    ]
 }
 
 fn row(md: &mut String, case: &str, model: &str, run: &Run, extra: &str) {
@@ -155,7 +146,7 @@ struct Findings {
 /// `vibrobot compare [SCENARIO]`: the paper's cases, or one scenario file.
 pub fn compare(scenario: Option<&Path>, sets: &[String], out: &Path) -> Result<()> {
     let cases = match scenario {
-        None => paper_cases(),
+        None => paper::COMPARISONS.iter().map(|c| (c.name.to_string(), Source::Paper(c))).collect(),
         Some(path) => {
             let name = path.file_stem().map_or("scenario".into(), |s| s.to_string_lossy().into_owned());
             vec![(name, Source::File(path.to_path_buf(), sets.to_vec()))]

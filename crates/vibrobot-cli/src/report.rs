@@ -1,11 +1,13 @@
-//! `report.md`: each figure the paper reports beside the number the model gives.
+//! `report.md`: each figure the paper reports (the catalogue [`vibrobot_scenario::paper`])
+//! beside the number the model gives.
 
 use std::fmt::Write;
 
 use vibrobot_core::reference;
 use vibrobot_core::Run;
-
-use crate::reproduce::Done;
+use vibrobot_scenario::paper::{
+    self, Case, Measure, Printed, FIG5, FIG6_3HZ, FIG6_6HZ, FIG6_9HZ, FIG7, REPORTED,
+};
 
 /// Speed range over the steady window (the last half of the run, whole periods).
 fn steady_speed_range(run: &Run) -> (f64, f64) {
@@ -19,7 +21,7 @@ fn steady_speed_range(run: &Run) -> (f64, f64) {
 
 /// `v` to `decimals` decimals, or `0` where it rounds to zero: a minimum that is round-off
 /// (a speed of -4.7e-25 m/s) would otherwise print as "-0.0000".
-pub(crate) fn fixed(v: f64, decimals: usize) -> String {
+fn fixed(v: f64, decimals: usize) -> String {
     let s = format!("{v:.decimals$}");
     if s.trim_start_matches('-').trim_start_matches(['0', '.']).is_empty() {
         "0".into()
@@ -32,193 +34,32 @@ fn peak_accel(run: &Run) -> f64 {
     run.summary.max_accel_m_s2.abs().max(run.summary.min_accel_m_s2.abs())
 }
 
-struct Row {
-    figure: &'static str,
-    quantity: &'static str,
-    paper: &'static str,
-    paper_value: f64,
-    model: String,
-    model_value: f64,
-    note: &'static str,
+/// The model's value set beside a reported figure: as printed, and the number compared.
+fn measured(run: &Run, measure: Measure, case: &Case) -> (String, f64) {
+    let range = |r: (f64, f64)| format!("{} … {} m/s", fixed(r.0, 4), fixed(r.1, 4));
+    let s = &run.summary;
+    match measure {
+        Measure::Acceleration => {
+            (format!("{} … {} m/s²", fixed(s.min_accel_m_s2, 3), fixed(s.max_accel_m_s2, 3)), peak_accel(run))
+        }
+        Measure::SpeedRange => (range((s.min_speed_m_s, s.max_speed_m_s)), s.max_speed_m_s),
+        Measure::SteadySpeedRange => {
+            let r = steady_speed_range(run);
+            (range(r), r.1)
+        }
+        Measure::Displacement => {
+            (format!("{:.4} m in {} s", s.final_displacement_m, s.t_end_s), s.final_displacement_m)
+        }
+        Measure::SteadyMeanSpeed => (
+            format!("{:.4} m/s ({} Hz, steady)", s.steady_mean_speed_m_s, case.frequency_hz),
+            s.steady_mean_speed_m_s,
+        ),
+    }
 }
 
-pub fn render(done: &[Done], variants: &[(&str, Done)]) -> String {
-    let by = |name: &str| &done.iter().find(|d| d.name == name).expect("case ran").run;
-    let s5 = by("fig5_solenoid_6hz_1s");
-    let c3 = by("fig6_centrifugal_3hz_1s");
-    let c6 = by("fig6_centrifugal_6hz_1s");
-    let c9 = by("fig6_centrifugal_9hz_1s");
-    let s7 = by("fig7_solenoid_6hz_3s");
-    let c8 = by("fig8_centrifugal_6hz_3s");
-    let range = |r: (f64, f64)| format!("{} … {} m/s", fixed(r.0, 4), fixed(r.1, 4));
-    let accel = |run: &Run| {
-        format!("{} … {} m/s²", fixed(run.summary.min_accel_m_s2, 3), fixed(run.summary.max_accel_m_s2, 3))
-    };
-    let disp = |run: &Run| format!("{:.4} m in {} s", run.summary.final_displacement_m, run.summary.t_end_s);
-    let rows = vec![
-        Row {
-            figure: "5",
-            quantity: "acceleration",
-            paper: "about ±2 m/s²",
-            paper_value: 2.0,
-            model: accel(s5),
-            model_value: peak_accel(s5),
-            note: "S",
-        },
-        Row {
-            figure: "5",
-            quantity: "speed range",
-            paper: "0 … 0.12 m/s",
-            paper_value: 0.12,
-            model: range((s5.summary.min_speed_m_s, s5.summary.max_speed_m_s)),
-            model_value: s5.summary.max_speed_m_s,
-            note: "S",
-        },
-        Row {
-            figure: "5",
-            quantity: "displacement",
-            paper: "about 0.06 m in 1 s",
-            paper_value: 0.06,
-            model: disp(s5),
-            model_value: s5.summary.final_displacement_m,
-            note: "S",
-        },
-        Row {
-            figure: "6, 3 Hz",
-            quantity: "speed range",
-            paper: "0 … 0.02 m/s",
-            paper_value: 0.02,
-            model: range((c3.summary.min_speed_m_s, c3.summary.max_speed_m_s)),
-            model_value: c3.summary.max_speed_m_s,
-            note: "A, F",
-        },
-        Row {
-            figure: "6, 3 Hz",
-            quantity: "displacement",
-            paper: "about 0.014 m in 1 s",
-            paper_value: 0.014,
-            model: disp(c3),
-            model_value: c3.summary.final_displacement_m,
-            note: "F",
-        },
-        Row {
-            figure: "6, 6 Hz",
-            quantity: "acceleration",
-            paper: "about ±0.68 m/s²",
-            paper_value: 0.68,
-            model: accel(c6),
-            model_value: peak_accel(c6),
-            note: "A",
-        },
-        Row {
-            figure: "6, 6 Hz",
-            quantity: "steady speed range",
-            paper: "0.04 … 0.075 m/s (printed 0.4 … 0.75)",
-            paper_value: 0.075,
-            model: range(steady_speed_range(c6)),
-            model_value: steady_speed_range(c6).1,
-            note: "A, M",
-        },
-        Row {
-            figure: "6, 6 Hz",
-            quantity: "displacement",
-            paper: "about 0.056 m in 1 s",
-            paper_value: 0.056,
-            model: disp(c6),
-            model_value: c6.summary.final_displacement_m,
-            note: "F",
-        },
-        Row {
-            figure: "6, 9 Hz",
-            quantity: "steady speed range",
-            paper: "0.086 … 0.17 m/s",
-            paper_value: 0.17,
-            model: range(steady_speed_range(c9)),
-            model_value: steady_speed_range(c9).1,
-            note: "A, M",
-        },
-        Row {
-            figure: "6, 9 Hz",
-            quantity: "displacement",
-            paper: "about 0.126 m in 1 s",
-            paper_value: 0.126,
-            model: disp(c9),
-            model_value: c9.summary.final_displacement_m,
-            note: "F",
-        },
-        Row {
-            figure: "7",
-            quantity: "acceleration",
-            paper: "about ±2000 mm/s² and more",
-            paper_value: 2.0,
-            model: accel(s7),
-            model_value: peak_accel(s7),
-            note: "S, W",
-        },
-        Row {
-            figure: "7",
-            quantity: "speed range",
-            paper: "0 … 117 mm/s",
-            paper_value: 0.117,
-            model: range((s7.summary.min_speed_m_s, s7.summary.max_speed_m_s)),
-            model_value: s7.summary.max_speed_m_s,
-            note: "S, W",
-        },
-        Row {
-            figure: "7",
-            quantity: "displacement",
-            paper: "about 175 mm in 3 s",
-            paper_value: 0.175,
-            model: disp(s7),
-            model_value: s7.summary.final_displacement_m,
-            note: "S, W",
-        },
-        Row {
-            figure: "8",
-            quantity: "acceleration",
-            paper: "about ±676 mm/s²",
-            paper_value: 0.676,
-            model: accel(c8),
-            model_value: peak_accel(c8),
-            note: "A, W",
-        },
-        Row {
-            figure: "8",
-            quantity: "steady speed range",
-            paper: "38 … 75 mm/s",
-            paper_value: 0.075,
-            model: range(steady_speed_range(c8)),
-            model_value: steady_speed_range(c8).1,
-            note: "A, M, W",
-        },
-        Row {
-            figure: "8",
-            quantity: "displacement",
-            paper: "about 169 mm in 3 s",
-            paper_value: 0.169,
-            model: disp(c8),
-            model_value: c8.summary.final_displacement_m,
-            note: "F, W",
-        },
-        Row {
-            figure: "conclusions",
-            quantity: "centrifugal mean speed",
-            paper: "about 56 mm/s",
-            paper_value: 0.056,
-            model: format!("{:.4} m/s (6 Hz, steady)", c8.summary.steady_mean_speed_m_s),
-            model_value: c8.summary.steady_mean_speed_m_s,
-            note: "A, W",
-        },
-        Row {
-            figure: "conclusions",
-            quantity: "solenoid mean speed",
-            paper: "about 60 mm/s",
-            paper_value: 0.060,
-            model: format!("{:.4} m/s (6 Hz, steady)", s7.summary.steady_mean_speed_m_s),
-            model_value: s7.summary.steady_mean_speed_m_s,
-            note: "S, W",
-        },
-    ];
+/// `report.md` of the paper's `cases` (name and run) and the solenoid `variants` (label and run).
+pub fn render(cases: &[(&str, &Run)], variants: &[(&str, &Run)]) -> String {
+    let by = |case: &Case| cases.iter().find(|(n, _)| *n == case.name).expect("case ran").1;
     let mut md = String::new();
     let _ = writeln!(md, "# Reproduction of the paper's figures\n");
     let _ = writeln!(md, "Generated by `vibrobot reproduce` (vibrobot {}).\n", env!("CARGO_PKG_VERSION"));
@@ -226,21 +67,22 @@ pub fn render(done: &[Done], variants: &[(&str, Done)]) -> String {
         md,
         "| Fig. | quantity | paper | vibrobot | paper / vibrobot | see |\n|---|---|---|---|---|---|"
     );
-    for r in &rows {
+    for r in &REPORTED {
+        let (model, model_value) = measured(by(r.case), r.measure, r.case);
         let _ = writeln!(
             md,
             "| {} | {} | {} | {} | {:.2} | {} |",
             r.figure,
             r.quantity,
             r.paper,
-            r.model,
-            r.paper_value / r.model_value,
-            r.note
+            model,
+            r.value / model_value,
+            r.see
         );
     }
     let _ = writeln!(md, "\n## Solenoid variants (1 s)\n\n| variant | displacement | speed range | acceleration |\n|---|---|---|---|");
-    for (label, d) in variants {
-        let s = &d.run.summary;
+    for (label, run) in variants {
+        let s = &run.summary;
         let _ = writeln!(
             md,
             "| {label} | {} m | {} … {} m/s | {} … {} m/s² |",
@@ -251,24 +93,26 @@ pub fn render(done: &[Done], variants: &[(&str, Done)]) -> String {
             fixed(s.max_accel_m_s2, 3)
         );
     }
-    md += &explanations(done, variants, c6, c9);
+    md += &explanations(&by, variants);
     md
 }
 
 /// The notes the table points to, with the numbers they rest on.
-fn explanations(done: &[Done], variants: &[(&str, Done)], c6: &Run, c9: &Run) -> String {
-    let by = |name: &str| &done.iter().find(|d| d.name == name).expect("case ran").run;
-    let (m1, m2, r) = (1.05, 0.1, 0.028);
-    let w6 = std::f64::consts::TAU * 6.0;
+fn explanations<'a>(by: &dyn Fn(&Case) -> &'a Run, variants: &[(&str, &Run)]) -> String {
+    let Printed { m1, m2, r } = paper::PRINTED;
+    let paper = |case: &Case, measure| paper::reported(case, measure).value;
+    let (c6, c9) = (by(&FIG6_6HZ), by(&FIG6_9HZ));
+    let w6 = std::f64::consts::TAU * FIG6_6HZ.frequency_hz;
     let a6 = m2 * r * w6 * w6 / (m1 + m2);
-    let mr_needed = 0.68 * (m1 + m2) / (w6 * w6);
+    let a6_paper = paper(&FIG6_6HZ, Measure::Acceleration);
+    let mr_needed = a6_paper * (m1 + m2) / (w6 * w6);
     let v = |f: f64| reference::centrifugal_mean_speed(m1, m2, r, f);
-    let x = |name: &str| by(name).summary.final_displacement_m;
-    let (x3, x9) = (x("fig6_centrifugal_3hz_1s"), x("fig6_centrifugal_9hz_1s"));
-    let (x5, x7) = (x("fig5_solenoid_6hz_1s"), x("fig7_solenoid_6hz_3s"));
-    let s7 = &by("fig7_solenoid_6hz_3s").summary;
+    let x = |case: &Case| by(case).summary.final_displacement_m;
+    let (x3, x9) = (x(&FIG6_3HZ), x(&FIG6_9HZ));
+    let (x5, x7) = (x(&FIG5), x(&FIG7));
+    let s7 = &by(&FIG7).summary;
     let mut solenoid_1s: Vec<f64> =
-        variants.iter().map(|(_, d)| d.run.summary.final_displacement_m).collect();
+        variants.iter().map(|(_, run)| run.summary.final_displacement_m).collect();
     solenoid_1s.push(x5);
     let lo = solenoid_1s.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = solenoid_1s.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -324,14 +168,14 @@ a damped buffer) span {lo:.3} … {hi:.3} m in 1 s; {reach}. The model's acceler
 (up to {amax:.1} m/s²) are the buffer impacts through k2 = 1000 N/m; in the paper's Figs. 5 and 7
 the impacts reach only about ±2 m/s².
 ",
-        ra = 0.68 / a6,
+        ra = a6_paper / a6,
         v3 = v(3.0),
         v6 = v(6.0),
         v9 = v(9.0),
-        r3 = x3 / 0.014,
+        r3 = x3 / paper(&FIG6_3HZ, Measure::Displacement),
         sv7 = s7.steady_mean_speed_m_s,
-        k5 = x5 / 0.06,
-        k7 = x7 / 0.175,
+        k5 = x5 / paper(&FIG5, Measure::Displacement),
+        k7 = x7 / paper(&FIG7, Measure::Displacement),
         amax = s7.max_accel_m_s2,
     )
 }

@@ -1,7 +1,8 @@
 //! `vibrobot reproduce`: the paper's scenarios, their figures and the reproduction report.
 //!
-//! The scenario files are the ones shipped in `scenarios/`, compiled in, so the command needs
-//! no arguments and works from any directory.
+//! The cases and the figures the paper reports come from the catalogue
+//! [`vibrobot_scenario::paper`] (the scenario files of `scenarios/`, compiled in), so the
+//! command needs no arguments and works from any directory.
 
 use std::path::Path;
 
@@ -9,54 +10,25 @@ use anyhow::{Context, Result};
 use vibrobot_core::{reference, Run};
 use vibrobot_plot::{kinematics, stacked_xy, Axes, Curve, Scale, Style};
 use vibrobot_scenario::outdir::OutDir;
+use vibrobot_scenario::paper::{self, Case, Measure, Printed};
 use vibrobot_scenario::{Model, Scenario};
 
 use crate::files;
 use crate::report;
 
-/// One of the paper's cases.
-pub struct Case {
-    pub name: &'static str,
-    pub toml: &'static str,
-}
-
-macro_rules! case {
-    ($name:literal) => {
-        Case { name: $name, toml: include_str!(concat!("../../../scenarios/", $name, ".toml")) }
-    };
-}
-
-pub const CASES: [Case; 6] = [
-    case!("fig5_solenoid_6hz_1s"),
-    case!("fig6_centrifugal_3hz_1s"),
-    case!("fig6_centrifugal_6hz_1s"),
-    case!("fig6_centrifugal_9hz_1s"),
-    case!("fig7_solenoid_6hz_3s"),
-    case!("fig8_centrifugal_6hz_3s"),
-];
-
-/// Variations of the solenoid case that the paper leaves open (see the report).
-pub const SOLENOID_VARIANTS: [(&str, &[&str]); 4] = [
-    ("physical inertia M_b = m1", &["robot.body_inertia=physical"]),
-    ("square push-pull, duty 0.5", &["excitation.waveform=square", "excitation.duty=0.5"]),
-    ("one-way pulses, duty 0.5", &["excitation.waveform=pulse", "excitation.duty=0.5"]),
-    ("damped buffer c2 = 2 N s/m", &["robot.c2=2.0"]),
-];
-
 /// A finished case.
-pub struct Done {
-    pub name: String,
-    pub scenario: Scenario,
-    pub model: Model,
-    pub run: Run,
+struct Done {
+    name: &'static str,
+    scenario: Scenario,
+    model: Model,
+    run: Run,
 }
 
-fn simulate(name: &str, toml: &str, sets: &[String]) -> Result<Done> {
-    let origin = format!("scenarios/{name}.toml (built in)");
-    let scenario = Scenario::parse(toml, &origin, sets)?;
+fn simulate(case: &Case, sets: &[String]) -> Result<Done> {
+    let scenario = case.scenario(sets)?;
     let (model, _) = Model::from_scenario(&scenario)?;
-    let run = model.run(&scenario).with_context(|| format!("simulating {name}"))?;
-    Ok(Done { name: name.to_string(), scenario, model, run })
+    let run = model.run(&scenario).with_context(|| format!("simulating {}", case.name))?;
+    Ok(Done { name: case.name, scenario, model, run })
 }
 
 /// Beyond the paper's three frequencies, 1–12 Hz: the centrifugal robot's steady mean speed
@@ -76,15 +48,17 @@ fn speed_against_frequency(stem: &Path) -> Result<()> {
     // The 1-s displacement wavers with the fraction of a period the second ends in: sampled
     // finely enough (0.05 Hz) to draw that as a curve.
     let fine: Vec<f64> = (0..=220).map(|i| 1.0 + 0.05 * i as f64).collect();
-    let fig6 = CASES.iter().find(|c| c.name == "fig6_centrifugal_6hz_1s").expect("Fig. 6 case");
     let mut one_second = Vec::with_capacity(fine.len());
     for &fi in &fine {
-        let d = simulate(fig6.name, fig6.toml, &[format!("excitation.frequency_hz={fi}")])?;
+        let d = simulate(&paper::FIG6_6HZ, &[format!("excitation.frequency_hz={fi}")])?;
         one_second.push(d.run.summary.final_displacement_m);
     }
-    let exact: Vec<f64> =
-        f.iter().map(|&fi| reference::centrifugal_mean_speed(1.05, 0.1, 0.028, fi)).collect();
-    let (pf, pv) = ([3.0, 6.0, 9.0], [0.014, 0.056, 0.126]);
+    let Printed { m1, m2, r } = paper::PRINTED;
+    let exact: Vec<f64> = f.iter().map(|&fi| reference::centrifugal_mean_speed(m1, m2, r, fi)).collect();
+    let (pf, pv): (Vec<f64>, Vec<f64>) = [&paper::FIG6_3HZ, &paper::FIG6_6HZ, &paper::FIG6_9HZ]
+        .iter()
+        .map(|c| (c.frequency_hz, paper::reported(c, Measure::Displacement).value))
+        .unzip();
     let speeds = [
         Curve { label: "vibrobot, steady mean speed".into(), x: &f, y: &measured, style: Style::Markers },
         Curve {
@@ -107,8 +81,8 @@ fn speed_against_frequency(stem: &Path) -> Result<()> {
 pub fn reproduce(out: &Path) -> Result<()> {
     let dir = OutDir::create(out).with_context(|| format!("creating output directory {}", out.display()))?;
     let mut done = Vec::new();
-    for case in &CASES {
-        let d = simulate(case.name, case.toml, &[])?;
+    for case in paper::CASES {
+        let d = simulate(case, &[])?;
         files::write_run(&dir.root().join(case.name), &d.scenario, &d.model, &d.run)?;
         println!(
             "{:<26} x1({} s) = {:.4} m",
@@ -117,12 +91,12 @@ pub fn reproduce(out: &Path) -> Result<()> {
         done.push(d);
     }
     let mut variants = Vec::new();
-    for (label, sets) in SOLENOID_VARIANTS {
+    for (label, sets) in paper::SOLENOID_VARIANTS {
         let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-        variants.push((label, simulate(CASES[0].name, CASES[0].toml, &sets)?));
+        variants.push((label, simulate(&paper::FIG5, &sets)?));
     }
 
-    let by = |name: &str| done.iter().find(|d| d.name == name).expect("case ran");
+    let by = |case: &Case| done.iter().find(|d| d.name == case.name).expect("case ran");
     // Titles say which of the paper's figures a run stands for (and for Figs. 7-8, which are
     // SolidWorks Motion results at a frequency the paper does not state, what was assumed).
     let single = |stem: &str, d: &Done, paper: &str| -> Result<()> {
@@ -130,24 +104,22 @@ pub fn reproduce(out: &Path) -> Result<()> {
         kinematics(&dir.path(stem), &title, &[files::series(title.clone(), &d.run)])?;
         Ok(())
     };
-    single("fig5_solenoid", by("fig5_solenoid_6hz_1s"), "paper Fig. 5")?;
-    single("fig7_solenoid", by("fig7_solenoid_6hz_3s"), "paper Fig. 7, SolidWorks Motion; 6 Hz assumed")?;
-    single(
-        "fig8_centrifugal",
-        by("fig8_centrifugal_6hz_3s"),
-        "paper Fig. 8, SolidWorks Motion; 6 Hz assumed",
-    )?;
-    let fig6: Vec<_> = ["fig6_centrifugal_3hz_1s", "fig6_centrifugal_6hz_1s", "fig6_centrifugal_9hz_1s"]
+    single("fig5_solenoid", by(&paper::FIG5), "paper Fig. 5")?;
+    single("fig7_solenoid", by(&paper::FIG7), "paper Fig. 7, SolidWorks Motion; 6 Hz assumed")?;
+    single("fig8_centrifugal", by(&paper::FIG8), "paper Fig. 8, SolidWorks Motion; 6 Hz assumed")?;
+    let fig6: Vec<_> = [&paper::FIG6_3HZ, &paper::FIG6_6HZ, &paper::FIG6_9HZ]
         .iter()
-        .map(|n| {
-            let d = by(n);
+        .map(|c| {
+            let d = by(c);
             files::series(format!("f = {} Hz", d.scenario.frequency_hz()), &d.run)
         })
         .collect();
     kinematics(&dir.path("fig6_centrifugal"), "Centrifugal robot at 3, 6 and 9 Hz (paper Fig. 6)", &fig6)?;
     speed_against_frequency(&dir.path("speed_vs_frequency"))?;
 
-    std::fs::write(dir.path("report.md"), report::render(&done, &variants)).context("writing report.md")?;
+    let cases: Vec<(&str, &Run)> = done.iter().map(|d| (d.name, &d.run)).collect();
+    let variants: Vec<(&str, &Run)> = variants.iter().map(|(label, d)| (*label, &d.run)).collect();
+    std::fs::write(dir.path("report.md"), report::render(&cases, &variants)).context("writing report.md")?;
     let written = dir.commit().with_context(|| format!("moving output into {}", out.display()))?;
     println!("wrote {} (report.md, fig5-8 as PNG and SVG, one folder per scenario)", written.display());
     Ok(())

@@ -5,11 +5,13 @@
 //! - [`scenario`]: the TOML scenario file as typed values, `--set` overrides and validation;
 //! - [`registry`]: which model a scenario's `robot.kind` builds, and running it;
 //! - [`output`]: the files a run writes (`timeseries.csv`, `events.csv`, `summary.json`);
-//! - [`outdir`]: an output directory that appears whole or not at all.
+//! - [`outdir`]: an output directory that appears whole or not at all;
+//! - [`paper`]: the paper's cases, printed parameters and reported figures.
 
 pub mod keys;
 pub mod outdir;
 pub mod output;
+pub mod paper;
 pub mod registry;
 pub mod scenario;
 
