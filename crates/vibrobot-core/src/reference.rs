@@ -1,6 +1,11 @@
-//! Reference solutions with closed forms: the oracles of tests, benchmarks and docs.
+//! The catalogue of reference problems, the oracles of tests, benchmarks and docs: closed
+//! forms (the centrifugal robot from rest, its mean speed, the solenoid's release windows),
+//! a brute-force reference for the solenoid robot, and the damped solenoid robot whose
+//! regimes the tests pin. The paper's own cases are `vibrobot_scenario::paper`.
 
 use std::f64::consts::PI;
+
+use crate::models::solenoid::{SolenoidParams, SolenoidRobot};
 
 /// Position and velocity `(x1, v1)` of the centrifugal robot from rest with `phi0 = 0`
 /// (spec, "Closed-form solution"), with `A = m2 r w^2 / (m1 + m2)`, `T = 1/f`:
@@ -93,4 +98,107 @@ pub fn release_windows(m: f64, f0: f64, frequency_hz: f64, ratio: f64, t_end: f6
         k += 1;
     }
     (x, locks, releases)
+}
+
+/// Plunger damping `c1` and viscous rolling damping of the damped solenoid robot, N s/m.
+pub const DAMPED_SOLENOID_C1: f64 = 0.5;
+pub const DAMPED_SOLENOID_ROLLING_DAMPING: f64 = 2.0;
+
+/// The damped solenoid robot at `frequency_hz` (plunger damping 0.5 N s/m, rolling damping
+/// 2 N s/m; otherwise the paper's values, the force amplitude that of the default 6 Hz): it
+/// has a period-doubling cascade in frequency, found with `vibrobot bifurcation`.
+pub fn damped_solenoid(frequency_hz: f64) -> SolenoidParams {
+    SolenoidParams {
+        frequency_hz,
+        c1: DAMPED_SOLENOID_C1,
+        damping_n_s_m: DAMPED_SOLENOID_ROLLING_DAMPING,
+        ..Default::default()
+    }
+}
+
+/// `scenarios/solenoid_damped.toml` at `frequency_hz`: [`damped_solenoid`] with the force
+/// amplitude fixed at 3.979 N.
+pub fn damped_solenoid_scenario(frequency_hz: f64) -> SolenoidParams {
+    SolenoidParams { amplitude_n: 3.979, ..damped_solenoid(frequency_hz) }
+}
+
+/// Brute-force reference for the solenoid robot: classical RK4 at a fixed, small step, with
+/// the contact force as the plain function `max(0, k2 delta + c2 delta')` while
+/// `delta = d - delta0 > 0` (the clamped Kelvin-Voigt law), the damper `c1 d'`, and the clutch
+/// handled by exact projection at the end of each step (lock: `v1 := 0` once it turns negative
+/// with `N < 0`; release once `N > 0`). A step across which the regime changes (contact,
+/// clamp, clutch) is retaken as `REFINE` substeps, so a switch costs an error of order
+/// `h / REFINE` instead of `h` (the damped buffer's force jumps by `c2 delta'` at an impact).
+/// Returns the final state, the contact closings, and the locks that held for more than
+/// `hold` seconds.
+pub fn solenoid_brute_force(p: &SolenoidParams, t_end: f64, h: f64, hold: f64) -> ([f64; 4], u32, u32) {
+    const REFINE: usize = 256;
+    let mb = SolenoidRobot::new(*p).expect("valid solenoid parameters").body_mass;
+    let force = |t: f64| p.amplitude_n * (std::f64::consts::TAU * p.frequency_hz * t).cos();
+    let buffer_law = |y: &[f64; 4]| p.k2 * (y[2] - y[0] - p.delta0) + p.c2 * (y[3] - y[1]);
+    let net = |t: f64, y: &[f64; 4]| {
+        let (d, dv) = (y[2] - y[0], y[3] - y[1]);
+        let buffer = if d > p.delta0 { buffer_law(y).max(0.0) } else { 0.0 };
+        force(t) + p.k1 * d + p.c1 * dv + buffer
+    };
+    // The plunger feels -F - k1 d - c1 d' - contact = -N.
+    let f = |t: f64, y: &[f64; 4], stuck: bool| {
+        let n = net(t, y);
+        [y[1], if stuck { 0.0 } else { n / mb }, y[3], -n / p.m2]
+    };
+    #[derive(Clone, Copy)]
+    struct State {
+        t: f64,
+        y: [f64; 4],
+        stuck: bool,
+        closings: u32,
+        long_locks: u32,
+        lock_t: f64,
+    }
+    let regime = |s: &State| (s.y[2] - s.y[0] > p.delta0, buffer_law(&s.y) > 0.0, s.stuck);
+    let step = |s: &mut State, h: f64| {
+        let add = |a: &[f64; 4], k: &[f64; 4], c: f64| {
+            [a[0] + c * k[0], a[1] + c * k[1], a[2] + c * k[2], a[3] + c * k[3]]
+        };
+        let (t, y) = (s.t, s.y);
+        let k1 = f(t, &y, s.stuck);
+        let k2 = f(t + 0.5 * h, &add(&y, &k1, 0.5 * h), s.stuck);
+        let k3 = f(t + 0.5 * h, &add(&y, &k2, 0.5 * h), s.stuck);
+        let k4 = f(t + h, &add(&y, &k3, h), s.stuck);
+        let open_before = y[2] - y[0] < p.delta0;
+        for i in 0..4 {
+            s.y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        s.t += h;
+        if open_before && s.y[2] - s.y[0] >= p.delta0 {
+            s.closings += 1;
+        }
+        if !s.stuck && s.y[1] < 0.0 {
+            s.y[1] = 0.0;
+            if net(s.t, &s.y) < 0.0 {
+                s.stuck = true;
+                s.lock_t = s.t;
+            }
+        } else if s.stuck && net(s.t, &s.y) > 0.0 {
+            s.stuck = false;
+            if s.t - s.lock_t > hold {
+                s.long_locks += 1;
+            }
+        }
+    };
+    let mut s = State { t: 0.0, y: [0.0; 4], stuck: false, closings: 0, long_locks: 0, lock_t: 0.0 };
+    for _ in 0..(t_end / h).round() as usize {
+        let before = s;
+        step(&mut s, h);
+        if regime(&before) != regime(&s) {
+            s = before;
+            for _ in 0..REFINE {
+                step(&mut s, h / REFINE as f64);
+            }
+        }
+    }
+    if s.stuck && s.t - s.lock_t > hold {
+        s.long_locks += 1;
+    }
+    (s.y, s.closings, s.long_locks)
 }

@@ -70,87 +70,6 @@ proptest! {
     }
 }
 
-/// Brute-force reference for the solenoid robot: classical RK4 at a fixed, small step, with
-/// the contact force as the plain function `max(0, k2 delta + c2 delta')` while
-/// `delta = d - delta0 > 0` (the clamped Kelvin-Voigt law), the damper `c1 d'`, and the clutch
-/// handled by exact projection at the end of each step (lock: `v1 := 0` once it turns negative
-/// with `N < 0`; release once `N > 0`). A step across which the regime changes (contact,
-/// clamp, clutch) is retaken as `REFINE` substeps, so a switch costs an error of order
-/// `h / REFINE` instead of `h` (the damped buffer's force jumps by `c2 delta'` at an impact).
-/// Returns the final state, the contact closings, and the locks that held for more than
-/// `hold` seconds.
-fn brute_force(p: &SolenoidParams, t_end: f64, h: f64, hold: f64) -> ([f64; 4], u32, u32) {
-    const REFINE: usize = 256;
-    let mb = SolenoidRobot::new(*p).unwrap().body_mass;
-    let force = |t: f64| p.amplitude_n * (std::f64::consts::TAU * p.frequency_hz * t).cos();
-    let buffer_law = |y: &[f64; 4]| p.k2 * (y[2] - y[0] - p.delta0) + p.c2 * (y[3] - y[1]);
-    let net = |t: f64, y: &[f64; 4]| {
-        let (d, dv) = (y[2] - y[0], y[3] - y[1]);
-        let buffer = if d > p.delta0 { buffer_law(y).max(0.0) } else { 0.0 };
-        force(t) + p.k1 * d + p.c1 * dv + buffer
-    };
-    // The plunger feels -F - k1 d - c1 d' - contact = -N.
-    let f = |t: f64, y: &[f64; 4], stuck: bool| {
-        let n = net(t, y);
-        [y[1], if stuck { 0.0 } else { n / mb }, y[3], -n / p.m2]
-    };
-    #[derive(Clone, Copy)]
-    struct State {
-        t: f64,
-        y: [f64; 4],
-        stuck: bool,
-        closings: u32,
-        long_locks: u32,
-        lock_t: f64,
-    }
-    let regime = |s: &State| (s.y[2] - s.y[0] > p.delta0, buffer_law(&s.y) > 0.0, s.stuck);
-    let step = |s: &mut State, h: f64| {
-        let add = |a: &[f64; 4], k: &[f64; 4], c: f64| {
-            [a[0] + c * k[0], a[1] + c * k[1], a[2] + c * k[2], a[3] + c * k[3]]
-        };
-        let (t, y) = (s.t, s.y);
-        let k1 = f(t, &y, s.stuck);
-        let k2 = f(t + 0.5 * h, &add(&y, &k1, 0.5 * h), s.stuck);
-        let k3 = f(t + 0.5 * h, &add(&y, &k2, 0.5 * h), s.stuck);
-        let k4 = f(t + h, &add(&y, &k3, h), s.stuck);
-        let open_before = y[2] - y[0] < p.delta0;
-        for i in 0..4 {
-            s.y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        }
-        s.t += h;
-        if open_before && s.y[2] - s.y[0] >= p.delta0 {
-            s.closings += 1;
-        }
-        if !s.stuck && s.y[1] < 0.0 {
-            s.y[1] = 0.0;
-            if net(s.t, &s.y) < 0.0 {
-                s.stuck = true;
-                s.lock_t = s.t;
-            }
-        } else if s.stuck && net(s.t, &s.y) > 0.0 {
-            s.stuck = false;
-            if s.t - s.lock_t > hold {
-                s.long_locks += 1;
-            }
-        }
-    };
-    let mut s = State { t: 0.0, y: [0.0; 4], stuck: false, closings: 0, long_locks: 0, lock_t: 0.0 };
-    for _ in 0..(t_end / h).round() as usize {
-        let before = s;
-        step(&mut s, h);
-        if regime(&before) != regime(&s) {
-            s = before;
-            for _ in 0..REFINE {
-                step(&mut s, h / REFINE as f64);
-            }
-        }
-    }
-    if s.stuck && s.t - s.lock_t > hold {
-        s.long_locks += 1;
-    }
-    (s.y, s.closings, s.long_locks)
-}
-
 proptest! {
     #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
 
@@ -182,7 +101,7 @@ proptest! {
         let again = run(&robot, t_end, &opts, &record(1000.0)).unwrap();
         invariants(&out, &again);
         // Grazes hold the body for well under a microsecond; real locks for milliseconds.
-        let (y, closings, locks) = brute_force(&p, t_end, 2e-6, 1e-4);
+        let (y, closings, locks) = reference::solenoid_brute_force(&p, t_end, 2e-6, 1e-4);
         let s = &out.summary;
         prop_assert_eq!(u64::from(closings), s.stats.event_count(CONTACT_CLOSE));
         let long_locks = out.events.iter().filter(|e| e.kind == LOCK).count();

@@ -47,12 +47,11 @@ fn centrifugal_motion_is_period_one_after_about_a_period() {
     }
 }
 
-/// The damped solenoid robot (plunger damping 0.5 N s/m, rolling damping 2 N s/m; otherwise
-/// the paper's values) has a period-doubling cascade in frequency; these regimes were found
-/// with `vibrobot bifurcation` (see `scenarios/solenoid_damped.toml`) and are pinned here.
+/// The damped solenoid robot of the reference catalogue ([`reference::damped_solenoid`]) has a
+/// period-doubling cascade in frequency; these regimes were found with `vibrobot bifurcation`
+/// (see `scenarios/solenoid_damped.toml`) and are pinned here.
 fn damped(f: f64) -> SolenoidRobot {
-    SolenoidRobot::new(SolenoidParams { frequency_hz: f, c1: 0.5, damping_n_s_m: 2.0, ..Default::default() })
-        .unwrap()
+    SolenoidRobot::new(reference::damped_solenoid(f)).unwrap()
 }
 
 #[test]
@@ -92,14 +91,7 @@ fn undamped_solenoid_never_settles() {
 
 /// `scenarios/solenoid_damped.toml` at frequency `f` (its amplitude is fixed at 3.979 N).
 fn damped_scenario(f: f64) -> SolenoidRobot {
-    let p = SolenoidParams {
-        frequency_hz: f,
-        amplitude_n: 3.979,
-        c1: 0.5,
-        damping_n_s_m: 2.0,
-        ..Default::default()
-    };
-    SolenoidRobot::new(p).unwrap()
+    SolenoidRobot::new(reference::damped_solenoid_scenario(f)).unwrap()
 }
 
 /// The reported period is the minimal one (issue 15). At 10 Hz the attractor is period 3
