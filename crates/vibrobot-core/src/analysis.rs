@@ -211,7 +211,11 @@ pub fn run_into<R: Robot>(
     sink: &mut dyn Sink,
 ) -> Result<Run, SimError> {
     if !(sample_hz > 0.0 && sample_hz.is_finite()) {
-        return Err(SimError::InvalidOption(format!("sample_hz = {sample_hz} must be positive")));
+        return Err(SimError::InvalidOption {
+            option: "sample_hz",
+            value: sample_hz.to_string(),
+            expected: "a finite number > 0",
+        });
     }
     let period = robot.excitation().period();
     let t_s = steady_window_start(t_end, period);

@@ -299,8 +299,17 @@ pub fn steady_state<R: Robot>(
     sopts: &SteadyOptions,
     keep_strobe: bool,
 ) -> Result<SteadyState, SimError> {
-    if !(sopts.t_max > 0.0 && sopts.t_max.is_finite() && sopts.sample_hz > 0.0 && sopts.periods >= 1) {
-        return Err(SimError::InvalidOption(format!("steady-state options {sopts:?}")));
+    let bad = |option, value: &dyn std::fmt::Display, expected| {
+        Err(SimError::InvalidOption { option, value: value.to_string(), expected })
+    };
+    if !(sopts.t_max > 0.0 && sopts.t_max.is_finite()) {
+        return bad("t_max", &sopts.t_max, "a finite number > 0");
+    }
+    if !(sopts.sample_hz > 0.0 && sopts.sample_hz.is_finite()) {
+        return bad("sample_hz", &sopts.sample_hz, "a finite number > 0");
+    }
+    if sopts.periods == 0 {
+        return bad("periods", &0, "at least 1");
     }
     let period = robot.excitation().period();
     let n = robot.dim();

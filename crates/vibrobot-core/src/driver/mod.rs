@@ -145,8 +145,8 @@ pub enum SimError {
          implausibly small"
     )]
     Overflow { t: f64, what: String, value: f64 },
-    #[error("invalid integrator option: {0}")]
-    InvalidOption(String),
+    #[error("invalid option: {option} = {value}: must be {expected}")]
+    InvalidOption { option: &'static str, value: String, expected: &'static str },
 }
 
 /// Final state and statistics.
@@ -230,27 +230,23 @@ fn event_tol(opts: &Options, t: f64) -> f64 {
 }
 
 fn validate(opts: &Options, t0: f64, t_end: f64) -> Result<(), SimError> {
-    let bad = |what: String| Err(SimError::InvalidOption(what));
-    if !(opts.rtol > 0.0 && opts.rtol.is_finite()) {
-        return bad(format!("rtol = {} must be positive", opts.rtol));
-    }
-    if opts.rtol < MIN_RTOL {
-        return bad(format!(
-            "rtol = {:e} is below 10 machine epsilons ({MIN_RTOL:e}): f64 cannot deliver it",
-            opts.rtol
-        ));
+    let bad = |option, value: &dyn std::fmt::Display, expected| {
+        Err(SimError::InvalidOption { option, value: value.to_string(), expected })
+    };
+    if !(opts.rtol.is_finite() && opts.rtol >= MIN_RTOL) {
+        return bad("rtol", &opts.rtol, "at least 2.2e-15 (10 machine epsilons: f64 cannot deliver less)");
     }
     if !(opts.atol > 0.0 && opts.atol.is_finite()) {
-        return bad(format!("atol = {} must be positive", opts.atol));
+        return bad("atol", &opts.atol, "a finite number > 0");
     }
     if !(t_end.is_finite() && t0.is_finite() && t_end >= t0) {
-        return bad(format!("time span [{t0}, {t_end}] is not a finite forward interval"));
+        return bad("time span", &format!("[{t0}, {t_end}]"), "a finite forward interval");
     }
-    if opts.max_step.is_some_and(|h| h.is_nan() || h <= 0.0) {
-        return bad(format!("max_step = {:?} must be positive", opts.max_step));
+    if let Some(h) = opts.max_step.filter(|h| h.is_nan() || *h <= 0.0) {
+        return bad("max_step", &h, "> 0");
     }
     if opts.max_steps == 0 {
-        return bad("max_steps must be at least 1".into());
+        return bad("max_steps", &0, "at least 1");
     }
     Ok(())
 }
@@ -752,7 +748,8 @@ mod tests {
     fn tolerances_f64_cannot_deliver_are_refused() {
         let opts = Options { rtol: 1e-16, ..Options::default() };
         let err = simulate(&Ball { e: 0.8 }, 0.0, &[1.0, 0.0], 1.0, &opts, &mut NoObserver).unwrap_err();
-        assert!(matches!(&err, SimError::InvalidOption(m) if m.contains("10 machine epsilons")), "{err:?}");
+        assert!(matches!(&err, SimError::InvalidOption { option: "rtol", .. }), "{err:?}");
+        assert!(err.to_string().contains("10 machine epsilons"), "{err}");
     }
 
     #[test]
