@@ -4,6 +4,7 @@ mod files;
 mod interrupt;
 #[cfg(feature = "multibody")]
 mod multibody;
+mod orbit;
 mod report;
 mod reproduce;
 mod run;
@@ -26,6 +27,7 @@ Examples:
   vibrobot sweep scenarios/solenoid_damped.toml --vary excitation.frequency_hz=2:12:400 --shard 3/10 --out parts
   vibrobot sweep merge parts --out out/merged
   vibrobot bifurcation scenarios/solenoid_damped.toml --vary excitation.frequency_hz=2:12:300
+  vibrobot orbit scenarios/solenoid_damped.toml --set excitation.frequency_hz=10   # periodic orbit, multipliers
   vibrobot run scenarios/fig8_centrifugal_6hz_3s.toml --set robot.model=multibody   # rapier model, animation.svg
   vibrobot compare                                     # lumped against multibody, out/compare/compare.md
   vibrobot compare scenarios/fig8_centrifugal_6hz_3s.toml --set excitation.frequency_hz=12   # one scenario
@@ -63,6 +65,25 @@ enum Command {
         /// Output directory. Written whole or not at all.
         #[arg(long, value_name = "DIR", default_value = "out/reproduce")]
         out: PathBuf,
+    },
+    /// The periodic orbit of the stroboscopic map near the attractor: Newton with the exact
+    /// Jacobian (sensitivities through every event), Floquet multipliers, stability.
+    #[command(after_help = EXAMPLES)]
+    Orbit {
+        /// Scenario file (TOML); `simulation.t_end_s` limits the run to the attractor.
+        scenario: PathBuf,
+        /// Override a scenario value (repeatable).
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+        set: Vec<String>,
+        /// Period multiple n of the orbit [default: the period the simulation finds].
+        #[arg(long)]
+        multiple: Option<usize>,
+        /// Newton tolerance on |P(r) - r| / (1 + |r|).
+        #[arg(long, default_value_t = 1e-10)]
+        tol: f64,
+        /// Output directory [default: out/<scenario>-orbit].
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
     },
     /// Run until the motion is steady: transient length, steady mean speed, periodicity.
     #[command(after_help = EXAMPLES)]
@@ -126,6 +147,9 @@ fn main() -> ExitCode {
         Command::Run { scenario, set, out } => run::run(&scenario, &set, out),
         Command::Reproduce { out } => reproduce::reproduce(&out),
         Command::Steady { scenario, set, steady, out } => study::steady(&scenario, &set, &steady, out),
+        Command::Orbit { scenario, set, multiple, tol, out } => {
+            orbit::orbit(&scenario, &set, multiple, tol, out)
+        }
         Command::Sweep { merge: Some(SweepCommand::Merge { parts, out }), .. } => study::merge(&parts, &out),
         Command::Sweep { args, .. } => study::sweep(&args),
         Command::Bifurcation(args) => study::bifurcation_cmd(&args),

@@ -214,3 +214,32 @@ fn ctrl_c_keeps_the_finished_rows() {
     assert_eq!(manifest["interrupted"], true);
     assert_eq!(manifest["rows"], rows);
 }
+
+#[test]
+fn orbit_finds_the_period_three_orbit_and_its_multipliers() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("orbit");
+    let sc = scenario("solenoid_damped.toml");
+    let o = Command::new(env!("CARGO_BIN_EXE_vibrobot"))
+        .args(["orbit", &sc, "--set", "excitation.frequency_hz=10", "--set", "simulation.t_end_s=200"])
+        .args(["--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("orbit.json")).unwrap()).unwrap();
+    assert_eq!(j["period_multiple"], 3);
+    assert_eq!(j["stability"], "stable");
+    assert!((j["mean_speed_m_s"].as_f64().unwrap() - 0.0837004).abs() < 1e-7);
+    let m0 = j["multipliers"][0]["modulus"].as_f64().unwrap();
+    assert!((m0 - 0.730).abs() < 5e-4, "{m0}");
+    assert!(out.join("orbit.png").exists() && out.join("orbit-phase.svg").exists());
+    // A motion that is not periodic within the time limit needs --multiple.
+    let bad = Command::new(env!("CARGO_BIN_EXE_vibrobot"))
+        .args(["orbit", &sc, "--set", "excitation.frequency_hz=10.5", "--set", "simulation.t_end_s=5"])
+        .args(["--out", tmp.path().join("no").to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("give --multiple n"));
+}

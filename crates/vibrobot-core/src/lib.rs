@@ -14,6 +14,8 @@
 //! - [`registry`]: the list of model specifications, and the interface of a built model;
 //! - [`analysis`]: running a model and summarising its motion;
 //! - [`steady`]: transient length, steady mean speed and periodicity (stroboscopic map);
+//! - [`sensitivity`], [`orbit`]: sensitivities through events, periodic orbits and their
+//!   Floquet multipliers;
 //! - [`reference`]: closed-form solutions used as oracles.
 
 pub mod analysis;
@@ -24,6 +26,7 @@ pub mod events;
 pub mod excitation;
 pub mod hybrid;
 pub mod models;
+pub mod orbit;
 pub mod reference;
 pub mod registry;
 pub mod sensitivity;

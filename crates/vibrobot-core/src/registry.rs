@@ -15,6 +15,7 @@ use crate::driver::{Options, SimError};
 use crate::error::ParamError;
 pub use crate::models::MODELS;
 use crate::models::{Counterpart, Robot};
+use crate::orbit::{periodic_orbit, trace, Orbit, OrbitError, OrbitOptions};
 use crate::spec::{Key, Value, Values};
 use crate::steady::{steady_state, stroboscope, SteadyOptions, SteadyState};
 
@@ -67,6 +68,8 @@ pub trait LumpedModel: Debug + Send + Sync {
     fn state_names(&self) -> &'static [&'static str];
     /// Names of the stroboscopic (relative) state components.
     fn relative_names(&self) -> &'static [&'static str];
+    /// The stroboscopic (relative) state of a full state.
+    fn relative_state(&self, y: &[f64]) -> Vec<f64>;
     /// Excitation period, s.
     fn period(&self) -> f64;
     /// Default figure title.
@@ -103,6 +106,16 @@ pub trait LumpedModel: Debug + Send + Sync {
         skip: usize,
         count: usize,
     ) -> Result<(Vec<Vec<f64>>, Vec<f64>), SimError>;
+    /// The periodic orbit near `guess` (see [`periodic_orbit`]).
+    fn orbit(&self, guess: &[f64], opts: &Options, oopts: &OrbitOptions) -> Result<Orbit, OrbitError>;
+    /// Evenly spaced states of the run from `y0` (see [`trace`]).
+    fn trace(
+        &self,
+        y0: &[f64],
+        t_end: f64,
+        opts: &Options,
+        count: usize,
+    ) -> Result<(Vec<f64>, Vec<Vec<f64>>), SimError>;
 }
 
 impl<R: Robot + Debug + Send> LumpedModel for R {
@@ -114,6 +127,9 @@ impl<R: Robot + Debug + Send> LumpedModel for R {
     }
     fn relative_names(&self) -> &'static [&'static str] {
         Robot::relative_names(self)
+    }
+    fn relative_state(&self, y: &[f64]) -> Vec<f64> {
+        Robot::relative_state(self, y)
     }
     fn period(&self) -> f64 {
         self.excitation().period()
@@ -159,6 +175,18 @@ impl<R: Robot + Debug + Send> LumpedModel for R {
         count: usize,
     ) -> Result<(Vec<Vec<f64>>, Vec<f64>), SimError> {
         stroboscope(self, y0, opts, skip, count)
+    }
+    fn orbit(&self, guess: &[f64], opts: &Options, oopts: &OrbitOptions) -> Result<Orbit, OrbitError> {
+        periodic_orbit(self, guess, opts, oopts)
+    }
+    fn trace(
+        &self,
+        y0: &[f64],
+        t_end: f64,
+        opts: &Options,
+        count: usize,
+    ) -> Result<(Vec<f64>, Vec<Vec<f64>>), SimError> {
+        trace(self, y0, t_end, opts, count)
     }
 }
 

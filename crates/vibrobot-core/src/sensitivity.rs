@@ -42,6 +42,11 @@ impl<'a, S: HybridSystem> Variational<'a, S> {
         Variational { sys, n: sys.dim(), tangential: Cell::new(0) }
     }
 
+    /// Events crossed (almost) tangentially so far.
+    pub fn tangential_events(&self) -> u64 {
+        self.tangential.get()
+    }
+
     /// `[y0, I]`: the augmented start at `y0`.
     pub fn start(&self, y0: &[f64]) -> Vec<f64> {
         let n = self.n;
@@ -203,7 +208,7 @@ pub fn sensitivity<S: HybridSystem>(
     let n = sys.dim();
     let out = simulate(&var, t0, &var.start(y0), t_end, opts, &mut NoObserver)?;
     let matrix = (0..n).map(|i| (0..n).map(|j| out.y[n + j * n + i]).collect()).collect();
-    Ok(Sensitivity { y: out.y[..n].to_vec(), matrix, tangential_events: var.tangential.get() })
+    Ok(Sensitivity { y: out.y[..n].to_vec(), matrix, tangential_events: var.tangential_events() })
 }
 
 #[cfg(test)]

@@ -6,6 +6,7 @@
 use serde_json::{json, Value as Json};
 use vibrobot_core::analysis::Sink;
 use vibrobot_core::models::Counterpart;
+use vibrobot_core::orbit::{Orbit, OrbitError, OrbitOptions};
 use vibrobot_core::registry::{LumpedModel, ModelSpec, MODELS};
 use vibrobot_core::spec::Value;
 use vibrobot_core::steady::{SteadyOptions, SteadyState};
@@ -103,6 +104,32 @@ impl Model {
         count: usize,
     ) -> Result<(Vec<Vec<f64>>, Vec<f64>), SimError> {
         self.inner.stroboscope(y0, &s.options(), skip, count)
+    }
+
+    /// The periodic orbit near the full state `guess`, with the scenario's integrator.
+    pub fn orbit(&self, s: &Scenario, guess: &[f64], oopts: &OrbitOptions) -> Result<Orbit, OrbitError> {
+        self.inner.orbit(guess, &s.options(), oopts)
+    }
+
+    /// `count + 1` evenly spaced states of the run from `y0` over `[0, t_end]`.
+    pub fn trace(
+        &self,
+        s: &Scenario,
+        y0: &[f64],
+        t_end: f64,
+        count: usize,
+    ) -> Result<(Vec<f64>, Vec<Vec<f64>>), SimError> {
+        self.inner.trace(y0, t_end, &s.options(), count)
+    }
+
+    /// Excitation period, s.
+    pub fn period(&self) -> f64 {
+        self.inner.period()
+    }
+
+    /// The stroboscopic (relative) state of a full state.
+    pub fn relative_state(&self, y: &[f64]) -> Vec<f64> {
+        self.inner.relative_state(y)
     }
 
     /// Names of the stroboscopic (relative) state components.

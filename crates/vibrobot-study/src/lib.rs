@@ -7,7 +7,8 @@
 //! - [`shard`]: a deterministic part of a grid for one cluster task, its manifest, and merging;
 //! - [`bifurcation`]: stroboscopic samples against a parameter;
 //! - [`output`]: the files of a steady-state run (`steady.json`, `strobe.csv`);
-//! - [`figure`]: the sweep curve or map and the bifurcation diagram, from the results in memory.
+//! - [`figure`]: the sweep curve or map and the bifurcation diagram, from the results in memory;
+//! - [`orbit`]: the files of a periodic orbit (`orbit.json`, its figures).
 //!
 //! Results do not depend on the number of threads: every point is an independent,
 //! deterministic run, and rows are kept in grid order. Memory is bounded by the table: a
@@ -16,6 +17,7 @@
 pub mod bifurcation;
 pub mod figure;
 pub mod grid;
+pub mod orbit;
 pub mod output;
 pub mod shard;
 pub mod sweep;

@@ -1,0 +1,87 @@
+//! `vibrobot orbit`: the periodic orbit near the attractor a simulation reaches from rest.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+use vibrobot_core::orbit::OrbitOptions;
+use vibrobot_core::steady::Periodicity;
+use vibrobot_scenario::outdir::OutDir;
+use vibrobot_scenario::{Model, Scenario};
+use vibrobot_study::orbit::{orbit_figures, orbit_json};
+use vibrobot_study::StudyOptions;
+
+/// Samples of the orbit's time history.
+const TRACE_SAMPLES: usize = 1000;
+
+pub fn orbit(
+    path: &Path,
+    sets: &[String],
+    multiple: Option<usize>,
+    tol: f64,
+    out: Option<PathBuf>,
+) -> Result<()> {
+    if !(tol.is_finite() && tol > 0.0) {
+        bail!("--tol {tol}: must be a finite number > 0");
+    }
+    if multiple == Some(0) {
+        bail!("--multiple 0: must be at least 1");
+    }
+    let s = Scenario::load(path, sets)?;
+    let (model, notes) = Model::from_scenario(&s)?;
+    for n in notes {
+        eprintln!("note: {n}");
+    }
+    // The attractor from rest is the start.
+    let st =
+        model.steady(&s, &StudyOptions::default().steady(&s), None, false).context("simulation failed")?;
+    let found = match st.periodicity {
+        Periodicity::Periodic(n) => Some(n),
+        _ => None,
+    };
+    let n = match (multiple, found) {
+        (Some(m), _) => m,
+        (None, Some(n)) => n,
+        (None, None) => bail!(
+            "the motion from rest is {} within simulation.t_end_s = {} s: give --multiple n to look for a period-n orbit near where it ended",
+            st.periodicity.label(),
+            s.t_end()
+        ),
+    };
+    let oopts = OrbitOptions { multiple: n, tol, ..OrbitOptions::default() };
+    let orbit = model.orbit(&s, &st.strobe_state, &oopts).context("no periodic orbit")?;
+    let period = n as f64 * model.period();
+    let (t, y) = model.trace(&s, &orbit.state, period, TRACE_SAMPLES).context("simulation failed")?;
+    let stem = path.file_stem().map_or("run".into(), |x| x.to_string_lossy().into_owned());
+    let target = out.unwrap_or_else(|| Path::new("out").join(format!("{stem}-orbit")));
+    let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;
+    let steady_speed = found.filter(|&m| m == n).map(|_| st.steady_mean_speed_m_s);
+    let json = orbit_json(&model, &orbit, steady_speed);
+    fs::write(dir.path("orbit.json"), serde_json::to_string_pretty(&json)? + "\n")?;
+    let title = format!("{}: period-{n} orbit", crate::files::title(&s, &model));
+    orbit_figures(&dir.path("orbit"), &title, &model, &t, &y)?;
+    let written = dir.commit()?;
+    let moduli: Vec<String> = orbit.multipliers.iter().map(|z| format!("{:.6}", z.0.hypot(z.1))).collect();
+    println!(
+        "period-{n} orbit: mean speed {:.9} m/s, |multipliers| [{}], {:?}, {} Newton iterations (residual {:.1e})",
+        orbit.mean_speed_m_s,
+        moduli.join(", "),
+        orbit.stability,
+        orbit.iterations,
+        orbit.residual
+    );
+    if orbit.on_unit_circle() > 0 {
+        println!(
+            "  {} multiplier(s) on the unit circle: a direction that neither grows nor decays (no dissipation acts on it)",
+            orbit.on_unit_circle()
+        );
+    }
+    if orbit.tangential_events > 0 {
+        println!(
+            "  {} tangential crossing(s) on the orbit: the map is not differentiable there",
+            orbit.tangential_events
+        );
+    }
+    println!("  wrote {}", written.display());
+    Ok(())
+}

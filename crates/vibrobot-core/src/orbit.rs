@@ -1,0 +1,234 @@
+//! Periodic orbits of the stroboscopic map and their Floquet multipliers.
+//!
+//! The stroboscopic map `P(r) = R(phi_(nT)(L r))` takes the relative state `r` (the
+//! components that repeat, [`Robot::relative_state`], a linear projection `R` of the full
+//! state) at `t = 0` to the relative state `n` excitation periods later; `L` is the right
+//! inverse of `R` of least norm (the drifting positions are translation invariant, so the
+//! choice does not matter). A periodic orbit of period `nT` is a fixed point of `P`, found by
+//! Newton's method with the exact Jacobian
+//!
+//! ```text
+//! DP = R S(nT) L,   S = dy(nT)/dy(0) from the variational equation through every event
+//! (r_k+1 = r_k - (DP - I)^-1 (P(r_k) - r_k))
+//! ```
+//!
+//! ([`crate::sensitivity`]). The Floquet multipliers are the eigenvalues of `DP` at the fixed
+//! point; the orbit is stable when all lie inside the unit circle. Two degenerate cases are
+//! reported, not hidden: a clutch lock resets `v1 := 0`, so that direction has multiplier
+//! exactly 0; the undamped solenoid keeps its plunger's free oscillation forever, so it has
+//! multipliers on the unit circle (neutral, neither stable nor unstable).
+
+use std::ops::ControlFlow;
+
+use nalgebra::DMatrix;
+use thiserror::Error;
+
+use crate::driver::{simulate, Event, Observer, Options, Segment, SimError};
+use crate::events::EventKind;
+use crate::hybrid::HybridSystem;
+use crate::models::Robot;
+use crate::sensitivity::Variational;
+
+/// Settings of the Newton iteration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OrbitOptions {
+    /// Period multiple `n` of the orbit.
+    pub multiple: usize,
+    /// Converged when `|P(r) - r| <= tol (1 + |r|)` (max norm).
+    pub tol: f64,
+    pub max_iterations: usize,
+}
+
+impl Default for OrbitOptions {
+    fn default() -> Self {
+        OrbitOptions { multiple: 1, tol: 1e-10, max_iterations: 30 }
+    }
+}
+
+/// Stability of an orbit, from its largest multiplier modulus.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stability {
+    Stable,
+    /// A multiplier on the unit circle (within 1e-6): no decay in that direction.
+    Neutral,
+    Unstable,
+}
+
+/// A periodic orbit.
+#[derive(Debug, Clone)]
+pub struct Orbit {
+    pub multiple: usize,
+    /// Full state at `t = 0` of the section (positions as `L r`).
+    pub state: Vec<f64>,
+    /// Relative state at the section.
+    pub relative: Vec<f64>,
+    /// Mean body speed over the orbit, m/s.
+    pub mean_speed_m_s: f64,
+    /// Floquet multipliers `(re, im)`, largest modulus first.
+    pub multipliers: Vec<(f64, f64)>,
+    pub stability: Stability,
+    /// The events of one orbit: time from the section, kind.
+    pub events: Vec<(f64, EventKind)>,
+    /// Events crossed almost tangentially on the orbit (the map is not differentiable there).
+    pub tangential_events: u64,
+    pub iterations: usize,
+    /// `|P(r) - r|` at the returned point (max norm).
+    pub residual: f64,
+}
+
+impl Orbit {
+    /// Multipliers on the unit circle (within 1e-6): directions that neither grow nor decay.
+    pub fn on_unit_circle(&self) -> usize {
+        self.multipliers.iter().filter(|z| (z.0.hypot(z.1) - 1.0).abs() <= 1e-6).count()
+    }
+}
+
+/// Why no orbit was found.
+#[derive(Debug, Clone, Error, PartialEq)]
+pub enum OrbitError {
+    #[error(transparent)]
+    Simulation(#[from] SimError),
+    #[error(
+        "Newton did not converge in {iterations} iterations (residual {residual:e}); start nearer the orbit"
+    )]
+    NoConvergence { iterations: usize, residual: f64 },
+    #[error(
+        "the Newton matrix DP - I is singular (a multiplier at 1): the fixed point is not isolated \
+         (a fold, or a continuum of orbits)"
+    )]
+    Singular,
+    #[error("period multiple {multiple}: must be at least 1")]
+    Multiple { multiple: usize },
+}
+
+/// Collects the events of a run.
+struct Events(Vec<(f64, EventKind)>);
+
+impl<S: HybridSystem> Observer<S> for Events {
+    fn on_step(&mut self, _: &S, _: &S::Mode, _: &impl Segment) -> ControlFlow<()> {
+        ControlFlow::Continue(())
+    }
+    fn on_event(&mut self, e: &Event) {
+        self.0.push((e.t, e.kind));
+    }
+}
+
+/// The linear projection `R` onto the relative state, and its least-norm right inverse `L`.
+fn projections<R: Robot>(robot: &R) -> (DMatrix<f64>, DMatrix<f64>) {
+    let n = robot.dim();
+    let zero = robot.relative_state(&vec![0.0; n]);
+    let m = zero.len();
+    let r = DMatrix::from_fn(m, n, |i, j| {
+        let mut e = vec![0.0; n];
+        e[j] = 1.0;
+        robot.relative_state(&e)[i] - zero[i]
+    });
+    let gram = &r * r.transpose();
+    let l = r.transpose() * gram.try_inverse().expect("the relative state has independent components");
+    (r, l)
+}
+
+/// Finds the period-`multiple` orbit near the full state `guess` (at a section `t = kT`),
+/// with its multipliers.
+pub fn periodic_orbit<R: Robot>(
+    robot: &R,
+    guess: &[f64],
+    opts: &Options,
+    oopts: &OrbitOptions,
+) -> Result<Orbit, OrbitError> {
+    if oopts.multiple == 0 {
+        return Err(OrbitError::Multiple { multiple: 0 });
+    }
+    let (rp, lp) = projections(robot);
+    let n = robot.dim();
+    let m = rp.nrows();
+    let period = oopts.multiple as f64 * robot.excitation().period();
+    let mut r = &rp * DMatrix::from_column_slice(n, 1, guess);
+    let mut residual = f64::INFINITY;
+    for iteration in 0..=oopts.max_iterations {
+        let y0 = &lp * &r;
+        let var = Variational::new(robot);
+        let mut events = Events(Vec::new());
+        let out = simulate(&var, 0.0, &var.start(y0.as_slice()), period, opts, &mut events)?;
+        let y1 = DMatrix::from_column_slice(n, 1, &out.y[..n]);
+        let s = DMatrix::from_column_slice(n, n, &out.y[n..]);
+        let dp = &rp * s * &lp;
+        let f = &rp * &y1 - &r;
+        residual = f.amax();
+        let scale = 1.0 + r.amax();
+        if residual <= oopts.tol * scale {
+            let eig = dp.complex_eigenvalues();
+            let mut multipliers: Vec<(f64, f64)> = eig.iter().map(|z| (z.re, z.im)).collect();
+            multipliers.sort_by(|a, b| b.0.hypot(b.1).total_cmp(&a.0.hypot(a.1)));
+            let largest = multipliers.first().map_or(0.0, |z| z.0.hypot(z.1));
+            let stability = if (largest - 1.0).abs() <= 1e-6 {
+                Stability::Neutral
+            } else if largest < 1.0 {
+                Stability::Stable
+            } else {
+                Stability::Unstable
+            };
+            return Ok(Orbit {
+                multiple: oopts.multiple,
+                state: y0.as_slice().to_vec(),
+                relative: r.as_slice().to_vec(),
+                mean_speed_m_s: (out.y[0] - y0[0]) / period,
+                multipliers,
+                stability,
+                events: events.0,
+                tangential_events: var.tangential_events(),
+                iterations: iteration,
+                residual,
+            });
+        }
+        if iteration == oopts.max_iterations {
+            break;
+        }
+        let newton = dp - DMatrix::identity(m, m);
+        let step = newton.lu().solve(&f).ok_or(OrbitError::Singular)?;
+        r -= step;
+    }
+    Err(OrbitError::NoConvergence { iterations: oopts.max_iterations, residual })
+}
+
+/// Samples `count + 1` states of the run of `robot` from `y0` over `[0, t_end]`, evenly in
+/// time (the time history of an orbit).
+pub fn trace<R: Robot>(
+    robot: &R,
+    y0: &[f64],
+    t_end: f64,
+    opts: &Options,
+    count: usize,
+) -> Result<(Vec<f64>, Vec<Vec<f64>>), SimError> {
+    struct Samples {
+        dt: f64,
+        next: usize,
+        count: usize,
+        t: Vec<f64>,
+        y: Vec<Vec<f64>>,
+        buf: Vec<f64>,
+    }
+    impl<S: HybridSystem> Observer<S> for Samples {
+        fn on_step(&mut self, _: &S, _: &S::Mode, seg: &impl Segment) -> ControlFlow<()> {
+            while self.next <= self.count && self.next as f64 * self.dt <= seg.t1() {
+                let t = self.next as f64 * self.dt;
+                seg.eval(t, &mut self.buf);
+                self.t.push(t);
+                self.y.push(self.buf.clone());
+                self.next += 1;
+            }
+            ControlFlow::Continue(())
+        }
+    }
+    let count = count.max(1);
+    let mut obs = Samples {
+        dt: t_end / count as f64,
+        next: 0,
+        count,
+        t: Vec::new(),
+        y: Vec::new(),
+        buf: vec![0.0; y0.len()],
+    };
+    simulate(robot, 0.0, y0, t_end, opts, &mut obs)?;
+    Ok((obs.t, obs.y))
+}

@@ -1,0 +1,92 @@
+//! The files of `vibrobot orbit`: `orbit.json` and the figure of one orbit.
+
+use std::path::{Path, PathBuf};
+
+use serde_json::{json, Value as Json};
+use vibrobot_core::orbit::{Orbit, Stability};
+use vibrobot_plot::{stacked_xy, xy, Axes, Curve, PlotError, Scale, Style};
+use vibrobot_scenario::Model;
+
+/// `orbit.json`: the section state, the period multiple, the mean speed, the event sequence,
+/// the Floquet multipliers and the stability of an orbit, with what Newton's method did.
+pub fn orbit_json(model: &Model, orbit: &Orbit, steady_speed: Option<f64>) -> Json {
+    let names = model.state_names();
+    let state: serde_json::Map<String, Json> =
+        names.iter().zip(&orbit.state).map(|(n, v)| (n.to_string(), json!(v))).collect();
+    let relative: serde_json::Map<String, Json> =
+        model.relative_names().iter().zip(&orbit.relative).map(|(n, v)| (n.to_string(), json!(v))).collect();
+    let multipliers: Vec<Json> = orbit
+        .multipliers
+        .iter()
+        .map(|&(re, im)| json!({"re": re, "im": im, "modulus": re.hypot(im)}))
+        .collect();
+    let events: Vec<Json> = orbit.events.iter().map(|(t, k)| json!({"t_s": t, "kind": k.name()})).collect();
+    json!({
+        "robot": model.kind(),
+        "parameters": model.parameters(),
+        "period_multiple": orbit.multiple,
+        "period_s": orbit.multiple as f64 * model.period(),
+        "section_state": state,
+        "section_relative_state": relative,
+        "mean_speed_m_s": orbit.mean_speed_m_s,
+        "simulated_steady_mean_speed_m_s": steady_speed,
+        "multipliers": multipliers,
+        "stability": match orbit.stability {
+            Stability::Stable => "stable",
+            Stability::Neutral => "neutral",
+            Stability::Unstable => "unstable",
+        },
+        "multipliers_on_unit_circle": orbit.on_unit_circle(),
+        "events": events,
+        "tangential_events": orbit.tangential_events,
+        "newton_iterations": orbit.iterations,
+        "residual": orbit.residual,
+    })
+}
+
+/// `STEM.png/.svg`: speed and displacement over one orbit; `STEM-phase.png/.svg`: the phase
+/// portrait of the first two relative components (for one-component models, speed against
+/// displacement).
+pub fn orbit_figures(
+    stem: &Path,
+    title: &str,
+    model: &Model,
+    t: &[f64],
+    y: &[Vec<f64>],
+) -> Result<Vec<PathBuf>, PlotError> {
+    let x0 = y.first().map_or(0.0, |s| s[0]);
+    let x: Vec<f64> = y.iter().map(|s| s[0] - x0).collect();
+    let v: Vec<f64> = y.iter().map(|s| s[1]).collect();
+    let speed = [Curve { label: "v1".into(), x: t, y: &v, style: Style::Line }];
+    let shift = [Curve { label: "x1 - x1(0)".into(), x: t, y: &x, style: Style::Line }];
+    let panels =
+        [Axes { y_label: "speed, m/s", curves: &speed }, Axes { y_label: "displacement, m", curves: &shift }];
+    let mut files = stacked_xy(stem, title, "time in the orbit, s", &panels, Scale::default())?;
+    let names = model.relative_names();
+    let rel: Vec<Vec<f64>> = y.iter().map(|s| model.relative_state(s)).collect();
+    let (px, py, lx, ly) = if names.len() >= 3 {
+        let a: Vec<f64> = rel.iter().map(|r| r[1]).collect();
+        let b: Vec<f64> = rel.iter().map(|r| r[2]).collect();
+        (a, b, labelled(names[1]), labelled(names[2]))
+    } else {
+        (x.clone(), v.clone(), labelled("x1 - x1(0)"), labelled("v1"))
+    };
+    let phase = [Curve { label: "orbit".into(), x: &px, y: &py, style: Style::Line }];
+    let phase_stem =
+        stem.with_file_name(format!("{}-phase", stem.file_name().unwrap_or_default().to_string_lossy()));
+    files.extend(xy(&phase_stem, &format!("{title}: phase portrait"), &lx, &ly, &phase, Scale::default())?);
+    Ok(files)
+}
+
+/// An axis label with the unit of a state component (names as the models give them).
+fn labelled(name: &str) -> String {
+    let unit = match name {
+        "v1" | "v2" => "m/s",
+        "d" => "m (x2 - x1)",
+        n if n.starts_with('x') => "m",
+        "i" => "A",
+        "omega" => "rad/s",
+        _ => return name.to_string(),
+    };
+    format!("{name}, {unit}")
+}
