@@ -1,5 +1,6 @@
 //! `vibrobot`: simulate vibration-driven robots from scenario files.
 
+mod continuation;
 mod files;
 mod interrupt;
 #[cfg(feature = "multibody")]
@@ -28,6 +29,7 @@ Examples:
   vibrobot sweep merge parts --out out/merged
   vibrobot bifurcation scenarios/solenoid_damped.toml --vary excitation.frequency_hz=2:12:300
   vibrobot orbit scenarios/solenoid_damped.toml --set excitation.frequency_hz=10   # periodic orbit, multipliers
+  vibrobot continue scenarios/solenoid_damped.toml --vary excitation.frequency_hz=3:7   # branch, bifurcations
   vibrobot run scenarios/fig8_centrifugal_6hz_3s.toml --set robot.model=multibody   # rapier model, animation.svg
   vibrobot compare                                     # lumped against multibody, out/compare/compare.md
   vibrobot compare scenarios/fig8_centrifugal_6hz_3s.toml --set excitation.frequency_hz=12   # one scenario
@@ -82,6 +84,28 @@ enum Command {
         #[arg(long, default_value_t = 1e-10)]
         tol: f64,
         /// Output directory [default: out/<scenario>-orbit].
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+    },
+    /// Follow a periodic orbit in one parameter (pseudo-arclength continuation); label folds,
+    /// period doublings, torus bifurcations and changes of the event sequence.
+    #[command(after_help = EXAMPLES)]
+    Continue {
+        /// Scenario file (TOML); the orbit starts from the attractor at START.
+        scenario: PathBuf,
+        /// The parameter and its range: KEY=START:STOP.
+        #[arg(long, value_name = "KEY=START:STOP")]
+        vary: String,
+        /// Override a scenario value (repeatable).
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+        set: Vec<String>,
+        /// Period multiple n of the orbit [default: the period the simulation finds at START].
+        #[arg(long)]
+        multiple: Option<usize>,
+        /// Largest arclength step, as a fraction of the range.
+        #[arg(long, default_value_t = 0.005)]
+        max_step: f64,
+        /// Output directory [default: out/<scenario>-continue].
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
@@ -149,6 +173,9 @@ fn main() -> ExitCode {
         Command::Steady { scenario, set, steady, out } => study::steady(&scenario, &set, &steady, out),
         Command::Orbit { scenario, set, multiple, tol, out } => {
             orbit::orbit(&scenario, &set, multiple, tol, out)
+        }
+        Command::Continue { scenario, vary, set, multiple, max_step, out } => {
+            continuation::run(&scenario, &vary, &set, multiple, max_step, out)
         }
         Command::Sweep { merge: Some(SweepCommand::Merge { parts, out }), .. } => study::merge(&parts, &out),
         Command::Sweep { args, .. } => study::sweep(&args),

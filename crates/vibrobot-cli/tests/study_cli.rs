@@ -243,3 +243,33 @@ fn orbit_finds_the_period_three_orbit_and_its_multipliers() {
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("give --multiple n"));
 }
+
+#[test]
+fn continue_follows_the_branch_and_labels_the_period_doubling() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("branch");
+    let sc = scenario("solenoid_damped.toml");
+    let o = Command::new(env!("CARGO_BIN_EXE_vibrobot"))
+        .args(["continue", &sc, "--vary", "excitation.frequency_hz=5.6:6", "--max-step", "0.05"])
+        .args(["--set", "simulation.t_end_s=200", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(out.join("branch.csv")).unwrap();
+    assert!(csv.starts_with("excitation.frequency_hz,mean_speed_m_s,section_v1,section_d,section_v2,"));
+    assert_eq!(csv.lines().filter(|l| l.ends_with(",period_doubling")).count(), 1, "{csv}");
+    assert!(csv.contains(",stable,") && csv.contains(",unstable,"));
+    assert!(out.join("branch.png").exists());
+    let bad = Command::new(env!("CARGO_BIN_EXE_vibrobot"))
+        .args([
+            "continue",
+            &sc,
+            "--vary",
+            "excitation.frequency_hz=5.6",
+            "--out",
+            tmp.path().join("x").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("expected KEY=START:STOP"));
+}

@@ -128,6 +128,97 @@ fn projections<R: Robot>(robot: &R) -> (DMatrix<f64>, DMatrix<f64>) {
     (r, l)
 }
 
+/// The stroboscopic map at a relative state, with its exact Jacobian.
+#[derive(Debug, Clone)]
+pub struct MapEval {
+    /// The full state `L r` the map starts from.
+    pub start: Vec<f64>,
+    /// `P(r)`.
+    pub image: Vec<f64>,
+    /// `DP(r)`, `m x m`.
+    pub jacobian: DMatrix<f64>,
+    /// Body advance `x1(nT) - x1(0)`, m.
+    pub advance: f64,
+    /// The events on the way: time, kind.
+    pub events: Vec<(f64, EventKind)>,
+    pub tangential_events: u64,
+}
+
+impl MapEval {
+    /// The Floquet multipliers (eigenvalues of `DP`), largest modulus first, and the stability
+    /// they give.
+    pub fn multipliers(&self) -> (Vec<(f64, f64)>, Stability) {
+        let mut multipliers: Vec<(f64, f64)> =
+            self.jacobian.complex_eigenvalues().iter().map(|z| (z.re, z.im)).collect();
+        multipliers.sort_by(|a, b| b.0.hypot(b.1).total_cmp(&a.0.hypot(a.1)));
+        let largest = multipliers.first().map_or(0.0, |z| z.0.hypot(z.1));
+        let stability = if (largest - 1.0).abs() <= 1e-6 {
+            Stability::Neutral
+        } else if largest < 1.0 {
+            Stability::Stable
+        } else {
+            Stability::Unstable
+        };
+        (multipliers, stability)
+    }
+}
+
+/// The relative state of a full state (`R y`) and the full state of a relative one (`L r`).
+pub struct Section {
+    r: DMatrix<f64>,
+    l: DMatrix<f64>,
+}
+
+impl Section {
+    pub fn of<R: Robot>(robot: &R) -> Section {
+        let (r, l) = projections(robot);
+        Section { r, l }
+    }
+
+    /// `R y`.
+    pub fn relative(&self, y: &[f64]) -> Vec<f64> {
+        (&self.r * DMatrix::from_column_slice(y.len(), 1, y)).as_slice().to_vec()
+    }
+
+    /// `L r`.
+    pub fn full(&self, rel: &[f64]) -> Vec<f64> {
+        (&self.l * DMatrix::from_column_slice(rel.len(), 1, rel)).as_slice().to_vec()
+    }
+}
+
+/// Evaluates the period-`multiple` stroboscopic map at `rel` with its Jacobian.
+pub fn map_eval<R: Robot>(
+    robot: &R,
+    rel: &[f64],
+    multiple: usize,
+    opts: &Options,
+) -> Result<MapEval, SimError> {
+    let sec = Section::of(robot);
+    let n = robot.dim();
+    let period = multiple as f64 * robot.excitation().period();
+    let y0 = sec.full(rel);
+    let var = Variational::new(robot);
+    let mut events = Events(Vec::new());
+    let out = simulate(&var, 0.0, &var.start(&y0), period, opts, &mut events)?;
+    let s = DMatrix::from_column_slice(n, n, &out.y[n..]);
+    Ok(MapEval {
+        image: sec.relative(&out.y[..n]),
+        jacobian: &sec.r * s * &sec.l,
+        advance: out.y[0] - y0[0],
+        start: y0,
+        events: events.0,
+        tangential_events: var.tangential_events(),
+    })
+}
+
+/// The period-`multiple` stroboscopic map at `rel`, without its Jacobian.
+pub fn map<R: Robot>(robot: &R, rel: &[f64], multiple: usize, opts: &Options) -> Result<Vec<f64>, SimError> {
+    let sec = Section::of(robot);
+    let period = multiple as f64 * robot.excitation().period();
+    let out = simulate(robot, 0.0, &sec.full(rel), period, opts, &mut crate::driver::NoObserver)?;
+    Ok(sec.relative(&out.y))
+}
+
 /// Finds the period-`multiple` orbit near the full state `guess` (at a section `t = kT`),
 /// with its multipliers.
 pub fn periodic_orbit<R: Robot>(
@@ -139,44 +230,25 @@ pub fn periodic_orbit<R: Robot>(
     if oopts.multiple == 0 {
         return Err(OrbitError::Multiple { multiple: 0 });
     }
-    let (rp, lp) = projections(robot);
-    let n = robot.dim();
-    let m = rp.nrows();
     let period = oopts.multiple as f64 * robot.excitation().period();
-    let mut r = &rp * DMatrix::from_column_slice(n, 1, guess);
+    let mut r = DMatrix::from_vec(robot.relative_state(guess).len(), 1, Section::of(robot).relative(guess));
+    let m = r.nrows();
     let mut residual = f64::INFINITY;
     for iteration in 0..=oopts.max_iterations {
-        let y0 = &lp * &r;
-        let var = Variational::new(robot);
-        let mut events = Events(Vec::new());
-        let out = simulate(&var, 0.0, &var.start(y0.as_slice()), period, opts, &mut events)?;
-        let y1 = DMatrix::from_column_slice(n, 1, &out.y[..n]);
-        let s = DMatrix::from_column_slice(n, n, &out.y[n..]);
-        let dp = &rp * s * &lp;
-        let f = &rp * &y1 - &r;
+        let ev = map_eval(robot, r.as_slice(), oopts.multiple, opts)?;
+        let f = DMatrix::from_column_slice(m, 1, &ev.image) - &r;
         residual = f.amax();
-        let scale = 1.0 + r.amax();
-        if residual <= oopts.tol * scale {
-            let eig = dp.complex_eigenvalues();
-            let mut multipliers: Vec<(f64, f64)> = eig.iter().map(|z| (z.re, z.im)).collect();
-            multipliers.sort_by(|a, b| b.0.hypot(b.1).total_cmp(&a.0.hypot(a.1)));
-            let largest = multipliers.first().map_or(0.0, |z| z.0.hypot(z.1));
-            let stability = if (largest - 1.0).abs() <= 1e-6 {
-                Stability::Neutral
-            } else if largest < 1.0 {
-                Stability::Stable
-            } else {
-                Stability::Unstable
-            };
+        if residual <= oopts.tol * (1.0 + r.amax()) {
+            let (multipliers, stability) = ev.multipliers();
             return Ok(Orbit {
                 multiple: oopts.multiple,
-                state: y0.as_slice().to_vec(),
+                state: ev.start,
                 relative: r.as_slice().to_vec(),
-                mean_speed_m_s: (out.y[0] - y0[0]) / period,
+                mean_speed_m_s: ev.advance / period,
                 multipliers,
                 stability,
-                events: events.0,
-                tangential_events: var.tangential_events(),
+                events: ev.events,
+                tangential_events: ev.tangential_events,
                 iterations: iteration,
                 residual,
             });
@@ -184,7 +256,7 @@ pub fn periodic_orbit<R: Robot>(
         if iteration == oopts.max_iterations {
             break;
         }
-        let newton = dp - DMatrix::identity(m, m);
+        let newton = ev.jacobian - DMatrix::identity(m, m);
         let step = newton.lu().solve(&f).ok_or(OrbitError::Singular)?;
         r -= step;
     }

@@ -15,7 +15,7 @@ use crate::driver::{Options, SimError};
 use crate::error::ParamError;
 pub use crate::models::MODELS;
 use crate::models::{Counterpart, Robot};
-use crate::orbit::{periodic_orbit, trace, Orbit, OrbitError, OrbitOptions};
+use crate::orbit::{map, map_eval, periodic_orbit, trace, MapEval, Orbit, OrbitError, OrbitOptions};
 use crate::spec::{Key, Value, Values};
 use crate::steady::{steady_state, stroboscope, SteadyOptions, SteadyState};
 
@@ -106,6 +106,11 @@ pub trait LumpedModel: Debug + Send + Sync {
         skip: usize,
         count: usize,
     ) -> Result<(Vec<Vec<f64>>, Vec<f64>), SimError>;
+    /// The period-`multiple` stroboscopic map at relative state `rel` with its Jacobian (see
+    /// [`map_eval`]).
+    fn map_eval(&self, rel: &[f64], multiple: usize, opts: &Options) -> Result<MapEval, SimError>;
+    /// The map alone (see [`map`]).
+    fn map(&self, rel: &[f64], multiple: usize, opts: &Options) -> Result<Vec<f64>, SimError>;
     /// The periodic orbit near `guess` (see [`periodic_orbit`]).
     fn orbit(&self, guess: &[f64], opts: &Options, oopts: &OrbitOptions) -> Result<Orbit, OrbitError>;
     /// Evenly spaced states of the run from `y0` (see [`trace`]).
@@ -175,6 +180,12 @@ impl<R: Robot + Debug + Send> LumpedModel for R {
         count: usize,
     ) -> Result<(Vec<Vec<f64>>, Vec<f64>), SimError> {
         stroboscope(self, y0, opts, skip, count)
+    }
+    fn map_eval(&self, rel: &[f64], multiple: usize, opts: &Options) -> Result<MapEval, SimError> {
+        map_eval(self, rel, multiple, opts)
+    }
+    fn map(&self, rel: &[f64], multiple: usize, opts: &Options) -> Result<Vec<f64>, SimError> {
+        map(self, rel, multiple, opts)
     }
     fn orbit(&self, guess: &[f64], opts: &Options, oopts: &OrbitOptions) -> Result<Orbit, OrbitError> {
         periodic_orbit(self, guess, opts, oopts)

@@ -82,22 +82,27 @@ impl Xy<'_> {
         Y: AsRangedCoord<Value = f64>,
         Y::CoordDescType: ValueFormatter<f64>,
     {
-        // References are grey; the data series take the next colours, figure-wide.
+        // References are grey; the data series take the next colours, figure-wide. Curves with
+        // the same label and style are pieces of one series: one colour, one legend entry.
         let mut next = first_colour;
-        let colours: Vec<RGBAColor> = (axes.curves.iter())
-            .map(|c| match c.style {
-                Style::Reference => BLACK.mix(0.7),
-                _ => {
+        let mut colours: Vec<RGBAColor> = Vec::with_capacity(axes.curves.len());
+        for (i, c) in axes.curves.iter().enumerate() {
+            let earlier = axes.curves[..i].iter().position(|o| o.label == c.label && o.style == c.style);
+            colours.push(match (earlier, c.style) {
+                (Some(j), _) => colours[j],
+                (None, Style::Reference) => BLACK.mix(0.7),
+                (None, _) => {
                     next += 1;
                     COLOURS[(next - 1) % COLOURS.len()].to_rgba()
                 }
-            })
-            .collect();
+            });
+        }
         let colour = |i: usize| colours[i];
         let entries: Vec<Entry> = axes
             .curves
             .iter()
             .enumerate()
+            .filter(|(i, c)| !axes.curves[..*i].iter().any(|o| o.label == c.label && o.style == c.style))
             .map(|(i, c)| Entry { label: &c.label, style: c.style, colour: colour(i) })
             .collect();
         let (band, area) = area.split_vertically(LEGEND_BAND);

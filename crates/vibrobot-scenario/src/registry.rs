@@ -6,7 +6,7 @@
 use serde_json::{json, Value as Json};
 use vibrobot_core::analysis::Sink;
 use vibrobot_core::models::Counterpart;
-use vibrobot_core::orbit::{Orbit, OrbitError, OrbitOptions};
+use vibrobot_core::orbit::{MapEval, Orbit, OrbitError, OrbitOptions};
 use vibrobot_core::registry::{LumpedModel, ModelSpec, MODELS};
 use vibrobot_core::spec::Value;
 use vibrobot_core::steady::{SteadyOptions, SteadyState};
@@ -109,6 +109,16 @@ impl Model {
     /// The periodic orbit near the full state `guess`, with the scenario's integrator.
     pub fn orbit(&self, s: &Scenario, guess: &[f64], oopts: &OrbitOptions) -> Result<Orbit, OrbitError> {
         self.inner.orbit(guess, &s.options(), oopts)
+    }
+
+    /// The period-`multiple` stroboscopic map at `rel`, with its Jacobian.
+    pub fn map_eval(&self, s: &Scenario, rel: &[f64], multiple: usize) -> Result<MapEval, SimError> {
+        self.inner.map_eval(rel, multiple, &s.options())
+    }
+
+    /// The period-`multiple` stroboscopic map at `rel`.
+    pub fn map(&self, s: &Scenario, rel: &[f64], multiple: usize) -> Result<Vec<f64>, SimError> {
+        self.inner.map(rel, multiple, &s.options())
     }
 
     /// `count + 1` evenly spaced states of the run from `y0` over `[0, t_end]`.

@@ -6,6 +6,7 @@
 //! - [`table`]: the result table as CSV, one row per point;
 //! - [`shard`]: a deterministic part of a grid for one cluster task, its manifest, and merging;
 //! - [`bifurcation`]: stroboscopic samples against a parameter;
+//! - [`continuation`]: a periodic orbit followed in one parameter, with its bifurcations;
 //! - [`output`]: the files of a steady-state run (`steady.json`, `strobe.csv`);
 //! - [`figure`]: the sweep curve or map and the bifurcation diagram, from the results in memory;
 //! - [`orbit`]: the files of a periodic orbit (`orbit.json`, its figures).
@@ -15,6 +16,7 @@
 //! point keeps its summary, never its trajectory.
 
 pub mod bifurcation;
+pub mod continuation;
 pub mod figure;
 pub mod grid;
 pub mod orbit;

@@ -1,0 +1,79 @@
+//! `vibrobot continue`: a periodic orbit followed in one parameter.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use vibrobot_scenario::outdir::OutDir;
+use vibrobot_scenario::{keys, Model, Scenario};
+use vibrobot_study::continuation::{branch_csv, branch_figure, continue_orbit, ContinuationOptions};
+
+/// Parses `KEY=START:STOP`.
+fn range(spec: &str) -> Result<(String, f64, f64)> {
+    let err = || anyhow::anyhow!("--vary {spec}: expected KEY=START:STOP");
+    let (key, rest) = spec.split_once('=').ok_or_else(err)?;
+    let (a, b) = rest.split_once(':').ok_or_else(err)?;
+    let num = |t: &str| -> Result<f64> {
+        let v: f64 =
+            t.trim().parse().map_err(|_| anyhow::anyhow!("--vary {spec}: `{}` is not a number", t.trim()))?;
+        if !v.is_finite() {
+            bail!("--vary {spec}: `{}` is not a finite number", t.trim());
+        }
+        Ok(v)
+    };
+    let key = key.trim();
+    if keys::find(key).is_none() {
+        bail!("--vary {spec}: no such key `{key}` (see `vibrobot keys`)");
+    }
+    Ok((key.to_string(), num(a)?, num(b)?))
+}
+
+pub fn run(
+    path: &Path,
+    vary: &str,
+    sets: &[String],
+    multiple: Option<usize>,
+    max_step: f64,
+    out: Option<PathBuf>,
+) -> Result<()> {
+    let (key, start, stop) = range(vary)?;
+    if !(max_step.is_finite() && max_step > 0.0 && max_step <= 1.0) {
+        bail!("--max-step {max_step}: must be in (0, 1] (a fraction of the parameter range)");
+    }
+    if multiple == Some(0) {
+        bail!("--multiple 0: must be at least 1");
+    }
+    let s = Scenario::load(path, sets)?;
+    let (model, notes) = Model::from_scenario(&s)?;
+    for n in notes {
+        eprintln!("note: {n}");
+    }
+    let opts = ContinuationOptions { multiple, max_step, ..ContinuationOptions::new(&key, start, stop) };
+    let started = Instant::now();
+    let branch = continue_orbit(&s, &opts).context("continuation failed")?;
+    let elapsed = started.elapsed();
+    let stem = path.file_stem().map_or("run".into(), |x| x.to_string_lossy().into_owned());
+    let target = out.unwrap_or_else(|| Path::new("out").join(format!("{stem}-continue")));
+    let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;
+    fs::write(dir.path("branch.csv"), branch_csv(&branch, &key, model.relative_names()))?;
+    let title = format!("{stem}: the period-{} orbit against {key}", branch.multiple);
+    branch_figure(&dir.path("branch"), &title, &key, &branch)?;
+    let written = dir.commit()?;
+    println!(
+        "period-{} branch: {} points over {key} = {start}..{stop} in {:.2} s ({:.0} periods simulated)",
+        branch.multiple,
+        branch.points.len(),
+        elapsed.as_secs_f64(),
+        branch.periods_simulated
+    );
+    for p in branch.points.iter().filter(|p| !p.labels.is_empty()) {
+        let labels: Vec<&str> = p.labels.iter().map(|l| l.name()).collect();
+        println!("  {key} = {:.6}: {}", p.parameter, labels.join(", "));
+    }
+    if let Some(why) = &branch.stopped {
+        println!("  stopped early: {why}");
+    }
+    println!("  wrote {}", written.display());
+    Ok(())
+}
