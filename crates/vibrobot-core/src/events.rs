@@ -18,6 +18,9 @@ pub enum EventClass {
     Impact,
     /// Anything else (contacts ending, clamps, events of systems outside the registry).
     Other,
+    /// The state left the region where the model's equations hold: the run stops with
+    /// [`crate::driver::SimError::Fault`].
+    Fault,
 }
 
 /// A kind of switching event.
@@ -39,6 +42,12 @@ pub enum EventKind {
     ContactClamp,
     /// The damped buffer pushes again.
     ContactUnclamp,
+    /// The coil current reaches zero and the freewheeling diode blocks it (coil-driven solenoid).
+    CoilIdle,
+    /// The coil voltage turns positive again and the current flows.
+    CoilConduct,
+    /// The coil's magnetic gap reaches zero (a fault: the model has no end stop there).
+    MagneticGapClosed,
     /// An event of a hybrid system outside the registry (tests, users' own systems).
     Other(&'static str),
 }
@@ -55,6 +64,9 @@ impl EventKind {
             EventKind::ContactOpen => "contact_open",
             EventKind::ContactClamp => "contact_clamp",
             EventKind::ContactUnclamp => "contact_unclamp",
+            EventKind::CoilIdle => "coil_idle",
+            EventKind::CoilConduct => "coil_conduct",
+            EventKind::MagneticGapClosed => "magnetic_gap_closed",
             EventKind::Other(name) => name,
         }
     }
@@ -69,7 +81,21 @@ impl EventKind {
             | EventKind::ContactOpen
             | EventKind::ContactClamp
             | EventKind::ContactUnclamp
+            | EventKind::CoilIdle
+            | EventKind::CoilConduct
             | EventKind::Other(_) => EventClass::Other,
+            EventKind::MagneticGapClosed => EventClass::Fault,
+        }
+    }
+
+    /// What a [`EventClass::Fault`] means and the way out, for its error message.
+    pub fn fault_text(&self) -> &'static str {
+        match self {
+            EventKind::MagneticGapClosed => {
+                "the coil's magnetic gap reached zero (the plunger hit the pole piece, where the coil \
+                 model has no end stop): lower coil.voltage_v or the duty, or raise coil.gap0_m or robot.k1"
+            }
+            _ => self.name(),
         }
     }
 }

@@ -47,6 +47,25 @@ real_key!(
     "fraction of the period at +F0 (square, pulse)"
 );
 
+/// Key `excitation.source`: what drives the exciter (extensions spec, section 3).
+pub const SOURCE: Key = Key {
+    path: "excitation.source",
+    unit: "-",
+    default: DefaultValue::Word("force"),
+    domain: Domain::Choice(&["force", "coil", "motor"]),
+    meaning: "force: the paper's prescribed force or rotor speed; coil: solenoid from its voltage; \
+              motor: rotor from a DC motor (centrifugal)",
+};
+
+/// Notes on the given `keys` that the chosen `excitation.source` does not read.
+pub fn unread_by_source(v: &Values, keys: &[&Key]) -> Vec<String> {
+    let source = v.word(&SOURCE);
+    keys.iter()
+        .filter(|k| v.has(k))
+        .map(|k| format!("{} is ignored: {} = {source}", k.path, SOURCE.path))
+        .collect()
+}
+
 /// Shape of the driving force over one period.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Waveform {

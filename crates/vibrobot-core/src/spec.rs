@@ -308,6 +308,12 @@ pub fn check_real(key: &'static Key, v: f64) -> Result<(), ParamError> {
     key.check(Value::Real(v)).map(|_| ())
 }
 
+/// A real key that has no default but must be given when `condition` holds (in words, for
+/// the message).
+pub fn required(v: &Values, key: &'static Key, condition: &str) -> Result<f64, ParamError> {
+    v.real_opt(key).ok_or_else(|| ParamError::new(key.path, &"(missing)", format!("given when {condition}")))
+}
+
 macro_rules! real_key {
     ($name:ident, $path:literal, $unit:literal, $default:expr, $range:expr, $meaning:literal) => {
         pub const $name: Key = Key {

@@ -407,6 +407,15 @@ phase_rad = 0.0
 waveform = "harmonic"
 amplitude_n = 3.979
 duty = 0.5
+source = "force"
+[ground]
+g = 9.81
+[motor]
+stall_torque_nm = 0.6
+no_load_speed_rad_s = 55.0
+rotor_inertia_kg_m2 = 5e-4
+bearing_damping_nm_s = 0.0
+start_speed_rad_s = 0.0
 [simulation]
 t_end_s = 1.0
 method = "dop853"

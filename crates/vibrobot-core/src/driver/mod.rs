@@ -41,7 +41,7 @@ use std::ops::ControlFlow;
 
 use thiserror::Error;
 
-use crate::events::EventKind;
+use crate::events::{EventClass, EventKind};
 use crate::hybrid::{Guard, HybridSystem};
 use crate::stepper::{Dense, Method, Stepper};
 use control::{initial_step, Controller};
@@ -145,6 +145,8 @@ pub enum SimError {
          implausibly small"
     )]
     Overflow { t: f64, what: String, value: f64 },
+    #[error("run stopped at t = {t} s: {}", kind.fault_text())]
+    Fault { t: f64, kind: EventKind },
     #[error("invalid integrator option: {0}")]
     InvalidOption(String),
 }
@@ -574,6 +576,9 @@ impl<'a, S: HybridSystem, O: Observer<S>> Solver<'a, S, O> {
         let old = self.guards;
         let jump = self.sys.jump(&self.mode, index, self.t, &mut self.y);
         if let Some(kind) = jump.kind {
+            if kind.class() == EventClass::Fault {
+                return Err(SimError::Fault { t: self.t, kind });
+            }
             self.log_event(kind, old[index].name)?;
         }
         self.mode = jump.mode;

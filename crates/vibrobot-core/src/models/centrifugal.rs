@@ -16,9 +16,9 @@
 
 use crate::clutch::{Chassis, Clutch};
 use crate::error::ParamError;
-use crate::excitation::{reduced_phase, Excitation, Level, Waveform, WAVEFORM};
+use crate::excitation::{reduced_phase, unread_by_source, Excitation, Level, Waveform, SOURCE, WAVEFORM};
 use crate::hybrid::{Guard, HybridSystem, Jump};
-use crate::models::{Counterpart, Robot};
+use crate::models::{motor_rotor, Counterpart, Robot};
 use crate::registry::{Built, ModelSpec};
 use crate::spec::{check_real, Key, Value, Values};
 use crate::spec::{FREQUENCY, GRAZE_SPEED, M1, M2, PHASE, R, ROLLING_DAMPING, ROLLING_RESISTANCE};
@@ -26,8 +26,28 @@ use crate::spec::{FREQUENCY, GRAZE_SPEED, M1, M2, PHASE, R, ROLLING_DAMPING, ROL
 /// The centrifugal robot in the registry: `robot.kind = "centrifugal"`.
 pub const SPEC: ModelSpec = ModelSpec {
     kind: "centrifugal",
-    keys: &[&M1, &M2, &R, &ROLLING_RESISTANCE, &ROLLING_DAMPING, &FREQUENCY, &PHASE, &WAVEFORM, &GRAZE_SPEED],
+    keys: &[
+        &M1,
+        &M2,
+        &R,
+        &ROLLING_RESISTANCE,
+        &ROLLING_DAMPING,
+        &FREQUENCY,
+        &PHASE,
+        &WAVEFORM,
+        &GRAZE_SPEED,
+        &SOURCE,
+        &motor_rotor::STALL_TORQUE,
+        &motor_rotor::NO_LOAD_SPEED,
+        &motor_rotor::ROTOR_INERTIA,
+        &motor_rotor::BEARING_DAMPING,
+        &motor_rotor::START_SPEED,
+        &motor_rotor::GRAVITY,
+    ],
     build: |v| {
+        if v.word(&SOURCE) != "force" {
+            return motor_rotor::build(v);
+        }
         if v.word(&WAVEFORM) != "harmonic" {
             return Err(ParamError::new(
                 WAVEFORM.path,
@@ -35,7 +55,9 @@ pub const SPEC: ModelSpec = ModelSpec {
                 "harmonic for the centrifugal robot (an unbalanced rotor's force is)",
             ));
         }
-        Ok(Built::new(CentrifugalRobot::new(CentrifugalParams::from_values(v))?))
+        let mut built = Built::new(CentrifugalRobot::new(CentrifugalParams::from_values(v))?);
+        built.notes.extend(unread_by_source(v, motor_rotor::KEYS));
+        Ok(built)
     },
 };
 

@@ -5,6 +5,7 @@
 //! line and its entry in [`MODELS`].
 
 pub mod centrifugal;
+pub mod motor_rotor;
 pub mod solenoid;
 
 /// Every lumped model, in the order the docs list them.

@@ -1,0 +1,413 @@
+//! The centrifugal robot driven by a DC motor (`excitation.source = "motor"`): the rotor's
+//! speed is a state, not a prescribed `w` (extensions spec, section 3; Sommerfeld's non-ideal
+//! energy source, as in Kononenko's *Vibrating Systems with a Limited Power Supply*).
+//!
+//! The unbalance `m2` sits at `(x1 + r cos(phi), r sin(phi))`; the motor's torque falls on a
+//! straight line from the stall torque `T_s` to zero at the no-load speed `Omega_0`, the
+//! bearing loses `b Omega`, and the rotor's inertia about its axle is `J_a = J_r + m2 r^2`.
+//! The Lagrangian gives, with `M = m1 + m2`:
+//!
+//! ```text
+//! T(Omega)   = T_s (1 - Omega / Omega_0)
+//! M x1''     = m2 r (Omega^2 cos(phi) + Omega' sin(phi)) + (clutch reaction, rolling resistance)
+//! J_a Omega' = T(Omega) - b Omega + m2 r x1'' sin(phi) - m2 g r cos(phi)
+//! ```
+//!
+//! While the clutch holds, `x1'' = 0` and `Omega'` follows from the second equation alone:
+//! `Omega'_held = (T - b Omega - m2 g r cos(phi)) / J_a`. The force the clutch must hold is the
+//! spec's `P = m2 r (Omega^2 cos(phi) + Omega'_held sin(phi))`; it is the net active force `N`
+//! the clutch law sees in every mode ([`crate::clutch`]: lock, graze and release decisions,
+//! and the velocity minimum). While rolling, the two equations are solved together: with
+//! `c = m2 r sin(phi)`, `Omega' = Omega'_held + c x1'' / J_a`, so the body equation
+//! `M x1'' = P + (c^2 / J_a) x1'' - F_r - c_r v1` has the effective inertia `M - c^2 / J_a`
+//! (positive, since `J_a >= m2 r^2` and `M > m2`), and the rolling acceleration is the clutch
+//! law's, scaled by `M / (M - c^2 / J_a)`. The sign of `P - F_r - c_r v1` is therefore the sign
+//! of the rolling acceleration, so the clutch decisions on `P` are the spec's.
+//!
+//! With `Omega` held constant (`T_s` huge, `Omega_0 = w`, started at `w`) this is eq. (6). The
+//! robot starts at rest, `phi(0) = phi0`, `Omega(0) = Omega_start` (default 0: the run includes
+//! the spin-up). A motor whose stall torque is below the unbalance's weight torque `m2 g r`
+//! cannot turn the rotor over the top: the rotor rocks, which is no error.
+//!
+//! State `[x1, v1, phi, omega]`; modes [`Clutch`]. The averaging windows and the step bound use
+//! the no-load period `2 pi / Omega_0` (the running speed is an outcome, not a parameter).
+
+use std::f64::consts::TAU;
+
+use crate::clutch::{Chassis, Clutch};
+use crate::error::ParamError;
+use crate::excitation::{reduced_phase, unread_by_source, Excitation, Waveform, SOURCE, WAVEFORM};
+use crate::hybrid::{Guard, HybridSystem, Jump};
+use crate::models::Robot;
+use crate::registry::Built;
+use crate::spec::{check_real, real_key, required, DefaultValue, Domain, Key, Range, Value, Values};
+use crate::spec::{FREQUENCY, GRAZE_SPEED, M1, M2, PHASE, R, ROLLING_DAMPING, ROLLING_RESISTANCE};
+
+const WHEN: &str = "excitation.source = motor";
+
+real_key!(
+    STALL_TORQUE,
+    "motor.stall_torque_nm",
+    "N m",
+    DefaultValue::Required,
+    Range::Positive,
+    "DC motor stall torque T_s, at the rotor shaft (source = motor)"
+);
+real_key!(
+    NO_LOAD_SPEED,
+    "motor.no_load_speed_rad_s",
+    "rad/s",
+    DefaultValue::Required,
+    Range::Positive,
+    "DC motor no-load speed Omega_0, at the rotor shaft (source = motor)"
+);
+real_key!(
+    ROTOR_INERTIA,
+    "motor.rotor_inertia_kg_m2",
+    "kg m^2",
+    DefaultValue::Required,
+    Range::NonNegative,
+    "rotor inertia J_r about its axle without the unbalance (armature and gears reflected; source = motor)"
+);
+real_key!(
+    BEARING_DAMPING,
+    "motor.bearing_damping_nm_s",
+    "N m s",
+    DefaultValue::Real(0.0),
+    Range::NonNegative,
+    "viscous bearing loss b Omega (source = motor)"
+);
+real_key!(
+    START_SPEED,
+    "motor.start_speed_rad_s",
+    "rad/s",
+    DefaultValue::Real(0.0),
+    Range::Finite,
+    "rotor speed at t = 0 (0: the run includes the spin-up; source = motor)"
+);
+real_key!(
+    GRAVITY,
+    "ground.g",
+    "m/s^2",
+    DefaultValue::Real(9.81),
+    Range::NonNegative,
+    "gravity (the motor feels the unbalance's weight torque m2 g r cos(phi))"
+);
+
+/// The keys only the motor reads (notes say they are ignored under another source).
+pub const KEYS: &[&Key] =
+    &[&STALL_TORQUE, &NO_LOAD_SPEED, &ROTOR_INERTIA, &BEARING_DAMPING, &START_SPEED, &GRAVITY];
+
+/// Builds the motor-driven centrifugal robot (the centrifugal spec's build, for
+/// `excitation.source = "motor"`; any other non-force source is an error).
+pub fn build(v: &Values) -> Result<Built, ParamError> {
+    if v.word(&SOURCE) != "motor" {
+        return Err(ParamError::new(
+            SOURCE.path,
+            &v.word(&SOURCE),
+            "force or motor for the centrifugal robot",
+        ));
+    }
+    let mut built = Built::new(MotorRobot::new(MotorParams::from_values(v)?)?);
+    built.notes.extend(unread_by_source(v, &[&FREQUENCY, &WAVEFORM]));
+    Ok(built)
+}
+
+/// Parameters of the motor-driven centrifugal robot (units, defaults, ranges: the keys named).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotorParams {
+    /// Body mass `m1`, kg ([`M1`]).
+    pub m1: f64,
+    /// Unbalanced mass `m2`, kg ([`M2`]).
+    pub m2: f64,
+    /// Eccentricity `r`, m ([`R`]).
+    pub r: f64,
+    /// Rotor angle at `t = 0`, rad ([`PHASE`]).
+    pub phase_rad: f64,
+    /// `T_s`, N m ([`STALL_TORQUE`]).
+    pub stall_torque_nm: f64,
+    /// `Omega_0`, rad/s ([`NO_LOAD_SPEED`]).
+    pub no_load_speed_rad_s: f64,
+    /// `J_r`, kg m^2 ([`ROTOR_INERTIA`]).
+    pub rotor_inertia_kg_m2: f64,
+    /// `b`, N m s ([`BEARING_DAMPING`]).
+    pub bearing_damping_nm_s: f64,
+    /// `Omega_start`, rad/s ([`START_SPEED`]).
+    pub start_speed_rad_s: f64,
+    /// `g`, m/s^2 ([`GRAVITY`]).
+    pub g: f64,
+    /// Coulomb rolling resistance `F_r`, N ([`ROLLING_RESISTANCE`]).
+    pub resistance_n: f64,
+    /// Viscous rolling resistance `c_r`, N s/m ([`ROLLING_DAMPING`]).
+    pub damping_n_s_m: f64,
+    /// Clutch graze threshold, m/s ([`GRAZE_SPEED`]).
+    pub graze_speed: f64,
+}
+
+impl MotorParams {
+    /// The parameters of `v`; the motor's stall torque, no-load speed and rotor inertia must
+    /// be given.
+    pub fn from_values(v: &Values) -> Result<Self, ParamError> {
+        Ok(MotorParams {
+            m1: v.real(&M1),
+            m2: v.real(&M2),
+            r: v.real(&R),
+            phase_rad: v.real(&PHASE),
+            stall_torque_nm: required(v, &STALL_TORQUE, WHEN)?,
+            no_load_speed_rad_s: required(v, &NO_LOAD_SPEED, WHEN)?,
+            rotor_inertia_kg_m2: required(v, &ROTOR_INERTIA, WHEN)?,
+            bearing_damping_nm_s: v.real(&BEARING_DAMPING),
+            start_speed_rad_s: v.real(&START_SPEED),
+            g: v.real(&GRAVITY),
+            resistance_n: v.real(&ROLLING_RESISTANCE),
+            damping_n_s_m: v.real(&ROLLING_DAMPING),
+            graze_speed: v.real(&GRAZE_SPEED),
+        })
+    }
+
+    /// Each real parameter with its key.
+    fn keyed(&self) -> [(&'static Key, f64); 13] {
+        [
+            (&M1, self.m1),
+            (&M2, self.m2),
+            (&R, self.r),
+            (&PHASE, self.phase_rad),
+            (&STALL_TORQUE, self.stall_torque_nm),
+            (&NO_LOAD_SPEED, self.no_load_speed_rad_s),
+            (&ROTOR_INERTIA, self.rotor_inertia_kg_m2),
+            (&BEARING_DAMPING, self.bearing_damping_nm_s),
+            (&START_SPEED, self.start_speed_rad_s),
+            (&GRAVITY, self.g),
+            (&ROLLING_RESISTANCE, self.resistance_n),
+            (&ROLLING_DAMPING, self.damping_n_s_m),
+            (&GRAZE_SPEED, self.graze_speed),
+        ]
+    }
+}
+
+/// The motor-driven centrifugal robot as a hybrid system with modes [`Clutch`].
+#[derive(Debug, Clone)]
+pub struct MotorRobot {
+    pub params: MotorParams,
+    /// Total mass `M = m1 + m2`, kg.
+    pub total_mass: f64,
+    /// Rotor inertia about its axle `J_a = J_r + m2 r^2`, kg m^2.
+    pub axle_inertia: f64,
+    chassis: Chassis,
+    /// The rotation at the no-load speed: its period sets windows and the step bound.
+    nominal: Excitation,
+}
+
+/// The rotor's kinematics at one instant, and the held-body quantities of the clutch law.
+struct Rotor {
+    /// `m2 r sin(phi)`, kg m.
+    c: f64,
+    /// `Omega'` of the held body, rad/s^2.
+    accel_held: f64,
+    /// The force the clutch must hold, `P`, N.
+    p: f64,
+}
+
+impl MotorRobot {
+    pub fn new(params: MotorParams) -> Result<Self, ParamError> {
+        for (key, v) in params.keyed() {
+            check_real(key, v)?;
+        }
+        let phase_rad = reduced_phase(params.phase_rad)?;
+        let w0 = params.no_load_speed_rad_s;
+        let nominal = Excitation {
+            amplitude: params.m2 * params.r * w0 * w0,
+            frequency_hz: w0 / TAU,
+            phase_rad,
+            waveform: Waveform::Harmonic,
+        };
+        let total_mass = params.m1 + params.m2;
+        let chassis = Chassis {
+            body_mass: total_mass,
+            resistance_n: params.resistance_n,
+            damping_n_s_m: params.damping_n_s_m,
+            graze_speed: params.graze_speed,
+        };
+        let axle_inertia = params.rotor_inertia_kg_m2 + params.m2 * params.r * params.r;
+        Ok(MotorRobot {
+            params: MotorParams { phase_rad, ..params },
+            total_mass,
+            axle_inertia,
+            chassis,
+            nominal,
+        })
+    }
+
+    /// Motor torque on the torque-speed line, `T(Omega)`, N m.
+    pub fn torque(&self, omega: f64) -> f64 {
+        self.params.stall_torque_nm * (1.0 - omega / self.params.no_load_speed_rad_s)
+    }
+
+    /// Torque on the rotor other than the body's coupling: motor, bearing, weight, N m.
+    fn drive_torque(&self, phi: f64, omega: f64) -> f64 {
+        let p = &self.params;
+        self.torque(omega) - p.bearing_damping_nm_s * omega - p.m2 * p.g * p.r * phi.cos()
+    }
+
+    fn rotor(&self, y: &[f64]) -> Rotor {
+        let p = &self.params;
+        let (phi, omega) = (y[2], y[3]);
+        let (sin, cos) = phi.sin_cos();
+        let accel_held = self.drive_torque(phi, omega) / self.axle_inertia;
+        Rotor { c: p.m2 * p.r * sin, accel_held, p: p.m2 * p.r * (omega * omega * cos + accel_held * sin) }
+    }
+
+    /// `dP/dt` along the held flow (`x1'' = 0`):
+    /// `m2 r (3 Omega Omega' cos(phi) - Omega^3 sin(phi) + Omega'' sin(phi))`, with
+    /// `J_a Omega'' = (T'(Omega) - b) Omega' + m2 g r sin(phi) Omega`.
+    fn held_force_rate(&self, y: &[f64], rotor: &Rotor) -> f64 {
+        let p = &self.params;
+        let (phi, omega) = (y[2], y[3]);
+        let (sin, cos) = phi.sin_cos();
+        let slope = -p.stall_torque_nm / p.no_load_speed_rad_s - p.bearing_damping_nm_s;
+        let jerk = (slope * rotor.accel_held + p.m2 * p.g * p.r * sin * omega) / self.axle_inertia;
+        p.m2 * p.r * (3.0 * omega * rotor.accel_held * cos - omega.powi(3) * sin + jerk * sin)
+    }
+}
+
+impl HybridSystem for MotorRobot {
+    type Mode = Clutch;
+
+    fn dim(&self) -> usize {
+        4
+    }
+
+    fn state_names(&self) -> &'static [&'static str] {
+        &["x1", "v1", "phi", "omega"]
+    }
+
+    fn rhs(&self, mode: &Clutch, _t: f64, y: &[f64], dy: &mut [f64]) {
+        let rotor = self.rotor(y);
+        let m = self.total_mass;
+        let effective = m - rotor.c * rotor.c / self.axle_inertia;
+        let a1 = self.chassis.accel(*mode, rotor.p, y[1]) * m / effective;
+        dy[0] = y[1];
+        dy[1] = a1;
+        dy[2] = y[3];
+        dy[3] = rotor.accel_held + rotor.c * a1 / self.axle_inertia;
+    }
+
+    fn guards(&self, mode: &Clutch) -> &'static [Guard] {
+        mode.guards()
+    }
+
+    fn guard_values(&self, mode: &Clutch, _t: f64, y: &[f64], out: &mut [f64]) {
+        let rotor = self.rotor(y);
+        self.chassis.guard_values(*mode, y[1], rotor.p, || self.held_force_rate(y, &rotor), out);
+    }
+
+    fn jump(&self, mode: &Clutch, index: usize, _t: f64, y: &mut [f64]) -> Jump<Clutch> {
+        let rotor = self.rotor(y);
+        let rate = self.held_force_rate(y, &rotor);
+        let (mode, kind) = self.chassis.jump(*mode, index, &mut y[1], rotor.p, rate);
+        Jump { mode, kind }
+    }
+
+    fn initial_mode(&self, _t: f64, y: &[f64]) -> Clutch {
+        self.chassis.initial(y[1], self.rotor(y).p)
+    }
+
+    fn max_step(&self) -> f64 {
+        0.25 * self.nominal.period()
+    }
+}
+
+impl Robot for MotorRobot {
+    const KIND: &'static str = super::centrifugal::SPEC.kind;
+
+    fn title(&self) -> String {
+        format!(
+            "Centrifugal robot, DC motor, T_s = {} N m, Omega_0 = {} rad/s",
+            self.params.stall_torque_nm, self.params.no_load_speed_rad_s
+        )
+    }
+
+    fn parameters(&self) -> Vec<(&'static str, Option<Value>)> {
+        let p = &self.params;
+        let real = |name, v| (name, Some(Value::Real(v)));
+        vec![
+            ("source", Some(Value::Word("motor"))),
+            real("m1_kg", p.m1),
+            real("m2_kg", p.m2),
+            real("r_m", p.r),
+            real("phase_rad", p.phase_rad),
+            real("total_mass_kg", self.total_mass),
+            real("stall_torque_nm", p.stall_torque_nm),
+            real("no_load_speed_rad_s", p.no_load_speed_rad_s),
+            real("rotor_inertia_kg_m2", p.rotor_inertia_kg_m2),
+            real("axle_inertia_kg_m2", self.axle_inertia),
+            real("bearing_damping_nm_s", p.bearing_damping_nm_s),
+            real("start_speed_rad_s", p.start_speed_rad_s),
+            real("g_m_s2", p.g),
+            real("rolling_resistance_n", p.resistance_n),
+            real("rolling_damping_n_s_m", p.damping_n_s_m),
+        ]
+    }
+
+    fn excitation(&self) -> &Excitation {
+        &self.nominal
+    }
+
+    fn rest_state(&self) -> Vec<f64> {
+        vec![0.0, 0.0, self.params.phase_rad, self.params.start_speed_rad_s]
+    }
+
+    fn relative_names(&self) -> &'static [&'static str] {
+        &["v1", "cos_phi", "sin_phi", "omega"]
+    }
+
+    fn relative_state(&self, y: &[f64]) -> Vec<f64> {
+        vec![y[1], y[2].cos(), y[2].sin(), y[3]]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn robot() -> MotorRobot {
+        let mut v = Values::new();
+        v.set(&SOURCE, Value::Word("motor")).unwrap();
+        v.set(&STALL_TORQUE, Value::Real(0.6)).unwrap();
+        v.set(&NO_LOAD_SPEED, Value::Real(55.0)).unwrap();
+        v.set(&ROTOR_INERTIA, Value::Real(5e-4)).unwrap();
+        v.set(&BEARING_DAMPING, Value::Real(1e-3)).unwrap();
+        MotorRobot::new(MotorParams::from_values(&v).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn held_force_rate_is_the_derivative_along_the_held_flow() {
+        let r = robot();
+        let y = [0.0, 0.0, 0.7, 31.0];
+        let mut dy = [0.0; 4];
+        r.rhs(&Clutch::Stuck, 0.0, &y, &mut dy);
+        let h = 1e-6;
+        let p_at = |s: f64| {
+            let ys: Vec<f64> = y.iter().zip(&dy).map(|(a, b)| a + s * b).collect();
+            r.rotor(&ys).p
+        };
+        let fd = (p_at(h) - p_at(-h)) / (2.0 * h);
+        let exact = r.held_force_rate(&y, &r.rotor(&y));
+        assert!((fd - exact).abs() < 1e-6 * exact.abs(), "fd {fd}, exact {exact}");
+    }
+
+    #[test]
+    fn rolling_solves_both_equations_together() {
+        let r = robot();
+        let p = r.params;
+        let y = [0.0, 0.2, 1.1, 40.0];
+        let mut dy = [0.0; 4];
+        r.rhs(&Clutch::Roll, 0.0, &y, &mut dy);
+        let (phi, om, a1, al) = (y[2], y[3], dy[1], dy[3]);
+        let body = r.total_mass * a1 - p.m2 * p.r * (om * om * phi.cos() + al * phi.sin());
+        let shaft = r.axle_inertia * al
+            - (r.torque(om) - p.bearing_damping_nm_s * om + p.m2 * p.r * a1 * phi.sin()
+                - p.m2 * p.g * p.r * phi.cos());
+        assert!(body.abs() < 1e-13 && shaft.abs() < 1e-15, "residuals {body:e} {shaft:e}");
+    }
+}
