@@ -410,6 +410,13 @@ duty = 0.5
 source = "force"
 [ground]
 g = 9.81
+[coil]
+voltage_v = 12.0
+resistance_ohm = 40.0
+l_inf_h = 0.03
+l0_h = 0.2
+a_m = 0.0015
+gap0_m = 0.01
 [motor]
 stall_torque_nm = 0.6
 no_load_speed_rad_s = 55.0

@@ -5,6 +5,7 @@
 //! line and its entry in [`MODELS`].
 
 pub mod centrifugal;
+pub mod coil_solenoid;
 pub mod motor_rotor;
 pub mod solenoid;
 

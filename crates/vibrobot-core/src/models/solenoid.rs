@@ -35,9 +35,11 @@
 use crate::clutch::{Chassis, Clutch};
 use crate::error::ParamError;
 use crate::events::EventKind;
-use crate::excitation::{reduced_phase, Excitation, Level, Waveform, DUTY, WAVEFORM};
+use crate::excitation::{
+    reduced_phase, unread_by_source, Excitation, Level, Waveform, DUTY, SOURCE, WAVEFORM,
+};
 use crate::hybrid::{Direction, Guard, HybridSystem, Jump};
-use crate::models::{Counterpart, Robot};
+use crate::models::{coil_solenoid, Counterpart, Robot};
 use crate::registry::{Built, ModelSpec};
 use crate::spec::{check_real, real_key, DefaultValue, Domain, Key, Range, Value, Values};
 use crate::spec::{FREQUENCY, GRAZE_SPEED, M1, M2, PHASE, R, ROLLING_DAMPING, ROLLING_RESISTANCE};
@@ -120,8 +122,18 @@ pub const SPEC: ModelSpec = ModelSpec {
         &AMPLITUDE,
         &DUTY,
         &GRAZE_SPEED,
+        &SOURCE,
+        &coil_solenoid::VOLTAGE,
+        &coil_solenoid::RESISTANCE,
+        &coil_solenoid::L_INF,
+        &coil_solenoid::L0,
+        &coil_solenoid::A,
+        &coil_solenoid::GAP0,
     ],
     build: |v| {
+        if v.word(&SOURCE) != "force" {
+            return coil_solenoid::build(v);
+        }
         let mut built = Built::new(SolenoidRobot::new(SolenoidParams::from_values(v))?);
         if v.has(&AMPLITUDE) && v.has(&R) {
             built.notes.push(format!("{} is ignored: {} is given", R.path, AMPLITUDE.path));
@@ -129,6 +141,7 @@ pub const SPEC: ModelSpec = ModelSpec {
         if v.has(&DUTY) && v.word(&WAVEFORM) == "harmonic" {
             built.notes.push(format!("{} is ignored: the waveform is harmonic", DUTY.path));
         }
+        built.notes.extend(unread_by_source(v, coil_solenoid::KEYS));
         Ok(built)
     },
 };

@@ -1,0 +1,150 @@
+//! The coil-driven solenoid robot (`excitation.source = "coil"`) against the RL closed form,
+//! its freewheeling diode and its gap fault.
+
+use vibrobot_core::events::EventKind;
+use vibrobot_core::excitation::{DUTY, SOURCE, WAVEFORM};
+use vibrobot_core::models::coil_solenoid::{A, GAP0, L0, L_INF, RESISTANCE, VOLTAGE};
+use vibrobot_core::models::solenoid::{self, BODY_INERTIA, K1};
+use vibrobot_core::registry::LumpedModel;
+use vibrobot_core::spec::{Key, Value, Values, FREQUENCY, M1, M2};
+use vibrobot_core::{Options, RecordOptions, SimError};
+
+const U0: f64 = 12.0;
+const R_OHM: f64 = 40.0;
+const L_INF_H: f64 = 0.03;
+const L0_H: f64 = 0.2;
+const A_M: f64 = 1.5e-3;
+const S0_M: f64 = 6e-3;
+
+fn rec(sample_hz: f64) -> RecordOptions {
+    RecordOptions { sample_hz, keep_samples: true, keep_events: true }
+}
+
+fn tight() -> Options {
+    Options { rtol: 1e-11, atol: 1e-13, ..Options::default() }
+}
+
+/// The paper's solenoid robot driven by a 12 V, 40 ohm coil, with `extra` keys.
+fn coil(extra: &[(&'static Key, Value)]) -> Values {
+    let mut v = Values::new();
+    v.set(&SOURCE, Value::Word("coil")).unwrap();
+    let coil =
+        [(&VOLTAGE, U0), (&RESISTANCE, R_OHM), (&L_INF, L_INF_H), (&L0, L0_H), (&A, A_M), (&GAP0, S0_M)];
+    for (key, x) in coil {
+        v.set(key, Value::Real(x)).unwrap();
+    }
+    for (key, x) in extra {
+        v.set(key, x.clone()).unwrap();
+    }
+    v
+}
+
+/// Plunger and body so heavy that the gap stays at `s0`: the coil is a plain RL circuit.
+fn held(extra: &[(&'static Key, Value)]) -> Box<dyn LumpedModel> {
+    let mut keys = vec![
+        (&M1, Value::Real(1e12)),
+        (&M2, Value::Real(1e12)),
+        (&BODY_INERTIA, Value::Word("physical")),
+        (&FREQUENCY, Value::Real(10.0)),
+    ];
+    keys.extend_from_slice(extra);
+    (solenoid::SPEC.build)(&coil(&keys)).map_err(|e| e.to_string()).unwrap().model
+}
+
+fn tau() -> f64 {
+    (L_INF_H + L0_H * A_M / (A_M + S0_M)) / R_OHM
+}
+
+#[test]
+fn held_plunger_current_under_a_voltage_step_is_the_rl_closed_form() {
+    // A pulse of duty 1 is a step of U0 at t = 0.
+    let model = held(&[(&WAVEFORM, Value::Word("pulse")), (&DUTY, Value::Real(1.0))]);
+    let out = model.run(0.02, &tight(), &rec(20_000.0)).unwrap();
+    let tr = &out.trajectory;
+    let i = tr.column("i").unwrap();
+    let i_inf = U0 / R_OHM;
+    let mut worst = 0.0f64;
+    for (t, i) in tr.t.iter().zip(i) {
+        let exact = i_inf * (1.0 - (-t / tau()).exp());
+        worst = worst.max((i - exact).abs() / i_inf);
+    }
+    assert!(worst < 1e-9, "i off the RL closed form by {worst:e} of U0/R");
+}
+
+#[test]
+fn freewheeling_diode_idles_the_coil_at_zero_current_until_the_voltage_returns() {
+    // Square wave +-U0 at 10 Hz: on for 50 ms (i reaches U0/R to 1e-6), then -U0 drives the
+    // current to zero at 50 ms + tau ln(1 + i_on R / U0) = 50 ms + tau ln 2; idle until 100 ms.
+    let model = held(&[(&WAVEFORM, Value::Word("square")), (&DUTY, Value::Real(0.5))]);
+    let out = model.run(0.3, &tight(), &rec(10_000.0)).unwrap();
+    let i_on = U0 / R_OHM * (1.0 - (-0.05 / tau()).exp());
+    let t_idle = 0.05 + tau() * (1.0 + i_on * R_OHM / U0).ln();
+    let idles: Vec<f64> = out.events.iter().filter(|e| e.kind == EventKind::CoilIdle).map(|e| e.t).collect();
+    let conducts: Vec<f64> =
+        out.events.iter().filter(|e| e.kind == EventKind::CoilConduct).map(|e| e.t).collect();
+    assert_eq!(idles.len(), 3, "{idles:?}");
+    assert!((idles[0] - t_idle).abs() < 1e-10, "idle at {} vs {t_idle}", idles[0]);
+    assert_eq!(conducts.len(), 2, "{conducts:?}");
+    assert!((conducts[0] - 0.1).abs() < 1e-12 && (conducts[1] - 0.2).abs() < 1e-12, "{conducts:?}");
+    let tr = &out.trajectory;
+    let i = tr.column("i").unwrap();
+    for (&t, &i) in tr.t.iter().zip(i) {
+        assert!(i >= 0.0, "i = {i} at t = {t}");
+        let phase = (t * 10.0).fract();
+        if phase > (t_idle - 0.05) * 10.0 + 0.5 + 1e-6 && t > 0.05 {
+            assert_eq!(i, 0.0, "idle coil carries i = {i} at t = {t}");
+        }
+    }
+}
+
+#[test]
+fn coil_drives_the_robot_forward() {
+    // scenarios/solenoid_coil_12v.toml: a 20-g plunger on a 150 N/m spring, 10 mm from the pole.
+    let v = coil(&[
+        (&M2, Value::Real(0.02)),
+        (&K1, Value::Real(150.0)),
+        (&GAP0, Value::Real(0.01)),
+        (&FREQUENCY, Value::Real(12.0)),
+        (&WAVEFORM, Value::Word("pulse")),
+        (&DUTY, Value::Real(0.25)),
+    ]);
+    let model = (solenoid::SPEC.build)(&v).map_err(|e| e.to_string()).unwrap().model;
+    let out = model.run(1.0, &Options::default(), &rec(2000.0)).unwrap();
+    assert!(out.summary.final_displacement_m > 0.0, "{}", out.summary.final_displacement_m);
+    assert!(out.trajectory.column("v1").unwrap().iter().all(|v| *v >= -1e-15));
+}
+
+#[test]
+fn closing_gap_stops_the_run_naming_the_time() {
+    // The paper's 22 N/m spring cannot hold the plunger off the pole piece under 12 V.
+    let v = coil(&[(&WAVEFORM, Value::Word("pulse")), (&DUTY, Value::Real(1.0))]);
+    let model = (solenoid::SPEC.build)(&v).map_err(|e| e.to_string()).unwrap().model;
+    let err = model.run(1.0, &Options::default(), &rec(100.0)).unwrap_err();
+    let SimError::Fault { t, kind } = err else { panic!("{err}") };
+    assert_eq!(kind, EventKind::MagneticGapClosed);
+    assert!(t > 0.0 && t < 1.0, "t = {t}");
+    let text = err.to_string();
+    assert!(
+        text.starts_with(&format!("run stopped at t = {t} s: the coil's magnetic gap reached zero")),
+        "{text}"
+    );
+}
+
+#[test]
+fn bad_coil_values_name_key_and_value() {
+    let mut v = coil(&[]);
+    let set = |v: &mut Values, key: &'static Key, x: f64| v.set(key, Value::Real(x)).unwrap_err().to_string();
+    assert_eq!(set(&mut v, &L_INF, 0.0), "coil.l_inf_h = 0: must be a finite number > 0");
+    assert_eq!(set(&mut v, &L0, -0.1), "coil.l0_h = -0.1: must be a finite number > 0");
+    assert_eq!(set(&mut v, &RESISTANCE, -4.0), "coil.resistance_ohm = -4: must be a finite number > 0");
+    assert_eq!(set(&mut v, &GAP0, f64::NAN), "coil.gap0_m = NaN: must be a finite number > 0");
+    let mut missing = Values::new();
+    missing.set(&SOURCE, Value::Word("coil")).unwrap();
+    let err = |v: &Values| (solenoid::SPEC.build)(v).err().expect("an error").to_string();
+    assert_eq!(err(&missing), "coil.voltage_v = (missing): must be given when excitation.source = coil");
+    v.set(&SOURCE, Value::Word("motor")).unwrap();
+    assert_eq!(err(&v), "excitation.source = motor: must be force or coil for the solenoid robot");
+    v.set(&SOURCE, Value::Word("force")).unwrap();
+    let notes = (solenoid::SPEC.build)(&v).map_err(|e| e.to_string()).unwrap().notes;
+    assert_eq!(notes[0], "coil.voltage_v is ignored: excitation.source = force");
+}
