@@ -1,4 +1,6 @@
-//! `cargo bench -p vibrobot-core`: compute time of the paper's 3-s scenarios.
+//! `cargo bench -p vibrobot-core`: compute time of the paper's 3-s scenarios, and of the coil-
+//! and motor-driven robots of `scenarios/solenoid_coil_12v.toml` and
+//! `scenarios/centrifugal_motor_12v_gearmotor.toml` (their values repeated below).
 //!
 //! Each case is run `REPS` times after `WARMUP` untimed runs; the median and the fastest wall time are
 //! printed with the step and right-hand-side counts. "record" runs also sample the dense
@@ -7,25 +9,28 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use vibrobot_core::models::centrifugal::{CentrifugalParams, CentrifugalRobot};
-use vibrobot_core::models::solenoid::{SolenoidParams, SolenoidRobot};
-use vibrobot_core::models::Robot;
-use vibrobot_core::{run, Method, Options, RecordOptions};
+use vibrobot_core::excitation::{DUTY, SOURCE, WAVEFORM};
+use vibrobot_core::models::centrifugal::{self, CentrifugalParams, CentrifugalRobot};
+use vibrobot_core::models::solenoid::{self, SolenoidParams, SolenoidRobot, BODY_INERTIA, C1, DELTA0, K1};
+use vibrobot_core::models::{coil_solenoid as coil, motor_rotor as motor};
+use vibrobot_core::registry::LumpedModel;
+use vibrobot_core::spec::{Key, Value, Values, FREQUENCY, M2};
+use vibrobot_core::{Method, Options, RecordOptions};
 
 const REPS: usize = 300;
 const WARMUP: usize = 50;
 
-fn bench<R: Robot>(name: &str, robot: &R, method: Method, keep_samples: bool) {
+fn bench(name: &str, robot: &dyn LumpedModel, method: Method, keep_samples: bool) {
     let opts = Options { method, rtol: 1e-9, atol: 1e-12, ..Options::default() };
     let rec = RecordOptions { sample_hz: 2000.0, keep_samples, keep_events: keep_samples };
-    let first = run(robot, 3.0, &opts, &rec).expect("benchmark scenario runs");
+    let first = robot.run(3.0, &opts, &rec).expect("benchmark scenario runs");
     for _ in 0..WARMUP {
-        black_box(run(black_box(robot), 3.0, &opts, &rec).unwrap());
+        black_box(black_box(robot).run(3.0, &opts, &rec).unwrap());
     }
     let mut times: Vec<f64> = (0..REPS)
         .map(|_| {
             let t0 = Instant::now();
-            black_box(run(black_box(robot), 3.0, &opts, &rec).unwrap());
+            black_box(black_box(robot).run(3.0, &opts, &rec).unwrap());
             t0.elapsed().as_secs_f64()
         })
         .collect();
@@ -42,15 +47,56 @@ fn bench<R: Robot>(name: &str, robot: &R, method: Method, keep_samples: bool) {
     );
 }
 
+/// A model built through the registry from `words` and `reals`.
+fn built(
+    spec: &vibrobot_core::registry::ModelSpec,
+    words: &[(&'static Key, &'static str)],
+    reals: &[(&'static Key, f64)],
+) -> Box<dyn LumpedModel> {
+    let mut v = Values::new();
+    for (key, w) in words {
+        v.set(key, Value::Word(w)).unwrap();
+    }
+    for (key, x) in reals {
+        v.set(key, Value::Real(*x)).unwrap();
+    }
+    (spec.build)(&v).map_err(|e| e.to_string()).unwrap().model
+}
+
 fn main() {
     // `cargo bench` passes `--bench`; a filter argument, if any, is ignored.
     let centrifugal = CentrifugalRobot::new(CentrifugalParams::default()).unwrap();
     let solenoid = SolenoidRobot::new(SolenoidParams::default()).unwrap();
+    let coil = built(
+        &solenoid::SPEC,
+        &[(&SOURCE, "coil"), (&WAVEFORM, "pulse"), (&BODY_INERTIA, "physical")],
+        &[
+            (&M2, 0.02),
+            (&K1, 150.0),
+            (&C1, 0.2),
+            (&DELTA0, 0.002),
+            (&FREQUENCY, 12.0),
+            (&DUTY, 0.25),
+            (&coil::VOLTAGE, 12.0),
+            (&coil::RESISTANCE, 40.0),
+            (&coil::L_INF, 0.03),
+            (&coil::L0, 0.2),
+            (&coil::A, 0.0015),
+            (&coil::GAP0, 0.01),
+        ],
+    );
+    let motor = built(
+        &centrifugal::SPEC,
+        &[(&SOURCE, "motor")],
+        &[(&motor::STALL_TORQUE, 0.6), (&motor::NO_LOAD_SPEED, 55.0), (&motor::ROTOR_INERTIA, 5e-4)],
+    );
     println!("3 s of simulated time, rtol = 1e-9, atol = 1e-12, {REPS} repetitions");
     for keep in [false, true] {
         for m in [Method::Dop853, Method::Dopri5] {
             bench("centrifugal 6 Hz (Fig. 8)", &centrifugal, m, keep);
             bench("solenoid 6 Hz (Fig. 7)", &solenoid, m, keep);
+            bench("solenoid, 12 V coil, 12 Hz", coil.as_ref(), m, keep);
+            bench("centrifugal, 12 V gearmotor", motor.as_ref(), m, keep);
         }
     }
 }
