@@ -54,8 +54,15 @@ fn every_shipped_scenario_runs_and_writes_its_files() {
         let t_end = s["t_end_s"].as_f64().unwrap();
         let ts = read_csv(&out.join("timeseries.csv"));
         let solenoid = s["robot"] == "solenoid";
-        let expect: Vec<&str> =
+        let mut expect: Vec<&str> =
             if solenoid { vec!["t", "x1", "v1", "a1", "x2", "v2"] } else { vec!["t", "x1", "v1", "a1"] };
+        // A coil adds its current, a motor the rotor's angle and speed.
+        let source = s["parameters"]["source"].as_str().unwrap_or("force");
+        match source {
+            "coil" => expect.push("i"),
+            "motor" => expect.extend(["phi", "omega"]),
+            _ => {}
+        }
         assert_eq!(ts.header, expect, "{name}");
         // Uniform samples at 2000 Hz from 0 to t_end inclusive.
         assert_eq!(ts.rows.len(), (t_end * 2000.0).round() as usize + 1, "{name}");
@@ -79,7 +86,8 @@ fn every_shipped_scenario_runs_and_writes_its_files() {
         for f in ["figure.png", "figure.svg", "scenario.toml"] {
             assert!(out.join(f).metadata().unwrap().len() > 100, "{name}: {f}");
         }
-        if !solenoid {
+        // The closed form is the prescribed-speed rotor's (a motor's speed is a state).
+        if !solenoid && source == "force" {
             let p = &s["parameters"];
             let (m1, m2, r, f) = (
                 p["m1_kg"].as_f64().unwrap(),
