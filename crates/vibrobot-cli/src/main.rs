@@ -4,6 +4,7 @@ mod files;
 mod interrupt;
 #[cfg(feature = "multibody")]
 mod multibody;
+mod optimize;
 mod report;
 mod reproduce;
 mod run;
@@ -102,6 +103,9 @@ enum Command {
         #[arg(long, value_name = "DIR", default_value = "out/compare")]
         out: PathBuf,
     },
+    /// The design within bounds that maximises or minimises a steady-state field (CMA-ES).
+    #[command(after_help = EXAMPLES)]
+    Optimize(optimize::OptimizeArgs),
     /// List every scenario key with its unit, default, valid range and meaning.
     Keys,
 }
@@ -131,6 +135,7 @@ fn main() -> ExitCode {
         Command::Bifurcation(args) => study::bifurcation_cmd(&args),
         #[cfg(feature = "multibody")]
         Command::Compare { scenario, sets, out } => multibody::compare(scenario.as_deref(), &sets, &out),
+        Command::Optimize(args) => optimize::optimize(&args),
         Command::Keys => {
             print!("{}", vibrobot_scenario::keys::table());
             Ok(())

@@ -38,7 +38,7 @@ pub struct SteadyArgs {
 }
 
 impl SteadyArgs {
-    fn options(&self) -> Result<StudyOptions> {
+    pub(crate) fn options(&self) -> Result<StudyOptions> {
         let ok = |v: f64| v.is_finite() && v > 0.0;
         if !ok(self.tol) {
             bail!("--tol {}: must be a finite number > 0", self.tol);
@@ -59,7 +59,7 @@ impl SteadyArgs {
     }
 }
 
-fn default_out(scenario: &Path, suffix: &str) -> PathBuf {
+pub(crate) fn default_out(scenario: &Path, suffix: &str) -> PathBuf {
     let stem = scenario.file_stem().map_or("run".into(), |s| s.to_string_lossy().into_owned());
     Path::new("out").join(format!("{stem}-{suffix}"))
 }
@@ -153,7 +153,7 @@ pub struct SweepArgs {
     pub steady: SteadyArgs,
 }
 
-fn progress(n: usize) -> ProgressBar {
+pub(crate) fn progress(n: usize) -> ProgressBar {
     if !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();
     }
@@ -165,7 +165,7 @@ fn progress(n: usize) -> ProgressBar {
     bar
 }
 
-fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
+pub(crate) fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
     let mut b = rayon::ThreadPoolBuilder::new();
     if let Some(n) = threads {
         if n == 0 {

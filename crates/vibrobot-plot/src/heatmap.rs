@@ -39,6 +39,8 @@ pub struct Map<'a> {
 struct Heatmap<'a> {
     title: &'a str,
     map: &'a Map<'a>,
+    /// Points drawn as a line with markers over the map (an optimiser's path), last one ringed.
+    path: &'a [(f64, f64)],
 }
 
 /// Cell edges around sorted centres (midpoints, extended at both ends).
@@ -90,6 +92,22 @@ impl Figure for Heatmap<'_> {
             Rectangle::new([(ex[ix], ey[iy]), (ex[ix + 1], ey[iy + 1])], colour)
         });
         chart.draw_series(cells).map_err(msg)?;
+        if let Some(&last) = self.path.last() {
+            let ink = RGBColor(213, 94, 0);
+            chart
+                .draw_series(LineSeries::new(self.path.iter().copied(), WHITE.stroke_width(4)))
+                .map_err(msg)?;
+            chart
+                .draw_series(LineSeries::new(self.path.iter().copied(), ink.stroke_width(2)))
+                .map_err(msg)?;
+            chart.draw_series(self.path.iter().map(|&p| Circle::new(p, 4, ink.filled()))).map_err(msg)?;
+            chart
+                .draw_series([
+                    Circle::new(last, 9, WHITE.stroke_width(3)),
+                    Circle::new(last, 9, ink.stroke_width(1)),
+                ])
+                .map_err(msg)?;
+        }
 
         let mut cb = ChartBuilder::on(&bar)
             .margin_top(12)
@@ -125,10 +143,21 @@ impl Figure for Heatmap<'_> {
 
 /// Writes `STEM.png` and `STEM.svg`: the map with a colour bar.
 pub fn heatmap(stem: &Path, title: &str, map: &Map) -> Result<Vec<PathBuf>, PlotError> {
+    heatmap_with_path(stem, title, map, &[])
+}
+
+/// Writes `STEM.png` and `STEM.svg`: the map with a colour bar, and `path` drawn over it as a
+/// line with markers, its last point ringed.
+pub fn heatmap_with_path(
+    stem: &Path,
+    title: &str,
+    map: &Map,
+    path: &[(f64, f64)],
+) -> Result<Vec<PathBuf>, PlotError> {
     if map.xs.is_empty() || map.ys.is_empty() || map.values.len() != map.xs.len() * map.ys.len() {
         return Err(PlotError { path: stem.to_path_buf(), message: "grid and values do not match".into() });
     }
-    both(stem, (1200, 900), &Heatmap { title, map })
+    both(stem, (1200, 900), &Heatmap { title, map, path })
 }
 
 #[cfg(test)]

@@ -5,7 +5,8 @@
 //! - [`kinematics`]: the paper's Figs. 5–8, acceleration, speed and displacement against time
 //!   in three stacked panels, several runs overlaid (Fig. 6);
 //! - [`xy`]: curves and markers against a parameter (speed against frequency);
-//! - [`heatmap`]: a value over a 2-D grid, with a colour bar (design maps);
+//! - [`heatmap`]: a value over a 2-D grid, with a colour bar (design maps), optionally a path
+//!   drawn over it (an optimiser's);
 //! - [`scatter`]: stroboscopic samples against a parameter (bifurcation diagrams).
 //!
 //! PNGs are drawn through [`raster`], which sets text and thick lines itself (plotters
@@ -31,7 +32,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{register_font, FontStyle};
 use thiserror::Error;
 
-pub use heatmap::{heatmap, Map};
+pub use heatmap::{heatmap, heatmap_with_path, Map};
 pub use kinematics::{kinematics, Series};
 pub use scatter::{scatter, Panel};
 pub use xy::{stacked_xy, xy, Axes, Curve, Scale, Style};

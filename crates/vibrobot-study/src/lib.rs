@@ -5,7 +5,9 @@
 //! - [`sweep`]: steady-state runs at every grid point, in parallel, in grid order;
 //! - [`table`]: the result table as CSV, one row per point;
 //! - [`shard`]: a deterministic part of a grid for one cluster task, its manifest, and merging;
-//! - [`bifurcation`]: stroboscopic samples against a parameter.
+//! - [`bifurcation`]: stroboscopic samples against a parameter;
+//! - [`optimize`]: the design that maximises or minimises a steady-state field, within bounds
+//!   and limits (CMA-ES).
 //!
 //! Results do not depend on the number of threads: every point is an independent,
 //! deterministic run, and rows are kept in grid order. Memory is bounded by the table: a
@@ -13,6 +15,7 @@
 
 pub mod bifurcation;
 pub mod grid;
+pub mod optimize;
 pub mod shard;
 pub mod sweep;
 pub mod table;

@@ -134,12 +134,8 @@ impl Study {
     /// Runs point `index`.
     pub fn run_point(&self, index: usize) -> Row {
         let values = self.grid.point(index);
-        let outcome = (|| -> Result<PointResult, PointError> {
-            let s = self.scenario(index)?;
-            let (model, _) = Model::from_scenario(&s)?;
-            let steady = model.steady(&s, &self.options.steady(&s), None, false)?;
-            Ok(PointResult { steady, reference_mean_speed: model.reference_mean_speed() })
-        })();
+        let outcome =
+            self.scenario(index).map_err(PointError::from).and_then(|s| steady_point(&s, &self.options));
         Row { index, values, outcome }
     }
 
@@ -160,6 +156,13 @@ impl Study {
             .collect();
         rows.into_iter().flatten().collect()
     }
+}
+
+/// The steady state of scenario `s` (a point of a sweep, or of an optimisation).
+pub fn steady_point(s: &Scenario, options: &StudyOptions) -> Result<PointResult, PointError> {
+    let (model, _) = Model::from_scenario(s)?;
+    let steady = model.steady(s, &options.steady(s), None, false)?;
+    Ok(PointResult { steady, reference_mean_speed: model.reference_mean_speed() })
 }
 
 /// `period-n`, `not periodic` or `undecided`, and `n` when periodic.

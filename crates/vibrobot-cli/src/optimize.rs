@@ -1,0 +1,209 @@
+//! `vibrobot optimize`: the best design within bounds, from the study library's CMA-ES.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use vibrobot_plot::{heatmap_with_path, xy, Curve, Map, Scale, Style};
+use vibrobot_scenario::outdir::OutDir;
+use vibrobot_scenario::Scenario;
+use vibrobot_study::optimize::{
+    self, landscape, parse_bounds, Constraint, Objective, Outcome, Problem, Settings, Stop,
+};
+
+use crate::study::{default_out, pool, progress, SteadyArgs};
+
+/// Arguments of `vibrobot optimize`.
+#[derive(Args, Debug)]
+pub struct OptimizeArgs {
+    /// Scenario file (TOML); `simulation.t_end_s` is each point's time limit.
+    pub scenario: PathBuf,
+    /// A varied key and its bounds, KEY=LO:HI (repeatable).
+    #[arg(long = "vary", value_name = "KEY=LO:HI", required = true)]
+    pub vary: Vec<String>,
+    /// What to optimise: max:FIELD or min:FIELD, FIELD a numeric steady-state field
+    /// (steady_mean_speed_m_s, max_accel_m_s2, ...).
+    #[arg(long, value_name = "max:FIELD|min:FIELD")]
+    pub objective: String,
+    /// A limit on a field, FIELD<=V or FIELD>=V (repeatable).
+    #[arg(long = "constraint", value_name = "FIELD<=V")]
+    pub constraint: Vec<String>,
+    /// Override a scenario value for every point (repeatable).
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    pub set: Vec<String>,
+    /// Seed of the search (the result depends on it only, not on the threads).
+    #[arg(long, default_value_t = Settings::default().seed)]
+    pub seed: u64,
+    /// Evaluation budget.
+    #[arg(long, default_value_t = Settings::default().evaluations)]
+    pub evaluations: usize,
+    /// Points per varied key of the coarse sweep drawn under the path (1 or 2 keys; 0: none).
+    #[arg(long, default_value_t = 41)]
+    pub landscape: usize,
+    /// Output directory [default: out/<scenario>-optimize].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Worker threads [default: all cores].
+    #[arg(long)]
+    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub steady: SteadyArgs,
+}
+
+/// `vibrobot optimize`.
+pub fn optimize(a: &OptimizeArgs) -> Result<()> {
+    let bounds = parse_bounds(&a.vary)?;
+    let objective = Objective::parse(&a.objective)?;
+    let constraints = a.constraint.iter().map(|c| Constraint::parse(c)).collect::<Result<Vec<_>, _>>()?;
+    let settings = Settings { seed: a.seed, evaluations: a.evaluations, ..Settings::default() };
+    settings.check(bounds.len())?;
+    let base = Scenario::load(&a.scenario, &a.set)?;
+    let problem = Problem::new(base, bounds, objective, constraints, a.steady.options()?)?;
+    let target = a.out.clone().unwrap_or_else(|| default_out(&a.scenario, "optimize"));
+    let cancel = crate::interrupt::first_signal_cancels();
+    let pool = pool(a.threads)?;
+    let bar = progress(settings.evaluations);
+    let started = Instant::now();
+    let outcome = pool.install(|| optimize::optimize(&problem, &settings, cancel, &|| bar.inc(1)));
+    bar.finish_and_clear();
+    let elapsed = started.elapsed().as_secs_f64();
+    let land = (outcome.stop == Stop::Budget && a.landscape > 0 && problem.bounds.len() <= 2)
+        .then(|| pool.install(|| landscape(&problem, a.landscape, cancel)));
+
+    let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;
+    let json = optimize::optimum_json(&problem, &settings, &outcome);
+    fs::write(dir.path("optimum.json"), serde_json::to_string_pretty(&json)? + "\n")?;
+    fs::write(dir.path("history.csv"), optimize::history_csv(&problem, &outcome))?;
+    convergence_figure(&dir.path("convergence"), &problem, &outcome)?;
+    if let Some(land) = &land {
+        landscape_figure(&dir.path("landscape"), &problem, &outcome, land)?;
+    }
+    let written = dir.commit()?;
+    let field = problem.objective.field.name;
+    match outcome.best() {
+        Some(best) => {
+            let point: Vec<String> = problem
+                .bounds
+                .iter()
+                .zip(&best.values)
+                .map(|(b, v)| format!("{} = {v}", b.key.path))
+                .collect();
+            println!(
+                "{} = {} at {} ({} evaluations in {elapsed:.2} s); wrote {}",
+                field,
+                best.objective.expect("a feasible point has an objective"),
+                point.join(", "),
+                outcome.history.len(),
+                written.display()
+            );
+        }
+        None => println!(
+            "no feasible point in {} evaluations; wrote {}",
+            outcome.history.len(),
+            written.display()
+        ),
+    }
+    if outcome.stop == Stop::Interrupted {
+        bail!(
+            "interrupted after {} evaluations; the best so far is in {}",
+            outcome.history.len(),
+            written.display()
+        );
+    }
+    if outcome.best.is_none() {
+        bail!("no evaluated point met every constraint (see {})", written.join("history.csv").display());
+    }
+    Ok(())
+}
+
+/// The best feasible objective against the evaluation count, over every feasible evaluation.
+fn convergence_figure(stem: &Path, p: &Problem, o: &Outcome) -> Result<()> {
+    let n: Vec<f64> = (1..=o.history.len()).map(|i| i as f64).collect();
+    let nan = |v: Option<f64>| v.unwrap_or(f64::NAN);
+    let each: Vec<f64> =
+        o.history.iter().map(|r| nan(r.evaluation.objective.filter(|_| r.evaluation.feasible()))).collect();
+    let best: Vec<f64> = o.best_so_far(p).into_iter().map(nan).collect();
+    let curves = [
+        Curve { label: "each feasible evaluation".into(), x: &n, y: &each, style: Style::Markers },
+        Curve { label: "best so far".into(), x: &n, y: &best, style: Style::Line },
+    ];
+    let field = p.objective.field.name;
+    xy(
+        stem,
+        &format!("Convergence of {}", p.objective.spec()),
+        "evaluation",
+        field,
+        &curves,
+        Scale::default(),
+    )?;
+    Ok(())
+}
+
+/// A note for a landscape drawn at its feasible points only.
+fn feasible_only(p: &Problem) -> &'static str {
+    if p.constraints.is_empty() {
+        ""
+    } else {
+        " (feasible points only)"
+    }
+}
+
+/// The coarse landscape with the path of improvements drawn on it: a curve over one key, a
+/// map over two.
+fn landscape_figure(stem: &Path, p: &Problem, o: &Outcome, land: &optimize::Landscape) -> Result<()> {
+    let field = p.objective.field.name;
+    let mut path: Vec<&[f64]> = Vec::new();
+    let mut last = None;
+    for (r, b) in o.history.iter().zip(o.best_so_far(p)) {
+        if b.is_some() && b != last && r.evaluation.objective == b {
+            path.push(&r.evaluation.values);
+            last = b;
+        }
+    }
+    match land.grid.axes.as_slice() {
+        [ax] => {
+            let y: Vec<f64> = land.objective.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
+            let (px, py): (Vec<f64>, Vec<f64>) = o
+                .history
+                .iter()
+                .filter(|r| r.evaluation.feasible())
+                .map(|r| (r.evaluation.values[0], r.evaluation.objective.unwrap_or(f64::NAN)))
+                .unzip();
+            let curves = [
+                Curve {
+                    label: format!("sweep, {} points", ax.values.len()),
+                    x: &ax.values,
+                    y: &y,
+                    style: Style::Line,
+                },
+                Curve { label: "optimiser's evaluations".into(), x: &px, y: &py, style: Style::Markers },
+            ];
+            let title = format!("{field} against {}{}", ax.key, feasible_only(p));
+            xy(stem, &title, &ax.key, field, &curves, Scale::default())?;
+        }
+        [ax, ay] => {
+            // Grid order has the first key slowest; the map wants rows of constant y.
+            let (nx, ny) = (ax.values.len(), ay.values.len());
+            let mut values = vec![None; nx * ny];
+            for (k, v) in land.objective.iter().enumerate() {
+                values[(k % ny) * nx + k / ny] = *v;
+            }
+            let map = Map {
+                x_label: &ax.key,
+                y_label: &ay.key,
+                value_label: field,
+                xs: &ax.values,
+                ys: &ay.values,
+                values: &values,
+            };
+            let points: Vec<(f64, f64)> = path.iter().map(|v| (v[0], v[1])).collect();
+            let title =
+                format!("{field}: the optimiser's improvements over a {nx} x {ny} sweep{}", feasible_only(p));
+            heatmap_with_path(stem, &title, &map, &points)?;
+        }
+        _ => unreachable!("a landscape has one or two keys"),
+    }
+    Ok(())
+}

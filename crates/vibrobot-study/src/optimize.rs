@@ -1,0 +1,630 @@
+//! Design optimisation: the scenario values, within bounds, that maximise or minimise one
+//! numeric field of the steady state, subject to limits on other fields.
+//!
+//! The search runs in the unit box `u ∈ [0, 1]^n` of the bounds (`value = lo + u (hi − lo)`,
+//! rounded for a count key), so keys of different units are searched alike. It is
+//! gradient-free, because stick–slip and impacts make the objective kinked: CMA-ES
+//! ([`cmaes`]) with IPOP restarts (each restart from a uniformly drawn mean with twice the
+//! population, after the search distribution has shrunk below [`Settings::tol_x`], its
+//! covariance has become ill-conditioned, or the best value of a generation has stayed flat),
+//! until the evaluation budget is spent. Each generation is evaluated in parallel; the
+//! samples are drawn from one seeded generator before it, so the result depends on the seed
+//! only, not on the number of threads.
+//!
+//! Constraints (`FIELD<=V`, `FIELD>=V`) rank the population by feasibility first (Deb's
+//! rule): a point that meets every constraint beats one that does not; two that do not are
+//! ordered by their total violation `Σ max(0, value − V)` (or `V − value`); only feasible
+//! points are compared by the objective. A point whose run fails, or whose objective or
+//! constrained field has no value, ranks last. The returned optimum is the best feasible
+//! point evaluated, so it respects every constraint.
+
+pub mod cmaes;
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use rand::rngs::Xoshiro256PlusPlus;
+use rand::{RngExt, SeedableRng};
+use rayon::prelude::*;
+use serde_json::{json, Value as Json};
+use thiserror::Error;
+use vibrobot_core::events::EventClass;
+use vibrobot_core::spec::{Domain, Key};
+use vibrobot_scenario::keys;
+use vibrobot_scenario::output::Num;
+use vibrobot_scenario::{Scenario, ScenarioError};
+
+use crate::grid::{value_for, Axis, Grid};
+use crate::sweep::{periodicity_columns, steady_point, PointResult, StudyOptions};
+use cmaes::Cmaes;
+
+/// A bad optimisation or fit set-up; every message names the argument and the value.
+#[derive(Debug, Error, PartialEq)]
+pub enum OptimizeError {
+    #[error("--vary {spec}: expected KEY=LO:HI")]
+    BoundSyntax { spec: String },
+    #[error("--vary {spec}: no such key `{key}` (see `vibrobot keys`)")]
+    UnknownKey { spec: String, key: String },
+    #[error("--vary {spec}: `{key}` does not take a number (it takes {takes})")]
+    NotNumeric { spec: String, key: String, takes: String },
+    #[error("--vary {spec}: `{value}` is not a number")]
+    NotANumber { spec: String, value: String },
+    #[error("--vary {spec}: the bounds are inverted or empty (LO = {lo} must be below HI = {hi})")]
+    Inverted { spec: String, lo: f64, hi: f64 },
+    #[error("--vary {spec}: `{key}` is varied twice")]
+    Duplicate { spec: String, key: String },
+    #[error("--vary {spec}: {source}")]
+    OutOfRange { spec: String, source: ScenarioError },
+    #[error("nothing to vary: give at least one --vary KEY=LO:HI")]
+    NoBounds,
+    #[error("--objective {spec}: expected max:FIELD or min:FIELD")]
+    ObjectiveSyntax { spec: String },
+    #[error("{option} {spec}: no field `{field}`; the numeric fields are {}", field_names())]
+    UnknownField { option: &'static str, spec: String, field: String },
+    #[error("--constraint {spec}: expected FIELD<=VALUE or FIELD>=VALUE")]
+    ConstraintSyntax { spec: String },
+    #[error("--constraint {spec}: `{value}` is not a number")]
+    ConstraintValue { spec: String, value: String },
+    #[error("--evaluations {evaluations}: must be at least {min} (one generation)")]
+    Budget { evaluations: usize, min: usize },
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+}
+
+/// A numeric field of a steady-state result.
+#[derive(Debug, Clone, Copy)]
+pub struct Field {
+    pub name: &'static str,
+    get: fn(&PointResult) -> Option<f64>,
+}
+
+impl PartialEq for Field {
+    fn eq(&self, other: &Self) -> bool {
+        self.name == other.name
+    }
+}
+
+impl Field {
+    /// The field's value at `p` (`None` where it has none, e.g. no closed form).
+    pub fn value(&self, p: &PointResult) -> Option<f64> {
+        (self.get)(p).filter(|v| v.is_finite())
+    }
+
+    /// The field called `name`.
+    pub fn find(name: &str) -> Option<Field> {
+        FIELDS.iter().find(|f| f.name == name).copied()
+    }
+}
+
+/// The numeric fields of a steady state, as `sweep.csv` names them.
+pub const FIELDS: [Field; 15] = [
+    Field { name: "steady_mean_speed_m_s", get: |p| Some(p.steady.steady_mean_speed_m_s) },
+    Field { name: "reference_mean_speed_m_s", get: |p| p.reference_mean_speed },
+    Field { name: "min_speed_m_s", get: |p| Some(p.steady.min_speed_m_s) },
+    Field { name: "max_speed_m_s", get: |p| Some(p.steady.max_speed_m_s) },
+    Field { name: "min_accel_m_s2", get: |p| Some(p.steady.min_accel_m_s2) },
+    Field { name: "max_accel_m_s2", get: |p| Some(p.steady.max_accel_m_s2) },
+    Field {
+        name: "period_multiple",
+        get: |p| periodicity_columns(&p.steady.periodicity).1.map(|n| n as f64),
+    },
+    Field { name: "transient_s", get: |p| Some(p.steady.transient_s) },
+    Field { name: "t_end_s", get: |p| Some(p.steady.t_end_s) },
+    Field { name: "locks_per_period", get: |p| Some(p.steady.per_period(EventClass::Lock)) },
+    Field { name: "grazes_per_period", get: |p| Some(p.steady.per_period(EventClass::Graze)) },
+    Field { name: "impacts_per_period", get: |p| Some(p.steady.per_period(EventClass::Impact)) },
+    Field { name: "accepted_steps", get: |p| Some(p.steady.stats.accepted_steps as f64) },
+    Field { name: "rejected_steps", get: |p| Some(p.steady.stats.rejected_steps as f64) },
+    Field { name: "rhs_evals", get: |p| Some(p.steady.stats.rhs_evals as f64) },
+];
+
+fn field_names() -> String {
+    FIELDS.iter().map(|f| f.name).collect::<Vec<_>>().join(", ")
+}
+
+fn number(s: &str) -> Option<f64> {
+    s.trim().parse::<f64>().ok().filter(|v| v.is_finite())
+}
+
+/// One varied key and its bounds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bound {
+    pub key: &'static Key,
+    pub lo: f64,
+    pub hi: f64,
+}
+
+impl Bound {
+    /// Parses `KEY=LO:HI` (a key that takes a number, `LO < HI`).
+    pub fn parse(spec: &str) -> Result<Bound, OptimizeError> {
+        let syntax = || OptimizeError::BoundSyntax { spec: spec.into() };
+        let (name, range) = spec.split_once('=').ok_or_else(syntax)?;
+        let (lo, hi) = range.split_once(':').ok_or_else(syntax)?;
+        let name = name.trim();
+        let key = keys::find(name)
+            .ok_or_else(|| OptimizeError::UnknownKey { spec: spec.into(), key: name.into() })?;
+        if !matches!(key.domain, Domain::Real(_) | Domain::Count { .. }) {
+            let takes = key.domain.describe();
+            return Err(OptimizeError::NotNumeric { spec: spec.into(), key: name.into(), takes });
+        }
+        let num = |s: &str| {
+            number(s).ok_or_else(|| OptimizeError::NotANumber { spec: spec.into(), value: s.trim().into() })
+        };
+        let (lo, hi) = (num(lo)?, num(hi)?);
+        if lo >= hi {
+            return Err(OptimizeError::Inverted { spec: spec.into(), lo, hi });
+        }
+        Ok(Bound { key, lo, hi })
+    }
+
+    /// The value at `u` in `[0, 1]` (whole for a count key).
+    pub fn value(&self, u: f64) -> f64 {
+        let v = self.lo + u * (self.hi - self.lo);
+        match self.key.domain {
+            Domain::Count { .. } => v.round(),
+            _ => v,
+        }
+    }
+
+    /// `u` of `value`.
+    pub fn unit(&self, value: f64) -> f64 {
+        (value - self.lo) / (self.hi - self.lo)
+    }
+
+    /// `KEY=LO:HI`, as given.
+    pub fn spec(&self) -> String {
+        format!("{}={}:{}", self.key.path, self.lo, self.hi)
+    }
+}
+
+/// Parses every `--vary KEY=LO:HI`; a key may appear once.
+pub fn parse_bounds(specs: &[String]) -> Result<Vec<Bound>, OptimizeError> {
+    let mut bounds: Vec<Bound> = Vec::new();
+    for s in specs {
+        let b = Bound::parse(s)?;
+        if bounds.iter().any(|c| c.key.path == b.key.path) {
+            return Err(OptimizeError::Duplicate { spec: s.clone(), key: b.key.path.into() });
+        }
+        bounds.push(b);
+    }
+    if bounds.is_empty() {
+        return Err(OptimizeError::NoBounds);
+    }
+    Ok(bounds)
+}
+
+/// Maximise or minimise.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Sense {
+    Max,
+    Min,
+}
+
+/// What to optimise: `max:FIELD` or `min:FIELD`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Objective {
+    pub sense: Sense,
+    pub field: Field,
+}
+
+impl Objective {
+    pub fn parse(spec: &str) -> Result<Objective, OptimizeError> {
+        let (sense, name) =
+            spec.split_once(':').ok_or_else(|| OptimizeError::ObjectiveSyntax { spec: spec.into() })?;
+        let sense = match sense.trim() {
+            "max" => Sense::Max,
+            "min" => Sense::Min,
+            _ => return Err(OptimizeError::ObjectiveSyntax { spec: spec.into() }),
+        };
+        let field = Field::find(name.trim()).ok_or_else(|| OptimizeError::UnknownField {
+            option: "--objective",
+            spec: spec.into(),
+            field: name.trim().into(),
+        })?;
+        Ok(Objective { sense, field })
+    }
+
+    /// `max:FIELD` or `min:FIELD`.
+    pub fn spec(&self) -> String {
+        format!("{}:{}", if self.sense == Sense::Max { "max" } else { "min" }, self.field.name)
+    }
+
+    /// The value to minimise.
+    fn score(&self, v: f64) -> f64 {
+        match self.sense {
+            Sense::Max => -v,
+            Sense::Min => v,
+        }
+    }
+}
+
+/// A limit on a field: `FIELD<=V` or `FIELD>=V`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Constraint {
+    pub field: Field,
+    /// `true` for `<=`.
+    pub at_most: bool,
+    pub limit: f64,
+}
+
+impl Constraint {
+    pub fn parse(spec: &str) -> Result<Constraint, OptimizeError> {
+        let (name, limit, at_most) = if let Some((a, b)) = spec.split_once("<=") {
+            (a, b, true)
+        } else if let Some((a, b)) = spec.split_once(">=") {
+            (a, b, false)
+        } else {
+            return Err(OptimizeError::ConstraintSyntax { spec: spec.into() });
+        };
+        let field = Field::find(name.trim()).ok_or_else(|| OptimizeError::UnknownField {
+            option: "--constraint",
+            spec: spec.into(),
+            field: name.trim().into(),
+        })?;
+        let limit = number(limit).ok_or_else(|| OptimizeError::ConstraintValue {
+            spec: spec.into(),
+            value: limit.trim().into(),
+        })?;
+        Ok(Constraint { field, at_most, limit })
+    }
+
+    /// `FIELD<=V` or `FIELD>=V`.
+    pub fn spec(&self) -> String {
+        format!("{}{}{}", self.field.name, if self.at_most { "<=" } else { ">=" }, self.limit)
+    }
+
+    /// How far `value` lies outside the limit (0 inside; infinite without a value).
+    fn violation(&self, value: Option<f64>) -> f64 {
+        match value {
+            None => f64::INFINITY,
+            Some(v) if self.at_most => (v - self.limit).max(0.0),
+            Some(v) => (self.limit - v).max(0.0),
+        }
+    }
+}
+
+/// An optimisation problem: the base scenario, the bounds, the objective and the limits.
+#[derive(Debug, Clone)]
+pub struct Problem {
+    pub base: Scenario,
+    pub bounds: Vec<Bound>,
+    pub objective: Objective,
+    pub constraints: Vec<Constraint>,
+    pub options: StudyOptions,
+}
+
+/// One evaluated point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evaluation {
+    /// The point in the unit box.
+    pub u: Vec<f64>,
+    /// The values of the varied keys.
+    pub values: Vec<f64>,
+    pub objective: Option<f64>,
+    /// The value of each constrained field.
+    pub constrained: Vec<Option<f64>>,
+    /// Total constraint violation (0: feasible; infinite: failed or no value).
+    pub violation: f64,
+    /// Why the run failed, if it did.
+    pub error: Option<String>,
+}
+
+impl Evaluation {
+    pub fn feasible(&self) -> bool {
+        self.violation == 0.0 && self.objective.is_some()
+    }
+}
+
+impl Problem {
+    /// A problem whose bounds are valid values of their keys in `base` (both ends are tried).
+    pub fn new(
+        base: Scenario,
+        bounds: Vec<Bound>,
+        objective: Objective,
+        constraints: Vec<Constraint>,
+        options: StudyOptions,
+    ) -> Result<Problem, OptimizeError> {
+        for b in &bounds {
+            for v in [b.lo, b.hi] {
+                base.clone()
+                    .set(b.key.path, value_for(b.key, b.value(b.unit(v))))
+                    .map_err(|source| OptimizeError::OutOfRange { spec: b.spec(), source })?;
+            }
+        }
+        Ok(Problem { base, bounds, objective, constraints, options })
+    }
+
+    /// The scenario at the key values `values`.
+    pub fn scenario(&self, values: &[f64]) -> Result<Scenario, ScenarioError> {
+        let mut s = self.base.clone();
+        for (b, v) in self.bounds.iter().zip(values) {
+            s.set(b.key.path, value_for(b.key, *v))?;
+        }
+        Ok(s)
+    }
+
+    /// Runs the point `u` of the unit box.
+    pub fn evaluate(&self, u: &[f64]) -> Evaluation {
+        let values: Vec<f64> = self.bounds.iter().zip(u).map(|(b, u)| b.value(*u)).collect();
+        let result = self.scenario(&values).map_err(Into::into).and_then(|s| steady_point(&s, &self.options));
+        let (objective, constrained, error) = match &result {
+            Ok(p) => (
+                self.objective.field.value(p),
+                self.constraints.iter().map(|c| c.field.value(p)).collect(),
+                None,
+            ),
+            Err(e) => (None, vec![None; self.constraints.len()], Some(e.to_string())),
+        };
+        let violation = if objective.is_none() {
+            f64::INFINITY
+        } else {
+            self.constraints.iter().zip(&constrained).map(|(c, v)| c.violation(*v)).sum()
+        };
+        Evaluation { u: u.to_vec(), values, objective, constrained, violation, error }
+    }
+
+    /// Whether `a` ranks before `b`: feasibility first, then violation, then the objective.
+    fn ranks_before(&self, a: &Evaluation, b: &Evaluation) -> std::cmp::Ordering {
+        let score = |e: &Evaluation| e.objective.map_or(f64::INFINITY, |v| self.objective.score(v));
+        a.violation.total_cmp(&b.violation).then_with(|| {
+            if a.violation == 0.0 {
+                score(a).total_cmp(&score(b))
+            } else {
+                std::cmp::Ordering::Equal
+            }
+        })
+    }
+}
+
+/// Settings of the search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    pub seed: u64,
+    /// Evaluation budget (no generation is started that would exceed it).
+    pub evaluations: usize,
+    /// Initial step size in the unit box.
+    pub sigma0: f64,
+    /// A run restarts once its largest coordinate standard deviation (unit box) is below this.
+    pub tol_x: f64,
+}
+
+impl Settings {
+    /// Checks the budget against the first generation's size for `n` varied keys.
+    pub fn check(&self, n: usize) -> Result<(), OptimizeError> {
+        let min = Cmaes::default_lambda(n);
+        if self.evaluations < min {
+            return Err(OptimizeError::Budget { evaluations: self.evaluations, min });
+        }
+        Ok(())
+    }
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings { seed: 1, evaluations: 1000, sigma0: 0.3, tol_x: 1e-7 }
+    }
+}
+
+/// A run restarts once C's condition number exceeds this.
+const MAX_CONDITION: f64 = 1e14;
+
+/// One evaluation of the search, in order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Record {
+    /// From 0; restart `r` has population `λ₀ 2^r`.
+    pub restart: usize,
+    pub generation: usize,
+    pub evaluation: Evaluation,
+}
+
+/// Why the search stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stop {
+    /// The evaluation budget is spent.
+    Budget,
+    /// Interrupted (Ctrl-C): the best so far.
+    Interrupted,
+}
+
+/// The result of a search: every evaluation and the best feasible one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    pub history: Vec<Record>,
+    /// Index into `history` of the best feasible point (none if no point was feasible).
+    pub best: Option<usize>,
+    pub stop: Stop,
+}
+
+impl Outcome {
+    pub fn best(&self) -> Option<&Evaluation> {
+        self.best.map(|i| &self.history[i].evaluation)
+    }
+
+    /// The best feasible objective after each evaluation (`None` before the first feasible point).
+    pub fn best_so_far(&self, p: &Problem) -> Vec<Option<f64>> {
+        let mut best: Option<&Evaluation> = None;
+        self.history
+            .iter()
+            .map(|r| {
+                let e = &r.evaluation;
+                if e.feasible() && best.is_none_or(|b| p.ranks_before(e, b).is_lt()) {
+                    best = Some(e);
+                }
+                best.and_then(|b| b.objective)
+            })
+            .collect()
+    }
+}
+
+/// Number of recent generations over which a flat best value triggers a restart.
+fn flat_window(n: usize, lambda: usize) -> usize {
+    10 + (30 * n).div_ceil(lambda)
+}
+
+/// Minimises (or maximises) the problem's objective: CMA-ES with IPOP restarts until the
+/// budget is spent or `cancel` is set; `done` is called after each evaluation.
+pub fn optimize(p: &Problem, s: &Settings, cancel: &AtomicBool, done: &(dyn Fn() + Sync)) -> Outcome {
+    let n = p.bounds.len();
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(s.seed);
+    let mut history: Vec<Record> = Vec::new();
+    let mut best: Option<usize> = None;
+    let mut restart = 0;
+    loop {
+        let lambda = Cmaes::default_lambda(n) << restart.min(20);
+        let start: Vec<f64> = (0..n).map(|_| rng.random::<f64>()).collect();
+        let mut es = Cmaes::new(&start, s.sigma0, lambda);
+        let mut recent: Vec<Evaluation> = Vec::new();
+        for generation in 0.. {
+            if cancel.load(Ordering::Relaxed) {
+                return Outcome { history, best, stop: Stop::Interrupted };
+            }
+            if history.len() + es.lambda() > s.evaluations {
+                return Outcome { history, best, stop: Stop::Budget };
+            }
+            let population = es.ask(&mut rng, 0.0, 1.0);
+            let evals: Vec<Evaluation> = population
+                .par_iter()
+                .map(|u| {
+                    let e = p.evaluate(u);
+                    done();
+                    e
+                })
+                .collect();
+            let mut order: Vec<usize> = (0..evals.len()).collect();
+            order.sort_by(|&a, &b| p.ranks_before(&evals[a], &evals[b]));
+            let leader = evals[order[0]].clone();
+            for e in evals {
+                let better =
+                    e.feasible() && best.is_none_or(|b| p.ranks_before(&e, &history[b].evaluation).is_lt());
+                history.push(Record { restart, generation, evaluation: e });
+                if better {
+                    best = Some(history.len() - 1);
+                }
+            }
+            es.tell(&population, &order);
+            recent.push(leader);
+            let window = flat_window(n, es.lambda());
+            let flat = recent.len() >= window && {
+                let last = &recent[recent.len() - window..];
+                last.iter().all(|e| p.ranks_before(e, &last[0]).is_eq() && e.objective == last[0].objective)
+            };
+            if flat || es.spread() < s.tol_x || es.condition() > MAX_CONDITION {
+                break;
+            }
+        }
+        restart += 1;
+    }
+}
+
+/// The objective over a coarse grid of the bounds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Landscape {
+    pub grid: Grid,
+    /// At each grid point (row-major, first key slowest); `None` where the point fails a
+    /// constraint or its run.
+    pub objective: Vec<Option<f64>>,
+}
+
+/// The landscape on `points` values per key (ends included), in parallel; points not
+/// started once `cancel` is set are left `None`.
+pub fn landscape(p: &Problem, points: usize, cancel: &AtomicBool) -> Landscape {
+    let points = points.max(2);
+    let units: Vec<f64> = (0..points).map(|i| i as f64 / (points - 1) as f64).collect();
+    let unit_grid = Grid {
+        axes: p.bounds.iter().map(|b| Axis { key: b.key.path.into(), values: units.clone() }).collect(),
+    };
+    let objective = (0..unit_grid.len())
+        .into_par_iter()
+        .map(|i| {
+            if cancel.load(Ordering::Relaxed) {
+                return None;
+            }
+            let e = p.evaluate(&unit_grid.point(i));
+            e.objective.filter(|_| e.feasible())
+        })
+        .collect();
+    let grid = Grid {
+        axes: p
+            .bounds
+            .iter()
+            .map(|b| Axis { key: b.key.path.into(), values: units.iter().map(|u| b.value(*u)).collect() })
+            .collect(),
+    };
+    Landscape { grid, objective }
+}
+
+fn num_or_empty(v: Option<f64>) -> String {
+    v.map_or(String::new(), |v| Num(v).to_string())
+}
+
+/// `history.csv`: one row per evaluation, in order: `evaluation` (from 1), `restart`,
+/// `generation`, the varied keys, `objective`, the field of each constraint (headed by the
+/// constraint), `violation`, `feasible`, `best_so_far` and `error`.
+pub fn history_csv(p: &Problem, o: &Outcome) -> String {
+    let mut header: Vec<String> = ["evaluation", "restart", "generation"].map(String::from).to_vec();
+    header.extend(p.bounds.iter().map(|b| b.key.path.to_string()));
+    header.push("objective".into());
+    header.extend(p.constraints.iter().map(Constraint::spec));
+    header.extend(["violation", "feasible", "best_so_far", "error"].map(String::from));
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(&header).expect("CSV into memory cannot fail");
+    for (i, (r, best)) in o.history.iter().zip(o.best_so_far(p)).enumerate() {
+        let e = &r.evaluation;
+        let mut f = vec![(i + 1).to_string(), r.restart.to_string(), r.generation.to_string()];
+        f.extend(e.values.iter().map(|v| Num(*v).to_string()));
+        f.push(num_or_empty(e.objective));
+        f.extend(e.constrained.iter().map(|v| num_or_empty(*v)));
+        f.extend([
+            num_or_empty(Some(e.violation).filter(|v| v.is_finite())),
+            e.feasible().to_string(),
+            num_or_empty(best),
+            e.error.clone().unwrap_or_default(),
+        ]);
+        w.write_record(&f).expect("CSV into memory cannot fail");
+    }
+    String::from_utf8(w.into_inner().expect("CSV into memory cannot fail")).expect("CSV of strings is UTF-8")
+}
+
+/// `optimum.json`: the best point, its objective and constraint values, the search's
+/// settings and size, and the history of improvements.
+pub fn optimum_json(p: &Problem, s: &Settings, o: &Outcome) -> Json {
+    let best = o.best();
+    let point: serde_json::Map<String, Json> = match best {
+        Some(e) => p.bounds.iter().zip(&e.values).map(|(b, v)| (b.key.path.to_string(), json!(v))).collect(),
+        None => serde_json::Map::new(),
+    };
+    let constraints: Vec<Json> = p
+        .constraints
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let value = best.and_then(|e| e.constrained[i]);
+            json!({"constraint": c.spec(), "value": value, "satisfied": best.is_some()})
+        })
+        .collect();
+    let mut improvements = Vec::new();
+    let mut last = None;
+    for (i, b) in o.best_so_far(p).into_iter().enumerate() {
+        if b.is_some() && b != last {
+            improvements.push(json!({"evaluation": i + 1, "objective": b}));
+            last = b;
+        }
+    }
+    json!({
+        "objective": {
+            "spec": p.objective.spec(),
+            "field": p.objective.field.name,
+            "value": best.and_then(|e| e.objective),
+        },
+        "best": if best.is_some() { Json::Object(point) } else { Json::Null },
+        "constraints": constraints,
+        "bounds": p.bounds.iter().map(|b| (b.key.path.to_string(), json!([b.lo, b.hi]))).collect::<serde_json::Map<_, _>>(),
+        "evaluations": o.history.len(),
+        "feasible_evaluations": o.history.iter().filter(|r| r.evaluation.feasible()).count(),
+        "restarts": o.history.last().map_or(0, |r| r.restart + 1),
+        "stop": match o.stop { Stop::Budget => "budget", Stop::Interrupted => "interrupted" },
+        "method": "CMA-ES with IPOP restarts (Hansen, arXiv:1604.00772), in the unit box of the bounds",
+        "settings": {"seed": s.seed, "evaluations": s.evaluations, "sigma0": s.sigma0, "tol_x": s.tol_x},
+        "steady_state": p.options,
+        "history": improvements,
+    })
+}
