@@ -1,6 +1,7 @@
 //! `vibrobot`: simulate vibration-driven robots from scenario files.
 
 mod files;
+mod fit;
 mod interrupt;
 #[cfg(feature = "multibody")]
 mod multibody;
@@ -106,6 +107,9 @@ enum Command {
     /// The design within bounds that maximises or minimises a steady-state field (CMA-ES).
     #[command(after_help = EXAMPLES)]
     Optimize(optimize::OptimizeArgs),
+    /// The scenario values that best explain a measured trace (least squares, Levenberg-Marquardt).
+    #[command(after_help = EXAMPLES)]
+    Fit(fit::FitArgs),
     /// List every scenario key with its unit, default, valid range and meaning.
     Keys,
 }
@@ -136,6 +140,7 @@ fn main() -> ExitCode {
         #[cfg(feature = "multibody")]
         Command::Compare { scenario, sets, out } => multibody::compare(scenario.as_deref(), &sets, &out),
         Command::Optimize(args) => optimize::optimize(&args),
+        Command::Fit(args) => fit::fit(&args),
         Command::Keys => {
             print!("{}", vibrobot_scenario::keys::table());
             Ok(())

@@ -7,13 +7,15 @@
 //! - [`shard`]: a deterministic part of a grid for one cluster task, its manifest, and merging;
 //! - [`bifurcation`]: stroboscopic samples against a parameter;
 //! - [`optimize`]: the design that maximises or minimises a steady-state field, within bounds
-//!   and limits (CMA-ES).
+//!   and limits (CMA-ES);
+//! - [`fit`]: the parameters that best explain a measured trace (Levenberg–Marquardt).
 //!
 //! Results do not depend on the number of threads: every point is an independent,
 //! deterministic run, and rows are kept in grid order. Memory is bounded by the table: a
 //! point keeps its summary, never its trajectory.
 
 pub mod bifurcation;
+pub mod fit;
 pub mod grid;
 pub mod optimize;
 pub mod shard;

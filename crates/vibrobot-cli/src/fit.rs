@@ -1,0 +1,118 @@
+//! `vibrobot fit`: the scenario values that best explain a measured trace.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use clap::Args;
+use vibrobot_plot::{stacked_xy, Axes, Curve, Scale, Style};
+use vibrobot_scenario::outdir::OutDir;
+use vibrobot_scenario::Scenario;
+use vibrobot_study::fit::{self, FitProblem, Trace};
+use vibrobot_study::optimize::parse_bounds;
+
+use crate::study::default_out;
+
+/// Arguments of `vibrobot fit`.
+#[derive(Args, Debug)]
+pub struct FitArgs {
+    /// Scenario file (TOML): the model and every value not fitted.
+    pub scenario: PathBuf,
+    /// The measured trace: CSV with `t` and any of x1, v1, a1, x2 (optional weights w_x1, ...).
+    #[arg(long, value_name = "TRACE.csv")]
+    pub data: PathBuf,
+    /// A fitted key and its bounds, KEY=LO:HI (repeatable).
+    #[arg(long = "vary", value_name = "KEY=LO:HI", required = true)]
+    pub vary: Vec<String>,
+    /// Override a scenario value (repeatable).
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    pub set: Vec<String>,
+    /// Starts of the fit: the scenario's own values, then points drawn in the bounds.
+    #[arg(long, default_value_t = 4)]
+    pub starts: usize,
+    /// Seed of the drawn starts.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Output directory [default: out/<scenario>-fit].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+/// `vibrobot fit`.
+pub fn fit(a: &FitArgs) -> Result<()> {
+    let bounds = parse_bounds(&a.vary)?;
+    let origin = a.data.display().to_string();
+    let text = fs::read_to_string(&a.data).with_context(|| format!("reading {origin}"))?;
+    let trace = Trace::parse(&text, &origin)?;
+    let base = Scenario::load(&a.scenario, &a.set)?;
+    let problem = FitProblem::new(base, bounds, trace, &origin)?;
+    let started = Instant::now();
+    let f = fit::fit(&problem, a.starts, a.seed)?;
+    let elapsed = started.elapsed().as_secs_f64();
+    let target = a.out.clone().unwrap_or_else(|| default_out(&a.scenario, "fit"));
+    let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;
+    fs::write(dir.path("fit.json"), serde_json::to_string_pretty(&fit::fit_json(&problem, &f))? + "\n")?;
+    let fitted = problem.scenario(&f.x)?;
+    fs::write(dir.path("fitted.toml"), fitted.to_toml())?;
+    overlay(&dir.path("fit"), &problem, &f.x)?;
+    let written = dir.commit()?;
+    for ((b, x), se) in problem.bounds.iter().zip(&f.x).zip(&f.standard_errors) {
+        println!("{} = {x} ± {se}", b.key.path);
+    }
+    println!(
+        "residual norm {} over {} values ({} dof), {} starts in {elapsed:.2} s; wrote {}",
+        f.residual_norm,
+        problem.trace.len(),
+        f.dof,
+        f.starts,
+        written.display()
+    );
+    Ok(())
+}
+
+/// Data and fit of each column in one panel, its residuals in the panel below.
+fn overlay(stem: &Path, p: &FitProblem, x: &[f64]) -> Result<()> {
+    let model = p.predict(x)?;
+    let residuals: Vec<Vec<f64>> = p
+        .trace
+        .columns
+        .iter()
+        .zip(&model)
+        .map(|(c, m)| m.iter().zip(&c.values).map(|(m, d)| d - m).collect())
+        .collect();
+    let labels: Vec<(String, String)> = p
+        .trace
+        .columns
+        .iter()
+        .map(|c| (c.name.to_string(), format!("{} residual (data − fit)", c.name)))
+        .collect();
+    let curves: Vec<[Curve; 2]> = p
+        .trace
+        .columns
+        .iter()
+        .zip(&model)
+        .map(|(c, m)| {
+            [
+                Curve {
+                    label: format!("{} data", c.name),
+                    x: &p.trace.t,
+                    y: &c.values,
+                    style: Style::Markers,
+                },
+                Curve { label: format!("{} fit", c.name), x: &p.trace.t, y: m, style: Style::Line },
+            ]
+        })
+        .collect();
+    let residual_curves: Vec<[Curve; 1]> = residuals
+        .iter()
+        .map(|r| [Curve { label: "residual".into(), x: &p.trace.t, y: r, style: Style::Markers }])
+        .collect();
+    let mut panels = Vec::new();
+    for (i, (l, lr)) in labels.iter().enumerate() {
+        panels.push(Axes { y_label: l, curves: &curves[i] });
+        panels.push(Axes { y_label: lr, curves: &residual_curves[i] });
+    }
+    stacked_xy(stem, &format!("Fit to {}", p.origin), "t, s", &panels, Scale::default())?;
+    Ok(())
+}

@@ -1,0 +1,118 @@
+//! `vibrobot optimize` and `vibrobot fit` from the command line: the files they write, the
+//! fitted scenario that `vibrobot run` accepts, and errors that name the bad argument.
+
+use std::fs;
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn vibrobot(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vibrobot")).args(args).output().unwrap()
+}
+
+fn ok(args: &[&str]) -> Output {
+    let out = vibrobot(args);
+    assert!(out.status.success(), "vibrobot {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    out
+}
+
+fn scenario(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name).to_string_lossy().into_owned()
+}
+
+#[test]
+fn optimize_writes_optimum_history_and_figures() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("opt");
+    let sc = scenario("solenoid_damped.toml");
+    let o = out.to_str().unwrap();
+    ok(&[
+        "optimize",
+        &sc,
+        "--vary",
+        "excitation.frequency_hz=3:6",
+        "--objective",
+        "max:steady_mean_speed_m_s",
+        "--constraint",
+        "max_accel_m_s2<=40",
+        "--evaluations",
+        "16",
+        "--landscape",
+        "5",
+        "--out",
+        o,
+    ]);
+    let json: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("optimum.json")).unwrap()).unwrap();
+    assert_eq!(json["evaluations"], 16);
+    assert!(json["best"]["excitation.frequency_hz"].as_f64().is_some(), "{json}");
+    assert!(json["constraints"][0]["value"].as_f64().unwrap() <= 40.0);
+    let history = fs::read_to_string(out.join("history.csv")).unwrap();
+    assert!(history
+        .starts_with("evaluation,restart,generation,excitation.frequency_hz,objective,max_accel_m_s2<=40,"));
+    assert_eq!(history.lines().count(), 17);
+    for f in ["convergence.png", "convergence.svg", "landscape.png", "landscape.svg"] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    let bad = vibrobot(&[
+        "optimize",
+        &sc,
+        "--vary",
+        "excitation.frequency_hz=6:3",
+        "--objective",
+        "max:steady_mean_speed_m_s",
+    ]);
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr)
+        .contains("--vary excitation.frequency_hz=6:3: the bounds are inverted"));
+}
+
+#[test]
+fn fit_writes_parameters_a_runnable_scenario_and_an_overlay() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sc = scenario("solenoid_damped.toml");
+    let run = tmp.path().join("run");
+    ok(&[
+        "run",
+        &sc,
+        "--set",
+        "simulation.t_end_s=1",
+        "--set",
+        "output.sample_hz=100",
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    let trace = run.join("timeseries.csv");
+    let out = tmp.path().join("fit");
+    ok(&[
+        "fit",
+        &sc,
+        "--data",
+        trace.to_str().unwrap(),
+        "--vary",
+        "robot.c1=0.1:2",
+        "--set",
+        "robot.c1=1",
+        "--set",
+        "output.sample_hz=100",
+        "--starts",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let json: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("fit.json")).unwrap()).unwrap();
+    let c1 = json["parameters"][0]["value"].as_f64().unwrap();
+    assert!((c1 - 0.5).abs() < 1e-6, "{json}");
+    assert_eq!(json["columns"], serde_json::json!(["x1", "v1", "a1", "x2"]));
+    assert!(out.join("fit.png").exists() && out.join("fit.svg").exists());
+    ok(&[
+        "run",
+        out.join("fitted.toml").to_str().unwrap(),
+        "--out",
+        tmp.path().join("again").to_str().unwrap(),
+    ]);
+    let nan = tmp.path().join("nan.csv");
+    fs::write(&nan, "t,x1\n0,0\n0.1,nan\n").unwrap();
+    let bad = vibrobot(&["fit", &sc, "--data", nan.to_str().unwrap(), "--vary", "robot.c1=0.1:2"]);
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("row 2, column x1: `nan` is not a finite number"));
+}
