@@ -2,9 +2,11 @@
 
 mod continuation;
 mod files;
+mod fit;
 mod interrupt;
 #[cfg(feature = "multibody")]
 mod multibody;
+mod optimize;
 mod orbit;
 mod report;
 mod reproduce;
@@ -147,6 +149,12 @@ enum Command {
         #[arg(long, value_name = "DIR", default_value = "out/compare")]
         out: PathBuf,
     },
+    /// The design within bounds that maximises or minimises a steady-state field (CMA-ES).
+    #[command(after_help = EXAMPLES)]
+    Optimize(optimize::OptimizeArgs),
+    /// The scenario values that best explain a measured trace (least squares, Levenberg-Marquardt).
+    #[command(after_help = EXAMPLES)]
+    Fit(fit::FitArgs),
     /// List every scenario key with its unit, default, valid range and meaning.
     Keys,
 }
@@ -182,6 +190,8 @@ fn main() -> ExitCode {
         Command::Bifurcation(args) => study::bifurcation_cmd(&args),
         #[cfg(feature = "multibody")]
         Command::Compare { scenario, sets, out } => multibody::compare(scenario.as_deref(), &sets, &out),
+        Command::Optimize(args) => optimize::optimize(&args),
+        Command::Fit(args) => fit::fit(&args),
         Command::Keys => {
             print!("{}", vibrobot_scenario::keys::table());
             Ok(())

@@ -9,7 +9,10 @@
 //! - [`continuation`]: a periodic orbit followed in one parameter, with its bifurcations;
 //! - [`output`]: the files of a steady-state run (`steady.json`, `strobe.csv`);
 //! - [`figure`]: the sweep curve or map and the bifurcation diagram, from the results in memory;
-//! - [`orbit`]: the files of a periodic orbit (`orbit.json`, its figures).
+//! - [`orbit`]: the files of a periodic orbit (`orbit.json`, its figures);
+//! - [`optimize`]: the design that maximises or minimises a steady-state field, within bounds
+//!   and limits (CMA-ES);
+//! - [`fit`]: the parameters that best explain a measured trace (Levenberg–Marquardt).
 //!
 //! Results do not depend on the number of threads: every point is an independent,
 //! deterministic run, and rows are kept in grid order. Memory is bounded by the table: a
@@ -18,7 +21,9 @@
 pub mod bifurcation;
 pub mod continuation;
 pub mod figure;
+pub mod fit;
 pub mod grid;
+pub mod optimize;
 pub mod orbit;
 pub mod output;
 pub mod shard;
