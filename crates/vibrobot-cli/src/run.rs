@@ -38,6 +38,15 @@ pub fn run(path: &Path, sets: &[String], out: Option<PathBuf>) -> Result<()> {
     files::finish_run(dir.root(), &scenario, &model, &run, &figure)?;
     let written = dir.commit().with_context(|| format!("moving output into {}", target.display()))?;
     let s = &run.summary;
+    if let Some(g) = s.ground.as_ref().filter(|g| g.airborne_fraction.is_none()) {
+        if let Some(t) = g.first_lift_off_s {
+            eprintln!(
+                "note: the normal load falls to {:.4} N: the robot would leave the floor first at t = {t:.6} s \
+                 (kept on it, as the paper's model; ground.flight = true lets it fly)",
+                g.min_normal_load_n
+            );
+        }
+    }
     println!(
         "{} robot, {} s: x1 = {:.6} m, mean speed {:.6} m/s, steady {:.6} m/s",
         model.kind(),

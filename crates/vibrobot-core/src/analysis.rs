@@ -9,11 +9,16 @@
 //! steady_mean_speed = (x1(t_end) - x1(t_s)) / (t_end - t_s),  t_s = t_end - n T,
 //!                     n = max(1, floor(t_end / (2T)))  (the last half, whole periods)
 //! min/max speed, min/max acceleration: over the uniform samples (a1 from the mode's RHS)
+//! min_normal_load   = min of W(t) over [0, t_end], exact (W is a function of time alone)
+//! first_lift_off    = where W first falls through zero: the first `lift_off` event where
+//!                     the ground watches W, else the closed form of W
+//! airborne_fraction = time between `lift_off` and `landing` events / t_end (in flight only)
 //! ```
 
 use std::ops::ControlFlow;
 
 use crate::driver::{simulate, Event, Observer, Options, Segment, SimError, Stats};
+use crate::events::EventKind;
 use crate::hybrid::HybridSystem;
 use crate::models::Robot;
 
@@ -62,6 +67,19 @@ pub struct Summary {
     pub max_accel_m_s2: f64,
     pub final_state: Vec<f64>,
     pub stats: Stats,
+    /// The figures of the contact with the floor (`None`: a run of another engine).
+    pub ground: Option<GroundSummary>,
+}
+
+/// The figures of a lumped run's contact with the floor.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GroundSummary {
+    /// Minimum of the normal load `W(t)` over the run, N (negative: the robot would lift off).
+    pub min_normal_load_n: f64,
+    /// When `W` first falls through zero, s (`None`: never).
+    pub first_lift_off_s: Option<f64>,
+    /// Share of the run spent off the floor (`None`: flight not enabled).
+    pub airborne_fraction: Option<f64>,
 }
 
 /// A finished run.
@@ -131,6 +149,10 @@ pub struct Recorder<'s> {
     sink: &'s mut dyn Sink,
     v_range: (f64, f64),
     a_range: (f64, f64),
+    first_lift_off: Option<f64>,
+    /// Start of the current flight, and the time spent in finished flights.
+    flight_start: Option<f64>,
+    airborne_s: f64,
     y: Vec<f64>,
     dy: Vec<f64>,
 }
@@ -146,6 +168,9 @@ impl<'s> Recorder<'s> {
             sink,
             v_range: (f64::INFINITY, f64::NEG_INFINITY),
             a_range: (f64::INFINITY, f64::NEG_INFINITY),
+            first_lift_off: None,
+            flight_start: None,
+            airborne_s: 0.0,
             y: vec![0.0; n],
             dy: vec![0.0; n],
         }
@@ -176,6 +201,18 @@ impl<S: HybridSystem> Observer<S> for Recorder<'_> {
     }
 
     fn on_event(&mut self, event: &Event) {
+        match event.kind {
+            EventKind::LiftOff => {
+                self.first_lift_off.get_or_insert(event.t);
+                self.flight_start.get_or_insert(event.t);
+            }
+            EventKind::Landing => {
+                if let Some(t0) = self.flight_start.take() {
+                    self.airborne_s += event.t - t0;
+                }
+            }
+            _ => {}
+        }
         self.sink.event(event);
     }
 }
@@ -218,10 +255,17 @@ pub fn run_into<R: Robot>(
     let names = robot.state_names();
     let mut recorder = Recorder::new(names.len(), t_end, t_s, sample_hz, sink);
     let y0 = robot.rest_state();
+    if robot.ground().flies() && robot.ground().load.at(0.0) <= 0.0 {
+        // Off the floor from the start (no lift-off event).
+        recorder.flight_start = Some(0.0);
+    }
     let out = simulate(robot, 0.0, &y0, t_end, opts, &mut recorder)?;
     let x_end = out.y[0];
     let x_s = if t_s <= 0.0 { y0[0] } else { recorder.probe_x.unwrap_or(x_end) };
     let steady = if t_end > t_s { (x_end - x_s) / (t_end - t_s) } else { 0.0 };
+    let ground = robot.ground();
+    let airborne_s = recorder.airborne_s + recorder.flight_start.map_or(0.0, |t0| out.t - t0);
+    let airborne_fraction = ground.flies().then(|| if out.t > 0.0 { airborne_s / out.t } else { 0.0 });
     let summary = Summary {
         t_end_s: t_end,
         final_displacement_m: x_end - y0[0],
@@ -234,6 +278,15 @@ pub fn run_into<R: Robot>(
         max_accel_m_s2: recorder.a_range.1,
         final_state: out.y,
         stats: out.stats,
+        ground: Some(GroundSummary {
+            min_normal_load_n: ground.load.min_over(0.0, out.t),
+            first_lift_off_s: if ground.watches_lift() {
+                recorder.first_lift_off
+            } else {
+                ground.load.first_zero(0.0, out.t)
+            },
+            airborne_fraction,
+        }),
     };
     Ok(Run { trajectory: Trajectory::empty(names), events: Vec::new(), summary })
 }

@@ -8,7 +8,7 @@
 /// What an event means for the motion.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum EventClass {
-    /// The body comes to rest against the ground (a clutch locks).
+    /// The body comes to rest against the ground (a clutch locks, dry friction sticks).
     Lock,
     /// The body leaves rest.
     Release,
@@ -39,6 +39,18 @@ pub enum EventKind {
     ContactClamp,
     /// The damped buffer pushes again.
     ContactUnclamp,
+    /// Dry friction holds the body: it comes to rest inside the static band.
+    Stick,
+    /// The body leaves rest forward (the band's upper edge was crossed).
+    SlipForward,
+    /// The body leaves rest backward (the band's lower edge was crossed).
+    SlipBackward,
+    /// The sliding body stops outside the static band on the other side and reverses.
+    SlipReverse,
+    /// The normal load falls through zero: the body leaves (or, kept down, would leave) the floor.
+    LiftOff,
+    /// The flying body lands (plastically).
+    Landing,
     /// An event of a hybrid system outside the registry (tests, users' own systems).
     Other(&'static str),
 }
@@ -55,17 +67,27 @@ impl EventKind {
             EventKind::ContactOpen => "contact_open",
             EventKind::ContactClamp => "contact_clamp",
             EventKind::ContactUnclamp => "contact_unclamp",
+            EventKind::Stick => "stick",
+            EventKind::SlipForward => "slip_forward",
+            EventKind::SlipBackward => "slip_backward",
+            EventKind::SlipReverse => "slip_reverse",
+            EventKind::LiftOff => "lift_off",
+            EventKind::Landing => "landing",
             EventKind::Other(name) => name,
         }
     }
 
     pub fn class(&self) -> EventClass {
         match self {
-            EventKind::ClutchLock => EventClass::Lock,
-            EventKind::ClutchRelease => EventClass::Release,
+            EventKind::ClutchLock | EventKind::Stick => EventClass::Lock,
+            EventKind::ClutchRelease | EventKind::SlipForward | EventKind::SlipBackward => {
+                EventClass::Release
+            }
             EventKind::ClutchGraze => EventClass::Graze,
-            EventKind::ContactClose => EventClass::Impact,
+            EventKind::ContactClose | EventKind::Landing => EventClass::Impact,
             EventKind::ClutchGrazeEnd
+            | EventKind::SlipReverse
+            | EventKind::LiftOff
             | EventKind::ContactOpen
             | EventKind::ContactClamp
             | EventKind::ContactUnclamp

@@ -12,6 +12,7 @@
 
 use std::fmt::Debug;
 
+use crate::driver::SimError;
 use crate::events::EventKind;
 
 /// Which sign change of a guard counts as a crossing.
@@ -39,6 +40,50 @@ impl Direction {
 pub struct Guard {
     pub name: &'static str,
     pub direction: Direction,
+}
+
+/// The guards of `a` followed by those of `b` (`N = a.len() + b.len()`), for guard lists built
+/// from the lists of a mode's parts.
+pub const fn join_guards<const N: usize>(a: &[Guard], b: &[Guard]) -> [Guard; N] {
+    assert!(a.len() + b.len() == N, "join_guards: N must be the sum of the lengths");
+    let mut out = [PLACEHOLDER; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = if i < a.len() { a[i] } else { b[i - a.len()] };
+        i += 1;
+    }
+    out
+}
+
+const PLACEHOLDER: Guard = Guard { name: "", direction: Direction::Up };
+
+/// Most guards a [`GuardList`] holds.
+pub const MAX_GUARDS: usize = 8;
+
+/// A guard list of up to [`MAX_GUARDS`] built in a constant (a table of the guards of every
+/// combination of a mode's parts, where the lengths differ).
+#[derive(Debug, Clone, Copy)]
+pub struct GuardList {
+    guards: [Guard; MAX_GUARDS],
+    len: usize,
+}
+
+impl GuardList {
+    /// The guards of `a` followed by those of `b`.
+    pub const fn join(a: &[Guard], b: &[Guard]) -> GuardList {
+        assert!(a.len() + b.len() <= MAX_GUARDS, "GuardList: too many guards");
+        let mut guards = [PLACEHOLDER; MAX_GUARDS];
+        let mut i = 0;
+        while i < a.len() + b.len() {
+            guards[i] = if i < a.len() { a[i] } else { b[i - a.len()] };
+            i += 1;
+        }
+        GuardList { guards, len: a.len() + b.len() }
+    }
+
+    pub fn as_slice(&self) -> &[Guard] {
+        &self.guards[..self.len]
+    }
 }
 
 /// Result of a jump: the new mode and the name of the event as it appears in the log
@@ -76,6 +121,13 @@ pub trait HybridSystem {
 
     /// Mode for a consistent start at `(t, y)`.
     fn initial_mode(&self, t: f64, y: &[f64]) -> Self::Mode;
+
+    /// Whether the model can go on in `mode` at `(t, y)`, checked at the start and after every
+    /// jump: an error ends the run (a state the model cannot represent, such as dry friction
+    /// on a floor that carries no load).
+    fn admissible(&self, _mode: &Self::Mode, _t: f64, _y: &[f64]) -> Result<(), SimError> {
+        Ok(())
+    }
 
     /// Largest step the driver may take (the excitation period bounds it, so that a guard
     /// that depends on time explicitly cannot be stepped over).

@@ -8,7 +8,8 @@
 //! - [`hybrid`]: what a hybrid system (modes, guards, jumps, breakpoints) provides;
 //! - [`driver`]: step-size control, event location on the dense output, mode transitions,
 //!   and the [`driver::Segment`] through which observers see each step;
-//! - [`clutch`], [`excitation`]: the pieces the robots share;
+//! - [`ground`] (the laws [`ground::clutch`] and [`ground::coulomb`]), [`excitation`]: the
+//!   pieces the robots share;
 //! - [`spec`]: every parameter key with its unit, default, range and meaning;
 //! - [`models`]: the paper's two robots, one file each;
 //! - [`registry`]: the list of model specifications, and the interface of a built model;
@@ -17,11 +18,11 @@
 //! - [`reference`]: closed-form solutions used as oracles.
 
 pub mod analysis;
-pub mod clutch;
 pub mod driver;
 pub mod error;
 pub mod events;
 pub mod excitation;
+pub mod ground;
 pub mod hybrid;
 pub mod models;
 pub mod reference;
@@ -31,6 +32,9 @@ pub mod steady;
 pub mod stepper;
 pub mod tableau;
 
-pub use analysis::{run, RecordOptions, Run, Summary, Trajectory};
+/// The paper's ground law, where it always was.
+pub use ground::clutch;
+
+pub use analysis::{run, GroundSummary, RecordOptions, Run, Summary, Trajectory};
 pub use driver::{simulate, Event, Observer, Options, Segment, SimError, Stats, StopReason};
 pub use stepper::Method;

@@ -142,5 +142,6 @@ fn summarise(tr: &Trajectory, t_end: f64, period: f64, steps: u64) -> Summary {
         max_accel_m_s2: amax,
         final_state: tr.y.iter().map(|c| c[last]).collect(),
         stats: Stats { accepted_steps: steps, ..Stats::default() },
+        ground: None,
     }
 }

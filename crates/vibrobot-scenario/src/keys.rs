@@ -11,7 +11,7 @@ use vibrobot_core::registry::MODELS;
 use vibrobot_core::spec::{DefaultValue, Domain, Key, Range};
 
 /// The sections of a scenario file, in the order the table lists them.
-pub const SECTIONS: [&str; 5] = ["robot", "excitation", "simulation", "output", "multibody"];
+pub const SECTIONS: [&str; 6] = ["robot", "ground", "excitation", "simulation", "output", "multibody"];
 
 static KINDS: LazyLock<Vec<&'static str>> = LazyLock::new(|| MODELS.iter().map(|m| m.kind).collect());
 

@@ -341,6 +341,11 @@ pub fn summary_json(model: &Model, opts: &Options, run: &Run) -> Value {
     m.insert("robot".into(), json!(model.kind()));
     m.insert("model".into(), json!("lumped"));
     m.insert("parameters".into(), model.parameters());
+    if let Some(g) = &s.ground {
+        m.insert("min_normal_load_n".into(), json!(g.min_normal_load_n));
+        m.insert("first_lift_off_s".into(), json!(g.first_lift_off_s));
+        m.insert("airborne_fraction".into(), json!(g.airborne_fraction));
+    }
     m.insert(
         "integrator".into(),
         json!({

@@ -147,6 +147,12 @@ pub enum SimError {
     Overflow { t: f64, what: String, value: f64 },
     #[error("invalid integrator option: {0}")]
     InvalidOption(String),
+    #[error(
+        "the robot leaves the floor at t = {t} s: the normal load W = {normal_load_n:e} N falls to \
+         zero, where dry friction means nothing (set ground.flight = true to let it fly, lower \
+         the excitation, or use ground.law = \"clutch\")"
+    )]
+    LiftOff { t: f64, normal_load_n: f64 },
 }
 
 /// Final state and statistics.
@@ -348,6 +354,7 @@ impl<'a, S: HybridSystem, O: Observer<S>> Solver<'a, S, O> {
         let st = Stepper::new(opts.method, n, opts.rtol, opts.atol);
         let y = y0.to_vec();
         let mode = sys.initial_mode(t0, &y);
+        sys.admissible(&mode, t0, &y)?;
         let guards = sys.guards(&mode);
         let mut g_prev = vec![0.0; guards.len()];
         sys.guard_values(&mode, t0, &y, &mut g_prev);
@@ -577,6 +584,7 @@ impl<'a, S: HybridSystem, O: Observer<S>> Solver<'a, S, O> {
             self.log_event(kind, old[index].name)?;
         }
         self.mode = jump.mode;
+        self.sys.admissible(&self.mode, self.t, &self.y)?;
         // The guard just handled never carries over: it starts on its far side.
         self.enter_guards(old, Some(index));
         self.begin_restart();

@@ -12,11 +12,17 @@
 //! With rolling resistance (an extension, default 0; see [`crate::clutch`]) the rolling
 //! equation reads `M a1 = F_c(t) - F_r - c_r v1`.
 //!
-//! State `[x1, v1]`. Closed-form solution from rest: [`crate::reference::centrifugal`].
+//! On any ground law ([`crate::ground`]) the active force along the ground is
+//! `P = F_c(t) - M g sin(alpha)` and the normal load `W = M g cos(alpha) - m2 r w^2 sin(w t + phi0)`
+//! (the rotor's vertical force); the body inertia is `M` under every law.
+//!
+//! State `[x1, v1]` (in flight `[x1, v1, y, vy]`). Closed-form solution from rest:
+//! [`crate::reference::centrifugal`].
 
-use crate::clutch::{Chassis, Clutch};
+use crate::driver::SimError;
 use crate::error::ParamError;
 use crate::excitation::{reduced_phase, Excitation, Level, Waveform, WAVEFORM};
+use crate::ground::{self, Body, Ground, GroundMode, GroundParams};
 use crate::hybrid::{Guard, HybridSystem, Jump};
 use crate::models::{Counterpart, Robot};
 use crate::registry::{Built, ModelSpec};
@@ -26,7 +32,25 @@ use crate::spec::{FREQUENCY, GRAZE_SPEED, M1, M2, PHASE, R, ROLLING_DAMPING, ROL
 /// The centrifugal robot in the registry: `robot.kind = "centrifugal"`.
 pub const SPEC: ModelSpec = ModelSpec {
     kind: "centrifugal",
-    keys: &[&M1, &M2, &R, &ROLLING_RESISTANCE, &ROLLING_DAMPING, &FREQUENCY, &PHASE, &WAVEFORM, &GRAZE_SPEED],
+    keys: &[
+        &M1,
+        &M2,
+        &R,
+        &ROLLING_RESISTANCE,
+        &ROLLING_DAMPING,
+        &FREQUENCY,
+        &PHASE,
+        &WAVEFORM,
+        &GRAZE_SPEED,
+        &ground::LAW,
+        &ground::MU_S,
+        &ground::MU_K,
+        &ground::MU_S_BACK,
+        &ground::MU_K_BACK,
+        &ground::INCLINE,
+        &ground::G,
+        &ground::FLIGHT,
+    ],
     build: |v| {
         if v.word(&WAVEFORM) != "harmonic" {
             return Err(ParamError::new(
@@ -35,7 +59,9 @@ pub const SPEC: ModelSpec = ModelSpec {
                 "harmonic for the centrifugal robot (an unbalanced rotor's force is)",
             ));
         }
-        Ok(Built::new(CentrifugalRobot::new(CentrifugalParams::from_values(v))?))
+        let mut built = Built::new(CentrifugalRobot::new(CentrifugalParams::from_values(v))?);
+        built.notes.extend(GroundParams::notes(v));
+        Ok(built)
     },
 };
 
@@ -58,6 +84,8 @@ pub struct CentrifugalParams {
     pub damping_n_s_m: f64,
     /// Clutch graze threshold, m/s ([`GRAZE_SPEED`]; see [`crate::clutch`]).
     pub graze_speed: f64,
+    /// The ground ([`crate::ground`]'s keys).
+    pub ground: GroundParams,
 }
 
 impl CentrifugalParams {
@@ -72,6 +100,7 @@ impl CentrifugalParams {
             resistance_n: v.real(&ROLLING_RESISTANCE),
             damping_n_s_m: v.real(&ROLLING_DAMPING),
             graze_speed: v.real(&GRAZE_SPEED),
+            ground: GroundParams::from_values(v),
         }
     }
 
@@ -97,13 +126,13 @@ impl Default for CentrifugalParams {
     }
 }
 
-/// The centrifugal robot as a hybrid system with modes [`Clutch`].
+/// The centrifugal robot as a hybrid system with modes [`GroundMode`].
 #[derive(Debug, Clone)]
 pub struct CentrifugalRobot {
     pub params: CentrifugalParams,
     /// Total mass `M = m1 + m2`, kg.
     pub total_mass: f64,
-    chassis: Chassis,
+    pub ground: Ground,
     excitation: Excitation,
 }
 
@@ -121,54 +150,73 @@ impl CentrifugalRobot {
             waveform: Waveform::Harmonic,
         };
         let total_mass = params.m1 + params.m2;
-        let chassis = Chassis {
-            body_mass: total_mass,
+        let body = Body {
+            mass: total_mass,
+            carried_mass: total_mass,
+            lift_n: excitation.amplitude,
+            omega: w,
+            phase: phase_rad,
+            dim: 2,
             resistance_n: params.resistance_n,
             damping_n_s_m: params.damping_n_s_m,
             graze_speed: params.graze_speed,
         };
-        Ok(CentrifugalRobot { params, total_mass, chassis, excitation })
+        let ground = Ground::new(&params.ground, body)?;
+        Ok(CentrifugalRobot { params, total_mass, ground, excitation })
     }
 
     /// Centrifugal force `F_c(t)`, N.
     pub fn force(&self, t: f64) -> f64 {
         self.excitation.force(t, Level::Smooth)
     }
+
+    /// Active force along the ground `P = F_c(t) - M g sin(alpha)`, N.
+    pub fn active_force(&self, t: f64) -> f64 {
+        self.force(t) - self.total_mass * self.ground.slope_accel
+    }
 }
 
 impl HybridSystem for CentrifugalRobot {
-    type Mode = Clutch;
+    type Mode = GroundMode;
 
     fn dim(&self) -> usize {
-        2
+        2 + self.ground.extra_dim()
     }
 
     fn state_names(&self) -> &'static [&'static str] {
-        &["x1", "v1"]
+        if self.ground.flies() {
+            &["x1", "v1", "y", "vy"]
+        } else {
+            &["x1", "v1"]
+        }
     }
 
-    fn rhs(&self, mode: &Clutch, t: f64, y: &[f64], dy: &mut [f64]) {
+    fn rhs(&self, mode: &GroundMode, t: f64, y: &[f64], dy: &mut [f64]) {
         dy[0] = y[1];
-        dy[1] = self.chassis.accel(*mode, self.force(t), y[1]);
+        self.ground.rhs(*mode, t, y, self.active_force(t), dy);
     }
 
-    fn guards(&self, mode: &Clutch) -> &'static [Guard] {
-        mode.guards()
+    fn guards(&self, mode: &GroundMode) -> &'static [Guard] {
+        self.ground.guards(*mode)
     }
 
-    fn guard_values(&self, mode: &Clutch, t: f64, y: &[f64], out: &mut [f64]) {
+    fn guard_values(&self, mode: &GroundMode, t: f64, y: &[f64], out: &mut [f64]) {
         let rate = || self.excitation.force_rate(t, Level::Smooth);
-        self.chassis.guard_values(*mode, y[1], self.force(t), rate, out);
+        self.ground.guard_values(*mode, t, y, self.active_force(t), rate, out);
     }
 
-    fn jump(&self, mode: &Clutch, index: usize, t: f64, y: &mut [f64]) -> Jump<Clutch> {
+    fn jump(&self, mode: &GroundMode, index: usize, t: f64, y: &mut [f64]) -> Jump<GroundMode> {
         let rate = self.excitation.force_rate(t, Level::Smooth);
-        let (mode, kind) = self.chassis.jump(*mode, index, &mut y[1], self.force(t), rate);
+        let (mode, kind) = self.ground.jump(*mode, index, t, y, self.active_force(t), rate);
         Jump { mode, kind }
     }
 
-    fn initial_mode(&self, t: f64, y: &[f64]) -> Clutch {
-        self.chassis.initial(y[1], self.force(t))
+    fn initial_mode(&self, t: f64, y: &[f64]) -> GroundMode {
+        self.ground.initial(t, y, self.active_force(t))
+    }
+
+    fn admissible(&self, mode: &GroundMode, t: f64, _y: &[f64]) -> Result<(), SimError> {
+        self.ground.admissible(*mode, t)
     }
 
     fn max_step(&self) -> f64 {
@@ -186,7 +234,7 @@ impl Robot for CentrifugalRobot {
     fn parameters(&self) -> Vec<(&'static str, Option<Value>)> {
         let p = &self.params;
         let real = |name, v| (name, Some(Value::Real(v)));
-        vec![
+        let mut out = vec![
             real("m1_kg", p.m1),
             real("m2_kg", p.m2),
             real("r_m", p.r),
@@ -197,14 +245,20 @@ impl Robot for CentrifugalRobot {
             real("rolling_damping_n_s_m", p.damping_n_s_m),
             real("force_amplitude_n", self.excitation.amplitude),
             ("waveform", Some(Value::Word("harmonic"))),
-        ]
+        ];
+        out.extend(p.ground.parameters());
+        out
     }
 
-    /// The closed-form steady mean speed `m2 r w / (m1 + m2)`, m/s, when it applies (no
-    /// rolling resistance).
+    /// The closed-form steady mean speed `m2 r w / (m1 + m2)`, m/s, when it applies (the
+    /// clutch law on flat ground without rolling resistance, and without lift-off).
     fn reference_mean_speed(&self) -> Option<f64> {
         let p = &self.params;
-        (p.resistance_n == 0.0 && p.damping_n_s_m == 0.0)
+        (p.resistance_n == 0.0
+            && p.damping_n_s_m == 0.0
+            && p.ground.law == ground::LawKind::Clutch
+            && p.ground.incline_deg == 0.0
+            && !(p.ground.flight && self.ground.load.static_n <= self.ground.load.lift_n))
             .then(|| crate::reference::centrifugal_mean_speed(p.m1, p.m2, p.r, p.frequency_hz))
     }
 
@@ -217,14 +271,22 @@ impl Robot for CentrifugalRobot {
     }
 
     fn rest_state(&self) -> Vec<f64> {
-        vec![0.0, 0.0]
+        vec![0.0; self.dim()]
+    }
+
+    fn ground(&self) -> &Ground {
+        &self.ground
     }
 
     fn relative_names(&self) -> &'static [&'static str] {
-        &["v1"]
+        if self.ground.flies() {
+            &["v1", "y", "vy"]
+        } else {
+            &["v1"]
+        }
     }
 
     fn relative_state(&self, y: &[f64]) -> Vec<f64> {
-        vec![y[1]]
+        y[1..].to_vec()
     }
 }

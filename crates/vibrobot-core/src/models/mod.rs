@@ -11,6 +11,7 @@ pub mod solenoid;
 pub static MODELS: &[&ModelSpec] = &[&centrifugal::SPEC, &solenoid::SPEC];
 
 use crate::excitation::Excitation;
+use crate::ground::Ground;
 use crate::hybrid::HybridSystem;
 use crate::registry::ModelSpec;
 use crate::spec::Value;
@@ -30,6 +31,8 @@ pub trait Robot: HybridSystem + Sync {
     fn excitation(&self) -> &Excitation;
     /// State at rest at `t = 0`.
     fn rest_state(&self) -> Vec<f64>;
+    /// The ground the robot stands on (its normal load, lift-off and flight).
+    fn ground(&self) -> &Ground;
     /// Names of [`Self::relative_state`]'s components.
     fn relative_names(&self) -> &'static [&'static str];
     /// The components of `y` that repeat in a periodic motion (all but the drifting

@@ -30,13 +30,22 @@
 //! the `k2` term with the sign flipped against eq. (1); the text ("the sum of all the active
 //! forces exerted on the robot's body") gives `N` above, which is what is used.
 //!
-//! State `[x1, v1, x2, v2]`; modes `(Clutch, Contact, Level)`.
+//! On any ground law ([`crate::ground`]) the active force along the ground is
+//! `P = N - m1 g sin(alpha)` (the body's own weight, whatever `body_inertia` says) and the
+//! plunger carries its own `-m2 g sin(alpha)`; the normal load is `(m1 + m2) g cos(alpha)`,
+//! constant. On the Coulomb law with `body_inertia = "physical"` this is the capsule robot of
+//! Liu, Wiercigroch and Pavlovskaia (shell `m1`, inner mass `m2`, spring `k1`/`c1`, secondary
+//! spring `k2` at gap `delta0`).
+//!
+//! State `[x1, v1, x2, v2]` (in flight `[x1, v1, x2, v2, y, vy]`); modes
+//! `(GroundMode, Contact, Level)`.
 
-use crate::clutch::{Chassis, Clutch};
+use crate::driver::SimError;
 use crate::error::ParamError;
 use crate::events::EventKind;
 use crate::excitation::{reduced_phase, Excitation, Level, Waveform, DUTY, WAVEFORM};
-use crate::hybrid::{Direction, Guard, HybridSystem, Jump};
+use crate::ground::{self, Body, Ground, GroundMode, GroundParams};
+use crate::hybrid::{Direction, Guard, GuardList, HybridSystem, Jump};
 use crate::models::{Counterpart, Robot};
 use crate::registry::{Built, ModelSpec};
 use crate::spec::{check_real, real_key, DefaultValue, Domain, Key, Range, Value, Values};
@@ -120,9 +129,18 @@ pub const SPEC: ModelSpec = ModelSpec {
         &AMPLITUDE,
         &DUTY,
         &GRAZE_SPEED,
+        &ground::LAW,
+        &ground::MU_S,
+        &ground::MU_K,
+        &ground::MU_S_BACK,
+        &ground::MU_K_BACK,
+        &ground::INCLINE,
+        &ground::G,
+        &ground::FLIGHT,
     ],
     build: |v| {
         let mut built = Built::new(SolenoidRobot::new(SolenoidParams::from_values(v))?);
+        built.notes.extend(GroundParams::notes(v));
         if v.has(&AMPLITUDE) && v.has(&R) {
             built.notes.push(format!("{} is ignored: {} is given", R.path, AMPLITUDE.path));
         }
@@ -157,7 +175,7 @@ pub enum Contact {
 /// Mode of the solenoid robot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SolenoidMode {
-    pub clutch: Clutch,
+    pub ground: GroundMode,
     pub contact: Contact,
     /// Active level of a piecewise waveform.
     pub level: Level,
@@ -196,6 +214,8 @@ pub struct SolenoidParams {
     pub damping_n_s_m: f64,
     /// Clutch graze threshold, m/s ([`GRAZE_SPEED`]; see [`crate::clutch`]).
     pub graze_speed: f64,
+    /// The ground ([`crate::ground`]'s keys).
+    pub ground: GroundParams,
 }
 
 impl SolenoidParams {
@@ -225,6 +245,7 @@ impl SolenoidParams {
             resistance_n: v.real(&ROLLING_RESISTANCE),
             damping_n_s_m: v.real(&ROLLING_DAMPING),
             graze_speed: v.real(&GRAZE_SPEED),
+            ground: GroundParams::from_values(v),
         }
     }
 
@@ -260,7 +281,7 @@ pub struct SolenoidRobot {
     pub params: SolenoidParams,
     /// Body inertia `M_b`, kg.
     pub body_mass: f64,
-    chassis: Chassis,
+    pub ground: Ground,
     excitation: Excitation,
 }
 
@@ -278,28 +299,26 @@ pub const CLAMP_GUARD: Guard = Guard { name: "contact_force", direction: Directi
 /// Guard of a clamped contact: the buffer force rising through 0 again.
 pub const UNCLAMP_GUARD: Guard = Guard { name: "contact_force", direction: Direction::Up };
 
-/// The clutch's guards (see [`Clutch::guards`]; two in every clutch state) followed by the
-/// contact's.
-const fn join<const N: usize>(clutch: &[Guard], contact: &[Guard]) -> [Guard; N] {
-    let mut out = [clutch[0]; N];
+/// The contact's guards: open, closed, closed and damped, clamped.
+const CONTACT_GUARDS: [&[Guard]; 4] =
+    [&[CLOSE_GUARD], &[OPEN_GUARD], &[OPEN_GUARD, CLAMP_GUARD], &[OPEN_GUARD, UNCLAMP_GUARD]];
+
+/// The guards of every mode: the ground mode's (see [`GroundMode::guards`]) followed by the
+/// contact's, by ground mode, lift-off watched or not, and contact guard set.
+static GUARDS: [[[GuardList; 4]; 2]; GroundMode::ALL.len()] = {
+    let mut table = [[[GuardList::join(&[], &[]); 4]; 2]; GroundMode::ALL.len()];
     let mut i = 0;
-    while i < N {
-        out[i] = if i < clutch.len() { clutch[i] } else { contact[i - clutch.len()] };
+    while i < GroundMode::ALL.len() {
+        let mut j = 0;
+        while j < 4 {
+            table[i][0][j] = GuardList::join(GroundMode::ALL[i].guards(false), CONTACT_GUARDS[j]);
+            table[i][1][j] = GuardList::join(GroundMode::ALL[i].guards(true), CONTACT_GUARDS[j]);
+            j += 1;
+        }
         i += 1;
     }
-    out
-}
-const CLUTCH_GUARDS: usize = 2;
-const ROLL: &[Guard] = Clutch::Roll.guards();
-const HELD: &[Guard] = Clutch::Stuck.guards();
-static ROLL_OPEN: [Guard; 3] = join(ROLL, &[CLOSE_GUARD]);
-static ROLL_CLOSED: [Guard; 3] = join(ROLL, &[OPEN_GUARD]);
-static ROLL_CLOSED_DAMPED: [Guard; 4] = join(ROLL, &[OPEN_GUARD, CLAMP_GUARD]);
-static ROLL_CLAMPED: [Guard; 4] = join(ROLL, &[OPEN_GUARD, UNCLAMP_GUARD]);
-static HELD_OPEN: [Guard; 3] = join(HELD, &[CLOSE_GUARD]);
-static HELD_CLOSED: [Guard; 3] = join(HELD, &[OPEN_GUARD]);
-static HELD_CLOSED_DAMPED: [Guard; 4] = join(HELD, &[OPEN_GUARD, CLAMP_GUARD]);
-static HELD_CLAMPED: [Guard; 4] = join(HELD, &[OPEN_GUARD, UNCLAMP_GUARD]);
+    table
+};
 
 impl SolenoidRobot {
     pub fn new(params: SolenoidParams) -> Result<Self, ParamError> {
@@ -318,13 +337,19 @@ impl SolenoidRobot {
             phase_rad,
             waveform: params.waveform,
         };
-        let chassis = Chassis {
-            body_mass,
+        let body = Body {
+            mass: body_mass,
+            carried_mass: params.m1 + params.m2,
+            lift_n: 0.0,
+            omega: 0.0,
+            phase: 0.0,
+            dim: 4,
             resistance_n: params.resistance_n,
             damping_n_s_m: params.damping_n_s_m,
             graze_speed: params.graze_speed,
         };
-        Ok(SolenoidRobot { params, body_mass, chassis, excitation })
+        let ground = Ground::new(&params.ground, body)?;
+        Ok(SolenoidRobot { params, body_mass, ground, excitation })
     }
 
     /// Penetration `delta = d - delta0` and its rate, m and m/s.
@@ -357,6 +382,11 @@ impl SolenoidRobot {
         self.excitation.force(t, mode.level) + self.coupling(mode, y)
     }
 
+    /// Active force along the ground `P = N - m1 g sin(alpha)`, N.
+    pub fn active_force(&self, mode: &SolenoidMode, t: f64, y: &[f64]) -> f64 {
+        self.net_body_force(mode, t, y) - self.params.m1 * self.ground.slope_accel
+    }
+
     /// `dN/dt` along the flow of `mode`:
     /// `F' + (k1 + k2 [closed]) d' + (c1 + c2 [closed]) d''`, with `d'' = a2 - a1`.
     fn net_body_force_rate(&self, mode: &SolenoidMode, t: f64, y: &[f64]) -> f64 {
@@ -386,56 +416,59 @@ impl HybridSystem for SolenoidRobot {
     type Mode = SolenoidMode;
 
     fn dim(&self) -> usize {
-        4
+        4 + self.ground.extra_dim()
     }
 
     fn state_names(&self) -> &'static [&'static str] {
-        &["x1", "v1", "x2", "v2"]
+        if self.ground.flies() {
+            &["x1", "v1", "x2", "v2", "y", "vy"]
+        } else {
+            &["x1", "v1", "x2", "v2"]
+        }
     }
 
     fn rhs(&self, mode: &SolenoidMode, t: f64, y: &[f64], dy: &mut [f64]) {
         let f = self.excitation.force(t, mode.level);
         let coupling = self.coupling(mode, y);
+        let slope = self.ground.slope_accel;
         dy[0] = y[1];
-        dy[1] = self.chassis.accel(mode.clutch, f + coupling, y[1]);
+        self.ground.rhs(mode.ground, t, y, f + coupling - self.params.m1 * slope, dy);
         dy[2] = y[3];
-        dy[3] = (-f - coupling) / self.params.m2;
+        dy[3] = (-f - coupling) / self.params.m2 - slope;
     }
 
     fn guards(&self, mode: &SolenoidMode) -> &'static [Guard] {
-        let damped = self.params.c2 > 0.0;
-        match (mode.clutch, mode.contact) {
-            (Clutch::Roll, Contact::Open) => &ROLL_OPEN,
-            (Clutch::Roll, Contact::Closed) if damped => &ROLL_CLOSED_DAMPED,
-            (Clutch::Roll, Contact::Closed) => &ROLL_CLOSED,
-            (Clutch::Roll, Contact::Clamped) => &ROLL_CLAMPED,
-            (Clutch::Stuck | Clutch::Touch, Contact::Open) => &HELD_OPEN,
-            (Clutch::Stuck | Clutch::Touch, Contact::Closed) if damped => &HELD_CLOSED_DAMPED,
-            (Clutch::Stuck | Clutch::Touch, Contact::Closed) => &HELD_CLOSED,
-            (Clutch::Stuck | Clutch::Touch, Contact::Clamped) => &HELD_CLAMPED,
-        }
+        let contact = match mode.contact {
+            Contact::Open => 0,
+            Contact::Closed if self.params.c2 > 0.0 => 2,
+            Contact::Closed => 1,
+            Contact::Clamped => 3,
+        };
+        GUARDS[mode.ground.index()][usize::from(self.ground.watches_lift())][contact].as_slice()
     }
 
     fn guard_values(&self, mode: &SolenoidMode, t: f64, y: &[f64], out: &mut [f64]) {
-        let n = self.net_body_force(mode, t, y);
+        let p = self.active_force(mode, t, y);
         let rate = || self.net_body_force_rate(mode, t, y);
-        self.chassis.guard_values(mode.clutch, y[1], n, rate, &mut out[..CLUTCH_GUARDS]);
-        out[CLUTCH_GUARDS] = self.penetration(y).0;
-        if let Some(force) = out.get_mut(CLUTCH_GUARDS + 1) {
+        let ng = self.ground.guards(mode.ground).len();
+        self.ground.guard_values(mode.ground, t, y, p, rate, &mut out[..ng]);
+        out[ng] = self.penetration(y).0;
+        if let Some(force) = out.get_mut(ng + 1) {
             *force = self.buffer_law(y);
         }
     }
 
     fn jump(&self, mode: &SolenoidMode, index: usize, t: f64, y: &mut [f64]) -> Jump<SolenoidMode> {
         let mut next = *mode;
-        let kind = if index < CLUTCH_GUARDS {
-            let n = self.net_body_force(mode, t, y);
+        let ng = self.ground.guards(mode.ground).len();
+        let kind = if index < ng {
+            let p = self.active_force(mode, t, y);
             let rate = self.net_body_force_rate(mode, t, y);
-            let (clutch, kind) = self.chassis.jump(mode.clutch, index, &mut y[1], n, rate);
-            next.clutch = clutch;
+            let (ground, kind) = self.ground.jump(mode.ground, index, t, y, p, rate);
+            next.ground = ground;
             kind
         } else {
-            let (contact, kind) = match (mode.contact, index - CLUTCH_GUARDS) {
+            let (contact, kind) = match (mode.contact, index - ng) {
                 (Contact::Open, _) => (Contact::Closed, CONTACT_CLOSE),
                 (Contact::Closed | Contact::Clamped, 0) => (Contact::Open, CONTACT_OPEN),
                 (Contact::Closed, _) => (Contact::Clamped, CONTACT_CLAMP),
@@ -449,9 +482,13 @@ impl HybridSystem for SolenoidRobot {
 
     fn initial_mode(&self, t: f64, y: &[f64]) -> SolenoidMode {
         let level = self.excitation.level_after(t);
-        let mut mode = SolenoidMode { clutch: Clutch::Roll, contact: self.contact_for(y), level };
-        mode.clutch = self.chassis.initial(y[1], self.net_body_force(&mode, t, y));
+        let mut mode = SolenoidMode { ground: GroundMode::Airborne, contact: self.contact_for(y), level };
+        mode.ground = self.ground.initial(t, y, self.active_force(&mode, t, y));
         mode
+    }
+
+    fn admissible(&self, mode: &SolenoidMode, t: f64, _y: &[f64]) -> Result<(), SimError> {
+        self.ground.admissible(mode.ground, t)
     }
 
     fn max_step(&self) -> f64 {
@@ -503,6 +540,7 @@ impl Robot for SolenoidRobot {
             ("waveform", Some(Value::Word(p.waveform.name()))),
         ];
         out.push(("duty", duty.map(Value::Real)));
+        out.extend(p.ground.parameters());
         out
     }
 
@@ -515,14 +553,24 @@ impl Robot for SolenoidRobot {
     }
 
     fn rest_state(&self) -> Vec<f64> {
-        vec![0.0; 4]
+        vec![0.0; self.dim()]
+    }
+
+    fn ground(&self) -> &Ground {
+        &self.ground
     }
 
     fn relative_names(&self) -> &'static [&'static str] {
-        &["v1", "d", "v2"]
+        if self.ground.flies() {
+            &["v1", "d", "v2", "y", "vy"]
+        } else {
+            &["v1", "d", "v2"]
+        }
     }
 
     fn relative_state(&self, y: &[f64]) -> Vec<f64> {
-        vec![y[1], y[2] - y[0], y[3]]
+        let mut out = vec![y[1], y[2] - y[0], y[3]];
+        out.extend_from_slice(&y[4..]);
+        out
     }
 }

@@ -1,4 +1,6 @@
-//! The overrunning clutch as a unilateral velocity constraint (spec, "Common part").
+//! Ground law `clutch` (the paper's): the overrunning clutch as a unilateral velocity
+//! constraint (spec, "Common part"). On a slope `N` is the active force along the slope,
+//! gravity included, and the clutch holds the robot against rolling back.
 //!
 //! ```text
 //! v1 >= 0,   lambda >= 0,   v1 * lambda = 0

@@ -1,0 +1,623 @@
+//! Ground laws: how the body's contact with the floor turns the active force on it into
+//! motion (extensions spec, section 1). Each law is one file; [`Ground`] is the one interface
+//! both robots use.
+//!
+//! A robot hands the ground its *active force along the ground* `P(t, y)` (every force on the
+//! body except the ground's tangential reaction, gravity along the slope included); the ground
+//! knows the normal load
+//!
+//! ```text
+//! W(t) = M_g g cos(alpha) - F_y(t)        M_g = m1 + m2,  F_y: the exciter's upward force
+//! ```
+//!
+//! (for both robots a function of time alone: `F_y = m2 r w^2 sin(w t + phi0)` for the
+//! centrifugal robot, 0 for the solenoid robot) and supplies the body's modes, its
+//! acceleration, the guards of each mode with their values, the jumps and the initial mode.
+//! The laws ([`clutch`], [`coulomb`]) are variants of an enum, so the right-hand side is one
+//! `match`, not a dynamic call.
+//!
+//! Lift-off. Under the clutch law without flight the run goes on as the paper's model (its
+//! guards and events exactly as before) and the summary reports when the robot would have
+//! left the floor first, from the closed form of `W` ([`NormalLoad::first_zero`]). Otherwise
+//! every floor mode has one more guard, `W` falling through zero (`lift_off`): under the
+//! Coulomb law without flight the run stops there with [`SimError::LiftOff`]. With `ground.flight = true` the body leaves the
+//! floor (mode [`GroundMode::Airborne`]): a height `y >= 0` and its rate join the state after
+//! the robot's own components, `M_g y'' = F_y(t) - M_g g cos(alpha) = -W(t)` and
+//! `M_b a1 = P` (no ground force along x). It lands when `y` falls to 0 (or, found between
+//! samples, at a minimum of `y` below 0): plastically, `y = y' := 0`; the clutch law then sets
+//! a negative `v1` to 0, the Coulomb law keeps `v1`, and the mode is decided as from rest.
+
+pub mod clutch;
+pub mod coulomb;
+
+use crate::driver::SimError;
+use crate::error::ParamError;
+use crate::events::EventKind;
+use crate::hybrid::{join_guards, Direction, Guard};
+use crate::spec::{check_real, real_key, DefaultValue, Domain, Key, Range, Value, Values};
+use clutch::{Chassis, Clutch};
+use coulomb::{Coulomb, Slip};
+
+/// Key `ground.law`.
+pub const LAW: Key = Key {
+    path: "ground.law",
+    unit: "-",
+    default: DefaultValue::Word("clutch"),
+    domain: Domain::Choice(&["clutch", "coulomb"]),
+    meaning: "the paper's overrunning clutch, or dry friction both ways (Coulomb)",
+};
+real_key!(
+    MU_S,
+    "ground.mu_s",
+    "-",
+    DefaultValue::Real(0.3),
+    Range::NonNegative,
+    "static friction coefficient against forward motion (coulomb)"
+);
+real_key!(
+    MU_K,
+    "ground.mu_k",
+    "-",
+    DefaultValue::Real(0.25),
+    Range::NonNegative,
+    "kinetic friction coefficient against forward motion, <= mu_s (coulomb)"
+);
+real_key!(
+    MU_S_BACK,
+    "ground.mu_s_back",
+    "-",
+    DefaultValue::Derived("= mu_s"),
+    Range::NonNegative,
+    "static friction coefficient against backward motion (coulomb)"
+);
+real_key!(
+    MU_K_BACK,
+    "ground.mu_k_back",
+    "-",
+    DefaultValue::Derived("= mu_k"),
+    Range::NonNegative,
+    "kinetic friction coefficient against backward motion, <= mu_s_back (coulomb)"
+);
+real_key!(
+    INCLINE,
+    "ground.incline_deg",
+    "deg",
+    DefaultValue::Real(0.0),
+    Range::Interval { lo: -90.0, lo_open: true, hi: 90.0, hi_open: true },
+    "slope of the ground, positive: travelling uphill"
+);
+real_key!(G, "ground.g", "m/s^2", DefaultValue::Real(9.81), Range::NonNegative, "gravity");
+/// Key `ground.flight`.
+pub const FLIGHT: Key = Key {
+    path: "ground.flight",
+    unit: "-",
+    default: DefaultValue::Flag(false),
+    domain: Domain::Flag,
+    meaning: "let the lumped robot leave the floor where the normal load falls to zero (ballistic flight, plastic landing)",
+};
+
+/// Which ground law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LawKind {
+    Clutch,
+    Coulomb,
+}
+
+/// The ground keys' values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GroundParams {
+    /// [`LAW`].
+    pub law: LawKind,
+    /// [`MU_S`], [`MU_K`], [`MU_S_BACK`], [`MU_K_BACK`] (coulomb).
+    pub mu_s: f64,
+    pub mu_k: f64,
+    pub mu_s_back: f64,
+    pub mu_k_back: f64,
+    /// Slope `alpha`, degrees ([`INCLINE`]).
+    pub incline_deg: f64,
+    /// Gravity, m/s^2 ([`G`]).
+    pub g: f64,
+    /// [`FLIGHT`].
+    pub flight: bool,
+}
+
+impl GroundParams {
+    /// The ground values of `v` (absent keys take their defaults; the backward coefficients
+    /// default to the forward ones).
+    pub fn from_values(v: &Values) -> Self {
+        let (mu_s, mu_k) = (v.real(&MU_S), v.real(&MU_K));
+        GroundParams {
+            law: match v.word(&LAW) {
+                "coulomb" => LawKind::Coulomb,
+                _ => LawKind::Clutch,
+            },
+            mu_s,
+            mu_k,
+            mu_s_back: v.real_opt(&MU_S_BACK).unwrap_or(mu_s),
+            mu_k_back: v.real_opt(&MU_K_BACK).unwrap_or(mu_k),
+            incline_deg: v.real(&INCLINE),
+            g: v.real(&G),
+            flight: v.flag(&FLIGHT),
+        }
+    }
+
+    /// Checks every value against its key, and `mu_k <= mu_s` in each direction.
+    pub fn check(&self) -> Result<(), ParamError> {
+        for (key, v) in [
+            (&MU_S, self.mu_s),
+            (&MU_K, self.mu_k),
+            (&MU_S_BACK, self.mu_s_back),
+            (&MU_K_BACK, self.mu_k_back),
+            (&INCLINE, self.incline_deg),
+            (&G, self.g),
+        ] {
+            check_real(key, v)?;
+        }
+        for (kinetic, k, static_key, s) in
+            [(&MU_K, self.mu_k, &MU_S, self.mu_s), (&MU_K_BACK, self.mu_k_back, &MU_S_BACK, self.mu_s_back)]
+        {
+            if k > s {
+                return Err(ParamError::new(
+                    kinetic.path,
+                    &k,
+                    format!("<= {} = {s} (kinetic friction cannot exceed static friction)", static_key.path),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Notes on given ground keys the law does not read.
+    pub fn notes(v: &Values) -> Vec<String> {
+        let law = v.word(&LAW);
+        let unused: &[&Key] = match law {
+            "coulomb" => &[&crate::spec::ROLLING_RESISTANCE, &crate::spec::ROLLING_DAMPING],
+            _ => &[&MU_S, &MU_K, &MU_S_BACK, &MU_K_BACK],
+        };
+        unused
+            .iter()
+            .filter(|k| v.has(k))
+            .map(|k| format!("{} is ignored: ground.law is {law}", k.path))
+            .collect()
+    }
+
+    /// The resolved values for `summary.json` (the coefficients only under the Coulomb law).
+    pub fn parameters(&self) -> Vec<(&'static str, Option<Value>)> {
+        let real = |name, v| (name, Some(Value::Real(v)));
+        let mut out = vec![
+            ("ground_law", Some(Value::Word(self.law_name()))),
+            real("incline_deg", self.incline_deg),
+            real("g_m_s2", self.g),
+            ("flight", Some(Value::Flag(self.flight))),
+        ];
+        if self.law == LawKind::Coulomb {
+            out.extend([
+                real("mu_s", self.mu_s),
+                real("mu_k", self.mu_k),
+                real("mu_s_back", self.mu_s_back),
+                real("mu_k_back", self.mu_k_back),
+            ]);
+        }
+        out
+    }
+
+    fn law_name(&self) -> &'static str {
+        match self.law {
+            LawKind::Clutch => "clutch",
+            LawKind::Coulomb => "coulomb",
+        }
+    }
+}
+
+impl Default for GroundParams {
+    /// Every ground key at its default: the paper's clutch on flat ground.
+    fn default() -> Self {
+        GroundParams::from_values(&Values::new())
+    }
+}
+
+/// The normal load `W(t) = static_n - lift_n sin(omega t + phase)`, N.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NormalLoad {
+    /// `M_g g cos(alpha)`, N.
+    pub static_n: f64,
+    /// Amplitude of the exciter's upward force, N (0: none).
+    pub lift_n: f64,
+    pub omega: f64,
+    pub phase: f64,
+}
+
+impl NormalLoad {
+    pub fn at(&self, t: f64) -> f64 {
+        if self.lift_n == 0.0 {
+            self.static_n
+        } else {
+            self.static_n - self.lift_n * (self.omega * t + self.phase).sin()
+        }
+    }
+
+    pub fn rate(&self, t: f64) -> f64 {
+        if self.lift_n == 0.0 {
+            0.0
+        } else {
+            -self.lift_n * self.omega * (self.omega * t + self.phase).cos()
+        }
+    }
+
+    /// The first instant in `[t0, t1]` where `W <= 0` (`t0` itself if it starts so), exact:
+    /// `sin(omega t + phase) = static_n / lift_n` with the sine rising.
+    pub fn first_zero(&self, t0: f64, t1: f64) -> Option<f64> {
+        if self.at(t0) <= 0.0 {
+            return Some(t0);
+        }
+        if self.lift_n <= self.static_n {
+            return None;
+        }
+        let tau = std::f64::consts::TAU;
+        let theta = (self.static_n / self.lift_n).asin();
+        let k = ((self.omega * t0 + self.phase - theta) / tau).ceil();
+        let t = (theta + k * tau - self.phase) / self.omega;
+        (t <= t1).then_some(t)
+    }
+
+    /// The exact minimum over `[t0, t1]`.
+    pub fn min_over(&self, t0: f64, t1: f64) -> f64 {
+        if self.lift_n == 0.0 {
+            return self.static_n;
+        }
+        // The first maximum of the lift at or after t0: omega t + phase = pi/2 + 2 pi k.
+        let tau = std::f64::consts::TAU;
+        let k = ((self.omega * t0 + self.phase - 0.25 * tau) / tau).ceil();
+        let t_peak = (0.25 * tau + k * tau - self.phase) / self.omega;
+        if t_peak <= t1 {
+            self.static_n - self.lift_n
+        } else {
+            self.at(t0).min(self.at(t1))
+        }
+    }
+}
+
+/// The robot's side of its contact: what a ground law needs besides its own keys.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Body {
+    /// Body inertia `M_b` along x, kg.
+    pub mass: f64,
+    /// All mass the ground carries, `M_g`, kg.
+    pub carried_mass: f64,
+    /// The exciter's upward force `F_y = lift_n sin(omega t + phase)`.
+    pub lift_n: f64,
+    pub omega: f64,
+    pub phase: f64,
+    /// The robot's own state components (the height follows them in flight).
+    pub dim: usize,
+    /// Rolling resistance and graze threshold (clutch law).
+    pub resistance_n: f64,
+    pub damping_n_s_m: f64,
+    pub graze_speed: f64,
+}
+
+/// The law a [`Ground`] applies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Law {
+    Clutch(Chassis),
+    Coulomb(Coulomb),
+}
+
+/// The body's mode on (or over) the ground.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GroundMode {
+    Clutch(Clutch),
+    Coulomb(Slip),
+    /// Off the floor (`ground.flight = true` only).
+    Airborne,
+}
+
+/// Guard of every floor mode: the normal load `W` falling through zero.
+pub const LIFT_GUARD: Guard = Guard { name: "normal_load", direction: Direction::Down };
+/// Guard of `Airborne`: the height `y` falling to zero.
+pub const LAND_GUARD: Guard = Guard { name: "height", direction: Direction::Down };
+/// Guard of `Airborne`: the vertical speed rising through zero (a minimum of `y`).
+pub const LOWEST_GUARD: Guard = Guard { name: "vertical_speed", direction: Direction::Up };
+
+static ROLL_LIFT_GUARDS: [Guard; 3] = join_guards(Clutch::Roll.guards(), &[LIFT_GUARD]);
+static HELD_LIFT_GUARDS: [Guard; 3] = join_guards(Clutch::Stuck.guards(), &[LIFT_GUARD]);
+static STICK_GUARDS: [Guard; 5] = join_guards(Slip::Stick.guards(), &[LIFT_GUARD]);
+static FORWARD_GUARDS: [Guard; 3] = join_guards(Slip::Forward.guards(), &[LIFT_GUARD]);
+static BACKWARD_GUARDS: [Guard; 3] = join_guards(Slip::Backward.guards(), &[LIFT_GUARD]);
+static AIRBORNE_GUARDS: [Guard; 2] = [LAND_GUARD, LOWEST_GUARD];
+
+impl GroundMode {
+    /// Every mode, in the order of [`GroundMode::index`].
+    pub const ALL: [GroundMode; 7] = [
+        GroundMode::Clutch(Clutch::Roll),
+        GroundMode::Clutch(Clutch::Stuck),
+        GroundMode::Clutch(Clutch::Touch),
+        GroundMode::Coulomb(Slip::Stick),
+        GroundMode::Coulomb(Slip::Forward),
+        GroundMode::Coulomb(Slip::Backward),
+        GroundMode::Airborne,
+    ];
+
+    /// Position in [`GroundMode::ALL`] (for tables of guards built per mode).
+    pub const fn index(self) -> usize {
+        match self {
+            GroundMode::Clutch(Clutch::Roll) => 0,
+            GroundMode::Clutch(Clutch::Stuck) => 1,
+            GroundMode::Clutch(Clutch::Touch) => 2,
+            GroundMode::Coulomb(Slip::Stick) => 3,
+            GroundMode::Coulomb(Slip::Forward) => 4,
+            GroundMode::Coulomb(Slip::Backward) => 5,
+            GroundMode::Airborne => 6,
+        }
+    }
+
+    /// The guards of this mode: the law's, then the lift-off guard on the floor where `lift`
+    /// is watched (always under the Coulomb law).
+    pub const fn guards(self, lift: bool) -> &'static [Guard] {
+        match self {
+            GroundMode::Clutch(c) if !lift => c.guards(),
+            GroundMode::Clutch(Clutch::Roll) => &ROLL_LIFT_GUARDS,
+            GroundMode::Clutch(Clutch::Stuck | Clutch::Touch) => &HELD_LIFT_GUARDS,
+            GroundMode::Coulomb(Slip::Stick) => &STICK_GUARDS,
+            GroundMode::Coulomb(Slip::Forward) => &FORWARD_GUARDS,
+            GroundMode::Coulomb(Slip::Backward) => &BACKWARD_GUARDS,
+            GroundMode::Airborne => &AIRBORNE_GUARDS,
+        }
+    }
+}
+
+/// A ground law with the normal load it carries.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ground {
+    pub law: Law,
+    pub load: NormalLoad,
+    /// `g sin(alpha)`: gravity along the slope per unit mass, m/s^2 (the robot subtracts
+    /// `m g sin(alpha)` from the active force on each of its masses).
+    pub slope_accel: f64,
+    carried_mass: f64,
+    /// Index of the height `y` in the state, in flight (its rate follows).
+    flight: Option<usize>,
+    /// Whether the floor modes watch `W` falling through zero (in flight, and under the
+    /// Coulomb law).
+    watch_lift: bool,
+}
+
+impl Ground {
+    /// The ground of `params` under `body`.
+    pub fn new(params: &GroundParams, body: Body) -> Result<Ground, ParamError> {
+        params.check()?;
+        let alpha = params.incline_deg.to_radians();
+        let law = match params.law {
+            LawKind::Clutch => Law::Clutch(Chassis {
+                body_mass: body.mass,
+                resistance_n: body.resistance_n,
+                damping_n_s_m: body.damping_n_s_m,
+                graze_speed: body.graze_speed,
+            }),
+            LawKind::Coulomb => Law::Coulomb(Coulomb {
+                body_mass: body.mass,
+                mu_s: params.mu_s,
+                mu_k: params.mu_k,
+                mu_s_back: params.mu_s_back,
+                mu_k_back: params.mu_k_back,
+            }),
+        };
+        let load = NormalLoad {
+            static_n: body.carried_mass * params.g * alpha.cos(),
+            lift_n: body.lift_n,
+            omega: body.omega,
+            phase: body.phase,
+        };
+        Ok(Ground {
+            law,
+            load,
+            slope_accel: params.g * alpha.sin(),
+            carried_mass: body.carried_mass,
+            flight: params.flight.then_some(body.dim),
+            watch_lift: params.flight || params.law == LawKind::Coulomb,
+        })
+    }
+
+    /// The guards of `mode` (see [`GroundMode::guards`]).
+    pub fn guards(&self, mode: GroundMode) -> &'static [Guard] {
+        mode.guards(self.watch_lift)
+    }
+
+    /// Whether the floor modes watch `W` (see [`GroundMode::guards`]).
+    pub fn watches_lift(&self) -> bool {
+        self.watch_lift
+    }
+
+    /// Index of the lift-off guard among the guards of `mode`, if it has one.
+    fn lift_index(&self, mode: GroundMode) -> Option<usize> {
+        (self.watch_lift && mode != GroundMode::Airborne).then(|| self.guards(mode).len() - 1)
+    }
+
+    /// State components the ground adds (the height and its rate, in flight).
+    pub fn extra_dim(&self) -> usize {
+        if self.flight.is_some() {
+            2
+        } else {
+            0
+        }
+    }
+
+    /// Whether the body may leave the floor.
+    pub fn flies(&self) -> bool {
+        self.flight.is_some()
+    }
+
+    fn body_mass(&self) -> f64 {
+        match self.law {
+            Law::Clutch(ch) => ch.body_mass,
+            Law::Coulomb(c) => c.body_mass,
+        }
+    }
+
+    /// Writes `dy[1]` (and the height's rates, in flight) for active force `p`.
+    #[inline]
+    pub fn rhs(&self, mode: GroundMode, t: f64, y: &[f64], p: f64, dy: &mut [f64]) {
+        dy[1] = match (mode, self.law) {
+            (GroundMode::Clutch(c), Law::Clutch(ch)) => ch.accel(c, p, y[1]),
+            (GroundMode::Coulomb(s), Law::Coulomb(c)) => c.accel(s, p, self.load.at(t)),
+            _ => p / self.body_mass(),
+        };
+        if let Some(h) = self.flight {
+            (dy[h], dy[h + 1]) = match mode {
+                GroundMode::Airborne => (y[h + 1], -self.load.at(t) / self.carried_mass),
+                _ => (0.0, 0.0),
+            };
+        }
+    }
+
+    /// Values of the guards of `mode` for active force `p`; `p_rate` gives `dP/dt` along the
+    /// flow (asked for only while the body rests).
+    pub fn guard_values(
+        &self,
+        mode: GroundMode,
+        t: f64,
+        y: &[f64],
+        p: f64,
+        p_rate: impl FnOnce() -> f64,
+        out: &mut [f64],
+    ) {
+        match (mode, self.law) {
+            (GroundMode::Clutch(c), Law::Clutch(ch)) => ch.guard_values(c, y[1], p, p_rate, out),
+            (GroundMode::Coulomb(s), Law::Coulomb(c)) => {
+                let rates = || (p_rate(), self.load.rate(t));
+                c.guard_values(s, y[1], p, self.load.at(t), rates, out)
+            }
+            _ => {
+                let h = self.flight.expect("airborne only in flight");
+                (out[0], out[1]) = (y[h], y[h + 1]);
+                return;
+            }
+        }
+        if let Some(lift) = self.lift_index(mode) {
+            out[lift] = self.load.at(t);
+        }
+    }
+
+    /// Jump when guard `index` of `mode` fires, for active force `p` rising at `p_rate`.
+    pub fn jump(
+        &self,
+        mode: GroundMode,
+        index: usize,
+        t: f64,
+        y: &mut [f64],
+        p: f64,
+        p_rate: f64,
+    ) -> (GroundMode, Option<EventKind>) {
+        if mode == GroundMode::Airborne {
+            let h = self.flight.expect("airborne only in flight");
+            if index == 1 && y[h] >= 0.0 {
+                return (mode, None);
+            }
+            (y[h], y[h + 1]) = (0.0, 0.0);
+            if let Law::Clutch(_) = self.law {
+                y[1] = y[1].max(0.0);
+            }
+            return (self.initial(t, y, p), Some(EventKind::Landing));
+        }
+        if self.lift_index(mode) == Some(index) {
+            let next = if self.flies() { GroundMode::Airborne } else { mode };
+            return (next, Some(EventKind::LiftOff));
+        }
+        match (mode, self.law) {
+            (GroundMode::Clutch(c), Law::Clutch(ch)) => {
+                let (c, kind) = ch.jump(c, index, &mut y[1], p, p_rate);
+                (GroundMode::Clutch(c), kind)
+            }
+            (GroundMode::Coulomb(s), Law::Coulomb(c)) => {
+                let (s, kind) = c.jump(s, index, &mut y[1], p, self.load.at(t));
+                (GroundMode::Coulomb(s), kind)
+            }
+            _ => unreachable!("a mode of another law"),
+        }
+    }
+
+    /// Consistent mode at `(t, y)` for active force `p`: off the floor in flight where
+    /// `W <= 0` or `y > 0`, else the law's.
+    pub fn initial(&self, t: f64, y: &[f64], p: f64) -> GroundMode {
+        let w = self.load.at(t);
+        if self.flight.is_some_and(|h| w <= 0.0 || y[h] > 0.0) {
+            return GroundMode::Airborne;
+        }
+        match self.law {
+            Law::Clutch(ch) => GroundMode::Clutch(ch.initial(y[1], p)),
+            Law::Coulomb(c) => GroundMode::Coulomb(c.initial(y[1], p, w)),
+        }
+    }
+
+    /// Dry friction without flight cannot go on where the floor carries no load.
+    pub fn admissible(&self, mode: GroundMode, t: f64) -> Result<(), SimError> {
+        let w = self.load.at(t);
+        match (self.law, mode) {
+            (Law::Coulomb(_), GroundMode::Coulomb(_)) if w <= 0.0 => {
+                Err(SimError::LiftOff { t, normal_load_n: w })
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bad_ground_values_name_key_and_value() {
+        let mut v = Values::new();
+        assert_eq!(
+            v.set(&MU_S, Value::Real(-0.1)).unwrap_err().to_string(),
+            "ground.mu_s = -0.1: must be a finite number >= 0"
+        );
+        assert_eq!(
+            v.set(&INCLINE, Value::Real(90.0)).unwrap_err().to_string(),
+            "ground.incline_deg = 90: must be in (-90, 90)"
+        );
+        assert!(v
+            .set(&INCLINE, Value::Real(-95.0))
+            .unwrap_err()
+            .to_string()
+            .starts_with("ground.incline_deg = -95"));
+        assert!(v.set(&G, Value::Real(f64::NAN)).unwrap_err().to_string().starts_with("ground.g = NaN"));
+        assert!(v
+            .set(&MU_K_BACK, Value::Real(f64::INFINITY))
+            .unwrap_err()
+            .to_string()
+            .starts_with("ground.mu_k_back = inf"));
+        v.set(&MU_K, Value::Real(0.4)).unwrap();
+        let err = GroundParams::from_values(&v).check().unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "ground.mu_k = 0.4: must be <= ground.mu_s = 0.3 (kinetic friction cannot exceed static friction)"
+        );
+        // The backward coefficients default to the forward ones, so the rule holds for them too.
+        let mut v = Values::new();
+        v.set(&MU_S_BACK, Value::Real(0.1)).unwrap();
+        let err = GroundParams::from_values(&v).check().unwrap_err();
+        assert_eq!(err.key, "ground.mu_k_back");
+        assert_eq!(err.value, "0.25");
+        // Struct-built parameters are checked too.
+        let p = GroundParams { mu_s: -1.0, ..GroundParams::default() };
+        assert_eq!(p.check().unwrap_err().key, "ground.mu_s");
+    }
+
+    #[test]
+    fn normal_load_minimum_is_exact() {
+        let load = NormalLoad { static_n: 10.0, lift_n: 4.0, omega: 2.0, phase: 0.3 };
+        // The lift peaks at t = (pi/2 - 0.3)/2 = 0.635...
+        assert_eq!(load.min_over(0.0, 0.6), load.at(0.6));
+        assert_eq!(load.min_over(0.0, 0.7), 6.0);
+        assert_eq!(load.min_over(0.7, 1.0), load.at(0.7).min(load.at(1.0)));
+        assert_eq!(NormalLoad { lift_n: 0.0, ..load }.min_over(0.0, 9.0), 10.0);
+        assert_eq!(load.first_zero(0.0, 100.0), None);
+        let lifting = NormalLoad { lift_n: 20.0, ..load };
+        let t = lifting.first_zero(0.0, 100.0).unwrap();
+        assert!(lifting.at(t).abs() < 1e-12 && lifting.rate(t) < 0.0 && t > 0.0 && t < 0.635);
+        assert_eq!(lifting.first_zero(0.0, 0.5 * t), None);
+        // Starting off the floor: the start itself.
+        assert_eq!(lifting.first_zero(1.0, 100.0), Some(1.0));
+    }
+}
