@@ -7,8 +7,9 @@
 use std::hint::black_box;
 use std::time::Instant;
 
+use vibrobot_core::ground::{GroundParams, LawKind};
 use vibrobot_core::models::centrifugal::{CentrifugalParams, CentrifugalRobot};
-use vibrobot_core::models::solenoid::{SolenoidParams, SolenoidRobot};
+use vibrobot_core::models::solenoid::{BodyInertia, SolenoidParams, SolenoidRobot};
 use vibrobot_core::models::Robot;
 use vibrobot_core::{run, Method, Options, RecordOptions};
 
@@ -46,11 +47,26 @@ fn main() {
     // `cargo bench` passes `--bench`; a filter argument, if any, is ignored.
     let centrifugal = CentrifugalRobot::new(CentrifugalParams::default()).unwrap();
     let solenoid = SolenoidRobot::new(SolenoidParams::default()).unwrap();
+    // scenarios/capsule_forward.toml: the capsule robot on dry friction.
+    let capsule = SolenoidRobot::new(SolenoidParams {
+        m1: 0.1,
+        m2: 0.2,
+        k1: 40.0,
+        c1: 0.2,
+        k2: 4000.0,
+        delta0: 0.002,
+        body_inertia: BodyInertia::Physical,
+        amplitude_n: 0.8,
+        ground: GroundParams { law: LawKind::Coulomb, mu_s: 0.3, mu_k: 0.25, ..GroundParams::default() },
+        ..SolenoidParams::default()
+    })
+    .unwrap();
     println!("3 s of simulated time, rtol = 1e-9, atol = 1e-12, {REPS} repetitions");
     for keep in [false, true] {
         for m in [Method::Dop853, Method::Dopri5] {
             bench("centrifugal 6 Hz (Fig. 8)", &centrifugal, m, keep);
             bench("solenoid 6 Hz (Fig. 7)", &solenoid, m, keep);
+            bench("capsule 6 Hz (capsule_forward)", &capsule, m, keep);
         }
     }
 }

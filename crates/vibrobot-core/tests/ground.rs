@@ -148,6 +148,9 @@ fn lift_off_times_are_the_closed_form_on_every_law() {
             assert_eq!(g.first_lift_off_s, Some(first.t));
             let share = g.airborne_fraction.unwrap();
             assert!(share > 0.0 && share < 1.0, "airborne fraction {share}");
+            // Every flight begins with a lift-off and ends with at most one landing.
+            let (lifts, lands) = (count(&out, EventKind::LiftOff), count(&out, EventKind::Landing));
+            assert!(lands == lifts || lands + 1 == lifts, "{lifts} lift-offs, {lands} landings");
         }
         // Dry friction kept on the floor: an error naming the time and the way out.
         let ground = GroundParams { law: LawKind::Coulomb, ..flat };

@@ -25,7 +25,8 @@
 //! the robot's own components, `M_g y'' = F_y(t) - M_g g cos(alpha) = -W(t)` and
 //! `M_b a1 = P` (no ground force along x). It lands when `y` falls to 0 (or, found between
 //! samples, at a minimum of `y` below 0): plastically, `y = y' := 0`; the clutch law then sets
-//! a negative `v1` to 0, the Coulomb law keeps `v1`, and the mode is decided as from rest.
+//! a negative `v1` to 0, the Coulomb law keeps `v1`, and the mode is decided as from rest. A
+//! landing where `W <= 0` only stops the fall: the body stays off the floor (no event).
 
 pub mod clutch;
 pub mod coulomb;
@@ -517,7 +518,9 @@ impl Ground {
             if let Law::Clutch(_) = self.law {
                 y[1] = y[1].max(0.0);
             }
-            return (self.initial(t, y, p), Some(EventKind::Landing));
+            // Where the floor carries no load the landing only stops the fall: still off it.
+            let next = self.initial(t, y, p);
+            return (next, (next != GroundMode::Airborne).then_some(EventKind::Landing));
         }
         if self.lift_index(mode) == Some(index) {
             let next = if self.flies() { GroundMode::Airborne } else { mode };
