@@ -60,7 +60,11 @@ fn every_shipped_scenario_runs_and_writes_its_files() {
         // Uniform samples at 2000 Hz from 0 to t_end inclusive.
         assert_eq!(ts.rows.len(), (t_end * 2000.0).round() as usize + 1, "{name}");
         let col = |c: usize| ts.rows.iter().map(move |r| r[c].parse::<f64>().unwrap());
-        assert!(col(2).all(|v| v >= -1e-15), "{name}: clutch invariant on every sample");
+        if s["parameters"]["ground_law"] == "clutch" {
+            assert!(col(2).all(|v| v >= -1e-15), "{name}: clutch invariant on every sample");
+        } else {
+            assert!(col(2).any(|v| v < 0.0), "{name}: dry friction lets the body slide back");
+        }
         let x_last = col(1).next_back().unwrap();
         let x_end = s["final_displacement_m"].as_f64().unwrap();
         assert!((x_last - x_end).abs() < 1e-12, "{name}: last sample is the final state");
@@ -79,7 +83,8 @@ fn every_shipped_scenario_runs_and_writes_its_files() {
         for f in ["figure.png", "figure.svg", "scenario.toml"] {
             assert!(out.join(f).metadata().unwrap().len() > 100, "{name}: {f}");
         }
-        if !solenoid {
+        let paper_ground = s["parameters"]["ground_law"] == "clutch" && s["parameters"]["incline_deg"] == 0.0;
+        if !solenoid && paper_ground {
             let p = &s["parameters"];
             let (m1, m2, r, f) = (
                 p["m1_kg"].as_f64().unwrap(),

@@ -171,10 +171,12 @@ fn lift_off_times_are_the_closed_form_on_every_law() {
 }
 
 /// Brute-force reference for the block on dry friction: classical RK4 at a fixed step, the
-/// mode rules applied with exact projection at the end of each step (a stop sets `v := 0` once
-/// `v` changes sign and decides stick or reversal by the band there; a stuck block slips once
-/// `P` is past an edge). A step across which the mode changes is retaken as `REFINE`
-/// substeps. Returns `(x, v)` at the end and the sticks that held longer than `hold`.
+/// mode rules applied with exact projection (a stop sets `v := 0` where `v` changes sign and
+/// decides stick or reversal by the band there; a stuck block slips where `P` passes an edge).
+/// A step across which the mode changes is retaken as `REFINE` substeps, and in the substep of
+/// the switch the instant is found by linear interpolation of `v` (or of the crossed edge),
+/// the rest of the substep taken in the new mode. Returns `(x, v)` at the end and the sticks
+/// that held longer than `hold`.
 fn brute_force(
     robot: &CentrifugalRobot,
     g: &GroundParams,
@@ -207,21 +209,35 @@ fn brute_force(
         }
     };
     // v' depends on t only in each mode: RK4 in v is Simpson's rule, x follows.
-    let step = |(t, x, v, mode): (f64, f64, f64, M), h: f64| {
+    let flow = |mode: M, t: f64, x: f64, v: f64, h: f64| {
         let (a0, a1, a2) = (accel(mode, t), accel(mode, t + 0.5 * h), accel(mode, t + h));
-        let v1 = v + h / 6.0 * (a0 + 4.0 * a1 + a2);
-        let x1 = x + h * v + h * h / 6.0 * (a0 + 2.0 * a1);
+        (x + h * v + h * h / 6.0 * (a0 + 2.0 * a1), v + h / 6.0 * (a0 + 4.0 * a1 + a2))
+    };
+    // The rest of a step from the switch at fraction `theta`, at rest there.
+    let finish = |t: f64, h: f64, theta: f64, x: f64| {
+        let tc = t + theta * h;
+        let next = at_rest(tc);
+        let (x2, v2) = flow(next, tc, x, 0.0, (1.0 - theta) * h);
+        (t + h, x2, v2, next, true)
+    };
+    let step = |(t, x, v, mode): (f64, f64, f64, M), h: f64| {
+        let (x1, v1) = flow(mode, t, x, v, h);
         let t1 = t + h;
-        let next = match mode {
-            M::Fwd if v1 <= 0.0 => Some(at_rest(t1)),
-            M::Back if v1 >= 0.0 => Some(at_rest(t1)),
-            M::Stick if at_rest(t1) != M::Stick => Some(at_rest(t1)),
-            _ => None,
-        };
-        match next {
-            Some(n) if mode != M::Stick => (t1, x1, 0.0, n, true),
-            Some(n) => (t1, x1, v1, n, true),
-            None => (t1, x1, v1, mode, false),
+        match mode {
+            M::Fwd | M::Back if (mode == M::Fwd && v1 <= 0.0) || (mode == M::Back && v1 >= 0.0) => {
+                let theta = v / (v - v1);
+                let (xc, _) = flow(mode, t, x, v, theta * h);
+                finish(t, h, theta, xc)
+            }
+            M::Stick if at_rest(t1) != M::Stick => {
+                let edge = |tt: f64| match at_rest(t1) {
+                    M::Fwd => p(tt) - g.mu_s * w(tt),
+                    _ => p(tt) + g.mu_s_back * w(tt),
+                };
+                let (e0, e1) = (edge(t), edge(t1));
+                finish(t, h, e0 / (e0 - e1), x)
+            }
+            _ => (t1, x1, v1, mode, false),
         }
     };
     let mut s = (0.0, 0.0, 0.0, at_rest(0.0));
@@ -273,10 +289,12 @@ proptest! {
     /// reference and the same final state; no event logged twice, `v1` of the sign of its mode,
     /// and the same output twice.
     ///
-    /// Tolerance: the reference's Simpson steps are exact to ~1e-13 between switches, and it
-    /// finds each switch up to h / 256 = 0.33 µs late (h = T / 2000 at up to 12 Hz); a late
-    /// switch moves the block by at most that times |v| (< 0.2 m/s) plus 1/2 a (that)^2, so the
-    /// ~20 switches of a run differ by < 2e-6 m in x and < 1e-4 m/s in v; the test allows that.
+    /// Tolerance: the reference's Simpson steps are accurate to ~1e-13 between switches, and it
+    /// places each switch by linear interpolation inside a substep of h / 256 (h = T / 2000),
+    /// an error of order a' (h / 256)^2 in v. Measured on a case (only reversals, 3 Hz) where
+    /// the reference without the interpolation was off by 3.2e-6 m and converged to the
+    /// event-driven value as h fell (4.7e-6, 3.2e-6, 1.6e-6, 3.7e-7 m at T/1000 ... T/8000);
+    /// with it the two agree to 2e-12 m there. The test allows 1e-8 m and 1e-7 m/s.
     #[test]
     fn stick_slip_matches_brute_force(
         mu_s in 0.05f64..0.8, kinetic in 0.3f64..1.0, mu_s_back in 0.05f64..0.8, kinetic_back in 0.3f64..1.0,
@@ -311,8 +329,8 @@ proptest! {
         let start_stuck = -ground.mu_s_back * w0 <= p0 && p0 <= ground.mu_s * w0;
         prop_assert_eq!(long_sticks(&out.events, t_end, hold, start_stuck), sticks, "events {:?}", out.summary.stats.events);
         let s = &out.summary;
-        prop_assert!((s.final_state[0] - x).abs() < 2e-6, "x1 {} vs {x}", s.final_state[0]);
-        prop_assert!((s.final_state[1] - v).abs() < 1e-4, "v1 {} vs {v}", s.final_state[1]);
+        prop_assert!((s.final_state[0] - x).abs() < 1e-8, "x1 {} vs {x}", s.final_state[0]);
+        prop_assert!((s.final_state[1] - v).abs() < 1e-7, "v1 {} vs {v}", s.final_state[1]);
     }
 
     /// In flight, over any lift: the floor carries a load `W >= 0` whenever the body is on it.

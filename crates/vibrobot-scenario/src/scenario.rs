@@ -401,6 +401,15 @@ delta0 = 0.009
 body_inertia = "paper"
 rolling_resistance_n = 0.0
 rolling_damping_n_s_m = 0.0
+[ground]
+law = "clutch"
+mu_s = 0.3
+mu_k = 0.25
+mu_s_back = 0.3
+mu_k_back = 0.25
+incline_deg = 0.0
+g = 9.81
+flight = false
 [excitation]
 frequency_hz = 6.0
 phase_rad = 0.0
