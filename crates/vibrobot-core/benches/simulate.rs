@@ -10,8 +10,11 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use vibrobot_core::excitation::{DUTY, SOURCE, WAVEFORM};
+use vibrobot_core::ground::{GroundParams, LawKind};
 use vibrobot_core::models::centrifugal::{self, CentrifugalParams, CentrifugalRobot};
-use vibrobot_core::models::solenoid::{self, SolenoidParams, SolenoidRobot, BODY_INERTIA, C1, DELTA0, K1};
+use vibrobot_core::models::solenoid::{
+    self, BodyInertia, SolenoidParams, SolenoidRobot, BODY_INERTIA, C1, DELTA0, K1,
+};
 use vibrobot_core::models::{coil_solenoid as coil, motor_rotor as motor};
 use vibrobot_core::registry::LumpedModel;
 use vibrobot_core::spec::{Key, Value, Values, FREQUENCY, M2};
@@ -90,6 +93,20 @@ fn main() {
         &[(&SOURCE, "motor")],
         &[(&motor::STALL_TORQUE, 0.6), (&motor::NO_LOAD_SPEED, 55.0), (&motor::ROTOR_INERTIA, 5e-4)],
     );
+    // scenarios/capsule_forward.toml: the capsule robot on dry friction.
+    let capsule = SolenoidRobot::new(SolenoidParams {
+        m1: 0.1,
+        m2: 0.2,
+        k1: 40.0,
+        c1: 0.2,
+        k2: 4000.0,
+        delta0: 0.002,
+        body_inertia: BodyInertia::Physical,
+        amplitude_n: 0.8,
+        ground: GroundParams { law: LawKind::Coulomb, mu_s: 0.3, mu_k: 0.25, ..GroundParams::default() },
+        ..SolenoidParams::default()
+    })
+    .unwrap();
     println!("3 s of simulated time, rtol = 1e-9, atol = 1e-12, {REPS} repetitions");
     for keep in [false, true] {
         for m in [Method::Dop853, Method::Dopri5] {
@@ -97,6 +114,7 @@ fn main() {
             bench("solenoid 6 Hz (Fig. 7)", &solenoid, m, keep);
             bench("solenoid, 12 V coil, 12 Hz", coil.as_ref(), m, keep);
             bench("centrifugal, 12 V gearmotor", motor.as_ref(), m, keep);
+            bench("capsule 6 Hz (capsule_forward)", &capsule, m, keep);
         }
     }
 }

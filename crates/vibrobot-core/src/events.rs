@@ -8,7 +8,7 @@
 /// What an event means for the motion.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum EventClass {
-    /// The body comes to rest against the ground (a clutch locks).
+    /// The body comes to rest against the ground (a clutch locks, dry friction sticks).
     Lock,
     /// The body leaves rest.
     Release,
@@ -48,6 +48,18 @@ pub enum EventKind {
     CoilConduct,
     /// The coil's magnetic gap reaches zero (a fault: the model has no end stop there).
     MagneticGapClosed,
+    /// Dry friction holds the body: it comes to rest inside the static band.
+    Stick,
+    /// The body leaves rest forward (the band's upper edge was crossed).
+    SlipForward,
+    /// The body leaves rest backward (the band's lower edge was crossed).
+    SlipBackward,
+    /// The sliding body stops outside the static band on the other side and reverses.
+    SlipReverse,
+    /// The normal load falls through zero: the body leaves (or, kept down, would leave) the floor.
+    LiftOff,
+    /// The flying body lands (plastically).
+    Landing,
     /// An event of a hybrid system outside the registry (tests, users' own systems).
     Other(&'static str),
 }
@@ -67,17 +79,27 @@ impl EventKind {
             EventKind::CoilIdle => "coil_idle",
             EventKind::CoilConduct => "coil_conduct",
             EventKind::MagneticGapClosed => "magnetic_gap_closed",
+            EventKind::Stick => "stick",
+            EventKind::SlipForward => "slip_forward",
+            EventKind::SlipBackward => "slip_backward",
+            EventKind::SlipReverse => "slip_reverse",
+            EventKind::LiftOff => "lift_off",
+            EventKind::Landing => "landing",
             EventKind::Other(name) => name,
         }
     }
 
     pub fn class(&self) -> EventClass {
         match self {
-            EventKind::ClutchLock => EventClass::Lock,
-            EventKind::ClutchRelease => EventClass::Release,
+            EventKind::ClutchLock | EventKind::Stick => EventClass::Lock,
+            EventKind::ClutchRelease | EventKind::SlipForward | EventKind::SlipBackward => {
+                EventClass::Release
+            }
             EventKind::ClutchGraze => EventClass::Graze,
-            EventKind::ContactClose => EventClass::Impact,
+            EventKind::ContactClose | EventKind::Landing => EventClass::Impact,
             EventKind::ClutchGrazeEnd
+            | EventKind::SlipReverse
+            | EventKind::LiftOff
             | EventKind::ContactOpen
             | EventKind::ContactClamp
             | EventKind::ContactUnclamp

@@ -6,7 +6,7 @@ use std::f64::consts::TAU;
 use vibrobot_core::excitation::SOURCE;
 use vibrobot_core::models::centrifugal::{self, CentrifugalParams, CentrifugalRobot};
 use vibrobot_core::models::motor_rotor::{
-    BEARING_DAMPING, GRAVITY, NO_LOAD_SPEED, ROTOR_INERTIA, STALL_TORQUE, START_SPEED,
+    BEARING_DAMPING, NO_LOAD_SPEED, ROTOR_INERTIA, STALL_TORQUE, START_SPEED,
 };
 use vibrobot_core::registry::LumpedModel;
 use vibrobot_core::spec::{Key, Value, Values, ROLLING_RESISTANCE};
@@ -40,8 +40,12 @@ fn held_body_without_weight_spins_up_on_the_first_order_closed_form() {
     // A rolling resistance far above any rotor force keeps the clutch locked: x1'' = 0, and with
     // g = 0 the shaft equation is J_a Omega' = T_s (1 - Omega / Omega_0) - b Omega.
     let (ts, w0, jr, b, w_start) = (0.6, 55.0, 5e-4, 2e-3, 3.0);
-    let v =
-        motor(&[(&BEARING_DAMPING, b), (&START_SPEED, w_start), (&GRAVITY, 0.0), (&ROLLING_RESISTANCE, 1e9)]);
+    let v = motor(&[
+        (&BEARING_DAMPING, b),
+        (&START_SPEED, w_start),
+        (&vibrobot_core::ground::G, 0.0),
+        (&ROLLING_RESISTANCE, 1e9),
+    ]);
     let model = build(&v);
     let out = model.run(0.5, &tight(), &rec(1000.0)).unwrap();
     let tr = &out.trajectory;

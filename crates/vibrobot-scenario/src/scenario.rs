@@ -401,6 +401,15 @@ delta0 = 0.009
 body_inertia = "paper"
 rolling_resistance_n = 0.0
 rolling_damping_n_s_m = 0.0
+[ground]
+law = "clutch"
+mu_s = 0.3
+mu_k = 0.25
+mu_s_back = 0.3
+mu_k_back = 0.25
+incline_deg = 0.0
+g = 9.81
+flight = false
 [excitation]
 frequency_hz = 6.0
 phase_rad = 0.0
@@ -408,8 +417,6 @@ waveform = "harmonic"
 amplitude_n = 3.979
 duty = 0.5
 source = "force"
-[ground]
-g = 9.81
 [coil]
 voltage_v = 12.0
 resistance_ohm = 40.0

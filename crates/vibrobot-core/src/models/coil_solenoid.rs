@@ -32,10 +32,11 @@
 
 use std::sync::Mutex;
 
-use crate::clutch::Chassis;
+use crate::clutch::{Chassis, Clutch};
 use crate::error::ParamError;
 use crate::events::EventKind;
 use crate::excitation::{reduced_phase, unread_by_source, Excitation, Level, Waveform, SOURCE};
+use crate::ground::{Ground, GroundMode};
 use crate::hybrid::{Direction, Guard, HybridSystem, Jump};
 use crate::models::solenoid::{SolenoidMode, SolenoidParams, SolenoidRobot, AMPLITUDE};
 use crate::models::Robot;
@@ -177,7 +178,9 @@ impl CoilParams {
             a_m: required(v, &A, WHEN)?,
             gap0_m: required(v, &GAP0, WHEN)?,
         };
-        Ok(CoilParams { mechanics: SolenoidParams::from_values(v), coil })
+        let mechanics = SolenoidParams::from_values(v);
+        super::require_flat_clutch(&mechanics.ground, "coil")?;
+        Ok(CoilParams { mechanics, coil })
     }
 }
 
@@ -219,6 +222,15 @@ fn joined(mech: &'static [Guard], coil: Guard) -> &'static [Guard] {
     let table: &'static [Guard] = Vec::leak(mech.iter().copied().chain([coil, GAP_GUARD]).collect());
     tables.push(table);
     table
+}
+
+/// The clutch state of the mechanics' mode (the coil model runs on the clutch law only, see
+/// [`super::require_flat_clutch`]).
+fn clutch_of(mode: &SolenoidMode) -> Clutch {
+    match mode.ground {
+        GroundMode::Clutch(c) => c,
+        other => unreachable!("the coil model runs on the clutch law, not in {other:?}"),
+    }
 }
 
 /// The coil-driven solenoid robot.
@@ -314,7 +326,7 @@ impl HybridSystem for CoilSolenoidRobot {
         self.mechanics.rhs(&unforced, t, &y[..4], &mut dy[..4]);
         let f = self.magnetic_force(y);
         let n = self.mechanics.net_body_force(&unforced, t, y) + f;
-        dy[1] = self.chassis.accel(mode.mech.clutch, n, y[1]);
+        dy[1] = self.chassis.accel(clutch_of(&mode.mech), n, y[1]);
         dy[3] -= f / self.params.mechanics.m2;
         dy[4] = match mode.coil {
             CoilState::Conducting => {
@@ -336,10 +348,10 @@ impl HybridSystem for CoilSolenoidRobot {
     fn guard_values(&self, mode: &CoilMode, t: f64, y: &[f64], out: &mut [f64]) {
         let n_mech = self.mech_guards(mode);
         self.mechanics.guard_values(&Self::unforced(&mode.mech), t, y, &mut out[..n_mech]);
-        let clutch = mode.mech.clutch.guards().len();
+        let clutch = clutch_of(&mode.mech).guards().len();
         let n = self.net_body_force(mode, t, y);
         let rate = || self.net_body_force_rate(mode, t, y);
-        self.chassis.guard_values(mode.mech.clutch, y[1], n, rate, &mut out[..clutch]);
+        self.chassis.guard_values(clutch_of(&mode.mech), y[1], n, rate, &mut out[..clutch]);
         out[n_mech] = match mode.coil {
             CoilState::Conducting => y[4],
             CoilState::CoilIdle => self.voltage.force(t, mode.mech.level),
@@ -350,11 +362,11 @@ impl HybridSystem for CoilSolenoidRobot {
     fn jump(&self, mode: &CoilMode, index: usize, t: f64, y: &mut [f64]) -> Jump<CoilMode> {
         let mut next = *mode;
         let n_mech = self.mech_guards(mode);
-        let kind = if index < mode.mech.clutch.guards().len() {
+        let kind = if index < clutch_of(&mode.mech).guards().len() {
             let n = self.net_body_force(mode, t, y);
             let rate = self.net_body_force_rate(mode, t, y);
-            let (clutch, kind) = self.chassis.jump(mode.mech.clutch, index, &mut y[1], n, rate);
-            next.mech.clutch = clutch;
+            let (clutch, kind) = self.chassis.jump(clutch_of(&mode.mech), index, &mut y[1], n, rate);
+            next.mech.ground = GroundMode::Clutch(clutch);
             kind
         } else if index < n_mech {
             let jump = self.mechanics.jump(&Self::unforced(&mode.mech), index, t, &mut y[..4]);
@@ -387,7 +399,7 @@ impl HybridSystem for CoilSolenoidRobot {
             CoilState::CoilIdle
         };
         let mut mode = CoilMode { mech, coil };
-        mode.mech.clutch = self.chassis.initial(y[1], self.net_body_force(&mode, t, y));
+        mode.mech.ground = GroundMode::Clutch(self.chassis.initial(y[1], self.net_body_force(&mode, t, y)));
         mode
     }
 
@@ -408,6 +420,10 @@ impl HybridSystem for CoilSolenoidRobot {
 
 impl Robot for CoilSolenoidRobot {
     const KIND: &'static str = super::solenoid::SPEC.kind;
+
+    fn ground(&self) -> &Ground {
+        &self.mechanics.ground
+    }
 
     fn title(&self) -> String {
         let m = &self.params.mechanics;

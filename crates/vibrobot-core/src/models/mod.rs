@@ -12,7 +12,9 @@ pub mod solenoid;
 /// Every lumped model, in the order the docs list them.
 pub static MODELS: &[&ModelSpec] = &[&centrifugal::SPEC, &solenoid::SPEC];
 
+use crate::error::ParamError;
 use crate::excitation::Excitation;
+use crate::ground::{self, Ground, GroundParams, LawKind};
 use crate::hybrid::HybridSystem;
 use crate::registry::ModelSpec;
 use crate::spec::Value;
@@ -24,6 +26,25 @@ pub enum Counterpart {
     Solenoid(solenoid::SolenoidParams),
 }
 
+/// Checks that a model written for the clutch law on flat ground (the actuator models of
+/// `excitation.source = coil | motor`) is not asked for another ground: dry friction, a slope
+/// or flight are not built into them yet.
+pub(crate) fn require_flat_clutch(g: &GroundParams, source: &str) -> Result<(), ParamError> {
+    let why = format!(
+        "for excitation.source = {source} (that model has only the clutch law on flat ground so far)"
+    );
+    if g.law != LawKind::Clutch {
+        return Err(ParamError::new(ground::LAW.path, &"coulomb", format!("clutch {why}")));
+    }
+    if g.incline_deg != 0.0 {
+        return Err(ParamError::new(ground::INCLINE.path, &g.incline_deg, format!("0 {why}")));
+    }
+    if g.flight {
+        return Err(ParamError::new(ground::FLIGHT.path, &true, format!("false {why}")));
+    }
+    Ok(())
+}
+
 /// A lumped robot model: a hybrid system whose state starts with `x1, v1`.
 pub trait Robot: HybridSystem + Sync {
     /// Scenario `kind` of this model.
@@ -32,6 +53,8 @@ pub trait Robot: HybridSystem + Sync {
     fn excitation(&self) -> &Excitation;
     /// State at rest at `t = 0`.
     fn rest_state(&self) -> Vec<f64>;
+    /// The ground the robot stands on (its normal load, lift-off and flight).
+    fn ground(&self) -> &Ground;
     /// Names of [`Self::relative_state`]'s components.
     fn relative_names(&self) -> &'static [&'static str];
     /// The components of `y` that repeat in a periodic motion (all but the drifting

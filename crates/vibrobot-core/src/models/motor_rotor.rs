@@ -37,6 +37,7 @@ use std::f64::consts::TAU;
 use crate::clutch::{Chassis, Clutch};
 use crate::error::ParamError;
 use crate::excitation::{reduced_phase, unread_by_source, Excitation, Waveform, SOURCE, WAVEFORM};
+use crate::ground::{Body, Ground, GroundParams, G};
 use crate::hybrid::{Guard, HybridSystem, Jump};
 use crate::models::Robot;
 use crate::registry::Built;
@@ -85,18 +86,8 @@ real_key!(
     Range::Finite,
     "rotor speed at t = 0 (0: the run includes the spin-up; source = motor)"
 );
-real_key!(
-    GRAVITY,
-    "ground.g",
-    "m/s^2",
-    DefaultValue::Real(9.81),
-    Range::NonNegative,
-    "gravity (the motor feels the unbalance's weight torque m2 g r cos(phi))"
-);
-
 /// The keys only the motor reads (notes say they are ignored under another source).
-pub const KEYS: &[&Key] =
-    &[&STALL_TORQUE, &NO_LOAD_SPEED, &ROTOR_INERTIA, &BEARING_DAMPING, &START_SPEED, &GRAVITY];
+pub const KEYS: &[&Key] = &[&STALL_TORQUE, &NO_LOAD_SPEED, &ROTOR_INERTIA, &BEARING_DAMPING, &START_SPEED];
 
 /// Builds the motor-driven centrifugal robot (the centrifugal spec's build, for
 /// `excitation.source = "motor"`; any other non-force source is an error).
@@ -134,7 +125,7 @@ pub struct MotorParams {
     pub bearing_damping_nm_s: f64,
     /// `Omega_start`, rad/s ([`START_SPEED`]).
     pub start_speed_rad_s: f64,
-    /// `g`, m/s^2 ([`GRAVITY`]).
+    /// `g`, m/s^2 ([`G`]: the motor feels the unbalance's weight torque `m2 g r cos(phi)`).
     pub g: f64,
     /// Coulomb rolling resistance `F_r`, N ([`ROLLING_RESISTANCE`]).
     pub resistance_n: f64,
@@ -148,6 +139,7 @@ impl MotorParams {
     /// The parameters of `v`; the motor's stall torque, no-load speed and rotor inertia must
     /// be given.
     pub fn from_values(v: &Values) -> Result<Self, ParamError> {
+        super::require_flat_clutch(&GroundParams::from_values(v), "motor")?;
         Ok(MotorParams {
             m1: v.real(&M1),
             m2: v.real(&M2),
@@ -158,7 +150,7 @@ impl MotorParams {
             rotor_inertia_kg_m2: required(v, &ROTOR_INERTIA, WHEN)?,
             bearing_damping_nm_s: v.real(&BEARING_DAMPING),
             start_speed_rad_s: v.real(&START_SPEED),
-            g: v.real(&GRAVITY),
+            g: v.real(&G),
             resistance_n: v.real(&ROLLING_RESISTANCE),
             damping_n_s_m: v.real(&ROLLING_DAMPING),
             graze_speed: v.real(&GRAZE_SPEED),
@@ -177,7 +169,7 @@ impl MotorParams {
             (&ROTOR_INERTIA, self.rotor_inertia_kg_m2),
             (&BEARING_DAMPING, self.bearing_damping_nm_s),
             (&START_SPEED, self.start_speed_rad_s),
-            (&GRAVITY, self.g),
+            (&G, self.g),
             (&ROLLING_RESISTANCE, self.resistance_n),
             (&ROLLING_DAMPING, self.damping_n_s_m),
             (&GRAZE_SPEED, self.graze_speed),
@@ -194,6 +186,9 @@ pub struct MotorRobot {
     /// Rotor inertia about its axle `J_a = J_r + m2 r^2`, kg m^2.
     pub axle_inertia: f64,
     chassis: Chassis,
+    /// The ground's normal load, for the summary: the rotor's vertical force is left out (the
+    /// motor's speed is a state, so `W(t)` is not the prescribed-speed robot's closed form).
+    ground: Ground,
     /// The rotation at the no-load speed: its period sets windows and the step bound.
     nominal: Excitation,
 }
@@ -229,11 +224,24 @@ impl MotorRobot {
             graze_speed: params.graze_speed,
         };
         let axle_inertia = params.rotor_inertia_kg_m2 + params.m2 * params.r * params.r;
+        let body = Body {
+            mass: total_mass,
+            carried_mass: total_mass,
+            lift_n: 0.0,
+            omega: w0,
+            phase: phase_rad,
+            dim: 4,
+            resistance_n: params.resistance_n,
+            damping_n_s_m: params.damping_n_s_m,
+            graze_speed: params.graze_speed,
+        };
+        let ground = Ground::new(&GroundParams { g: params.g, ..GroundParams::default() }, body)?;
         Ok(MotorRobot {
             params: MotorParams { phase_rad, ..params },
             total_mass,
             axle_inertia,
             chassis,
+            ground,
             nominal,
         })
     }
@@ -320,6 +328,10 @@ impl HybridSystem for MotorRobot {
 impl Robot for MotorRobot {
     const KIND: &'static str = super::centrifugal::SPEC.kind;
 
+    fn ground(&self) -> &Ground {
+        &self.ground
+    }
+
     fn title(&self) -> String {
         format!(
             "Centrifugal robot, DC motor, T_s = {} N m, Omega_0 = {} rad/s",
@@ -330,7 +342,7 @@ impl Robot for MotorRobot {
     fn parameters(&self) -> Vec<(&'static str, Option<Value>)> {
         let p = &self.params;
         let real = |name, v| (name, Some(Value::Real(v)));
-        vec![
+        let mut out = vec![
             ("source", Some(Value::Word("motor"))),
             real("m1_kg", p.m1),
             real("m2_kg", p.m2),
@@ -343,10 +355,11 @@ impl Robot for MotorRobot {
             real("axle_inertia_kg_m2", self.axle_inertia),
             real("bearing_damping_nm_s", p.bearing_damping_nm_s),
             real("start_speed_rad_s", p.start_speed_rad_s),
-            real("g_m_s2", p.g),
             real("rolling_resistance_n", p.resistance_n),
             real("rolling_damping_n_s_m", p.damping_n_s_m),
-        ]
+        ];
+        out.extend(GroundParams { g: p.g, ..GroundParams::default() }.parameters());
+        out
     }
 
     fn excitation(&self) -> &Excitation {
