@@ -1,0 +1,74 @@
+"""Type stubs of the native module (Rust, pyo3). Units are SI throughout."""
+
+from os import PathLike
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+from .results import RunResult
+
+__version__: str
+STEADY_DEFAULTS: Dict[str, Any]
+
+ScalarValue = Union[bool, int, float, str]
+
+class Scenario:
+    """A validated scenario: the robot (``robot.kind``), its parameters, the integrator and
+    output settings. Keys, units, defaults and valid ranges: :func:`keys`."""
+
+    @staticmethod
+    def load(path: Union[str, PathLike[str]], set: Optional[Sequence[str]] = None) -> Scenario:
+        """Reads a scenario file (TOML); ``set``: ``section.key=value`` overrides as ``--set``."""
+    @staticmethod
+    def from_toml(text: str) -> Scenario:
+        """Parses scenario text (TOML)."""
+    @staticmethod
+    def from_dict(d: Mapping[str, Any]) -> Scenario:
+        """From sections (``{"robot": {"kind": "solenoid"}}``) or dotted keys
+        (``{"robot.kind": "solenoid", "excitation.frequency_hz": 9.0}``)."""
+    def with_(self, overrides: Optional[Mapping[str, ScalarValue]] = None, /, **kwargs: ScalarValue) -> Scenario:
+        """A copy with typed overrides, e.g. ``s.with_({"excitation.frequency_hz": 9})`` (Hz)."""
+    def to_toml(self) -> str:
+        """``robot.kind`` and every key given, as TOML."""
+    def to_dict(self) -> Dict[str, ScalarValue]:
+        """Every key given by dotted path, ``robot.kind`` first."""
+    @property
+    def kind(self) -> str:
+        """``robot.kind``: ``"centrifugal"`` or ``"solenoid"``."""
+    @property
+    def is_multibody(self) -> bool:
+        """Whether ``robot.model`` is ``"multibody"``."""
+    @property
+    def t_end_s(self) -> float:
+        """``simulation.t_end_s``: simulated time, s."""
+    def run(self) -> RunResult:
+        """Runs from rest over ``[0, simulation.t_end_s]`` (lumped or multibody model);
+        raises ScenarioError or SimulationError."""
+    def __eq__(self, other: object) -> bool: ...
+
+def keys() -> List[Dict[str, str]]:
+    """Every scenario key: ``path``, ``unit``, ``default``, ``valid`` (range) and ``meaning``."""
+
+def steady(
+    scenario: Scenario, tol: float, periods: int, state_tol: float, max_multiple: int, full: bool
+) -> Dict[str, Any]: ...
+def sweep(
+    scenario: Scenario,
+    axes: List[Tuple[str, npt.NDArray[np.float64]]],
+    points: Optional[List[int]],
+    threads: Optional[int],
+    tol: float,
+    periods: int,
+    state_tol: float,
+    max_multiple: int,
+    full: bool,
+) -> Tuple[Dict[str, Any], int, Optional[BaseException]]: ...
+def bifurcation(
+    scenario: Scenario,
+    key: str,
+    values: npt.NDArray[np.float64],
+    skip: int,
+    samples: int,
+    continuation: bool,
+) -> Tuple[List[str], npt.NDArray[np.float64], List[Optional[str]]]: ...

@@ -1,0 +1,84 @@
+//! A run of a scenario: the uniform samples as numpy arrays (the columns of
+//! `timeseries.csv`), the event log (the columns of `events.csv`) and the `summary.json` of
+//! `vibrobot run` as a dict, made by the same library calls as the command line.
+
+use std::time::Instant;
+
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use vibrobot_core::{Event, Run};
+use vibrobot_scenario::output::summary_json;
+use vibrobot_scenario::{Model, Scenario};
+
+use crate::convert::json;
+use crate::errors;
+
+/// Runs `s` with the interpreter lock released and wraps the result in `vibrobot.RunResult`.
+pub fn run<'py>(py: Python<'py>, s: &Scenario) -> PyResult<Bound<'py, PyAny>> {
+    let (run, summary, notes, compute_s) = if s.is_multibody() { multibody(py, s)? } else { lumped(py, s)? };
+    let names = run.trajectory.names.clone();
+    let columns = columns(py, run.trajectory)?;
+    let events = events(py, &names, run.events)?;
+    let result = py.import("vibrobot.results")?.getattr("RunResult")?;
+    result.call1((columns, events, json(py, &summary)?, notes, compute_s))
+}
+
+type Outcome = (Run, serde_json::Value, Vec<String>, f64);
+
+fn lumped(py: Python<'_>, s: &Scenario) -> PyResult<Outcome> {
+    let (model, notes) = Model::from_scenario(s).map_err(|e| errors::scenario(py, &e))?;
+    s.check_output_size(model.state_names().len() + 2).map_err(|e| errors::scenario(py, &e))?;
+    let (run, secs) = py.detach(|| {
+        let started = Instant::now();
+        (model.run(s), started.elapsed().as_secs_f64())
+    });
+    let run = run.map_err(|e| errors::simulation(py, &e))?;
+    let summary = summary_json(&model, &s.options(), &run);
+    Ok((run, summary, notes, secs))
+}
+
+fn multibody(py: Python<'_>, s: &Scenario) -> PyResult<Outcome> {
+    use vibrobot_multibody::scenario::{params, summary_json};
+    let (p, notes) = params(s).map_err(|e| errors::scenario(py, &e))?;
+    // Animation frames are not returned: one frame per run is drawn (they do not enter the
+    // physics or the summary).
+    let fps = 1.0 / s.t_end();
+    let (mb, secs) = py.detach(|| {
+        let started = Instant::now();
+        (vibrobot_multibody::simulate(&p, s.t_end(), s.sample_hz(), fps), started.elapsed().as_secs_f64())
+    });
+    let mb = mb.map_err(|e| errors::multibody(py, &e))?;
+    let summary = summary_json(&p, s, &mb);
+    Ok((mb.run, summary, notes, secs))
+}
+
+/// `t, x1, v1, a1`, then the other state components, as in `timeseries.csv`.
+fn columns(py: Python<'_>, tr: vibrobot_core::Trajectory) -> PyResult<Bound<'_, PyDict>> {
+    let d = PyDict::new(py);
+    let mut y = tr.y.into_iter();
+    let mut names = tr.names.iter();
+    d.set_item("t", PyArray1::from_vec(py, tr.t))?;
+    for _ in 0..2 {
+        if let (Some(n), Some(col)) = (names.next(), y.next()) {
+            d.set_item(*n, PyArray1::from_vec(py, col))?;
+        }
+    }
+    d.set_item("a1", PyArray1::from_vec(py, tr.a1))?;
+    for (n, col) in names.zip(y) {
+        d.set_item(*n, PyArray1::from_vec(py, col))?;
+    }
+    Ok(d)
+}
+
+/// The event log by column: `t`, `kind`, `guard`, then the state after each event.
+fn events<'py>(py: Python<'py>, names: &[&str], events: Vec<Event>) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("t", PyArray1::from_iter(py, events.iter().map(|e| e.t)))?;
+    d.set_item("kind", PyList::new(py, events.iter().map(|e| e.kind))?)?;
+    d.set_item("guard", PyList::new(py, events.iter().map(|e| e.guard))?)?;
+    for (i, n) in names.iter().enumerate() {
+        d.set_item(n, PyArray1::from_iter(py, events.iter().map(|e| e.y[i])))?;
+    }
+    Ok(d)
+}

@@ -1,0 +1,301 @@
+//! `steady`, `sweep` and `bifurcation`: the studies of `vibrobot-study`, with the
+//! interpreter lock released. A sweep's points run on their own thread pool while the
+//! calling thread checks for Ctrl-C; an interrupt lets the points under way finish and
+//! returns the finished rows.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use vibrobot_scenario::{keys, Model};
+use vibrobot_study::bifurcation::{self, BifurcationOptions};
+use vibrobot_study::grid::MAX_POINTS;
+use vibrobot_study::sweep::{periodicity_columns, PointResult, Row};
+use vibrobot_study::{table, Axis, Grid, Study, StudyOptions};
+
+use crate::convert::json;
+use crate::errors;
+use crate::scenario::PyScenario;
+
+/// Steady-state settings, checked; errors name the argument and its value.
+fn options(
+    tol: f64,
+    periods: usize,
+    state_tol: f64,
+    max_multiple: usize,
+    full: bool,
+) -> PyResult<StudyOptions> {
+    for (name, v) in [("tol", tol), ("state_tol", state_tol)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(PyValueError::new_err(format!("{name} = {v}: must be a finite number > 0")));
+        }
+    }
+    for (name, n) in [("periods", periods), ("max_multiple", max_multiple)] {
+        if n < 1 {
+            return Err(PyValueError::new_err(format!("{name} = {n}: must be at least 1")));
+        }
+    }
+    Ok(StudyOptions { tol, periods, state_tol, max_multiple, stop_early: !full })
+}
+
+/// The steady-state settings of `vibrobot steady` and `vibrobot sweep` by default, as the
+/// keyword arguments of `steady` and `sweep`.
+pub fn defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let o = StudyOptions::default();
+    let d = PyDict::new(py);
+    d.set_item("tol", o.tol)?;
+    d.set_item("periods", o.periods)?;
+    d.set_item("state_tol", o.state_tol)?;
+    d.set_item("max_multiple", o.max_multiple)?;
+    d.set_item("full", !o.stop_early)?;
+    Ok(d)
+}
+
+/// A study of `scenario` over the axes `keys` x `values` (checked).
+fn study(
+    py: Python<'_>,
+    scenario: &PyScenario,
+    axes: Vec<(String, PyReadonlyArray1<'_, f64>)>,
+    options: StudyOptions,
+) -> PyResult<Study> {
+    let mut grid = Grid { axes: Vec::new() };
+    for (key, values) in axes {
+        let bad = |value: String, message: &str| {
+            errors::scenario_error(py, format!("vary {key} = {value}: {message}"), Some(key.clone()), None)
+        };
+        if keys::find(&key).is_none() {
+            return Err(bad("...".into(), "no such key (see vibrobot.keys())"));
+        }
+        let values = values.as_slice().map_or_else(|_| values.as_array().to_vec(), <[f64]>::to_vec);
+        if values.is_empty() {
+            return Err(bad("[]".into(), "needs at least one value"));
+        }
+        if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+            return Err(bad(v.to_string(), "every value must be a finite number"));
+        }
+        grid.axes.push(Axis { key, values });
+    }
+    if grid.axes.iter().map(|a| a.values.len() as u128).product::<u128>() > MAX_POINTS as u128 {
+        return Err(PyValueError::new_err(format!("the grid has more than {MAX_POINTS} points")));
+    }
+    let base = scenario.inner.to_toml().parse().expect("a scenario's TOML parses");
+    let study = Study { base, origin: "scenario".into(), sets: Vec::new(), grid, options };
+    study.check().map_err(|e| errors::study(py, &e))?;
+    Ok(study)
+}
+
+/// The steady state of a scenario from rest: the fields of `vibrobot steady`'s
+/// `steady.json`, and its stroboscopic samples.
+#[pyfunction]
+#[pyo3(signature = (scenario, tol, periods, state_tol, max_multiple, full))]
+pub fn steady<'py>(
+    py: Python<'py>,
+    scenario: &PyScenario,
+    tol: f64,
+    periods: usize,
+    state_tol: f64,
+    max_multiple: usize,
+    full: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let options = options(tol, periods, state_tol, max_multiple, full)?;
+    let s = &scenario.inner;
+    let (model, _) = Model::from_scenario(s).map_err(|e| errors::scenario(py, &e))?;
+    let st = py.detach(|| model.steady(s, &options.steady(s), None, true));
+    let st = st.map_err(|e| errors::simulation(py, &e))?;
+    let (label, n) = periodicity_columns(&st.periodicity);
+    let d = PyDict::new(py);
+    d.set_item("robot", model.kind())?;
+    d.set_item("parameters", json(py, &model.parameters())?)?;
+    d.set_item("periodicity", label)?;
+    d.set_item("period_multiple", n)?;
+    d.set_item("converged", st.converged)?;
+    d.set_item("transient_s", st.transient_s)?;
+    d.set_item("steady_mean_speed_m_s", st.steady_mean_speed_m_s)?;
+    d.set_item("reference_mean_speed_m_s", model.reference_mean_speed())?;
+    d.set_item("min_speed_m_s", st.min_speed_m_s)?;
+    d.set_item("max_speed_m_s", st.max_speed_m_s)?;
+    d.set_item("min_accel_m_s2", st.min_accel_m_s2)?;
+    d.set_item("max_accel_m_s2", st.max_accel_m_s2)?;
+    d.set_item("events_per_period", st.events_per_period.clone())?;
+    d.set_item("t_end_s", st.t_end_s)?;
+    d.set_item("time_limit_s", s.t_end())?;
+    d.set_item("accepted_steps", st.stats.accepted_steps)?;
+    d.set_item("rejected_steps", st.stats.rejected_steps)?;
+    d.set_item("rhs_evals", st.stats.rhs_evals)?;
+    d.set_item("relative_names", model.relative_names().to_vec())?;
+    d.set_item("strobe_t", PyArray1::from_iter(py, st.strobe.iter().map(|(t, _)| *t)))?;
+    let width = model.relative_names().len();
+    let flat: Vec<f64> = st.strobe.iter().flat_map(|(_, v)| v.iter().copied()).collect();
+    d.set_item("strobe", PyArray1::from_vec(py, flat).reshape([st.strobe.len(), width])?)?;
+    Ok(d)
+}
+
+/// Runs `indices` of `study` on a pool of `threads` (all cores: `None`) while this thread
+/// checks for Ctrl-C; returns the finished rows and the interrupt, if one came.
+fn run_points(
+    py: Python<'_>,
+    study: &Study,
+    indices: &[usize],
+    threads: Option<usize>,
+) -> PyResult<(Vec<Row>, Option<PyErr>)> {
+    if threads == Some(0) {
+        return Err(PyValueError::new_err("threads = 0: must be at least 1 (or None: all cores)"));
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(|e| PyRuntimeError::new_err(format!("cannot start the sweep's threads: {e}")))?;
+    let cancel = AtomicBool::new(false);
+    let caller = std::thread::current();
+    py.detach(|| {
+        std::thread::scope(|scope| {
+            let worker = scope.spawn(|| {
+                let rows = pool.install(|| study.run(indices, &cancel, &|| ()));
+                caller.unpark();
+                rows
+            });
+            let mut interrupt = None;
+            while !worker.is_finished() {
+                std::thread::park_timeout(Duration::from_millis(50));
+                if interrupt.is_none() {
+                    if let Err(e) = Python::attach(|py| py.check_signals()) {
+                        cancel.store(true, Ordering::Relaxed);
+                        interrupt = Some(e);
+                    }
+                }
+            }
+            match worker.join() {
+                Ok(rows) => Ok((rows, interrupt)),
+                Err(_) => Err(PyRuntimeError::new_err("a sweep point panicked (a bug: please report it)")),
+            }
+        })
+    })
+}
+
+/// The sweep table of `rows` by column (the columns of `sweep.csv`): numbers as float64
+/// (NaN where the row has none), counts as int64 (0 where none), `converged` as bool,
+/// `periodicity` and `error` as lists of text.
+fn table_columns<'py>(py: Python<'py>, grid: &Grid, rows: &[Row]) -> PyResult<Bound<'py, PyDict>> {
+    fn ok(r: &Row) -> Option<&PointResult> {
+        r.outcome.as_ref().ok()
+    }
+    let real = |f: &dyn Fn(&PointResult) -> f64| {
+        PyArray1::from_iter(py, rows.iter().map(|r| ok(r).map_or(f64::NAN, f))).into_any()
+    };
+    let count = |f: &dyn Fn(&PointResult) -> u64| {
+        PyArray1::from_iter(py, rows.iter().map(|r| ok(r).map_or(0, f) as i64)).into_any()
+    };
+    let per =
+        |k: &'static str| move |p: &PointResult| p.steady.events_per_period.get(k).copied().unwrap_or(0.0);
+    let mut cols = vec![PyArray1::from_iter(py, rows.iter().map(|r| r.index as i64)).into_any()];
+    for i in 0..grid.axes.len() {
+        cols.push(PyArray1::from_iter(py, rows.iter().map(|r| r.values[i])).into_any());
+    }
+    let label = |r: &Row| ok(r).map(|p| periodicity_columns(&p.steady.periodicity));
+    cols.extend([
+        real(&|p| p.steady.steady_mean_speed_m_s),
+        real(&|p| p.reference_mean_speed.unwrap_or(f64::NAN)),
+        real(&|p| p.steady.min_speed_m_s),
+        real(&|p| p.steady.max_speed_m_s),
+        real(&|p| p.steady.min_accel_m_s2),
+        real(&|p| p.steady.max_accel_m_s2),
+        PyList::new(py, rows.iter().map(|r| label(r).map_or(String::new(), |l| l.0)))?.into_any(),
+        PyArray1::from_iter(py, rows.iter().map(|r| label(r).and_then(|l| l.1).unwrap_or(0) as i64))
+            .into_any(),
+        PyArray1::from_iter(py, rows.iter().map(|r| ok(r).is_some_and(|p| p.steady.converged))).into_any(),
+        real(&|p| p.steady.transient_s),
+        real(&|p| p.steady.t_end_s),
+        real(&per("clutch_lock")),
+        real(&per("clutch_graze")),
+        real(&per("contact_close")),
+        count(&|p| p.steady.stats.accepted_steps),
+        count(&|p| p.steady.stats.rejected_steps),
+        count(&|p| p.steady.stats.rhs_evals),
+        PyList::new(
+            py,
+            rows.iter().map(|r| r.outcome.as_ref().err().map_or(String::new(), |e| e.to_string())),
+        )?
+        .into_any(),
+    ]);
+    let header = table::header(grid);
+    assert_eq!(header.len(), cols.len(), "a column for every column of sweep.csv");
+    let d = PyDict::new(py);
+    for (name, col) in header.iter().zip(cols) {
+        d.set_item(name, col)?;
+    }
+    Ok(d)
+}
+
+/// A steady-state sweep over the grid of `axes` (row-major: the last key varies fastest),
+/// at every point or at `points` (grid indices). Returns the table by column, the number of
+/// grid points, and the interrupt (KeyboardInterrupt) if one stopped it.
+#[pyfunction]
+#[pyo3(signature = (scenario, axes, points, threads, tol, periods, state_tol, max_multiple, full))]
+#[allow(clippy::too_many_arguments)]
+pub fn sweep<'py>(
+    py: Python<'py>,
+    scenario: &PyScenario,
+    axes: Vec<(String, PyReadonlyArray1<'py, f64>)>,
+    points: Option<Vec<usize>>,
+    threads: Option<usize>,
+    tol: f64,
+    periods: usize,
+    state_tol: f64,
+    max_multiple: usize,
+    full: bool,
+) -> PyResult<(Bound<'py, PyDict>, usize, Option<PyErr>)> {
+    let study = study(py, scenario, axes, options(tol, periods, state_tol, max_multiple, full)?)?;
+    let total = study.grid.len();
+    let indices = points.unwrap_or_else(|| (0..total).collect());
+    if let Some(i) = indices.iter().find(|&&i| i >= total) {
+        return Err(PyValueError::new_err(format!("points: {i} is not a point of a grid of {total}")));
+    }
+    let (rows, interrupt) = run_points(py, &study, &indices, threads)?;
+    Ok((table_columns(py, &study.grid, &rows)?, total, interrupt))
+}
+
+/// A bifurcation diagram: component names, samples, the error of each value.
+type Diagram<'py> = (Vec<&'static str>, Bound<'py, PyAny>, Vec<Option<String>>);
+
+/// Stroboscopic samples of the relative state against one key. Returns the component
+/// names, the samples as an array `(values, samples, components)` (NaN where a value
+/// failed) and the error of each value (None where it ran).
+#[pyfunction]
+#[pyo3(name = "bifurcation", signature = (scenario, key, values, skip, samples, continuation))]
+pub fn bifurcation_diagram<'py>(
+    py: Python<'py>,
+    scenario: &PyScenario,
+    key: String,
+    values: PyReadonlyArray1<'py, f64>,
+    skip: usize,
+    samples: usize,
+    continuation: bool,
+) -> PyResult<Diagram<'py>> {
+    if samples == 0 {
+        return Err(PyValueError::new_err("samples = 0: must be at least 1"));
+    }
+    let study = study(py, scenario, vec![(key, values)], StudyOptions::default())?;
+    let names = bifurcation::component_names(&study)
+        .map_err(|e| errors::scenario_error(py, e.to_string(), None, None))?;
+    let opts = BifurcationOptions { skip, samples, continuation };
+    let cols = py.detach(|| bifurcation::bifurcation(&study, &opts));
+    let mut flat = Vec::with_capacity(cols.len() * samples * names.len());
+    let mut errors = Vec::with_capacity(cols.len());
+    for c in &cols {
+        match &c.outcome {
+            Ok(s) => {
+                flat.extend(s.iter().flatten());
+                errors.push(None);
+            }
+            Err(e) => {
+                flat.extend(std::iter::repeat_n(f64::NAN, samples * names.len()));
+                errors.push(Some(e.to_string()));
+            }
+        }
+    }
+    let array = PyArray1::from_vec(py, flat).reshape([cols.len(), samples, names.len()])?;
+    Ok((names.to_vec(), array.into_any(), errors))
+}
