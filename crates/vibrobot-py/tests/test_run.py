@@ -1,0 +1,107 @@
+"""`Scenario.run()` against `vibrobot run`: the same numbers bit for bit, and the scenario
+API (load, from_dict, with_, to_toml, pickling)."""
+
+import math
+import pickle
+
+import numpy as np
+import pytest
+from conftest import SCENARIOS, numbers, read_csv, read_json, same_bits
+
+import vibrobot
+
+
+@pytest.mark.parametrize("name", ["fig6_centrifugal_6hz_1s", "fig5_solenoid_6hz_1s"])
+def test_run_matches_the_command_line_bit_for_bit(name, run_cli):
+    path = SCENARIOS / f"{name}.toml"
+    out = run_cli("run", str(path))
+    r = vibrobot.Scenario.load(path).run()
+
+    assert r.summary == read_json(out / "summary.json")
+    header, cols = read_csv(out / "timeseries.csv")
+    assert r.names == header
+    for h in header:
+        assert same_bits(r.columns[h], numbers(cols[h])), h
+
+    header, cols = read_csv(out / "events.csv")
+    assert list(r.events.dtype.names) == header
+    assert len(r.events) == len(cols["t"]) > 0
+    for h in header:
+        if h in ("kind", "guard"):
+            assert list(r.events[h]) == cols[h]
+        else:
+            assert same_bits(r.events[h], numbers(cols[h])), h
+
+
+def test_columns_have_the_shapes_and_dtypes_of_the_samples():
+    s = vibrobot.Scenario.load(SCENARIOS / "fig5_solenoid_6hz_1s.toml")
+    r = s.run()
+    rows = math.floor(s.t_end_s * 2000) + 1
+    assert r.names == ["t", "x1", "v1", "a1", "x2", "v2"]
+    for n in r.names:
+        col = getattr(r, n)
+        assert col.dtype == np.float64 and col.shape == (rows,), n
+    assert r.t[0] == 0.0 and r.t[-1] == 1.0
+    assert r.events.dtype["t"] == np.float64 and r.events.dtype["kind"].kind == "U"
+    assert set(r.events["kind"]) >= {"contact_close"}
+    assert r.compute_s > 0.0 and r.notes == []
+    with pytest.raises(AttributeError, match="no column 'x3'"):
+        r.x3
+
+
+def test_a_centrifugal_run_has_no_plunger_columns():
+    r = vibrobot.Scenario.load(SCENARIOS / "fig6_centrifugal_6hz_1s.toml").run()
+    assert r.names == ["t", "x1", "v1", "a1"]
+
+
+def test_overrides_are_typed_and_equal_to_the_command_line_set():
+    path = SCENARIOS / "fig6_centrifugal_6hz_1s.toml"
+    base = vibrobot.Scenario.load(path)
+    a = base.with_({"excitation.frequency_hz": 9, "simulation.method": "dopri5"})
+    b = base.with_(**{"excitation.frequency_hz": 9.0}).with_(**{"simulation.method": "dopri5"})
+    c = vibrobot.Scenario.load(path, set=["excitation.frequency_hz=9", "simulation.method=dopri5"])
+    assert a == b == c != base
+    assert a.run().summary == c.run().summary
+    assert base.to_dict()["excitation.frequency_hz"] == 6.0, "with_ leaves the original alone"
+    assert a.with_({"simulation.guard_samples": np.int64(8)}).to_dict()["simulation.guard_samples"] == 8
+
+
+def test_a_scenario_from_a_dict_equals_the_file():
+    path = SCENARIOS / "fig6_centrifugal_6hz_1s.toml"
+    nested = {
+        "robot": {"kind": "centrifugal", "m1": 1.05, "m2": 0.1, "r": 0.028},
+        "excitation": {"frequency_hz": 6.0, "phase_rad": 0.0},
+        "simulation": {"t_end_s": 1.0, "method": "dop853", "rtol": 1e-9, "atol": 1e-12},
+        "output": {"sample_hz": 2000},
+    }
+    dotted = {"robot.kind": "centrifugal", **{k: v for k, v in vibrobot.Scenario.load(path).to_dict().items()}}
+    assert vibrobot.Scenario.from_dict(nested) == vibrobot.Scenario.load(path)
+    assert vibrobot.Scenario.from_dict(dotted) == vibrobot.Scenario.load(path)
+    assert vibrobot.Scenario.from_dict({"robot": {"kind": "solenoid"}}).kind == "solenoid"
+
+
+def test_toml_and_pickle_round_trip_exactly():
+    s = vibrobot.Scenario.load(SCENARIOS / "fig5_solenoid_6hz_1s.toml").with_(
+        {"excitation.frequency_hz": 0.1 + 0.2, "output.title": 'a "quoted", title'}
+    )
+    assert vibrobot.Scenario.from_toml(s.to_toml()) == s
+    assert pickle.loads(pickle.dumps(s)) == s
+    assert s.to_dict()["excitation.frequency_hz"] == 0.1 + 0.2
+
+
+def test_multibody_run_matches_the_command_line(run_cli, tmp_path):
+    path = tmp_path / "mb.toml"
+    path.write_text(
+        (SCENARIOS / "fig6_centrifugal_6hz_1s.toml").read_text().replace("t_end_s = 1.0", "t_end_s = 0.2")
+        + '\n[multibody]\ntime_step_s = 0.0005\n'
+    )
+    s = vibrobot.Scenario.load(path, set=['robot.model="multibody"'])
+    assert s.is_multibody
+    out = run_cli("run", str(path), "--set", 'robot.model="multibody"')
+    r = s.run()
+    assert r.summary == read_json(out / "summary.json")
+    assert r.summary["model"] == "multibody"
+    header, cols = read_csv(out / "timeseries.csv")
+    assert r.names == header
+    for h in header:
+        assert same_bits(r.columns[h], numbers(cols[h])), h

@@ -1,0 +1,181 @@
+"""steady, sweep and bifurcation against `vibrobot steady`, `sweep` and `bifurcation`;
+the interpreter lock released while Rust computes; Ctrl-C keeping the finished rows."""
+
+import _thread
+import shutil
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+from conftest import SCENARIOS, numbers, read_csv, read_json, same_bits
+
+import vibrobot
+
+FIG6 = SCENARIOS / "fig6_centrifugal_6hz_1s.toml"
+FIG5 = SCENARIOS / "fig5_solenoid_6hz_1s.toml"
+TEXT = ("periodicity", "error")
+
+
+def compare_with_csv(table, path):
+    header, cols = read_csv(path)
+    assert list(table) == header
+    assert table.rows == len(cols["point"])
+    for h in header:
+        if h in TEXT:
+            assert list(table[h]) == cols[h], h
+        elif h == "converged":
+            assert list(table[h]) == [c == "true" for c in cols[h]]
+        elif h == "period_multiple":
+            assert list(table[h]) == [int(c) if c else 0 for c in cols[h]]
+        elif table[h].dtype == np.int64:
+            assert list(table[h]) == [int(c) if c else 0 for c in cols[h]], h
+        else:
+            assert same_bits(table[h], numbers(cols[h])), h
+
+
+@pytest.mark.parametrize("path", [FIG6, FIG5])
+def test_sweep_matches_the_command_line(path, run_cli):
+    freqs, m2 = [3.0, 5.5, 9.0], [0.05, 0.1]
+    out = run_cli(
+        "sweep", str(path), "--vary", "excitation.frequency_hz=3,5.5,9", "--vary", "robot.m2=0.05,0.1",
+        "--set", "simulation.t_end_s=4",
+    )
+    s = vibrobot.Scenario.load(path, set=["simulation.t_end_s=4"])
+    t = vibrobot.sweep(s, vary={"excitation.frequency_hz": freqs, "robot.m2": np.array(m2)})
+    assert t.points == t.rows == 6
+    assert t["excitation.frequency_hz"].tolist() == [3.0, 3.0, 5.5, 5.5, 9.0, 9.0]
+    compare_with_csv(t, out / "sweep.csv")
+
+
+def test_rows_do_not_depend_on_threads_and_points_pick_rows():
+    s = vibrobot.Scenario.load(FIG6)
+    vary = {"excitation.frequency_hz": np.linspace(3, 9, 5)}
+    one, two = vibrobot.sweep(s, vary, threads=1), vibrobot.sweep(s, vary, threads=2)
+    part = vibrobot.sweep(s, vary, points=[4, 1])
+    for k in one:
+        assert np.array_equal(one[k], two[k]), k
+        assert np.array_equal(part[k], one[k][[4, 1]]), k
+
+
+def test_to_pandas():
+    pytest.importorskip("pandas")
+    s = vibrobot.Scenario.load(FIG6)
+    df = vibrobot.sweep(s, {"excitation.frequency_hz": [3.0, 6.0]}).to_pandas()
+    assert list(df.columns)[:3] == ["point", "excitation.frequency_hz", "steady_mean_speed_m_s"]
+    assert len(df) == 2
+    assert list(s.run().to_pandas().columns) == ["t", "x1", "v1", "a1"]
+
+
+def test_steady_matches_the_command_line(run_cli):
+    path = SCENARIOS / "solenoid_damped.toml"
+    out = run_cli("steady", str(path))
+    st = vibrobot.steady(vibrobot.Scenario.load(path))
+    expected = read_json(out / "steady.json")
+    integrator = expected.pop("integrator")
+    settings = expected.pop("settings")
+    defaults = dict(vibrobot.STEADY_DEFAULTS)
+    stop_early = not defaults.pop("full")
+    assert settings == {**defaults, "stop_early": stop_early}
+    for k, v in expected.items():
+        assert st[k] == v, k
+    for k, v in integrator.items():
+        assert st[k] == v, k
+    assert st.periodicity == "period-2" and st.period_multiple == 2 and st.converged
+    header, cols = read_csv(out / "strobe.csv")
+    assert header == ["t", *st.relative_names] == ["t", "v1", "d", "v2"]
+    assert st.strobe.shape == (len(cols["t"]), 3)
+    assert same_bits(st.strobe_t, numbers(cols["t"]))
+    for i, n in enumerate(st.relative_names):
+        assert same_bits(st.strobe[:, i], numbers(cols[n])), n
+
+
+def test_bifurcation_matches_the_command_line(run_cli):
+    out = run_cli("bifurcation", str(FIG6), "--vary", "excitation.frequency_hz=3,6,9", "--skip", "20", "--samples", "4")
+    b = vibrobot.bifurcation(vibrobot.Scenario.load(FIG6), "excitation.frequency_hz", [3.0, 6.0, 9.0], skip=20, samples=4)
+    assert b.names == ["v1"] and b.samples.shape == (3, 4, 1) and b.errors == [None] * 3
+    header, cols = read_csv(out / "bifurcation.csv")
+    assert header == ["excitation.frequency_hz", "sample", "v1", "error"]
+    assert same_bits(b.component("v1").ravel(), numbers(cols["v1"]))
+
+
+def long_scenario():
+    return vibrobot.Scenario.load(FIG6).with_({"simulation.t_end_s": 200.0, "output.sample_hz": 10.0})
+
+
+def test_the_interpreter_lock_is_released_while_rust_runs():
+    s = long_scenario()
+    done = threading.Event()
+    worker = threading.Thread(target=lambda: (s.run(), done.set()))
+    ticks = 0
+    worker.start()
+    while not done.is_set():
+        ticks += 1
+        time.sleep(0.001)
+    worker.join()
+    assert ticks > 10, "Python ran alongside the simulation"
+
+
+def timed(f):
+    started = time.perf_counter()
+    f()
+    return time.perf_counter() - started
+
+
+def test_two_threads_run_two_simulations_faster_than_one_after_the_other(cli, tmp_path):
+    # This machine's second core is not always free (a shared host), so each round also
+    # times two `vibrobot run` processes: a round counts where they ran side by side.
+    s = long_scenario()
+    path = tmp_path / "long.toml"
+    path.write_text(s.to_toml())
+    cmd = [str(cli), "run", str(path), "--out"]
+
+    def processes(together):
+        outs = [tmp_path / f"p{i}" for i in range(2)]
+        if together:
+            assert all(p.wait() == 0 for p in [subprocess.Popen([*cmd, str(o)], stdout=subprocess.DEVNULL) for o in outs])
+        else:
+            for o in outs:
+                subprocess.run([*cmd, str(o)], check=True, stdout=subprocess.DEVNULL)
+        for o in outs:
+            shutil.rmtree(o)
+
+    def threads():
+        ts = [threading.Thread(target=s.run) for _ in range(2)]
+        for t in ts:
+            t.start()
+        for t in ts:
+            t.join()
+
+    s.run()  # warm up
+    rounds = []
+    for _ in range(3):
+        serial, parallel = timed(lambda: (s.run(), s.run())), timed(threads)
+        free = timed(lambda: processes(True)) < 0.8 * timed(lambda: processes(False))
+        rounds.append((free, serial, parallel))
+        if free and parallel < 0.8 * serial:
+            return
+    if not any(free for free, _, _ in rounds):
+        pytest.skip("two processes never ran side by side faster than one after the other: no second core free")
+    raise AssertionError(f"(second core free, serial s, two threads s) by round: {rounds}")
+
+
+def test_ctrl_c_stops_a_sweep_and_keeps_the_finished_rows():
+    s = vibrobot.Scenario.load(FIG6).with_({"simulation.t_end_s": 3.0})
+    vary = {"excitation.frequency_hz": np.linspace(2, 12, 400)}
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    started = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt) as e:
+        vibrobot.sweep(s, vary, threads=1)
+    elapsed = time.perf_counter() - started
+    timer.join()
+    assert isinstance(e.value, vibrobot.SweepInterrupted)
+    t = e.value.table
+    assert 0 < t.rows < t.points == 400, t.rows
+    assert elapsed < 5.0
+    assert all(err == "" for err in t["error"])
+    again = vibrobot.sweep(s, vary, points=list(t["point"]))
+    for k in t:
+        assert np.array_equal(t[k], again[k]), k
