@@ -6,7 +6,7 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
+use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -58,7 +58,7 @@ pub fn defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
 fn study(
     py: Python<'_>,
     scenario: &PyScenario,
-    axes: Vec<(String, PyReadonlyArray1<'_, f64>)>,
+    axes: Vec<(String, Vec<f64>)>,
     options: StudyOptions,
 ) -> PyResult<Study> {
     let mut grid = Grid { axes: Vec::new() };
@@ -69,7 +69,6 @@ fn study(
         if keys::find(&key).is_none() {
             return Err(bad("...".into(), "no such key (see vibrobot.keys())"));
         }
-        let values = values.as_slice().map_or_else(|_| values.as_array().to_vec(), <[f64]>::to_vec);
         if values.is_empty() {
             return Err(bad("[]".into(), "needs at least one value"));
         }
@@ -238,7 +237,7 @@ fn table_columns<'py>(py: Python<'py>, grid: &Grid, rows: &[Row]) -> PyResult<Bo
 pub fn sweep<'py>(
     py: Python<'py>,
     scenario: &PyScenario,
-    axes: Vec<(String, PyReadonlyArray1<'py, f64>)>,
+    axes: Vec<(String, Vec<f64>)>,
     points: Option<Vec<usize>>,
     threads: Option<usize>,
     tol: f64,
@@ -269,7 +268,7 @@ pub fn bifurcation_diagram<'py>(
     py: Python<'py>,
     scenario: &PyScenario,
     key: String,
-    values: PyReadonlyArray1<'py, f64>,
+    values: Vec<f64>,
     skip: usize,
     samples: usize,
     continuation: bool,

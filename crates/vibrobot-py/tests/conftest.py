@@ -58,3 +58,10 @@ def same_bits(a: np.ndarray, b: np.ndarray) -> bool:
     """Equal bit for bit (NaN equal to NaN of the same bits)."""
     a, b = np.ascontiguousarray(a, dtype=np.float64), np.ascontiguousarray(b, dtype=np.float64)
     return a.shape == b.shape and bool(np.all(a.view(np.uint64) == b.view(np.uint64)))
+
+
+def same_column(a: np.ndarray, b: np.ndarray) -> bool:
+    """Equal columns: float columns bit for bit (NaN included), others element by element."""
+    if a.dtype == np.float64:
+        return same_bits(a, b)
+    return a.shape == b.shape and bool(np.array_equal(a, b))

@@ -3,7 +3,7 @@ points (client.map), gives the same table as the single-machine sweep."""
 
 import numpy as np
 import pytest
-from conftest import SCENARIOS
+from conftest import SCENARIOS, same_column
 
 import vibrobot
 import vibrobot.distributed
@@ -23,7 +23,7 @@ def test_a_dask_sweep_equals_the_single_machine_sweep():
     assert table.rows == alone.rows == 21
     assert list(table) == list(alone)
     for k in alone:
-        assert np.array_equal(table[k], alone[k]), k
+        assert same_column(table[k], alone[k]), k
 
 
 def test_chunks_cover_the_grid_once_in_order():

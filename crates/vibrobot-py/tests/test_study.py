@@ -9,7 +9,7 @@ import time
 
 import numpy as np
 import pytest
-from conftest import SCENARIOS, numbers, read_csv, read_json, same_bits
+from conftest import SCENARIOS, numbers, read_csv, read_json, same_bits, same_column
 
 import vibrobot
 
@@ -55,8 +55,8 @@ def test_rows_do_not_depend_on_threads_and_points_pick_rows():
     one, two = vibrobot.sweep(s, vary, threads=1), vibrobot.sweep(s, vary, threads=2)
     part = vibrobot.sweep(s, vary, points=[4, 1])
     for k in one:
-        assert np.array_equal(one[k], two[k]), k
-        assert np.array_equal(part[k], one[k][[4, 1]]), k
+        assert same_column(one[k], two[k]), k
+        assert same_column(part[k], one[k][[4, 1]]), k
 
 
 def test_to_pandas():
@@ -178,4 +178,4 @@ def test_ctrl_c_stops_a_sweep_and_keeps_the_finished_rows():
     assert all(err == "" for err in t["error"])
     again = vibrobot.sweep(s, vary, points=list(t["point"]))
     for k in t:
-        assert np.array_equal(t[k], again[k]), k
+        assert same_column(t[k], again[k]), k

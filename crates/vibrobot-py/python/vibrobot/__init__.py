@@ -86,7 +86,7 @@ def _axes(vary: Mapping[str, Iterable[float]]) -> list:
         a = np.ascontiguousarray(values, dtype=np.float64)
         if a.ndim != 1:
             raise ScenarioError(f"vary {key}: values must be one-dimensional (got shape {a.shape})", key, values)
-        axes.append((str(key), a))
+        axes.append((str(key), a.tolist()))
     return axes
 
 
@@ -144,4 +144,4 @@ def bifurcation(
     """
     ((k, a),) = _axes({key: values})
     names, array, errors = _vibrobot.bifurcation(scenario, k, a, int(skip), int(samples), bool(continuation))
-    return Bifurcation(k, a, list(names), array, list(errors))
+    return Bifurcation(k, np.array(a), list(names), array, list(errors))

@@ -55,7 +55,7 @@ def steady(
 ) -> Dict[str, Any]: ...
 def sweep(
     scenario: Scenario,
-    axes: List[Tuple[str, npt.NDArray[np.float64]]],
+    axes: List[Tuple[str, Sequence[float]]],
     points: Optional[List[int]],
     threads: Optional[int],
     tol: float,
@@ -67,7 +67,7 @@ def sweep(
 def bifurcation(
     scenario: Scenario,
     key: str,
-    values: npt.NDArray[np.float64],
+    values: Sequence[float],
     skip: int,
     samples: int,
     continuation: bool,
