@@ -127,6 +127,7 @@ def test_two_threads_run_two_simulations_faster_than_one_after_the_other(cli, tm
     # This machine's second core is not always free (a shared host), so each round also
     # times two `vibrobot run` processes: a round counts where they ran side by side.
     s = long_scenario()
+    s = s.with_({"simulation.t_end_s": s.t_end_s * max(1.0, 0.3 / timed(s.run))})  # a run of >= 0.3 s
     path = tmp_path / "long.toml"
     path.write_text(s.to_toml())
     cmd = [str(cli), "run", str(path), "--out"]
@@ -148,17 +149,28 @@ def test_two_threads_run_two_simulations_faster_than_one_after_the_other(cli, tm
         for t in ts:
             t.join()
 
+    def threads_timed():
+        cpu, wall = time.process_time(), time.perf_counter()
+        threads()
+        return time.perf_counter() - wall, time.process_time() - cpu
+
+    # A round passes where the two threads ran side by side (process CPU time at least 1.3x
+    # the wall time, impossible while one holds the lock) and finished sooner than two runs
+    # one after the other. The test fails where, in two rounds, two processes ran clearly
+    # side by side (< 0.7x the time) while the threads did not gain (>= 0.95x): a held lock.
     s.run()  # warm up
     rounds = []
-    for _ in range(3):
-        serial, parallel = timed(lambda: (s.run(), s.run())), timed(threads)
-        free = timed(lambda: processes(True)) < 0.8 * timed(lambda: processes(False))
-        rounds.append((free, serial, parallel))
-        if free and parallel < 0.8 * serial:
+    for _ in range(5):
+        serial = timed(lambda: (s.run(), s.run()))
+        parallel, cpu = threads_timed()
+        if cpu > 1.3 * parallel and parallel < serial:
             return
-    if not any(free for free, _, _ in rounds):
-        pytest.skip("two processes never ran side by side faster than one after the other: no second core free")
-    raise AssertionError(f"(second core free, serial s, two threads s) by round: {rounds}")
+        processes_gain = timed(lambda: processes(True)) / timed(lambda: processes(False))
+        rounds.append((processes_gain, parallel / serial))
+    held = [r for r in rounds if r[0] < 0.7 and r[1] >= 0.95]
+    if len(held) < 2:
+        pytest.skip(f"no second core free enough to tell: (processes, threads) side by side / one after the other {rounds}")
+    raise AssertionError(f"threads gained nothing where processes did: {rounds}")
 
 
 def test_ctrl_c_stops_a_sweep_and_keeps_the_finished_rows():
