@@ -53,9 +53,11 @@ pub fn simulation(py: Python<'_>, e: &SimError) -> PyErr {
         SimError::StepSizeTooSmall { t, .. }
         | SimError::TooManySteps { t, .. }
         | SimError::NonFinite { t }
-        | SimError::Overflow { t, .. } => (Some(*t), None),
+        | SimError::Overflow { t, .. }
+        | SimError::Fault { t, .. }
+        | SimError::LiftOff { t, .. } => (Some(*t), None),
         SimError::Chattering { t, guard, .. } => (Some(*t), Some(*guard)),
-        SimError::InvalidOption(_) => (None, None),
+        SimError::InvalidOption { .. } => (None, None),
     };
     raise(py, "SimulationError", (e.to_string(), t, guard))
 }

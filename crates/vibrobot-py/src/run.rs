@@ -75,7 +75,7 @@ fn columns(py: Python<'_>, tr: vibrobot_core::Trajectory) -> PyResult<Bound<'_, 
 fn events<'py>(py: Python<'py>, names: &[&str], events: Vec<Event>) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("t", PyArray1::from_iter(py, events.iter().map(|e| e.t)))?;
-    d.set_item("kind", PyList::new(py, events.iter().map(|e| e.kind))?)?;
+    d.set_item("kind", PyList::new(py, events.iter().map(|e| e.kind.name()))?)?;
     d.set_item("guard", PyList::new(py, events.iter().map(|e| e.guard))?)?;
     for (i, n) in names.iter().enumerate() {
         d.set_item(n, PyArray1::from_iter(py, events.iter().map(|e| e.y[i])))?;

@@ -5,6 +5,7 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
+use vibrobot_core::events::EventClass;
 
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -118,7 +119,7 @@ pub fn steady<'py>(
     d.set_item("max_speed_m_s", st.max_speed_m_s)?;
     d.set_item("min_accel_m_s2", st.min_accel_m_s2)?;
     d.set_item("max_accel_m_s2", st.max_accel_m_s2)?;
-    d.set_item("events_per_period", st.events_per_period.clone())?;
+    d.set_item("events_per_period", st.events_per_period_by_name())?;
     d.set_item("t_end_s", st.t_end_s)?;
     d.set_item("time_limit_s", s.t_end())?;
     d.set_item("accepted_steps", st.stats.accepted_steps)?;
@@ -187,8 +188,7 @@ fn table_columns<'py>(py: Python<'py>, grid: &Grid, rows: &[Row]) -> PyResult<Bo
     let count = |f: &dyn Fn(&PointResult) -> u64| {
         PyArray1::from_iter(py, rows.iter().map(|r| ok(r).map_or(0, f) as i64)).into_any()
     };
-    let per =
-        |k: &'static str| move |p: &PointResult| p.steady.events_per_period.get(k).copied().unwrap_or(0.0);
+    let per = |class: EventClass| move |p: &PointResult| p.steady.per_period(class);
     let mut cols = vec![PyArray1::from_iter(py, rows.iter().map(|r| r.index as i64)).into_any()];
     for i in 0..grid.axes.len() {
         cols.push(PyArray1::from_iter(py, rows.iter().map(|r| r.values[i])).into_any());
@@ -207,9 +207,9 @@ fn table_columns<'py>(py: Python<'py>, grid: &Grid, rows: &[Row]) -> PyResult<Bo
         PyArray1::from_iter(py, rows.iter().map(|r| ok(r).is_some_and(|p| p.steady.converged))).into_any(),
         real(&|p| p.steady.transient_s),
         real(&|p| p.steady.t_end_s),
-        real(&per("clutch_lock")),
-        real(&per("clutch_graze")),
-        real(&per("contact_close")),
+        real(&per(EventClass::Lock)),
+        real(&per(EventClass::Graze)),
+        real(&per(EventClass::Impact)),
         count(&|p| p.steady.stats.accepted_steps),
         count(&|p| p.steady.stats.rejected_steps),
         count(&|p| p.steady.stats.rhs_evals),
