@@ -100,11 +100,23 @@ proptest! {
         let out = run(&robot, t_end, &opts, &record(1000.0)).unwrap();
         let again = run(&robot, t_end, &opts, &record(1000.0)).unwrap();
         invariants(&out, &again);
-        // Grazes hold the body for well under a microsecond; real locks for milliseconds.
-        let (y, closings, locks) = reference::solenoid_brute_force(&p, t_end, 2e-6, 1e-4);
+        // Grazes hold the body for well under a microsecond; real locks usually for
+        // milliseconds. Both sides count the locks that held longer than `hold`, the same way
+        // (a lock shorter than that is one the reference, which sees the state only at its
+        // steps, cannot tell from a graze).
+        let hold = 1e-4;
+        let (y, closings, locks) = reference::solenoid_brute_force(&p, t_end, 2e-6, hold);
         let s = &out.summary;
         prop_assert_eq!(u64::from(closings), s.stats.event_count(CONTACT_CLOSE));
-        let long_locks = out.events.iter().filter(|e| e.kind == LOCK).count();
+        let long_locks = out
+            .events
+            .iter()
+            .enumerate()
+            .filter(|(i, e)| {
+                let released = out.events[i + 1..].iter().find(|r| r.kind == RELEASE).map_or(t_end, |r| r.t);
+                e.kind == LOCK && released - e.t > hold
+            })
+            .count();
         prop_assert_eq!(locks as usize, long_locks, "events {:?}", s.stats.events);
         for (i, tol) in [(0, 1e-6), (1, 1e-4), (2, 1e-6), (3, 1e-4)] {
             prop_assert!((s.final_state[i] - y[i]).abs() < tol, "component {i}: {} vs {}", s.final_state[i], y[i]);
