@@ -1,0 +1,221 @@
+//! The server's API, through its router (no socket) and, for concurrency and cancellation,
+//! over a real loopback socket.
+
+use axum::body::Body;
+use axum::http::{Request, StatusCode};
+use http_body_util::BodyExt;
+use serde_json::{json, Value};
+use tower::ServiceExt;
+use vibrobot_scenario::Scenario;
+use vibrobot_serve::{router, Limits};
+
+async fn call(method: &str, uri: &str, body: Option<Value>) -> (StatusCode, Vec<u8>) {
+    let req = Request::builder().method(method).uri(uri).header("content-type", "application/json");
+    let req = req.body(body.map_or_else(Body::empty, |b| Body::from(b.to_string()))).unwrap();
+    let resp = router(Limits::default()).oneshot(req).await.unwrap();
+    let status = resp.status();
+    (status, resp.into_body().collect().await.unwrap().to_bytes().to_vec())
+}
+
+async fn call_json(method: &str, uri: &str, body: Option<Value>) -> (StatusCode, Value) {
+    let (status, bytes) = call(method, uri, body).await;
+    (status, serde_json::from_slice(&bytes).unwrap())
+}
+
+/// The values of the shipped scenario `name`, as `GET /api/scenarios` lists them.
+async fn shipped(name: &str) -> serde_json::Map<String, Value> {
+    let (status, list) = call_json("GET", "/api/scenarios", None).await;
+    assert_eq!(status, StatusCode::OK);
+    let s = list.as_array().unwrap().iter().find(|s| s["name"] == name).unwrap();
+    s["values"].as_object().unwrap().clone()
+}
+
+fn with(mut values: serde_json::Map<String, Value>, key: &str, v: Value) -> Value {
+    values.insert(key.into(), v);
+    json!({ "scenario": values })
+}
+
+#[tokio::test]
+async fn the_page_and_its_files_are_served() {
+    for (uri, mime) in [("/", "text/html"), ("/app.js", "text/javascript"), ("/style.css", "text/css")] {
+        let req = Request::builder().uri(uri).body(Body::empty()).unwrap();
+        let resp = router(Limits::default()).oneshot(req).await.unwrap();
+        assert_eq!(resp.status(), StatusCode::OK, "{uri}");
+        assert!(resp.headers()["content-type"].to_str().unwrap().starts_with(mime), "{uri}");
+    }
+    let (status, _) = call("GET", "/../Cargo.toml", None).await;
+    assert_eq!(status, StatusCode::NOT_FOUND);
+}
+
+#[tokio::test]
+async fn models_list_every_registered_key_with_its_range() {
+    let (status, models) = call_json("GET", "/api/models", None).await;
+    assert_eq!(status, StatusCode::OK);
+    for spec in vibrobot_core::registry::MODELS {
+        let m = models.as_array().unwrap().iter().find(|m| m["kind"] == spec.kind).unwrap();
+        let paths: Vec<&str> =
+            m["keys"].as_array().unwrap().iter().map(|k| k["path"].as_str().unwrap()).collect();
+        for k in spec.keys {
+            assert!(paths.contains(&k.path), "{} lacks {}", spec.kind, k.path);
+        }
+    }
+    let sol = models.as_array().unwrap().iter().find(|m| m["kind"] == "solenoid").unwrap();
+    let f = sol["keys"].as_array().unwrap().iter().find(|k| k["path"] == "excitation.frequency_hz").unwrap();
+    assert_eq!(f["unit"], "Hz");
+    assert_eq!(f["domain"]["type"], "real");
+    assert_eq!(f["domain"]["lo"], 0.0);
+    assert_eq!(f["domain"]["lo_open"], true);
+}
+
+#[tokio::test]
+async fn every_shipped_lumped_scenario_is_listed() {
+    let (_, list) = call_json("GET", "/api/scenarios", None).await;
+    let names: Vec<&str> = list.as_array().unwrap().iter().map(|s| s["name"].as_str().unwrap()).collect();
+    for want in ["fig7_solenoid_6hz_3s", "fig8_centrifugal_6hz_3s", "solenoid_coil_12v"] {
+        assert!(names.contains(&want), "{want} missing from {names:?}");
+    }
+}
+
+#[tokio::test]
+async fn a_run_answers_the_same_as_the_library_and_its_toml_runs_again() {
+    let values = shipped("fig7_solenoid_6hz_3s").await;
+    let (status, out) = call_json("POST", "/api/run", Some(json!({ "scenario": values }))).await;
+    assert_eq!(status, StatusCode::OK, "{out}");
+    // 3 s at 2000 Hz: 6001 samples of t, every state, a1.
+    assert_eq!(out["series"]["t"].as_array().unwrap().len(), 6001);
+    assert_eq!(out["states"], json!(["x1", "v1", "x2", "v2"]));
+    assert!(!out["events"].as_array().unwrap().is_empty());
+    let text = include_str!("../../../scenarios/fig7_solenoid_6hz_3s.toml");
+    let s = Scenario::parse(text, "fig7", &[]).unwrap();
+    let (model, _) = vibrobot_scenario::Model::from_scenario(&s).unwrap();
+    let lib = model.run(&s).unwrap();
+    assert_eq!(out["summary"]["steady_mean_speed_m_s"], json!(lib.summary.steady_mean_speed_m_s));
+    assert_eq!(out["summary"]["final_displacement_m"], json!(lib.summary.final_displacement_m));
+    // The TOML download is a scenario `vibrobot run` accepts, with the same values.
+    let again = Scenario::parse(out["toml"].as_str().unwrap(), "download", &[]).unwrap();
+    assert_eq!(again.values.real(&vibrobot_scenario::keys::T_END), 3.0);
+    assert_eq!(again.kind(), "solenoid");
+}
+
+#[tokio::test]
+async fn the_frequency_changes_the_speed() {
+    let values = shipped("fig8_centrifugal_6hz_3s").await;
+    let speed = |v: &Value| v["summary"]["steady_mean_speed_m_s"].as_f64().unwrap();
+    let (_, six) =
+        call_json("POST", "/api/run", Some(with(values.clone(), "excitation.frequency_hz", json!(6.0))))
+            .await;
+    let (_, nine) =
+        call_json("POST", "/api/run", Some(with(values, "excitation.frequency_hz", json!(9.0)))).await;
+    assert_ne!(speed(&six), speed(&nine));
+}
+
+#[tokio::test]
+async fn a_value_out_of_range_is_refused_naming_the_key_and_the_value() {
+    let values = shipped("fig7_solenoid_6hz_3s").await;
+    let (status, out) =
+        call_json("POST", "/api/run", Some(with(values.clone(), "robot.m1", json!(-1.0)))).await;
+    assert_eq!(status, StatusCode::BAD_REQUEST);
+    assert_eq!(out["key"], "robot.m1");
+    assert!(out["error"].as_str().unwrap().contains("-1"), "{out}");
+    let (status, out) =
+        call_json("POST", "/api/run", Some(with(values.clone(), "robot.nope", json!(1.0)))).await;
+    assert_eq!(status, StatusCode::BAD_REQUEST);
+    assert!(out["error"].as_str().unwrap().contains("nope"), "{out}");
+    let (status, out) = call_json("POST", "/api/run", Some(with(values, "robot.m1", json!([1])))).await;
+    assert_eq!(status, StatusCode::BAD_REQUEST);
+    assert_eq!(out["key"], "robot.m1");
+}
+
+#[tokio::test]
+async fn run_length_and_output_size_are_bounded() {
+    let values = shipped("fig7_solenoid_6hz_3s").await;
+    let (status, out) =
+        call_json("POST", "/api/run", Some(with(values.clone(), "simulation.t_end_s", json!(31.0)))).await;
+    assert_eq!(status, StatusCode::BAD_REQUEST);
+    assert_eq!(out["key"], "simulation.t_end_s");
+    assert!(out["error"].as_str().unwrap().contains("31"), "{out}");
+    let (status, out) =
+        call_json("POST", "/api/run", Some(with(values.clone(), "output.max_bytes", json!(1u64 << 40))))
+            .await;
+    assert_eq!(status, StatusCode::BAD_REQUEST);
+    assert_eq!(out["key"], "output.max_bytes");
+    // 30 s at 1 MHz would be 3e7 rows of 6 numbers: refused before it runs.
+    let mut big = values;
+    big.insert("simulation.t_end_s".into(), json!(30.0));
+    let (status, out) = call_json("POST", "/api/run", Some(with(big, "output.sample_hz", json!(1e6)))).await;
+    assert_eq!(status, StatusCode::BAD_REQUEST, "{out}");
+    assert!(out["error"].as_str().unwrap().contains("max_bytes"), "{out}");
+}
+
+#[tokio::test]
+async fn a_sweep_gives_one_speed_per_point_matching_single_runs() {
+    let values = shipped("fig8_centrifugal_6hz_3s").await;
+    let mut req = json!({ "scenario": values.clone(), "key": "excitation.frequency_hz", "from": 3.0, "to": 9.0, "points": 4 });
+    let (status, out) = call_json("POST", "/api/sweep", Some(req.clone())).await;
+    assert_eq!(status, StatusCode::OK, "{out}");
+    let points = out["points"].as_array().unwrap();
+    assert_eq!(points.len(), 4);
+    assert_eq!(points[1]["x"], 5.0);
+    let (_, five) =
+        call_json("POST", "/api/run", Some(with(values, "excitation.frequency_hz", json!(5.0)))).await;
+    assert_eq!(points[1]["steady_mean_speed_m_s"], five["summary"]["steady_mean_speed_m_s"]);
+    req["points"] = json!(201);
+    let (status, out) = call_json("POST", "/api/sweep", Some(req.clone())).await;
+    assert_eq!(status, StatusCode::BAD_REQUEST);
+    assert_eq!(out["key"], "points");
+    req["points"] = json!(3);
+    req["key"] = json!("robot.delta0");
+    let (status, out) = call_json("POST", "/api/sweep", Some(req)).await;
+    assert_eq!(status, StatusCode::BAD_REQUEST, "the centrifugal robot has no gap: {out}");
+    assert_eq!(out["key"], "key");
+}
+
+#[tokio::test]
+async fn the_csv_is_the_runs_timeseries() {
+    let values = shipped("fig6_centrifugal_6hz_1s").await;
+    let (status, body) = call("POST", "/api/csv", Some(json!({ "scenario": values }))).await;
+    assert_eq!(status, StatusCode::OK);
+    let text = String::from_utf8(body).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next().unwrap(), "t,x1,v1,a1");
+    assert_eq!(lines.count(), 2001);
+}
+
+/// Eight requests at once over a socket, at different frequencies, each answered as if alone.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn concurrent_requests_get_their_own_answers() {
+    let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
+    let addr = listener.local_addr().unwrap();
+    tokio::spawn(async move { axum::serve(listener, router(Limits::default())).await.unwrap() });
+    let values = shipped("fig8_centrifugal_6hz_3s").await;
+    let post = |f: f64| {
+        let body = with(values.clone(), "excitation.frequency_hz", json!(f)).to_string();
+        tokio::spawn(async move { http_post(addr, "/api/run", &body).await })
+    };
+    let freqs: Vec<f64> = (0..8).map(|i| 3.0 + i as f64).collect();
+    let tasks: Vec<_> = freqs.iter().map(|f| post(*f)).collect();
+    for (f, task) in freqs.iter().zip(tasks) {
+        let together: Value = serde_json::from_str(&task.await.unwrap()).unwrap();
+        let (_, alone) =
+            call_json("POST", "/api/run", Some(with(values.clone(), "excitation.frequency_hz", json!(f))))
+                .await;
+        assert_eq!(together["summary"], alone["summary"], "f = {f}");
+    }
+}
+
+/// A minimal HTTP/1.1 POST over a socket; returns the body.
+async fn http_post(addr: std::net::SocketAddr, path: &str, body: &str) -> String {
+    use tokio::io::{AsyncReadExt, AsyncWriteExt};
+    let mut s = tokio::net::TcpStream::connect(addr).await.unwrap();
+    let head = format!(
+        "POST {path} HTTP/1.1\r\nhost: x\r\ncontent-type: application/json\r\ncontent-length: {}\r\nconnection: close\r\n\r\n",
+        body.len()
+    );
+    s.write_all(head.as_bytes()).await.unwrap();
+    s.write_all(body.as_bytes()).await.unwrap();
+    let mut out = String::new();
+    s.read_to_string(&mut out).await.unwrap();
+    let (head, body) = out.split_once("\r\n\r\n").unwrap();
+    assert!(head.starts_with("HTTP/1.1 200"), "{head}");
+    body.to_string()
+}
