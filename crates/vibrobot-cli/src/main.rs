@@ -9,6 +9,7 @@ mod orbit;
 mod report;
 mod reproduce;
 mod run;
+mod serve;
 mod study;
 
 use std::path::PathBuf;
@@ -33,7 +34,8 @@ Examples:
   vibrobot run scenarios/fig8_centrifugal_6hz_3s.toml --set robot.model=multibody   # rapier model, animation.svg
   vibrobot compare                                     # lumped against multibody, out/compare/compare.md
   vibrobot compare scenarios/fig8_centrifugal_6hz_3s.toml --set excitation.frequency_hz=12   # one scenario
-  vibrobot keys                                        # every scenario key with unit, default and range";
+  vibrobot keys                                        # every scenario key with unit, default and range
+  vibrobot serve --open                                # the interactive page on http://127.0.0.1:8080";
 
 #[derive(Parser)]
 #[command(
@@ -149,6 +151,20 @@ enum Command {
     },
     /// List every scenario key with its unit, default, valid range and meaning.
     Keys,
+    /// Serve the interactive page (sliders, live plots, the robot animated) in the browser.
+    #[command(after_help = EXAMPLES)]
+    Serve {
+        /// TCP port; 0 picks a free one.
+        #[arg(long, default_value_t = 8080)]
+        port: u16,
+        /// Address to listen on. Anything but loopback lets every machine that reaches this one
+        /// run simulations on it (bounded in length and size, but unauthenticated).
+        #[arg(long, default_value = "127.0.0.1")]
+        bind: std::net::IpAddr,
+        /// Open the page in the default browser (`xdg-open`).
+        #[arg(long)]
+        open: bool,
+    },
 }
 
 #[derive(Subcommand)]
@@ -182,6 +198,7 @@ fn main() -> ExitCode {
         Command::Bifurcation(args) => study::bifurcation_cmd(&args),
         #[cfg(feature = "multibody")]
         Command::Compare { scenario, sets, out } => multibody::compare(scenario.as_deref(), &sets, &out),
+        Command::Serve { port, bind, open } => serve::serve(std::net::SocketAddr::new(bind, port), open),
         Command::Keys => {
             print!("{}", vibrobot_scenario::keys::table());
             Ok(())

@@ -269,7 +269,7 @@ function fmt(v) {
 }
 
 // A time plot of `y` against `t` with the events marked on the time axis.
-function plot(canvas, t, y, label, events, guards, xunit = "s") {
+function plot(canvas, t, y, label, events, guards, xunit = "s", markers = false) {
   const ctx = canvas.getContext("2d");
   const W = canvas.width, H = canvas.height, L = 64, R = 10, T = 18, B = 26;
   ctx.clearRect(0, 0, W, H);
@@ -317,6 +317,8 @@ function plot(canvas, t, y, label, events, guards, xunit = "s") {
   }
   flush();
   ctx.stroke();
+  ctx.fillStyle = "#1f77b4";
+  if (markers) for (let k = 0; k < t.length; k++) { ctx.beginPath(); ctx.arc(X(t[k]), Y(y[k]), 2.5, 0, 2 * Math.PI); ctx.fill(); }
   ctx.lineWidth = 1;
   ctx.fillStyle = "#222";
   ctx.textAlign = "left";
@@ -430,7 +432,8 @@ function drawRobot(ctx, canvas, run, s, k, f, phase, delta0) {
     ctx.fillRect(base + 60 + 30, my - 20, 10, 40); // buffer
     ctx.strokeStyle = "#666"; ctx.lineWidth = 1;
     ctx.beginPath(); ctx.moveTo(cx - bw / 2 + 6, my);
-    const px = base + d * g;
+    // The plunger may fall back further than the body is long: drawn at the body's wall then.
+    const px = Math.max(cx - bw / 2 + 8, base + d * g);
     for (let j = 1; j <= 8; j++) ctx.lineTo(cx - bw / 2 + 6 + ((px - (cx - bw / 2 + 6)) * j) / 8, my + (j % 2 ? -8 : 8));
     ctx.stroke();
     ctx.fillStyle = "#1f77b4";
@@ -477,7 +480,7 @@ async function sweep() {
   const c = $("sweep-plot");
   c.hidden = false;
   const xs = data.points.map((p) => p.x), ys = data.points.map((p) => p.steady_mean_speed_m_s);
-  plot(c, xs, ys, `steady mean speed (m/s) against ${data.key} (${data.unit})`, [], {}, data.unit);
+  plot(c, xs, ys, `steady mean speed (m/s) against ${data.key} (${data.unit})`, [], {}, data.unit, true);
 }
 
 start();
