@@ -54,7 +54,7 @@ function chooseKind(kind, scenarioName) {
   sel.innerHTML = "";
   const list = app.scenarios.filter((s) => s.kind === kind);
   for (const s of list) sel.add(new Option(s.name, s.name));
-  const name = scenarioName || list[0].name;
+  const name = scenarioName || (list.find((s) => s.name.startsWith("fig")) || list[0]).name;
   sel.value = name;
   chooseScenario(name);
 }
@@ -63,6 +63,7 @@ function chooseScenario(name) {
   app.scenario = name;
   const s = app.scenarios.find((x) => x.name === name);
   app.values = Object.assign({}, s.values);
+  app.inputAt = performance.now();
   buildControls();
   buildSweepForm();
   request();
@@ -81,16 +82,17 @@ function sliderRange(key, v) {
 function buildControls() {
   const box = $("controls");
   box.innerHTML = "";
-  let section = "";
+  const sections = new Map();
   for (const key of app.models[app.kind].keys) {
     const sec = key.path.split(".")[0];
-    if (sec !== section) {
-      section = sec;
-      const h = document.createElement("h3");
-      h.textContent = `[${sec}]`;
-      box.appendChild(h);
-    }
-    box.appendChild(control(key));
+    if (!sections.has(sec)) sections.set(sec, []);
+    sections.get(sec).push(key);
+  }
+  for (const [sec, keys] of sections) {
+    const h = document.createElement("h3");
+    h.textContent = `[${sec}]`;
+    box.appendChild(h);
+    for (const key of keys) box.appendChild(control(key));
   }
 }
 
@@ -206,6 +208,7 @@ async function send() {
   const controller = new AbortController();
   app.controller = controller;
   const t0 = app.inputAt || performance.now();
+  app.inputAt = 0;
   let r;
   try {
     r = await fetch("/api/run", { method: "POST", headers: { "content-type": "application/json" }, body: body(), signal: controller.signal });
