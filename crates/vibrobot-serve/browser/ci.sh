@@ -8,7 +8,7 @@ cd "$(dirname "$0")"
 start=$(date +%s)
 if ! command -v chromium >/dev/null; then
   apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends chromium >/dev/null
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
 fi
 npm ci --no-audit --no-fund
 (cd ../../.. && cargo build --release --locked -p vibrobot-cli --no-default-features)
