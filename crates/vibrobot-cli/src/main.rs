@@ -11,6 +11,7 @@ mod orbit;
 mod report;
 mod reproduce;
 mod run;
+mod serve;
 mod study;
 
 use std::path::PathBuf;
@@ -35,7 +36,8 @@ Examples:
   vibrobot run scenarios/fig8_centrifugal_6hz_3s.toml --set robot.model=multibody   # rapier model, animation.svg
   vibrobot compare                                     # lumped against multibody, out/compare/compare.md
   vibrobot compare scenarios/fig8_centrifugal_6hz_3s.toml --set excitation.frequency_hz=12   # one scenario
-  vibrobot keys                                        # every scenario key with unit, default and range";
+  vibrobot keys                                        # every scenario key with unit, default and range
+  vibrobot serve --open                                # the interactive page on http://127.0.0.1:8080";
 
 #[derive(Parser)]
 #[command(
@@ -157,6 +159,20 @@ enum Command {
     Fit(fit::FitArgs),
     /// List every scenario key with its unit, default, valid range and meaning.
     Keys,
+    /// Serve the interactive page (sliders, live plots, the robot animated) in the browser.
+    #[command(after_help = EXAMPLES)]
+    Serve {
+        /// TCP port; 0 picks a free one.
+        #[arg(long, default_value_t = 8080)]
+        port: u16,
+        /// Address to listen on. Anything but loopback lets every machine that reaches this one
+        /// run simulations on it (bounded in length and size, but unauthenticated).
+        #[arg(long, default_value = "127.0.0.1")]
+        bind: std::net::IpAddr,
+        /// Open the page in the default browser (`xdg-open`).
+        #[arg(long)]
+        open: bool,
+    },
 }
 
 #[derive(Subcommand)]
@@ -192,6 +208,7 @@ fn main() -> ExitCode {
         Command::Compare { scenario, sets, out } => multibody::compare(scenario.as_deref(), &sets, &out),
         Command::Optimize(args) => optimize::optimize(&args),
         Command::Fit(args) => fit::fit(&args),
+        Command::Serve { port, bind, open } => serve::serve(std::net::SocketAddr::new(bind, port), open),
         Command::Keys => {
             print!("{}", vibrobot_scenario::keys::table());
             Ok(())
