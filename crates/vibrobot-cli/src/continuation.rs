@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
+use vibrobot_scenario::keys;
 use vibrobot_scenario::outdir::OutDir;
-use vibrobot_scenario::{keys, Model, Scenario};
 use vibrobot_study::continuation::{branch_csv, branch_figure, continue_orbit, ContinuationOptions};
 
 /// Parses `KEY=START:STOP`.
@@ -44,11 +44,7 @@ pub fn run(
     if multiple == Some(0) {
         bail!("--multiple 0: must be at least 1");
     }
-    let s = Scenario::load(path, sets)?;
-    let (model, notes) = Model::from_scenario(&s)?;
-    for n in notes {
-        eprintln!("note: {n}");
-    }
+    let (s, model) = crate::files::load_lumped(path, sets)?;
     let opts = ContinuationOptions { multiple, max_step, ..ContinuationOptions::new(&key, start, stop) };
     let started = Instant::now();
     let branch = continue_orbit(&s, &opts).context("continuation failed")?;

@@ -11,6 +11,16 @@ use vibrobot_scenario::output::{
 };
 use vibrobot_scenario::{Model, Scenario};
 
+/// Loads a scenario and builds its lumped model; prints the notes on keys it does not use.
+pub fn load_lumped(path: &Path, sets: &[String]) -> Result<(Scenario, Model)> {
+    let s = Scenario::load(path, sets)?;
+    let (model, notes) = Model::from_scenario(&s)?;
+    for n in notes {
+        eprintln!("note: {n}");
+    }
+    Ok((s, model))
+}
+
 /// Figure title of a scenario: `output.title`, else the model's.
 pub fn title(s: &Scenario, model: &Model) -> String {
     s.title().map_or_else(|| model.title(), str::to_owned)

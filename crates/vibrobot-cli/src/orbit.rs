@@ -7,7 +7,6 @@ use anyhow::{bail, Context, Result};
 use vibrobot_core::orbit::OrbitOptions;
 use vibrobot_core::steady::Periodicity;
 use vibrobot_scenario::outdir::OutDir;
-use vibrobot_scenario::{Model, Scenario};
 use vibrobot_study::orbit::{orbit_figures, orbit_json};
 use vibrobot_study::StudyOptions;
 
@@ -27,11 +26,7 @@ pub fn orbit(
     if multiple == Some(0) {
         bail!("--multiple 0: must be at least 1");
     }
-    let s = Scenario::load(path, sets)?;
-    let (model, notes) = Model::from_scenario(&s)?;
-    for n in notes {
-        eprintln!("note: {n}");
-    }
+    let (s, model) = crate::files::load_lumped(path, sets)?;
     // The attractor from rest is the start.
     let st =
         model.steady(&s, &StudyOptions::default().steady(&s), None, false).context("simulation failed")?;

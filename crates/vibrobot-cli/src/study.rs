@@ -10,7 +10,6 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use vibrobot_scenario::outdir::OutDir;
 use vibrobot_scenario::scenario::read_table;
-use vibrobot_scenario::{Model, Scenario};
 use vibrobot_study::bifurcation::{self, BifurcationOptions};
 use vibrobot_study::figure::{bifurcation_figure, sweep_figure, Drawn};
 use vibrobot_study::output;
@@ -68,11 +67,7 @@ pub(crate) fn default_out(scenario: &Path, suffix: &str) -> PathBuf {
 /// `vibrobot steady`.
 pub fn steady(path: &Path, sets: &[String], args: &SteadyArgs, out: Option<PathBuf>) -> Result<()> {
     let options = args.options()?;
-    let s = Scenario::load(path, sets)?;
-    let (model, notes) = Model::from_scenario(&s)?;
-    for n in notes {
-        eprintln!("note: {n}");
-    }
+    let (s, model) = crate::files::load_lumped(path, sets)?;
     let st = model.steady(&s, &options.steady(&s), None, true).context("simulation failed")?;
     let target = out.unwrap_or_else(|| default_out(path, "steady"));
     let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;

@@ -5,6 +5,9 @@
 
 use std::f64::consts::PI;
 
+use crate::events::EventKind;
+use crate::hybrid::{Direction, Guard, HybridSystem, Jump};
+
 use crate::models::solenoid::{SolenoidParams, SolenoidRobot};
 
 /// Position and velocity `(x1, v1)` of the centrifugal robot from rest with `phi0 = 0`
@@ -201,4 +204,39 @@ pub fn solenoid_brute_force(p: &SolenoidParams, t_end: f64, h: f64, hold: f64) -
         s.long_locks += 1;
     }
     (s.y, s.closings, s.long_locks)
+}
+
+/// A ball bouncing on a floor with restitution `e` under `g = 9.81 m/s^2`: state `[y, v]`,
+/// one guard (`y` falling through 0) and the jump `v := -e v`. Dropped from 1 m at rest, its
+/// `k`-th impact is at `t_1 (1 + 2 (e + ... + e^(k-1)))`, `t_1 = sqrt(2/g)`: the oracle of the
+/// driver's event location and of the sensitivities through impacts.
+pub struct BouncingBall {
+    pub e: f64,
+}
+
+/// Gravity of [`BouncingBall`], m/s^2.
+pub const BALL_G: f64 = 9.81;
+
+static FLOOR: [Guard; 1] = [Guard { name: "floor", direction: Direction::Down }];
+
+impl HybridSystem for BouncingBall {
+    type Mode = ();
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&self, _: &(), _: f64, y: &[f64], dy: &mut [f64]) {
+        dy[0] = y[1];
+        dy[1] = -BALL_G;
+    }
+    fn guards(&self, _: &()) -> &'static [Guard] {
+        &FLOOR
+    }
+    fn guard_values(&self, _: &(), _: f64, y: &[f64], out: &mut [f64]) {
+        out[0] = y[0];
+    }
+    fn jump(&self, _: &(), _: usize, _: f64, y: &mut [f64]) -> Jump<()> {
+        y[1] *= -self.e;
+        Jump { mode: (), kind: Some(EventKind::Other("bounce")) }
+    }
+    fn initial_mode(&self, _: f64, _: &[f64]) {}
 }

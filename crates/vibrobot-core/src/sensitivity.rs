@@ -214,35 +214,8 @@ pub fn sensitivity<S: HybridSystem>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::events::EventKind;
-    use crate::hybrid::Direction;
 
-    /// A ball bouncing with restitution `e` on a floor: `h = y`, `g(y, v) = (y, -e v)`.
-    struct Ball {
-        e: f64,
-    }
-    static FLOOR: [Guard; 1] = [Guard { name: "floor", direction: Direction::Down }];
-    impl HybridSystem for Ball {
-        type Mode = ();
-        fn dim(&self) -> usize {
-            2
-        }
-        fn rhs(&self, _: &(), _: f64, y: &[f64], dy: &mut [f64]) {
-            dy[0] = y[1];
-            dy[1] = -9.81;
-        }
-        fn guards(&self, _: &()) -> &'static [Guard] {
-            &FLOOR
-        }
-        fn guard_values(&self, _: &(), _: f64, y: &[f64], out: &mut [f64]) {
-            out[0] = y[0];
-        }
-        fn jump(&self, _: &(), _: usize, _: f64, y: &mut [f64]) -> Jump<()> {
-            y[1] *= -self.e;
-            Jump { mode: (), kind: Some(EventKind::Other("bounce")) }
-        }
-        fn initial_mode(&self, _: f64, _: &[f64]) {}
-    }
+    use crate::reference::BouncingBall as Ball;
 
     /// Through a bounce, against central differences of whole runs.
     #[test]

@@ -649,6 +649,7 @@ impl<'a, S: HybridSystem, O: Observer<S>> Solver<'a, S, O> {
 mod tests {
     use super::*;
     use crate::hybrid::{Direction, Jump};
+    use crate::reference::{BouncingBall as Ball, BALL_G as G};
 
     /// Recording observer.
     #[derive(Default)]
@@ -663,35 +664,6 @@ mod tests {
         fn on_event(&mut self, e: &Event) {
             self.events.push(e.clone());
         }
-    }
-
-    /// A ball dropped from height 1 m on a floor with restitution `e`.
-    struct Ball {
-        e: f64,
-    }
-    const G: f64 = 9.81;
-    static FLOOR: [Guard; 1] = [Guard { name: "floor", direction: Direction::Down }];
-
-    impl HybridSystem for Ball {
-        type Mode = ();
-        fn dim(&self) -> usize {
-            2
-        }
-        fn rhs(&self, _: &(), _: f64, y: &[f64], dy: &mut [f64]) {
-            dy[0] = y[1];
-            dy[1] = -G;
-        }
-        fn guards(&self, _: &()) -> &'static [Guard] {
-            &FLOOR
-        }
-        fn guard_values(&self, _: &(), _: f64, y: &[f64], out: &mut [f64]) {
-            out[0] = y[0];
-        }
-        fn jump(&self, _: &(), _: usize, _: f64, y: &mut [f64]) -> Jump<()> {
-            y[1] *= -self.e;
-            Jump { mode: (), kind: Some(EventKind::Other("bounce")) }
-        }
-        fn initial_mode(&self, _: f64, _: &[f64]) {}
     }
 
     #[test]
