@@ -11,9 +11,11 @@ use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
+use serde_json::Value as Json;
 use vibrobot_scenario::{keys, Model};
 use vibrobot_study::bifurcation::{self, BifurcationOptions};
 use vibrobot_study::grid::MAX_POINTS;
+use vibrobot_study::output::steady_json;
 use vibrobot_study::sweep::{periodicity_columns, PointResult, Row};
 use vibrobot_study::{table, Axis, Grid, Study, StudyOptions};
 
@@ -105,26 +107,16 @@ pub fn steady<'py>(
     let (model, _) = Model::from_scenario(s).map_err(|e| errors::scenario(py, &e))?;
     let st = py.detach(|| model.steady(s, &options.steady(s), None, true));
     let st = st.map_err(|e| errors::simulation(py, &e))?;
-    let (label, n) = periodicity_columns(&st.periodicity);
-    let d = PyDict::new(py);
-    d.set_item("robot", model.kind())?;
-    d.set_item("parameters", json(py, &model.parameters())?)?;
-    d.set_item("periodicity", label)?;
-    d.set_item("period_multiple", n)?;
-    d.set_item("converged", st.converged)?;
-    d.set_item("transient_s", st.transient_s)?;
-    d.set_item("steady_mean_speed_m_s", st.steady_mean_speed_m_s)?;
-    d.set_item("reference_mean_speed_m_s", model.reference_mean_speed())?;
-    d.set_item("min_speed_m_s", st.min_speed_m_s)?;
-    d.set_item("max_speed_m_s", st.max_speed_m_s)?;
-    d.set_item("min_accel_m_s2", st.min_accel_m_s2)?;
-    d.set_item("max_accel_m_s2", st.max_accel_m_s2)?;
-    d.set_item("events_per_period", st.events_per_period_by_name())?;
-    d.set_item("t_end_s", st.t_end_s)?;
-    d.set_item("time_limit_s", s.t_end())?;
-    d.set_item("accepted_steps", st.stats.accepted_steps)?;
-    d.set_item("rejected_steps", st.stats.rejected_steps)?;
-    d.set_item("rhs_evals", st.stats.rhs_evals)?;
+    // steady.json's fields, with its integrator counts flat (the keys `Steady` documents)
+    // and without the settings (the caller gave them).
+    let mut fields = steady_json(&model, s, &options, &st);
+    let map = fields.as_object_mut().expect("steady.json is an object");
+    map.remove("settings");
+    if let Some(Json::Object(counts)) = map.remove("integrator") {
+        map.extend(counts);
+    }
+    let d = json(py, &fields)?.cast_into::<PyDict>()?;
+    d.set_item("period_multiple", periodicity_columns(&st.periodicity).1)?;
     d.set_item("relative_names", model.relative_names().to_vec())?;
     d.set_item("strobe_t", PyArray1::from_iter(py, st.strobe.iter().map(|(t, _)| *t)))?;
     let width = model.relative_names().len();
