@@ -25,6 +25,15 @@
 //! go if `k2 delta + c2 delta'` rises through zero again (`contact_unclamp`) or the gap reopens
 //! (`contact_open`). With `c2 = 0` the clamp and the gap coincide and no clamp guard exists.
 //!
+//! `robot.contact_law = "hunt_crossley"` replaces the linear law by Hunt and Crossley's
+//! `k2 delta^n (1 + lambda delta')` ([`ContactLaw`]; `k2` then in N/m^n, `n` =
+//! `contact_exponent`, `lambda` = `contact_damping_s_m`; `c2` must stay 0). Its damping grows
+//! with the penetration, so the force is continuous at closing; the clamp (`1 + lambda delta'`
+//! through 0 while `delta > 0`, i.e. the plunger leaving faster than `1/lambda`) is the same
+//! switching event. With `n = 1`, `lambda = 0` it is the paper's undamped linear law; with
+//! `n = 1`, `lambda > 0` it is *not* a Kelvin–Voigt law (its damper `k2 lambda delta delta'`
+//! grows with the penetration).
+//!
 //! `M_b` is the body inertia of eq. (1): the paper prints `m1 + m2`, which counts the
 //! plunger twice (it has its own equation, (2)); [`BodyInertia`] offers both. Eq. (4) prints
 //! the `k2` term with the sign flipped against eq. (1); the text ("the sum of all the active
@@ -75,7 +84,7 @@ real_key!(
     "N/m",
     DefaultValue::Real(1000.0),
     Range::Positive,
-    "rubber buffer stiffness (solenoid)"
+    "rubber buffer stiffness (solenoid); in N/m^n under contact_law = hunt_crossley"
 );
 real_key!(
     C2,
@@ -92,6 +101,30 @@ real_key!(
     DefaultValue::Real(0.009),
     Range::NonNegative,
     "impact gap between plunger and buffer at rest (solenoid)"
+);
+/// Key `robot.contact_law`.
+pub const CONTACT_LAW: Key = Key {
+    path: "robot.contact_law",
+    unit: "-",
+    default: DefaultValue::Word("linear"),
+    domain: Domain::Choice(&["linear", "hunt_crossley"]),
+    meaning: "buffer law: linear = max(0, k2 delta + c2 delta'), hunt_crossley = max(0, k2 delta^n (1 + lambda delta')) (solenoid)",
+};
+real_key!(
+    CONTACT_EXPONENT,
+    "robot.contact_exponent",
+    "-",
+    DefaultValue::Real(1.5),
+    Range::Positive,
+    "Hunt-Crossley exponent n (solenoid, contact_law = hunt_crossley)"
+);
+real_key!(
+    CONTACT_DAMPING,
+    "robot.contact_damping_s_m",
+    "s/m",
+    DefaultValue::Real(0.0),
+    Range::NonNegative,
+    "Hunt-Crossley damping lambda, about 3 (1 - e) / (2 v_impact) for restitution e (solenoid, contact_law = hunt_crossley)"
 );
 /// Key `robot.body_inertia`.
 pub const BODY_INERTIA: Key = Key {
@@ -121,6 +154,9 @@ pub const SPEC: ModelSpec = ModelSpec {
         &C1,
         &K2,
         &C2,
+        &CONTACT_LAW,
+        &CONTACT_EXPONENT,
+        &CONTACT_DAMPING,
         &DELTA0,
         &BODY_INERTIA,
         &ROLLING_RESISTANCE,
@@ -153,6 +189,7 @@ pub const SPEC: ModelSpec = ModelSpec {
         }
         let mut built = Built::new(SolenoidRobot::new(SolenoidParams::from_values(v))?);
         built.notes.extend(GroundParams::notes(v));
+        built.notes.extend(ContactLaw::notes(v));
         if v.has(&AMPLITUDE) && v.has(&R) {
             built.notes.push(format!("{} is ignored: {} is given", R.path, AMPLITUDE.path));
         }
@@ -171,6 +208,67 @@ pub enum BodyInertia {
     Paper,
     /// `M_b = m1`: the plunger's inertia appears once, in eq. (2).
     Physical,
+}
+
+/// The buffer's force law (extensions spec, section 2), with `delta = d - delta0`; the
+/// buffer never pulls, so either law's force is `max(0, law)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ContactLaw {
+    /// `k2 delta + c2 delta'`: eq. (3) with the optional Kelvin–Voigt damper `c2`.
+    Linear,
+    /// `k2 delta^n (1 + lambda delta')` (Hunt and Crossley 1975): `k2` in N/m^n, the damping
+    /// vanishes with the penetration, so the force starts and ends at zero.
+    HuntCrossley {
+        /// `n` ([`CONTACT_EXPONENT`]).
+        exponent: f64,
+        /// `lambda`, s/m ([`CONTACT_DAMPING`]).
+        damping_s_m: f64,
+    },
+}
+
+impl ContactLaw {
+    /// The law of `v` ([`CONTACT_LAW`] and its keys).
+    pub fn from_values(v: &Values) -> Self {
+        match v.word(&CONTACT_LAW) {
+            "hunt_crossley" => ContactLaw::HuntCrossley {
+                exponent: v.real(&CONTACT_EXPONENT),
+                damping_s_m: v.real(&CONTACT_DAMPING),
+            },
+            _ => ContactLaw::Linear,
+        }
+    }
+
+    /// Notes on given Hunt–Crossley keys under the linear law.
+    fn notes(v: &Values) -> Vec<String> {
+        if v.word(&CONTACT_LAW) != "linear" {
+            return Vec::new();
+        }
+        [&CONTACT_EXPONENT, &CONTACT_DAMPING]
+            .into_iter()
+            .filter(|k| v.has(k))
+            .map(|k| format!("{} is ignored: {} is linear", k.path, CONTACT_LAW.path))
+            .collect()
+    }
+
+    /// Checks the law's values, and that `c2` (the linear law's damper) is not given beside
+    /// the Hunt–Crossley damping: two dampers for one buffer would be a silent surprise.
+    fn check(&self, c2: f64) -> Result<(), ParamError> {
+        if let ContactLaw::HuntCrossley { exponent, damping_s_m } = *self {
+            check_real(&CONTACT_EXPONENT, exponent)?;
+            check_real(&CONTACT_DAMPING, damping_s_m)?;
+            if c2 != 0.0 {
+                return Err(ParamError::new(
+                    C2.path,
+                    &c2,
+                    format!(
+                        "0 under {} = hunt_crossley (its damping is {})",
+                        CONTACT_LAW.path, CONTACT_DAMPING.path
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Buffer contact state.
@@ -209,6 +307,8 @@ pub struct SolenoidParams {
     pub k2: f64,
     /// Buffer damping `c2`, N s/m ([`C2`]; clamped Kelvin–Voigt, not in the paper).
     pub c2: f64,
+    /// The buffer's force law ([`CONTACT_LAW`]).
+    pub contact_law: ContactLaw,
     /// Impact gap `delta0`, m ([`DELTA0`]).
     pub delta0: f64,
     /// [`BODY_INERTIA`].
@@ -246,6 +346,7 @@ impl SolenoidParams {
             c1: v.real(&C1),
             k2: v.real(&K2),
             c2: v.real(&C2),
+            contact_law: ContactLaw::from_values(v),
             delta0: v.real(&DELTA0),
             body_inertia: match v.word(&BODY_INERTIA) {
                 "physical" => BodyInertia::Physical,
@@ -338,6 +439,7 @@ impl SolenoidRobot {
         for (key, v) in params.keyed() {
             check_real(key, v)?;
         }
+        params.contact_law.check(params.c2)?;
         let phase_rad = reduced_phase(params.phase_rad)?;
         params.waveform.check()?;
         let body_mass = match params.body_inertia {
@@ -370,10 +472,37 @@ impl SolenoidRobot {
         (y[2] - y[0] - self.params.delta0, y[3] - y[1])
     }
 
-    /// The unclamped buffer law `k2 delta + c2 delta'`, N.
-    fn buffer_law(&self, y: &[f64]) -> f64 {
+    /// The unclamped buffer law, N: `k2 delta + c2 delta'` or `k2 delta^n (1 + lambda delta')`
+    /// (with `delta^n` read as 0 for `delta <= 0`).
+    pub fn buffer_law(&self, y: &[f64]) -> f64 {
         let (delta, rate) = self.penetration(y);
-        self.params.k2 * delta + self.params.c2 * rate
+        let p = &self.params;
+        match p.contact_law {
+            ContactLaw::Linear => p.k2 * delta + p.c2 * rate,
+            ContactLaw::HuntCrossley { exponent, damping_s_m } => {
+                p.k2 * delta.max(0.0).powf(exponent) * (1.0 + damping_s_m * rate)
+            }
+        }
+    }
+
+    /// The rate of the Hunt–Crossley law `k2 delta^n (1 + lambda delta')` along a flow with
+    /// `delta'' = accel`, N/s (0 for `delta <= 0`).
+    fn hunt_crossley_rate(&self, y: &[f64], accel: f64, n: f64, lambda: f64) -> f64 {
+        let (delta, rate) = self.penetration(y);
+        if delta <= 0.0 {
+            return 0.0;
+        }
+        let power = delta.powf(n);
+        self.params.k2 * (n * power / delta * rate * (1.0 + lambda * rate) + power * lambda * accel)
+    }
+
+    /// Whether the buffer is damped, so that its force can reach zero while `delta > 0` (the
+    /// clamp guard exists only then).
+    fn buffer_damped(&self) -> bool {
+        match self.params.contact_law {
+            ContactLaw::Linear => self.params.c2 > 0.0,
+            ContactLaw::HuntCrossley { damping_s_m, .. } => damping_s_m > 0.0,
+        }
     }
 
     /// Buffer force on the body (and minus that on the plunger), N.
@@ -400,17 +529,22 @@ impl SolenoidRobot {
         self.net_body_force(mode, t, y) - self.params.m1 * self.ground.slope_accel
     }
 
-    /// `dN/dt` along the flow of `mode`:
-    /// `F' + (k1 + k2 [closed]) d' + (c1 + c2 [closed]) d''`, with `d'' = a2 - a1`.
+    /// `dN/dt` along the flow of `mode`: `F' + (k1 + k2 [closed]) d' + (c1 + c2 [closed]) d''`
+    /// for the linear buffer law, with `d'' = a2 - a1`; under Hunt–Crossley the closed buffer
+    /// adds the rate of its law instead of `k2 d' + c2 d''`.
     fn net_body_force_rate(&self, mode: &SolenoidMode, t: f64, y: &[f64]) -> f64 {
         let p = &self.params;
         let mut dy = [0.0; 4];
         self.rhs(mode, t, y, &mut dy);
-        let (k, c) = match mode.contact {
-            Contact::Open | Contact::Clamped => (p.k1, p.c1),
-            Contact::Closed => (p.k1 + p.k2, p.c1 + p.c2),
+        let accel = dy[3] - dy[1];
+        let (k, c, buffer) = match (mode.contact, p.contact_law) {
+            (Contact::Open | Contact::Clamped, _) => (p.k1, p.c1, 0.0),
+            (Contact::Closed, ContactLaw::Linear) => (p.k1 + p.k2, p.c1 + p.c2, 0.0),
+            (Contact::Closed, ContactLaw::HuntCrossley { exponent, damping_s_m }) => {
+                (p.k1, p.c1, self.hunt_crossley_rate(y, accel, exponent, damping_s_m))
+            }
         };
-        self.excitation.force_rate(t, mode.level) + k * (y[3] - y[1]) + c * (dy[3] - dy[1])
+        self.excitation.force_rate(t, mode.level) + k * (y[3] - y[1]) + c * accel + buffer
     }
 
     /// Which contact state is consistent with the state `y`.
@@ -453,7 +587,7 @@ impl HybridSystem for SolenoidRobot {
     fn guards(&self, mode: &SolenoidMode) -> &'static [Guard] {
         let contact = match mode.contact {
             Contact::Open => 0,
-            Contact::Closed if self.params.c2 > 0.0 => 2,
+            Contact::Closed if self.buffer_damped() => 2,
             Contact::Closed => 1,
             Contact::Clamped => 3,
         };
@@ -553,12 +687,20 @@ impl Robot for SolenoidRobot {
             ("waveform", Some(Value::Word(p.waveform.name()))),
         ];
         out.push(("duty", duty.map(Value::Real)));
+        if let ContactLaw::HuntCrossley { exponent, damping_s_m } = p.contact_law {
+            out.extend([
+                ("contact_law", Some(Value::Word("hunt_crossley"))),
+                real("contact_exponent", exponent),
+                real("contact_damping_s_m", damping_s_m),
+            ]);
+        }
         out.extend(p.ground.parameters());
         out
     }
 
+    /// The multibody model has the linear buffer only: no counterpart under Hunt–Crossley.
     fn counterpart(&self) -> Option<Counterpart> {
-        Some(Counterpart::Solenoid(self.params))
+        (self.params.contact_law == ContactLaw::Linear).then_some(Counterpart::Solenoid(self.params))
     }
 
     fn excitation(&self) -> &Excitation {
