@@ -4,8 +4,9 @@ use std::fs;
 use std::path::Path;
 
 use anyhow::{Context, Result};
+use vibrobot_core::energy::{EnergySample, JumpLoss, Loss};
 use vibrobot_core::Run;
-use vibrobot_plot::{kinematics, Series};
+use vibrobot_plot::{energy, kinematics, Account, Series};
 use vibrobot_scenario::output::{
     decimate, write_events, write_summary, write_timeseries, Decimated, Decimator,
 };
@@ -68,5 +69,27 @@ pub fn finish_run(dir: &Path, s: &Scenario, model: &Model, run: &Run, figure: &D
     };
     let series = Series { label: title.clone(), t: &figure.t, a: &figure.a, v: &figure.v, x: &figure.x };
     kinematics(&dir.join("figure"), &title, &[series])?;
+    if !run.energy.is_empty() {
+        energy_figure(&dir.join("energy"), &title, &run.energy)?;
+    }
+    Ok(())
+}
+
+/// `energy.png`/`.svg`: the run's cumulative energy account.
+fn energy_figure(stem: &Path, title: &str, samples: &[EnergySample]) -> Result<()> {
+    let column = |f: &dyn Fn(&EnergySample) -> f64| samples.iter().map(f).collect::<Vec<f64>>();
+    let names = Loss::ALL.iter().map(|l| l.name()).chain(JumpLoss::ALL.iter().map(|l| l.name()));
+    let losses: Vec<(&str, Vec<f64>)> = names
+        .enumerate()
+        .map(|(k, name)| (name.trim_end_matches("_j"), column(&|s| s.losses_j[k])))
+        .collect();
+    let account = Account {
+        t: &column(&|s| s.t),
+        input: &column(&|s| s.input_j),
+        losses: &losses,
+        stored: &column(&|s| s.stored_j),
+        residual: &column(&|s| s.residual_j()),
+    };
+    energy(stem, &format!("{title}: energy"), &account)?;
     Ok(())
 }

@@ -13,11 +13,13 @@
 //! first_lift_off    = where W first falls through zero: the first `lift_off` event where
 //!                     the ground watches W, else the closed form of W
 //! airborne_fraction = time between `lift_off` and `landing` events / t_end (in flight only)
+//! energy            = the balance of [`crate::energy`]: input work, losses, stored energy
 //! ```
 
 use std::ops::ControlFlow;
 
 use crate::driver::{simulate, Event, Observer, Options, Segment, SimError, Stats};
+use crate::energy::{EnergySample, EnergySummary, Meter, Metered};
 use crate::events::EventKind;
 use crate::hybrid::HybridSystem;
 use crate::models::Robot;
@@ -69,6 +71,8 @@ pub struct Summary {
     pub stats: Stats,
     /// The figures of the contact with the floor (`None`: a run of another engine).
     pub ground: Option<GroundSummary>,
+    /// The energy balance (`None`: a run of another engine).
+    pub energy: Option<EnergySummary>,
 }
 
 /// The figures of a lumped run's contact with the floor.
@@ -88,6 +92,9 @@ pub struct Run {
     pub trajectory: Trajectory,
     pub events: Vec<Event>,
     pub summary: Summary,
+    /// The cumulative energy account at step ends, about `energy_hz` apart (empty unless
+    /// asked for, see [`run_into`]).
+    pub energy: Vec<EnergySample>,
 }
 
 /// What to record.
@@ -232,19 +239,22 @@ pub fn run<R: Robot>(robot: &R, t_end: f64, opts: &Options, rec: &RecordOptions)
         trajectory: Trajectory::empty(robot.state_names()),
         events: Vec::new(),
     };
-    let summary = run_into(robot, t_end, opts, rec.sample_hz, &mut keep)?.summary;
-    Ok(Run { trajectory: keep.trajectory, events: keep.events, summary })
+    let summary = run_into(robot, t_end, opts, rec.sample_hz, None, &mut keep)?.summary;
+    Ok(Run { trajectory: keep.trajectory, events: keep.events, summary, energy: Vec::new() })
 }
 
 /// Runs `robot` from rest over `[0, t_end]`, handing the uniform samples (at `sample_hz`) and
 /// the events to `sink` as they are produced, so memory does not grow with the run length.
 /// The returned [`Run`] holds the summary and the state names; its samples and events are
 /// empty. If the sink stops the run, the summary describes the run up to that point.
+/// `energy_hz` keeps the cumulative energy account at step ends about that often, for the
+/// energy figure ([`Run::energy`]).
 pub fn run_into<R: Robot>(
     robot: &R,
     t_end: f64,
     opts: &Options,
     sample_hz: f64,
+    energy_hz: Option<f64>,
     sink: &mut dyn Sink,
 ) -> Result<Run, SimError> {
     if !(sample_hz > 0.0 && sample_hz.is_finite()) {
@@ -263,7 +273,10 @@ pub fn run_into<R: Robot>(
         // Off the floor from the start (no lift-off event).
         recorder.flight_start = Some(0.0);
     }
-    let out = simulate(robot, 0.0, &y0, t_end, opts, &mut recorder)?;
+    let mut meter = Meter::new(robot, 0.0, &y0, energy_hz.map(|hz| 1.0 / hz));
+    let out =
+        simulate(robot, 0.0, &y0, t_end, opts, &mut Metered { inner: &mut recorder, meter: &mut meter })?;
+    let energy = meter.finish(robot, out.t, &out.y);
     let x_end = out.y[0];
     let x_s = if t_s <= 0.0 { y0[0] } else { recorder.probe_x.unwrap_or(x_end) };
     let steady = if t_end > t_s { (x_end - x_s) / (t_end - t_s) } else { 0.0 };
@@ -291,6 +304,7 @@ pub fn run_into<R: Robot>(
             },
             airborne_fraction,
         }),
+        energy: Some(energy),
     };
-    Ok(Run { trajectory: Trajectory::empty(names), events: Vec::new(), summary })
+    Ok(Run { trajectory: Trajectory::empty(names), events: Vec::new(), summary, energy: meter.samples })
 }

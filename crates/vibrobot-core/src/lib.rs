@@ -14,6 +14,7 @@
 //! - [`models`]: the paper's two robots, one file each;
 //! - [`registry`]: the list of model specifications, and the interface of a built model;
 //! - [`analysis`]: running a model and summarising its motion;
+//! - [`energy`]: the energy balance of a run (input work, losses, stored energy);
 //! - [`steady`]: transient length, steady mean speed and periodicity (stroboscopic map);
 //! - [`sensitivity`], [`orbit`]: sensitivities through events, periodic orbits and their
 //!   Floquet multipliers;
@@ -21,6 +22,7 @@
 
 pub mod analysis;
 pub mod driver;
+pub mod energy;
 pub mod error;
 pub mod events;
 pub mod excitation;

@@ -88,6 +88,7 @@ pub trait LumpedModel: Debug + Send + Sync {
         t_end: f64,
         opts: &Options,
         sample_hz: f64,
+        energy_hz: Option<f64>,
         sink: &mut dyn Sink,
     ) -> Result<Run, SimError>;
     /// Steady-state search (see [`steady_state`]).
@@ -159,9 +160,10 @@ impl<R: Robot + Debug + Send> LumpedModel for R {
         t_end: f64,
         opts: &Options,
         sample_hz: f64,
+        energy_hz: Option<f64>,
         sink: &mut dyn Sink,
     ) -> Result<Run, SimError> {
-        run_into(self, t_end, opts, sample_hz, sink)
+        run_into(self, t_end, opts, sample_hz, energy_hz, sink)
     }
     fn steady(
         &self,

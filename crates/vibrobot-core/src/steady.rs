@@ -27,11 +27,19 @@
 //! steady mean speed is `(x_k - x_(k-n)) / (nT)` for period-n motion, else the mean over the
 //! last `K` periods (converged) or over the last half of the run (time limit).
 //! Speed and acceleration extrema are taken at `sample_hz` over the steady window only.
+//!
+//! Energy over the steady motion: from the state at the last stroboscopic sample the run is
+//! continued, with the [`crate::energy`] account, over one steady period `nT` (periodic) or
+//! `K` periods (otherwise); its mean input power `W_in / (nT)`, cost of transport
+//! `W_in / (M_g g |Δx1|)` and speed per input power `steady_mean_speed / mean power` are the
+//! steady ones. (The continuation is not part of the search: its steps are not counted in
+//! the statistics, and the search's inner loop carries no energy account.)
 
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
-use crate::driver::{simulate, Event, Observer, Options, Segment, SimError, Stats};
+use crate::driver::{simulate, Event, NoObserver, Observer, Options, Segment, SimError, Stats};
+use crate::energy::{Meter, Metered};
 use crate::events::{EventClass, EventKind};
 use crate::hybrid::HybridSystem;
 use crate::models::Robot;
@@ -114,6 +122,10 @@ pub struct SteadyState {
     /// State at the last stroboscopic sample `t = k T` (a start in phase with the forcing,
     /// to continue the attractor from).
     pub strobe_state: Vec<f64>,
+    /// Mean input power over the steady motion (see the module doc), W.
+    pub steady_mean_input_power_w: f64,
+    /// Cost of transport over the steady motion (`None`: it does not move).
+    pub steady_cost_of_transport: Option<f64>,
 }
 
 /// A divisor `m` of an accepted period `n` is ruled out when its stroboscopic residual stays
@@ -129,6 +141,12 @@ struct Candidate {
 }
 
 impl SteadyState {
+    /// Steady mean speed per mean input power, m/J (`None`: no input power).
+    pub fn speed_per_power_m_per_j(&self) -> Option<f64> {
+        (self.steady_mean_input_power_w != 0.0)
+            .then(|| self.steady_mean_speed_m_s / self.steady_mean_input_power_w)
+    }
+
     /// Events of `class` per excitation period in the steady window.
     pub fn per_period(&self, class: EventClass) -> f64 {
         // From +0.0, so that no events gives 0, not -0.
@@ -366,6 +384,12 @@ pub fn steady_state<R: Robot>(
         }
     }
     let events_per_period = counts.into_iter().map(|(k, c)| (k, c as f64 / steady_periods)).collect();
+    let energy_periods = match periodicity {
+        Periodicity::Periodic(m) => m,
+        _ => sopts.periods,
+    };
+    let energy =
+        steady_energy(robot, k_last as f64 * period, &obs.last, energy_periods as f64 * period, opts)?;
     let strobe = if keep_strobe {
         (window_start..=k_last).map(|k| (k as f64 * period, obs.rel[k].clone())).collect()
     } else {
@@ -385,7 +409,24 @@ pub fn steady_state<R: Robot>(
         stats: out.stats,
         strobe,
         strobe_state: obs.last,
+        steady_mean_input_power_w: energy.mean_input_power_w,
+        steady_cost_of_transport: energy.cost_of_transport,
     })
+}
+
+/// The energy account of the run from `(t0, y0)` over `span` (the steady window's
+/// continuation, see the module doc).
+fn steady_energy<R: Robot>(
+    robot: &R,
+    t0: f64,
+    y0: &[f64],
+    span: f64,
+    opts: &Options,
+) -> Result<crate::energy::EnergySummary, SimError> {
+    let mut meter = Meter::new(robot, t0, y0, None);
+    let out =
+        simulate(robot, t0, y0, t0 + span, opts, &mut Metered { inner: &mut NoObserver, meter: &mut meter })?;
+    Ok(meter.finish(robot, out.t, &out.y))
 }
 
 /// Observer of [`stroboscope`].

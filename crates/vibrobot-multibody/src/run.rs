@@ -111,7 +111,7 @@ pub fn simulate(
     }
     let summary = summarise(&tr, t_end, 1.0 / p.frequency_hz, steps);
     Ok(MultibodyRun {
-        run: Run { trajectory: tr, events: Vec::new(), summary },
+        run: Run { trajectory: tr, events: Vec::new(), summary, energy: Vec::new() },
         airborne_fraction: airborne as f64 / steps.max(1) as f64,
         max_backward_slip_rad: max_slip,
         steps,
@@ -143,5 +143,6 @@ fn summarise(tr: &Trajectory, t_end: f64, period: f64, steps: u64) -> Summary {
         final_state: tr.y.iter().map(|c| c[last]).collect(),
         stats: Stats { accepted_steps: steps, ..Stats::default() },
         ground: None,
+        energy: None,
     }
 }

@@ -7,7 +7,8 @@
 //! - [`xy`]: curves and markers against a parameter (speed against frequency);
 //! - [`heatmap`]: a value over a 2-D grid, with a colour bar (design maps), optionally a path
 //!   drawn over it (an optimiser's);
-//! - [`scatter`]: stroboscopic samples against a parameter (bifurcation diagrams).
+//! - [`scatter`]: stroboscopic samples against a parameter (bifurcation diagrams);
+//! - [`energy`]: a run's energy account: work, stacked losses, stored energy, residual.
 //!
 //! PNGs are drawn through [`raster`], which sets text and thick lines itself (plotters
 //! mis-spaces glyphs and lets spikes in thick lines shoot past the data). A time series
@@ -15,6 +16,7 @@
 //! sit in a band of their own above the axes, so they never cover data; tick labels carry
 //! only the decimals their spacing needs.
 
+mod energy;
 mod envelope;
 mod heatmap;
 mod kinematics;
@@ -32,6 +34,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{register_font, FontStyle};
 use thiserror::Error;
 
+pub use energy::{energy, Account};
 pub use heatmap::{heatmap, heatmap_with_path, Map};
 pub use kinematics::{kinematics, Series};
 pub use scatter::{scatter, Panel};

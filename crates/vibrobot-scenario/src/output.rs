@@ -15,6 +15,7 @@ use std::path::Path;
 
 use serde_json::{json, Value};
 use vibrobot_core::analysis::Sink;
+use vibrobot_core::energy::EnergySummary;
 use vibrobot_core::{Event, Options, Run, Trajectory};
 
 use crate::registry::Model;
@@ -346,6 +347,9 @@ pub fn summary_json(model: &Model, opts: &Options, run: &Run) -> Value {
         m.insert("first_lift_off_s".into(), json!(g.first_lift_off_s));
         m.insert("airborne_fraction".into(), json!(g.airborne_fraction));
     }
+    if let Some(e) = &s.energy {
+        m.insert("energy".into(), energy_json(e));
+    }
     m.insert(
         "integrator".into(),
         json!({
@@ -358,6 +362,29 @@ pub fn summary_json(model: &Model, opts: &Options, run: &Run) -> Value {
         }),
     );
     Value::Object(m)
+}
+
+/// The `energy` object of `summary.json`: input work, each loss, each stored-energy change,
+/// the balance residual, mean input power and cost of transport.
+pub fn energy_json(e: &EnergySummary) -> Value {
+    let losses: serde_json::Map<String, Value> =
+        e.losses.iter().map(|(k, v)| ((*k).into(), json!(v))).collect();
+    let d = &e.stored_change;
+    json!({
+        "input_work_j": e.input_work_j,
+        "losses": losses,
+        "total_loss_j": e.losses.iter().map(|(_, v)| v).sum::<f64>(),
+        "stored_change": {
+            "kinetic_j": d.kinetic,
+            "elastic_j": d.elastic,
+            "magnetic_j": d.magnetic,
+            "gravitational_j": d.gravitational,
+        },
+        "residual_j": e.residual_j,
+        "relative_residual": e.relative_residual,
+        "mean_input_power_w": e.mean_input_power_w,
+        "cost_of_transport": e.cost_of_transport,
+    })
 }
 
 /// Writes `value` as pretty JSON.

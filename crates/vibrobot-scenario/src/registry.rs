@@ -34,6 +34,9 @@ pub fn json_of(v: &Option<Value>) -> Json {
     }
 }
 
+/// About how many points of the cumulative energy account a run keeps for its figure.
+const ENERGY_SAMPLES: f64 = 2000.0;
+
 impl Model {
     /// Builds the model of `s`; also returns notes on keys that do not apply to its kind.
     pub fn from_scenario(s: &Scenario) -> Result<(Model, Vec<String>), ScenarioError> {
@@ -74,9 +77,11 @@ impl Model {
         self.inner.run(s.t_end(), &s.options(), &s.record_options())
     }
 
-    /// Runs the scenario's time span, handing samples and events to `sink` as they come.
+    /// Runs the scenario's time span, handing samples and events to `sink` as they come; the
+    /// energy account is kept about 2000 times over the run (for the energy figure).
     pub fn run_into(&self, s: &Scenario, sink: &mut dyn Sink) -> Result<Run, SimError> {
-        self.inner.run_into(s.t_end(), &s.options(), s.sample_hz(), sink)
+        let energy_hz = (s.t_end() > 0.0).then(|| ENERGY_SAMPLES / s.t_end());
+        self.inner.run_into(s.t_end(), &s.options(), s.sample_hz(), energy_hz, sink)
     }
 
     /// Names of the state components.

@@ -95,8 +95,9 @@ impl Field {
     }
 }
 
-/// The numeric fields of a steady state, as `sweep.csv` names them.
-pub const FIELDS: [Field; 15] = [
+/// The numeric fields of a steady state, as `sweep.csv` names them, and the energy fields of
+/// `steady.json` (not in `sweep.csv`).
+pub const FIELDS: [Field; 18] = [
     Field { name: "steady_mean_speed_m_s", get: |p| Some(p.steady.steady_mean_speed_m_s) },
     Field { name: "reference_mean_speed_m_s", get: |p| p.reference_mean_speed },
     Field { name: "min_speed_m_s", get: |p| Some(p.steady.min_speed_m_s) },
@@ -115,6 +116,9 @@ pub const FIELDS: [Field; 15] = [
     Field { name: "accepted_steps", get: |p| Some(p.steady.stats.accepted_steps as f64) },
     Field { name: "rejected_steps", get: |p| Some(p.steady.stats.rejected_steps as f64) },
     Field { name: "rhs_evals", get: |p| Some(p.steady.stats.rhs_evals as f64) },
+    Field { name: "steady_mean_input_power_w", get: |p| Some(p.steady.steady_mean_input_power_w) },
+    Field { name: "steady_cost_of_transport", get: |p| p.steady.steady_cost_of_transport },
+    Field { name: "steady_speed_per_power_m_per_j", get: |p| p.steady.speed_per_power_m_per_j() },
 ];
 
 fn field_names() -> String {

@@ -443,6 +443,11 @@ impl Ground {
         }
     }
 
+    /// Weight of all the ground carries, `M_g g`, N.
+    pub fn carried_weight(&self) -> f64 {
+        self.load.static_n.hypot(self.carried_mass * self.slope_accel)
+    }
+
     /// Whether the body may leave the floor.
     pub fn flies(&self) -> bool {
         self.flight.is_some()

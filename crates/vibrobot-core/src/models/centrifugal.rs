@@ -20,6 +20,7 @@
 //! [`crate::reference::centrifugal`].
 
 use crate::driver::SimError;
+use crate::energy::{ground_losses, Power, Stored};
 use crate::error::ParamError;
 use crate::excitation::{reduced_phase, unread_by_source, Excitation, Level, Waveform, SOURCE, WAVEFORM};
 use crate::ground::{self, Body, Ground, GroundMode, GroundParams};
@@ -180,6 +181,14 @@ impl CentrifugalRobot {
         self.excitation.force(t, Level::Smooth)
     }
 
+    /// Rotor angle `phi = w t + phi0`, its rate `w`, and gravity along the slope and normal to
+    /// it per unit mass (`g sin(alpha)`, `g cos(alpha)`).
+    fn rotation(&self, t: f64) -> (f64, f64, f64, f64) {
+        let w = self.excitation.omega();
+        let g_normal = self.ground.load.static_n / self.total_mass;
+        (w * t + self.excitation.phase_rad, w, self.ground.slope_accel, g_normal)
+    }
+
     /// Active force along the ground `P = F_c(t) - M g sin(alpha)`, N.
     pub fn active_force(&self, t: f64) -> f64 {
         self.force(t) - self.total_mass * self.ground.slope_accel
@@ -236,6 +245,40 @@ impl HybridSystem for CentrifugalRobot {
 
 impl Robot for CentrifugalRobot {
     const KIND: &'static str = SPEC.kind;
+
+    /// The unbalance at `(x1 + r cos(phi), y + r sin(phi))` turning at `w` (the spec's terms,
+    /// with the height `y` and its rate in flight): kinetic
+    /// `1/2 M (v1^2 + vy^2) - m2 r w sin(phi) v1 + m2 r w cos(phi) vy + 1/2 m2 r^2 w^2`,
+    /// gravitational `M g (x1 sin(alpha) + y cos(alpha)) + m2 g r sin(phi + alpha)`.
+    fn stored_energy(&self, t: f64, y: &[f64]) -> Stored {
+        let p = &self.params;
+        let (phi, w, gs, gc) = self.rotation(t);
+        let (sin, cos) = phi.sin_cos();
+        let (h, vy) = if self.ground.flies() { (y[2], y[3]) } else { (0.0, 0.0) };
+        let m = self.total_mass;
+        let u = p.m2 * p.r * w;
+        Stored {
+            kinetic: 0.5 * m * (y[1] * y[1] + vy * vy) - u * sin * y[1] + u * cos * vy + 0.5 * u * p.r * w,
+            elastic: 0.0,
+            magnetic: 0.0,
+            gravitational: m * (gs * y[0] + gc * h) + p.m2 * p.r * (gc * sin + gs * cos),
+        }
+    }
+
+    /// Shaft power `tau w`, `tau = m2 g r cos(phi + alpha) - m2 r x1'' sin(phi) + m2 r y'' cos(phi)`
+    /// (the torque that holds the speed; `y'' = 0` on the floor), and the ground's losses.
+    fn power(&self, mode: &GroundMode, t: f64, y: &[f64]) -> Power {
+        let p = &self.params;
+        let (phi, w, gs, gc) = self.rotation(t);
+        let (sin, cos) = phi.sin_cos();
+        let mut dy = [0.0; 4];
+        self.rhs(mode, t, y, &mut dy[..y.len()]);
+        let ay = if self.ground.flies() { dy[3] } else { 0.0 };
+        let tau = p.m2 * p.r * (gc * cos - gs * sin - dy[1] * sin + ay * cos);
+        let mut out = Power { input: tau * w, ..Power::default() };
+        ground_losses(&self.ground, *mode, t, y[1], &mut out);
+        out
+    }
 
     fn title(&self) -> String {
         format!("Centrifugal robot, f = {} Hz", self.params.frequency_hz)

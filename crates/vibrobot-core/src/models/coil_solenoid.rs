@@ -33,6 +33,7 @@
 use std::sync::Mutex;
 
 use crate::clutch::{Chassis, Clutch};
+use crate::energy::{Loss, Power, Stored};
 use crate::error::ParamError;
 use crate::events::EventKind;
 use crate::excitation::{reduced_phase, unread_by_source, Excitation, Level, Waveform, SOURCE};
@@ -420,6 +421,23 @@ impl HybridSystem for CoilSolenoidRobot {
 
 impl Robot for CoilSolenoidRobot {
     const KIND: &'static str = super::solenoid::SPEC.kind;
+
+    /// The mechanics' energies and the coil's magnetic energy `1/2 L(s) i^2`.
+    fn stored_energy(&self, t: f64, y: &[f64]) -> Stored {
+        let i = y[4];
+        let magnetic = 0.5 * self.params.coil.inductance(self.gap(y)) * i * i;
+        Stored { magnetic, ..self.mechanics.stored_energy(t, &y[..4]) }
+    }
+
+    /// Electrical input `u i`, the coil's `R i^2` and the mechanics' losses (the magnetic pull's
+    /// work `-F_m d'` is internal: it leaves the magnetic energy for the mechanics).
+    fn power(&self, mode: &CoilMode, t: f64, y: &[f64]) -> Power {
+        let mut out = self.mechanics.power(&Self::unforced(&mode.mech), t, &y[..4]);
+        let i = y[4];
+        out.input = self.voltage.force(t, mode.mech.level) * i;
+        out.add(Loss::CoilResistance, self.params.coil.resistance_ohm * i * i);
+        out
+    }
 
     fn ground(&self) -> &Ground {
         &self.mechanics.ground

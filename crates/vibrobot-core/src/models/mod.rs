@@ -12,6 +12,7 @@ pub mod solenoid;
 /// Every lumped model, in the order the docs list them.
 pub static MODELS: &[&ModelSpec] = &[&centrifugal::SPEC, &solenoid::SPEC];
 
+use crate::energy::{Power, Stored};
 use crate::error::ParamError;
 use crate::excitation::Excitation;
 use crate::ground::{self, Ground, GroundParams, LawKind};
@@ -68,6 +69,11 @@ pub trait Robot: HybridSystem + Sync {
     fn reference_mean_speed(&self) -> Option<f64> {
         None
     }
+    /// Stored energies at `(t, y)`: kinetic, elastic, magnetic, gravitational
+    /// (see [`crate::energy`]).
+    fn stored_energy(&self, t: f64, y: &[f64]) -> Stored;
+    /// The actuator's power and each dissipation rate in `mode` at `(t, y)`.
+    fn power(&self, mode: &Self::Mode, t: f64, y: &[f64]) -> Power;
     /// What a multibody model of the same robot takes over, where one exists.
     fn counterpart(&self) -> Option<Counterpart> {
         None

@@ -35,6 +35,7 @@
 use std::f64::consts::TAU;
 
 use crate::clutch::{Chassis, Clutch};
+use crate::energy::{clutch_losses, Loss, Power, Stored};
 use crate::error::ParamError;
 use crate::excitation::{reduced_phase, unread_by_source, Excitation, Waveform, SOURCE, WAVEFORM};
 use crate::ground::{Body, Ground, GroundParams, G};
@@ -327,6 +328,30 @@ impl HybridSystem for MotorRobot {
 
 impl Robot for MotorRobot {
     const KIND: &'static str = super::centrifugal::SPEC.kind;
+
+    /// Kinetic `1/2 M v1^2 - m2 r sin(phi) v1 Omega + 1/2 J_a Omega^2`, gravitational
+    /// `m2 g r sin(phi)` (flat ground).
+    fn stored_energy(&self, _t: f64, y: &[f64]) -> Stored {
+        let p = &self.params;
+        let (v1, phi, omega) = (y[1], y[2], y[3]);
+        let sin = phi.sin();
+        Stored {
+            kinetic: 0.5 * self.total_mass * v1 * v1 - p.m2 * p.r * sin * v1 * omega
+                + 0.5 * self.axle_inertia * omega * omega,
+            elastic: 0.0,
+            magnetic: 0.0,
+            gravitational: p.m2 * p.g * p.r * sin,
+        }
+    }
+
+    /// Motor power `T(Omega) Omega`, the bearing's `b Omega^2` and the clutch's rolling losses.
+    fn power(&self, mode: &Clutch, _t: f64, y: &[f64]) -> Power {
+        let omega = y[3];
+        let mut out = Power { input: self.torque(omega) * omega, ..Power::default() };
+        out.add(Loss::Bearing, self.params.bearing_damping_nm_s * omega * omega);
+        clutch_losses(&self.chassis, *mode, y[1], &mut out);
+        out
+    }
 
     fn ground(&self) -> &Ground {
         &self.ground

@@ -50,6 +50,7 @@
 //! `(GroundMode, Contact, Level)`.
 
 use crate::driver::SimError;
+use crate::energy::{ground_losses, Loss, Power, Stored};
 use crate::error::ParamError;
 use crate::events::EventKind;
 use crate::excitation::{
@@ -496,6 +497,20 @@ impl SolenoidRobot {
         self.params.k2 * (n * power / delta * rate * (1.0 + lambda * rate) + power * lambda * accel)
     }
 
+    /// The buffer's elastic force `k2 delta^n` (`n = 1`: linear) and its potential
+    /// `k2 delta^(n+1) / (n + 1)`, for `delta > 0` (else 0).
+    fn buffer_elastic(&self, y: &[f64]) -> (f64, f64) {
+        let delta = self.penetration(y).0.max(0.0);
+        let p = &self.params;
+        match p.contact_law {
+            ContactLaw::Linear => (p.k2 * delta, 0.5 * p.k2 * delta * delta),
+            ContactLaw::HuntCrossley { exponent: n, .. } => {
+                let force = p.k2 * delta.powf(n);
+                (force, force * delta / (n + 1.0))
+            }
+        }
+    }
+
     /// Whether the buffer is damped, so that its force can reach zero while `delta > 0` (the
     /// clamp guard exists only then).
     fn buffer_damped(&self) -> bool {
@@ -653,6 +668,34 @@ impl HybridSystem for SolenoidRobot {
 
 impl Robot for SolenoidRobot {
     const KIND: &'static str = SPEC.kind;
+
+    /// Kinetic `1/2 M_b v1^2 + 1/2 m2 v2^2 (+ 1/2 M_g vy^2 in flight)`, elastic
+    /// `1/2 k1 d^2` plus the buffer's potential, gravitational
+    /// `(m1 x1 + m2 x2) g sin(alpha) (+ M_g g cos(alpha) y)`.
+    fn stored_energy(&self, _t: f64, y: &[f64]) -> Stored {
+        let p = &self.params;
+        let d = y[2] - y[0];
+        let (h, vy) = if self.ground.flies() { (y[4], y[5]) } else { (0.0, 0.0) };
+        let carried = p.m1 + p.m2;
+        Stored {
+            kinetic: 0.5 * (self.body_mass * y[1] * y[1] + p.m2 * y[3] * y[3] + carried * vy * vy),
+            elastic: 0.5 * p.k1 * d * d + self.buffer_elastic(y).1,
+            magnetic: 0.0,
+            gravitational: (p.m1 * y[0] + p.m2 * y[2]) * self.ground.slope_accel
+                + self.ground.load.static_n * h,
+        }
+    }
+
+    /// The force's power `F (v1 - v2)`, the dampers' `c1 d'^2` and `(F_c - k2 delta^n) delta'`,
+    /// and the ground's losses.
+    fn power(&self, mode: &SolenoidMode, t: f64, y: &[f64]) -> Power {
+        let rate = y[3] - y[1];
+        let mut out = Power { input: -self.excitation.force(t, mode.level) * rate, ..Power::default() };
+        out.add(Loss::PlungerDamping, self.params.c1 * rate * rate);
+        out.add(Loss::BufferDamping, (self.contact(mode, y) - self.buffer_elastic(y).0) * rate);
+        ground_losses(&self.ground, mode.ground, t, y[1], &mut out);
+        out
+    }
 
     fn title(&self) -> String {
         format!("Solenoid robot, f = {} Hz, {} force", self.params.frequency_hz, self.params.waveform.name())

@@ -1,0 +1,369 @@
+//! Energy accounting of a lumped run (extensions spec, section 4).
+//!
+//! Over `[0, t]` every lumped model balances
+//!
+//! ```text
+//! W_in(t) = ΔE_kin + ΔE_elastic + ΔE_magnetic + ΔE_grav + Σ D_k(t) + residual
+//! ```
+//!
+//! `W_in` is the actuator's work (prescribed solenoid force `F (v1 - v2)`, coil `u i`,
+//! constant-speed rotor `tau w`, DC motor `T(Omega) Omega`); the stored energies are
+//! functions of `(t, y)` alone ([`Stored`], each model's [`crate::models::Robot::stored_energy`]);
+//! the losses `D_k` are of two kinds:
+//! - continuous ([`Loss`]): the integral of a dissipation rate that depends on the mode
+//!   ([`crate::models::Robot::power`]): rolling resistance `F_r v1` and `c_r v1^2` (clutch
+//!   law, rolling), dry friction `mu_k W |v1|` (Coulomb law, slipping), the plunger damper
+//!   `c1 d'^2`, the buffer's damping `(F_c - k2 delta^n) delta'` (closed: the Kelvin–Voigt or
+//!   Hunt–Crossley damper; clamped: the elastic energy the rubber gives up while it pushes
+//!   nothing), the coil's `R i^2` and the bearing's `b Omega^2`;
+//! - at jumps ([`JumpLoss`]): a reset of the state (a plastic landing's `y' := 0`, with the
+//!   clutch's `v1 := 0` of a backward landing; a clutch lock's `v1 := 0`, a diode's `i := 0`)
+//!   loses the stored energy before the jump minus that after it, booked at the jump.
+//!
+//! The residual is what the numbers leave over; a test keeps it below `1e-7 W_in` on every
+//! shipped scenario.
+//!
+//! Accuracy. The powers are integrated over each accepted step by four-point Gauss–Legendre
+//! quadrature of the dense output on that step (the step is smooth and in one mode: events
+//! end steps), on sub-intervals of at most 1/16 of the excitation period. The quadrature is
+//! exact for polynomials of degree 7, so its error per step is `O(h^9)`; the interpolant it
+//! samples has the local accuracy of the method (DOP853's dense output is of order 7,
+//! DOPRI5's of order 4, each matching its solution's local error at the tolerance). The
+//! sub-intervals matter where the state is trivial and the steps long while the power still
+//! oscillates with the excitation (a held body: on quarter-period steps the quadrature of
+//! the rotor's shaft power was off by 1.5e-7 of the work, on sixteenths by 1.3e-11). The energy thus costs four evaluations of the powers per step and
+//! none of the stepper's stages; it is not part of the error norm, the events or the step
+//! size (the run is bit for bit the one without it), as SUNDIALS' quadrature variables are
+//! not. Rejected steps cost nothing. A jump is found by comparing the state at the start of a
+//! step with the state at the end of the previous one; the difference of stored energies is
+//! booked under [`JumpLoss::PlasticLanding`] after a landing and [`JumpLoss::OtherResets`]
+//! otherwise (this includes the sub-`event_tol` stretch between the last instant before an
+//! event that the observers see and the event itself, which is of the order of `event_tol`
+//! times the power).
+
+use std::ops::ControlFlow;
+
+use crate::clutch::{Chassis, Clutch};
+use crate::driver::{Event, Observer, Segment};
+use crate::events::EventKind;
+use crate::ground::{Ground, GroundMode, Law};
+use crate::models::Robot;
+
+/// A continuous loss.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Loss {
+    /// Coulomb rolling resistance `F_r v1` (clutch law, rolling).
+    RollingResistance,
+    /// Viscous rolling resistance `c_r v1^2`.
+    RollingDamping,
+    /// Dry friction `mu_k W |v1|` (Coulomb law, slipping).
+    Friction,
+    /// The plunger damper `c1 d'^2`.
+    PlungerDamping,
+    /// The buffer's damping (see the module doc).
+    BufferDamping,
+    /// The coil's `R i^2`.
+    CoilResistance,
+    /// The motor bearing's `b Omega^2`.
+    Bearing,
+}
+
+impl Loss {
+    /// Every continuous loss, in the order of [`Power::loss`].
+    pub const ALL: [Loss; 7] = [
+        Loss::RollingResistance,
+        Loss::RollingDamping,
+        Loss::Friction,
+        Loss::PlungerDamping,
+        Loss::BufferDamping,
+        Loss::CoilResistance,
+        Loss::Bearing,
+    ];
+
+    /// The name in `summary.json`, J.
+    pub fn name(self) -> &'static str {
+        match self {
+            Loss::RollingResistance => "rolling_resistance_j",
+            Loss::RollingDamping => "rolling_damping_j",
+            Loss::Friction => "friction_j",
+            Loss::PlungerDamping => "plunger_damping_j",
+            Loss::BufferDamping => "buffer_damping_j",
+            Loss::CoilResistance => "coil_resistance_j",
+            Loss::Bearing => "bearing_j",
+        }
+    }
+}
+
+/// A loss booked at jumps of the state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JumpLoss {
+    /// Plastic landings (`y' := 0`, and the clutch's `v1 := 0` of a backward landing).
+    PlasticLanding,
+    /// Every other reset (clutch locks, the diode, a landing where the floor carries nothing).
+    OtherResets,
+}
+
+impl JumpLoss {
+    pub const ALL: [JumpLoss; 2] = [JumpLoss::PlasticLanding, JumpLoss::OtherResets];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            JumpLoss::PlasticLanding => "plastic_landing_j",
+            JumpLoss::OtherResets => "other_resets_j",
+        }
+    }
+}
+
+/// Stored energies at one instant, J.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Stored {
+    pub kinetic: f64,
+    pub elastic: f64,
+    pub magnetic: f64,
+    pub gravitational: f64,
+}
+
+impl Stored {
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.elastic + self.magnetic + self.gravitational
+    }
+
+    /// `self - before`, term by term.
+    pub fn change_from(&self, before: &Stored) -> Stored {
+        Stored {
+            kinetic: self.kinetic - before.kinetic,
+            elastic: self.elastic - before.elastic,
+            magnetic: self.magnetic - before.magnetic,
+            gravitational: self.gravitational - before.gravitational,
+        }
+    }
+}
+
+/// The actuator's power and each dissipation rate at one instant, W.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Power {
+    pub input: f64,
+    /// By [`Loss::ALL`].
+    pub loss: [f64; 7],
+}
+
+impl Power {
+    pub fn add(&mut self, loss: Loss, rate: f64) {
+        self.loss[loss as usize] += rate;
+    }
+}
+
+/// The rolling losses of a clutch in state `clutch` at speed `v1` (none while held).
+pub fn clutch_losses(chassis: &Chassis, clutch: Clutch, v1: f64, p: &mut Power) {
+    if clutch == Clutch::Roll {
+        p.add(Loss::RollingResistance, chassis.resistance_n * v1);
+        p.add(Loss::RollingDamping, chassis.damping_n_s_m * v1 * v1);
+    }
+}
+
+/// The ground's losses in `mode` at time `t` and speed `v1`: rolling resistance on the clutch
+/// law, kinetic friction `mu_k W |v1|` while slipping on the Coulomb law, none in flight.
+pub fn ground_losses(ground: &Ground, mode: GroundMode, t: f64, v1: f64, p: &mut Power) {
+    match (mode, ground.law) {
+        (GroundMode::Clutch(c), Law::Clutch(ch)) => clutch_losses(&ch, c, v1, p),
+        (GroundMode::Coulomb(slip), Law::Coulomb(c)) => {
+            let mu = match slip {
+                crate::ground::coulomb::Slip::Forward => c.mu_k,
+                crate::ground::coulomb::Slip::Backward => c.mu_k_back,
+                crate::ground::coulomb::Slip::Stick => 0.0,
+            };
+            p.add(Loss::Friction, mu * ground.load.at(t) * v1.abs());
+        }
+        _ => {}
+    }
+}
+
+/// The energy figures of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnergySummary {
+    /// The actuator's work `W_in`, J.
+    pub input_work_j: f64,
+    /// Each continuous loss (by [`Loss::ALL`]) and each jump loss (by [`JumpLoss::ALL`]), J.
+    pub losses: Vec<(&'static str, f64)>,
+    /// Change of each stored energy over the run, J.
+    pub stored_change: Stored,
+    /// `W_in - ΔE - Σ D`, J.
+    pub residual_j: f64,
+    /// `|residual| / |W_in|` (`None`: no input work).
+    pub relative_residual: Option<f64>,
+    /// `W_in / t`, W.
+    pub mean_input_power_w: f64,
+    /// `W_in / (M_g g |x1(t) - x1(0)|)` (`None`: the robot did not move, or no gravity).
+    pub cost_of_transport: Option<f64>,
+}
+
+/// One sample of the cumulative account (for the energy figure).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EnergySample {
+    pub t: f64,
+    pub input_j: f64,
+    /// Cumulative losses: continuous by [`Loss::ALL`], then jump by [`JumpLoss::ALL`].
+    pub losses_j: [f64; 9],
+    /// Stored energy minus that at the start, J.
+    pub stored_j: f64,
+}
+
+impl EnergySample {
+    pub fn residual_j(&self) -> f64 {
+        self.input_j - self.stored_j - self.losses_j.iter().sum::<f64>()
+    }
+}
+
+/// Four-point Gauss–Legendre nodes on `[0, 1]` and weights summing to 1.
+const GAUSS: [(f64, f64); 4] = {
+    let a = 0.069_431_844_202_973_71;
+    let b = 0.330_009_478_207_571_87;
+    let wa = 0.173_927_422_568_726_93;
+    let wb = 0.326_072_577_431_273_07;
+    [(a, wa), (b, wb), (1.0 - b, wb), (1.0 - a, wa)]
+};
+
+/// Integrates the powers of a run along its steps and books the jumps (see the module doc).
+#[derive(Debug, Clone)]
+pub struct Meter {
+    t0: f64,
+    /// Longest quadrature sub-interval, s.
+    h_max: f64,
+    start: Stored,
+    x0: f64,
+    input: f64,
+    losses: [f64; 9],
+    /// The state at the end of the last step (or the start), and its stored energy.
+    last_y: Vec<f64>,
+    last_t: f64,
+    landing: bool,
+    y: Vec<f64>,
+    /// Samples of the account at `sample_dt` intervals, if asked for.
+    sample_dt: Option<f64>,
+    pub samples: Vec<EnergySample>,
+}
+
+impl Meter {
+    /// A meter from `(t0, y0)`; `sample_dt` keeps the account every so often (at step ends).
+    pub fn new<R: Robot>(robot: &R, t0: f64, y0: &[f64], sample_dt: Option<f64>) -> Meter {
+        let start = robot.stored_energy(t0, y0);
+        let mut m = Meter {
+            t0,
+            h_max: robot.excitation().period() / 16.0,
+            start,
+            x0: y0[0],
+            input: 0.0,
+            losses: [0.0; 9],
+            last_y: y0.to_vec(),
+            last_t: t0,
+            landing: false,
+            y: vec![0.0; y0.len()],
+            sample_dt,
+            samples: Vec::new(),
+        };
+        if sample_dt.is_some() {
+            m.samples.push(EnergySample { t: t0, input_j: 0.0, losses_j: [0.0; 9], stored_j: 0.0 });
+        }
+        m
+    }
+
+    /// Books a jump from the last state to `y`.
+    fn book_jump<R: Robot>(&mut self, robot: &R, t: f64, y: &[f64]) {
+        if y != self.last_y.as_slice() {
+            let lost = robot.stored_energy(t, &self.last_y).total() - robot.stored_energy(t, y).total();
+            let k = if self.landing { JumpLoss::PlasticLanding } else { JumpLoss::OtherResets };
+            self.losses[7 + k as usize] += lost;
+        }
+        self.landing = false;
+    }
+
+    /// One accepted step in `mode`.
+    pub fn step<R: Robot>(&mut self, robot: &R, mode: &R::Mode, seg: &impl Segment) {
+        let (t0, t1) = (seg.t0(), seg.t1());
+        seg.eval(t0, &mut self.y);
+        let y = std::mem::take(&mut self.y);
+        self.book_jump(robot, t0, &y);
+        self.y = y;
+        let pieces = ((t1 - t0) / self.h_max).ceil().max(1.0);
+        let h = (t1 - t0) / pieces;
+        for piece in 0..pieces as usize {
+            let start = t0 + piece as f64 * h;
+            for (node, weight) in GAUSS {
+                let t = start + node * h;
+                seg.eval(t, &mut self.y);
+                let p = robot.power(mode, t, &self.y);
+                self.input += weight * h * p.input;
+                for (acc, rate) in self.losses.iter_mut().zip(p.loss) {
+                    *acc += weight * h * rate;
+                }
+            }
+        }
+        seg.eval(t1, &mut self.last_y);
+        self.last_t = t1;
+        if let Some(dt) = self.sample_dt {
+            if self.samples.last().is_none_or(|s| t1 - s.t >= dt) {
+                let stored = robot.stored_energy(t1, &self.last_y).total() - self.start.total();
+                self.samples.push(EnergySample {
+                    t: t1,
+                    input_j: self.input,
+                    losses_j: self.losses,
+                    stored_j: stored,
+                });
+            }
+        }
+    }
+
+    /// One event (after its jump): a landing names the jump it follows.
+    pub fn event(&mut self, event: &Event) {
+        if event.kind == EventKind::Landing {
+            self.landing = true;
+        }
+    }
+
+    /// The account at the end `(t, y)` of the run.
+    pub fn finish<R: Robot>(&mut self, robot: &R, t: f64, y: &[f64]) -> EnergySummary {
+        self.book_jump(robot, t, y);
+        let end = robot.stored_energy(t, y);
+        let stored_change = end.change_from(&self.start);
+        let lost: f64 = self.losses.iter().sum();
+        let residual_j = self.input - stored_change.total() - lost;
+        let names = Loss::ALL.iter().map(|l| l.name()).chain(JumpLoss::ALL.iter().map(|l| l.name()));
+        let distance = (y[0] - self.x0).abs();
+        let weight = robot.ground().carried_weight();
+        let duration = t - self.t0;
+        if let Some(dt) = self.sample_dt {
+            let last = self.samples.last().map_or(f64::NEG_INFINITY, |s| s.t);
+            if t > last || dt <= 0.0 {
+                let stored_j = stored_change.total();
+                self.samples.push(EnergySample { t, input_j: self.input, losses_j: self.losses, stored_j });
+            }
+        }
+        EnergySummary {
+            input_work_j: self.input,
+            losses: names.zip(self.losses).collect(),
+            stored_change,
+            residual_j,
+            relative_residual: (self.input != 0.0).then(|| residual_j.abs() / self.input.abs()),
+            mean_input_power_w: if duration > 0.0 { self.input / duration } else { 0.0 },
+            cost_of_transport: (distance > 0.0 && weight > 0.0).then(|| self.input / (weight * distance)),
+        }
+    }
+}
+
+/// Runs an [`Observer`] and a [`Meter`] side by side.
+pub struct Metered<'m, O> {
+    pub inner: &'m mut O,
+    pub meter: &'m mut Meter,
+}
+
+impl<R: Robot, O: Observer<R>> Observer<R> for Metered<'_, O> {
+    fn on_step(&mut self, sys: &R, mode: &R::Mode, segment: &impl Segment) -> ControlFlow<()> {
+        self.meter.step(sys, mode, segment);
+        self.inner.on_step(sys, mode, segment)
+    }
+
+    fn on_event(&mut self, event: &Event) {
+        self.meter.event(event);
+        self.inner.on_event(event);
+    }
+}

@@ -1,0 +1,100 @@
+//! The energy account against closed forms: the constant-speed rotor's shaft work with the
+//! body held, the solenoid's force work against a hand quadrature, a plastic landing's loss.
+
+use std::f64::consts::TAU;
+
+use vibrobot_core::energy::Loss;
+use vibrobot_core::events::EventKind;
+use vibrobot_core::ground::{GroundParams, LawKind};
+use vibrobot_core::models::centrifugal::{CentrifugalParams, CentrifugalRobot};
+use vibrobot_core::models::solenoid::{SolenoidParams, SolenoidRobot};
+use vibrobot_core::{run, Options, RecordOptions};
+
+fn record(sample_hz: f64) -> RecordOptions {
+    RecordOptions { sample_hz, keep_samples: true, keep_events: true }
+}
+
+#[test]
+fn held_rotor_shaft_work_is_the_unbalance_weight_torque_integral() {
+    // Rolling resistance far above the centrifugal force: the clutch holds the body, and the
+    // shaft torque is the unbalance's weight torque alone, tau = m2 g r cos(phi + alpha), so
+    // W_in(t) = m2 g r (sin(phi(t) + alpha) - sin(phi0 + alpha)): zero over whole periods.
+    let alpha_deg: f64 = 10.0;
+    let p = CentrifugalParams {
+        resistance_n: 1e3,
+        phase_rad: 0.4,
+        ground: GroundParams { incline_deg: alpha_deg, ..GroundParams::default() },
+        ..CentrifugalParams::default()
+    };
+    let robot = CentrifugalRobot::new(p).unwrap();
+    let (w, alpha) = (TAU * p.frequency_hz, alpha_deg.to_radians());
+    let g = p.ground.g;
+    for t_end in [0.37, 5.0 / p.frequency_hz] {
+        let out = run(&robot, t_end, &Options::default(), &record(100.0)).unwrap();
+        assert_eq!(out.summary.final_displacement_m, 0.0, "the body is held");
+        let e = out.summary.energy.unwrap();
+        let exact = p.m2 * g * p.r * ((w * t_end + p.phase_rad + alpha).sin() - (p.phase_rad + alpha).sin());
+        println!("t = {t_end} s: W_in = {:e} J, closed form {exact:e} J", e.input_work_j);
+        assert!((e.input_work_j - exact).abs() < 1e-12, "t = {t_end}: {} vs {exact}", e.input_work_j);
+        assert!((e.stored_change.gravitational - exact).abs() < 1e-12);
+        assert_eq!(e.cost_of_transport, None, "a robot that did not move has no cost of transport");
+    }
+}
+
+#[test]
+fn solenoid_force_work_matches_a_hand_quadrature() {
+    // The paper's robot with its impacts, a damped plunger and rolling damping: W_in is
+    // int -F(t) d' dt. The hand quadrature is the trapezoid rule on 200 kHz samples (its
+    // error, where the integrand kinks at impacts, is far below the tolerance).
+    let p = SolenoidParams { c1: 0.5, damping_n_s_m: 2.0, ..SolenoidParams::default() };
+    let robot = SolenoidRobot::new(p).unwrap();
+    let out = run(&robot, 1.0, &Options::default(), &record(200_000.0)).unwrap();
+    let tr = &out.trajectory;
+    let w = TAU * p.frequency_hz;
+    let power: Vec<f64> =
+        (0..tr.len()).map(|k| -p.amplitude_n * (w * tr.t[k]).cos() * (tr.y[3][k] - tr.y[1][k])).collect();
+    let hand: f64 = (1..tr.len()).map(|k| 0.5 * (power[k] + power[k - 1]) * (tr.t[k] - tr.t[k - 1])).sum();
+    let e = out.summary.energy.unwrap();
+    println!("W_in = {:.12} J, trapezoid {hand:.12} J", e.input_work_j);
+    assert!((e.input_work_j - hand).abs() < 1e-7 * hand.abs(), "{} vs {hand}", e.input_work_j);
+    // The dampers take what the plunger loses: their losses are the same hand quadrature.
+    let c1: f64 = (1..tr.len())
+        .map(|k| {
+            let r = |k: usize| tr.y[3][k] - tr.y[1][k];
+            0.5 * p.c1 * (r(k) * r(k) + r(k - 1) * r(k - 1)) * (tr.t[k] - tr.t[k - 1])
+        })
+        .sum();
+    let plunger = e.losses.iter().find(|(n, _)| *n == Loss::PlungerDamping.name()).unwrap().1;
+    assert!((plunger - c1).abs() < 1e-7 * c1, "{plunger} vs {c1}");
+}
+
+#[test]
+fn a_plastic_landing_loses_the_vertical_kinetic_energy() {
+    // The centrifugal robot at 12 Hz on dry friction leaves the floor (m2 r w^2 > M g). In
+    // flight M y'' = m2 r w^2 sin(phi) - M g, from lift-off at t_l with y' = 0:
+    // y'(t) = -(m2 r w / M)(cos(phi(t)) - cos(phi(t_l))) - g (t - t_l). At touchdown the
+    // landing sets y' = 0: it loses 1/2 M y'^2 + m2 r w cos(phi) y' (the kinetic energy's
+    // cross term of body and unbalance in the vertical; the Coulomb law keeps v1).
+    let p = CentrifugalParams {
+        frequency_hz: 12.0,
+        ground: GroundParams { law: LawKind::Coulomb, flight: true, ..GroundParams::default() },
+        ..CentrifugalParams::default()
+    };
+    let robot = CentrifugalRobot::new(p).unwrap();
+    let probe = run(&robot, 0.5, &Options::default(), &record(100.0)).unwrap();
+    let lift = probe.events.iter().find(|e| e.kind == EventKind::LiftOff).expect("lift-off").t;
+    let land = probe.events.iter().find(|e| e.kind == EventKind::Landing).expect("landing").t;
+    // Stop between the first landing and the next lift-off.
+    let next = probe.events.iter().filter(|e| e.kind == EventKind::LiftOff).nth(1).map_or(0.5, |e| e.t);
+    let out = run(&robot, 0.5 * (land + next), &Options::default(), &record(100.0)).unwrap();
+    let (m, g, w) = (p.m1 + p.m2, p.ground.g, TAU * p.frequency_hz);
+    let phi = |t: f64| w * t + p.phase_rad;
+    let vy = -(p.m2 * p.r * w / m) * (phi(land).cos() - phi(lift).cos()) - g * (land - lift);
+    let exact = 0.5 * m * vy * vy + p.m2 * p.r * w * phi(land).cos() * vy;
+    let e = out.summary.energy.unwrap();
+    let booked = e.losses.iter().find(|(n, _)| *n == "plastic_landing_j").unwrap().1;
+    println!("lift-off {lift:.6} s, landing {land:.6} s at y' = {vy:.6} m/s: loss {booked:e} J, closed form {exact:e} J");
+    assert!(vy < -0.01 && exact > 0.0);
+    assert!((booked - exact).abs() < 1e-8 * exact, "{booked} vs {exact}");
+    assert!(e.relative_residual.unwrap() < 1e-9, "{:?}", e.relative_residual);
+}
