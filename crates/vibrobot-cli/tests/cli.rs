@@ -87,9 +87,10 @@ fn every_shipped_scenario_runs_and_writes_its_files() {
         assert_eq!(&ev.header[..3], ["t", "kind", "guard"]);
         let counted: u64 = s["events"].as_object().unwrap().values().map(|v| v.as_u64().unwrap()).sum();
         assert_eq!(ev.rows.len() as u64, counted, "{name}: events.csv holds every counted event");
-        for f in ["figure.png", "figure.svg", "scenario.toml"] {
+        for f in ["figure.png", "figure.svg", "energy.png", "energy.svg", "scenario.toml"] {
             assert!(out.join(f).metadata().unwrap().len() > 100, "{name}: {f}");
         }
+        assert!(s["energy"]["relative_residual"].as_f64().unwrap() < 1e-7, "{name}: energy balance");
         // The closed form is the prescribed-speed rotor's on the flat under the clutch law (a
         // motor's speed is a state).
         let paper_ground = s["parameters"]["ground_law"] == "clutch" && s["parameters"]["incline_deg"] == 0.0;

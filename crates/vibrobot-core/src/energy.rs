@@ -233,9 +233,8 @@ pub struct Meter {
     x0: f64,
     input: f64,
     losses: [f64; 9],
-    /// The state at the end of the last step (or the start), and its stored energy.
+    /// The state at the end of the last step (or the start).
     last_y: Vec<f64>,
-    last_t: f64,
     landing: bool,
     y: Vec<f64>,
     /// Samples of the account at `sample_dt` intervals, if asked for.
@@ -255,7 +254,6 @@ impl Meter {
             input: 0.0,
             losses: [0.0; 9],
             last_y: y0.to_vec(),
-            last_t: t0,
             landing: false,
             y: vec![0.0; y0.len()],
             sample_dt,
@@ -299,7 +297,6 @@ impl Meter {
             }
         }
         seg.eval(t1, &mut self.last_y);
-        self.last_t = t1;
         if let Some(dt) = self.sample_dt {
             if self.samples.last().is_none_or(|s| t1 - s.t >= dt) {
                 let stored = robot.stored_energy(t1, &self.last_y).total() - self.start.total();
@@ -331,12 +328,9 @@ impl Meter {
         let distance = (y[0] - self.x0).abs();
         let weight = robot.ground().carried_weight();
         let duration = t - self.t0;
-        if let Some(dt) = self.sample_dt {
-            let last = self.samples.last().map_or(f64::NEG_INFINITY, |s| s.t);
-            if t > last || dt <= 0.0 {
-                let stored_j = stored_change.total();
-                self.samples.push(EnergySample { t, input_j: self.input, losses_j: self.losses, stored_j });
-            }
+        if self.sample_dt.is_some() && self.samples.last().is_none_or(|s| t > s.t) {
+            let stored_j = stored_change.total();
+            self.samples.push(EnergySample { t, input_j: self.input, losses_j: self.losses, stored_j });
         }
         EnergySummary {
             input_work_j: self.input,

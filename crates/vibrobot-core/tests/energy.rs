@@ -98,3 +98,30 @@ fn a_plastic_landing_loses_the_vertical_kinetic_energy() {
     assert!((booked - exact).abs() < 1e-8 * exact, "{booked} vs {exact}");
     assert!(e.relative_residual.unwrap() < 1e-9, "{:?}", e.relative_residual);
 }
+
+#[test]
+fn steady_input_power_of_a_held_damped_plunger_is_the_forced_oscillator_closed_form() {
+    // Body held (rolling resistance far above every force), buffer out of reach: the plunger
+    // is a damped oscillator under -F0 cos(w t), whose steady mean input power is
+    // 1/2 c1 w^2 X^2 with X = F0 / |k1 - m2 w^2 + i c1 w|.
+    use vibrobot_core::steady::{steady_state, Periodicity, SteadyOptions};
+    let p = SolenoidParams {
+        c1: 0.5,
+        delta0: 0.2,
+        amplitude_n: 1.0,
+        frequency_hz: 3.0,
+        resistance_n: 1e3,
+        ..SolenoidParams::default()
+    };
+    let robot = SolenoidRobot::new(p).unwrap();
+    let sopts = SteadyOptions { t_max: 60.0, ..SteadyOptions::default() };
+    let st = steady_state(&robot, None, &Options::default(), &sopts, false).unwrap();
+    assert_eq!(st.periodicity, Periodicity::Periodic(1));
+    let w = TAU * p.frequency_hz;
+    let x2 = p.amplitude_n.powi(2) / ((p.k1 - p.m2 * w * w).powi(2) + (p.c1 * w).powi(2));
+    let exact = 0.5 * p.c1 * w * w * x2;
+    println!("steady mean input power {:e} W, closed form {exact:e} W", st.steady_mean_input_power_w);
+    assert!((st.steady_mean_input_power_w - exact).abs() < 1e-7 * exact);
+    assert_eq!(st.steady_cost_of_transport, None, "a held robot has no cost of transport");
+    assert_eq!(st.speed_per_power_m_per_j(), Some(0.0));
+}
