@@ -5,7 +5,6 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
-use vibrobot_core::events::EventClass;
 
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -14,6 +13,7 @@ use pyo3::types::{PyDict, PyList};
 use serde_json::Value as Json;
 use vibrobot_scenario::{keys, Model};
 use vibrobot_study::bifurcation::{self, BifurcationOptions};
+use vibrobot_study::columns::{Getter, COLUMNS};
 use vibrobot_study::grid::MAX_POINTS;
 use vibrobot_study::output::steady_json;
 use vibrobot_study::sweep::{periodicity_columns, PointResult, Row};
@@ -174,43 +174,26 @@ fn table_columns<'py>(py: Python<'py>, grid: &Grid, rows: &[Row]) -> PyResult<Bo
     fn ok(r: &Row) -> Option<&PointResult> {
         r.outcome.as_ref().ok()
     }
-    let real = |f: &dyn Fn(&PointResult) -> f64| {
-        PyArray1::from_iter(py, rows.iter().map(|r| ok(r).map_or(f64::NAN, f))).into_any()
-    };
-    let count = |f: &dyn Fn(&PointResult) -> u64| {
-        PyArray1::from_iter(py, rows.iter().map(|r| ok(r).map_or(0, f) as i64)).into_any()
-    };
-    let per = |class: EventClass| move |p: &PointResult| p.steady.per_period(class);
     let mut cols = vec![PyArray1::from_iter(py, rows.iter().map(|r| r.index as i64)).into_any()];
     for i in 0..grid.axes.len() {
         cols.push(PyArray1::from_iter(py, rows.iter().map(|r| r.values[i])).into_any());
     }
-    let label = |r: &Row| ok(r).map(|p| periodicity_columns(&p.steady.periodicity));
-    cols.extend([
-        real(&|p| p.steady.steady_mean_speed_m_s),
-        real(&|p| p.reference_mean_speed.unwrap_or(f64::NAN)),
-        real(&|p| p.steady.min_speed_m_s),
-        real(&|p| p.steady.max_speed_m_s),
-        real(&|p| p.steady.min_accel_m_s2),
-        real(&|p| p.steady.max_accel_m_s2),
-        PyList::new(py, rows.iter().map(|r| label(r).map_or(String::new(), |l| l.0)))?.into_any(),
-        PyArray1::from_iter(py, rows.iter().map(|r| label(r).and_then(|l| l.1).unwrap_or(0) as i64))
-            .into_any(),
-        PyArray1::from_iter(py, rows.iter().map(|r| ok(r).is_some_and(|p| p.steady.converged))).into_any(),
-        real(&|p| p.steady.transient_s),
-        real(&|p| p.steady.t_end_s),
-        real(&per(EventClass::Lock)),
-        real(&per(EventClass::Graze)),
-        real(&per(EventClass::Impact)),
-        count(&|p| p.steady.stats.accepted_steps),
-        count(&|p| p.steady.stats.rejected_steps),
-        count(&|p| p.steady.stats.rhs_evals),
-        PyList::new(
-            py,
-            rows.iter().map(|r| r.outcome.as_ref().err().map_or(String::new(), |e| e.to_string())),
-        )?
-        .into_any(),
-    ]);
+    for c in &COLUMNS {
+        cols.push(match c.get {
+            Getter::Real(f) => {
+                PyArray1::from_iter(py, rows.iter().map(|r| ok(r).and_then(f).unwrap_or(f64::NAN))).into_any()
+            }
+            Getter::Count(f) => {
+                PyArray1::from_iter(py, rows.iter().map(|r| ok(r).and_then(f).unwrap_or(0) as i64)).into_any()
+            }
+            Getter::Flag(f) => PyArray1::from_iter(py, rows.iter().map(|r| ok(r).is_some_and(f))).into_any(),
+            Getter::Text(f) => {
+                PyList::new(py, rows.iter().map(|r| ok(r).map_or(String::new(), f)))?.into_any()
+            }
+        });
+    }
+    let errors = rows.iter().map(|r| r.outcome.as_ref().err().map_or(String::new(), |e| e.to_string()));
+    cols.push(PyList::new(py, errors)?.into_any());
     let header = table::header(grid);
     assert_eq!(header.len(), cols.len(), "a column for every column of sweep.csv");
     let d = PyDict::new(py);

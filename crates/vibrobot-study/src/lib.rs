@@ -19,6 +19,7 @@
 //! point keeps its summary, never its trajectory.
 
 pub mod bifurcation;
+pub mod columns;
 pub mod continuation;
 pub mod figure;
 pub mod fit;

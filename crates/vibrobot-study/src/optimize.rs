@@ -27,14 +27,14 @@ use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
 use serde_json::{json, Value as Json};
 use thiserror::Error;
-use vibrobot_core::events::EventClass;
 use vibrobot_core::spec::{Domain, Key};
 use vibrobot_scenario::keys;
 use vibrobot_scenario::output::Num;
 use vibrobot_scenario::{Scenario, ScenarioError};
 
+use crate::columns::{Getter, COLUMNS};
 use crate::grid::{value_for, Axis, Grid};
-use crate::sweep::{periodicity_columns, steady_point, PointResult, StudyOptions};
+use crate::sweep::{steady_point, PointResult, StudyOptions};
 use cmaes::Cmaes;
 
 /// A bad optimisation or fit set-up; every message names the argument and the value.
@@ -70,11 +70,11 @@ pub enum OptimizeError {
     Scenario(#[from] ScenarioError),
 }
 
-/// A numeric field of a steady-state result.
+/// A numeric result column of a steady state ([`COLUMNS`]: a number or a count).
 #[derive(Debug, Clone, Copy)]
 pub struct Field {
     pub name: &'static str,
-    get: fn(&PointResult) -> Option<f64>,
+    get: Getter,
 }
 
 impl PartialEq for Field {
@@ -86,43 +86,25 @@ impl PartialEq for Field {
 impl Field {
     /// The field's value at `p` (`None` where it has none, e.g. no closed form).
     pub fn value(&self, p: &PointResult) -> Option<f64> {
-        (self.get)(p).filter(|v| v.is_finite())
+        self.get.number(p).filter(|v| v.is_finite())
     }
 
     /// The field called `name`.
     pub fn find(name: &str) -> Option<Field> {
-        FIELDS.iter().find(|f| f.name == name).copied()
+        fields().find(|f| f.name == name)
     }
 }
 
-/// The numeric fields of a steady state, as `sweep.csv` names them, and the energy fields of
-/// `steady.json` (not in `sweep.csv`).
-pub const FIELDS: [Field; 18] = [
-    Field { name: "steady_mean_speed_m_s", get: |p| Some(p.steady.steady_mean_speed_m_s) },
-    Field { name: "reference_mean_speed_m_s", get: |p| p.reference_mean_speed },
-    Field { name: "min_speed_m_s", get: |p| Some(p.steady.min_speed_m_s) },
-    Field { name: "max_speed_m_s", get: |p| Some(p.steady.max_speed_m_s) },
-    Field { name: "min_accel_m_s2", get: |p| Some(p.steady.min_accel_m_s2) },
-    Field { name: "max_accel_m_s2", get: |p| Some(p.steady.max_accel_m_s2) },
-    Field {
-        name: "period_multiple",
-        get: |p| periodicity_columns(&p.steady.periodicity).1.map(|n| n as f64),
-    },
-    Field { name: "transient_s", get: |p| Some(p.steady.transient_s) },
-    Field { name: "t_end_s", get: |p| Some(p.steady.t_end_s) },
-    Field { name: "locks_per_period", get: |p| Some(p.steady.per_period(EventClass::Lock)) },
-    Field { name: "grazes_per_period", get: |p| Some(p.steady.per_period(EventClass::Graze)) },
-    Field { name: "impacts_per_period", get: |p| Some(p.steady.per_period(EventClass::Impact)) },
-    Field { name: "accepted_steps", get: |p| Some(p.steady.stats.accepted_steps as f64) },
-    Field { name: "rejected_steps", get: |p| Some(p.steady.stats.rejected_steps as f64) },
-    Field { name: "rhs_evals", get: |p| Some(p.steady.stats.rhs_evals as f64) },
-    Field { name: "steady_mean_input_power_w", get: |p| Some(p.steady.steady_mean_input_power_w) },
-    Field { name: "steady_cost_of_transport", get: |p| p.steady.steady_cost_of_transport },
-    Field { name: "steady_speed_per_power_m_per_j", get: |p| p.steady.speed_per_power_m_per_j() },
-];
+/// The numeric result columns of `sweep.csv`.
+fn fields() -> impl Iterator<Item = Field> {
+    COLUMNS
+        .iter()
+        .filter(|c| matches!(c.get, Getter::Real(_) | Getter::Count(_)))
+        .map(|c| Field { name: c.name, get: c.get })
+}
 
 fn field_names() -> String {
-    FIELDS.iter().map(|f| f.name).collect::<Vec<_>>().join(", ")
+    fields().map(|f| f.name).collect::<Vec<_>>().join(", ")
 }
 
 fn number(s: &str) -> Option<f64> {

@@ -1,50 +1,38 @@
 //! The result table: CSV with one row per grid point, in grid order.
 //!
-//! Columns: `point` (grid index), the varied keys, then `steady_mean_speed_m_s`,
-//! `reference_mean_speed_m_s` (closed form, where there is one), `min_speed_m_s`,
-//! `max_speed_m_s`, `min_accel_m_s2`, `max_accel_m_s2` (over the steady window),
-//! `periodicity`, `period_multiple`, `converged`, `transient_s`, `t_end_s`,
-//! `locks_per_period`, `grazes_per_period`, `impacts_per_period`, `accepted_steps`,
-//! `rejected_steps`, `rhs_evals`, and `error` (empty unless the point failed).
+//! Columns: `point` (grid index), the varied keys, then the result columns of
+//! [`crate::columns::COLUMNS`] (`steady_mean_speed_m_s`, ..., `steady_cost_of_transport`, ...,
+//! `rhs_evals`), and `error` (empty unless the point failed; then every result field is
+//! empty).
 //!
 //! Written and read by the `csv` crate: numbers in the shortest round-trip form ([`Num`]),
 //! `\n` line ends, a field quoted only where it holds a comma, a quote or a line break (an
 //! error text), quotes doubled inside.
 
 use thiserror::Error;
-use vibrobot_core::events::EventClass;
 use vibrobot_scenario::output::Num;
 
+use crate::columns::{Column, Getter, COLUMNS};
 use crate::grid::Grid;
-use crate::sweep::{periodicity_columns, Row};
+use crate::sweep::{PointResult, Row};
 
-const RESULT_COLUMNS: [&str; 18] = [
-    "steady_mean_speed_m_s",
-    "reference_mean_speed_m_s",
-    "min_speed_m_s",
-    "max_speed_m_s",
-    "min_accel_m_s2",
-    "max_accel_m_s2",
-    "periodicity",
-    "period_multiple",
-    "converged",
-    "transient_s",
-    "t_end_s",
-    "locks_per_period",
-    "grazes_per_period",
-    "impacts_per_period",
-    "accepted_steps",
-    "rejected_steps",
-    "rhs_evals",
-    "error",
-];
-
-/// Header of the table of `grid`: `point`, the varied keys, the result columns.
+/// Header of the table of `grid`: `point`, the varied keys, the result columns, `error`.
 pub fn header(grid: &Grid) -> Vec<String> {
     let mut cols = vec!["point".to_string()];
     cols.extend(grid.axes.iter().map(|a| a.key.clone()));
-    cols.extend(RESULT_COLUMNS.iter().map(|c| c.to_string()));
+    cols.extend(COLUMNS.iter().map(|c| c.name.to_string()));
+    cols.push("error".to_string());
     cols
+}
+
+/// The field of `column` at `p`.
+fn field(column: &Column, p: &PointResult) -> String {
+    match column.get {
+        Getter::Real(f) => f(p).map_or(String::new(), |v| Num(v).to_string()),
+        Getter::Count(f) => f(p).map_or(String::new(), |n| n.to_string()),
+        Getter::Flag(f) => f(p).to_string(),
+        Getter::Text(f) => f(p),
+    }
 }
 
 /// The fields of one table row.
@@ -53,33 +41,11 @@ fn record(row: &Row) -> Vec<String> {
     f.extend(row.values.iter().map(|v| Num(*v).to_string()));
     match &row.outcome {
         Ok(p) => {
-            let s = &p.steady;
-            let (label, n) = periodicity_columns(&s.periodicity);
-            let num = |v: f64| Num(v).to_string();
-            let per = |class| num(s.per_period(class));
-            f.extend([
-                num(s.steady_mean_speed_m_s),
-                p.reference_mean_speed.map_or(String::new(), num),
-                num(s.min_speed_m_s),
-                num(s.max_speed_m_s),
-                num(s.min_accel_m_s2),
-                num(s.max_accel_m_s2),
-                label,
-                n.map_or(String::new(), |n| n.to_string()),
-                s.converged.to_string(),
-                num(s.transient_s),
-                num(s.t_end_s),
-                per(EventClass::Lock),
-                per(EventClass::Graze),
-                per(EventClass::Impact),
-                s.stats.accepted_steps.to_string(),
-                s.stats.rejected_steps.to_string(),
-                s.stats.rhs_evals.to_string(),
-                String::new(),
-            ]);
+            f.extend(COLUMNS.iter().map(|c| field(c, p)));
+            f.push(String::new());
         }
         Err(e) => {
-            f.extend(std::iter::repeat_n(String::new(), RESULT_COLUMNS.len() - 1));
+            f.extend(std::iter::repeat_n(String::new(), COLUMNS.len()));
             f.push(e.to_string());
         }
     }

@@ -165,11 +165,12 @@ fn error_texts_with_commas_quotes_and_newlines_survive_a_merge() {
     let mut expected = "point,excitation.frequency_hz,robot.r,steady_mean_speed_m_s,\
         reference_mean_speed_m_s,min_speed_m_s,max_speed_m_s,min_accel_m_s2,max_accel_m_s2,\
         periodicity,period_multiple,converged,transient_s,t_end_s,locks_per_period,\
-        grazes_per_period,impacts_per_period,accepted_steps,rejected_steps,rhs_evals,error\n"
+        grazes_per_period,impacts_per_period,steady_mean_input_power_w,steady_cost_of_transport,\
+        steady_speed_per_power_m_per_j,accepted_steps,rejected_steps,rhs_evals,error\n"
         .to_string();
     let values = ["0.1,0.01", "0.1,12345.678", "3,0.01", "3,12345.678", "1e-7,0.01", "1e-7,12345.678"];
     for (i, v) in values.iter().enumerate() {
-        let empty = ",".repeat(18);
+        let empty = ",".repeat(21);
         expected += &format!(
             "{i},{v}{empty}\"point {i}: robot.m1 = -1, -2: must be \"\"positive\"\"\nsee the README\"\n"
         );
@@ -202,15 +203,15 @@ fn a_part_with_a_wrong_column_count_is_refused_with_its_file_and_row() {
         err,
         ShardError::Table {
             path: path.clone(),
-            error: TableError { row: 2, line: 3, message: "21 fields where the header has 20".into() }
+            error: TableError { row: 2, line: 3, message: "24 fields where the header has 23".into() }
         }
     );
-    assert_eq!(err.to_string(), format!("{path}, row 2 (line 3): 21 fields where the header has 20"));
+    assert_eq!(err.to_string(), format!("{path}, row 2 (line 3): 24 fields where the header has 23"));
     // A row that is short by one is refused the same way.
     std::fs::write(&parts[1], text.replacen("\n3,", "\n", 1)).unwrap();
     assert_eq!(
         merge(&parts).unwrap_err().to_string(),
-        format!("{path}, row 2 (line 3): 19 fields where the header has 20")
+        format!("{path}, row 2 (line 3): 22 fields where the header has 23")
     );
 }
 

@@ -101,6 +101,9 @@ class Table(Mapping[str, np.ndarray]):
       ``period_multiple`` (int64, 0 unless periodic), ``converged`` (bool);
     - ``transient_s``, ``t_end_s`` (s), ``locks_per_period``, ``grazes_per_period``,
       ``impacts_per_period`` (float64);
+    - ``steady_mean_input_power_w`` (W), ``steady_cost_of_transport`` (-, NaN where the
+      robot does not move), ``steady_speed_per_power_m_per_j`` (m/J, NaN without input
+      power): float64, over one steady period;
     - ``accepted_steps``, ``rejected_steps``, ``rhs_evals`` (int64, 0 where the point failed);
     - ``error`` (text, empty unless the point failed).
 
