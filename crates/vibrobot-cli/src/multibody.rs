@@ -199,9 +199,9 @@ struct Lifting {
 /// What the explanation of `compare.md` needs to know about the cases run.
 #[derive(Default)]
 struct Findings {
-    /// Centrifugal: wheel-inertia factor, lift-off frequency (Hz), frequencies on the ground
-    /// and in the air.
-    centrifugal: Option<(f64, f64, Vec<f64>, Vec<f64>)>,
+    /// Centrifugal: wheel-inertia factor, multibody and lumped lift-off frequencies (Hz),
+    /// frequencies on the ground and in the air.
+    centrifugal: Option<(f64, f64, f64, Vec<f64>, Vec<f64>)>,
     /// Solenoid: the multibody driven inertia and the lumped body inertia (kg), and which
     /// option gave the latter.
     solenoid: Option<(f64, f64, &'static str)>,
@@ -460,7 +460,7 @@ fn across_lift_off(case: &Case, dir: &OutDir) -> Result<String> {
     );
     xy(&dir.path("lift_off"), &title, "frequency f, Hz", "mean speed, m/s", &curves, Scale::default())?;
     let mut md = format!(
-        "\n## Across lift-off\n\nThe {} robot of `{}` at frequencies from 0.85 to 1.4 times the \
+        "\n## Across lift-off\n\nThe {} robot of case `{}` at frequencies from 0.85 to 1.4 times the \
          lumped lift-off frequency {f_lift:.2} Hz ({} s each; figure `lift_off.png`). \"Axle at centre\": \
          the multibody robot with `multibody.exciter_height_m = 0`, so that the rotor force has no \
          moment about the frame's centre. Gaps are of the mean speed, i.e. of the displacement.\n\n",
@@ -511,13 +511,19 @@ fn across_lift_off(case: &Case, dir: &OutDir) -> Result<String> {
 
 fn note_findings(found: &mut Findings, p: &MultibodyParams, lumped: &Model, mb: &MultibodyRun) {
     match (p.exciter, lumped.counterpart()) {
-        (Exciter::Centrifugal { .. }, _) => {
+        (Exciter::Centrifugal { .. }, Some(Counterpart::Centrifugal(cp))) => {
             let f_lift = p.lift_off_frequency_hz().unwrap_or(f64::INFINITY);
-            let entry = found.centrifugal.get_or_insert((p.wheel_inertia_factor(), f_lift, vec![], vec![]));
+            let entry = found.centrifugal.get_or_insert((
+                p.wheel_inertia_factor(),
+                f_lift,
+                lumped_lift_off_hz(&cp),
+                vec![],
+                vec![],
+            ));
             if mb.airborne_fraction > 0.0 {
-                entry.3.push(p.frequency_hz);
+                entry.4.push(p.frequency_hz);
             } else {
-                entry.2.push(p.frequency_hz);
+                entry.3.push(p.frequency_hz);
             }
         }
         (Exciter::Solenoid { m2, .. }, Some(Counterpart::Solenoid(sp))) => {
@@ -538,7 +544,7 @@ fn hz_list(fs: &[f64]) -> String {
 /// The "why they differ" section, with the numbers of the cases run.
 fn explanation(found: &Findings) -> String {
     let mut md = String::from("\n## Why they differ\n\n");
-    if let Some((factor, f_lift, ground, air)) = &found.centrifugal {
+    if let Some((factor, f_lift, f_lumped, ground, air)) = &found.centrifugal {
         let _ = write!(
             md,
             "- **Wheel inertia.** The multibody wheels (solid spheres) must be spun up with the body:
@@ -549,7 +555,8 @@ fn explanation(found: &Findings) -> String {
   (`crates/vibrobot-multibody/tests/multibody.rs`).
 - **The vertical force.** Below lift-off the rotor's vertical component only modulates the
   wheel loads; with enough friction it changes the speed by well under 1 %. The robot leaves
-  the ground once `m2 r w^2` exceeds the weight of everything it lifts, at {f_lift:.1} Hz here"
+  the ground once `m2 r w^2` exceeds the weight of everything it lifts, at {f_lift:.1} Hz here
+  (the lumped robot, whose wheels weigh nothing, at {f_lumped:.1} Hz)"
         );
         if !ground.is_empty() {
             let _ = write!(md, ";\n  at {} Hz it stays on the ground", hz_list(ground));
