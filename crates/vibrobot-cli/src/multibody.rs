@@ -196,12 +196,21 @@ struct Lifting {
     centred_gap: Option<f64>,
 }
 
+/// The centrifugal cases run.
+struct Centrifugal {
+    wheel_inertia_factor: f64,
+    /// Multibody and lumped lift-off frequencies, Hz.
+    f_lift: f64,
+    f_lumped: f64,
+    /// Frequencies at which the multibody robot stays on the ground, and hops.
+    ground: Vec<f64>,
+    air: Vec<f64>,
+}
+
 /// What the explanation of `compare.md` needs to know about the cases run.
 #[derive(Default)]
 struct Findings {
-    /// Centrifugal: wheel-inertia factor, multibody and lumped lift-off frequencies (Hz),
-    /// frequencies on the ground and in the air.
-    centrifugal: Option<(f64, f64, f64, Vec<f64>, Vec<f64>)>,
+    centrifugal: Option<Centrifugal>,
     /// Solenoid: the multibody driven inertia and the lumped body inertia (kg), and which
     /// option gave the latter.
     solenoid: Option<(f64, f64, &'static str)>,
@@ -250,14 +259,15 @@ pub fn compare(scenario: Option<&Path>, sets: &[String], out: &Path) -> Result<(
         note_findings(&mut found, p, &case.lumped.1, &mb);
         let x_mb = mb.run.summary.final_displacement_m;
         let f = p.frequency_hz;
-        let mut series = vec![files::series("lumped".into(), &lumped_run)];
+        // Lumped and multibody keep their colours in every figure; flight comes third.
+        let mut series =
+            vec![files::series("lumped".into(), &lumped_run), files::series("multibody".into(), &mb.run)];
         let title = if let Some(fr) = &flight_run {
             series.push(files::series("lumped, flight".into(), fr));
             format!("{} at {f} Hz: lumped without and with flight, and multibody", case.lumped.1.kind())
         } else {
             format!("{} at {f} Hz: lumped and multibody", case.lumped.1.kind())
         };
-        series.push(files::series("multibody".into(), &mb.run));
         kinematics(&dir.path(name), &title, &series)?;
         fs::write(dir.path(&format!("{name}_animation.svg")), animation(p, &mb, &title))?;
         write(&dir.root().join(name), &case.mb_s, p, &mb, &title)?;
@@ -442,8 +452,8 @@ fn across_lift_off(case: &Case, dir: &OutDir) -> Result<String> {
         points.iter().filter_map(|q| q.centred.map(|c| (q.frequency_hz, c.0))).unzip();
     let mut curves = vec![
         Curve { label: "lumped".into(), x: &held_f, y: &held_v, style: Style::Line },
-        Curve { label: "lumped, flight".into(), x: &fine, y: &flight_v, style: Style::Line },
         Curve { label: "multibody".into(), x: &coarse, y: &mb_v, style: Style::Markers },
+        Curve { label: "lumped, flight".into(), x: &fine, y: &flight_v, style: Style::Line },
     ];
     if !centred_f.is_empty() {
         curves.push(Curve {
@@ -513,17 +523,17 @@ fn note_findings(found: &mut Findings, p: &MultibodyParams, lumped: &Model, mb: 
     match (p.exciter, lumped.counterpart()) {
         (Exciter::Centrifugal { .. }, Some(Counterpart::Centrifugal(cp))) => {
             let f_lift = p.lift_off_frequency_hz().unwrap_or(f64::INFINITY);
-            let entry = found.centrifugal.get_or_insert((
-                p.wheel_inertia_factor(),
+            let entry = found.centrifugal.get_or_insert(Centrifugal {
+                wheel_inertia_factor: p.wheel_inertia_factor(),
                 f_lift,
-                lumped_lift_off_hz(&cp),
-                vec![],
-                vec![],
-            ));
+                f_lumped: lumped_lift_off_hz(&cp),
+                ground: vec![],
+                air: vec![],
+            });
             if mb.airborne_fraction > 0.0 {
-                entry.4.push(p.frequency_hz);
+                entry.air.push(p.frequency_hz);
             } else {
-                entry.3.push(p.frequency_hz);
+                entry.ground.push(p.frequency_hz);
             }
         }
         (Exciter::Solenoid { m2, .. }, Some(Counterpart::Solenoid(sp))) => {
@@ -544,7 +554,9 @@ fn hz_list(fs: &[f64]) -> String {
 /// The "why they differ" section, with the numbers of the cases run.
 fn explanation(found: &Findings) -> String {
     let mut md = String::from("\n## Why they differ\n\n");
-    if let Some((factor, f_lift, f_lumped, ground, air)) = &found.centrifugal {
+    if let Some(Centrifugal { wheel_inertia_factor: factor, f_lift, f_lumped, ground, air }) =
+        &found.centrifugal
+    {
         let _ = write!(
             md,
             "- **Wheel inertia.** The multibody wheels (solid spheres) must be spun up with the body:
