@@ -29,7 +29,9 @@ pub fn energy(stem: &Path, title: &str, a: &Account) -> Result<Vec<PathBuf>, Plo
         for (s, v) in sum.iter_mut().zip(values) {
             *s += v;
         }
-        let label = if stacked.is_empty() { (*name).to_string() } else { format!("+ {name}") };
+        // `plunger_damping` reads "plunger damping" in a legend.
+        let name = name.replace('_', " ");
+        let label = if stacked.is_empty() { name } else { format!("+ {name}") };
         stacked.push((label, sum.clone()));
     }
     let all_losses = a.losses.iter().map(|(_, v)| v).fold(vec![0.0; a.t.len()], |mut acc, v| {
