@@ -110,6 +110,14 @@ pub trait HybridSystem {
     /// Right-hand side of mode `mode`.
     fn rhs(&self, mode: &Self::Mode, t: f64, y: &[f64], dy: &mut [f64]);
 
+    /// The state Jacobian `df/dy` of mode `mode` at `(t, y)`, row-major (`jac[i * n + j] =
+    /// df_i / dy_j`), for the variational equations ([`crate::sensitivity`]). The default is
+    /// [`difference_jacobian`]; a model whose right-hand side it can differentiate by hand
+    /// overrides it (each such override is checked against the default in a test).
+    fn jacobian(&self, mode: &Self::Mode, t: f64, y: &[f64], jac: &mut [f64]) {
+        difference_jacobian(self, mode, t, y, jac);
+    }
+
     /// Guards active in `mode`, in the order used to break ties between simultaneous events.
     fn guards(&self, mode: &Self::Mode) -> &'static [Guard];
 
@@ -143,5 +151,35 @@ pub trait HybridSystem {
     /// Mode to use on the smooth piece that starts at breakpoint `t`.
     fn mode_after_breakpoint(&self, mode: &Self::Mode, _t: f64) -> Self::Mode {
         *mode
+    }
+}
+
+/// Relative size of the steps of [`difference_jacobian`].
+const JACOBIAN_EPS: f64 = 1e-7;
+
+/// `df/dy` of `sys` in `mode` at `(t, y)` by central differences of its right-hand side, one
+/// column per state component, step `1e-7 max(|y_j|, 1)`: exact up to round-off where `f` is
+/// linear in the state within a mode (the paper's models), error of order the step squared
+/// otherwise. Row-major into `jac` (`n x n`).
+pub fn difference_jacobian<S: HybridSystem + ?Sized>(
+    sys: &S,
+    mode: &S::Mode,
+    t: f64,
+    y: &[f64],
+    jac: &mut [f64],
+) {
+    let n = y.len();
+    let mut yy = y.to_vec();
+    let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
+    for j in 0..n {
+        let h = JACOBIAN_EPS * y[j].abs().max(1.0);
+        yy[j] = y[j] + h;
+        sys.rhs(mode, t, &yy, &mut fp);
+        yy[j] = y[j] - h;
+        sys.rhs(mode, t, &yy, &mut fm);
+        yy[j] = y[j];
+        for i in 0..n {
+            jac[i * n + j] = (fp[i] - fm[i]) / (2.0 * h);
+        }
     }
 }

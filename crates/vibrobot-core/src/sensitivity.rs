@@ -16,11 +16,14 @@
 //! with `h'` near zero (a graze) has no saltation matrix: the flow is not differentiable there;
 //! such events are counted in [`Sensitivity::tangential_events`].
 //!
-//! `J s`, `grad h`, `dh/dt` and `G` are central differences of the model's own functions
-//! (the models are piecewise linear in the state within a mode, so the differences of `J s`
-//! are exact up to round-off; for a nonlinear model their error is of order `eps^2`).
+//! `J` is the model's [`HybridSystem::jacobian`]: analytic where the model has one (the
+//! force-driven solenoid and the centrifugal robot), else central differences of its
+//! right-hand side. `grad h`, `dh/dt` and `G` are central differences of the model's own
+//! functions (evaluated only at events; the models are piecewise linear in the state within a
+//! mode, so these are exact up to round-off; for a nonlinear model their error is of order
+//! `eps^2`).
 
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 
 use crate::driver::{simulate, NoObserver, Options, SimError};
 use crate::hybrid::{Guard, HybridSystem, Jump};
@@ -35,11 +38,14 @@ pub struct Variational<'a, S: HybridSystem> {
     sys: &'a S,
     n: usize,
     tangential: Cell<u64>,
+    /// Scratch for `J` (row-major), so that the right-hand side allocates nothing.
+    jac: RefCell<Vec<f64>>,
 }
 
 impl<'a, S: HybridSystem> Variational<'a, S> {
     pub fn new(sys: &'a S) -> Self {
-        Variational { sys, n: sys.dim(), tangential: Cell::new(0) }
+        let n = sys.dim();
+        Variational { sys, n, tangential: Cell::new(0), jac: RefCell::new(vec![0.0; n * n]) }
     }
 
     /// Events crossed (almost) tangentially so far.
@@ -56,28 +62,6 @@ impl<'a, S: HybridSystem> Variational<'a, S> {
             z[n + j * n + j] = 1.0;
         }
         z
-    }
-
-    /// `J s` by a central difference along `s`.
-    fn jacobian_times(&self, mode: &S::Mode, t: f64, y: &[f64], s: &[f64], out: &mut [f64]) {
-        let norm = s.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        if norm == 0.0 {
-            out.fill(0.0);
-            return;
-        }
-        let scale = y.iter().fold(1.0f64, |m, v| m.max(v.abs()));
-        let h = EPS * scale / norm;
-        let (mut yp, mut ym) = (y.to_vec(), y.to_vec());
-        for i in 0..self.n {
-            yp[i] += h * s[i];
-            ym[i] -= h * s[i];
-        }
-        let (mut fp, mut fm) = (vec![0.0; self.n], vec![0.0; self.n]);
-        self.sys.rhs(mode, t, &yp, &mut fp);
-        self.sys.rhs(mode, t, &ym, &mut fm);
-        for i in 0..self.n {
-            out[i] = (fp[i] - fm[i]) / (2.0 * h);
-        }
     }
 
     /// Guard `index` of `mode` at `(t, y)`.
@@ -110,8 +94,12 @@ impl<S: HybridSystem> HybridSystem for Variational<'_, S> {
         let (y, s) = z.split_at(n);
         let (dy, ds) = dz.split_at_mut(n);
         self.sys.rhs(mode, t, y, dy);
+        let mut jac = self.jac.borrow_mut();
+        self.sys.jacobian(mode, t, y, &mut jac);
         for (col, dcol) in s.chunks(n).zip(ds.chunks_mut(n)) {
-            self.jacobian_times(mode, t, y, col, dcol);
+            for (i, d) in dcol.iter_mut().enumerate() {
+                *d = jac[i * n..(i + 1) * n].iter().zip(col).map(|(a, b)| a * b).sum();
+            }
         }
     }
 

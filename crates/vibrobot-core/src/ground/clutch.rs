@@ -115,6 +115,14 @@ impl Chassis {
         }
     }
 
+    /// `(d a1/dn, d a1/dv1)` of [`Self::accel`] (constant in each state: it is affine).
+    pub fn accel_gradient(&self, clutch: Clutch) -> (f64, f64) {
+        match clutch {
+            Clutch::Roll => (1.0 / self.body_mass, -self.damping_n_s_m / self.body_mass),
+            Clutch::Stuck | Clutch::Touch => (0.0, 0.0),
+        }
+    }
+
     /// Consistent clutch state for speed `v1` and net active body force `n`.
     pub fn initial(&self, v1: f64, n: f64) -> Clutch {
         Clutch::initial(v1, n - self.resistance_n)

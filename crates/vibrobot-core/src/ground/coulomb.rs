@@ -95,6 +95,14 @@ impl Coulomb {
         }
     }
 
+    /// `d a1/dp` of [`Self::accel`] (the normal load depends on time alone).
+    pub fn accel_gradient(&self, slip: Slip) -> f64 {
+        match slip {
+            Slip::Forward | Slip::Backward => 1.0 / self.body_mass,
+            Slip::Stick => 0.0,
+        }
+    }
+
     /// The mode at rest: `p` against the static band (strictly outside: slip).
     pub fn at_rest(&self, p: f64, w: f64) -> Slip {
         if p > self.mu_s * w {

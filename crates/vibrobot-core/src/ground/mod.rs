@@ -471,6 +471,28 @@ impl Ground {
         }
     }
 
+    /// The ground's rows of the state Jacobian (row-major, `n x n`, `n = dp_dy.len()`): row 1,
+    /// `d a1/dy`, for an active force with gradient `dp_dy`, and in flight the height's rows.
+    /// The other rows are left as they are.
+    pub fn jacobian_rows(&self, mode: GroundMode, dp_dy: &[f64], jac: &mut [f64]) {
+        let n = dp_dy.len();
+        let (per_p, per_v1) = match (mode, self.law) {
+            (GroundMode::Clutch(c), Law::Clutch(ch)) => ch.accel_gradient(c),
+            (GroundMode::Coulomb(s), Law::Coulomb(c)) => (c.accel_gradient(s), 0.0),
+            _ => (1.0 / self.body_mass(), 0.0),
+        };
+        for (a, dp) in jac[n..2 * n].iter_mut().zip(dp_dy) {
+            *a = per_p * dp;
+        }
+        jac[n + 1] += per_v1;
+        if let Some(h) = self.flight {
+            jac[h * n..(h + 2) * n].fill(0.0);
+            if mode == GroundMode::Airborne {
+                jac[h * n + h + 1] = 1.0;
+            }
+        }
+    }
+
     /// Values of the guards of `mode` for active force `p`; `p_rate` gives `dP/dt` along the
     /// flow (asked for only while the body rests).
     pub fn guard_values(

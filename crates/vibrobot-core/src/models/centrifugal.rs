@@ -206,6 +206,10 @@ impl HybridSystem for CentrifugalRobot {
         self.ground.rhs(*mode, t, y, self.active_force(t), dy);
     }
 
+    fn jacobian(&self, mode: &GroundMode, _t: f64, _y: &[f64], jac: &mut [f64]) {
+        self.state_jacobian(*mode, jac);
+    }
+
     fn guards(&self, mode: &GroundMode) -> &'static [Guard] {
         self.ground.guards(*mode)
     }
@@ -298,5 +302,16 @@ impl Robot for CentrifugalRobot {
 
     fn relative_state(&self, y: &[f64]) -> Vec<f64> {
         y[1..].to_vec()
+    }
+}
+
+/// The analytic state Jacobian (the active force depends on time alone).
+impl CentrifugalRobot {
+    /// `df/dy` of `mode`, row-major: `x1' = v1`, and the ground law's rows.
+    fn state_jacobian(&self, mode: GroundMode, jac: &mut [f64]) {
+        let n = self.dim();
+        jac.fill(0.0);
+        jac[1] = 1.0;
+        self.ground.jacobian_rows(mode, &[0.0; 4][..n], jac);
     }
 }

@@ -450,6 +450,10 @@ impl HybridSystem for SolenoidRobot {
         dy[3] = (-f - coupling) / self.params.m2 - slope;
     }
 
+    fn jacobian(&self, mode: &SolenoidMode, _t: f64, _y: &[f64], jac: &mut [f64]) {
+        self.state_jacobian(mode, jac);
+    }
+
     fn guards(&self, mode: &SolenoidMode) -> &'static [Guard] {
         let contact = match mode.contact {
             Contact::Open => 0,
@@ -585,5 +589,30 @@ impl Robot for SolenoidRobot {
         let mut out = vec![y[1], y[2] - y[0], y[3]];
         out.extend_from_slice(&y[4..]);
         out
+    }
+}
+
+/// The analytic state Jacobian (the right-hand side is linear in the state within a mode).
+impl SolenoidRobot {
+    /// `df/dy` of `mode`, row-major: the coupling force `k (x2 - x1) + c (v2 - v1)` (with the
+    /// buffer's `k2`, `c2` while the contact is closed) drives the body through the ground law
+    /// and the plunger with the opposite sign.
+    fn state_jacobian(&self, mode: &SolenoidMode, jac: &mut [f64]) {
+        let p = &self.params;
+        let (k, c) = match mode.contact {
+            Contact::Open | Contact::Clamped => (p.k1, p.c1),
+            Contact::Closed => (p.k1 + p.k2, p.c1 + p.c2),
+        };
+        let n = self.dim();
+        let mut coupling = [0.0; 6];
+        coupling[..4].copy_from_slice(&[-k, -c, k, c]);
+        let coupling = &coupling[..n];
+        jac.fill(0.0);
+        jac[1] = 1.0;
+        jac[2 * n + 3] = 1.0;
+        for (a, g) in jac[3 * n..4 * n].iter_mut().zip(coupling) {
+            *a = -g / p.m2;
+        }
+        self.ground.jacobian_rows(mode.ground, coupling, jac);
     }
 }
