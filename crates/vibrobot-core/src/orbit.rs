@@ -27,7 +27,7 @@ use crate::driver::{simulate, Event, Observer, Options, Segment, SimError};
 use crate::events::EventKind;
 use crate::hybrid::HybridSystem;
 use crate::models::Robot;
-use crate::sensitivity::Variational;
+use crate::sensitivity::{Parameter, Variational};
 
 /// Settings of the Newton iteration.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -137,11 +137,15 @@ pub struct MapEval {
     pub image: Vec<f64>,
     /// `DP(r)`, `m x m`.
     pub jacobian: DMatrix<f64>,
+    /// `dP/dp` (from [`map_eval_with_parameter`]; `None` from [`map_eval`]).
+    pub parameter: Option<Vec<f64>>,
     /// Body advance `x1(nT) - x1(0)`, m.
     pub advance: f64,
     /// The events on the way: time, kind.
     pub events: Vec<(f64, EventKind)>,
     pub tangential_events: u64,
+    /// See [`crate::sensitivity::Variational::moved_breakpoints`].
+    pub moved_breakpoints: u64,
 }
 
 impl MapEval {
@@ -193,21 +197,56 @@ pub fn map_eval<R: Robot>(
     multiple: usize,
     opts: &Options,
 ) -> Result<MapEval, SimError> {
+    map_eval_in(robot, None, rel, multiple, opts)
+}
+
+/// [`map_eval`] of the member at `p` of the family `param`, with `dP/dp` in
+/// [`MapEval::parameter`]: `R (dy/dp + f dt_end/dp)` at the end `t_end = n T(p)` (the
+/// section moves with the period).
+pub fn map_eval_with_parameter<R: Robot>(
+    robot: &R,
+    param: Parameter<'_, R>,
+    rel: &[f64],
+    multiple: usize,
+    opts: &Options,
+) -> Result<MapEval, SimError> {
+    map_eval_in(robot, Some(param), rel, multiple, opts)
+}
+
+fn map_eval_in<R: Robot>(
+    robot: &R,
+    param: Option<Parameter<'_, R>>,
+    rel: &[f64],
+    multiple: usize,
+    opts: &Options,
+) -> Result<MapEval, SimError> {
     let sec = Section::of(robot);
     let n = robot.dim();
     let period = multiple as f64 * robot.excitation().period();
     let y0 = sec.full(rel);
-    let var = Variational::new(robot);
+    let dt_end = param.as_ref().map(|p| multiple as f64 * p.derivative(|m| m.excitation().period()));
+    let var = match param {
+        Some(p) => Variational::with_parameter(robot, p),
+        None => Variational::new(robot),
+    };
     let mut events = Events(Vec::new());
     let out = simulate(&var, 0.0, &var.start(&y0), period, opts, &mut events)?;
-    let s = DMatrix::from_column_slice(n, n, &out.y[n..]);
+    let s = DMatrix::from_column_slice(n, n, &out.y[n..n + n * n]);
+    let parameter = dt_end.map(|dt_end| {
+        let mut f = vec![0.0; n];
+        robot.rhs(&out.mode, period, &out.y[..n], &mut f);
+        let dy: Vec<f64> = (0..n).map(|i| out.y[n + n * n + i] + f[i] * dt_end).collect();
+        sec.relative(&dy)
+    });
     Ok(MapEval {
         image: sec.relative(&out.y[..n]),
         jacobian: &sec.r * s * &sec.l,
+        parameter,
         advance: out.y[0] - y0[0],
         start: y0,
         events: events.0,
         tangential_events: var.tangential_events(),
+        moved_breakpoints: var.moved_breakpoints(),
     })
 }
 

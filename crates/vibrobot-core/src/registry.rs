@@ -8,6 +8,7 @@
 //! any built model through [`LumpedModel`], so a new model is one file plus its registration
 //! in [`crate::models`] (its `mod` line and its entry in [`MODELS`]).
 
+use std::any::Any;
 use std::fmt::Debug;
 
 use crate::analysis::{run, run_into, RecordOptions, Run, Sink};
@@ -15,7 +16,10 @@ use crate::driver::{Options, SimError};
 use crate::error::ParamError;
 pub use crate::models::MODELS;
 use crate::models::{Counterpart, Robot};
-use crate::orbit::{map, map_eval, periodic_orbit, trace, MapEval, Orbit, OrbitError, OrbitOptions};
+use crate::orbit::{
+    map, map_eval, map_eval_with_parameter, periodic_orbit, trace, MapEval, Orbit, OrbitError, OrbitOptions,
+};
+use crate::sensitivity::{parameter_sensitivity, Parameter, ParameterSensitivity};
 use crate::spec::{Key, Value, Values};
 use crate::steady::{steady_state, stroboscope, SteadyOptions, SteadyState};
 
@@ -109,6 +113,29 @@ pub trait LumpedModel: Debug + Send + Sync {
     /// The period-`multiple` stroboscopic map at relative state `rel` with its Jacobian (see
     /// [`map_eval`]).
     fn map_eval(&self, rel: &[f64], multiple: usize, opts: &Options) -> Result<MapEval, SimError>;
+    /// [`Self::map_eval`] with `dP/dp` for a parameter whose members at `p +- h` are `plus`
+    /// and `minus` (see [`map_eval_with_parameter`]).
+    fn map_eval_with_parameter(
+        &self,
+        plus: &dyn LumpedModel,
+        minus: &dyn LumpedModel,
+        h: f64,
+        rel: &[f64],
+        multiple: usize,
+        opts: &Options,
+    ) -> Result<MapEval, SimError>;
+    /// The sensitivity of the run from rest over `[0, t_end]` to a parameter whose members at
+    /// `p +- h` are `plus` and `minus` (see [`parameter_sensitivity`]).
+    fn parameter_sensitivity(
+        &self,
+        plus: &dyn LumpedModel,
+        minus: &dyn LumpedModel,
+        h: f64,
+        t_end: f64,
+        opts: &Options,
+    ) -> Result<ParameterSensitivity, SimError>;
+    /// The model as [`Any`], to find the members of a parameter family as its own type.
+    fn as_any(&self) -> &dyn Any;
     /// The map alone (see [`map`]).
     fn map(&self, rel: &[f64], multiple: usize, opts: &Options) -> Result<Vec<f64>, SimError>;
     /// The periodic orbit near `guess` (see [`periodic_orbit`]).
@@ -123,7 +150,7 @@ pub trait LumpedModel: Debug + Send + Sync {
     ) -> Result<(Vec<f64>, Vec<Vec<f64>>), SimError>;
 }
 
-impl<R: Robot + Debug + Send> LumpedModel for R {
+impl<R: Robot + Debug + Send + 'static> LumpedModel for R {
     fn kind(&self) -> &'static str {
         R::KIND
     }
@@ -184,6 +211,31 @@ impl<R: Robot + Debug + Send> LumpedModel for R {
     fn map_eval(&self, rel: &[f64], multiple: usize, opts: &Options) -> Result<MapEval, SimError> {
         map_eval(self, rel, multiple, opts)
     }
+    fn map_eval_with_parameter(
+        &self,
+        plus: &dyn LumpedModel,
+        minus: &dyn LumpedModel,
+        h: f64,
+        rel: &[f64],
+        multiple: usize,
+        opts: &Options,
+    ) -> Result<MapEval, SimError> {
+        map_eval_with_parameter(self, family::<R>(plus, minus, h)?, rel, multiple, opts)
+    }
+    fn parameter_sensitivity(
+        &self,
+        plus: &dyn LumpedModel,
+        minus: &dyn LumpedModel,
+        h: f64,
+        t_end: f64,
+        opts: &Options,
+    ) -> Result<ParameterSensitivity, SimError> {
+        let param = family::<R>(plus, minus, h)?;
+        parameter_sensitivity(self, param, 0.0, &self.rest_state(), t_end, opts)
+    }
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
     fn map(&self, rel: &[f64], multiple: usize, opts: &Options) -> Result<Vec<f64>, SimError> {
         map(self, rel, multiple, opts)
     }
@@ -199,6 +251,30 @@ impl<R: Robot + Debug + Send> LumpedModel for R {
     ) -> Result<(Vec<f64>, Vec<Vec<f64>>), SimError> {
         trace(self, y0, t_end, opts, count)
     }
+}
+
+/// The members `plus`, `minus` of a family of models of type `R` (an error names them when
+/// they are other models), with `h > 0`.
+fn family<'a, R: Robot + 'static>(
+    plus: &'a dyn LumpedModel,
+    minus: &'a dyn LumpedModel,
+    h: f64,
+) -> Result<Parameter<'a, R>, SimError> {
+    let other = |m: &dyn LumpedModel| SimError::InvalidOption {
+        option: "parameter",
+        value: format!("a member of kind {} ({m:?})", m.kind()),
+        expected: "members built from the same scenario as the model (the same model type)",
+    };
+    let plus = plus.as_any().downcast_ref::<R>().ok_or_else(|| other(plus))?;
+    let minus = minus.as_any().downcast_ref::<R>().ok_or_else(|| other(minus))?;
+    if !(h > 0.0 && h.is_finite()) {
+        return Err(SimError::InvalidOption {
+            option: "parameter.h",
+            value: h.to_string(),
+            expected: "a finite number > 0",
+        });
+    }
+    Ok(Parameter { plus, minus, h })
 }
 
 #[cfg(test)]

@@ -8,12 +8,34 @@ use vibrobot_core::analysis::Sink;
 use vibrobot_core::models::Counterpart;
 use vibrobot_core::orbit::{MapEval, Orbit, OrbitError, OrbitOptions};
 use vibrobot_core::registry::{LumpedModel, ModelSpec, MODELS};
+use vibrobot_core::sensitivity::ParameterSensitivity;
 use vibrobot_core::spec::Value;
 use vibrobot_core::steady::{SteadyOptions, SteadyState};
 use vibrobot_core::{Run, SimError};
 
 use crate::keys;
 use crate::scenario::{Scenario, ScenarioError};
+
+/// The models of a scenario with one numeric key moved to `value +- h`,
+/// `h = 1e-6 max(|value|, 1e-3)`: the members whose differences give `df/dp` and the guards'
+/// and jumps' `d/dp` of a parameter sensitivity.
+pub struct Neighbours {
+    pub plus: Model,
+    pub minus: Model,
+    pub h: f64,
+}
+
+impl Neighbours {
+    pub fn of(s: &Scenario, key: &str, value: f64) -> Result<Neighbours, ScenarioError> {
+        let h = 1e-6 * value.abs().max(1e-3);
+        let at = |v: f64| -> Result<Model, ScenarioError> {
+            let mut t = s.clone();
+            t.set(key, Value::Real(v))?;
+            Ok(Model::from_scenario(&t)?.0)
+        };
+        Ok(Neighbours { plus: at(value + h)?, minus: at(value - h)?, h })
+    }
+}
 
 /// A built model, ready to run.
 #[derive(Debug)]
@@ -114,6 +136,30 @@ impl Model {
     /// The period-`multiple` stroboscopic map at `rel`, with its Jacobian.
     pub fn map_eval(&self, s: &Scenario, rel: &[f64], multiple: usize) -> Result<MapEval, SimError> {
         self.inner.map_eval(rel, multiple, &s.options())
+    }
+
+    /// [`Self::map_eval`] with `dP/dp` for the parameter of `near` (`self` is the model at
+    /// its value).
+    pub fn map_eval_with_parameter(
+        &self,
+        s: &Scenario,
+        near: &Neighbours,
+        rel: &[f64],
+        multiple: usize,
+    ) -> Result<MapEval, SimError> {
+        let (plus, minus) = (&*near.plus.inner, &*near.minus.inner);
+        self.inner.map_eval_with_parameter(plus, minus, near.h, rel, multiple, &s.options())
+    }
+
+    /// The sensitivity of the scenario's run from rest to the parameter of `near` (`self` is
+    /// the model at its value): [`ParameterSensitivity`].
+    pub fn parameter_sensitivity(
+        &self,
+        s: &Scenario,
+        near: &Neighbours,
+    ) -> Result<ParameterSensitivity, SimError> {
+        let (plus, minus) = (&*near.plus.inner, &*near.minus.inner);
+        self.inner.parameter_sensitivity(plus, minus, near.h, s.t_end(), &s.options())
     }
 
     /// The period-`multiple` stroboscopic map at `rel`.
