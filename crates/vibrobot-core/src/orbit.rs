@@ -141,6 +141,10 @@ pub struct MapEval {
     pub parameter: Option<Vec<f64>>,
     /// Body advance `x1(nT) - x1(0)`, m.
     pub advance: f64,
+    /// `d advance / dr`, m per unit of each relative component.
+    pub advance_gradient: Vec<f64>,
+    /// `d advance / dp` (with [`Self::parameter`]).
+    pub advance_parameter: Option<f64>,
     /// The events on the way: time, kind.
     pub events: Vec<(f64, EventKind)>,
     pub tangential_events: u64,
@@ -232,17 +236,19 @@ fn map_eval_in<R: Robot>(
     let mut events = Events(Vec::new());
     let out = simulate(&var, 0.0, &var.start(&y0), period, opts, &mut events)?;
     let s = DMatrix::from_column_slice(n, n, &out.y[n..n + n * n]);
-    let parameter = dt_end.map(|dt_end| {
+    let dy_dp = dt_end.map(|dt_end| {
         let mut f = vec![0.0; n];
         robot.rhs(&out.mode, period, &out.y[..n], &mut f);
-        let dy: Vec<f64> = (0..n).map(|i| out.y[n + n * n + i] + f[i] * dt_end).collect();
-        sec.relative(&dy)
+        (0..n).map(|i| out.y[n + n * n + i] + f[i] * dt_end).collect::<Vec<f64>>()
     });
+    let sl = s * &sec.l;
     Ok(MapEval {
         image: sec.relative(&out.y[..n]),
-        jacobian: &sec.r * s * &sec.l,
-        parameter,
+        jacobian: &sec.r * &sl,
+        parameter: dy_dp.as_ref().map(|dy| sec.relative(dy)),
         advance: out.y[0] - y0[0],
+        advance_gradient: (0..sl.ncols()).map(|j| sl[(0, j)] - sec.l[(0, j)]).collect(),
+        advance_parameter: dy_dp.map(|dy| dy[0]),
         start: y0,
         events: events.0,
         tangential_events: var.tangential_events(),

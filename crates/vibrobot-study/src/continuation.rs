@@ -8,7 +8,7 @@
 //!
 //! ```text
 //! [ F_r  F_q ] du = -[ F(u)              ]     F_r = DP - I  (exact: sensitivities through events)
-//! [    t^T   ]       [ t . (u - u_pred)  ]     F_q = dP/dq   (central difference in p)
+//! [    t^T   ]       [ t . (u - u_pred)  ]     F_q = dP/dq   (parameter sensitivity)
 //! ```
 //!
 //! (Keller's pseudo-arclength method; Doedel, Keller & Kernevez 1991). Step control: the step
@@ -31,6 +31,7 @@ use vibrobot_core::steady::Periodicity;
 use vibrobot_core::SimError;
 use vibrobot_plot::{xy, Curve, PlotError, Scale, Style};
 use vibrobot_scenario::output::Num;
+use vibrobot_scenario::registry::Neighbours;
 use vibrobot_scenario::{Model, Scenario, ScenarioError};
 
 use crate::sweep::StudyOptions;
@@ -51,6 +52,10 @@ pub struct ContinuationOptions {
     pub max_points: usize,
     /// Newton tolerance on `|F| / (1 + |r|)`.
     pub tol: f64,
+    /// Newton also stops once its step is below `step_tol (1 + |r|)`: the point after that
+    /// step is within `C step^2` of the branch (quadratic convergence), and its speed is the
+    /// last evaluation's, corrected to first order along the step.
+    pub step_tol: f64,
 }
 
 impl ContinuationOptions {
@@ -63,6 +68,7 @@ impl ContinuationOptions {
             max_step: 0.005,
             max_points: 5000,
             tol: 1e-10,
+            step_tol: 1e-7,
         }
     }
 }
@@ -152,7 +158,9 @@ struct Eval {
     f: DVector<f64>,
     jac: DMatrix<f64>,
     map: MapEval,
-    period: f64,
+    /// Mean speed of the orbit, m/s, and its gradient with respect to `u = (r, q)`.
+    speed: f64,
+    speed_gradient: DVector<f64>,
 }
 
 impl Eval {
@@ -195,19 +203,29 @@ pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Bra
         let p = param(u[m]);
         let r: Vec<f64> = u.rows(0, m).iter().copied().collect();
         let (s, model) = family.at(p)?;
-        let ev = model.map_eval(&s, &r, multiple)?;
-        let h = 1e-6 * p.abs().max(1e-3);
-        let (sp, mp) = family.at(p + h)?;
-        let (sm, mm) = family.at(p - h)?;
-        let (fp, fm) = (mp.map(&sp, &r, multiple)?, mm.map(&sm, &r, multiple)?);
-        *periods += 3.0 * multiple as f64;
+        let near = Neighbours::of(&s, family.key, p)?;
+        let ev = model.map_eval_with_parameter(&s, &near, &r, multiple)?;
+        *periods += multiple as f64;
         let f = DVector::from_iterator(m, ev.image.iter().zip(&r).map(|(a, b)| a - b));
         let mut jac = DMatrix::zeros(m, m + 1);
         jac.view_mut((0, 0), (m, m)).copy_from(&(&ev.jacobian - DMatrix::identity(m, m)));
+        let dp = ev.parameter.as_ref().expect("map_eval_with_parameter gives dP/dp");
         for i in 0..m {
-            jac[(i, m)] = (fp[i] - fm[i]) / (2.0 * h) * range;
+            jac[(i, m)] = dp[i] * range;
         }
-        Ok(Eval { f, jac, map: ev, period: multiple as f64 * model.period() })
+        // speed = advance / (n T(p)).
+        let period = multiple as f64 * model.period();
+        let dperiod = multiple as f64 * (near.plus.period() - near.minus.period()) / (2.0 * near.h);
+        let speed = ev.advance / period;
+        let dadvance = ev.advance_parameter.expect("map_eval_with_parameter gives it");
+        let speed_gradient = DVector::from_iterator(
+            m + 1,
+            ev.advance_gradient
+                .iter()
+                .map(|g| g / period)
+                .chain([(dadvance / period - speed * dperiod / period) * range]),
+        );
+        Ok(Eval { f, jac, map: ev, speed, speed_gradient })
     };
     let tangent = |jac: &DMatrix<f64>, prev: &DVector<f64>| -> Option<DVector<f64>> {
         let mut a = DMatrix::zeros(m + 1, m + 1);
@@ -218,11 +236,11 @@ pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Bra
         let t = a.lu().solve(&b)?;
         Some(&t / t.norm())
     };
-    let point = |u: &DVector<f64>, e: &Eval, labels: Vec<Label>| {
+    let point = |u: &DVector<f64>, e: &Eval, speed: f64, labels: Vec<Label>| {
         let (multipliers, stability) = e.map.multipliers();
         BranchPoint {
             parameter: param(u[m]),
-            mean_speed_m_s: e.map.advance / e.period,
+            mean_speed_m_s: speed,
             relative: u.rows(0, m).iter().copied().collect(),
             multipliers,
             stability,
@@ -241,8 +259,9 @@ pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Bra
     if t[m] < 0.0 {
         t = -t;
     }
-    let mut points = vec![point(&u, &e, Vec::new())];
+    let mut points = vec![point(&u, &e, e.speed, Vec::new())];
     let mut ds = opts.max_step;
+    let mut curvature: Option<DVector<f64>> = None;
     let min_step = opts.max_step * 1e-4;
     let mut stopped = None;
     while points.len() < opts.max_points {
@@ -251,7 +270,14 @@ pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Bra
         }
         // The step is measured along the parameter (`ds` in `q`), so the relative state's
         // fast changes do not shrink it; near a fold (`t_q -> 0`) it becomes an arclength.
-        let pred = &u + &t * (ds / t[m].abs().max(0.1));
+        // A second-order predictor: the tangent's change per unit length over the last step
+        // (the branch's curvature) bends the Euler predictor, so one Newton step usually
+        // suffices (the residual at the predictor falls from order ds^2 to ds^3).
+        let sigma = ds / t[m].abs().max(0.1);
+        let mut pred = &u + &t * sigma;
+        if let Some(k) = &curvature {
+            pred += k * (0.5 * sigma * sigma);
+        }
         let mut v = pred.clone();
         let mut converged = None;
         for iteration in 0..8 {
@@ -261,7 +287,7 @@ pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Bra
             };
             let resid = ev.f.amax();
             if resid <= opts.tol * (1.0 + v.rows(0, m).amax()) {
-                converged = Some((ev, iteration));
+                converged = Some((ev.speed, ev, iteration));
                 break;
             }
             let mut a = DMatrix::zeros(m + 1, m + 1);
@@ -270,12 +296,15 @@ pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Bra
             let mut rhs = DVector::zeros(m + 1);
             rhs.rows_mut(0, m).copy_from(&(-&ev.f));
             rhs[m] = -t.dot(&(&v - &pred));
-            match a.lu().solve(&rhs) {
-                Some(dv) => v += dv,
-                None => break,
+            let Some(dv) = a.lu().solve(&rhs) else { break };
+            let small = dv.amax() <= opts.step_tol * (1.0 + v.rows(0, m).amax());
+            v += &dv;
+            if small {
+                converged = Some((ev.speed + ev.speed_gradient.dot(&dv), ev, iteration + 1));
+                break;
             }
         }
-        let Some((ev, iterations)) = converged else {
+        let Some((speed, ev, iterations)) = converged else {
             ds *= 0.5;
             if ds < min_step {
                 stopped = Some(format!("the corrector failed at {} = {}", opts.key, param(u[m])));
@@ -306,7 +335,9 @@ pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Bra
         if ev.events() != e.events() {
             labels.push(Label::EventSequence);
         }
-        points.push(point(&v, &ev, labels));
+        points.push(point(&v, &ev, speed, labels));
+        let moved = (&v - &u).norm();
+        curvature = (moved > 0.0).then(|| (&t_new - &t) / moved);
         u = v;
         e = ev;
         t = t_new;
