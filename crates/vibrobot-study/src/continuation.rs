@@ -11,8 +11,15 @@
 //! [    t^T   ]       [ t . (u - u_pred)  ]     F_q = dP/dq   (parameter sensitivity)
 //! ```
 //!
-//! (Keller's pseudo-arclength method; Doedel, Keller & Kernevez 1991). Step control: the step
-//! grows by 1.3 after a corrector that took at most 3 iterations, halves after one that failed.
+//! (Keller's pseudo-arclength method; Doedel, Keller & Kernevez 1991). `F_q` comes from the
+//! parameter sensitivity integrated with the state's ([`vibrobot_core::sensitivity`]), so one
+//! corrector iteration is one run of `n` periods. The predictor is bent by the branch's
+//! curvature (the tangent's change per unit length over the last step). Newton stops when the
+//! residual is below `tol` or its step below `step_tol`: after such a step the point is within
+//! `C step^2` of the branch, and its speed is the last evaluation's corrected to first order
+//! along the step (the multipliers and the event sequence are the last evaluation's, one step
+//! away). Step control: the step grows by 1.3 after a corrector that took at most 3 iterations,
+//! halves after one that failed.
 //! Between consecutive points the labels are:
 //! - `fold`: `dp/ds` changes sign (a multiplier through +1);
 //! - `period_doubling`: `det(DP + I)` changes sign (a real multiplier through -1);
@@ -53,8 +60,9 @@ pub struct ContinuationOptions {
     /// Newton tolerance on `|F| / (1 + |r|)`.
     pub tol: f64,
     /// Newton also stops once its step is below `step_tol (1 + |r|)`: the point after that
-    /// step is within `C step^2` of the branch (quadratic convergence), and its speed is the
-    /// last evaluation's, corrected to first order along the step.
+    /// step is within `C step^2` of the branch (quadratic convergence; `1e-6` leaves that far
+    /// below `tol` for any `C` under 100), and its speed is the last evaluation's, corrected
+    /// to first order along the step.
     pub step_tol: f64,
 }
 
@@ -68,7 +76,7 @@ impl ContinuationOptions {
             max_step: 0.005,
             max_points: 5000,
             tol: 1e-10,
-            step_tol: 1e-7,
+            step_tol: 1e-6,
         }
     }
 }
