@@ -293,6 +293,27 @@ mod tests {
     }
 
     #[test]
+    fn a_parameter_family_of_another_model_is_named() {
+        let build = |kind| (model(kind).unwrap().build)(&Values::new()).unwrap().model;
+        let (solenoid, centrifugal) = (build("solenoid"), build("centrifugal"));
+        let rel = solenoid.relative_state(&[0.0; 4]);
+        let err = solenoid
+            .map_eval_with_parameter(&*centrifugal, &*solenoid, 1e-6, &rel, 1, &Options::default())
+            .unwrap_err();
+        assert!(
+            matches!(&err, SimError::InvalidOption { option: "parameter", value, .. } if value.contains("centrifugal")),
+            "{err}"
+        );
+        let err = solenoid
+            .parameter_sensitivity(&*solenoid, &*solenoid, 0.0, 0.1, &Options::default())
+            .unwrap_err();
+        assert!(
+            matches!(&err, SimError::InvalidOption { option: "parameter.h", value, .. } if value == "0"),
+            "{err}"
+        );
+    }
+
+    #[test]
     fn no_key_is_declared_twice_with_different_specs() {
         for a in MODELS.iter().flat_map(|m| m.keys) {
             for b in MODELS.iter().flat_map(|m| m.keys) {

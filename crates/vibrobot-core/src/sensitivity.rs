@@ -11,7 +11,11 @@
 //! S+ = G S- + (f+ - G f-) (grad h . S-) / h',   G = dg/dy,   h' = grad h . f- + dh/dt
 //! ```
 //!
-//! with `f-`, `f+` the right-hand sides before and after. A clutch lock (`v1 := 0`) makes the
+//! with `f-`, `f+` the right-hand sides before and after. With a parameter `p` ([`Parameter`]:
+//! the system's members at `p +- h`), `s_p = dy/dp` is one more column, `s_p' = J s_p + df/dp`,
+//! and at an event `s_p+ = G s_p- + dg/dp + (f+ - G f-) (grad h . s_p- + dh/dp) / h'`. An event
+//! fired at a breakpoint of the forcing happens at that fixed instant: `S+ = G S-` (no
+//! time-shift term). A clutch lock (`v1 := 0`) makes the
 //! `v1` row of `G` zero, so the direction of `v1` is forgotten: a multiplier 0. A crossing
 //! with `h'` near zero (a graze) has no saltation matrix: the flow is not differentiable there;
 //! such events are counted in [`Sensitivity::tangential_events`].
