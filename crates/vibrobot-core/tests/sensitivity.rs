@@ -7,7 +7,7 @@ use vibrobot_core::excitation::Waveform;
 use vibrobot_core::ground::{GroundParams, LawKind};
 use vibrobot_core::hybrid::{difference_jacobian, HybridSystem};
 use vibrobot_core::models::centrifugal::{CentrifugalParams, CentrifugalRobot};
-use vibrobot_core::models::solenoid::{BodyInertia, SolenoidParams, SolenoidRobot};
+use vibrobot_core::models::solenoid::{BodyInertia, ContactLaw, SolenoidParams, SolenoidRobot};
 use vibrobot_core::models::Robot;
 use vibrobot_core::reference::damped_solenoid_scenario;
 use vibrobot_core::{simulate, Observer, Options, Segment};
@@ -17,6 +17,8 @@ use vibrobot_core::{simulate, Observer, Options, Segment};
 struct Check {
     modes: BTreeSet<String>,
     points: usize,
+    /// Which states to check (all, unless the differences cannot be trusted near some).
+    trusted: fn(&[f64]) -> bool,
 }
 
 impl<S: HybridSystem> Observer<S> for Check {
@@ -25,6 +27,9 @@ impl<S: HybridSystem> Observer<S> for Check {
         let t = 0.5 * (seg.t0() + seg.t1());
         let mut y = vec![0.0; n];
         seg.eval(t, &mut y);
+        if !(self.trusted)(&y) {
+            return ControlFlow::Continue(());
+        }
         let (mut analytic, mut fd) = (vec![f64::NAN; n * n], vec![0.0; n * n]);
         sys.jacobian(mode, t, &y, &mut analytic);
         difference_jacobian(sys, mode, t, &y, &mut fd);
@@ -44,7 +49,12 @@ impl<S: HybridSystem> Observer<S> for Check {
 
 /// Runs `robot` from rest for `t_end` and checks its Jacobian at every step; returns the modes.
 fn check<R: Robot>(robot: &R, t_end: f64) -> BTreeSet<String> {
-    let mut c = Check { modes: BTreeSet::new(), points: 0 };
+    check_where(robot, t_end, |_| true)
+}
+
+/// [`check`] at the states where `trusted` holds.
+fn check_where<R: Robot>(robot: &R, t_end: f64, trusted: fn(&[f64]) -> bool) -> BTreeSet<String> {
+    let mut c = Check { modes: BTreeSet::new(), points: 0, trusted };
     simulate(robot, 0.0, &robot.rest_state(), t_end, &Options::default(), &mut c).unwrap();
     assert!(c.points > 10);
     c.modes
@@ -64,6 +74,19 @@ fn solenoid_jacobian_matches_differences_in_every_mode() {
         SolenoidParams { c2: 5.0, waveform: Waveform::Square { duty: 0.5 }, ..damped_solenoid_scenario(6.0) };
     let modes = check(&SolenoidRobot::new(clamped).unwrap(), 2.0);
     assert!(has(&modes, "Clamped"), "{modes:?}");
+    // A Hunt-Crossley buffer (closed: its slopes depend on the penetration).
+    let hunt_crossley = SolenoidParams {
+        k2: 5774.0,
+        delta0: 0.009,
+        contact_law: ContactLaw::HuntCrossley { exponent: 1.5, damping_s_m: 0.5 },
+        ..damped_solenoid_scenario(6.0)
+    };
+    // Checked where the penetration exceeds 1e-4 m: the differences' step is 1e-7 m, and the
+    // central difference of `delta^1.5` is off by about `(h / delta)^2` relative, more than the
+    // check's 1e-6 just after the contact closes (the analytic slope is exact there too).
+    let penetrating = |y: &[f64]| y[2] - y[0] - 0.009 > 1e-4;
+    let modes = check_where(&SolenoidRobot::new(hunt_crossley).unwrap(), 2.0, penetrating);
+    assert!(has(&modes, "Closed"), "{modes:?}");
     // The capsule on dry friction: stick and slip both ways.
     let capsule = SolenoidParams {
         m1: 0.1,

@@ -511,6 +511,24 @@ impl SolenoidRobot {
         }
     }
 
+    /// The buffer law's slopes `dF/d(delta)` and `dF/d(delta')` at `y`: `k2`, `c2` (linear);
+    /// `k2 n delta^(n-1) (1 + lambda delta')`, `k2 delta^n lambda` (Hunt–Crossley, 0 for
+    /// `delta <= 0`).
+    fn buffer_slopes(&self, y: &[f64]) -> (f64, f64) {
+        let p = &self.params;
+        match p.contact_law {
+            ContactLaw::Linear => (p.k2, p.c2),
+            ContactLaw::HuntCrossley { exponent: n, damping_s_m: lambda } => {
+                let (delta, rate) = self.penetration(y);
+                if delta <= 0.0 {
+                    return (0.0, 0.0);
+                }
+                let power = delta.powf(n);
+                (p.k2 * n * power / delta * (1.0 + lambda * rate), p.k2 * power * lambda)
+            }
+        }
+    }
+
     /// Whether the buffer is damped, so that its force can reach zero while `delta > 0` (the
     /// clamp guard exists only then).
     fn buffer_damped(&self) -> bool {
@@ -599,8 +617,8 @@ impl HybridSystem for SolenoidRobot {
         dy[3] = (-f - coupling) / self.params.m2 - slope;
     }
 
-    fn jacobian(&self, mode: &SolenoidMode, _t: f64, _y: &[f64], jac: &mut [f64]) {
-        self.state_jacobian(mode, jac);
+    fn jacobian(&self, mode: &SolenoidMode, _t: f64, y: &[f64], jac: &mut [f64]) {
+        self.state_jacobian(mode, y, jac);
     }
 
     fn guards(&self, mode: &SolenoidMode) -> &'static [Guard] {
@@ -779,14 +797,17 @@ impl Robot for SolenoidRobot {
 
 /// The analytic state Jacobian (the right-hand side is linear in the state within a mode).
 impl SolenoidRobot {
-    /// `df/dy` of `mode`, row-major: the coupling force `k (x2 - x1) + c (v2 - v1)` (with the
-    /// buffer's `k2`, `c2` while the contact is closed) drives the body through the ground law
-    /// and the plunger with the opposite sign.
-    fn state_jacobian(&self, mode: &SolenoidMode, jac: &mut [f64]) {
+    /// `df/dy` of `mode` at `y`, row-major: the coupling force `k (x2 - x1) + c (v2 - v1)` (with
+    /// the buffer law's slopes in `delta` and `delta'` added while the contact is closed) drives
+    /// the body through the ground law and the plunger with the opposite sign.
+    fn state_jacobian(&self, mode: &SolenoidMode, y: &[f64], jac: &mut [f64]) {
         let p = &self.params;
         let (k, c) = match mode.contact {
             Contact::Open | Contact::Clamped => (p.k1, p.c1),
-            Contact::Closed => (p.k1 + p.k2, p.c1 + p.c2),
+            Contact::Closed => {
+                let (stiffness, damping) = self.buffer_slopes(y);
+                (p.k1 + stiffness, p.c1 + damping)
+            }
         };
         let n = self.dim();
         let mut coupling = [0.0; 6];
