@@ -1,4 +1,4 @@
-//! `vibrobot fit`: the scenario values that best explain a measured trace.
+//! `vibrobot fit`: the scenario values that best explain a measured trace, or reported points.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -9,7 +9,7 @@ use clap::Args;
 use vibrobot_plot::{stacked_xy, Axes, Curve, Scale, Style};
 use vibrobot_scenario::outdir::OutDir;
 use vibrobot_scenario::Scenario;
-use vibrobot_study::fit::{self, FitProblem, Trace};
+use vibrobot_study::fit::{self, points, Data, FitProblem, Trace};
 use vibrobot_study::optimize::parse_bounds;
 
 use crate::study::default_out;
@@ -20,8 +20,12 @@ pub struct FitArgs {
     /// Scenario file (TOML): the model and every value not fitted.
     pub scenario: PathBuf,
     /// The measured trace: CSV with `t` and any of x1, v1, a1, x2 (optional weights w_x1, ...).
-    #[arg(long, value_name = "TRACE.csv")]
-    pub data: PathBuf,
+    #[arg(long, value_name = "TRACE.csv", required_unless_present = "points", conflicts_with = "points")]
+    pub data: Option<PathBuf>,
+    /// Reported points instead of a trace: TOML ([[point]]) or CSV of quantity, t_s or
+    /// from_s/to_s, frequency_hz, value, tolerance, source.
+    #[arg(long, value_name = "POINTS.toml|csv")]
+    pub points: Option<PathBuf>,
     /// A fitted key and its bounds, KEY=LO:HI (repeatable).
     #[arg(long = "vary", value_name = "KEY=LO:HI", required = true)]
     pub vary: Vec<String>,
@@ -42,11 +46,15 @@ pub struct FitArgs {
 /// `vibrobot fit`.
 pub fn fit(a: &FitArgs) -> Result<()> {
     let bounds = parse_bounds(&a.vary)?;
-    let origin = a.data.display().to_string();
-    let text = fs::read_to_string(&a.data).with_context(|| format!("reading {origin}"))?;
-    let trace = Trace::parse(&text, &origin)?;
+    let path = a.data.as_ref().or(a.points.as_ref()).expect("clap requires one");
+    let origin = path.display().to_string();
+    let text = fs::read_to_string(path).with_context(|| format!("reading {origin}"))?;
     let base = Scenario::load(&a.scenario, &a.set)?;
-    let problem = FitProblem::new(base, bounds, trace, &origin)?;
+    let problem = if a.data.is_some() {
+        FitProblem::new(base, bounds, Trace::parse(&text, &origin)?, &origin)?
+    } else {
+        FitProblem::points(base, bounds, points::parse(&text, &origin)?, &origin)?
+    };
     let started = Instant::now();
     let f = fit::fit(&problem, a.starts, a.seed)?;
     let elapsed = started.elapsed().as_secs_f64();
@@ -55,7 +63,22 @@ pub fn fit(a: &FitArgs) -> Result<()> {
     fs::write(dir.path("fit.json"), serde_json::to_string_pretty(&fit::fit_json(&problem, &f))? + "\n")?;
     let fitted = problem.scenario(&f.x)?;
     fs::write(dir.path("fitted.toml"), fitted.to_toml())?;
-    overlay(&dir.path("fit"), &problem, &f.x)?;
+    match &problem.data {
+        Data::Trace(trace) => overlay(&dir.path("fit"), &problem, trace, &f.x)?,
+        Data::Points(points) => {
+            let title = format!("Fit to {}", problem.origin);
+            fit::figure::points(&dir.path("fit"), &title, points, &f.residuals)?;
+            for (p, r) in points.iter().zip(&f.residuals) {
+                println!(
+                    "{}: reported {} ± {}, model {} ({r:+.2} tolerances)",
+                    p.describe(),
+                    p.value,
+                    p.tolerance,
+                    p.value + r * p.tolerance
+                );
+            }
+        }
+    }
     let written = dir.commit()?;
     for ((b, x), se) in problem.bounds.iter().zip(&f.x).zip(&f.standard_errors) {
         println!("{} = {x} ± {se}", b.key.path);
@@ -63,7 +86,7 @@ pub fn fit(a: &FitArgs) -> Result<()> {
     println!(
         "residual norm {} over {} values ({} dof), {} starts in {elapsed:.2} s; wrote {}",
         f.residual_norm,
-        problem.trace.len(),
+        problem.len(),
         f.dof,
         f.starts,
         written.display()
@@ -72,41 +95,33 @@ pub fn fit(a: &FitArgs) -> Result<()> {
 }
 
 /// Data and fit of each column in one panel, its residuals in the panel below.
-fn overlay(stem: &Path, p: &FitProblem, x: &[f64]) -> Result<()> {
-    let model = p.predict(x)?;
-    let residuals: Vec<Vec<f64>> = p
-        .trace
+fn overlay(stem: &Path, p: &FitProblem, trace: &Trace, x: &[f64]) -> Result<()> {
+    let model = p.predict_trace(trace, x)?;
+    let residuals: Vec<Vec<f64>> = trace
         .columns
         .iter()
         .zip(&model)
         .map(|(c, m)| m.iter().zip(&c.values).map(|(m, d)| d - m).collect())
         .collect();
-    let labels: Vec<(String, String)> = p
-        .trace
+    let labels: Vec<(String, String)> = trace
         .columns
         .iter()
         .map(|c| (c.name.to_string(), format!("{} residual (data − fit)", c.name)))
         .collect();
-    let curves: Vec<[Curve; 2]> = p
-        .trace
+    let curves: Vec<[Curve; 2]> = trace
         .columns
         .iter()
         .zip(&model)
         .map(|(c, m)| {
             [
-                Curve {
-                    label: format!("{} data", c.name),
-                    x: &p.trace.t,
-                    y: &c.values,
-                    style: Style::Markers,
-                },
-                Curve { label: format!("{} fit", c.name), x: &p.trace.t, y: m, style: Style::Line },
+                Curve { label: format!("{} data", c.name), x: &trace.t, y: &c.values, style: Style::Markers },
+                Curve { label: format!("{} fit", c.name), x: &trace.t, y: m, style: Style::Line },
             ]
         })
         .collect();
     let residual_curves: Vec<[Curve; 1]> = residuals
         .iter()
-        .map(|r| [Curve { label: "residual".into(), x: &p.trace.t, y: r, style: Style::Markers }])
+        .map(|r| [Curve { label: "residual".into(), x: &trace.t, y: r, style: Style::Markers }])
         .collect();
     let mut panels = Vec::new();
     for (i, (l, lr)) in labels.iter().enumerate() {

@@ -14,7 +14,9 @@
 //! cov = s² (JᵀJ)⁻¹,   standard error_j = sqrt(cov_jj),   correlation_jk = cov_jk / (se_j se_k)
 //! ```
 
+pub mod figure;
 pub mod lm;
+pub mod points;
 
 use nalgebra::DMatrix;
 use rand::rngs::Xoshiro256PlusPlus;
@@ -22,14 +24,16 @@ use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
 use serde_json::{json, Value as Json};
 use thiserror::Error;
-use vibrobot_core::spec::Value;
+use vibrobot_core::spec::{self, Value};
 use vibrobot_core::Trajectory;
 use vibrobot_scenario::keys;
 use vibrobot_scenario::{Model, Scenario, ScenarioError};
 
 use crate::grid::value_for;
 use crate::optimize::Bound;
-use crate::sweep::PointError;
+use crate::sweep::{steady_point, PointError};
+use crate::StudyOptions;
+pub use points::{Measure, Point};
 
 /// The columns a trace may hold besides `t`.
 pub const COLUMNS: [&str; 4] = ["x1", "v1", "a1", "x2"];
@@ -53,6 +57,28 @@ pub enum FitError {
     TooShort { origin: String, values: usize, parameters: usize },
     #[error("{origin}: column {column}: the {kind} robot has no such state")]
     NotInModel { origin: String, column: String, kind: &'static str },
+    #[error("{origin}: the format follows the extension, .toml or .csv")]
+    PointsFormat { origin: String },
+    #[error("{origin}: {message}")]
+    Toml { origin: String, message: String },
+    #[error("{origin}: no points")]
+    NoPoints { origin: String },
+    #[error("{origin}: no column `{column}`")]
+    MissingColumn { origin: String, column: String },
+    #[error("{origin}: {place}: unknown key `{key}`")]
+    UnknownKey { origin: String, place: String, key: String },
+    #[error("{origin}: {place}: quantity `{quantity}` needs `{key}`")]
+    MissingKey { origin: String, place: String, key: String, quantity: String },
+    #[error("{origin}: {place}: quantity `{quantity}` takes no `{key}`")]
+    UnusedKey { origin: String, place: String, key: String, quantity: String },
+    #[error("{origin}: {place}: unknown quantity `{value}` (known: {known})")]
+    UnknownQuantity { origin: String, place: String, value: String, known: String },
+    #[error("{origin}: {place}, {key}: `{value}` is not a finite number")]
+    PointNotFinite { origin: String, place: String, key: String, value: String },
+    #[error("{origin}: {place}, {key} = {value}: must be {expected}")]
+    PointOutOfRange { origin: String, place: String, key: &'static str, value: f64, expected: &'static str },
+    #[error("{origin}: {place}: window from_s = {from} s to to_s = {to} s; needs 0 <= from_s < to_s")]
+    Window { origin: String, place: String, from: f64, to: f64 },
     #[error("the model failed at every start: {0}")]
     Failed(PointError),
     #[error(transparent)]
@@ -147,13 +173,22 @@ fn interpolate(ts: &[f64], ys: &[f64], t: f64) -> f64 {
     ys[k - 1] + w * (ys[k] - ys[k - 1])
 }
 
-/// A calibration problem: the base scenario, the fitted keys and their bounds, the trace.
+/// What a fit is fitted to.
+#[derive(Debug, Clone)]
+pub enum Data {
+    /// A measured trace.
+    Trace(Trace),
+    /// Reported points ([`points`]).
+    Points(Vec<Point>),
+}
+
+/// A calibration problem: the base scenario, the fitted keys and their bounds, the data.
 #[derive(Debug, Clone)]
 pub struct FitProblem {
     pub base: Scenario,
     pub bounds: Vec<Bound>,
-    pub trace: Trace,
-    /// Name of the trace in messages.
+    pub data: Data,
+    /// Name of the data in messages.
     pub origin: String,
 }
 
@@ -165,23 +200,63 @@ impl FitProblem {
         trace: Trace,
         origin: &str,
     ) -> Result<FitProblem, FitError> {
-        let (values, parameters) = (trace.len(), bounds.len());
-        if values <= parameters || trace.t.len() < 2 {
-            return Err(FitError::TooShort { origin: origin.into(), values, parameters });
+        if trace.t.len() < 2 {
+            return Err(FitError::TooShort {
+                origin: origin.into(),
+                values: trace.len(),
+                parameters: bounds.len(),
+            });
         }
-        let (model, _) = Model::from_scenario(&base)?;
-        for c in &trace.columns {
-            if c.name != "a1" && !model.state_names().contains(&c.name) {
-                return Err(FitError::NotInModel {
-                    origin: origin.into(),
-                    column: c.name.into(),
-                    kind: model.kind(),
-                });
-            }
-        }
+        let columns: Vec<&'static str> = trace.columns.iter().map(|c| c.name).collect();
         let mut base = base;
         base.set(keys::T_END.path, Value::Real(trace.t[trace.t.len() - 1]))?;
-        Ok(FitProblem { base, bounds, trace, origin: origin.into() })
+        FitProblem::checked(base, bounds, Data::Trace(trace), origin, &columns)
+    }
+
+    /// Checks that there are more points than parameters and that the model has their columns.
+    pub fn points(
+        base: Scenario,
+        bounds: Vec<Bound>,
+        points: Vec<Point>,
+        origin: &str,
+    ) -> Result<FitProblem, FitError> {
+        let columns: Vec<&'static str> = points.iter().filter_map(|p| p.measure.column()).collect();
+        FitProblem::checked(base, bounds, Data::Points(points), origin, &columns)
+    }
+
+    fn checked(
+        base: Scenario,
+        bounds: Vec<Bound>,
+        data: Data,
+        origin: &str,
+        columns: &[&'static str],
+    ) -> Result<FitProblem, FitError> {
+        let p = FitProblem { base, bounds, data, origin: origin.into() };
+        let (values, parameters) = (p.len(), p.bounds.len());
+        if values <= parameters {
+            return Err(FitError::TooShort { origin: origin.into(), values, parameters });
+        }
+        let (model, _) = Model::from_scenario(&p.base)?;
+        if let Some(c) = columns.iter().find(|c| **c != "a1" && !model.state_names().contains(c)) {
+            return Err(FitError::NotInModel {
+                origin: origin.into(),
+                column: c.to_string(),
+                kind: model.kind(),
+            });
+        }
+        Ok(p)
+    }
+
+    /// Number of fitted values.
+    pub fn len(&self) -> usize {
+        match &self.data {
+            Data::Trace(t) => t.len(),
+            Data::Points(p) => p.len(),
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
     }
 
     /// The scenario at the key values `x`.
@@ -193,33 +268,118 @@ impl FitProblem {
         Ok(s)
     }
 
-    /// The model's values at the trace's times, column by column.
-    pub fn predict(&self, x: &[f64]) -> Result<Vec<Vec<f64>>, PointError> {
+    /// The model's values at the times of `trace`, column by column.
+    pub fn predict_trace(&self, trace: &Trace, x: &[f64]) -> Result<Vec<Vec<f64>>, PointError> {
         let s = self.scenario(x)?;
         let (model, _) = Model::from_scenario(&s)?;
         let run = model.run(&s)?;
-        let tr: &Trajectory = &run.trajectory;
-        Ok(self
-            .trace
+        let tr = &run.trajectory;
+        Ok(trace
             .columns
             .iter()
             .map(|c| {
-                let ys = if c.name == "a1" { &tr.a1[..] } else { tr.column(c.name).expect("checked in new") };
-                self.trace.t.iter().map(|t| interpolate(&tr.t, ys, *t)).collect()
+                let ys = samples(tr, c.name);
+                trace.t.iter().map(|t| interpolate(&tr.t, ys, *t)).collect()
             })
             .collect())
     }
 
-    /// The weighted residuals `sqrt(w) (model − data)` at `x`.
-    pub fn residuals(&self, x: &[f64]) -> Result<Vec<f64>, PointError> {
-        let p = self.predict(x)?;
-        Ok(self
-            .trace
-            .columns
+    /// The model's value of each point. The points of one frequency share a run from rest
+    /// to the latest of their times and one steady-state search; the frequencies run in
+    /// parallel.
+    pub fn predict_points(&self, points: &[Point], x: &[f64]) -> Result<Vec<f64>, PointError> {
+        let s = self.scenario(x)?;
+        let mut frequencies: Vec<Option<f64>> = Vec::new();
+        for p in points {
+            if !frequencies.contains(&p.frequency_hz) {
+                frequencies.push(p.frequency_hz);
+            }
+        }
+        let runs: Vec<(Option<Trajectory>, Option<f64>)> = frequencies
+            .par_iter()
+            .map(|f| -> Result<_, PointError> {
+                let mut sf = s.clone();
+                if let Some(f) = f {
+                    sf.set(spec::FREQUENCY.path, Value::Real(*f))?;
+                }
+                let group = points.iter().filter(|p| p.frequency_hz == *f);
+                let t_end = group
+                    .clone()
+                    .filter_map(|p| p.measure.t_end())
+                    .fold(None, |a: Option<f64>, t| Some(a.map_or(t, |a| a.max(t))));
+                let trajectory = match t_end {
+                    Some(t) => {
+                        sf.set(keys::T_END.path, Value::Real(t))?;
+                        let (model, _) = Model::from_scenario(&sf)?;
+                        Some(model.run(&sf)?.trajectory)
+                    }
+                    None => None,
+                };
+                let steady = if group.clone().any(|p| p.measure == Measure::SteadyMeanSpeed) {
+                    sf.set(keys::T_END.path, Value::Real(points::STEADY_T_MAX))?;
+                    Some(steady_point(&sf, &StudyOptions::default())?.steady.steady_mean_speed_m_s)
+                } else {
+                    None
+                };
+                Ok((trajectory, steady))
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(points
             .iter()
-            .zip(&p)
-            .flat_map(|(c, m)| c.values.iter().zip(&c.weights).zip(m).map(|((d, w), m)| w.sqrt() * (m - d)))
+            .map(|p| {
+                let (tr, steady) =
+                    &runs[frequencies.iter().position(|f| *f == p.frequency_hz).expect("grouped")];
+                let tr = || tr.as_ref().expect("a run to the point's time");
+                let window = |column: &str, from: f64, to: f64| {
+                    let tr = tr();
+                    tr.t.iter()
+                        .zip(samples(tr, column))
+                        .filter(move |(t, _)| **t >= from && **t <= to)
+                        .map(|(_, y)| *y)
+                };
+                match p.measure {
+                    Measure::At { column, t } => interpolate(&tr().t, samples(tr(), column), t),
+                    Measure::Min { column, from, to } => {
+                        window(column, from, to).fold(f64::INFINITY, f64::min)
+                    }
+                    Measure::Max { column, from, to } => {
+                        window(column, from, to).fold(f64::NEG_INFINITY, f64::max)
+                    }
+                    Measure::SteadyMeanSpeed => steady.expect("a steady state at the point's frequency"),
+                }
+            })
             .collect())
+    }
+
+    /// The weighted residuals at `x`: `sqrt(w) (model − data)` of a trace, `(model − value) /
+    /// tolerance` of points.
+    pub fn residuals(&self, x: &[f64]) -> Result<Vec<f64>, PointError> {
+        match &self.data {
+            Data::Trace(trace) => {
+                let p = self.predict_trace(trace, x)?;
+                Ok(trace
+                    .columns
+                    .iter()
+                    .zip(&p)
+                    .flat_map(|(c, m)| {
+                        c.values.iter().zip(&c.weights).zip(m).map(|((d, w), m)| w.sqrt() * (m - d))
+                    })
+                    .collect())
+            }
+            Data::Points(points) => {
+                let m = self.predict_points(points, x)?;
+                Ok(points.iter().zip(&m).map(|(p, m)| (m - p.value) / p.tolerance).collect())
+            }
+        }
+    }
+}
+
+/// A column of a trajectory by name (`a1` included).
+fn samples<'a>(tr: &'a Trajectory, column: &str) -> &'a [f64] {
+    if column == "a1" {
+        &tr.a1
+    } else {
+        tr.column(column).expect("a column of the model, checked when the problem was made")
     }
 }
 
@@ -229,6 +389,8 @@ pub struct Fit {
     pub x: Vec<f64>,
     pub standard_errors: Vec<f64>,
     pub correlation: Vec<Vec<f64>>,
+    /// The residuals at `x` (of points: each point's normalised residual).
+    pub residuals: Vec<f64>,
     /// `sqrt(Σ r²)`.
     pub residual_norm: f64,
     /// Degrees of freedom, `m − n`.
@@ -238,10 +400,9 @@ pub struct Fit {
     pub iterations: usize,
 }
 
-/// Fits from `starts` starts (the first the scenario's own values, clamped into the bounds),
-/// in parallel; the others are drawn from `seed`.
-pub fn fit(p: &FitProblem, starts: usize, seed: u64) -> Result<Fit, FitError> {
-    let (lo, hi): (Vec<f64>, Vec<f64>) = p.bounds.iter().map(|b| (b.lo, b.hi)).unzip();
+/// The starts of a fit: the scenario's own values (clamped into the bounds), then `extra`,
+/// then points drawn uniformly in the bounds from `seed`, `starts` in all.
+fn start_points(p: &FitProblem, extra: Option<&[f64]>, starts: usize, seed: u64) -> Vec<Vec<f64>> {
     let own: Vec<f64> = p
         .bounds
         .iter()
@@ -249,14 +410,27 @@ pub fn fit(p: &FitProblem, starts: usize, seed: u64) -> Result<Fit, FitError> {
         .collect();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
     let mut points = vec![own];
-    for _ in 1..starts.max(1) {
+    points.extend(extra.map(<[f64]>::to_vec));
+    while points.len() < starts.max(1) {
         points.push(p.bounds.iter().map(|b| b.lo + rng.random::<f64>() * (b.hi - b.lo)).collect());
     }
+    points
+}
+
+/// The lowest of LM runs from `points`, in parallel (`None`: the model failed at every one).
+fn best_of(p: &FitProblem, points: &[Vec<f64>]) -> Option<lm::Solution> {
+    let (lo, hi): (Vec<f64>, Vec<f64>) = p.bounds.iter().map(|b| (b.lo, b.hi)).unzip();
     let f = |x: &[f64]| p.residuals(x).ok();
     let runs: Vec<Option<lm::Solution>> =
         points.par_iter().map(|x0| lm::minimise(&f, x0, &lo, &hi)).collect();
-    let best = runs.into_iter().flatten().min_by(|a, b| a.cost.total_cmp(&b.cost));
-    let Some(best) = best else {
+    runs.into_iter().flatten().min_by(|a, b| a.cost.total_cmp(&b.cost))
+}
+
+/// Fits from `starts` starts (the first the scenario's own values, clamped into the bounds),
+/// in parallel; the others are drawn from `seed`.
+pub fn fit(p: &FitProblem, starts: usize, seed: u64) -> Result<Fit, FitError> {
+    let points = start_points(p, None, starts, seed);
+    let Some(best) = best_of(p, &points) else {
         return Err(FitError::Failed(p.residuals(&points[0]).expect_err("every start failed")));
     };
     let (m, n) = (best.residuals.len(), p.bounds.len());
@@ -272,6 +446,7 @@ pub fn fit(p: &FitProblem, starts: usize, seed: u64) -> Result<Fit, FitError> {
         x: best.x,
         standard_errors,
         correlation,
+        residuals: best.residuals,
         residual_norm: best.cost.sqrt(),
         dof,
         starts: points.len(),
@@ -287,8 +462,32 @@ fn real(v: &Value) -> Option<f64> {
     }
 }
 
+/// Of each point of a points fit, the least `|normalised residual|` any value in the bounds
+/// gives it alone: its residual in the fit `f` where that is within tolerance (`<= 1`), else
+/// that of a fit to the point by itself from `starts` starts (the first `f`'s values). A
+/// value above 1 means no value in the bounds reproduces the point (as far as the starts
+/// find). A trace fit has no points: empty.
+pub fn reach(p: &FitProblem, f: &Fit, starts: usize, seed: u64) -> Vec<f64> {
+    let Data::Points(points) = &p.data else {
+        return Vec::new();
+    };
+    points
+        .iter()
+        .zip(&f.residuals)
+        .map(|(point, r)| {
+            if r.abs() <= 1.0 {
+                return r.abs();
+            }
+            let alone = FitProblem { data: Data::Points(vec![point.clone()]), ..p.clone() };
+            let best = best_of(&alone, &start_points(&alone, Some(&f.x), starts, seed));
+            best.map_or(r.abs(), |b| b.cost.sqrt().min(r.abs()))
+        })
+        .collect()
+}
+
 /// `fit.json`: parameters with standard errors and bounds, the correlation matrix, the
-/// residual norm, the degrees of freedom and the fitted columns.
+/// residual norm, the degrees of freedom, and the fitted columns (a trace) or each point
+/// with its model value and normalised residual (points).
 pub fn fit_json(p: &FitProblem, f: &Fit) -> Json {
     let params: Vec<Json> = p
         .bounds
@@ -297,16 +496,39 @@ pub fn fit_json(p: &FitProblem, f: &Fit) -> Json {
         .zip(&f.standard_errors)
         .map(|((b, x), se)| json!({"key": b.key.path, "value": x, "standard_error": se, "bounds": [b.lo, b.hi]}))
         .collect();
-    json!({
-        "trace": p.origin,
-        "columns": p.trace.columns.iter().map(|c| c.name).collect::<Vec<_>>(),
+    let mut json = json!({
         "parameters": params,
         "correlation": f.correlation,
         "residual_norm": f.residual_norm,
-        "values": p.trace.len(),
+        "values": p.len(),
         "dof": f.dof,
         "starts": f.starts,
         "iterations": f.iterations,
         "method": "Levenberg-Marquardt, central-difference Jacobian, multi-start",
-    })
+    });
+    match &p.data {
+        Data::Trace(trace) => {
+            json["trace"] = json!(p.origin);
+            json["columns"] = json!(trace.columns.iter().map(|c| c.name).collect::<Vec<_>>());
+        }
+        Data::Points(points) => {
+            json["points_file"] = json!(p.origin);
+            json["points"] = points
+                .iter()
+                .zip(&f.residuals)
+                .map(|(pt, r)| {
+                    json!({
+                        "quantity": pt.describe(),
+                        "frequency_hz": pt.frequency_hz,
+                        "value": pt.value,
+                        "tolerance": pt.tolerance,
+                        "model": pt.value + r * pt.tolerance,
+                        "normalised_residual": r,
+                        "source": pt.source,
+                    })
+                })
+                .collect();
+        }
+    }
+    json
 }
