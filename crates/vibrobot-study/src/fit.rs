@@ -67,6 +67,8 @@ pub enum FitError {
     MissingColumn { origin: String, column: String },
     #[error("{origin}: {place}: unknown key `{key}`")]
     UnknownKey { origin: String, place: String, key: String },
+    #[error("{origin}: {place}: no `quantity`")]
+    NoQuantity { origin: String, place: String },
     #[error("{origin}: {place}: quantity `{quantity}` needs `{key}`")]
     MissingKey { origin: String, place: String, key: String, quantity: String },
     #[error("{origin}: {place}: quantity `{quantity}` takes no `{key}`")]

@@ -107,3 +107,157 @@ fn bad_traces_are_named() {
             .to_string();
     assert_eq!(lacking, "m.csv: column x2: the centrifugal robot has no such state");
 }
+
+/// The centrifugal robot with rolling damping, the scenario the points tests fit.
+const CENTRIFUGAL: &str = "[robot]\nkind = \"centrifugal\"\nr = 0.02\nrolling_damping_n_s_m = 1.5\n";
+const POINT_VARY: [&str; 2] = ["robot.r=0.005:0.05", "robot.rolling_damping_n_s_m=0:5"];
+
+/// Points of every kind, at three frequencies, with the values vibrobot gives at `r = 0.02 m`
+/// and `c_r = 1.5 N s/m`.
+fn own_points() -> String {
+    let points = [
+        ("quantity = \"x1\"\nt_s = 1.0\nfrequency_hz = 3.0", "x1 at 1 s"),
+        ("quantity = \"v1\"\nt_s = 0.7\nfrequency_hz = 6.0", "v1 at 0.7 s"),
+        ("quantity = \"v1_max\"\nfrom_s = 0.5\nto_s = 1.0\nfrequency_hz = 9.0", "v1 max"),
+        ("quantity = \"a1_min\"\nfrom_s = 0.0\nto_s = 1.0\nfrequency_hz = 9.0", "a1 min"),
+        ("quantity = \"steady_mean_speed\"\nfrequency_hz = 6.0", "steady"),
+    ];
+    let draft: String = points
+        .iter()
+        .map(|(p, s)| format!("[[point]]\n{p}\nvalue = 0.0\ntolerance = 1e-3\nsource = \"{s}\"\n"))
+        .collect();
+    let pts = vibrobot_study::fit::points::parse(&draft, "draft.toml").unwrap();
+    let base = Scenario::parse(CENTRIFUGAL, "c.toml", &[]).unwrap();
+    let p = FitProblem::points(base, bounds(&POINT_VARY), pts.clone(), "draft.toml").unwrap();
+    let model = p.predict_points(&pts, &[0.02, 1.5]).unwrap();
+    points
+        .iter()
+        .zip(&model)
+        .map(|((p, s), v)| {
+            format!("[[point]]\n{p}\nvalue = {}\ntolerance = 1e-3\nsource = \"{s}\"\n", Num(*v))
+        })
+        .collect()
+}
+
+fn bounds(vary: &[&str]) -> Vec<vibrobot_study::optimize::Bound> {
+    parse_bounds(&vary.iter().map(|s| s.to_string()).collect::<Vec<_>>()).unwrap()
+}
+
+#[test]
+fn recovers_the_parameters_of_points_vibrobot_made() {
+    let text = own_points();
+    let pts = vibrobot_study::fit::points::parse(&text, "own.toml").unwrap();
+    // Starts away from the truth (the scenario's own values are the first start).
+    let base = Scenario::parse(
+        CENTRIFUGAL,
+        "c.toml",
+        &["robot.r=0.04".into(), "robot.rolling_damping_n_s_m=4".into()],
+    )
+    .unwrap();
+    let p = FitProblem::points(base, bounds(&POINT_VARY), pts, "own.toml").unwrap();
+    let f = fit(&p, 1, 1).unwrap();
+    for (x, t) in f.x.iter().zip([0.02, 1.5]) {
+        assert!(((x - t) / t).abs() < 1e-6, "{x} against {t} ({f:?})");
+    }
+    assert_eq!(f.dof, 3);
+    assert!(f.residuals.iter().all(|r| r.abs() < 1e-3), "{:?}", f.residuals);
+    let json = vibrobot_study::fit::fit_json(&p, &f);
+    assert_eq!(json["points"][4]["quantity"], "steady mean speed, 6 Hz");
+    assert_eq!(json["points"][2]["quantity"], "v1 max over 0.5–1 s, 9 Hz");
+    let reach = vibrobot_study::fit::reach(&p, &f, 2, 1);
+    assert_eq!(reach.len(), 5);
+    assert!(reach.iter().all(|r| *r <= 1.0), "{reach:?}");
+}
+
+#[test]
+fn reach_finds_what_no_value_in_range_reproduces() {
+    // A positive minimum speed: the ideal clutch grazes zero every period, for any r and c_r.
+    let text =
+        "[[point]]\nquantity = \"v1_min\"\nfrom_s = 0.5\nto_s = 1.0\nvalue = 0.04\ntolerance = 0.004\n\
+                [[point]]\nquantity = \"x1\"\nt_s = 1.0\nvalue = 0.05\ntolerance = 0.005\n\
+                [[point]]\nquantity = \"x1\"\nt_s = 0.5\nvalue = 0.02\ntolerance = 0.005\n";
+    let pts = vibrobot_study::fit::points::parse(text, "p.toml").unwrap();
+    let base = Scenario::parse(CENTRIFUGAL, "c.toml", &[]).unwrap();
+    let p = FitProblem::points(base, bounds(&POINT_VARY), pts, "p.toml").unwrap();
+    let f = fit(&p, 2, 1).unwrap();
+    let reach = vibrobot_study::fit::reach(&p, &f, 2, 1);
+    assert!((reach[0] - 10.0).abs() < 1e-3, "v1_min stays at 0: {reach:?}");
+    assert!(reach[1] <= 1.0 && reach[2] <= 1.0, "{reach:?} ({f:?})");
+}
+
+#[test]
+fn bad_points_files_are_named() {
+    let e =
+        |text: &str, origin: &str| vibrobot_study::fit::points::parse(text, origin).unwrap_err().to_string();
+    let ok = "quantity = \"x1\"\nt_s = 1.0\nvalue = 0.01\ntolerance = 0.001\n";
+    assert_eq!(e("", "p.toml"), "p.toml: no points");
+    assert_eq!(e("quantity,value,tolerance\n", "p.csv"), "p.csv: no points");
+    assert_eq!(e(ok, "p.txt"), "p.txt: the format follows the extension, .toml or .csv");
+    assert_eq!(
+        e(&format!("[[point]]\n{ok}[[point]]\nquantity = \"x3\"\nvalue = 1\ntolerance = 1\n"), "p.toml"),
+        "p.toml: [[point]] 2: unknown quantity `x3` (known: x1, v1, a1, x2, x1_min, v1_min, a1_min, x2_min, \
+         x1_max, v1_max, a1_max, x2_max, steady_mean_speed)"
+    );
+    assert_eq!(e("quantity,t_s,value\nx1,1,0.01\n", "p.csv"), "p.csv: no column `tolerance`");
+    assert_eq!(
+        e("quantity,t_s,value,tolerance\nx1,1,0.01,0.001\nx1,1,NaN,0.001\n", "p.csv"),
+        "p.csv: row 2, value: `NaN` is not a finite number"
+    );
+    assert_eq!(
+        e("[[point]]\nquantity = \"x1\"\nt_s = 1.0\nvalue = nan\ntolerance = 0.001\n", "p.toml"),
+        "p.toml: [[point]] 1, value: `nan` is not a finite number"
+    );
+    assert_eq!(
+        e("quantity,t_s,value,tolerance\nx1,1,0.01,0\n", "p.csv"),
+        "p.csv: row 1, tolerance = 0: must be > 0"
+    );
+    assert_eq!(
+        e("quantity,t_s,value,tolerance\nx1,1,0.01,-0.5\n", "p.csv"),
+        "p.csv: row 1, tolerance = -0.5: must be > 0"
+    );
+    assert_eq!(
+        e("quantity,value,tolerance\nx1,0.01,0.001\n", "p.csv"),
+        "p.csv: row 1: quantity `x1` needs `t_s`"
+    );
+    assert_eq!(
+        e("[[point]]\nquantity = \"x1\"\nt_s = 1\nvalue = 0.01\n", "p.toml"),
+        "p.toml: [[point]] 1: quantity `x1` needs `tolerance`"
+    );
+    assert_eq!(
+        e("quantity,t_s,value,tolerance\nsteady_mean_speed,1,0.01,0.001\n", "p.csv"),
+        "p.csv: row 1: quantity `steady_mean_speed` takes no `t_s`"
+    );
+    assert_eq!(
+        e("quantity,from_s,to_s,value,tolerance\nv1_max,1,0.5,0.01,0.001\n", "p.csv"),
+        "p.csv: row 1: window from_s = 1 s to to_s = 0.5 s; needs 0 <= from_s < to_s"
+    );
+    assert_eq!(
+        e("quantity,t_s,value,tolerance,sigma\nx1,1,0.01,0.001,2\n", "p.csv"),
+        "p.csv: row 1: unknown key `sigma`"
+    );
+    assert_eq!(
+        e("[[point]]\nt_s = 1.0\nvalue = 0.01\ntolerance = 0.001\n", "p.toml"),
+        "p.toml: [[point]] 1: no `quantity`"
+    );
+    // A point of a state the robot does not have, and too few points for the parameters.
+    let pts = |text: &str| vibrobot_study::fit::points::parse(text, "p.csv").unwrap();
+    let base = || Scenario::parse(CENTRIFUGAL, "c.toml", &[]).unwrap();
+    let lacking = FitProblem::points(
+        base(),
+        bounds(&POINT_VARY[..1]),
+        pts("quantity,t_s,value,tolerance\nx2,1,0,1\nx1,1,0,1\n"),
+        "p.csv",
+    )
+    .unwrap_err()
+    .to_string();
+    assert_eq!(lacking, "p.csv: column x2: the centrifugal robot has no such state");
+    let short = FitProblem::points(
+        base(),
+        bounds(&POINT_VARY),
+        pts("quantity,t_s,value,tolerance\nx1,1,0,1\nx1,0.5,0,1\n"),
+        "p.csv",
+    )
+    .unwrap_err()
+    .to_string();
+    assert_eq!(short, "p.csv: 2 values for 2 parameters; a fit needs more values than parameters");
+}

@@ -192,7 +192,9 @@ fn point(origin: &str, place: &str, cells: &BTreeMap<String, String>) -> Result<
     if let Some(key) = cells.keys().find(|k| !KEYS.contains(&k.as_str())) {
         return Err(FitError::UnknownKey { origin: origin.into(), place: place.into(), key: key.clone() });
     }
-    let quantity = cells.get("quantity").cloned().unwrap_or_default();
+    let Some(quantity) = cells.get("quantity").cloned() else {
+        return Err(FitError::NoQuantity { origin: origin.into(), place: place.into() });
+    };
     let missing = |key: &str| FitError::MissingKey {
         origin: origin.into(),
         place: place.into(),
