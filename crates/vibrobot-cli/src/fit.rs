@@ -9,7 +9,7 @@ use clap::Args;
 use vibrobot_plot::{stacked_xy, Axes, Curve, Scale, Style};
 use vibrobot_scenario::outdir::OutDir;
 use vibrobot_scenario::Scenario;
-use vibrobot_study::fit::{self, points, Data, FitProblem, Trace};
+use vibrobot_study::fit::{self, points, Data, Fit, FitProblem, Trace};
 use vibrobot_study::optimize::parse_bounds;
 
 use crate::study::default_out;
@@ -60,23 +60,16 @@ pub fn fit(a: &FitArgs) -> Result<()> {
     let elapsed = started.elapsed().as_secs_f64();
     let target = a.out.clone().unwrap_or_else(|| default_out(&a.scenario, "fit"));
     let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;
-    fs::write(dir.path("fit.json"), serde_json::to_string_pretty(&fit::fit_json(&problem, &f))? + "\n")?;
-    let fitted = problem.scenario(&f.x)?;
-    fs::write(dir.path("fitted.toml"), fitted.to_toml())?;
-    match &problem.data {
-        Data::Trace(trace) => overlay(&dir.path("fit"), &problem, trace, &f.x)?,
-        Data::Points(points) => {
-            let title = format!("Fit to {}", problem.origin);
-            fit::figure::points(&dir.path("fit"), &title, points, &f.residuals)?;
-            for (p, r) in points.iter().zip(&f.residuals) {
-                println!(
-                    "{}: reported {} ± {}, model {} ({r:+.2} tolerances)",
-                    p.describe(),
-                    p.value,
-                    p.tolerance,
-                    p.value + r * p.tolerance
-                );
-            }
+    write(dir.root(), &problem, &f)?;
+    if let Data::Points(points) = &problem.data {
+        for (p, r) in points.iter().zip(&f.residuals) {
+            println!(
+                "{}: reported {} ± {}, model {} ({r:+.2} tolerances)",
+                p.describe(),
+                p.value,
+                p.tolerance,
+                p.value + r * p.tolerance
+            );
         }
     }
     let written = dir.commit()?;
@@ -91,6 +84,21 @@ pub fn fit(a: &FitArgs) -> Result<()> {
         f.starts,
         written.display()
     );
+    Ok(())
+}
+
+/// Writes `fit.json`, `fitted.toml` and the figure `fit.png` (`.svg`) of the fit `f` into `folder`.
+pub fn write(folder: &Path, problem: &FitProblem, f: &Fit) -> Result<()> {
+    let json = serde_json::to_string_pretty(&fit::fit_json(problem, f))? + "\n";
+    fs::write(folder.join("fit.json"), json)?;
+    fs::write(folder.join("fitted.toml"), problem.scenario(&f.x)?.to_toml())?;
+    let stem = folder.join("fit");
+    match &problem.data {
+        Data::Trace(trace) => overlay(&stem, problem, trace, &f.x)?,
+        Data::Points(points) => {
+            fit::figure::points(&stem, &format!("Fit to {}", problem.origin), points, &f.residuals)?;
+        }
+    }
     Ok(())
 }
 

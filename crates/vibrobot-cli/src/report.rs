@@ -6,8 +6,9 @@ use std::fmt::Write;
 use vibrobot_core::reference;
 use vibrobot_core::Run;
 use vibrobot_scenario::paper::{
-    self, Case, Measure, Printed, FIG5, FIG6_3HZ, FIG6_6HZ, FIG6_9HZ, FIG7, REPORTED,
+    self, Calibration, Case, Measure, Printed, FIG5, FIG6_3HZ, FIG6_6HZ, FIG6_9HZ, FIG7, REPORTED,
 };
+use vibrobot_study::fit::{Data, Fit, FitProblem};
 
 /// Speed range over the steady window (the last half of the run, whole periods).
 fn steady_speed_range(run: &Run) -> (f64, f64) {
@@ -178,6 +179,126 @@ the impacts reach only about ±2 m/s².
         k7 = x7 / paper(&FIG7, Measure::Displacement),
         amax = s7.max_accel_m_s2,
     )
+}
+
+/// A finished calibration: its catalogue entry, the problem, the fit, the reach of each
+/// point ([`vibrobot_study::fit::reach`]) and the seconds it all took.
+pub struct Calibrated {
+    pub calibration: &'static Calibration,
+    pub problem: FitProblem,
+    pub fit: Fit,
+    pub reach: Vec<f64>,
+    pub seconds: f64,
+}
+
+/// `v` with 4 significant digits.
+fn sig(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let decimals = (3 - v.abs().log10().floor() as i64).max(0) as usize;
+    fixed(v, decimals)
+}
+
+/// The calibrated section of `report.md`, after (never instead of) the printed-parameter
+/// reproduction: per robot, the fitted keys with their standard errors, each reported point
+/// with the calibrated model's value and residual, and the points no value in range
+/// reproduces.
+pub fn calibrated(runs: &[Calibrated]) -> String {
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "
+## Calibrated: parameters fitted to the reported figures
+
+Everything above uses the parameters the paper prints. This section is separate: for each
+robot, `vibrobot fit --points` fits the keys below to the paper's reported figures (the
+points files in `scenarios/`, each point citing its section and figure; tolerance 10 % of the
+value, a reading of the paper's \"about\", since it states none). The fitted values say what
+would explain the figures within these equations, not what the paper used. A point's
+residual is (model − paper) / tolerance; \"alone\" is the least |residual| found for that
+point fitted by itself ({} starts, where the joint fit leaves it outside its tolerance), so
+\"no value in range reproduces\" means none that those starts found. Files:
+`calibrated_<robot>/` (fit.json, fitted.toml, fit.png).",
+        crate::reproduce::STARTS
+    );
+    for c in runs {
+        let Data::Points(points) = &c.problem.data else { unreachable!("a calibration fits points") };
+        let cal = c.calibration;
+        let f = &c.fit;
+        let _ = writeln!(
+            md,
+            "\n### {}{} robot\n\nFrom `scenarios/{}.toml`, fitted to the {} points of `scenarios/{}.toml`, {} starts, {:.1} s.\n",
+            cal.robot[..1].to_uppercase(),
+            &cal.robot[1..],
+            cal.case.name,
+            points.len(),
+            cal.points_name,
+            f.starts,
+            c.seconds
+        );
+        let _ = writeln!(
+            md,
+            "| key | printed (or default) | bounds | fitted | standard error |\n|---|---|---|---|---|"
+        );
+        for ((b, x), se) in c.problem.bounds.iter().zip(&f.x).zip(&f.standard_errors) {
+            let before = c.problem.base.values.real_opt(b.key).map_or("derived".into(), |v| v.to_string());
+            let at_bound = if *x <= b.lo || *x >= b.hi { " (at its bound)" } else { "" };
+            let _ = writeln!(
+                md,
+                "| `{}` | {before} | {} … {} | {}{at_bound} | {} |",
+                b.key.path,
+                b.lo,
+                b.hi,
+                sig(*x),
+                sig(*se)
+            );
+        }
+        let _ = writeln!(
+            md,
+            "\nResidual norm {:.3} over {} points ({} degrees of freedom).\n",
+            f.residual_norm,
+            points.len(),
+            f.dof
+        );
+        let _ = writeln!(
+            md,
+            "| # | paper | quantity | paper's value | calibrated model | residual | alone |\n|---|---|---|---|---|---|---|"
+        );
+        for (i, ((p, r), alone)) in points.iter().zip(&f.residuals).zip(&c.reach).enumerate() {
+            // Two significant digits of the tolerance, and as many decimals for the values.
+            let d = (1 - p.tolerance.log10().floor() as i64).max(0) as usize;
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {} ± {} | {} | {:+.2} | {:.2} |",
+                i + 1,
+                p.source,
+                p.describe(),
+                fixed(p.value, d),
+                fixed(p.tolerance, d),
+                fixed(p.value + r * p.tolerance, d),
+                r,
+                alone
+            );
+        }
+        let list = |keep: &dyn Fn(f64, f64) -> bool| -> Vec<String> {
+            (0..points.len())
+                .filter(|&i| keep(f.residuals[i].abs(), c.reach[i]))
+                .map(|i| (i + 1).to_string())
+                .collect()
+        };
+        let within = list(&|r, _| r <= 1.0);
+        let alone = list(&|r, a| r > 1.0 && a <= 1.0);
+        let never: Vec<String> = (0..points.len())
+            .filter(|&i| c.reach[i] > 1.0)
+            .map(|i| format!("{} ({}, best {:.2} tolerances)", i + 1, points[i].describe(), c.reach[i]))
+            .collect();
+        let or_none = |v: &[String]| if v.is_empty() { "none".to_string() } else { v.join(", ") };
+        let _ = writeln!(md, "\nWithin tolerance in the joint fit: points {}.", or_none(&within));
+        let _ = writeln!(md, "Reproducible alone, not together with the others: points {}.", or_none(&alone));
+        let _ = writeln!(md, "**No value in range reproduces:** points {}.", or_none(&never));
+    }
+    md
 }
 
 #[cfg(test)]

@@ -5,13 +5,16 @@
 //! command needs no arguments and works from any directory.
 
 use std::path::Path;
+use std::time::Instant;
 
 use anyhow::{Context, Result};
 use vibrobot_core::{reference, Run};
 use vibrobot_plot::{kinematics, stacked_xy, Axes, Curve, Scale, Style};
 use vibrobot_scenario::outdir::OutDir;
-use vibrobot_scenario::paper::{self, Case, Measure, Printed};
+use vibrobot_scenario::paper::{self, Calibration, Case, Measure, Printed};
 use vibrobot_scenario::{Model, Scenario};
+use vibrobot_study::fit::{self, FitProblem};
+use vibrobot_study::optimize::parse_bounds;
 
 use crate::files;
 use crate::report;
@@ -78,6 +81,27 @@ fn speed_against_frequency(stem: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Fits `cal`'s keys to its points (4 starts, seed 1, as `vibrobot fit`'s defaults), finds
+/// the reach of each point, and writes the fit's files into `folder`.
+fn calibrate(cal: &'static Calibration, folder: &Path) -> Result<report::Calibrated> {
+    let started = Instant::now();
+    let origin = format!("scenarios/{}.toml", cal.points_name);
+    let points = fit::points::parse(cal.points, &origin)?;
+    let vary: Vec<String> = cal.vary.iter().map(|v| v.to_string()).collect();
+    let problem = FitProblem::points(cal.case.scenario(&[])?, parse_bounds(&vary)?, points, &origin)?;
+    let f = fit::fit(&problem, STARTS, SEED)?;
+    let reach = fit::reach(&problem, &f, STARTS, SEED);
+    let seconds = started.elapsed().as_secs_f64();
+    std::fs::create_dir_all(folder)?;
+    crate::fit::write(folder, &problem, &f)?;
+    Ok(report::Calibrated { calibration: cal, problem, fit: f, reach, seconds })
+}
+
+/// Starts and seed of the calibrations, and of each point fitted alone (fewer starts there
+/// made a reachable point look unreachable: the solenoid's steady mean speed from 2).
+pub const STARTS: usize = 4;
+const SEED: u64 = 1;
+
 pub fn reproduce(out: &Path) -> Result<()> {
     let dir = OutDir::create(out).with_context(|| format!("creating output directory {}", out.display()))?;
     let mut done = Vec::new();
@@ -119,8 +143,25 @@ pub fn reproduce(out: &Path) -> Result<()> {
 
     let cases: Vec<(&str, &Run)> = done.iter().map(|d| (d.name, &d.run)).collect();
     let variants: Vec<(&str, &Run)> = variants.iter().map(|(label, d)| (*label, &d.run)).collect();
-    std::fs::write(dir.path("report.md"), report::render(&cases, &variants)).context("writing report.md")?;
+    let mut calibrated = Vec::new();
+    for cal in &paper::CALIBRATIONS {
+        let c = calibrate(cal, &dir.root().join(format!("calibrated_{}", cal.robot)))
+            .with_context(|| format!("calibrating the {} robot", cal.robot))?;
+        println!(
+            "calibrated {:<15} residual norm {:.3} over {} points in {:.1} s",
+            cal.robot,
+            c.fit.residual_norm,
+            c.problem.len(),
+            c.seconds
+        );
+        calibrated.push(c);
+    }
+    let md = report::render(&cases, &variants) + &report::calibrated(&calibrated);
+    std::fs::write(dir.path("report.md"), md).context("writing report.md")?;
     let written = dir.commit().with_context(|| format!("moving output into {}", out.display()))?;
-    println!("wrote {} (report.md, fig5-8 as PNG and SVG, one folder per scenario)", written.display());
+    println!(
+        "wrote {} (report.md, fig5-8 as PNG and SVG, one folder per scenario and per calibration)",
+        written.display()
+    );
     Ok(())
 }

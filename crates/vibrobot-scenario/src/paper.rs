@@ -71,6 +71,41 @@ pub const SOLENOID_VARIANTS: [(&str, &[&str]); 4] = [
     ("damped buffer c2 = 2 N s/m", &["robot.c2=2.0"]),
 ];
 
+/// A calibration of `vibrobot reproduce`'s calibrated section: a robot's reported figures as
+/// points (a file of `scenarios/`, compiled in), the case whose scenario the fit starts from,
+/// and the keys fitted with their bounds (`KEY=LO:HI`, as `vibrobot fit --vary` takes them).
+#[derive(Debug)]
+pub struct Calibration {
+    pub robot: &'static str,
+    /// The case whose scenario (printed parameters) the fit starts from.
+    pub case: &'static Case,
+    /// File stem of the points file in `scenarios/`.
+    pub points_name: &'static str,
+    /// The points file's text.
+    pub points: &'static str,
+    pub vary: &'static [&'static str],
+}
+
+/// The calibrations: the centrifugal robot's unbalance (`r` at the printed `m2`) and rolling
+/// resistance (viscous and Coulomb); the solenoid robot's force amplitude, rolling damping
+/// and buffer stiffness (harmonic waveform, as the paper scenarios).
+pub const CALIBRATIONS: [Calibration; 2] = [
+    Calibration {
+        robot: "centrifugal",
+        case: &FIG6_6HZ,
+        points_name: "paper_points_centrifugal",
+        points: include_str!("../../../scenarios/paper_points_centrifugal.toml"),
+        vary: &["robot.r=0.001:0.05", "robot.rolling_damping_n_s_m=0:20", "robot.rolling_resistance_n=0:1"],
+    },
+    Calibration {
+        robot: "solenoid",
+        case: &FIG5,
+        points_name: "paper_points_solenoid",
+        points: include_str!("../../../scenarios/paper_points_solenoid.toml"),
+        vary: &["excitation.amplitude_n=0.5:6", "robot.rolling_damping_n_s_m=0:10", "robot.k2=100:5000"],
+    },
+];
+
 /// A case of `vibrobot compare` (lumped against multibody): a paper case at a frequency.
 #[derive(Debug)]
 pub struct Comparison {
