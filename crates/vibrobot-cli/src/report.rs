@@ -181,14 +181,13 @@ the impacts reach only about ±2 m/s².
     )
 }
 
-/// A finished calibration: its catalogue entry, the problem, the fit, the reach of each
-/// point ([`vibrobot_study::fit::reach`]) and the seconds it all took.
+/// A finished calibration: its catalogue entry, the problem, the fit and the reach of each
+/// point ([`vibrobot_study::fit::reach`]).
 pub struct Calibrated {
     pub calibration: &'static Calibration,
     pub problem: FitProblem,
     pub fit: Fit,
     pub reach: Vec<f64>,
-    pub seconds: f64,
 }
 
 /// `v` with 4 significant digits.
@@ -228,14 +227,13 @@ point fitted by itself ({} starts, where the joint fit leaves it outside its tol
         let f = &c.fit;
         let _ = writeln!(
             md,
-            "\n### {}{} robot\n\nFrom `scenarios/{}.toml`, fitted to the {} points of `scenarios/{}.toml`, {} starts, {:.1} s.\n",
+            "\n### {}{} robot\n\nFrom `scenarios/{}.toml`, fitted to the {} points of `scenarios/{}.toml`, {} starts.\n",
             cal.robot[..1].to_uppercase(),
             &cal.robot[1..],
             cal.case.name,
             points.len(),
             cal.points_name,
-            f.starts,
-            c.seconds
+            f.starts
         );
         let _ = writeln!(
             md,

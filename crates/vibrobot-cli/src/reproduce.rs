@@ -84,17 +84,15 @@ fn speed_against_frequency(stem: &Path) -> Result<()> {
 /// Fits `cal`'s keys to its points (4 starts, seed 1, as `vibrobot fit`'s defaults), finds
 /// the reach of each point, and writes the fit's files into `folder`.
 fn calibrate(cal: &'static Calibration, folder: &Path) -> Result<report::Calibrated> {
-    let started = Instant::now();
     let origin = format!("scenarios/{}.toml", cal.points_name);
     let points = fit::points::parse(cal.points, &origin)?;
     let vary: Vec<String> = cal.vary.iter().map(|v| v.to_string()).collect();
     let problem = FitProblem::points(cal.case.scenario(&[])?, parse_bounds(&vary)?, points, &origin)?;
     let f = fit::fit(&problem, STARTS, SEED)?;
     let reach = fit::reach(&problem, &f, STARTS, SEED);
-    let seconds = started.elapsed().as_secs_f64();
     std::fs::create_dir_all(folder)?;
     crate::fit::write(folder, &problem, &f)?;
-    Ok(report::Calibrated { calibration: cal, problem, fit: f, reach, seconds })
+    Ok(report::Calibrated { calibration: cal, problem, fit: f, reach })
 }
 
 /// Starts and seed of the calibrations, and of each point fitted alone (fewer starts there
@@ -145,6 +143,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
     let variants: Vec<(&str, &Run)> = variants.iter().map(|(label, d)| (*label, &d.run)).collect();
     let mut calibrated = Vec::new();
     for cal in &paper::CALIBRATIONS {
+        let started = Instant::now();
         let c = calibrate(cal, &dir.root().join(format!("calibrated_{}", cal.robot)))
             .with_context(|| format!("calibrating the {} robot", cal.robot))?;
         println!(
@@ -152,7 +151,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
             cal.robot,
             c.fit.residual_norm,
             c.problem.len(),
-            c.seconds
+            started.elapsed().as_secs_f64()
         );
         calibrated.push(c);
     }

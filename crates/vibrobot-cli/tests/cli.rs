@@ -149,6 +149,23 @@ fn reproduce_writes_figures_and_report() {
     assert!(report.contains("## Notes"));
     let fig6 = summary(&out.join("fig6_centrifugal_9hz_1s"));
     assert_eq!(fig6["parameters"]["frequency_hz"], 9.0);
+    // The calibrated section comes after the printed-parameter report, which never mentions it.
+    let (printed, calibrated) = report.split_once("\n## Calibrated").expect("a calibrated section");
+    assert!(printed.contains("## Notes") && !printed.contains("alibrat"), "{printed}");
+    assert!(calibrated.contains("### Centrifugal robot") && calibrated.contains("### Solenoid robot"));
+    assert!(calibrated.contains("| `robot.r` | 0.028 | 0.001 … 0.05 |"), "{calibrated}");
+    // No r, rolling damping or rolling resistance gives the ideal clutch a positive minimum speed.
+    assert!(
+        calibrated
+            .contains("**No value in range reproduces:** points 6 (v1 min over 0.5–1 s, 6 Hz, best 10.00"),
+        "{calibrated}"
+    );
+    for robot in ["centrifugal", "solenoid"] {
+        let dir = out.join(format!("calibrated_{robot}"));
+        for f in ["fit.json", "fitted.toml", "fit.png", "fit.svg"] {
+            assert!(dir.join(f).exists(), "{robot}: {f}");
+        }
+    }
 }
 
 #[test]

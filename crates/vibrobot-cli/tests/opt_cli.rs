@@ -116,3 +116,66 @@ fn fit_writes_parameters_a_runnable_scenario_and_an_overlay() {
     let bad = vibrobot(&["fit", &sc, "--data", nan.to_str().unwrap(), "--vary", "robot.c1=0.1:2"]);
     assert!(String::from_utf8_lossy(&bad.stderr).contains("row 2, column x1: `nan` is not a finite number"));
 }
+
+#[test]
+fn fit_to_points_writes_each_point_and_names_a_bad_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sc = scenario("fig6_centrifugal_6hz_1s.toml");
+    // The 1-s displacements of the printed scenario at 3 and 9 Hz (vibrobot reproduce:
+    // 0.0369 and 0.1286 m) and its 6-Hz steady mean speed m2 r w / (m1 + m2) = 0.0918 m/s.
+    let points = tmp.path().join("points.csv");
+    fs::write(
+        &points,
+        "quantity,t_s,frequency_hz,value,tolerance,source\n\
+         x1,1,3,0.0369,0.001,run at 3 Hz\n\
+         x1,1,9,0.1286,0.001,run at 9 Hz\n\
+         steady_mean_speed,,6,0.0918,0.001,closed form\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("fit");
+    ok(&[
+        "fit",
+        &sc,
+        "--points",
+        points.to_str().unwrap(),
+        "--vary",
+        "robot.r=0.01:0.05",
+        "--set",
+        "robot.r=0.02",
+        "--starts",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let json: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("fit.json")).unwrap()).unwrap();
+    let r = json["parameters"][0]["value"].as_f64().unwrap();
+    assert!((r - 0.028).abs() < 2e-4, "{json}");
+    assert_eq!(json["points"][2]["quantity"], "steady mean speed, 6 Hz");
+    assert!(json["points"][0]["normalised_residual"].as_f64().unwrap().abs() < 1.0, "{json}");
+    assert_eq!(json["dof"], 2);
+    assert!(out.join("fit.png").exists() && out.join("fit.svg").exists());
+    ok(&[
+        "run",
+        out.join("fitted.toml").to_str().unwrap(),
+        "--out",
+        tmp.path().join("again").to_str().unwrap(),
+    ]);
+    let bad = tmp.path().join("bad.csv");
+    fs::write(&bad, "quantity,t_s,value,tolerance\nx1,1,0.03,0.001\nx1,2,0.05,0\n").unwrap();
+    let refused = vibrobot(&["fit", &sc, "--points", bad.to_str().unwrap(), "--vary", "robot.r=0.01:0.05"]);
+    assert!(!refused.status.success());
+    let stderr = String::from_utf8_lossy(&refused.stderr);
+    assert!(stderr.contains("bad.csv: row 2, tolerance = 0: must be > 0"), "{stderr}");
+    let both = vibrobot(&[
+        "fit",
+        &sc,
+        "--points",
+        bad.to_str().unwrap(),
+        "--data",
+        bad.to_str().unwrap(),
+        "--vary",
+        "robot.r=0.01:0.05",
+    ]);
+    assert!(!both.status.success());
+}

@@ -464,25 +464,39 @@ fn real(v: &Value) -> Option<f64> {
     }
 }
 
-/// Of each point of a points fit, the least `|normalised residual|` any value in the bounds
-/// gives it alone: its residual in the fit `f` where that is within tolerance (`<= 1`), else
-/// that of a fit to the point by itself from `starts` starts (the first `f`'s values). A
-/// value above 1 means no value in the bounds reproduces the point (as far as the starts
-/// find). A trace fit has no points: empty.
+/// Of each point of a points fit, the least `|normalised residual|` found for it alone in
+/// the bounds: its residual in the fit `f` where that is within tolerance (`<= 1`), else
+/// that of fits to the point by itself from up to `starts` starts (`f`'s values, the
+/// scenario's, then drawn from `seed`), tried in turn until one brings it within tolerance;
+/// the points run in parallel. A value above 1 means no value in the bounds that these
+/// starts reach reproduces the point. A trace fit has no points: empty.
 pub fn reach(p: &FitProblem, f: &Fit, starts: usize, seed: u64) -> Vec<f64> {
     let Data::Points(points) = &p.data else {
         return Vec::new();
     };
+    let (lo, hi): (Vec<f64>, Vec<f64>) = p.bounds.iter().map(|b| (b.lo, b.hi)).unzip();
     points
-        .iter()
+        .par_iter()
         .zip(&f.residuals)
         .map(|(point, r)| {
-            if r.abs() <= 1.0 {
-                return r.abs();
+            let mut best = r.abs();
+            if best <= 1.0 {
+                return best;
             }
             let alone = FitProblem { data: Data::Points(vec![point.clone()]), ..p.clone() };
-            let best = best_of(&alone, &start_points(&alone, Some(&f.x), starts, seed));
-            best.map_or(r.abs(), |b| b.cost.sqrt().min(r.abs()))
+            let residual = |x: &[f64]| alone.residuals(x).ok();
+            let mut x0 = start_points(&alone, None, starts, seed);
+            x0.insert(0, f.x.clone());
+            x0.truncate(starts.max(1));
+            for x in &x0 {
+                if let Some(s) = lm::minimise(&residual, x, &lo, &hi) {
+                    best = best.min(s.cost.sqrt());
+                }
+                if best <= 1.0 {
+                    break;
+                }
+            }
+            best
         })
         .collect()
 }

@@ -261,3 +261,19 @@ fn bad_points_files_are_named() {
     .to_string();
     assert_eq!(short, "p.csv: 2 values for 2 parameters; a fit needs more values than parameters");
 }
+
+#[test]
+fn shipped_points_files_parse_and_cite_the_paper() {
+    for cal in &vibrobot_scenario::paper::CALIBRATIONS {
+        let origin = format!("{}.toml", cal.points_name);
+        let pts = vibrobot_study::fit::points::parse(cal.points, &origin).unwrap();
+        assert!(pts.len() > cal.vary.len(), "{origin}");
+        for p in &pts {
+            assert!(p.source.starts_with("Sec. "), "{origin}: {p:?}");
+            assert!((p.tolerance - 0.1 * p.value.abs()).abs() < 1e-12, "{origin}: 10 % tolerance: {p:?}");
+        }
+        let vary: Vec<String> = cal.vary.iter().map(|s| s.to_string()).collect();
+        FitProblem::points(cal.case.scenario(&[]).unwrap(), parse_bounds(&vary).unwrap(), pts, &origin)
+            .unwrap();
+    }
+}

@@ -16,14 +16,17 @@
 //! Only `quantity`, `value` and `tolerance` are required of every point; a key a quantity
 //! does not use is refused, as is an unknown key. Each point's run starts from rest; points
 //! at one frequency share one run to their latest time, and `steady_mean_speed` comes from
-//! the steady-state search (`vibrobot steady`, time limit [`STEADY_T_MAX`]).
+//! the steady-state search (`vibrobot steady`, time limit [`STEADY_T_MAX`]; a motion not
+//! periodic by then gives the mean over the last half, as `vibrobot steady` does).
 
 use std::collections::BTreeMap;
 
 use super::FitError;
 
-/// Time limit of the steady-state search behind `steady_mean_speed`, s.
-pub const STEADY_T_MAX: f64 = 100.0;
+/// Time limit of the steady-state search behind `steady_mean_speed`, s: the centrifugal
+/// robot is periodic after a period; the solenoid robot near the paper's figures is not
+/// periodic even in 100 s, and 20 s keep a fit's hundreds of evaluations quick.
+pub const STEADY_T_MAX: f64 = 20.0;
 
 /// The columns a point can read.
 const STATES: [&str; 4] = ["x1", "v1", "a1", "x2"];
