@@ -1,18 +1,24 @@
 //! Calibration: the scenario values, within bounds, that make a run reproduce a measured
-//! trace best in the least-squares sense, with their standard errors.
+//! trace, or a paper's reported points, best in the least-squares sense, with their standard
+//! errors.
 //!
 //! The trace is CSV with a column `t` (s, increasing) and any of `x1` (m), `v1` (m/s), `a1`
 //! (m/s²), `x2` (m); a column `w_<name>` weights column `<name>` (as `1/σ²`, default 1). The
 //! model runs from rest to the last `t`; its uniform samples (`output.sample_hz`) are
 //! interpolated linearly at the trace's times (exact where the times are samples, as in a
 //! trace that vibrobot wrote). The residuals are `r = sqrt(w) (model − data)` over every
-//! value given; [`lm`] minimises `Σ r²` from several starts (the scenario's own values, then
+//! value given. Reported points ([`points`]: a state at a time, a minimum or maximum over a
+//! window, the steady mean speed, each at a frequency) give `r = (model − value) /
+//! tolerance`. [`lm`] minimises `Σ r²` from several starts (the scenario's own values, then
 //! points drawn uniformly in the bounds from a seed), and keeps the lowest. At the optimum,
 //! with `m` values, `n` parameters and `s² = Σ r² / (m − n)`:
 //!
 //! ```text
 //! cov = s² (JᵀJ)⁻¹,   standard error_j = sqrt(cov_jj),   correlation_jk = cov_jk / (se_j se_k)
 //! ```
+//!
+//! [`reach`] tells, of each point the fit leaves outside its tolerance, whether any value in
+//! the bounds reproduces it alone.
 
 pub mod figure;
 pub mod lm;
