@@ -212,9 +212,9 @@ pub fn calibrated(runs: &[Calibrated]) -> String {
 
 Everything above uses the parameters the paper prints. This section is separate: for each
 robot, `vibrobot fit --points` fits the keys below to the paper's reported figures (the
-points files in `scenarios/`, each point citing its section and figure; tolerance 10 % of the
-value, a reading of the paper's \"about\", since it states none). The fitted values say what
-would explain the figures within these equations, not what the paper used. A point's
+points files in `scenarios/points/`, each point citing its section and figure; tolerance
+10 % of the value, a reading of the paper's \"about\", since it states none). The fitted
+values say what would explain the figures within these equations, not what the paper used. A point's
 residual is (model − paper) / tolerance; \"alone\" is the least |residual| found for that
 point fitted by itself ({} starts, where the joint fit leaves it outside its tolerance), so
 \"no value in range reproduces\" means none that those starts found. Files:
@@ -232,7 +232,7 @@ point fitted by itself ({} starts, where the joint fit leaves it outside its tol
             &cal.robot[1..],
             cal.case.name,
             points.len(),
-            cal.points_name,
+            cal.points_path,
             f.starts
         );
         let _ = writeln!(

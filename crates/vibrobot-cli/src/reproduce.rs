@@ -84,7 +84,7 @@ fn speed_against_frequency(stem: &Path) -> Result<()> {
 /// Fits `cal`'s keys to its points (4 starts, seed 1, as `vibrobot fit`'s defaults), finds
 /// the reach of each point, and writes the fit's files into `folder`.
 fn calibrate(cal: &'static Calibration, folder: &Path) -> Result<report::Calibrated> {
-    let origin = format!("scenarios/{}.toml", cal.points_name);
+    let origin = format!("scenarios/{}.toml", cal.points_path);
     let points = fit::points::parse(cal.points, &origin)?;
     let vary: Vec<String> = cal.vary.iter().map(|v| v.to_string()).collect();
     let problem = FitProblem::points(cal.case.scenario(&[])?, parse_bounds(&vary)?, points, &origin)?;

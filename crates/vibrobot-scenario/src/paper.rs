@@ -79,8 +79,8 @@ pub struct Calibration {
     pub robot: &'static str,
     /// The case whose scenario (printed parameters) the fit starts from.
     pub case: &'static Case,
-    /// File stem of the points file in `scenarios/`.
-    pub points_name: &'static str,
+    /// Path of the points file under `scenarios/`, without `.toml`.
+    pub points_path: &'static str,
     /// The points file's text.
     pub points: &'static str,
     pub vary: &'static [&'static str],
@@ -93,15 +93,15 @@ pub const CALIBRATIONS: [Calibration; 2] = [
     Calibration {
         robot: "centrifugal",
         case: &FIG6_6HZ,
-        points_name: "paper_points_centrifugal",
-        points: include_str!("../../../scenarios/paper_points_centrifugal.toml"),
+        points_path: "points/paper_centrifugal",
+        points: include_str!("../../../scenarios/points/paper_centrifugal.toml"),
         vary: &["robot.r=0.001:0.05", "robot.rolling_damping_n_s_m=0:20", "robot.rolling_resistance_n=0:1"],
     },
     Calibration {
         robot: "solenoid",
         case: &FIG5,
-        points_name: "paper_points_solenoid",
-        points: include_str!("../../../scenarios/paper_points_solenoid.toml"),
+        points_path: "points/paper_solenoid",
+        points: include_str!("../../../scenarios/points/paper_solenoid.toml"),
         vary: &["excitation.amplitude_n=0.5:6", "robot.rolling_damping_n_s_m=0:10", "robot.k2=100:5000"],
     },
 ];

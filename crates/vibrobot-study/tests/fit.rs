@@ -265,7 +265,7 @@ fn bad_points_files_are_named() {
 #[test]
 fn shipped_points_files_parse_and_cite_the_paper() {
     for cal in &vibrobot_scenario::paper::CALIBRATIONS {
-        let origin = format!("{}.toml", cal.points_name);
+        let origin = format!("{}.toml", cal.points_path);
         let pts = vibrobot_study::fit::points::parse(cal.points, &origin).unwrap();
         assert!(pts.len() > cal.vary.len(), "{origin}");
         for p in &pts {
