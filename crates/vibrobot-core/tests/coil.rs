@@ -3,10 +3,11 @@
 
 use vibrobot_core::events::EventKind;
 use vibrobot_core::excitation::{DUTY, SOURCE, WAVEFORM};
+use vibrobot_core::ground::{FLIGHT, INCLINE, LAW, MU_K, MU_K_BACK, MU_S, MU_S_BACK};
 use vibrobot_core::models::coil_solenoid::{A, GAP0, L0, L_INF, RESISTANCE, VOLTAGE};
 use vibrobot_core::models::solenoid::{self, BODY_INERTIA, K1};
 use vibrobot_core::registry::LumpedModel;
-use vibrobot_core::spec::{Key, Value, Values, FREQUENCY, M1, M2};
+use vibrobot_core::spec::{Key, Value, Values, FREQUENCY, M1, M2, ROLLING_RESISTANCE};
 use vibrobot_core::{Options, RecordOptions, SimError};
 
 const U0: f64 = 12.0;
@@ -112,6 +113,81 @@ fn coil_drives_the_robot_forward() {
     let out = model.run(1.0, &Options::default(), &rec(2000.0)).unwrap();
     assert!(out.summary.final_displacement_m > 0.0, "{}", out.summary.final_displacement_m);
     assert!(out.trajectory.column("v1").unwrap().iter().all(|v| *v >= -1e-15));
+}
+
+/// The robot of scenarios/solenoid_coil_12v.toml (a 20-g plunger on a 150 N/m spring, 10 mm
+/// from the pole, 12 V pulses at 12 Hz), with `extra` keys.
+fn walking(extra: &[(&'static Key, Value)]) -> Box<dyn LumpedModel> {
+    let mut keys = vec![
+        (&M2, Value::Real(0.02)),
+        (&K1, Value::Real(150.0)),
+        (&GAP0, Value::Real(0.01)),
+        (&FREQUENCY, Value::Real(12.0)),
+        (&WAVEFORM, Value::Word("pulse")),
+        (&DUTY, Value::Real(0.25)),
+        (&BODY_INERTIA, Value::Word("physical")),
+    ];
+    keys.extend_from_slice(extra);
+    (solenoid::SPEC.build)(&coil(&keys)).map_err(|e| e.to_string()).unwrap().model
+}
+
+#[test]
+fn coil_on_coulomb_in_the_clutch_limit_reproduces_the_clutch_with_rolling_resistance() {
+    let count = |out: &vibrobot_core::Run, kind| out.events.iter().filter(|e| e.kind == kind).count();
+    for f_r in [0.02, 0.1] {
+        let clutch = walking(&[(&ROLLING_RESISTANCE, Value::Real(f_r))]);
+        // The paper's body (1.05 kg) and the 20-g plunger on the floor, g = 9.81.
+        let mu = f_r / ((1.05 + 0.02) * 9.81);
+        let dry = walking(&[
+            (&LAW, Value::Word("coulomb")),
+            (&MU_S, Value::Real(mu)),
+            (&MU_K, Value::Real(mu)),
+            (&MU_S_BACK, Value::Real(1e9)),
+            (&MU_K_BACK, Value::Real(1e9)),
+        ]);
+        let a = clutch.run(1.0, &tight(), &rec(500.0)).unwrap();
+        let b = dry.run(1.0, &tight(), &rec(500.0)).unwrap();
+        assert_eq!(a.trajectory.y.len(), b.trajectory.y.len());
+        let mut worst: f64 = 0.0;
+        for (ya, yb) in a.trajectory.y.iter().zip(&b.trajectory.y) {
+            for (u, v) in ya.iter().zip(yb) {
+                worst = worst.max((u - v).abs());
+            }
+        }
+        assert!(worst < 1e-8, "F_r = {f_r}: largest difference {worst:e}");
+        assert!(a.summary.final_displacement_m > 1e-3, "F_r = {f_r}: the robot does not move");
+        let locks = count(&a, EventKind::ClutchLock);
+        assert!(locks > 0, "F_r = {f_r}: the clutch never locks, the test shows nothing");
+        assert_eq!(locks, count(&b, EventKind::Stick), "F_r = {f_r}");
+        assert_eq!(count(&b, EventKind::SlipBackward), 0);
+    }
+}
+
+#[test]
+fn coil_robot_on_a_slope_and_in_flight() {
+    // Uphill the body's and the plunger's weight along the slope slow the robot down.
+    let flat = walking(&[]).run(1.0, &Options::default(), &rec(100.0)).unwrap();
+    let uphill = walking(&[(&INCLINE, Value::Real(3.0))]).run(1.0, &Options::default(), &rec(100.0)).unwrap();
+    let (x_flat, x_up) = (flat.summary.final_displacement_m, uphill.summary.final_displacement_m);
+    assert!(x_up < x_flat, "uphill {x_up} m, flat {x_flat} m");
+    // The coil's vertical force is 0: the normal load stays (m1 + m2) g cos(alpha), the robot
+    // never flies and the run is the one without flight (the height and its rate stay 0; the
+    // steps differ, the error norm has two more components).
+    let flying = walking(&[(&FLIGHT, Value::Flag(true))]);
+    assert_eq!(flying.state_names(), ["x1", "v1", "x2", "v2", "y", "vy", "i"]);
+    let f = flying.run(1.0, &Options::default(), &rec(100.0)).unwrap();
+    let g = f.summary.ground.as_ref().unwrap();
+    assert_eq!(g.min_normal_load_n, (1.05 + 0.02) * 9.81);
+    for name in ["y", "vy"] {
+        let column = f.trajectory.column(name).unwrap();
+        assert!(
+            column.iter().all(|x| *x == 0.0),
+            "{name} leaves 0: {:?}",
+            column.iter().find(|x| **x != 0.0)
+        );
+    }
+    let gap = (f.summary.final_displacement_m - x_flat).abs();
+    assert!(gap < 1e-6 * x_flat, "with flight {} m, without {x_flat} m", f.summary.final_displacement_m);
 }
 
 #[test]

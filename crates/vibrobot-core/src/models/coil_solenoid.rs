@@ -21,23 +21,28 @@
 //!
 //! How the mechanics are reused: the model holds a [`SolenoidRobot`] of the same mechanical
 //! parameters whose own force is held at zero (a pulse waveform at its off level), evaluates
-//! its right-hand side, guards and contact jumps, and adds the magnetic pull by superposition:
-//! `-F_m / m2` on the plunger, and `F_m` in the net body force `N` that the clutch law sees
-//! (rolling acceleration, lock, graze and release decisions). The clutch needs `dN/dt` along
-//! the flow, which it gets as a central difference of `N(y)` along `y'` (`N` does not depend
-//! on `t` explicitly here; the step is `1e-6` of the period, the difference exact for the
-//! affine spring and buffer terms and second-order accurate for `F_m`).
+//! its right-hand side, guards, contact jumps and stored energies, and adds the magnetic pull
+//! by superposition: `-F_m / m2` on the plunger, and `F_m` in the active force along the
+//! ground `P = N - m1 g sin(alpha)` that the mechanics' [`Ground`] sees. So the coil robot has
+//! every ground the force-driven one has ([`crate::ground`]: the clutch or the Coulomb law,
+//! a slope with `-m1 g sin(alpha)` on the body and `-m2 g sin(alpha)` on the plunger, lift-off
+//! and flight; its vertical force is 0, so the normal load `(m1 + m2) g cos(alpha)` is
+//! constant). The ground's decisions on the floor need `dP/dt` along the flow, which they get
+//! as a central difference of `P(y)` along `y'` (`P` does not depend on `t` explicitly here;
+//! the step is `1e-6` of the period, the difference exact for the affine spring and buffer
+//! terms and second-order accurate for `F_m`).
 //!
-//! State `[x1, v1, x2, v2, i]`; modes [`CoilMode`].
+//! State `[x1, v1, x2, v2, i]`, in flight `[x1, v1, x2, v2, y, vy, i]` (the current follows
+//! the mechanics' components, the height among them); modes [`CoilMode`].
 
 use std::sync::Mutex;
 
-use crate::clutch::{Chassis, Clutch};
+use crate::driver::SimError;
 use crate::energy::{Loss, Power, Stored};
 use crate::error::ParamError;
 use crate::events::EventKind;
 use crate::excitation::{reduced_phase, unread_by_source, Excitation, Level, Waveform, SOURCE};
-use crate::ground::{Ground, GroundMode};
+use crate::ground::{Ground, GroundParams};
 use crate::hybrid::{Direction, Guard, HybridSystem, Jump};
 use crate::models::solenoid::{SolenoidMode, SolenoidParams, SolenoidRobot, AMPLITUDE};
 use crate::models::Robot;
@@ -105,6 +110,7 @@ pub fn build(v: &Values) -> Result<Built, ParamError> {
         return Err(ParamError::new(SOURCE.path, &v.word(&SOURCE), "force or coil for the solenoid robot"));
     }
     let mut built = Built::new(CoilSolenoidRobot::new(CoilParams::from_values(v)?)?);
+    built.notes.extend(GroundParams::notes(v));
     built.notes.extend(unread_by_source(v, &[&AMPLITUDE, &R]));
     Ok(built)
 }
@@ -179,9 +185,7 @@ impl CoilParams {
             a_m: required(v, &A, WHEN)?,
             gap0_m: required(v, &GAP0, WHEN)?,
         };
-        let mechanics = SolenoidParams::from_values(v);
-        super::require_flat_clutch(&mechanics.ground, "coil")?;
-        Ok(CoilParams { mechanics, coil })
+        Ok(CoilParams { mechanics: SolenoidParams::from_values(v), coil })
     }
 }
 
@@ -225,22 +229,14 @@ fn joined(mech: &'static [Guard], coil: Guard) -> &'static [Guard] {
     table
 }
 
-/// The clutch state of the mechanics' mode (the coil model runs on the clutch law only, see
-/// [`super::require_flat_clutch`]).
-fn clutch_of(mode: &SolenoidMode) -> Clutch {
-    match mode.ground {
-        GroundMode::Clutch(c) => c,
-        other => unreachable!("the coil model runs on the clutch law, not in {other:?}"),
-    }
-}
-
 /// The coil-driven solenoid robot.
 #[derive(Debug, Clone)]
 pub struct CoilSolenoidRobot {
     pub params: CoilParams,
     /// The mechanics, with their own force held at zero.
     mechanics: SolenoidRobot,
-    chassis: Chassis,
+    /// Index of the current `i` in the state (after the mechanics' components).
+    current: usize,
     /// The voltage `u(t)` (amplitude `U0`, V).
     voltage: Excitation,
     /// Time step of the central difference for `dN/dt`, s.
@@ -257,12 +253,7 @@ impl CoilSolenoidRobot {
         m.waveform.check()?;
         let unforced = SolenoidParams { amplitude_n: 1.0, waveform: Waveform::Pulse { duty: 1.0 }, ..m };
         let mechanics = SolenoidRobot::new(unforced)?;
-        let chassis = Chassis {
-            body_mass: mechanics.body_mass,
-            resistance_n: m.resistance_n,
-            damping_n_s_m: m.damping_n_s_m,
-            graze_speed: m.graze_speed,
-        };
+        let current = mechanics.dim();
         let voltage = Excitation {
             amplitude: params.coil.voltage_v,
             frequency_hz: m.frequency_hz,
@@ -270,7 +261,7 @@ impl CoilSolenoidRobot {
             waveform: m.waveform,
         };
         let rate_step = 1e-6 * voltage.period();
-        Ok(CoilSolenoidRobot { params, mechanics, chassis, voltage, rate_step })
+        Ok(CoilSolenoidRobot { params, mechanics, current, voltage, rate_step })
     }
 
     /// The solenoid mode with its own force at the zero level.
@@ -283,31 +274,43 @@ impl CoilSolenoidRobot {
         self.params.coil.gap0_m + y[2] - y[0]
     }
 
+    /// The coil current `i`, A.
+    pub fn current(&self, y: &[f64]) -> f64 {
+        y[self.current]
+    }
+
     /// Magnetic pull `F_m`, N.
     pub fn magnetic_force(&self, y: &[f64]) -> f64 {
-        self.params.coil.force(y[4], self.gap(y))
+        self.params.coil.force(self.current(y), self.gap(y))
     }
 
-    /// Net active body force `N`: the solenoid's springs and buffer plus the magnetic pull, N.
-    fn net_body_force(&self, mode: &CoilMode, t: f64, y: &[f64]) -> f64 {
-        self.mechanics.net_body_force(&Self::unforced(&mode.mech), t, y) + self.magnetic_force(y)
+    /// Active force along the ground `P`: the solenoid's springs, buffer and the body's weight
+    /// along the slope, plus the magnetic pull, N.
+    fn active_force(&self, mode: &CoilMode, t: f64, y: &[f64]) -> f64 {
+        self.mechanics.active_force(&Self::unforced(&mode.mech), t, y) + self.magnetic_force(y)
     }
 
-    /// `dN/dt` along the flow of `mode`, by a central difference along `y'`.
-    fn net_body_force_rate(&self, mode: &CoilMode, t: f64, y: &[f64]) -> f64 {
-        let mut dy = [0.0; 5];
-        self.rhs(mode, t, y, &mut dy);
+    /// `dP/dt` along the flow of `mode`, by a central difference along `y'`.
+    fn active_force_rate(&self, mode: &CoilMode, t: f64, y: &[f64]) -> f64 {
+        let mut dy = [0.0; 7];
+        let dy = &mut dy[..y.len()];
+        self.rhs(mode, t, y, dy);
         let h = self.rate_step;
         let at = |s: f64| {
-            let ys: [f64; 5] = std::array::from_fn(|k| y[k] + s * dy[k]);
-            self.net_body_force(mode, t, &ys)
+            let ys: [f64; 7] = std::array::from_fn(|k| y.get(k).map_or(0.0, |y| y + s * dy[k]));
+            self.active_force(mode, t, &ys[..y.len()])
         };
         (at(h) - at(-h)) / (2.0 * h)
     }
 
-    /// Number of guards of the mechanics in `mode` (the clutch's come first).
+    /// Number of guards of the mechanics in `mode` (the ground's come first).
     fn mech_guards(&self, mode: &CoilMode) -> usize {
         self.mechanics.guards(&mode.mech).len()
+    }
+
+    /// Number of guards of the ground in `mode`.
+    fn ground_guards(&self, mode: &CoilMode) -> usize {
+        self.ground().guards(mode.mech.ground).len()
     }
 }
 
@@ -315,24 +318,29 @@ impl HybridSystem for CoilSolenoidRobot {
     type Mode = CoilMode;
 
     fn dim(&self) -> usize {
-        5
+        self.current + 1
     }
 
     fn state_names(&self) -> &'static [&'static str] {
-        &["x1", "v1", "x2", "v2", "i"]
+        if self.ground().flies() {
+            &["x1", "v1", "x2", "v2", "y", "vy", "i"]
+        } else {
+            &["x1", "v1", "x2", "v2", "i"]
+        }
     }
 
     fn rhs(&self, mode: &CoilMode, t: f64, y: &[f64], dy: &mut [f64]) {
         let unforced = Self::unforced(&mode.mech);
-        self.mechanics.rhs(&unforced, t, &y[..4], &mut dy[..4]);
+        let nm = self.current;
+        self.mechanics.rhs(&unforced, t, &y[..nm], &mut dy[..nm]);
         let f = self.magnetic_force(y);
-        let n = self.mechanics.net_body_force(&unforced, t, y) + f;
-        dy[1] = self.chassis.accel(clutch_of(&mode.mech), n, y[1]);
+        let p = self.mechanics.active_force(&unforced, t, y) + f;
+        self.ground().rhs(mode.mech.ground, t, y, p, dy);
         dy[3] -= f / self.params.mechanics.m2;
-        dy[4] = match mode.coil {
+        dy[nm] = match mode.coil {
             CoilState::Conducting => {
                 let u = self.voltage.force(t, mode.mech.level);
-                self.params.coil.current_rate(u, y[4], self.gap(y), y[3] - y[1])
+                self.params.coil.current_rate(u, y[nm], self.gap(y), y[3] - y[1])
             }
             CoilState::CoilIdle => 0.0,
         };
@@ -349,12 +357,12 @@ impl HybridSystem for CoilSolenoidRobot {
     fn guard_values(&self, mode: &CoilMode, t: f64, y: &[f64], out: &mut [f64]) {
         let n_mech = self.mech_guards(mode);
         self.mechanics.guard_values(&Self::unforced(&mode.mech), t, y, &mut out[..n_mech]);
-        let clutch = clutch_of(&mode.mech).guards().len();
-        let n = self.net_body_force(mode, t, y);
-        let rate = || self.net_body_force_rate(mode, t, y);
-        self.chassis.guard_values(clutch_of(&mode.mech), y[1], n, rate, &mut out[..clutch]);
+        let ng = self.ground_guards(mode);
+        let p = self.active_force(mode, t, y);
+        let rate = || self.active_force_rate(mode, t, y);
+        self.ground().guard_values(mode.mech.ground, t, y, p, rate, &mut out[..ng]);
         out[n_mech] = match mode.coil {
-            CoilState::Conducting => y[4],
+            CoilState::Conducting => self.current(y),
             CoilState::CoilIdle => self.voltage.force(t, mode.mech.level),
         };
         out[n_mech + 1] = self.gap(y);
@@ -363,20 +371,20 @@ impl HybridSystem for CoilSolenoidRobot {
     fn jump(&self, mode: &CoilMode, index: usize, t: f64, y: &mut [f64]) -> Jump<CoilMode> {
         let mut next = *mode;
         let n_mech = self.mech_guards(mode);
-        let kind = if index < clutch_of(&mode.mech).guards().len() {
-            let n = self.net_body_force(mode, t, y);
-            let rate = self.net_body_force_rate(mode, t, y);
-            let (clutch, kind) = self.chassis.jump(clutch_of(&mode.mech), index, &mut y[1], n, rate);
-            next.mech.ground = GroundMode::Clutch(clutch);
+        let kind = if index < self.ground_guards(mode) {
+            let p = self.active_force(mode, t, y);
+            let rate = self.active_force_rate(mode, t, y);
+            let (ground, kind) = self.ground().jump(mode.mech.ground, index, t, y, p, rate);
+            next.mech.ground = ground;
             kind
         } else if index < n_mech {
-            let jump = self.mechanics.jump(&Self::unforced(&mode.mech), index, t, &mut y[..4]);
+            let jump = self.mechanics.jump(&Self::unforced(&mode.mech), index, t, &mut y[..self.current]);
             next.mech = SolenoidMode { level: mode.mech.level, ..jump.mode };
             jump.kind
         } else if index == n_mech {
             match mode.coil {
                 CoilState::Conducting => {
-                    y[4] = 0.0;
+                    y[self.current] = 0.0;
                     next.coil = CoilState::CoilIdle;
                     Some(EventKind::CoilIdle)
                 }
@@ -392,16 +400,20 @@ impl HybridSystem for CoilSolenoidRobot {
     }
 
     fn initial_mode(&self, t: f64, y: &[f64]) -> CoilMode {
-        let mut mech = self.mechanics.initial_mode(t, &y[..4]);
+        let mut mech = self.mechanics.initial_mode(t, &y[..self.current]);
         mech.level = self.voltage.level_after(t);
-        let coil = if y[4] > 0.0 || self.voltage.force(t, mech.level) > 0.0 {
+        let coil = if self.current(y) > 0.0 || self.voltage.force(t, mech.level) > 0.0 {
             CoilState::Conducting
         } else {
             CoilState::CoilIdle
         };
         let mut mode = CoilMode { mech, coil };
-        mode.mech.ground = GroundMode::Clutch(self.chassis.initial(y[1], self.net_body_force(&mode, t, y)));
+        mode.mech.ground = self.ground().initial(t, y, self.active_force(&mode, t, y));
         mode
+    }
+
+    fn admissible(&self, mode: &CoilMode, t: f64, _y: &[f64]) -> Result<(), SimError> {
+        self.ground().admissible(mode.mech.ground, t)
     }
 
     fn max_step(&self) -> f64 {
@@ -424,16 +436,16 @@ impl Robot for CoilSolenoidRobot {
 
     /// The mechanics' energies and the coil's magnetic energy `1/2 L(s) i^2`.
     fn stored_energy(&self, t: f64, y: &[f64]) -> Stored {
-        let i = y[4];
+        let i = self.current(y);
         let magnetic = 0.5 * self.params.coil.inductance(self.gap(y)) * i * i;
-        Stored { magnetic, ..self.mechanics.stored_energy(t, &y[..4]) }
+        Stored { magnetic, ..self.mechanics.stored_energy(t, &y[..self.current]) }
     }
 
     /// Electrical input `u i`, the coil's `R i^2` and the mechanics' losses (the magnetic pull's
     /// work `-F_m d'` is internal: it leaves the magnetic energy for the mechanics).
     fn power(&self, mode: &CoilMode, t: f64, y: &[f64]) -> Power {
-        let mut out = self.mechanics.power(&Self::unforced(&mode.mech), t, &y[..4]);
-        let i = y[4];
+        let mut out = self.mechanics.power(&Self::unforced(&mode.mech), t, &y[..self.current]);
+        let i = self.current(y);
         out.input = self.voltage.force(t, mode.mech.level) * i;
         out.add(Loss::CoilResistance, self.params.coil.resistance_ohm * i * i);
         out
@@ -476,14 +488,20 @@ impl Robot for CoilSolenoidRobot {
     }
 
     fn rest_state(&self) -> Vec<f64> {
-        vec![0.0; 5]
+        vec![0.0; self.dim()]
     }
 
     fn relative_names(&self) -> &'static [&'static str] {
-        &["v1", "d", "v2", "i"]
+        if self.ground().flies() {
+            &["v1", "d", "v2", "y", "vy", "i"]
+        } else {
+            &["v1", "d", "v2", "i"]
+        }
     }
 
     fn relative_state(&self, y: &[f64]) -> Vec<f64> {
-        vec![y[1], y[2] - y[0], y[3], y[4]]
+        let mut out = self.mechanics.relative_state(&y[..self.current]);
+        out.push(self.current(y));
+        out
     }
 }

@@ -549,8 +549,8 @@ impl SolenoidRobot {
     /// adds the rate of its law instead of `k2 d' + c2 d''`.
     fn net_body_force_rate(&self, mode: &SolenoidMode, t: f64, y: &[f64]) -> f64 {
         let p = &self.params;
-        let mut dy = [0.0; 4];
-        self.rhs(mode, t, y, &mut dy);
+        let mut dy = [0.0; 6];
+        self.rhs(mode, t, y, &mut dy[..self.dim()]);
         let accel = dy[3] - dy[1];
         let (k, c, buffer) = match (mode.contact, p.contact_law) {
             (Contact::Open | Contact::Clamped, _) => (p.k1, p.c1, 0.0),
