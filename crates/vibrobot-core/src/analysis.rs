@@ -9,9 +9,10 @@
 //! steady_mean_speed = (x1(t_end) - x1(t_s)) / (t_end - t_s),  t_s = t_end - n T,
 //!                     n = max(1, floor(t_end / (2T)))  (the last half, whole periods)
 //! min/max speed, min/max acceleration: over the uniform samples (a1 from the mode's RHS)
-//! min_normal_load   = min of W(t) over [0, t_end], exact (W is a function of time alone)
+//! min_normal_load   = min of W(t) over [0, t_end], exact where W is a function of time
+//!                     alone; where it depends on the state (the DC motor), [`LoadWatch`]
 //! first_lift_off    = where W first falls through zero: the first `lift_off` event where
-//!                     the ground watches W, else the closed form of W
+//!                     the ground watches W, else the closed form of W, or [`LoadWatch`]
 //! airborne_fraction = time between `lift_off` and `landing` events / t_end (in flight only)
 //! energy            = the balance of [`crate::energy`]: input work, losses, stored energy
 //! ```
@@ -224,6 +225,127 @@ impl<S: HybridSystem> Observer<S> for Recorder<'_> {
     }
 }
 
+/// The normal load of a robot whose `W` depends on its state (the DC motor's), watched along
+/// the dense output of every accepted step: the step is sampled at `n + 1` equally spaced
+/// instants (`n >= 4`, at most `T / 64` apart); a sample lower than its neighbours in the
+/// step (or a step end lower than its one neighbour) by less than the rise to them above
+/// the lowest load so far is refined by golden-section search on its bracket to `1e-12` of
+/// the bracket (a parabola cannot dip below the middle sample by more than that rise), and
+/// the first instant where `W <= 0` is located by bisection between the last sample with
+/// `W > 0` and the first one (or the refined minimum) with `W <= 0`, to `1e-13 s`. The
+/// minimum is thus found to the dense output's accuracy wherever `W` is smooth and unimodal
+/// between samples `T / 64` apart; a dip narrower than that can be missed.
+struct LoadWatch {
+    h_max: f64,
+    min: f64,
+    first_zero: Option<f64>,
+    y: Vec<f64>,
+}
+
+impl LoadWatch {
+    fn new(period: f64, n: usize) -> Self {
+        LoadWatch { h_max: period / 64.0, min: f64::INFINITY, first_zero: None, y: vec![0.0; n] }
+    }
+
+    fn load<R: Robot>(&mut self, robot: &R, mode: &R::Mode, seg: &impl Segment, t: f64) -> f64 {
+        seg.eval(t, &mut self.y);
+        robot.normal_load(mode, t, &self.y)
+    }
+
+    /// Bisection for the first `W <= 0` in `(a, b]`, `W(a) > 0 >= W(b)`.
+    fn zero<R: Robot>(&mut self, robot: &R, mode: &R::Mode, seg: &impl Segment, mut a: f64, mut b: f64) {
+        while b - a > 1e-13 {
+            let m = 0.5 * (a + b);
+            if m <= a || m >= b {
+                break;
+            }
+            if self.load(robot, mode, seg, m) > 0.0 {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        self.first_zero = Some(b);
+    }
+
+    fn step<R: Robot>(&mut self, robot: &R, mode: &R::Mode, seg: &impl Segment) {
+        let (t0, t1) = (seg.t0(), seg.t1());
+        let n = ((t1 - t0) / self.h_max).ceil().max(4.0) as usize;
+        let h = (t1 - t0) / n as f64;
+        let ts: Vec<f64> = (0..=n).map(|k| if k == n { t1 } else { t0 + k as f64 * h }).collect();
+        let ws: Vec<f64> = ts.iter().map(|&t| self.load(robot, mode, seg, t)).collect();
+        if self.first_zero.is_none() && ws[0] <= 0.0 {
+            self.first_zero = Some(t0);
+        }
+        for k in 0..=n {
+            if self.first_zero.is_none() && k > 0 && ws[k] <= 0.0 && ws[k - 1] > 0.0 {
+                self.zero(robot, mode, seg, ts[k - 1], ts[k]);
+            }
+            let (lo, hi) = (k.saturating_sub(1), (k + 1).min(n));
+            let rise = ws[lo].max(ws[hi]) - ws[k];
+            let lowest = ws[k] <= ws[lo] && ws[k] <= ws[hi];
+            if !lowest || ws[k] - rise >= self.min {
+                self.min = self.min.min(ws[k]);
+                continue;
+            }
+            let (t_min, w_min) = self.golden(robot, mode, seg, ts[lo], ts[hi]);
+            self.min = self.min.min(w_min).min(ws[k]);
+            if self.first_zero.is_none() && w_min <= 0.0 && ws[lo] > 0.0 {
+                // A dip below zero between samples that stay above it.
+                self.zero(robot, mode, seg, ts[lo], t_min);
+            }
+        }
+    }
+
+    /// Golden-section search for the minimum of `W` on `[a, b]`: `(t, W(t))`.
+    fn golden<R: Robot>(
+        &mut self,
+        robot: &R,
+        mode: &R::Mode,
+        seg: &impl Segment,
+        a: f64,
+        b: f64,
+    ) -> (f64, f64) {
+        let r = 0.5 * (5f64.sqrt() - 1.0);
+        let (mut a, mut b, width) = (a, b, b - a);
+        let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
+        let (mut wc, mut wd) = (self.load(robot, mode, seg, c), self.load(robot, mode, seg, d));
+        while b - a > 1e-12 * width {
+            if wc < wd {
+                (b, d, wd) = (d, c, wc);
+                c = b - r * (b - a);
+                wc = self.load(robot, mode, seg, c);
+            } else {
+                (a, c, wc) = (c, d, wd);
+                d = a + r * (b - a);
+                wd = self.load(robot, mode, seg, d);
+            }
+        }
+        if wc < wd {
+            (c, wc)
+        } else {
+            (d, wd)
+        }
+    }
+}
+
+/// Runs an observer with a [`LoadWatch`] beside it.
+struct Watched<'w, O> {
+    inner: &'w mut O,
+    watch: &'w mut LoadWatch,
+}
+
+impl<R: Robot, O: Observer<R>> Observer<R> for Watched<'_, O> {
+    fn on_step(&mut self, sys: &R, mode: &R::Mode, segment: &impl Segment) -> ControlFlow<()> {
+        self.watch.step(sys, mode, segment);
+        self.inner.on_step(sys, mode, segment)
+    }
+
+    fn on_event(&mut self, event: &Event) {
+        self.inner.on_event(event);
+    }
+}
+
 /// Start of the steady-speed window: the last half of the run, in whole periods (at least one;
 /// the whole run if it is shorter than one period).
 pub fn steady_window_start(t_end: f64, period: f64) -> f64 {
@@ -274,8 +396,13 @@ pub fn run_into<R: Robot>(
         recorder.flight_start = Some(0.0);
     }
     let mut meter = Meter::new(robot, 0.0, &y0, energy_hz.map(|hz| 1.0 / hz));
-    let out =
-        simulate(robot, 0.0, &y0, t_end, opts, &mut Metered { inner: &mut recorder, meter: &mut meter })?;
+    let mut metered = Metered { inner: &mut recorder, meter: &mut meter };
+    let mut watch = LoadWatch::new(period, names.len());
+    let out = if robot.ground().load_from_state() {
+        simulate(robot, 0.0, &y0, t_end, opts, &mut Watched { inner: &mut metered, watch: &mut watch })?
+    } else {
+        simulate(robot, 0.0, &y0, t_end, opts, &mut metered)?
+    };
     let energy = meter.finish(robot, out.t, &out.y);
     let x_end = out.y[0];
     let x_s = if t_s <= 0.0 { y0[0] } else { recorder.probe_x.unwrap_or(x_end) };
@@ -296,9 +423,15 @@ pub fn run_into<R: Robot>(
         final_state: out.y,
         stats: out.stats,
         ground: Some(GroundSummary {
-            min_normal_load_n: ground.load.min_over(0.0, out.t),
+            min_normal_load_n: if ground.load_from_state() {
+                watch.min
+            } else {
+                ground.load.min_over(0.0, out.t)
+            },
             first_lift_off_s: if ground.watches_lift() {
                 recorder.first_lift_off
+            } else if ground.load_from_state() {
+                watch.first_zero
             } else {
                 ground.load.first_zero(0.0, out.t)
             },

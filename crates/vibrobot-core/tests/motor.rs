@@ -4,6 +4,7 @@
 use std::f64::consts::TAU;
 
 use vibrobot_core::excitation::SOURCE;
+use vibrobot_core::ground::{GroundParams, FLIGHT, INCLINE, LAW};
 use vibrobot_core::models::centrifugal::{self, CentrifugalParams, CentrifugalRobot};
 use vibrobot_core::models::motor_rotor::{
     BEARING_DAMPING, NO_LOAD_SPEED, ROTOR_INERTIA, STALL_TORQUE, START_SPEED,
@@ -87,6 +88,56 @@ fn stiff_motor_at_the_rotor_speed_reproduces_the_constant_speed_robot() {
     assert!(coarse > 8.0 * fine, "gap {coarse:e} -> {fine:e}");
 }
 
+/// The motor in the constant-speed limit at `w`: `Omega_0 = w`, started at `w`, and a rotor
+/// so heavy (`J_r = 1e9 kg m^2`) that no torque on it changes its speed measurably.
+fn constant_speed_motor(w: f64, alpha_deg: f64) -> Box<dyn LumpedModel> {
+    let mut v = motor(&[(&NO_LOAD_SPEED, w), (&START_SPEED, w), (&ROTOR_INERTIA, 1e9)]);
+    v.set(&INCLINE, Value::Real(alpha_deg)).unwrap();
+    build(&v)
+}
+
+#[test]
+fn motor_on_a_slope_reproduces_the_constant_speed_robot_on_it() {
+    for (f, alpha) in [(6.0, 5.0), (9.0, -3.0)] {
+        let ground = GroundParams { incline_deg: alpha, ..GroundParams::default() };
+        let ideal =
+            CentrifugalRobot::new(CentrifugalParams { frequency_hz: f, ground, ..Default::default() })
+                .unwrap();
+        let reference = run(&ideal, 1.0, &tight(), &rec(200.0)).unwrap();
+        let out = constant_speed_motor(TAU * f, alpha).run(1.0, &tight(), &rec(200.0)).unwrap();
+        let (x, x_ref) = (out.trajectory.column("x1").unwrap(), reference.trajectory.column("x1").unwrap());
+        assert_eq!(x.len(), x_ref.len());
+        let worst = x.iter().zip(x_ref).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let scale = x_ref.iter().fold(0.0, |m: f64, a| m.max(a.abs()));
+        assert!(scale > 1e-3, "f = {f}, alpha = {alpha}: the robot hardly moves ({scale} m)");
+        assert!(worst < 1e-8 * scale, "f = {f}, alpha = {alpha}: x1 differs by {worst:e} m");
+    }
+}
+
+#[test]
+fn motor_normal_load_and_lift_off_are_the_constant_speed_closed_forms() {
+    let (m, m2, r, g) = (1.05 + 0.1, 0.1, 0.028, 9.81);
+    for (f, alpha) in [(12.0, 0.0), (15.0, 10.0), (5.0, 0.0)] {
+        let w = TAU * f;
+        let out = constant_speed_motor(w, alpha).run(0.5, &tight(), &rec(100.0)).unwrap();
+        let ground = out.summary.ground.as_ref().unwrap();
+        let (weight, lift) = (m * g * f64::to_radians(alpha).cos(), m2 * r * w * w);
+        let min = weight - lift;
+        assert!(
+            (ground.min_normal_load_n - min).abs() < 1e-9 * weight,
+            "f = {f}: min W {} N, closed form {min} N",
+            ground.min_normal_load_n
+        );
+        match ground.first_lift_off_s {
+            Some(t) => {
+                let exact = (weight / lift).asin() / w;
+                assert!((t - exact).abs() < 1e-10, "f = {f}: lift-off at {t} s, closed form {exact} s");
+            }
+            None => assert!(min > 0.0, "f = {f}: W falls to {min} N, no lift-off reported"),
+        }
+    }
+}
+
 #[test]
 fn spin_up_from_rest_reaches_the_loaded_speed_and_moves_forward() {
     let model = build(&motor(&[]));
@@ -126,6 +177,19 @@ fn bad_motor_values_name_key_and_value() {
     assert_eq!(
         v.set(&NO_LOAD_SPEED, Value::Real(0.0)).unwrap_err().to_string(),
         "motor.no_load_speed_rad_s = 0: must be a finite number > 0"
+    );
+    let mut dry = motor(&[]);
+    dry.set(&LAW, Value::Word("coulomb")).unwrap();
+    assert_eq!(
+        err(&dry),
+        "ground.law = coulomb: must be clutch for excitation.source = motor (that model has only the clutch law so far)"
+    );
+    let mut flying = motor(&[]);
+    flying.set(&FLIGHT, Value::Flag(true)).unwrap();
+    assert!(err(&flying).starts_with("ground.flight = true: must be false"), "{}", err(&flying));
+    assert_eq!(
+        motor(&[]).set(&INCLINE, Value::Real(-91.0)).unwrap_err().to_string(),
+        "ground.incline_deg = -91: must be in (-90, 90)"
     );
     let mut missing = Values::new();
     missing.set(&SOURCE, Value::Word("motor")).unwrap();

@@ -16,6 +16,12 @@
 //! The laws ([`clutch`], [`coulomb`]) are variants of an enum, so the right-hand side is one
 //! `match`, not a dynamic call.
 //!
+//! A robot whose exciter's upward force depends on its state (the DC motor's rotor,
+//! [`crate::models::motor_rotor`]) marks its ground with [`Ground::with_state_load`]: `load`
+//! then holds only the static part `M_g g cos(alpha)`, the robot computes `W` from its state
+//! ([`crate::models::Robot::normal_load`]), and the summary watches that `W` along the dense
+//! output instead of the closed form ([`crate::analysis`]).
+//!
 //! Lift-off. Under the clutch law without flight the run goes on as the paper's model (its
 //! guards and events exactly as before) and the summary reports when the robot would have
 //! left the floor first, from the closed form of `W` ([`NormalLoad::first_zero`]). Otherwise
@@ -381,6 +387,8 @@ pub struct Ground {
     /// Whether the floor modes watch `W` falling through zero (in flight, and under the
     /// Coulomb law).
     watch_lift: bool,
+    /// Whether `W` depends on the robot's state, not on time alone ([`Ground::with_state_load`]).
+    state_load: bool,
 }
 
 impl Ground {
@@ -416,7 +424,19 @@ impl Ground {
             carried_mass: body.carried_mass,
             flight: params.flight.then_some(body.dim),
             watch_lift: params.flight || params.law == LawKind::Coulomb,
+            state_load: false,
         })
+    }
+
+    /// This ground under a normal load that the robot computes from its state: `load` keeps
+    /// the static part only, and the summary tracks `W` along the run.
+    pub fn with_state_load(self) -> Ground {
+        Ground { state_load: true, ..self }
+    }
+
+    /// Whether `W` depends on the robot's state ([`Ground::with_state_load`]).
+    pub fn load_from_state(&self) -> bool {
+        self.state_load
     }
 
     /// The guards of `mode` (see [`GroundMode::guards`]).

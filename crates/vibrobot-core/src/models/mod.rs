@@ -13,9 +13,8 @@ pub mod solenoid;
 pub static MODELS: &[&ModelSpec] = &[&centrifugal::SPEC, &solenoid::SPEC];
 
 use crate::energy::{Power, Stored};
-use crate::error::ParamError;
 use crate::excitation::Excitation;
-use crate::ground::{self, Ground, GroundParams, LawKind};
+use crate::ground::Ground;
 use crate::hybrid::HybridSystem;
 use crate::registry::ModelSpec;
 use crate::spec::Value;
@@ -25,25 +24,6 @@ use crate::spec::Value;
 pub enum Counterpart {
     Centrifugal(centrifugal::CentrifugalParams),
     Solenoid(solenoid::SolenoidParams),
-}
-
-/// Checks that a model written for the clutch law on flat ground (the actuator models of
-/// `excitation.source = coil | motor`) is not asked for another ground: dry friction, a slope
-/// or flight are not built into them yet.
-pub(crate) fn require_flat_clutch(g: &GroundParams, source: &str) -> Result<(), ParamError> {
-    let why = format!(
-        "for excitation.source = {source} (that model has only the clutch law on flat ground so far)"
-    );
-    if g.law != LawKind::Clutch {
-        return Err(ParamError::new(ground::LAW.path, &"coulomb", format!("clutch {why}")));
-    }
-    if g.incline_deg != 0.0 {
-        return Err(ParamError::new(ground::INCLINE.path, &g.incline_deg, format!("0 {why}")));
-    }
-    if g.flight {
-        return Err(ParamError::new(ground::FLIGHT.path, &true, format!("false {why}")));
-    }
-    Ok(())
 }
 
 /// A lumped robot model: a hybrid system whose state starts with `x1, v1`.
@@ -72,6 +52,11 @@ pub trait Robot: HybridSystem + Sync {
     /// Stored energies at `(t, y)`: kinetic, elastic, magnetic, gravitational
     /// (see [`crate::energy`]).
     fn stored_energy(&self, t: f64, y: &[f64]) -> Stored;
+    /// The normal load `W` at `(t, y)` in `mode`, N: the ground's closed form in time unless
+    /// the robot's ground says it depends on the state ([`Ground::load_from_state`]).
+    fn normal_load(&self, _mode: &Self::Mode, t: f64, _y: &[f64]) -> f64 {
+        self.ground().load.at(t)
+    }
     /// The actuator's power and each dissipation rate in `mode` at `(t, y)`.
     fn power(&self, mode: &Self::Mode, t: f64, y: &[f64]) -> Power;
     /// What a multibody model of the same robot takes over, where one exists.

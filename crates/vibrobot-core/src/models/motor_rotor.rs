@@ -24,6 +24,17 @@
 //! law's, scaled by `M / (M - c^2 / J_a)`. The sign of `P - F_r - c_r v1` is therefore the sign
 //! of the rolling acceleration, so the clutch decisions on `P` are the spec's.
 //!
+//! On a slope (`ground.incline_deg = alpha`, [`crate::ground`]) the body carries
+//! `-(m1 + m2) g sin(alpha)` along the ground (in `P`) and the unbalance's weight torque is
+//! `m2 g r cos(phi + alpha)` (the angle `phi` is measured from the ground's direction).
+//!
+//! Normal load. The unbalance's vertical acceleration gives the rotor's upward force
+//! `F_y = m2 r (Omega^2 sin(phi) - Omega' cos(phi))` and `W = M g cos(alpha) - F_y`, which
+//! depends on the state and on `Omega'` (so on the mode): the ground is built
+//! [`Ground::with_state_load`], [`Robot::normal_load`] computes `W`, and the summary's
+//! `min_normal_load_n` and `first_lift_off_s` watch it along the run (the clutch law keeps the
+//! robot on the floor, as the paper's model; the run reports where it would have lifted off).
+//!
 //! With `Omega` held constant (`T_s` huge, `Omega_0 = w`, started at `w`) this is eq. (6). The
 //! robot starts at rest, `phi(0) = phi0`, `Omega(0) = Omega_start` (default 0: the run includes
 //! the spin-up). A motor whose stall torque is below the unbalance's weight torque `m2 g r`
@@ -38,7 +49,7 @@ use crate::clutch::{Chassis, Clutch};
 use crate::energy::{clutch_losses, Loss, Power, Stored};
 use crate::error::ParamError;
 use crate::excitation::{reduced_phase, unread_by_source, Excitation, Waveform, SOURCE, WAVEFORM};
-use crate::ground::{Body, Ground, GroundParams, G};
+use crate::ground::{self, Body, Ground, GroundParams, LawKind};
 use crate::hybrid::{Guard, HybridSystem, Jump};
 use crate::models::Robot;
 use crate::registry::Built;
@@ -101,6 +112,7 @@ pub fn build(v: &Values) -> Result<Built, ParamError> {
         ));
     }
     let mut built = Built::new(MotorRobot::new(MotorParams::from_values(v)?)?);
+    built.notes.extend(GroundParams::notes(v));
     built.notes.extend(unread_by_source(v, &[&FREQUENCY, &WAVEFORM]));
     Ok(built)
 }
@@ -126,8 +138,9 @@ pub struct MotorParams {
     pub bearing_damping_nm_s: f64,
     /// `Omega_start`, rad/s ([`START_SPEED`]).
     pub start_speed_rad_s: f64,
-    /// `g`, m/s^2 ([`G`]: the motor feels the unbalance's weight torque `m2 g r cos(phi)`).
-    pub g: f64,
+    /// The ground ([`crate::ground`]'s keys; the motor feels the unbalance's weight torque
+    /// `m2 g r cos(phi + alpha)`).
+    pub ground: GroundParams,
     /// Coulomb rolling resistance `F_r`, N ([`ROLLING_RESISTANCE`]).
     pub resistance_n: f64,
     /// Viscous rolling resistance `c_r`, N s/m ([`ROLLING_DAMPING`]).
@@ -140,7 +153,6 @@ impl MotorParams {
     /// The parameters of `v`; the motor's stall torque, no-load speed and rotor inertia must
     /// be given.
     pub fn from_values(v: &Values) -> Result<Self, ParamError> {
-        super::require_flat_clutch(&GroundParams::from_values(v), "motor")?;
         Ok(MotorParams {
             m1: v.real(&M1),
             m2: v.real(&M2),
@@ -151,7 +163,7 @@ impl MotorParams {
             rotor_inertia_kg_m2: required(v, &ROTOR_INERTIA, WHEN)?,
             bearing_damping_nm_s: v.real(&BEARING_DAMPING),
             start_speed_rad_s: v.real(&START_SPEED),
-            g: v.real(&G),
+            ground: GroundParams::from_values(v),
             resistance_n: v.real(&ROLLING_RESISTANCE),
             damping_n_s_m: v.real(&ROLLING_DAMPING),
             graze_speed: v.real(&GRAZE_SPEED),
@@ -159,7 +171,7 @@ impl MotorParams {
     }
 
     /// Each real parameter with its key.
-    fn keyed(&self) -> [(&'static Key, f64); 13] {
+    fn keyed(&self) -> [(&'static Key, f64); 12] {
         [
             (&M1, self.m1),
             (&M2, self.m2),
@@ -170,7 +182,6 @@ impl MotorParams {
             (&ROTOR_INERTIA, self.rotor_inertia_kg_m2),
             (&BEARING_DAMPING, self.bearing_damping_nm_s),
             (&START_SPEED, self.start_speed_rad_s),
-            (&G, self.g),
             (&ROLLING_RESISTANCE, self.resistance_n),
             (&ROLLING_DAMPING, self.damping_n_s_m),
             (&GRAZE_SPEED, self.graze_speed),
@@ -187,8 +198,7 @@ pub struct MotorRobot {
     /// Rotor inertia about its axle `J_a = J_r + m2 r^2`, kg m^2.
     pub axle_inertia: f64,
     chassis: Chassis,
-    /// The ground's normal load, for the summary: the rotor's vertical force is left out (the
-    /// motor's speed is a state, so `W(t)` is not the prescribed-speed robot's closed form).
+    /// The ground, its normal load from the state ([`Ground::with_state_load`]).
     ground: Ground,
     /// The rotation at the no-load speed: its period sets windows and the step bound.
     nominal: Excitation,
@@ -200,7 +210,7 @@ struct Rotor {
     c: f64,
     /// `Omega'` of the held body, rad/s^2.
     accel_held: f64,
-    /// The force the clutch must hold, `P`, N.
+    /// The force the clutch must hold, `P` (the weight along the slope included), N.
     p: f64,
 }
 
@@ -208,6 +218,14 @@ impl MotorRobot {
     pub fn new(params: MotorParams) -> Result<Self, ParamError> {
         for (key, v) in params.keyed() {
             check_real(key, v)?;
+        }
+        let g = &params.ground;
+        let why = "for excitation.source = motor (that model has only the clutch law so far)";
+        if g.law != LawKind::Clutch {
+            return Err(ParamError::new(ground::LAW.path, &"coulomb", format!("clutch {why}")));
+        }
+        if g.flight {
+            return Err(ParamError::new(ground::FLIGHT.path, &true, format!("false {why}")));
         }
         let phase_rad = reduced_phase(params.phase_rad)?;
         let w0 = params.no_load_speed_rad_s;
@@ -236,7 +254,7 @@ impl MotorRobot {
             damping_n_s_m: params.damping_n_s_m,
             graze_speed: params.graze_speed,
         };
-        let ground = Ground::new(&GroundParams { g: params.g, ..GroundParams::default() }, body)?;
+        let ground = Ground::new(&params.ground, body)?.with_state_load();
         Ok(MotorRobot {
             params: MotorParams { phase_rad, ..params },
             total_mass,
@@ -252,10 +270,16 @@ impl MotorRobot {
         self.params.stall_torque_nm * (1.0 - omega / self.params.no_load_speed_rad_s)
     }
 
+    /// Slope `alpha`, rad.
+    fn incline(&self) -> f64 {
+        self.params.ground.incline_deg.to_radians()
+    }
+
     /// Torque on the rotor other than the body's coupling: motor, bearing, weight, N m.
     fn drive_torque(&self, phi: f64, omega: f64) -> f64 {
         let p = &self.params;
-        self.torque(omega) - p.bearing_damping_nm_s * omega - p.m2 * p.g * p.r * phi.cos()
+        let weight = p.m2 * p.ground.g * p.r * (phi + self.incline()).cos();
+        self.torque(omega) - p.bearing_damping_nm_s * omega - weight
     }
 
     fn rotor(&self, y: &[f64]) -> Rotor {
@@ -263,18 +287,33 @@ impl MotorRobot {
         let (phi, omega) = (y[2], y[3]);
         let (sin, cos) = phi.sin_cos();
         let accel_held = self.drive_torque(phi, omega) / self.axle_inertia;
-        Rotor { c: p.m2 * p.r * sin, accel_held, p: p.m2 * p.r * (omega * omega * cos + accel_held * sin) }
+        let slope = self.total_mass * self.ground.slope_accel;
+        Rotor {
+            c: p.m2 * p.r * sin,
+            accel_held,
+            p: p.m2 * p.r * (omega * omega * cos + accel_held * sin) - slope,
+        }
+    }
+
+    /// The normal load `W = M g cos(alpha) - m2 r (Omega^2 sin(phi) - Omega' cos(phi))` for a
+    /// rotor accelerating at `accel`, N.
+    fn load(&self, y: &[f64], accel: f64) -> f64 {
+        let p = &self.params;
+        let (phi, omega) = (y[2], y[3]);
+        let (sin, cos) = phi.sin_cos();
+        self.ground.load.static_n - p.m2 * p.r * (omega * omega * sin - accel * cos)
     }
 
     /// `dP/dt` along the held flow (`x1'' = 0`):
     /// `m2 r (3 Omega Omega' cos(phi) - Omega^3 sin(phi) + Omega'' sin(phi))`, with
-    /// `J_a Omega'' = (T'(Omega) - b) Omega' + m2 g r sin(phi) Omega`.
+    /// `J_a Omega'' = (T'(Omega) - b) Omega' + m2 g r sin(phi + alpha) Omega`.
     fn held_force_rate(&self, y: &[f64], rotor: &Rotor) -> f64 {
         let p = &self.params;
         let (phi, omega) = (y[2], y[3]);
         let (sin, cos) = phi.sin_cos();
         let slope = -p.stall_torque_nm / p.no_load_speed_rad_s - p.bearing_damping_nm_s;
-        let jerk = (slope * rotor.accel_held + p.m2 * p.g * p.r * sin * omega) / self.axle_inertia;
+        let weight = p.m2 * p.ground.g * p.r * (phi + self.incline()).sin();
+        let jerk = (slope * rotor.accel_held + weight * omega) / self.axle_inertia;
         p.m2 * p.r * (3.0 * omega * rotor.accel_held * cos - omega.powi(3) * sin + jerk * sin)
     }
 }
@@ -330,18 +369,26 @@ impl Robot for MotorRobot {
     const KIND: &'static str = super::centrifugal::SPEC.kind;
 
     /// Kinetic `1/2 M v1^2 - m2 r sin(phi) v1 Omega + 1/2 J_a Omega^2`, gravitational
-    /// `m2 g r sin(phi)` (flat ground).
+    /// `M g sin(alpha) x1 + m2 g r sin(phi + alpha)`.
     fn stored_energy(&self, _t: f64, y: &[f64]) -> Stored {
         let p = &self.params;
-        let (v1, phi, omega) = (y[1], y[2], y[3]);
+        let (x1, v1, phi, omega) = (y[0], y[1], y[2], y[3]);
         let sin = phi.sin();
+        let lift = p.m2 * p.ground.g * p.r * (phi + self.incline()).sin();
         Stored {
             kinetic: 0.5 * self.total_mass * v1 * v1 - p.m2 * p.r * sin * v1 * omega
                 + 0.5 * self.axle_inertia * omega * omega,
             elastic: 0.0,
             magnetic: 0.0,
-            gravitational: p.m2 * p.g * p.r * sin,
+            gravitational: self.total_mass * self.ground.slope_accel * x1 + lift,
         }
+    }
+
+    /// `W` with the rotor's `Omega'` in `mode` (see the module doc).
+    fn normal_load(&self, mode: &Clutch, t: f64, y: &[f64]) -> f64 {
+        let mut dy = [0.0; 4];
+        self.rhs(mode, t, y, &mut dy);
+        self.load(y, dy[3])
     }
 
     /// Motor power `T(Omega) Omega`, the bearing's `b Omega^2` and the clutch's rolling losses.
@@ -383,7 +430,7 @@ impl Robot for MotorRobot {
             real("rolling_resistance_n", p.resistance_n),
             real("rolling_damping_n_s_m", p.damping_n_s_m),
         ];
-        out.extend(GroundParams { g: p.g, ..GroundParams::default() }.parameters());
+        out.extend(p.ground.parameters());
         out
     }
 
@@ -445,7 +492,7 @@ mod tests {
         let body = r.total_mass * a1 - p.m2 * p.r * (om * om * phi.cos() + al * phi.sin());
         let shaft = r.axle_inertia * al
             - (r.torque(om) - p.bearing_damping_nm_s * om + p.m2 * p.r * a1 * phi.sin()
-                - p.m2 * p.g * p.r * phi.cos());
+                - p.m2 * p.ground.g * p.r * phi.cos());
         assert!(body.abs() < 1e-13 && shaft.abs() < 1e-15, "residuals {body:e} {shaft:e}");
     }
 }
