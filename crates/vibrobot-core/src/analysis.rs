@@ -227,10 +227,10 @@ impl<S: HybridSystem> Observer<S> for Recorder<'_> {
 
 /// The normal load of a robot whose `W` depends on its state (the DC motor's), watched along
 /// the dense output of every accepted step: the step is sampled at `n + 1` equally spaced
-/// instants (`n >= 4`, at most `T / 64` apart); a sample lower than its neighbours in the
+/// instants (`n >= 1`, at most `T / 64` apart); a sample lower than its neighbours in the
 /// step (or a step end lower than its one neighbour) by less than the rise to them above
 /// the lowest load so far is refined by golden-section search on its bracket to `1e-12` of
-/// the bracket (a parabola cannot dip below the middle sample by more than that rise), and
+/// the bracket, in 58 shrinkings (a parabola cannot dip below the middle sample by more than that rise), and
 /// the first instant where `W <= 0` is located by bisection between the last sample with
 /// `W > 0` and the first one (or the refined minimum) with `W <= 0`, to `1e-13 s`. The
 /// minimum is thus found to the dense output's accuracy wherever `W` is smooth and unimodal
@@ -270,7 +270,7 @@ impl LoadWatch {
 
     fn step<R: Robot>(&mut self, robot: &R, mode: &R::Mode, seg: &impl Segment) {
         let (t0, t1) = (seg.t0(), seg.t1());
-        let n = ((t1 - t0) / self.h_max).ceil().max(4.0) as usize;
+        let n = ((t1 - t0) / self.h_max).ceil().max(1.0) as usize;
         let h = (t1 - t0) / n as f64;
         let ts: Vec<f64> = (0..=n).map(|k| if k == n { t1 } else { t0 + k as f64 * h }).collect();
         let ws: Vec<f64> = ts.iter().map(|&t| self.load(robot, mode, seg, t)).collect();
@@ -307,10 +307,12 @@ impl LoadWatch {
         b: f64,
     ) -> (f64, f64) {
         let r = 0.5 * (5f64.sqrt() - 1.0);
-        let (mut a, mut b, width) = (a, b, b - a);
+        let (mut a, mut b) = (a, b);
         let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
         let (mut wc, mut wd) = (self.load(robot, mode, seg, c), self.load(robot, mode, seg, d));
-        while b - a > 1e-12 * width {
+        // 58 shrinkings by 0.618 leave 1e-12 of the bracket (a fixed count: a tolerance below
+        // the spacing of floating-point times would never be met).
+        for _ in 0..58 {
             if wc < wd {
                 (b, d, wd) = (d, c, wc);
                 c = b - r * (b - a);
