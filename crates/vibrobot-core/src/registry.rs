@@ -19,7 +19,9 @@ use crate::models::{Counterpart, Robot};
 use crate::orbit::{
     map, map_eval, map_eval_with_parameter, periodic_orbit, trace, MapEval, Orbit, OrbitError, OrbitOptions,
 };
-use crate::sensitivity::{parameter_sensitivity, Parameter, ParameterSensitivity};
+use crate::sensitivity::{
+    parameter_sensitivity, parameter_sensitivity_at, Parameter, ParameterSensitivity, SampledSensitivity,
+};
 use crate::spec::{Key, Value, Values};
 use crate::steady::{steady_state, stroboscope, SteadyOptions, SteadyState};
 
@@ -135,6 +137,15 @@ pub trait LumpedModel: Debug + Send + Sync {
         t_end: f64,
         opts: &Options,
     ) -> Result<ParameterSensitivity, SimError>;
+    /// [`Self::parameter_sensitivity`] sampled at `times` (see [`parameter_sensitivity_at`]).
+    fn parameter_sensitivity_at(
+        &self,
+        plus: &dyn LumpedModel,
+        minus: &dyn LumpedModel,
+        h: f64,
+        times: &[f64],
+        opts: &Options,
+    ) -> Result<SampledSensitivity, SimError>;
     /// The model as [`Any`], to find the members of a parameter family as its own type.
     fn as_any(&self) -> &dyn Any;
     /// The map alone (see [`map`]).
@@ -234,6 +245,17 @@ impl<R: Robot + Debug + Send + 'static> LumpedModel for R {
     ) -> Result<ParameterSensitivity, SimError> {
         let param = family::<R>(plus, minus, h)?;
         parameter_sensitivity(self, param, 0.0, &self.rest_state(), t_end, opts)
+    }
+    fn parameter_sensitivity_at(
+        &self,
+        plus: &dyn LumpedModel,
+        minus: &dyn LumpedModel,
+        h: f64,
+        times: &[f64],
+        opts: &Options,
+    ) -> Result<SampledSensitivity, SimError> {
+        let param = family::<R>(plus, minus, h)?;
+        parameter_sensitivity_at(self, param, 0.0, &self.rest_state(), times, opts)
     }
     fn as_any(&self) -> &dyn Any {
         self

@@ -29,7 +29,9 @@
 
 use std::cell::{Cell, RefCell};
 
-use crate::driver::{simulate, NoObserver, Options, SimError};
+use std::ops::ControlFlow;
+
+use crate::driver::{simulate, NoObserver, Observer, Options, Segment, SimError};
 use crate::hybrid::{Guard, HybridSystem, Jump};
 
 /// Relative size of the difference steps.
@@ -316,6 +318,64 @@ pub fn parameter_sensitivity<S: HybridSystem>(
     let (state, z) = run(var, t0, y0, t_end, opts)?;
     let n = sys.dim();
     Ok(ParameterSensitivity { dy_dp: z.0[n + n * n..].to_vec(), moved_breakpoints: z.1, state })
+}
+
+/// The sensitivity to a parameter along a run, at given times.
+#[derive(Debug, Clone)]
+pub struct SampledSensitivity {
+    /// At each time: the state, `dy/dp`, and `d(dy/dt)/dp = J dy/dp + df/dp` (its
+    /// component of `v1` is the sensitivity of `a1`), all in the mode of the step there.
+    pub y: Vec<Vec<f64>>,
+    pub dy_dp: Vec<Vec<f64>>,
+    pub drate_dp: Vec<Vec<f64>>,
+    /// See [`Variational::moved_breakpoints`].
+    pub moved_breakpoints: u64,
+}
+
+/// Samples the augmented dense output at increasing `times` (a time between steps is taken
+/// from the first step that reaches it, as the run's own samples are).
+struct Sampler<'t> {
+    n: usize,
+    times: &'t [f64],
+    next: usize,
+    z: Vec<f64>,
+    dz: Vec<f64>,
+    out: SampledSensitivity,
+}
+
+impl<S: HybridSystem> Observer<Variational<'_, S>> for Sampler<'_> {
+    fn on_step(&mut self, sys: &Variational<'_, S>, mode: &S::Mode, seg: &impl Segment) -> ControlFlow<()> {
+        let (n, p) = (self.n, self.n + self.n * self.n);
+        while let Some(&t) = self.times.get(self.next).filter(|t| **t <= seg.t1()) {
+            seg.eval(t, &mut self.z);
+            sys.rhs(mode, t, &self.z, &mut self.dz);
+            self.out.y.push(self.z[..n].to_vec());
+            self.out.dy_dp.push(self.z[p..].to_vec());
+            self.out.drate_dp.push(self.dz[p..].to_vec());
+            self.next += 1;
+        }
+        ControlFlow::Continue(())
+    }
+}
+
+/// [`parameter_sensitivity`] sampled at `times` (increasing, in `[t0, t_end]`), instead of
+/// at the end alone.
+pub fn parameter_sensitivity_at<S: HybridSystem>(
+    sys: &S,
+    param: Parameter<'_, S>,
+    t0: f64,
+    y0: &[f64],
+    times: &[f64],
+    opts: &Options,
+) -> Result<SampledSensitivity, SimError> {
+    let var = Variational::with_parameter(sys, param);
+    let dim = var.dim();
+    let empty = SampledSensitivity { y: vec![], dy_dp: vec![], drate_dp: vec![], moved_breakpoints: 0 };
+    let mut sampler = Sampler { n: var.n, times, next: 0, z: vec![0.0; dim], dz: vec![0.0; dim], out: empty };
+    let t_end = times.last().copied().unwrap_or(t0);
+    simulate(&var, t0, &var.start(y0), t_end, opts, &mut sampler)?;
+    sampler.out.moved_breakpoints = var.moved_breakpoints();
+    Ok(sampler.out)
 }
 
 /// Runs `var` from `y0`: the sensitivities, the whole final augmented state and the moved

@@ -8,7 +8,7 @@ use vibrobot_core::analysis::Sink;
 use vibrobot_core::models::Counterpart;
 use vibrobot_core::orbit::{MapEval, Orbit, OrbitError, OrbitOptions};
 use vibrobot_core::registry::{LumpedModel, ModelSpec, MODELS};
-use vibrobot_core::sensitivity::ParameterSensitivity;
+use vibrobot_core::sensitivity::{ParameterSensitivity, SampledSensitivity};
 use vibrobot_core::spec::Value;
 use vibrobot_core::steady::{SteadyOptions, SteadyState};
 use vibrobot_core::{Run, SimError};
@@ -165,6 +165,17 @@ impl Model {
     ) -> Result<ParameterSensitivity, SimError> {
         let (plus, minus) = (&*near.plus.inner, &*near.minus.inner);
         self.inner.parameter_sensitivity(plus, minus, near.h, s.t_end(), &s.options())
+    }
+
+    /// [`Self::parameter_sensitivity`] sampled at `times` (increasing, from 0): [`SampledSensitivity`].
+    pub fn parameter_sensitivity_at(
+        &self,
+        s: &Scenario,
+        near: &Neighbours,
+        times: &[f64],
+    ) -> Result<SampledSensitivity, SimError> {
+        let (plus, minus) = (&*near.plus.inner, &*near.minus.inner);
+        self.inner.parameter_sensitivity_at(plus, minus, near.h, times, &s.options())
     }
 
     /// The period-`multiple` stroboscopic map at `rel`.

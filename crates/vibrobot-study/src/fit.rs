@@ -10,7 +10,12 @@
 //! value given. Reported points ([`points`]: a state at a time, a minimum or maximum over a
 //! window, the steady mean speed, each at a frequency) give `r = (model − value) /
 //! tolerance`. [`lm`] minimises `Σ r²` from several starts (the scenario's own values, then
-//! points drawn uniformly in the bounds from a seed), and keeps the lowest. At the optimum,
+//! points drawn uniformly in the bounds from a seed), and keeps the lowest. The Jacobian of a
+//! trace's residuals comes from the variational equations ([`FitProblem::sensitivity_column`]:
+//! per key one run of the state with `dy/dp`, sampled where the run is, interpolated as the
+//! run is, and `da1/dp = J dy/dp + df/dp`); a key without one (a count, or one that moves a
+//! breakpoint of the forcing, such as the frequency of a square wave) and reported points
+//! take central differences. At the optimum,
 //! with `m` values, `n` parameters and `s² = Σ r² / (m − n)`:
 //!
 //! ```text
@@ -33,6 +38,7 @@ use thiserror::Error;
 use vibrobot_core::spec::{self, Value};
 use vibrobot_core::Trajectory;
 use vibrobot_scenario::keys;
+use vibrobot_scenario::registry::Neighbours;
 use vibrobot_scenario::{Model, Scenario, ScenarioError};
 
 use crate::grid::value_for;
@@ -359,6 +365,53 @@ impl FitProblem {
             .collect())
     }
 
+    /// Column `j` of the Jacobian of a trace's residuals at `x`, `sqrt(w) d(model)/dx_j`, from
+    /// the sensitivity of the run to key `j` ([`Model::parameter_sensitivity_at`]) at the
+    /// model's samples that bracket the trace's times (those its values are interpolated
+    /// from). `None` where there is no such sensitivity: points, a key that takes no real
+    /// value, a key that moves a breakpoint of the forcing, a run that fails.
+    pub fn sensitivity_column(&self, x: &[f64], j: usize) -> Option<Vec<f64>> {
+        let Data::Trace(trace) = &self.data else {
+            return None;
+        };
+        let s = self.scenario(x).ok()?;
+        let (model, _) = Model::from_scenario(&s).ok()?;
+        let near = Neighbours::of(&s, self.bounds[j].key.path, x[j]).ok()?;
+        // The samples of a run, as its recorder takes them: `k dt <= t_end`, `dt = 1 / sample_hz`.
+        let dt = 1.0 / s.sample_hz();
+        let grid: Vec<f64> = (0..).map(|k| k as f64 * dt).take_while(|t| *t <= s.t_end()).collect();
+        let mut at: Vec<f64> = trace
+            .t
+            .iter()
+            .flat_map(|t| {
+                let k = grid.partition_point(|g| g < t).min(grid.len() - 1);
+                [grid[k.saturating_sub(1)], grid[k]]
+            })
+            .collect();
+        at.sort_by(f64::total_cmp);
+        at.dedup();
+        let sens = model.parameter_sensitivity_at(&s, &near, &at).ok()?;
+        if sens.moved_breakpoints > 0 || sens.dy_dp.len() < at.len() {
+            return None;
+        }
+        let names = model.state_names();
+        let index = |name: &str| names.iter().position(|n| *n == name).expect("a state of the model");
+        Some(
+            trace
+                .columns
+                .iter()
+                .flat_map(|c| {
+                    let d: Vec<f64> = match c.name {
+                        "a1" => sens.drate_dp.iter().map(|r| r[index("v1")]).collect(),
+                        name => sens.dy_dp.iter().map(|r| r[index(name)]).collect(),
+                    };
+                    let at = &at;
+                    trace.t.iter().zip(&c.weights).map(move |(t, w)| w.sqrt() * interpolate(at, &d, *t))
+                })
+                .collect(),
+        )
+    }
+
     /// The weighted residuals at `x`: `sqrt(w) (model − data)` of a trace, `(model − value) /
     /// tolerance` of points.
     pub fn residuals(&self, x: &[f64]) -> Result<Vec<f64>, PointError> {
@@ -406,6 +459,9 @@ pub struct Fit {
     /// Starts tried, and LM iterations of the best.
     pub starts: usize,
     pub iterations: usize,
+    /// Of each parameter, whether its Jacobian column at `x` came from the sensitivity
+    /// (else central differences).
+    pub sensitivity: Vec<bool>,
 }
 
 /// The starts of a fit: the scenario's own values (clamped into the bounds), then `extra`,
@@ -429,8 +485,9 @@ fn start_points(p: &FitProblem, extra: Option<&[f64]>, starts: usize, seed: u64)
 fn best_of(p: &FitProblem, points: &[Vec<f64>]) -> Option<lm::Solution> {
     let (lo, hi): (Vec<f64>, Vec<f64>) = p.bounds.iter().map(|b| (b.lo, b.hi)).unzip();
     let f = |x: &[f64]| p.residuals(x).ok();
+    let columns = |x: &[f64], j: usize| p.sensitivity_column(x, j);
     let runs: Vec<Option<lm::Solution>> =
-        points.par_iter().map(|x0| lm::minimise(&f, x0, &lo, &hi)).collect();
+        points.par_iter().map(|x0| lm::minimise(&f, Some(&columns), x0, &lo, &hi)).collect();
     runs.into_iter().flatten().min_by(|a, b| a.cost.total_cmp(&b.cost))
 }
 
@@ -459,6 +516,7 @@ pub fn fit(p: &FitProblem, starts: usize, seed: u64) -> Result<Fit, FitError> {
         dof,
         starts: points.len(),
         iterations: best.iterations,
+        sensitivity: best.given_columns,
     })
 }
 
@@ -495,7 +553,7 @@ pub fn reach(p: &FitProblem, f: &Fit, starts: usize, seed: u64) -> Vec<f64> {
             x0.insert(0, f.x.clone());
             x0.truncate(starts.max(1));
             for x in &x0 {
-                if let Some(s) = lm::minimise(&residual, x, &lo, &hi) {
+                if let Some(s) = lm::minimise(&residual, None, x, &lo, &hi) {
                     best = best.min(s.cost.sqrt());
                 }
                 if best <= 1.0 {
@@ -516,7 +574,11 @@ pub fn fit_json(p: &FitProblem, f: &Fit) -> Json {
         .iter()
         .zip(&f.x)
         .zip(&f.standard_errors)
-        .map(|((b, x), se)| json!({"key": b.key.path, "value": x, "standard_error": se, "bounds": [b.lo, b.hi]}))
+        .zip(&f.sensitivity)
+        .map(|(((b, x), se), sens)| {
+            let jacobian = if *sens { "sensitivity" } else { "finite differences" };
+            json!({"key": b.key.path, "value": x, "standard_error": se, "bounds": [b.lo, b.hi], "jacobian": jacobian})
+        })
         .collect();
     let mut json = json!({
         "parameters": params,
@@ -526,7 +588,7 @@ pub fn fit_json(p: &FitProblem, f: &Fit) -> Json {
         "dof": f.dof,
         "starts": f.starts,
         "iterations": f.iterations,
-        "method": "Levenberg-Marquardt, central-difference Jacobian, multi-start",
+        "method": "Levenberg-Marquardt, multi-start; each parameter's Jacobian column from the sensitivity (variational equations) or central differences, as its `jacobian` says",
     });
     match &p.data {
         Data::Trace(trace) => {

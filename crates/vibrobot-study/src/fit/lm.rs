@@ -1,5 +1,6 @@
 //! Levenberg–Marquardt for bounded least squares, `min Σ r_i(x)²` over `lo <= x <= hi`, with
-//! a central-difference Jacobian.
+//! the Jacobian's columns from the caller (sensitivities) where it has them, else central
+//! differences.
 //!
 //! Each step solves Marquardt's scaled system (K. Madsen, H. B. Nielsen, O. Tingleff,
 //! "Methods for non-linear least squares problems", IMM DTU, 2004, §3.2):
@@ -9,7 +10,8 @@
 //! ```
 //!
 //! accepting `x'` (and dividing μ by 3) if it lowers the cost, else multiplying μ by 4. The
-//! Jacobian column `j` is `(r(x + h_j e_j) − r(x − h_j e_j)) / (2 h_j)`, `h_j = 1e-6 (hi_j −
+//! Jacobian column `j` is the caller's `dr/dx_j` where it gives one, else `(r(x + h_j e_j) −
+//! r(x − h_j e_j)) / (2 h_j)`, `h_j = 1e-6 (hi_j −
 //! lo_j)`, its evaluations in parallel; a column that would leave the box is one-sided.
 //! Own code rather than argmin's: the fit needs the Jacobian at the optimum for the
 //! covariance, box bounds and a parallel Jacobian, in fewer lines than the adapters.
@@ -22,6 +24,10 @@ pub const MAX_ITERATIONS: usize = 100;
 /// Relative finite-difference step, of the bound's width.
 pub const FD_STEP: f64 = 1e-6;
 
+/// Where the caller has them, the Jacobian's column `j` at `x` (`None`: not there, take
+/// differences).
+pub type Columns<'a> = &'a (dyn Fn(&[f64], usize) -> Option<Vec<f64>> + Sync);
+
 /// A converged (or stopped) run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solution {
@@ -31,6 +37,8 @@ pub struct Solution {
     pub residuals: Vec<f64>,
     /// The Jacobian at `x` (rows: residuals).
     pub jacobian: DMatrix<f64>,
+    /// Which columns of `jacobian` came from the caller's [`Columns`].
+    pub given_columns: Vec<bool>,
     pub iterations: usize,
 }
 
@@ -38,16 +46,21 @@ fn cost(r: &[f64]) -> f64 {
     r.iter().map(|v| v * v).sum()
 }
 
-/// The central-difference Jacobian of `f` at `x` (`None` if a run fails).
+/// The Jacobian of `f` at `x`, the columns `given` has from it, the others by central
+/// differences, and which came from `given` (`None` if a run fails).
 fn jacobian(
     f: &(dyn Fn(&[f64]) -> Option<Vec<f64>> + Sync),
+    given: Option<Columns>,
     x: &[f64],
     lo: &[f64],
     hi: &[f64],
-) -> Option<DMatrix<f64>> {
-    let columns: Vec<Option<Vec<f64>>> = (0..x.len())
+) -> Option<(DMatrix<f64>, Vec<bool>)> {
+    let columns: Vec<Option<(Vec<f64>, bool)>> = (0..x.len())
         .into_par_iter()
         .map(|j| {
+            if let Some(c) = given.and_then(|g| g(x, j)) {
+                return Some((c, true));
+            }
             let h = FD_STEP * (hi[j] - lo[j]);
             let at = |v: f64| {
                 let mut y = x.to_vec();
@@ -56,17 +69,19 @@ fn jacobian(
             };
             let (a, b) = ((x[j] - h).max(lo[j]), (x[j] + h).min(hi[j]));
             let (ra, rb) = (at(a)?, at(b)?);
-            Some(ra.iter().zip(&rb).map(|(p, q)| (q - p) / (b - a)).collect())
+            Some((ra.iter().zip(&rb).map(|(p, q)| (q - p) / (b - a)).collect(), false))
         })
         .collect();
-    let columns: Vec<Vec<f64>> = columns.into_iter().collect::<Option<_>>()?;
+    let (columns, given): (Vec<Vec<f64>>, Vec<bool>) = columns.into_iter().collect::<Option<_>>()?;
     let m = columns.first().map_or(0, Vec::len);
-    Some(DMatrix::from_fn(m, x.len(), |i, j| columns[j][i]))
+    Some((DMatrix::from_fn(m, x.len(), |i, j| columns[j][i]), given))
 }
 
-/// Minimises `Σ f(x)_i²` from `x0` in the box; `None` if `f` fails at `x0`.
+/// Minimises `Σ f(x)_i²` from `x0` in the box, with the Jacobian's columns from `given`
+/// where it has them; `None` if `f` fails at `x0`.
 pub fn minimise(
     f: &(dyn Fn(&[f64]) -> Option<Vec<f64>> + Sync),
+    given: Option<Columns>,
     x0: &[f64],
     lo: &[f64],
     hi: &[f64],
@@ -75,7 +90,7 @@ pub fn minimise(
     let mut x = x0.to_vec();
     let mut r = f(&x)?;
     let mut c = cost(&r);
-    let mut j = jacobian(f, &x, lo, hi)?;
+    let (mut j, mut given_columns) = jacobian(f, given, &x, lo, hi)?;
     let mut mu = 1e-3;
     let mut iterations = 0;
     while iterations < MAX_ITERATIONS {
@@ -98,7 +113,7 @@ pub fn minimise(
                 x = trial;
                 r = rt;
                 c = ct;
-                j = jacobian(f, &x, lo, hi)?;
+                (j, given_columns) = jacobian(f, given, &x, lo, hi)?;
                 mu /= 3.0;
                 if old - ct <= 1e-15 * old || step < 1e-12 {
                     break;
@@ -112,7 +127,7 @@ pub fn minimise(
             }
         }
     }
-    Some(Solution { x, cost: c, residuals: r, jacobian: j, iterations })
+    Some(Solution { x, cost: c, residuals: r, jacobian: j, given_columns, iterations })
 }
 
 #[cfg(test)]
@@ -125,9 +140,9 @@ mod tests {
         let model = |x: &[f64]| t.iter().map(|t| x[0] * (-x[1] * t).exp()).collect::<Vec<f64>>();
         let data = model(&[2.5, 1.3]);
         let f = |x: &[f64]| Some(model(x).iter().zip(&data).map(|(m, d)| m - d).collect());
-        let s = minimise(&f, &[1.0, 0.2], &[0.0, 0.0], &[10.0, 10.0]).unwrap();
+        let s = minimise(&f, None, &[1.0, 0.2], &[0.0, 0.0], &[10.0, 10.0]).unwrap();
         assert!((s.x[0] - 2.5).abs() < 1e-9 && (s.x[1] - 1.3).abs() < 1e-9, "{:?}", s.x);
-        let capped = minimise(&f, &[1.0, 0.2], &[0.0, 0.0], &[10.0, 1.0]).unwrap();
+        let capped = minimise(&f, None, &[1.0, 0.2], &[0.0, 0.0], &[10.0, 1.0]).unwrap();
         assert_eq!(capped.x[1], 1.0, "the bound holds: {:?}", capped.x);
     }
 }
