@@ -58,6 +58,69 @@ fn recovers_the_parameters_of_a_noise_free_trace() {
         assert!(((x - t) / t).abs() < 1e-6, "parameter {j}: {x} against {t} ({f:?})");
     }
     assert_eq!(f.dof, 2 * 301 - 3);
+    assert_eq!(f.sensitivity, [true; 3], "the Jacobian from the sensitivities");
+}
+
+/// A 1.5-s trace of every column at 100 Hz from the true parameters, between the model's
+/// samples (t = 0.003 + k/100 s, so every value is interpolated), with weights.
+fn every_column(extra: &[&str]) -> String {
+    let mut sets = vec!["simulation.t_end_s=1.6".to_string()];
+    sets.extend(extra.iter().map(|s| s.to_string()));
+    let s = scenario(&sets);
+    let (model, _) = Model::from_scenario(&s).unwrap();
+    let tr = model.run(&s).unwrap().trajectory;
+    let mut text = String::from("t,x1,v1,a1,x2,w_a1\n");
+    for k in 0..150 {
+        let t = 0.003 + k as f64 * 0.01;
+        let at = |ys: &[f64]| {
+            let i = tr.t.partition_point(|s| *s < t);
+            Num(ys[i]).to_string()
+        };
+        let (x1, v1, x2) = (tr.column("x1").unwrap(), tr.column("v1").unwrap(), tr.column("x2").unwrap());
+        text += &format!("{},{},{},{},{},0.01\n", Num(t), at(x1), at(v1), at(&tr.a1), at(x2));
+    }
+    text
+}
+
+/// The Jacobian of the residuals at `x`: column `j` by central differences of whole runs.
+fn fd_column(p: &FitProblem, x: &[f64], j: usize) -> Vec<f64> {
+    let h = 1e-6 * x[j];
+    let at = |d: f64| {
+        let mut y = x.to_vec();
+        y[j] += d;
+        p.residuals(&y).unwrap()
+    };
+    at(h).iter().zip(at(-h)).map(|(a, b)| (a - b) / (2.0 * h)).collect()
+}
+
+#[test]
+fn the_sensitivity_jacobian_is_that_of_the_residuals() {
+    let trace = every_column(&[]);
+    let p = problem(&trace, [3.0, 1.0, 3.0]);
+    let x = [3.5, 0.8, 2.5];
+    for j in 0..3 {
+        let sens = p.sensitivity_column(&x, j).expect("a sensitivity for a real key of a harmonic force");
+        let fd = fd_column(&p, &x, j);
+        let scale = fd.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let worst = sens.iter().zip(&fd).map(|(s, f)| (s - f).abs()).fold(0.0, f64::max);
+        assert!(scale > 0.0 && worst <= 1e-5 * scale, "column {j}: off by {worst} of {scale}");
+    }
+}
+
+#[test]
+fn a_key_that_moves_the_forcings_breakpoints_takes_differences() {
+    let trace = every_column(&["excitation.waveform=\"square\""]);
+    let sets = ["excitation.waveform=\"square\"".to_string()];
+    let bounds = parse_bounds(&["excitation.frequency_hz=4:8".into(), "robot.c1=0.1:2".into()]).unwrap();
+    let p =
+        FitProblem::new(scenario(&sets), bounds, Trace::parse(&trace, "t.csv").unwrap(), "t.csv").unwrap();
+    assert_eq!(p.sensitivity_column(&[6.0, 0.5], 0), None, "the edges move with the frequency");
+    assert!(p.sensitivity_column(&[6.0, 0.5], 1).is_some(), "c1 moves no edge");
+    let f = fit(&p, 1, 1).unwrap();
+    assert_eq!(f.sensitivity, [false, true]);
+    let json = vibrobot_study::fit::fit_json(&p, &f);
+    assert_eq!(json["parameters"][0]["jacobian"], "finite differences");
+    assert_eq!(json["parameters"][1]["jacobian"], "sensitivity");
 }
 
 #[test]
