@@ -47,28 +47,34 @@ pub fn run(
     let (s, model) = crate::files::load_lumped(path, sets)?;
     let opts = ContinuationOptions { multiple, max_step, ..ContinuationOptions::new(&key, start, stop) };
     let started = Instant::now();
-    let branch = continue_orbit(&s, &opts).context("continuation failed")?;
+    let branches = continue_orbit(&s, &opts).context("continuation failed")?;
     let elapsed = started.elapsed();
     let stem = path.file_stem().map_or("run".into(), |x| x.to_string_lossy().into_owned());
     let target = out.unwrap_or_else(|| Path::new("out").join(format!("{stem}-continue")));
     let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;
-    fs::write(dir.path("branch.csv"), branch_csv(&branch, &key, model.relative_names()))?;
-    let title = format!("{stem}: the period-{} orbit against {key}", branch.multiple);
-    branch_figure(&dir.path("branch"), &title, &key, &branch)?;
+    fs::write(dir.path("branch.csv"), branch_csv(&branches, &key, model.relative_names()))?;
+    let title = format!("{stem}: periodic orbits against {key}");
+    branch_figure(&dir.path("branch"), &title, &key, &branches)?;
     let written = dir.commit()?;
+    let points: usize = branches.iter().map(|b| b.points.len()).sum();
+    let periods: f64 = branches.iter().map(|b| b.periods_simulated).sum();
     println!(
-        "period-{} branch: {} points over {key} = {start}..{stop} in {:.2} s ({:.0} periods simulated)",
-        branch.multiple,
-        branch.points.len(),
+        "{} branch(es): {points} points over {key} = {start}..{stop} in {:.2} s ({periods:.0} periods simulated)",
+        branches.len(),
         elapsed.as_secs_f64(),
-        branch.periods_simulated
     );
-    for p in branch.points.iter().filter(|p| !p.labels.is_empty()) {
-        let labels: Vec<&str> = p.labels.iter().map(|l| l.name()).collect();
-        println!("  {key} = {:.6}: {}", p.parameter, labels.join(", "));
-    }
-    if let Some(why) = &branch.stopped {
-        println!("  stopped early: {why}");
+    for b in &branches {
+        println!("{}: {} points ({:.0} periods)", b.name, b.points.len(), b.periods_simulated);
+        for p in b.points.iter().filter(|p| !p.labels.is_empty()) {
+            let labels: Vec<&str> = p.labels.iter().map(|l| l.name()).collect();
+            println!("  {key} = {:.6}: {}", p.parameter, labels.join(", "));
+        }
+        if let Some(why) = &b.stopped {
+            println!("  stopped: {why}");
+        }
+        for why in &b.switch_failures {
+            println!("  {why}");
+        }
     }
     println!("  wrote {}", written.display());
     Ok(())

@@ -64,6 +64,8 @@ pub struct ContinuationOptions {
     /// below `tol` for any `C` under 100), and its speed is the last evaluation's, corrected
     /// to first order along the step.
     pub step_tol: f64,
+    /// Switch onto the period-`2n` branch at each period doubling of the primary branch.
+    pub switch: bool,
 }
 
 impl ContinuationOptions {
@@ -77,6 +79,7 @@ impl ContinuationOptions {
             max_points: 5000,
             tol: 1e-10,
             step_tol: 1e-6,
+            switch: true,
         }
     }
 }
@@ -121,11 +124,17 @@ pub struct BranchPoint {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Branch {
     pub multiple: usize,
+    /// `period-n` for the primary branch, `period-2n from P` for one switched onto at
+    /// the period doubling at parameter `P` (the `branch` column of `branch.csv`).
+    pub name: String,
     pub points: Vec<BranchPoint>,
     /// `None`: the branch reached the end of the range.
     pub stopped: Option<String>,
-    /// Simulated time spent on the branch (every run, in excitation periods).
+    /// Simulated time spent on the branch (every run, in excitation periods; for a doubled
+    /// branch, locating its doubling and switching included).
     pub periods_simulated: f64,
+    /// Period doublings of this branch where no doubled branch was found, and why.
+    pub switch_failures: Vec<String>,
 }
 
 /// Why no branch could start.
@@ -141,6 +150,11 @@ pub enum ContinuationError {
     NotNumeric { key: String },
     #[error("the motion from rest at {key} = {value} is {what}: give --multiple n")]
     NoPeriod { key: String, value: f64, what: String },
+    #[error(
+        "no period-doubled orbit next to the period doubling at {value}: the corrector from both sides \
+         of the critical eigenvector failed or came back to the undoubled orbit"
+    )]
+    NoDoubledOrbit { value: f64 },
     #[error("the range {start}..{stop} is empty")]
     EmptyRange { start: f64, stop: f64 },
 }
@@ -177,14 +191,14 @@ impl Eval {
     }
 }
 
-/// Continues the orbit from `opts.start` to `opts.stop`.
-pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Branch, ContinuationError> {
+/// Continues the orbit from `opts.start` to `opts.stop`: the primary branch first, then (with
+/// [`ContinuationOptions::switch`]) a period-`2n` branch from each of its period doublings.
+pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Vec<Branch>, ContinuationError> {
     let range = opts.stop - opts.start;
     if range == 0.0 || !range.is_finite() {
         return Err(ContinuationError::EmptyRange { start: opts.start, stop: opts.stop });
     }
     let family = Family { base, key: &opts.key };
-    let param = |q: f64| opts.start + q * range;
     let mut periods = 0.0;
 
     // The start: the attractor from rest, then Newton.
@@ -206,12 +220,77 @@ pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Bra
     let first = model0.orbit(&s0, &st.strobe_state, &oopts)?;
     periods += (first.iterations + 1) as f64 * multiple as f64;
     let m = first.relative.len();
+    let tracer = Tracer { family, opts, range, m };
 
-    let eval = |u: &DVector<f64>, periods: &mut f64| -> Result<Eval, ContinuationError> {
-        let p = param(u[m]);
+    let u = DVector::from_iterator(m + 1, first.relative.iter().copied().chain([0.0]));
+    let e = tracer.eval(&u, multiple, &mut periods)?;
+    let mut dir = DVector::zeros(m + 1);
+    dir[m] = 1.0;
+    let t = tracer.tangent(&e.jac, &dir).ok_or(OrbitError::Singular)?;
+    let t = if t[m] < 0.0 { -t } else { t };
+    let start = tracer.point(&u, &e, e.speed, Vec::new());
+    let mut primary =
+        tracer.follow(multiple, format!("period-{multiple}"), vec![start], u, e, t, None, periods);
+    let mut branches = Vec::new();
+    if opts.switch {
+        // Where a doubled branch came back to the primary one: that doubling needs no switch.
+        let mut returned: Vec<f64> = Vec::new();
+        let mut notes = Vec::new();
+        let doublings: Vec<usize> = (1..primary.points.len())
+            .filter(|&i| primary.points[i].labels.contains(&Label::PeriodDoubling))
+            .collect();
+        for i in doublings {
+            let (a, b) = (&primary.points[i - 1], &primary.points[i]);
+            let reach = 2.0 * opts.max_step * range.abs();
+            let (lo, hi) = (a.parameter.min(b.parameter) - reach, a.parameter.max(b.parameter) + reach);
+            if returned.iter().any(|p| (lo..=hi).contains(p)) {
+                continue;
+            }
+            let mut spent = 0.0;
+            let doubled = tracer.switch(multiple, a, b, &mut spent);
+            primary.periods_simulated += spent;
+            match doubled {
+                Ok(d) => {
+                    if d.stopped.as_deref().is_some_and(|w| w.starts_with(RETURNED)) {
+                        returned.extend(d.points.last().map(|p| p.parameter));
+                    }
+                    branches.push(d);
+                }
+                Err(err) => {
+                    notes.push(format!("no switch at the period doubling near {}: {err}", b.parameter))
+                }
+            }
+        }
+        primary.switch_failures = notes;
+    }
+    branches.insert(0, primary);
+    Ok(branches)
+}
+
+/// How a doubled branch's `stopped` begins when it ends on the primary branch.
+const RETURNED: &str = "returned to the period";
+
+/// What the continuation of any branch shares: the family, the settings, the unknowns' size.
+struct Tracer<'a> {
+    family: Family<'a>,
+    opts: &'a ContinuationOptions,
+    range: f64,
+    /// Size of the relative state.
+    m: usize,
+}
+
+impl Tracer<'_> {
+    fn param(&self, q: f64) -> f64 {
+        self.opts.start + q * self.range
+    }
+
+    /// `F`, `[F_r F_q]` and the speed at `u` of the period-`multiple` map.
+    fn eval(&self, u: &DVector<f64>, multiple: usize, periods: &mut f64) -> Result<Eval, ContinuationError> {
+        let (m, range) = (self.m, self.range);
+        let p = self.param(u[m]);
         let r: Vec<f64> = u.rows(0, m).iter().copied().collect();
-        let (s, model) = family.at(p)?;
-        let near = Neighbours::of(&s, family.key, p)?;
+        let (s, model) = self.family.at(p)?;
+        let near = Neighbours::of(&s, self.family.key, p)?;
         let ev = model.map_eval_with_parameter(&s, &near, &r, multiple)?;
         *periods += multiple as f64;
         let f = DVector::from_iterator(m, ev.image.iter().zip(&r).map(|(a, b)| a - b));
@@ -234,8 +313,11 @@ pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Bra
                 .chain([(dadvance / period - speed * dperiod / period) * range]),
         );
         Ok(Eval { f, jac, map: ev, speed, speed_gradient })
-    };
-    let tangent = |jac: &DMatrix<f64>, prev: &DVector<f64>| -> Option<DVector<f64>> {
+    }
+
+    /// The unit null vector of `[F_r F_q]` with a positive component along `prev`.
+    fn tangent(&self, jac: &DMatrix<f64>, prev: &DVector<f64>) -> Option<DVector<f64>> {
+        let m = self.m;
         let mut a = DMatrix::zeros(m + 1, m + 1);
         a.view_mut((0, 0), (m, m + 1)).copy_from(jac);
         a.row_mut(m).copy_from(&prev.transpose());
@@ -243,126 +325,282 @@ pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Bra
         b[m] = 1.0;
         let t = a.lu().solve(&b)?;
         Some(&t / t.norm())
-    };
-    let point = |u: &DVector<f64>, e: &Eval, speed: f64, labels: Vec<Label>| {
+    }
+
+    fn point(&self, u: &DVector<f64>, e: &Eval, speed: f64, labels: Vec<Label>) -> BranchPoint {
         let (multipliers, stability) = e.map.multipliers();
         BranchPoint {
-            parameter: param(u[m]),
+            parameter: self.param(u[self.m]),
             mean_speed_m_s: speed,
-            relative: u.rows(0, m).iter().copied().collect(),
+            relative: u.rows(0, self.m).iter().copied().collect(),
             multipliers,
             stability,
             events: e.events(),
             labels,
         }
-    };
-
-    let mut u = DVector::from_iterator(m + 1, first.relative.iter().copied().chain([0.0]));
-    let mut e = eval(&u, &mut periods)?;
-    let mut t = {
-        let mut dir = DVector::zeros(m + 1);
-        dir[m] = 1.0;
-        tangent(&e.jac, &dir).ok_or(OrbitError::Singular)?
-    };
-    if t[m] < 0.0 {
-        t = -t;
     }
-    let mut points = vec![point(&u, &e, e.speed, Vec::new())];
-    let mut ds = opts.max_step;
-    let mut curvature: Option<DVector<f64>> = None;
-    let min_step = opts.max_step * 1e-4;
-    let mut stopped = None;
-    while points.len() < opts.max_points {
-        if u[m] >= 1.0 {
-            break;
-        }
-        // The step is measured along the parameter (`ds` in `q`), so the relative state's
-        // fast changes do not shrink it; near a fold (`t_q -> 0`) it becomes an arclength.
-        // A second-order predictor: the tangent's change per unit length over the last step
-        // (the branch's curvature) bends the Euler predictor, so one Newton step usually
-        // suffices (the residual at the predictor falls from order ds^2 to ds^3).
-        let sigma = ds / t[m].abs().max(0.1);
-        let mut pred = &u + &t * sigma;
-        if let Some(k) = &curvature {
-            pred += k * (0.5 * sigma * sigma);
-        }
+
+    /// Newton from `pred` on `F = 0` and `normal . (u - pred) = 0`: the point, its speed (see
+    /// [`ContinuationOptions::step_tol`]), its last evaluation and the iterations taken.
+    fn correct(
+        &self,
+        pred: &DVector<f64>,
+        normal: &DVector<f64>,
+        multiple: usize,
+        periods: &mut f64,
+    ) -> Option<(DVector<f64>, f64, Eval, usize)> {
+        let (m, opts) = (self.m, self.opts);
         let mut v = pred.clone();
-        let mut converged = None;
         for iteration in 0..8 {
-            let ev = match eval(&v, &mut periods) {
-                Ok(ev) => ev,
-                Err(_) => break,
-            };
+            let ev = self.eval(&v, multiple, periods).ok()?;
             let resid = ev.f.amax();
             if resid <= opts.tol * (1.0 + v.rows(0, m).amax()) {
-                converged = Some((ev.speed, ev, iteration));
-                break;
+                return Some((v, ev.speed, ev, iteration));
             }
             let mut a = DMatrix::zeros(m + 1, m + 1);
             a.view_mut((0, 0), (m, m + 1)).copy_from(&ev.jac);
-            a.row_mut(m).copy_from(&t.transpose());
+            a.row_mut(m).copy_from(&normal.transpose());
             let mut rhs = DVector::zeros(m + 1);
             rhs.rows_mut(0, m).copy_from(&(-&ev.f));
-            rhs[m] = -t.dot(&(&v - &pred));
-            let Some(dv) = a.lu().solve(&rhs) else { break };
+            rhs[m] = -normal.dot(&(&v - pred));
+            let dv = a.lu().solve(&rhs)?;
             let small = dv.amax() <= opts.step_tol * (1.0 + v.rows(0, m).amax());
             v += &dv;
             if small {
-                converged = Some((ev.speed + ev.speed_gradient.dot(&dv), ev, iteration + 1));
-                break;
+                let speed = ev.speed + ev.speed_gradient.dot(&dv);
+                return Some((v, speed, ev, iteration + 1));
             }
         }
-        let Some((speed, ev, iterations)) = converged else {
-            ds *= 0.5;
-            if ds < min_step {
-                stopped = Some(format!("the corrector failed at {} = {}", opts.key, param(u[m])));
-                break;
-            }
-            continue;
-        };
-        let Some(mut t_new) = tangent(&ev.jac, &t) else {
-            stopped = Some(format!("singular tangent at {} = {}", opts.key, param(v[m])));
-            break;
-        };
-        if t_new.dot(&t) < 0.0 {
-            t_new = -t_new;
-        }
-        let mut labels = Vec::new();
-        if t_new[m].signum() != t[m].signum() {
-            labels.push(Label::Fold);
-        }
-        let pd = |e: &Eval| (&e.map.jacobian + DMatrix::identity(m, m)).determinant();
-        if pd(&e).signum() != pd(&ev).signum() {
-            labels.push(Label::PeriodDoubling);
-        }
-        let complex_out =
-            |e: &Eval| e.map.multipliers().0.iter().filter(|z| z.1 != 0.0 && z.0.hypot(z.1) > 1.0).count();
-        if complex_out(&e) != complex_out(&ev) {
-            labels.push(Label::Torus);
-        }
-        if ev.events() != e.events() {
-            labels.push(Label::EventSequence);
-        }
-        points.push(point(&v, &ev, speed, labels));
-        let moved = (&v - &u).norm();
-        curvature = (moved > 0.0).then(|| (&t_new - &t) / moved);
-        u = v;
-        e = ev;
-        t = t_new;
-        if iterations <= 3 {
-            ds = (ds * 1.3).min(opts.max_step);
-        }
+        None
     }
-    Ok(Branch { multiple, points, stopped, periods_simulated: periods })
+
+    /// `r - P_n(r)`: the difference of a period-`2n` orbit's two section states `nT` apart
+    /// (zero on the period-`n` branch it doubled from).
+    fn half_gap(
+        &self,
+        u: &DVector<f64>,
+        n: usize,
+        periods: &mut f64,
+    ) -> Result<DVector<f64>, ContinuationError> {
+        let r: Vec<f64> = u.rows(0, self.m).iter().copied().collect();
+        let (s, model) = self.family.at(self.param(u[self.m]))?;
+        let image = model.map(&s, &r, n)?;
+        *periods += n as f64;
+        Ok(DVector::from_iterator(self.m, r.iter().zip(&image).map(|(a, b)| a - b)))
+    }
+
+    /// Pseudo-arclength continuation from the last of `points` (at `u`, evaluated `e`, unit
+    /// tangent `t`) until the branch leaves the range or, with `from: Some(n)` (a branch
+    /// doubled from a period-`n` one), returns to it: its two section states `nT` apart swap.
+    #[allow(clippy::too_many_arguments)]
+    fn follow(
+        &self,
+        multiple: usize,
+        name: String,
+        mut points: Vec<BranchPoint>,
+        mut u: DVector<f64>,
+        mut e: Eval,
+        mut t: DVector<f64>,
+        from: Option<usize>,
+        mut periods: f64,
+    ) -> Branch {
+        let (m, opts) = (self.m, self.opts);
+        let mut ds = opts.max_step;
+        let mut curvature: Option<DVector<f64>> = None;
+        let min_step = opts.max_step * 1e-4;
+        let mut stopped = None;
+        let mut gap = match from {
+            Some(n) => self.half_gap(&u, n, &mut periods).ok(),
+            None => None,
+        };
+        while points.len() < opts.max_points {
+            if u[m] >= 1.0 || u[m] < 0.0 {
+                break;
+            }
+            // The step is measured along the parameter (`ds` in `q`), so the relative state's
+            // fast changes do not shrink it; near a fold (`t_q -> 0`) it becomes an arclength.
+            // A second-order predictor: the tangent's change per unit length over the last step
+            // (the branch's curvature) bends the Euler predictor, so one Newton step usually
+            // suffices (the residual at the predictor falls from order ds^2 to ds^3).
+            let sigma = ds / t[m].abs().max(0.1);
+            let mut pred = &u + &t * sigma;
+            if let Some(k) = &curvature {
+                pred += k * (0.5 * sigma * sigma);
+            }
+            let Some((v, speed, ev, iterations)) = self.correct(&pred, &t, multiple, &mut periods) else {
+                ds *= 0.5;
+                if ds < min_step {
+                    stopped = Some(format!("the corrector failed at {} = {}", opts.key, self.param(u[m])));
+                    break;
+                }
+                continue;
+            };
+            let Some(mut t_new) = self.tangent(&ev.jac, &t) else {
+                stopped = Some(format!("singular tangent at {} = {}", opts.key, self.param(v[m])));
+                break;
+            };
+            if t_new.dot(&t) < 0.0 {
+                t_new = -t_new;
+            }
+            if let (Some(n), Some(g)) = (from, &gap) {
+                match self.half_gap(&v, n, &mut periods) {
+                    Ok(g_new) if g_new.dot(g) < 0.0 => {
+                        stopped = Some(format!(
+                            "{RETURNED}-{n} branch at a period doubling near {} = {:.4}",
+                            opts.key,
+                            self.param(v[m])
+                        ));
+                        break;
+                    }
+                    Ok(g_new) => gap = Some(g_new),
+                    Err(err) => {
+                        stopped = Some(format!("at {} = {}: {err}", opts.key, self.param(v[m])));
+                        break;
+                    }
+                }
+            }
+            let mut labels = Vec::new();
+            if t_new[m].signum() != t[m].signum() {
+                labels.push(Label::Fold);
+            }
+            if pd_test(&e.map.jacobian).signum() != pd_test(&ev.map.jacobian).signum() {
+                labels.push(Label::PeriodDoubling);
+            }
+            let complex_out = |e: &Eval| {
+                e.map.multipliers().0.iter().filter(|z| z.1 != 0.0 && z.0.hypot(z.1) > 1.0).count()
+            };
+            if complex_out(&e) != complex_out(&ev) {
+                labels.push(Label::Torus);
+            }
+            if ev.events() != e.events() {
+                labels.push(Label::EventSequence);
+            }
+            points.push(self.point(&v, &ev, speed, labels));
+            let moved = (&v - &u).norm();
+            curvature = (moved > 0.0).then(|| (&t_new - &t) / moved);
+            u = v;
+            e = ev;
+            t = t_new;
+            if iterations <= 3 {
+                ds = (ds * 1.3).min(opts.max_step);
+            }
+        }
+        Branch { multiple, name, points, stopped, periods_simulated: periods, switch_failures: Vec::new() }
+    }
+
+    /// The period-`2n` branch born at the period doubling of the period-`n` branch between
+    /// its points `a` and `b`.
+    ///
+    /// 1. The doubling: the root of `det(DP + I)` along the branch, by the secant method in
+    ///    the parameter (Newton on the `n`-map at each trial parameter: `DP - I` is regular
+    ///    there, the multiplier being -1).
+    /// 2. The critical eigenvector `v`: the null vector of `DP + I` there (smallest singular
+    ///    vector). At `(r*, q*)` the `2n`-map's `[F_r F_q]` has a two-dimensional null space,
+    ///    the period-`n` tangent `t` and `(v, 0)`; the doubled branch leaves along
+    ///    `w = (v, 0) - ((v, 0) . t) t`.
+    /// 3. Its first point: the corrector from `u* + eps w` on the hyperplane normal to `w`
+    ///    (`eps = 1e-3 (1 + |r*|)`), rejected if it is the period-`n` orbit (its two section
+    ///    states `nT` apart coincide), the other side `-eps w` tried then.
+    /// 4. Then pseudo-arclength away from the doubling ([`Tracer::follow`]). The branch's first
+    ///    point is the doubling itself, labelled `period_doubling`.
+    fn switch(
+        &self,
+        n: usize,
+        a: &BranchPoint,
+        b: &BranchPoint,
+        periods: &mut f64,
+    ) -> Result<Branch, ContinuationError> {
+        let m = self.m;
+        let u_of = |p: &BranchPoint| {
+            DVector::from_iterator(
+                m + 1,
+                p.relative.iter().copied().chain([(p.parameter - self.opts.start) / self.range]),
+            )
+        };
+        let (ua, ub) = (u_of(a), u_of(b));
+        // The period-n orbit at q, from the chord's guess; det(DP + I) there.
+        let on_branch = |q: f64, periods: &mut f64| -> Result<(DVector<f64>, Eval), ContinuationError> {
+            let w = (q - ua[m]) / (ub[m] - ua[m]);
+            let mut u = &ua + (&ub - &ua) * w;
+            u[m] = q;
+            for _ in 0..20 {
+                let e = self.eval(&u, n, periods)?;
+                if e.f.amax() <= self.opts.tol * (1.0 + u.rows(0, m).amax()) {
+                    return Ok((u, e));
+                }
+                let fr = e.jac.view((0, 0), (m, m)).clone_owned();
+                let dr = fr.lu().solve(&(-&e.f)).ok_or(OrbitError::Singular)?;
+                let mut r = u.rows_mut(0, m);
+                r += &dr;
+            }
+            Err(OrbitError::NoConvergence { iterations: 20, residual: f64::NAN }.into())
+        };
+        let (mut q0, mut q1) = (ua[m], ub[m]);
+        let (_, ea) = on_branch(q0, periods)?;
+        let (mut u1, mut e1) = on_branch(q1, periods)?;
+        let (mut g0, mut g1) = (pd_test(&ea.map.jacobian), pd_test(&e1.map.jacobian));
+        for _ in 0..12 {
+            if (q1 - q0).abs() <= 1e-10 || g1 == g0 {
+                break;
+            }
+            let q = q1 - g1 * (q1 - q0) / (g1 - g0);
+            let (u, e) = on_branch(q, periods)?;
+            (q0, g0) = (q1, g1);
+            (q1, g1, u1, e1) = (q, pd_test(&e.map.jacobian), u, e);
+        }
+        let (ustar, estar) = (u1, e1);
+        let pd_param = self.param(ustar[m]);
+        let svd = (&estar.map.jacobian + DMatrix::identity(m, m)).svd(false, true);
+        let v_t = svd.v_t.expect("asked for V^T");
+        let k = svd.singular_values.imin();
+        let mut w = DVector::zeros(m + 1);
+        w.rows_mut(0, m).copy_from(&v_t.row(k).transpose());
+        let mut along = DVector::zeros(m + 1);
+        along[m] = 1.0;
+        let t1 = self.tangent(&estar.jac, &along).ok_or(OrbitError::Singular)?;
+        w -= &t1 * w.dot(&t1);
+        w /= w.norm();
+
+        let doubled = 2 * n;
+        let e2 = self.eval(&ustar, doubled, periods)?;
+        let pd_point = self.point(&ustar, &e2, e2.speed, vec![Label::PeriodDoubling]);
+        let eps = 1e-3 * (1.0 + ustar.rows(0, m).amax());
+        let mut start = None;
+        for side in [1.0, -1.0] {
+            let dir = &w * side;
+            let pred = &ustar + &dir * eps;
+            let Some((u, speed, e, _)) = self.correct(&pred, &dir, doubled, periods) else { continue };
+            let gap = self.half_gap(&u, n, periods)?;
+            if gap.amax() > 100.0 * self.opts.tol * (1.0 + u.rows(0, m).amax()) {
+                start = Some((u, speed, e, dir));
+                break;
+            }
+        }
+        let (u, speed, e, dir) =
+            start.ok_or_else(|| ContinuationError::NoDoubledOrbit { value: pd_param })?;
+        let t = self.tangent(&e.jac, &dir).ok_or(OrbitError::Singular)?;
+        let first = self.point(&u, &e, speed, Vec::new());
+        let name = format!("period-{doubled} from {pd_param:.4}");
+        let branch = self.follow(doubled, name, vec![pd_point, first], u, e, t, Some(n), *periods);
+        *periods = 0.0;
+        Ok(branch)
+    }
 }
 
-/// `branch.csv`: a row per branch point: the parameter, the mean speed, the section's relative
-/// state, the multipliers' moduli (and the largest's real and imaginary parts), the stability,
-/// the event sequence of one orbit (kinds joined by `;`) and the labels.
-pub fn branch_csv(branch: &Branch, key: &str, relative_names: &[&str]) -> String {
+/// `det(DP + I)`: changes sign where a real multiplier crosses -1.
+fn pd_test(jacobian: &DMatrix<f64>) -> f64 {
+    (jacobian + DMatrix::identity(jacobian.nrows(), jacobian.ncols())).determinant()
+}
+
+/// `branch.csv`: a row per branch point: the branch's name ([`Branch::name`]), the parameter,
+/// the mean speed, the section's relative state, the multipliers' moduli (and the largest's
+/// real and imaginary parts), the stability, the event sequence of one orbit (kinds joined by
+/// `;`) and the labels. A period-`2n` branch has the same columns: its section state is the
+/// one at `t = 0` of the `2n`-periodic orbit, its multipliers those of the `2n`-map.
+pub fn branch_csv(branches: &[Branch], key: &str, relative_names: &[&str]) -> String {
     let mut w = csv::WriterBuilder::new().from_writer(Vec::new());
     let m = relative_names.len();
-    let mut header = vec![key.to_string(), "mean_speed_m_s".into()];
+    let mut header = vec!["branch".to_string(), key.to_string(), "mean_speed_m_s".into()];
     header.extend(relative_names.iter().map(|n| format!("section_{n}")));
     header.extend((1..=m).map(|i| format!("multiplier_{i}_modulus")));
     header.extend([
@@ -373,16 +611,18 @@ pub fn branch_csv(branch: &Branch, key: &str, relative_names: &[&str]) -> String
         "label".into(),
     ]);
     w.write_record(&header).expect("writing to memory");
-    for p in &branch.points {
-        let num = |v: f64| Num(v).to_string();
-        let mut row = vec![num(p.parameter), num(p.mean_speed_m_s)];
-        row.extend(p.relative.iter().map(|v| num(*v)));
-        row.extend(p.multipliers.iter().map(|z| num(z.0.hypot(z.1))));
-        let first = p.multipliers.first().copied().unwrap_or((f64::NAN, f64::NAN));
-        row.extend([num(first.0), num(first.1), stability_name(p.stability).into()]);
-        row.push(p.events.iter().map(|e| e.name()).collect::<Vec<_>>().join(";"));
-        row.push(p.labels.iter().map(|l| l.name()).collect::<Vec<_>>().join(";"));
-        w.write_record(&row).expect("writing to memory");
+    for b in branches {
+        for p in &b.points {
+            let num = |v: f64| Num(v).to_string();
+            let mut row = vec![b.name.clone(), num(p.parameter), num(p.mean_speed_m_s)];
+            row.extend(p.relative.iter().map(|v| num(*v)));
+            row.extend(p.multipliers.iter().map(|z| num(z.0.hypot(z.1))));
+            let first = p.multipliers.first().copied().unwrap_or((f64::NAN, f64::NAN));
+            row.extend([num(first.0), num(first.1), stability_name(p.stability).into()]);
+            row.push(p.events.iter().map(|e| e.name()).collect::<Vec<_>>().join(";"));
+            row.push(p.labels.iter().map(|l| l.name()).collect::<Vec<_>>().join(";"));
+            w.write_record(&row).expect("writing to memory");
+        }
     }
     String::from_utf8(w.into_inner().expect("flushing to memory")).expect("CSV of UTF-8 fields")
 }
@@ -395,49 +635,52 @@ pub fn stability_name(s: Stability) -> &'static str {
     }
 }
 
-/// `STEM.png/.svg`: mean speed against the parameter, stable parts solid, unstable ones
-/// dashed, the labelled points marked.
+/// `STEM.png/.svg`: mean speed against the parameter, every branch: the stable parts solid,
+/// each branch in its own colour, the unstable (or neutral) ones dashed (grey: the plot's dashed style is
+/// the reference line's), the labelled points marked.
 pub fn branch_figure(
     stem: &Path,
     title: &str,
     key: &str,
-    branch: &Branch,
+    branches: &[Branch],
 ) -> Result<Vec<PathBuf>, PlotError> {
-    let mut runs: Vec<(Stability, Vec<f64>, Vec<f64>)> = Vec::new();
-    for (i, p) in branch.points.iter().enumerate() {
-        let new_run = runs.last().is_none_or(|r| r.0 != p.stability);
-        if new_run {
-            let mut run = (p.stability, Vec::new(), Vec::new());
-            // Start where the previous run ended, so the curve has no gap.
-            if let Some(prev) = i.checked_sub(1).map(|j| &branch.points[j]) {
-                run.1.push(prev.parameter);
-                run.2.push(prev.mean_speed_m_s);
+    let mut runs: Vec<(String, bool, Vec<f64>, Vec<f64>)> = Vec::new();
+    for b in branches {
+        for (i, p) in b.points.iter().enumerate() {
+            let stable = p.stability == Stability::Stable;
+            let new_run = i == 0 || runs.last().is_none_or(|r| r.1 != stable);
+            if new_run {
+                let label = if stable { b.name.clone() } else { "unstable or neutral".into() };
+                let mut run = (label, stable, Vec::new(), Vec::new());
+                // Start where the previous run ended, so the curve has no gap.
+                if let Some(prev) = i.checked_sub(1).map(|j| &b.points[j]) {
+                    run.2.push(prev.parameter);
+                    run.3.push(prev.mean_speed_m_s);
+                }
+                runs.push(run);
             }
-            runs.push(run);
+            let run = runs.last_mut().expect("a run exists");
+            run.2.push(p.parameter);
+            run.3.push(p.mean_speed_m_s);
         }
-        let run = runs.last_mut().expect("a run exists");
-        run.1.push(p.parameter);
-        run.2.push(p.mean_speed_m_s);
     }
     let mut curves: Vec<Curve> = runs
         .iter()
-        .map(|(stab, x, y)| Curve {
-            label: stability_name(*stab).into(),
+        .map(|(label, stable, x, y)| Curve {
+            label: label.clone(),
             x,
             y,
-            style: if *stab == Stability::Stable { Style::Line } else { Style::Reference },
+            style: if *stable { Style::Line } else { Style::Reference },
         })
         .collect();
-    let marked: Vec<&BranchPoint> =
-        branch.points.iter().filter(|p| p.labels.iter().any(|l| *l != Label::EventSequence)).collect();
+    let marked: Vec<&BranchPoint> = branches
+        .iter()
+        .flat_map(|b| &b.points)
+        .filter(|p| p.labels.iter().any(|l| *l != Label::EventSequence))
+        .collect();
     let (mx, my): (Vec<f64>, Vec<f64>) = marked.iter().map(|p| (p.parameter, p.mean_speed_m_s)).unzip();
     if !mx.is_empty() {
-        curves.push(Curve {
-            label: "fold / period doubling / torus".into(),
-            x: &mx,
-            y: &my,
-            style: Style::Markers,
-        });
+        curves.push(Curve { label: "fold / doubling / torus".into(), x: &mx, y: &my, style: Style::Markers });
     }
     xy(stem, title, key, "mean speed, m/s", &curves, Scale::default())
 }

@@ -4,7 +4,7 @@ use vibrobot_core::orbit::Stability;
 use vibrobot_core::spec::Value;
 use vibrobot_core::steady::{Periodicity, SteadyOptions};
 use vibrobot_scenario::{Model, Scenario};
-use vibrobot_study::continuation::{continue_orbit, ContinuationOptions, Label};
+use vibrobot_study::continuation::{continue_orbit, Branch, ContinuationOptions, Label};
 
 fn damped() -> Scenario {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/solenoid_damped.toml");
@@ -29,7 +29,8 @@ fn period_one_branch_doubles_where_the_simulation_does() {
         max_step: 0.05,
         ..ContinuationOptions::new("excitation.frequency_hz", 5.6, 6.0)
     };
-    let branch = continue_orbit(&damped(), &opts).unwrap();
+    let branches = continue_orbit(&damped(), &opts).unwrap();
+    let branch = &branches[0];
     assert_eq!(branch.multiple, 1);
     assert!(branch.stopped.is_none(), "{:?}", branch.stopped);
     assert!(branch.points.last().unwrap().parameter >= 6.0);
@@ -52,4 +53,61 @@ fn period_one_branch_doubles_where_the_simulation_does() {
         p.mean_speed_m_s,
         p.parameter
     );
+}
+
+/// Over 2-12 Hz the period-1 branch doubles at about 5.83 Hz and 11.19 Hz; the switch starts
+/// a period-2 branch at each. Each starts at the doubling (its two section states a period
+/// apart coincide there, and the next point's are apart), and its stable points have the
+/// speeds of period-2 motions from rest.
+#[test]
+fn doubled_branches_start_at_the_doublings_and_have_the_brute_force_speeds() {
+    let s = damped();
+    let branches =
+        continue_orbit(&s, &ContinuationOptions::new("excitation.frequency_hz", 2.0, 12.0)).unwrap();
+    let primary = &branches[0];
+    let doublings: Vec<(f64, f64)> = primary
+        .points
+        .windows(2)
+        .filter(|w| w[1].labels.contains(&Label::PeriodDoubling))
+        .map(|w| (w[0].parameter, w[1].parameter))
+        .collect();
+    assert_eq!(doublings.len(), 2, "{doublings:?}");
+    let doubled: Vec<&Branch> = branches[1..].iter().collect();
+    assert_eq!(doubled.len(), 2, "one period-2 branch from each doubling");
+    // The two section states of a period-2 orbit at parameter p: r and P_1(r).
+    let gap = |p: f64, r: &[f64]| {
+        let mut s = s.clone();
+        s.set("excitation.frequency_hz", Value::Real(p)).unwrap();
+        let (model, _) = Model::from_scenario(&s).unwrap();
+        let image = model.map(&s, r, 1).unwrap();
+        r.iter().zip(&image).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
+    };
+    for (b, (lo, hi)) in doubled.iter().zip(&doublings) {
+        assert_eq!(b.multiple, 2);
+        let pd = &b.points[0];
+        assert!(pd.labels.contains(&Label::PeriodDoubling));
+        assert!((*lo..=*hi).contains(&pd.parameter), "{} not in {lo}..{hi}", pd.parameter);
+        let scale = 1.0 + pd.relative.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        assert!(gap(pd.parameter, &pd.relative) <= 1e-8 * scale, "the doubling is a period-1 orbit");
+        let next = &b.points[1];
+        assert!(gap(next.parameter, &next.relative) > 1e-4 * scale, "the next point is a period-2 orbit");
+    }
+    // Stable period-2 points between the doublings, against the motion from rest.
+    for f in [6.0, 7.5, 9.0] {
+        let p = doubled
+            .iter()
+            .flat_map(|b| &b.points)
+            .filter(|p| p.stability == Stability::Stable)
+            .min_by(|a, b| (a.parameter - f).abs().total_cmp(&(b.parameter - f).abs()))
+            .unwrap();
+        assert!((p.parameter - f).abs() < 0.05, "no stable period-2 point near {f} Hz");
+        let (period, speed) = brute_force(p.parameter, 1e-9);
+        assert_eq!(period, Periodicity::Periodic(2), "at {} Hz", p.parameter);
+        assert!(
+            (p.mean_speed_m_s - speed).abs() <= 1e-8 * speed,
+            "{} vs {speed} at {} Hz",
+            p.mean_speed_m_s,
+            p.parameter
+        );
+    }
 }
