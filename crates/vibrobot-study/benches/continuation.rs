@@ -1,7 +1,8 @@
 //! `cargo bench -p vibrobot-study --bench continuation`: the continuation of the damped
 //! solenoid over 2-12 Hz against the brute-force sweep that gives the same stable speeds.
 //!
-//! 1. Wall time of `continue_orbit` (best of 5, one thread; target < 1 s with >= 200 points).
+//! 1. Wall time of `continue_orbit` (best of 5, one thread; target < 1 s with >= 200 points),
+//!    of the period-1 branch alone and with the switch onto the period-2 branches.
 //! 2. Work: excitation periods simulated by the continuation, against those of steady-state
 //!    runs from rest (what `vibrobot sweep` does) at every stable branch point, at state
 //!    tolerances 1e-7..1e-11: at each, how many points give the branch's speed to 1e-8
@@ -46,19 +47,38 @@ fn brute_force(base: &Scenario, f: f64, speed: f64) -> Vec<(f64, bool)> {
 
 fn main() {
     let base = damped();
-    let opts = ContinuationOptions::new(KEY, 2.0, 12.0);
-    let mut best = f64::INFINITY;
-    let mut branch: Option<Branch> = None;
-    for _ in 0..5 {
-        let t0 = Instant::now();
-        let b = continue_orbit(&base, &opts).unwrap();
-        best = best.min(t0.elapsed().as_secs_f64());
-        branch = Some(b);
+    let timed = |switch: bool| -> (f64, Vec<Branch>) {
+        let opts = ContinuationOptions { switch, ..ContinuationOptions::new(KEY, 2.0, 12.0) };
+        let mut best = f64::INFINITY;
+        let mut branches = Vec::new();
+        for _ in 0..5 {
+            let t0 = Instant::now();
+            branches = continue_orbit(&base, &opts).unwrap();
+            best = best.min(t0.elapsed().as_secs_f64());
+        }
+        (best, branches)
+    };
+    let (best_switched, switched) = timed(true);
+    let points: usize = switched.iter().map(|b| b.points.len()).sum();
+    let periods: f64 = switched.iter().map(|b| b.periods_simulated).sum();
+    println!(
+        "with switching: {} branches, {points} points in {best_switched:.3} s (best of 5), {periods:.0} periods simulated",
+        switched.len()
+    );
+    for b in &switched {
+        println!(
+            "  {}: {} points, {:.0} periods, stopped: {:?}",
+            b.name,
+            b.points.len(),
+            b.periods_simulated,
+            b.stopped
+        );
     }
-    let branch = branch.unwrap();
+    let (best, mut branches) = timed(false);
+    let branch = branches.remove(0);
     let stable: Vec<_> = branch.points.iter().filter(|p| p.stability == Stability::Stable).collect();
     println!(
-        "continuation: {} points ({} stable) over 2-12 Hz in {:.3} s (best of 5), {:.0} periods simulated",
+        "period-1 branch alone: {} points ({} stable) over 2-12 Hz in {:.3} s (best of 5), {:.0} periods simulated",
         branch.points.len(),
         stable.len(),
         best,
