@@ -256,8 +256,13 @@ fn continue_follows_the_branch_and_labels_the_period_doubling() {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let csv = std::fs::read_to_string(out.join("branch.csv")).unwrap();
-    assert!(csv.starts_with("excitation.frequency_hz,mean_speed_m_s,section_v1,section_d,section_v2,"));
-    assert_eq!(csv.lines().filter(|l| l.ends_with(",period_doubling")).count(), 1, "{csv}");
+    assert!(csv.starts_with("branch,excitation.frequency_hz,mean_speed_m_s,section_v1,section_d,section_v2,"));
+    let doublings: Vec<&str> = csv.lines().filter(|l| l.ends_with(",period_doubling")).collect();
+    // The period-1 branch's doubling, and the period-2 branch switched onto there, which
+    // starts at the located doubling.
+    assert_eq!(doublings.len(), 2, "{csv}");
+    assert!(doublings[0].starts_with("period-1,"), "{}", doublings[0]);
+    assert!(doublings[1].starts_with("period-2 from 5.83"), "{}", doublings[1]);
     assert!(csv.contains(",stable,") && csv.contains(",unstable,"));
     assert!(out.join("branch.png").exists());
     let bad = Command::new(env!("CARGO_BIN_EXE_vibrobot"))

@@ -576,8 +576,7 @@ impl Tracer<'_> {
                 break;
             }
         }
-        let (u, speed, e, dir) =
-            start.ok_or_else(|| ContinuationError::NoDoubledOrbit { value: pd_param })?;
+        let (u, speed, e, dir) = start.ok_or(ContinuationError::NoDoubledOrbit { value: pd_param })?;
         let t = self.tangent(&e.jac, &dir).ok_or(OrbitError::Singular)?;
         let first = self.point(&u, &e, speed, Vec::new());
         let name = format!("period-{doubled} from {pd_param:.4}");
