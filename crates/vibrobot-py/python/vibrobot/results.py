@@ -152,7 +152,10 @@ class Steady(dict):  # type: ignore[type-arg]
     unless periodic), ``converged``, ``transient_s`` (s), ``steady_mean_speed_m_s``,
     ``reference_mean_speed_m_s`` (m/s, None where the model has no closed form),
     ``min_speed_m_s``, ``max_speed_m_s`` (m/s), ``min_accel_m_s2``, ``max_accel_m_s2``
-    (m/s^2, over the steady window), ``events_per_period``, ``t_end_s`` (simulated, s),
+    (m/s^2, over the steady window), ``steady_mean_input_power_w`` (W),
+    ``steady_cost_of_transport`` (-, None where the robot does not move),
+    ``steady_speed_per_power_m_per_j`` (m/J, None without input power), over one steady
+    period, ``events_per_period``, ``t_end_s`` (simulated, s),
     ``time_limit_s``, ``accepted_steps``, ``rejected_steps``, ``rhs_evals``, ``parameters``;
     and the stroboscopic samples ``strobe_t`` (s) and ``strobe`` (one row per sample, one
     column per name of ``relative_names``: ``v1`` m/s, and ``d`` = x2 - x1 m, ``v2`` m/s
