@@ -9,8 +9,9 @@ use clap::Args;
 use vibrobot_plot::{heatmap_with_path, xy, Curve, Map, Scale, Style};
 use vibrobot_scenario::outdir::OutDir;
 use vibrobot_scenario::Scenario;
+use vibrobot_study::optimize::polish::{Polish, Status};
 use vibrobot_study::optimize::{
-    self, landscape, parse_bounds, Constraint, Objective, Outcome, Problem, Settings, Stop,
+    self, landscape, parse_bounds, Constraint, Objective, Outcome, Problem, Settings, Stage, Stop,
 };
 
 use crate::study::{default_out, pool, progress, SteadyArgs};
@@ -36,9 +37,13 @@ pub struct OptimizeArgs {
     /// Seed of the search (the result depends on it only, not on the threads).
     #[arg(long, default_value_t = Settings::default().seed)]
     pub seed: u64,
-    /// Evaluation budget.
+    /// Evaluation budget of the search.
     #[arg(long, default_value_t = Settings::default().evaluations)]
     pub evaluations: usize,
+    /// Iterations of the gradient polish after the search (objective steady_mean_speed_m_s
+    /// over real keys; 0: none).
+    #[arg(long, value_name = "N", default_value_t = Settings::default().polish)]
+    pub polish: usize,
     /// Points per varied key of the coarse sweep drawn under the path (1 or 2 keys; 0: none).
     #[arg(long, default_value_t = 41)]
     pub landscape: usize,
@@ -57,7 +62,8 @@ pub fn optimize(a: &OptimizeArgs) -> Result<()> {
     let bounds = parse_bounds(&a.vary)?;
     let objective = Objective::parse(&a.objective)?;
     let constraints = a.constraint.iter().map(|c| Constraint::parse(c)).collect::<Result<Vec<_>, _>>()?;
-    let settings = Settings { seed: a.seed, evaluations: a.evaluations, ..Settings::default() };
+    let settings =
+        Settings { seed: a.seed, evaluations: a.evaluations, polish: a.polish, ..Settings::default() };
     settings.check(bounds.len())?;
     let base = Scenario::load(&a.scenario, &a.set)?;
     let problem = Problem::new(base, bounds, objective, constraints, a.steady.options()?)?;
@@ -91,11 +97,12 @@ pub fn optimize(a: &OptimizeArgs) -> Result<()> {
                 .map(|(b, v)| format!("{} = {v}", b.key.path))
                 .collect();
             println!(
-                "{} = {} at {} ({} evaluations in {elapsed:.2} s); wrote {}",
+                "{} = {} at {} ({} evaluations in {elapsed:.2} s; polish: {}); wrote {}",
                 field,
                 best.objective.expect("a feasible point has an objective"),
                 point.join(", "),
                 outcome.history.len(),
+                polish_summary(&outcome.polish),
                 written.display()
             );
         }
@@ -118,17 +125,46 @@ pub fn optimize(a: &OptimizeArgs) -> Result<()> {
     Ok(())
 }
 
-/// The best feasible objective against the evaluation count, over every feasible evaluation.
+/// What the polish did, in a few words.
+fn polish_summary(p: &Polish) -> String {
+    match (&p.status, p.before, p.after) {
+        (Status::Skipped(why), ..) => format!("skipped, {why}"),
+        (status, Some(before), Some(after)) => format!(
+            "{}, {} steps, {} evaluations, {:+.3e} relative",
+            status.name(),
+            p.iterations,
+            p.evaluations,
+            (after - before) / before.abs().max(f64::MIN_POSITIVE)
+        ),
+        (status, ..) => status.name().into(),
+    }
+}
+
+/// The best feasible objective against the evaluation count, over every feasible evaluation
+/// (the search's and the polish's apart).
 fn convergence_figure(stem: &Path, p: &Problem, o: &Outcome) -> Result<()> {
-    let n: Vec<f64> = (1..=o.history.len()).map(|i| i as f64).collect();
     let nan = |v: Option<f64>| v.unwrap_or(f64::NAN);
-    let each: Vec<f64> =
-        o.history.iter().map(|r| nan(r.evaluation.objective.filter(|_| r.evaluation.feasible()))).collect();
+    let feasible = |stage: Stage| -> (Vec<f64>, Vec<f64>) {
+        o.history
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.stage == stage && r.evaluation.feasible())
+            .map(|(i, r)| ((i + 1) as f64, nan(r.evaluation.objective)))
+            .unzip()
+    };
+    let n: Vec<f64> = (1..=o.history.len()).map(|i| i as f64).collect();
     let best: Vec<f64> = o.best_so_far(p).into_iter().map(nan).collect();
-    let curves = [
-        Curve { label: "each feasible evaluation".into(), x: &n, y: &each, style: Style::Markers },
+    let (search, polish) = (feasible(Stage::Search), feasible(Stage::Polish));
+    let mut curves = vec![
+        Curve { label: "each feasible evaluation".into(), x: &search.0, y: &search.1, style: Style::Markers },
         Curve { label: "best so far".into(), x: &n, y: &best, style: Style::Line },
     ];
+    if !polish.0.is_empty() {
+        curves.insert(
+            1,
+            Curve { label: "gradient polish".into(), x: &polish.0, y: &polish.1, style: Style::Markers },
+        );
+    }
     let field = p.objective.field.name;
     xy(
         stem,

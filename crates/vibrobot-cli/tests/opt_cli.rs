@@ -43,13 +43,19 @@ fn optimize_writes_optimum_history_and_figures() {
     ]);
     let json: serde_json::Value =
         serde_json::from_str(&fs::read_to_string(out.join("optimum.json")).unwrap()).unwrap();
-    assert_eq!(json["evaluations"], 16);
+    // The search's 16 and the polish's.
+    let polished = json["polish"]["evaluations"].as_u64().unwrap();
+    assert!(polished > 0, "{json}");
+    assert_eq!(json["evaluations"], 16 + polished);
+    assert!(json["polish"]["gradient"]["excitation.frequency_hz"].as_f64().is_some(), "{json}");
     assert!(json["best"]["excitation.frequency_hz"].as_f64().is_some(), "{json}");
     assert!(json["constraints"][0]["value"].as_f64().unwrap() <= 40.0);
     let history = fs::read_to_string(out.join("history.csv")).unwrap();
-    assert!(history
-        .starts_with("evaluation,restart,generation,excitation.frequency_hz,objective,max_accel_m_s2<=40,"));
-    assert_eq!(history.lines().count(), 17);
+    assert!(history.starts_with(
+        "evaluation,stage,restart,generation,excitation.frequency_hz,objective,max_accel_m_s2<=40,"
+    ));
+    assert_eq!(history.lines().count() as u64, 17 + polished);
+    assert_eq!(history.lines().filter(|l| l.contains(",polish,")).count() as u64, polished);
     for f in ["convergence.png", "convergence.svg", "landscape.png", "landscape.svg"] {
         assert!(out.join(f).exists(), "{f}");
     }

@@ -19,6 +19,7 @@
 //! point evaluated, so it respects every constraint.
 
 pub mod cmaes;
+pub mod polish;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -28,6 +29,7 @@ use rayon::prelude::*;
 use serde_json::{json, Value as Json};
 use thiserror::Error;
 use vibrobot_core::spec::{Domain, Key};
+use vibrobot_core::steady::SteadyState;
 use vibrobot_scenario::keys;
 use vibrobot_scenario::output::Num;
 use vibrobot_scenario::{Scenario, ScenarioError};
@@ -36,6 +38,7 @@ use crate::columns::{Getter, COLUMNS};
 use crate::grid::{value_for, Axis, Grid};
 use crate::sweep::{steady_point, PointResult, StudyOptions};
 use cmaes::Cmaes;
+use polish::Polish;
 
 /// A bad optimisation or fit set-up; every message names the argument and the value.
 #[derive(Debug, Error, PartialEq)]
@@ -330,6 +333,11 @@ impl Problem {
 
     /// Runs the point `u` of the unit box.
     pub fn evaluate(&self, u: &[f64]) -> Evaluation {
+        self.evaluate_point(u).0
+    }
+
+    /// [`Self::evaluate`], with the steady state (or why the run failed).
+    pub fn evaluate_point(&self, u: &[f64]) -> (Evaluation, Result<SteadyState, String>) {
         let values: Vec<f64> = self.bounds.iter().zip(u).map(|(b, u)| b.value(*u)).collect();
         let result = self.scenario(&values).map_err(Into::into).and_then(|s| steady_point(&s, &self.options));
         let (objective, constrained, error) = match &result {
@@ -345,7 +353,8 @@ impl Problem {
         } else {
             self.constraints.iter().zip(&constrained).map(|(c, v)| c.violation(*v)).sum()
         };
-        Evaluation { u: u.to_vec(), values, objective, constrained, violation, error }
+        let e = Evaluation { u: u.to_vec(), values, objective, constrained, violation, error };
+        (e, result.map(|p| p.steady).map_err(|e| e.to_string()))
     }
 
     /// Whether `a` ranks before `b`: feasibility first, then violation, then the objective.
@@ -371,6 +380,8 @@ pub struct Settings {
     pub sigma0: f64,
     /// A run restarts once its largest coordinate standard deviation (unit box) is below this.
     pub tol_x: f64,
+    /// Iterations of the gradient polish after the search ([`polish`]; 0: none).
+    pub polish: usize,
 }
 
 impl Settings {
@@ -386,18 +397,29 @@ impl Settings {
 
 impl Default for Settings {
     fn default() -> Self {
-        Settings { seed: 1, evaluations: 1000, sigma0: 0.3, tol_x: 1e-7 }
+        Settings { seed: 1, evaluations: 1000, sigma0: 0.3, tol_x: 1e-7, polish: 50 }
     }
 }
 
 /// A run restarts once C's condition number exceeds this.
 const MAX_CONDITION: f64 = 1e14;
 
-/// One evaluation of the search, in order.
+/// Which part of the optimisation made an evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// CMA-ES.
+    Search,
+    /// The gradient polish after it ([`polish`]).
+    Polish,
+}
+
+/// One evaluation, in order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Record {
-    /// From 0; restart `r` has population `λ₀ 2^r`.
+    pub stage: Stage,
+    /// From 0; restart `r` has population `λ₀ 2^r` (of the polish: the search's last).
     pub restart: usize,
+    /// The search's generation, or the polish's iteration.
     pub generation: usize,
     pub evaluation: Evaluation,
 }
@@ -417,7 +439,10 @@ pub struct Outcome {
     pub history: Vec<Record>,
     /// Index into `history` of the best feasible point (none if no point was feasible).
     pub best: Option<usize>,
+    /// Why the search stopped.
     pub stop: Stop,
+    /// What the gradient polish did.
+    pub polish: Polish,
 }
 
 impl Outcome {
@@ -447,8 +472,24 @@ fn flat_window(n: usize, lambda: usize) -> usize {
 }
 
 /// Minimises (or maximises) the problem's objective: CMA-ES with IPOP restarts until the
-/// budget is spent or `cancel` is set; `done` is called after each evaluation.
+/// budget is spent or `cancel` is set, then (unless interrupted) the gradient polish of the
+/// best point for `s.polish` iterations; `done` is called after each evaluation.
 pub fn optimize(p: &Problem, s: &Settings, cancel: &AtomicBool, done: &(dyn Fn() + Sync)) -> Outcome {
+    let (history, best, stop) = search(p, s, cancel, done);
+    let mut o = Outcome { history, best, stop, polish: Polish::skipped(p, "interrupted".into()) };
+    if stop == Stop::Budget {
+        polish::polish(p, &mut o, s.polish, cancel, done);
+    }
+    o
+}
+
+/// The CMA-ES search: the history, the best feasible point's index, why it stopped.
+fn search(
+    p: &Problem,
+    s: &Settings,
+    cancel: &AtomicBool,
+    done: &(dyn Fn() + Sync),
+) -> (Vec<Record>, Option<usize>, Stop) {
     let n = p.bounds.len();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(s.seed);
     let mut history: Vec<Record> = Vec::new();
@@ -461,10 +502,10 @@ pub fn optimize(p: &Problem, s: &Settings, cancel: &AtomicBool, done: &(dyn Fn()
         let mut recent: Vec<Evaluation> = Vec::new();
         for generation in 0.. {
             if cancel.load(Ordering::Relaxed) {
-                return Outcome { history, best, stop: Stop::Interrupted };
+                return (history, best, Stop::Interrupted);
             }
             if history.len() + es.lambda() > s.evaluations {
-                return Outcome { history, best, stop: Stop::Budget };
+                return (history, best, Stop::Budget);
             }
             let population = es.ask(&mut rng, 0.0, 1.0);
             let evals: Vec<Evaluation> = population
@@ -481,7 +522,7 @@ pub fn optimize(p: &Problem, s: &Settings, cancel: &AtomicBool, done: &(dyn Fn()
             for e in evals {
                 let better =
                     e.feasible() && best.is_none_or(|b| p.ranks_before(&e, &history[b].evaluation).is_lt());
-                history.push(Record { restart, generation, evaluation: e });
+                history.push(Record { stage: Stage::Search, restart, generation, evaluation: e });
                 if better {
                     best = Some(history.len() - 1);
                 }
@@ -542,11 +583,11 @@ fn num_or_empty(v: Option<f64>) -> String {
     v.map_or(String::new(), |v| Num(v).to_string())
 }
 
-/// `history.csv`: one row per evaluation, in order: `evaluation` (from 1), `restart`,
-/// `generation`, the varied keys, `objective`, the field of each constraint (headed by the
+/// `history.csv`: one row per evaluation, in order: `evaluation` (from 1), `stage` (`search`
+/// or `polish`), `restart`, `generation` (of the polish: its iteration), the varied keys, `objective`, the field of each constraint (headed by the
 /// constraint), `violation`, `feasible`, `best_so_far` and `error`.
 pub fn history_csv(p: &Problem, o: &Outcome) -> String {
-    let mut header: Vec<String> = ["evaluation", "restart", "generation"].map(String::from).to_vec();
+    let mut header: Vec<String> = ["evaluation", "stage", "restart", "generation"].map(String::from).to_vec();
     header.extend(p.bounds.iter().map(|b| b.key.path.to_string()));
     header.push("objective".into());
     header.extend(p.constraints.iter().map(Constraint::spec));
@@ -555,7 +596,11 @@ pub fn history_csv(p: &Problem, o: &Outcome) -> String {
     w.write_record(&header).expect("CSV into memory cannot fail");
     for (i, (r, best)) in o.history.iter().zip(o.best_so_far(p)).enumerate() {
         let e = &r.evaluation;
-        let mut f = vec![(i + 1).to_string(), r.restart.to_string(), r.generation.to_string()];
+        let stage = match r.stage {
+            Stage::Search => "search",
+            Stage::Polish => "polish",
+        };
+        let mut f = vec![(i + 1).to_string(), stage.into(), r.restart.to_string(), r.generation.to_string()];
         f.extend(e.values.iter().map(|v| Num(*v).to_string()));
         f.push(num_or_empty(e.objective));
         f.extend(e.constrained.iter().map(|v| num_or_empty(*v)));
@@ -571,7 +616,7 @@ pub fn history_csv(p: &Problem, o: &Outcome) -> String {
 }
 
 /// `optimum.json`: the best point, its objective and constraint values, the search's
-/// settings and size, and the history of improvements.
+/// settings and size, what the polish did, and the history of improvements.
 pub fn optimum_json(p: &Problem, s: &Settings, o: &Outcome) -> Json {
     let best = o.best();
     let point: serde_json::Map<String, Json> = match best {
@@ -608,9 +653,31 @@ pub fn optimum_json(p: &Problem, s: &Settings, o: &Outcome) -> Json {
         "feasible_evaluations": o.history.iter().filter(|r| r.evaluation.feasible()).count(),
         "restarts": o.history.last().map_or(0, |r| r.restart + 1),
         "stop": match o.stop { Stop::Budget => "budget", Stop::Interrupted => "interrupted" },
-        "method": "CMA-ES with IPOP restarts (Hansen, arXiv:1604.00772), in the unit box of the bounds",
-        "settings": {"seed": s.seed, "evaluations": s.evaluations, "sigma0": s.sigma0, "tol_x": s.tol_x},
+        "method": "CMA-ES with IPOP restarts (Hansen, arXiv:1604.00772), in the unit box of the bounds; \
+                   then a projected-BFGS polish on the gradient of the steady mean speed from the orbit's \
+                   parameter sensitivities, where that is the objective",
+        "polish": polish_json(p, &o.polish),
+        "settings": {
+            "seed": s.seed, "evaluations": s.evaluations, "sigma0": s.sigma0, "tol_x": s.tol_x, "polish": s.polish,
+        },
         "steady_state": p.options,
         "history": improvements,
+    })
+}
+
+/// The `polish` object of `optimum.json`.
+fn polish_json(p: &Problem, polish: &Polish) -> Json {
+    let by_key = |v: &[f64]| -> Json {
+        Json::Object(p.bounds.iter().zip(v).map(|(b, v)| (b.key.path.to_string(), json!(v))).collect())
+    };
+    json!({
+        "status": polish.status.name(),
+        "reason": polish.status.reason(),
+        "iterations": polish.iterations,
+        "evaluations": polish.evaluations,
+        "objective_before": polish.before,
+        "objective_after": polish.after,
+        "gradient": polish.gradient.as_deref().map(by_key),
+        "at_bound": p.bounds.iter().zip(&polish.at_bound).filter(|(_, a)| **a).map(|(b, _)| b.key.path).collect::<Vec<_>>(),
     })
 }

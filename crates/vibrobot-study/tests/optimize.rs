@@ -3,16 +3,26 @@
 
 use std::sync::atomic::AtomicBool;
 
+use vibrobot_core::orbit::OrbitOptions;
+use vibrobot_core::steady::Periodicity;
+use vibrobot_scenario::Model;
 use vibrobot_scenario::Scenario;
+use vibrobot_study::optimize::polish::{speed_gradient, Status};
 use vibrobot_study::optimize::{
-    optimize, parse_bounds, Constraint, Evaluation, Objective, OptimizeError, Problem, Settings,
+    optimize, parse_bounds, Constraint, Evaluation, Objective, OptimizeError, Problem, Settings, Stage,
 };
 use vibrobot_study::StudyOptions;
 
 const DAMPED: &str = include_str!("../../../scenarios/solenoid_damped.toml");
 
 fn problem(vary: &[&str], objective: &str, constraints: &[&str]) -> Problem {
-    let base = Scenario::parse(DAMPED, "solenoid_damped.toml", &[]).unwrap();
+    problem_with(&[], vary, objective, constraints)
+}
+
+/// [`problem`] with scenario values `set` (`KEY=VALUE`).
+fn problem_with(set: &[&str], vary: &[&str], objective: &str, constraints: &[&str]) -> Problem {
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    let base = Scenario::parse(DAMPED, "solenoid_damped.toml", &set).unwrap();
     let vary: Vec<String> = vary.iter().map(|s| s.to_string()).collect();
     let constraints = constraints.iter().map(|c| Constraint::parse(c).unwrap()).collect();
     Problem::new(
@@ -126,6 +136,98 @@ fn the_returned_point_meets_its_constraint() {
         v >= feasible && v < 0.5 * unconstrained,
         "{v}: sweep {feasible} feasible, {unconstrained} without the limit"
     );
+}
+
+/// The steady mean speed's gradient (implicit function theorem on the stroboscopic map)
+/// against differences of the periodic orbit's mean speed, at tight tolerances, for a key of
+/// the forcing, of the buffer and of the damping.
+#[test]
+fn the_speed_gradient_matches_differences_of_the_orbit_speed() {
+    let p = problem_with(
+        &["simulation.rtol=1e-12", "simulation.atol=1e-15"],
+        &["excitation.frequency_hz=2:12", "robot.delta0=0.002:0.02", "robot.c1=0.1:2"],
+        "max:steady_mean_speed_m_s",
+        &[],
+    );
+    let values = [4.5, 0.006, 0.7];
+    let u: Vec<f64> = p.bounds.iter().zip(&values).map(|(b, v)| b.unit(*v)).collect();
+    let steady = p.evaluate_point(&u).1.unwrap();
+    let Periodicity::Periodic(n) = steady.periodicity else { panic!("{:?}", steady.periodicity) };
+    let gradient = speed_gradient(&p, &values, &steady).unwrap();
+    let orbit_speed = |v: &[f64]| {
+        let s = p.scenario(v).unwrap();
+        let (model, _) = Model::from_scenario(&s).unwrap();
+        let oopts = OrbitOptions { multiple: n, tol: 1e-13, ..OrbitOptions::default() };
+        model.orbit(&s, &steady.strobe_state, &oopts).unwrap().mean_speed_m_s
+    };
+    for (j, g) in gradient.iter().enumerate() {
+        let quotient = |h: f64| {
+            let (mut plus, mut minus) = (values, values);
+            plus[j] += h;
+            minus[j] -= h;
+            (orbit_speed(&plus) - orbit_speed(&minus)) / (2.0 * h)
+        };
+        // Richardson's extrapolation of two central differences.
+        let h = 1e-4 * values[j];
+        let fd = (4.0 * quotient(0.5 * h) - quotient(h)) / 3.0;
+        assert!((g - fd).abs() <= 1e-6 * fd.abs(), "{}: {g} vs differences {fd}", p.bounds[j].key.path);
+        assert!(fd.abs() * values[j] > 1e-3, "{}: the speed depends on it: {fd}", p.bounds[j].key.path);
+    }
+}
+
+/// From a search of 60 evaluations, the polish reaches the optimum over frequency x gap, which
+/// lies on the lower gap bound (the speed falls with the gap there): it agrees with a
+/// golden-section search over frequency at that bound to 1e-9, where the search alone is
+/// short of it, from three seeds.
+#[test]
+fn the_polish_reaches_the_optimum_on_the_gap_bound() {
+    let p = problem(
+        &["excitation.frequency_hz=2:12", "robot.delta0=0.002:0.02"],
+        "max:steady_mean_speed_m_s",
+        &[],
+    );
+    let at = |f: f64, gap: f64| p.evaluate(&[p.bounds[0].unit(f), p.bounds[1].unit(gap)]).objective.unwrap();
+    let golden = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = (4.0, 4.5);
+    while b - a > 1e-7 {
+        let (c, d) = (b - golden * (b - a), a + golden * (b - a));
+        if at(c, 0.002) > at(d, 0.002) {
+            b = d;
+        } else {
+            a = c;
+        }
+    }
+    let optimum = at(0.5 * (a + b), 0.002);
+    assert!(at(0.5 * (a + b), 0.0021) < optimum, "the gap bound is the optimum's");
+    for seed in 1..=3 {
+        let search = Settings { seed, evaluations: 60, polish: 0, ..Settings::default() };
+        let alone = optimize(&p, &search, &AtomicBool::new(false), &|| {});
+        let o = optimize(&p, &Settings { polish: 50, ..search }, &AtomicBool::new(false), &|| {});
+        let (v, before) = (o.best().unwrap().objective.unwrap(), alone.best().unwrap().objective.unwrap());
+        assert_eq!(o.polish.status, Status::Converged, "seed {seed}: {:?}", o.polish);
+        assert_eq!(o.polish.at_bound, [false, true], "seed {seed}");
+        assert_eq!(o.polish.before, Some(before), "seed {seed}");
+        assert!((v - optimum).abs() <= 1e-9 * optimum, "seed {seed}: {v} vs golden section {optimum}");
+        assert!(before < optimum * (1.0 - 1e-6), "seed {seed}: the search alone has {before}");
+        assert_eq!(o.history[..60], alone.history[..], "seed {seed}: the polish comes after the search");
+        assert!(o.history[60..].iter().all(|r| r.stage == Stage::Polish));
+        let g = o.polish.gradient.as_ref().unwrap();
+        // Stationary in frequency (the speed's curvature there is about 2 m/s per Hz^2, so this
+        // is an offset of under 3e-6 Hz), falling with the gap.
+        assert!(g[1] < 0.0 && g[0].abs() < 1e-5 * optimum, "seed {seed}: gradient {g:?}");
+    }
+}
+
+#[test]
+fn the_polish_is_skipped_where_the_objective_has_no_gradient() {
+    let p = problem(&["excitation.frequency_hz=3:6"], "min:max_accel_m_s2", &[]);
+    let o =
+        optimize(&p, &Settings { evaluations: 8, ..Settings::default() }, &AtomicBool::new(false), &|| {});
+    assert_eq!(
+        o.polish.status,
+        Status::Skipped("max_accel_m_s2 has no sensitivity (only steady_mean_speed_m_s has)".into())
+    );
+    assert_eq!((o.polish.evaluations, o.history.len()), (0, 8));
 }
 
 #[test]
