@@ -83,6 +83,7 @@ pub fn optimize(a: &OptimizeArgs) -> Result<()> {
     fs::write(dir.path("optimum.json"), serde_json::to_string_pretty(&json)? + "\n")?;
     fs::write(dir.path("history.csv"), optimize::history_csv(&problem, &outcome))?;
     convergence_figure(&dir.path("convergence"), &problem, &outcome)?;
+    gap_figure(&dir.path("convergence-gap"), &problem, &outcome)?;
     if let Some(land) = &land {
         landscape_figure(&dir.path("landscape"), &problem, &outcome, land)?;
     }
@@ -173,6 +174,44 @@ fn convergence_figure(stem: &Path, p: &Problem, o: &Outcome) -> Result<()> {
         field,
         &curves,
         Scale::default(),
+    )?;
+    Ok(())
+}
+
+/// The best so far's relative gap to the final best, on a log axis, the search's part and the
+/// polish's apart (none when fewer than two distinct values are above zero gap).
+fn gap_figure(stem: &Path, p: &Problem, o: &Outcome) -> Result<()> {
+    let Some(last) = o.best().and_then(|b| b.objective) else {
+        return Ok(());
+    };
+    let gap = |stage: Stage| -> (Vec<f64>, Vec<f64>) {
+        o.history
+            .iter()
+            .zip(o.best_so_far(p))
+            .enumerate()
+            .filter(|(_, (r, b))| r.stage == stage && b.is_some())
+            .map(|(i, (_, b))| {
+                ((i + 1) as f64, (b.unwrap() - last).abs() / last.abs().max(f64::MIN_POSITIVE))
+            })
+            .filter(|(_, g)| *g > 0.0)
+            .unzip()
+    };
+    let (search, polish) = (gap(Stage::Search), gap(Stage::Polish));
+    let distinct = search.1.iter().chain(&polish.1).any(|g| *g != search.1.first().copied().unwrap_or(0.0));
+    if !distinct {
+        return Ok(());
+    }
+    let curves = [
+        Curve { label: "CMA-ES search".into(), x: &search.0, y: &search.1, style: Style::Line },
+        Curve { label: "gradient polish".into(), x: &polish.0, y: &polish.1, style: Style::Line },
+    ];
+    xy(
+        stem,
+        &format!("Convergence of {}: gap to the final best", p.objective.spec()),
+        "evaluation",
+        "|best so far - final best| / |final best|",
+        &curves,
+        Scale { log_y: true, ..Scale::default() },
     )?;
     Ok(())
 }

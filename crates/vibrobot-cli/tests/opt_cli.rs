@@ -56,7 +56,7 @@ fn optimize_writes_optimum_history_and_figures() {
     ));
     assert_eq!(history.lines().count() as u64, 17 + polished);
     assert_eq!(history.lines().filter(|l| l.contains(",polish,")).count() as u64, polished);
-    for f in ["convergence.png", "convergence.svg", "landscape.png", "landscape.svg"] {
+    for f in ["convergence.png", "convergence.svg", "convergence-gap.png", "landscape.png", "landscape.svg"] {
         assert!(out.join(f).exists(), "{f}");
     }
     let bad = vibrobot(&[
