@@ -26,11 +26,11 @@ for i in $(seq "$reps"); do
     --starts 4 --out "$tmp/fit$i")
   echo "fit, 3 parameters, 3-s trace: ${t} s; $(grep -c . "$tmp/trace.csv") rows; $(grep ' ± ' "$tmp/log" | cut -d' ' -f1,3 | tr '\n' ' ')"
 done
-# The optimum of frequency x gap, 0.47148277156 m/s at the gap's lower bound (the polish's
+# The optimum of frequency x gap, 0.471482771559 m/s at the gap's lower bound (the polish's
 # converged value from seeds 1-3, equal to a golden-section search over frequency at that
 # bound to 1e-9: tests/optimize.rs). The search alone (--polish 0), and the search with the
 # gradient polish after 60 and 500 evaluations.
-best=0.47148277156
+best=0.471482771559
 for seed in 1 2 3; do
   for run in "500 0" "60 50" "500 50"; do
     set -- $run
@@ -38,7 +38,7 @@ for seed in 1 2 3; do
       --objective max:steady_mean_speed_m_s --seed $seed --evaluations "$1" --polish "$2" --landscape 0 \
       --out "$tmp/opt$seed-$1-$2")
     read -r found total polished < <(python3 -c "import json; d = json.load(open('$tmp/opt$seed-$1-$2/optimum.json')); print(d['objective']['value'], d['evaluations'], d['polish']['evaluations'])")
-    echo "optimize, 2 parameters, seed $seed, search $1 + polish $polished evaluations ($total): ${t} s; best $found m/s ($(python3 -c "print(f'{1 - $found / $best:.1e}')") below $best relative)"
+    echo "optimize, 2 parameters, seed $seed, search budget $1, polish $polished evaluations ($total in all): ${t} s; best $found m/s ($(python3 -c "print(f'{1 - $found / $best:.1e}')") below $best relative)"
   done
 done
 for i in $(seq "$reps"); do
