@@ -188,7 +188,20 @@ enum SweepCommand {
     },
 }
 
+/// Output piped into a reader that stops early (`vibrobot continue ... | head`) ends the program
+/// as it ends `cat` or `grep`, by SIGPIPE, instead of a panic in `println!` (the Rust runtime
+/// ignores SIGPIPE, so that a write to a closed pipe returns an error).
+fn die_on_closed_pipe() {
+    #[cfg(unix)]
+    // SAFETY: called first thing in `main`, before any other thread exists; `SIG_DFL` is a valid
+    // disposition for SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() -> ExitCode {
+    die_on_closed_pipe();
     let cli = Cli::parse();
     interrupt::install();
     let result = match cli.command {

@@ -178,6 +178,20 @@ fn keys_lists_every_key() {
     }
 }
 
+/// Output into a pipe whose reader has gone ends the program by SIGPIPE, as it ends `cat`, not
+/// by a panic in `print!`.
+#[cfg(unix)]
+#[test]
+fn a_closed_pipe_ends_the_program_without_a_panic() {
+    use std::os::unix::process::ExitStatusExt;
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let out = bin().arg("keys").stdout(writer).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(out.status.signal(), Some(13), "SIGPIPE: {:?}", out.status);
+}
+
 #[test]
 fn help_shows_examples() {
     let out = run_ok(&["run", "--help"]);
