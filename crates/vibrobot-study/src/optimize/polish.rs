@@ -18,18 +18,20 @@
 //!
 //! The polish minimises the search's score (`-v` for `max:`) in the unit box by projected BFGS
 //! (Nocedal & Wright, *Numerical Optimization*, 2006, secs. 3.5, 6.1, 16.7): a coordinate at a
-//! bound whose gradient points out of the box is held there, the others take the quasi-Newton
-//! step `d = -H g`; the step is cut back by safeguarded quadratic interpolation until the
-//! Armijo condition `f(x + s) <= f(x) + 1e-4 g.s` holds. The first step has length
-//! [`FIRST_STEP`] along `-g` (no curvature is known yet); `H` starts as `(s.y / y.y) I` after it.
-//! Every trial point is a full evaluation (the steady search from rest, like the search's), so
-//! a polished value means what the search's values mean; a trial that breaks a constraint is
-//! cut back like one that does not descend, and the polish stops after that line search: it
-//! moves inside the feasible set but not along a constraint (the constraints have no gradient
-//! here). It stops when the
-//! predicted gain `|g.d|` is below [`GAIN_TOL`] of the objective, when no step descends (a
-//! kink: an event appearing, a change of attractor; or the objective's own round-off), or
-//! after its iteration limit.
+//! bound whose gradient points out of the box is held there, the free ones take the
+//! quasi-Newton step `d_F = -(B_FF)^-1 g_F` of the Hessian model `B = H^-1` restricted to them;
+//! the step is cut back by safeguarded quadratic interpolation until the Armijo condition
+//! `f(x + s) <= f(x) + 1e-4 g.s` holds. The first step has length [`FIRST_STEP`] along `-g` (no
+//! curvature is known yet); `H` starts as `(s.y / y.y) I` after it.
+//!
+//! The search's best point is run once more for its steady state (not counted: it repeats an
+//! evaluation). Every trial point is a full evaluation (the steady search from rest, like the
+//! search's), so a polished value means what the search's values mean; a trial that breaks a
+//! constraint is cut back like one that does not descend, and the polish stops after that line
+//! search: it moves inside the feasible set but not along a constraint (the constraints have
+//! no gradient here). It stops when the predicted gain `|g.d|` is below [`GAIN_TOL`] of the
+//! objective, when no step descends (a kink: an event appearing, a change of attractor; or the
+//! objective's own round-off), or after its iteration limit.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -299,7 +301,7 @@ pub fn polish(
                 evaluation: e.clone(),
             });
             match (score, steady) {
-                (Some(f), Ok(steady)) if f <= x.score + ARMIJO * x.g.dot(&step) => {
+                (Some(f), Ok(steady)) if f < x.score && f <= x.score + ARMIJO * x.g.dot(&step) => {
                     accepted = Some((o.history.len() - 1, e, steady));
                     break;
                 }
@@ -319,22 +321,18 @@ pub fn polish(
         o.best = Some(index);
         out.after = e.objective;
         out.iterations += 1;
-        if blocked {
-            out.status = Status::AtConstraint;
-            match p.polish_point(&e, &steady) {
-                Ok(next) => x = next,
-                Err(reason) => out.status = Status::NoGradient(reason),
-            }
-            break;
-        }
         let next = match p.polish_point(&e, &steady) {
             Ok(next) => next,
             Err(reason) => {
                 out.status = Status::NoGradient(reason);
-                out.gradient = None;
                 break;
             }
         };
+        if blocked {
+            out.status = Status::AtConstraint;
+            x = next;
+            break;
+        }
         let (s, y) = (&next.u - &x.u, &next.g - &x.g);
         let sy = s.dot(&y);
         if sy > 1e-12 * s.norm() * y.norm() {
