@@ -114,7 +114,14 @@ fn overlay(stem: &Path, p: &FitProblem, trace: &Trace, x: &[f64]) -> Result<()> 
     let labels: Vec<(String, String)> = trace
         .columns
         .iter()
-        .map(|c| (c.name.to_string(), format!("{} residual (data − fit)", c.name)))
+        .map(|c| {
+            let unit = match c.name {
+                "v1" => "m/s",
+                "a1" => "m/s²",
+                _ => "m",
+            };
+            (format!("{}, {unit}", c.name), format!("{} data − fit, {unit}", c.name))
+        })
         .collect();
     let curves: Vec<[Curve; 2]> = trace
         .columns

@@ -125,8 +125,25 @@ pub(crate) fn padded(values: impl Iterator<Item = f64>) -> Range<f64> {
 /// `-0`, at zero.
 pub(crate) fn tick(v: f64, span: f64) -> String {
     // Labelled ticks are 1, 2 or 5 times a power of ten apart, a few dozen at most over the
-    // span: three decimals below the span's leading digit show every one of them exactly.
-    let decimals = (3.0 - span.abs().log10().floor()).clamp(0.0, 15.0) as usize;
+    // span: three digits below the span's leading digit show every one of them exactly.
+    let lead = span.abs().log10().floor();
+    if !(-3.0..7.0).contains(&lead) {
+        // A tiny or huge span (residuals of 1e-12, energies of 1e9): in powers of ten, with
+        // the mantissa digits the spacing needs, so that the labels fit the margin.
+        if v.abs() <= 1e-6 * span.abs() {
+            return "0".into();
+        }
+        let digits = (v.abs().log10().floor() - (lead - 3.0)).clamp(0.0, 15.0) as usize;
+        let s = format!("{v:.digits$e}");
+        let (mantissa, exponent) = s.split_once('e').expect("an e-format number has an exponent");
+        let mantissa = if mantissa.contains('.') {
+            mantissa.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            mantissa
+        };
+        return format!("{mantissa}e{exponent}");
+    }
+    let decimals = (3.0 - lead).clamp(0.0, 15.0) as usize;
     let s = format!("{v:.decimals$}");
     let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.') } else { &s };
     if s == "-0" {
@@ -208,6 +225,13 @@ mod tests {
         assert_eq!(tick(0.025, 0.1), "0.025");
         assert_eq!(tick(-150.0, 400.0), "-150");
         assert_eq!(tick(0.0005, 0.006), "0.0005");
+        // Residuals of 1e-12 and energies of 1e9: powers of ten, the digits the spacing needs.
+        assert_eq!(tick(4e-12, 1.6e-11), "4e-12");
+        assert_eq!(tick(-2.5e-12, 1.6e-11), "-2.5e-12");
+        assert_eq!(tick(1e-27, 1.6e-11), "0");
+        assert_eq!(tick(0.0, 1.6e-11), "0");
+        assert_eq!(tick(1.25e-4, 4e-4), "1.25e-4");
+        assert_eq!(tick(3.5e9, 2e9), "3.5e9");
     }
 
     /// RGB pixels of a PNG.
