@@ -137,19 +137,20 @@ pub struct MapEval {
     pub image: Vec<f64>,
     /// `DP(r)`, `m x m`.
     pub jacobian: DMatrix<f64>,
-    /// `dP/dp` (from [`map_eval_with_parameter`]; `None` from [`map_eval`]).
-    pub parameter: Option<Vec<f64>>,
+    /// Of each parameter, `dP/dp` (from [`map_eval_with_parameters`]; none from
+    /// [`map_eval`]).
+    pub parameters: Vec<Vec<f64>>,
     /// Body advance `x1(nT) - x1(0)`, m.
     pub advance: f64,
     /// `d advance / dr`, m per unit of each relative component.
     pub advance_gradient: Vec<f64>,
-    /// `d advance / dp` (with [`Self::parameter`]).
-    pub advance_parameter: Option<f64>,
+    /// Of each parameter, `d advance / dp` (with [`Self::parameters`]).
+    pub advance_parameters: Vec<f64>,
     /// The events on the way: time, kind.
     pub events: Vec<(f64, EventKind)>,
     pub tangential_events: u64,
-    /// See [`crate::sensitivity::Variational::moved_breakpoints`].
-    pub moved_breakpoints: u64,
+    /// Of each parameter: see [`crate::sensitivity::Variational::moved_breakpoints`].
+    pub moved_breakpoints: Vec<u64>,
 }
 
 impl MapEval {
@@ -201,25 +202,15 @@ pub fn map_eval<R: Robot>(
     multiple: usize,
     opts: &Options,
 ) -> Result<MapEval, SimError> {
-    map_eval_in(robot, None, rel, multiple, opts)
+    map_eval_with_parameters(robot, Vec::new(), rel, multiple, opts)
 }
 
-/// [`map_eval`] of the member at `p` of the family `param`, with `dP/dp` in
-/// [`MapEval::parameter`]: `R (dy/dp + f dt_end/dp)` at the end `t_end = n T(p)` (the
-/// section moves with the period).
-pub fn map_eval_with_parameter<R: Robot>(
+/// [`map_eval`] of the member at each `p` of the families `params`, with each `dP/dp` in
+/// [`MapEval::parameters`]: `R (dy/dp + f dt_end/dp)` at the end `t_end = n T(p)` (the
+/// section moves with the period). One run carries `S` and every parameter column.
+pub fn map_eval_with_parameters<R: Robot>(
     robot: &R,
-    param: Parameter<'_, R>,
-    rel: &[f64],
-    multiple: usize,
-    opts: &Options,
-) -> Result<MapEval, SimError> {
-    map_eval_in(robot, Some(param), rel, multiple, opts)
-}
-
-fn map_eval_in<R: Robot>(
-    robot: &R,
-    param: Option<Parameter<'_, R>>,
+    params: Vec<Parameter<'_, R>>,
     rel: &[f64],
     multiple: usize,
     opts: &Options,
@@ -228,27 +219,27 @@ fn map_eval_in<R: Robot>(
     let n = robot.dim();
     let period = multiple as f64 * robot.excitation().period();
     let y0 = sec.full(rel);
-    let dt_end = param.as_ref().map(|p| multiple as f64 * p.derivative(|m| m.excitation().period()));
-    let var = match param {
-        Some(p) => Variational::with_parameter(robot, p),
-        None => Variational::new(robot),
-    };
+    let dt_end: Vec<f64> =
+        params.iter().map(|p| multiple as f64 * p.derivative(|m| m.excitation().period())).collect();
+    let var = Variational::with_parameters(robot, params);
     let mut events = Events(Vec::new());
     let out = simulate(&var, 0.0, &var.start(&y0), period, opts, &mut events)?;
     let s = DMatrix::from_column_slice(n, n, &out.y[n..n + n * n]);
-    let dy_dp = dt_end.map(|dt_end| {
-        let mut f = vec![0.0; n];
-        robot.rhs(&out.mode, period, &out.y[..n], &mut f);
-        (0..n).map(|i| out.y[n + n * n + i] + f[i] * dt_end).collect::<Vec<f64>>()
-    });
+    let mut f = vec![0.0; n];
+    robot.rhs(&out.mode, period, &out.y[..n], &mut f);
+    let dy_dp: Vec<Vec<f64>> = dt_end
+        .iter()
+        .enumerate()
+        .map(|(k, dt)| var.parameter_column(&out.y, k).iter().zip(&f).map(|(s, f)| s + f * dt).collect())
+        .collect();
     let sl = s * &sec.l;
     Ok(MapEval {
         image: sec.relative(&out.y[..n]),
         jacobian: &sec.r * &sl,
-        parameter: dy_dp.as_ref().map(|dy| sec.relative(dy)),
+        parameters: dy_dp.iter().map(|dy| sec.relative(dy)).collect(),
         advance: out.y[0] - y0[0],
         advance_gradient: (0..sl.ncols()).map(|j| sl[(0, j)] - sec.l[(0, j)]).collect(),
-        advance_parameter: dy_dp.map(|dy| dy[0]),
+        advance_parameters: dy_dp.iter().map(|dy| dy[0]).collect(),
         start: y0,
         events: events.0,
         tangential_events: var.tangential_events(),

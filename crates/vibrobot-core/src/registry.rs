@@ -17,7 +17,7 @@ use crate::error::ParamError;
 pub use crate::models::MODELS;
 use crate::models::{Counterpart, Robot};
 use crate::orbit::{
-    map, map_eval, map_eval_with_parameter, periodic_orbit, trace, MapEval, Orbit, OrbitError, OrbitOptions,
+    map, map_eval, map_eval_with_parameters, periodic_orbit, trace, MapEval, Orbit, OrbitError, OrbitOptions,
 };
 use crate::sensitivity::{
     parameter_sensitivity, parameter_sensitivity_at, Parameter, ParameterSensitivity, SampledSensitivity,
@@ -116,33 +116,27 @@ pub trait LumpedModel: Debug + Send + Sync {
     /// The period-`multiple` stroboscopic map at relative state `rel` with its Jacobian (see
     /// [`map_eval`]).
     fn map_eval(&self, rel: &[f64], multiple: usize, opts: &Options) -> Result<MapEval, SimError>;
-    /// [`Self::map_eval`] with `dP/dp` for a parameter whose members at `p +- h` are `plus`
-    /// and `minus` (see [`map_eval_with_parameter`]).
-    fn map_eval_with_parameter(
+    /// [`Self::map_eval`] with `dP/dp` of each parameter of `params` (its members at `p +- h`,
+    /// built models of this one's type; see [`map_eval_with_parameters`]).
+    fn map_eval_with_parameters(
         &self,
-        plus: &dyn LumpedModel,
-        minus: &dyn LumpedModel,
-        h: f64,
+        params: &[Parameter<'_, dyn LumpedModel>],
         rel: &[f64],
         multiple: usize,
         opts: &Options,
     ) -> Result<MapEval, SimError>;
-    /// The sensitivity of the run from rest over `[0, t_end]` to a parameter whose members at
-    /// `p +- h` are `plus` and `minus` (see [`parameter_sensitivity`]).
+    /// The sensitivities of the run from rest over `[0, t_end]` to the parameters `params`
+    /// (as in [`Self::map_eval_with_parameters`]), in one run (see [`parameter_sensitivity`]).
     fn parameter_sensitivity(
         &self,
-        plus: &dyn LumpedModel,
-        minus: &dyn LumpedModel,
-        h: f64,
+        params: &[Parameter<'_, dyn LumpedModel>],
         t_end: f64,
         opts: &Options,
     ) -> Result<ParameterSensitivity, SimError>;
     /// [`Self::parameter_sensitivity`] sampled at `times` (see [`parameter_sensitivity_at`]).
     fn parameter_sensitivity_at(
         &self,
-        plus: &dyn LumpedModel,
-        minus: &dyn LumpedModel,
-        h: f64,
+        params: &[Parameter<'_, dyn LumpedModel>],
         times: &[f64],
         opts: &Options,
     ) -> Result<SampledSensitivity, SimError>;
@@ -224,38 +218,30 @@ impl<R: Robot + Debug + Send + 'static> LumpedModel for R {
     fn map_eval(&self, rel: &[f64], multiple: usize, opts: &Options) -> Result<MapEval, SimError> {
         map_eval(self, rel, multiple, opts)
     }
-    fn map_eval_with_parameter(
+    fn map_eval_with_parameters(
         &self,
-        plus: &dyn LumpedModel,
-        minus: &dyn LumpedModel,
-        h: f64,
+        params: &[Parameter<'_, dyn LumpedModel>],
         rel: &[f64],
         multiple: usize,
         opts: &Options,
     ) -> Result<MapEval, SimError> {
-        map_eval_with_parameter(self, family::<R>(plus, minus, h)?, rel, multiple, opts)
+        map_eval_with_parameters(self, families::<R>(params)?, rel, multiple, opts)
     }
     fn parameter_sensitivity(
         &self,
-        plus: &dyn LumpedModel,
-        minus: &dyn LumpedModel,
-        h: f64,
+        params: &[Parameter<'_, dyn LumpedModel>],
         t_end: f64,
         opts: &Options,
     ) -> Result<ParameterSensitivity, SimError> {
-        let param = family::<R>(plus, minus, h)?;
-        parameter_sensitivity(self, param, 0.0, &self.rest_state(), t_end, opts)
+        parameter_sensitivity(self, families::<R>(params)?, 0.0, &self.rest_state(), t_end, opts)
     }
     fn parameter_sensitivity_at(
         &self,
-        plus: &dyn LumpedModel,
-        minus: &dyn LumpedModel,
-        h: f64,
+        params: &[Parameter<'_, dyn LumpedModel>],
         times: &[f64],
         opts: &Options,
     ) -> Result<SampledSensitivity, SimError> {
-        let param = family::<R>(plus, minus, h)?;
-        parameter_sensitivity_at(self, param, 0.0, &self.rest_state(), times, opts)
+        parameter_sensitivity_at(self, families::<R>(params)?, 0.0, &self.rest_state(), times, opts)
     }
     fn as_any(&self) -> &dyn Any {
         self
@@ -277,28 +263,32 @@ impl<R: Robot + Debug + Send + 'static> LumpedModel for R {
     }
 }
 
-/// The members `plus`, `minus` of a family of models of type `R` (an error names them when
-/// they are other models), with `h > 0`.
-fn family<'a, R: Robot + 'static>(
-    plus: &'a dyn LumpedModel,
-    minus: &'a dyn LumpedModel,
-    h: f64,
-) -> Result<Parameter<'a, R>, SimError> {
-    let other = |m: &dyn LumpedModel| SimError::InvalidOption {
-        option: "parameter",
-        value: format!("a member of kind {} ({m:?})", m.kind()),
-        expected: "members built from the same scenario as the model (the same model type)",
+/// The families `params` as families of models of type `R` (an error names a member that is
+/// another model, or an `h` that is not > 0).
+fn families<'a, R: Robot + 'static>(
+    params: &[Parameter<'a, dyn LumpedModel>],
+) -> Result<Vec<Parameter<'a, R>>, SimError> {
+    let member = |m: &'a dyn LumpedModel| {
+        m.as_any().downcast_ref::<R>().ok_or_else(|| SimError::InvalidOption {
+            option: "parameter",
+            value: format!("a member of kind {} ({m:?})", m.kind()),
+            expected: "members built from the same scenario as the model (the same model type)",
+        })
     };
-    let plus = plus.as_any().downcast_ref::<R>().ok_or_else(|| other(plus))?;
-    let minus = minus.as_any().downcast_ref::<R>().ok_or_else(|| other(minus))?;
-    if !(h > 0.0 && h.is_finite()) {
-        return Err(SimError::InvalidOption {
-            option: "parameter.h",
-            value: h.to_string(),
-            expected: "a finite number > 0",
-        });
-    }
-    Ok(Parameter { plus, minus, h })
+    params
+        .iter()
+        .map(|p| {
+            let (plus, minus) = (member(p.plus)?, member(p.minus)?);
+            if !(p.h > 0.0 && p.h.is_finite()) {
+                return Err(SimError::InvalidOption {
+                    option: "parameter.h",
+                    value: p.h.to_string(),
+                    expected: "a finite number > 0",
+                });
+            }
+            Ok(Parameter { plus, minus, h: p.h })
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -321,16 +311,14 @@ mod tests {
         let build = |kind| (model(kind).unwrap().build)(&Values::new()).unwrap().model;
         let (solenoid, centrifugal) = (build("solenoid"), build("centrifugal"));
         let rel = solenoid.relative_state(&[0.0; 4]);
-        let err = solenoid
-            .map_eval_with_parameter(&*centrifugal, &*solenoid, 1e-6, &rel, 1, &Options::default())
-            .unwrap_err();
+        let other = Parameter { plus: &*centrifugal, minus: &*solenoid, h: 1e-6 };
+        let err = solenoid.map_eval_with_parameters(&[other], &rel, 1, &Options::default()).unwrap_err();
         assert!(
             matches!(&err, SimError::InvalidOption { option: "parameter", value, .. } if value.contains("centrifugal")),
             "{err}"
         );
-        let err = solenoid
-            .parameter_sensitivity(&*solenoid, &*solenoid, 0.0, 0.1, &Options::default())
-            .unwrap_err();
+        let zero = Parameter { plus: &*solenoid, minus: &*solenoid, h: 0.0 };
+        let err = solenoid.parameter_sensitivity(&[zero], 0.1, &Options::default()).unwrap_err();
         assert!(
             matches!(&err, SimError::InvalidOption { option: "parameter.h", value, .. } if value == "0"),
             "{err}"

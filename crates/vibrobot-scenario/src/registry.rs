@@ -8,7 +8,7 @@ use vibrobot_core::analysis::Sink;
 use vibrobot_core::models::Counterpart;
 use vibrobot_core::orbit::{MapEval, Orbit, OrbitError, OrbitOptions};
 use vibrobot_core::registry::{LumpedModel, ModelSpec, MODELS};
-use vibrobot_core::sensitivity::{ParameterSensitivity, SampledSensitivity};
+use vibrobot_core::sensitivity::{Parameter, ParameterSensitivity, SampledSensitivity};
 use vibrobot_core::spec::Value;
 use vibrobot_core::steady::{SteadyOptions, SteadyState};
 use vibrobot_core::{Run, SimError};
@@ -34,6 +34,11 @@ impl Neighbours {
             Ok(Model::from_scenario(&t)?.0)
         };
         Ok(Neighbours { plus: at(value + h)?, minus: at(value - h)?, h })
+    }
+
+    /// The families of `near` as the core's parameters.
+    fn parameters(near: &[Neighbours]) -> Vec<Parameter<'_, dyn LumpedModel>> {
+        near.iter().map(|n| Parameter { plus: &*n.plus.inner, minus: &*n.minus.inner, h: n.h }).collect()
     }
 }
 
@@ -143,39 +148,36 @@ impl Model {
         self.inner.map_eval(rel, multiple, &s.options())
     }
 
-    /// [`Self::map_eval`] with `dP/dp` for the parameter of `near` (`self` is the model at
-    /// its value).
-    pub fn map_eval_with_parameter(
+    /// [`Self::map_eval`] with `dP/dp` for each parameter of `near` (`self` is the model at
+    /// their values), from one run carrying `S` and every parameter.
+    pub fn map_eval_with_parameters(
         &self,
         s: &Scenario,
-        near: &Neighbours,
+        near: &[Neighbours],
         rel: &[f64],
         multiple: usize,
     ) -> Result<MapEval, SimError> {
-        let (plus, minus) = (&*near.plus.inner, &*near.minus.inner);
-        self.inner.map_eval_with_parameter(plus, minus, near.h, rel, multiple, &s.options())
+        self.inner.map_eval_with_parameters(&Neighbours::parameters(near), rel, multiple, &s.options())
     }
 
-    /// The sensitivity of the scenario's run from rest to the parameter of `near` (`self` is
-    /// the model at its value): [`ParameterSensitivity`].
+    /// The sensitivities of the scenario's run from rest to the parameters of `near` (`self`
+    /// is the model at their values), from one run without `S`: [`ParameterSensitivity`].
     pub fn parameter_sensitivity(
         &self,
         s: &Scenario,
-        near: &Neighbours,
+        near: &[Neighbours],
     ) -> Result<ParameterSensitivity, SimError> {
-        let (plus, minus) = (&*near.plus.inner, &*near.minus.inner);
-        self.inner.parameter_sensitivity(plus, minus, near.h, s.t_end(), &s.options())
+        self.inner.parameter_sensitivity(&Neighbours::parameters(near), s.t_end(), &s.options())
     }
 
     /// [`Self::parameter_sensitivity`] sampled at `times` (increasing, from 0): [`SampledSensitivity`].
     pub fn parameter_sensitivity_at(
         &self,
         s: &Scenario,
-        near: &Neighbours,
+        near: &[Neighbours],
         times: &[f64],
     ) -> Result<SampledSensitivity, SimError> {
-        let (plus, minus) = (&*near.plus.inner, &*near.minus.inner);
-        self.inner.parameter_sensitivity_at(plus, minus, near.h, times, &s.options())
+        self.inner.parameter_sensitivity_at(&Neighbours::parameters(near), times, &s.options())
     }
 
     /// The period-`multiple` stroboscopic map at `rel`.

@@ -38,7 +38,8 @@ fn final_state(s: &Scenario, key: &str, v: f64) -> Vec<f64> {
 fn check(s: &Scenario, key: &str, tol: f64) -> f64 {
     let p = value(s, key);
     let (model, _) = Model::from_scenario(s).unwrap();
-    let sens = model.parameter_sensitivity(s, &Neighbours::of(s, key, p).unwrap()).unwrap();
+    let sens = model.parameter_sensitivity(s, &[Neighbours::of(s, key, p).unwrap()]).unwrap();
+    let dy_dp = &sens.dy_dp[0];
     let quotient = |step: f64| -> Vec<f64> {
         let (yp, ym) = (final_state(s, key, p + step), final_state(s, key, p - step));
         yp.iter().zip(&ym).map(|(a, b)| (a - b) / (2.0 * step)).collect()
@@ -49,9 +50,9 @@ fn check(s: &Scenario, key: &str, tol: f64) -> f64 {
     let (coarse, fine) = (quotient(big), quotient(0.5 * big));
     let fd: Vec<f64> = coarse.iter().zip(&fine).map(|(c, f)| (4.0 * f - c) / 3.0).collect();
     let scale = fd.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let worst = sens.dy_dp.iter().zip(&fd).map(|(a, b)| (a - b).abs() / scale).fold(0.0, f64::max);
-    assert!(worst <= tol, "{key}: dy/dp {:?} vs differences {fd:?} ({worst:e})", sens.dy_dp);
-    assert_eq!(sens.state.tangential_events, 0, "{key}");
+    let worst = dy_dp.iter().zip(&fd).map(|(a, b)| (a - b).abs() / scale).fold(0.0, f64::max);
+    assert!(worst <= tol, "{key}: dy/dp {dy_dp:?} vs differences {fd:?} ({worst:e})");
+    assert_eq!(sens.tangential_events, 0, "{key}");
     worst
 }
 
@@ -72,7 +73,7 @@ fn parameter_sensitivities_match_differences_on_every_shipped_scenario() {
                 let (model, _) = Model::from_scenario(&s).unwrap();
                 let f = value(&s, "excitation.frequency_hz");
                 let near = Neighbours::of(&s, "excitation.frequency_hz", f).unwrap();
-                assert!(model.parameter_sensitivity(&s, &near).unwrap().moved_breakpoints > 0);
+                assert!(model.parameter_sensitivity(&s, &[near]).unwrap().moved_breakpoints[0] > 0);
                 &["robot.k1", "robot.m2"]
             }
             ("solenoid", _) => &["robot.k1", "robot.m2", "excitation.frequency_hz"],

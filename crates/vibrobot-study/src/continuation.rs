@@ -291,12 +291,12 @@ impl Tracer<'_> {
         let r: Vec<f64> = u.rows(0, m).iter().copied().collect();
         let (s, model) = self.family.at(p)?;
         let near = Neighbours::of(&s, self.family.key, p)?;
-        let ev = model.map_eval_with_parameter(&s, &near, &r, multiple)?;
+        let ev = model.map_eval_with_parameters(&s, std::slice::from_ref(&near), &r, multiple)?;
         *periods += multiple as f64;
         let f = DVector::from_iterator(m, ev.image.iter().zip(&r).map(|(a, b)| a - b));
         let mut jac = DMatrix::zeros(m, m + 1);
         jac.view_mut((0, 0), (m, m)).copy_from(&(&ev.jacobian - DMatrix::identity(m, m)));
-        let dp = ev.parameter.as_ref().expect("map_eval_with_parameter gives dP/dp");
+        let dp = &ev.parameters[0];
         for i in 0..m {
             jac[(i, m)] = dp[i] * range;
         }
@@ -304,7 +304,7 @@ impl Tracer<'_> {
         let period = multiple as f64 * model.period();
         let dperiod = multiple as f64 * (near.plus.period() - near.minus.period()) / (2.0 * near.h);
         let speed = ev.advance / period;
-        let dadvance = ev.advance_parameter.expect("map_eval_with_parameter gives it");
+        let dadvance = ev.advance_parameters[0];
         let speed_gradient = DVector::from_iterator(
             m + 1,
             ev.advance_gradient

@@ -11,11 +11,11 @@
 //! window, the steady mean speed, each at a frequency) give `r = (model − value) /
 //! tolerance`. [`lm`] minimises `Σ r²` from several starts (the scenario's own values, then
 //! points drawn uniformly in the bounds from a seed), and keeps the lowest. The Jacobian of a
-//! trace's residuals comes from the variational equations ([`FitProblem::sensitivity_column`]:
-//! per key one run of the state with `dy/dp`, sampled where the run is, interpolated as the
-//! run is, and `da1/dp = J dy/dp + df/dp`); a key without one (a count, or one that moves a
-//! breakpoint of the forcing, such as the frequency of a square wave) and reported points
-//! take central differences. At the optimum,
+//! trace's residuals comes from the variational equations ([`FitProblem::sensitivity_columns`]:
+//! one run of the state with `dy/dp` of every real key, without the state transition matrix,
+//! sampled where the run is, interpolated as the run is, and `da1/dp = J dy/dp + df/dp`); a
+//! key without one (a count, or one that moves a breakpoint of the forcing, such as the
+//! frequency of a square wave) and reported points take central differences. At the optimum,
 //! with `m` values, `n` parameters and `s² = Σ r² / (m − n)`:
 //!
 //! ```text
@@ -365,18 +365,29 @@ impl FitProblem {
             .collect())
     }
 
-    /// Column `j` of the Jacobian of a trace's residuals at `x`, `sqrt(w) d(model)/dx_j`, from
-    /// the sensitivity of the run to key `j` ([`Model::parameter_sensitivity_at`]) at the
-    /// model's samples that bracket the trace's times (those its values are interpolated
-    /// from). `None` where there is no such sensitivity: points, a key that takes no real
-    /// value, a key that moves a breakpoint of the forcing, a run that fails.
-    pub fn sensitivity_column(&self, x: &[f64], j: usize) -> Option<Vec<f64>> {
+    /// The columns of the Jacobian of a trace's residuals at `x`, `sqrt(w) d(model)/dx_j`,
+    /// that the sensitivities give, one entry per key: from one run with the sensitivities to
+    /// every key that takes a real value ([`Model::parameter_sensitivity_at`]), at the model's
+    /// samples that bracket the trace's times (those its values are interpolated from).
+    /// `None` for a key without one (a key that takes no real value, or one that moves a
+    /// breakpoint of the forcing), and for every key when the data are points or the run fails.
+    pub fn sensitivity_columns(&self, x: &[f64]) -> Vec<Option<Vec<f64>>> {
+        self.sampled_columns(x).unwrap_or_else(|| vec![None; self.bounds.len()])
+    }
+
+    /// [`Self::sensitivity_columns`]; `None` where every entry is.
+    fn sampled_columns(&self, x: &[f64]) -> Option<Vec<Option<Vec<f64>>>> {
         let Data::Trace(trace) = &self.data else {
             return None;
         };
         let s = self.scenario(x).ok()?;
         let (model, _) = Model::from_scenario(&s).ok()?;
-        let near = Neighbours::of(&s, self.bounds[j].key.path, x[j]).ok()?;
+        let (keys, near): (Vec<usize>, Vec<Neighbours>) = (self.bounds.iter().zip(x).enumerate())
+            .filter_map(|(j, (b, v))| Some((j, Neighbours::of(&s, b.key.path, *v).ok()?)))
+            .unzip();
+        if near.is_empty() {
+            return None;
+        }
         // The samples of a run, as its recorder takes them: `k dt <= t_end`, `dt = 1 / sample_hz`.
         let dt = 1.0 / s.sample_hz();
         let grid: Vec<f64> = (0..).map(|k| k as f64 * dt).take_while(|t| *t <= s.t_end()).collect();
@@ -391,25 +402,30 @@ impl FitProblem {
         at.sort_by(f64::total_cmp);
         at.dedup();
         let sens = model.parameter_sensitivity_at(&s, &near, &at).ok()?;
-        if sens.moved_breakpoints > 0 || sens.dy_dp.len() < at.len() {
+        if sens.y.len() < at.len() {
             return None;
         }
         let names = model.state_names();
         let index = |name: &str| names.iter().position(|n| *n == name).expect("a state of the model");
-        Some(
+        let column = |k: usize| -> Vec<f64> {
             trace
                 .columns
                 .iter()
                 .flat_map(|c| {
                     let d: Vec<f64> = match c.name {
-                        "a1" => sens.drate_dp.iter().map(|r| r[index("v1")]).collect(),
-                        name => sens.dy_dp.iter().map(|r| r[index(name)]).collect(),
+                        "a1" => sens.drate_dp[k].iter().map(|r| r[index("v1")]).collect(),
+                        name => sens.dy_dp[k].iter().map(|r| r[index(name)]).collect(),
                     };
                     let at = &at;
                     trace.t.iter().zip(&c.weights).map(move |(t, w)| w.sqrt() * interpolate(at, &d, *t))
                 })
-                .collect(),
-        )
+                .collect()
+        };
+        let mut columns = vec![None; self.bounds.len()];
+        for (k, j) in keys.into_iter().enumerate() {
+            columns[j] = (sens.moved_breakpoints[k] == 0).then(|| column(k));
+        }
+        Some(columns)
     }
 
     /// The weighted residuals at `x`: `sqrt(w) (model − data)` of a trace, `(model − value) /
@@ -485,7 +501,7 @@ fn start_points(p: &FitProblem, extra: Option<&[f64]>, starts: usize, seed: u64)
 fn best_of(p: &FitProblem, points: &[Vec<f64>]) -> Option<lm::Solution> {
     let (lo, hi): (Vec<f64>, Vec<f64>) = p.bounds.iter().map(|b| (b.lo, b.hi)).unzip();
     let f = |x: &[f64]| p.residuals(x).ok();
-    let columns = |x: &[f64], j: usize| p.sensitivity_column(x, j);
+    let columns = |x: &[f64]| p.sensitivity_columns(x);
     let runs: Vec<Option<lm::Solution>> =
         points.par_iter().map(|x0| lm::minimise(&f, Some(&columns), x0, &lo, &hi)).collect();
     runs.into_iter().flatten().min_by(|a, b| a.cost.total_cmp(&b.cost))

@@ -98,8 +98,9 @@ fn the_sensitivity_jacobian_is_that_of_the_residuals() {
     let trace = every_column(&[]);
     let p = problem(&trace, [3.0, 1.0, 3.0]);
     let x = [3.5, 0.8, 2.5];
-    for j in 0..3 {
-        let sens = p.sensitivity_column(&x, j).expect("a sensitivity for a real key of a harmonic force");
+    let columns = p.sensitivity_columns(&x);
+    for (j, column) in columns.into_iter().enumerate() {
+        let sens = column.expect("a sensitivity for a real key of a harmonic force");
         let fd = fd_column(&p, &x, j);
         let scale = fd.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         let worst = sens.iter().zip(&fd).map(|(s, f)| (s - f).abs()).fold(0.0, f64::max);
@@ -114,8 +115,9 @@ fn a_key_that_moves_the_forcings_breakpoints_takes_differences() {
     let bounds = parse_bounds(&["excitation.frequency_hz=4:8".into(), "robot.c1=0.1:2".into()]).unwrap();
     let p =
         FitProblem::new(scenario(&sets), bounds, Trace::parse(&trace, "t.csv").unwrap(), "t.csv").unwrap();
-    assert_eq!(p.sensitivity_column(&[6.0, 0.5], 0), None, "the edges move with the frequency");
-    assert!(p.sensitivity_column(&[6.0, 0.5], 1).is_some(), "c1 moves no edge");
+    let columns = p.sensitivity_columns(&[6.0, 0.5]);
+    assert_eq!(columns[0], None, "the edges move with the frequency");
+    assert!(columns[1].is_some(), "c1 moves no edge");
     let f = fit(&p, 1, 1).unwrap();
     assert_eq!(f.sensitivity, [false, true]);
     let json = vibrobot_study::fit::fit_json(&p, &f);

@@ -1,6 +1,6 @@
 //! Levenberg–Marquardt for bounded least squares, `min Σ r_i(x)²` over `lo <= x <= hi`, with
-//! the Jacobian's columns from the caller (sensitivities) where it has them, else central
-//! differences.
+//! the Jacobian's columns from the caller (sensitivities, all from one call) where it has
+//! them, else central differences.
 //!
 //! Each step solves Marquardt's scaled system (K. Madsen, H. B. Nielsen, O. Tingleff,
 //! "Methods for non-linear least squares problems", IMM DTU, 2004, §3.2):
@@ -24,9 +24,9 @@ pub const MAX_ITERATIONS: usize = 100;
 /// Relative finite-difference step, of the bound's width.
 pub const FD_STEP: f64 = 1e-6;
 
-/// Where the caller has them, the Jacobian's column `j` at `x` (`None`: not there, take
-/// differences).
-pub type Columns<'a> = &'a (dyn Fn(&[f64], usize) -> Option<Vec<f64>> + Sync);
+/// The Jacobian's columns at `x` that the caller has, one entry per parameter (`None`: not
+/// there, take differences).
+pub type Columns<'a> = &'a (dyn Fn(&[f64]) -> Vec<Option<Vec<f64>>> + Sync);
 
 /// A converged (or stopped) run.
 #[derive(Debug, Clone, PartialEq)]
@@ -47,7 +47,7 @@ fn cost(r: &[f64]) -> f64 {
 }
 
 /// The Jacobian of `f` at `x`, the columns `given` has from it, the others by central
-/// differences, and which came from `given` (`None` if a run fails).
+/// differences (in parallel), and which came from `given` (`None` if a run fails).
 fn jacobian(
     f: &(dyn Fn(&[f64]) -> Option<Vec<f64>> + Sync),
     given: Option<Columns>,
@@ -55,10 +55,13 @@ fn jacobian(
     lo: &[f64],
     hi: &[f64],
 ) -> Option<(DMatrix<f64>, Vec<bool>)> {
-    let columns: Vec<Option<(Vec<f64>, bool)>> = (0..x.len())
+    let given = given.map_or_else(|| vec![None; x.len()], |g| g(x));
+    assert_eq!(given.len(), x.len(), "one given column or None per parameter");
+    let columns: Vec<Option<(Vec<f64>, bool)>> = given
         .into_par_iter()
-        .map(|j| {
-            if let Some(c) = given.and_then(|g| g(x, j)) {
+        .enumerate()
+        .map(|(j, given)| {
+            if let Some(c) = given {
                 return Some((c, true));
             }
             let h = FD_STEP * (hi[j] - lo[j]);
