@@ -501,9 +501,9 @@ mod tests {
         let (yp, ym) = (end(&plus), end(&minus));
         assert_eq!(end(&ball).stats.events.values().sum::<u64>(), 3, "three bounces");
         let dy_de = &s.dy_dp[0];
-        for i in 0..2 {
+        for (i, d) in dy_de.iter().enumerate() {
             let fd = (yp.y[i] - ym.y[i]) / (2.0 * h);
-            assert!((dy_de[i] - fd).abs() <= 1e-6 * fd.abs().max(1.0), "dy{i}/de {} vs {fd}", dy_de[i]);
+            assert!((d - fd).abs() <= 1e-6 * fd.abs().max(1.0), "dy{i}/de {d} vs {fd}");
         }
         assert!(dy_de[0].abs() > 0.1, "the bounces move the ball: {dy_de:?}");
         assert_eq!((s.tangential_events, s.moved_breakpoints), (0, vec![0]));

@@ -382,7 +382,11 @@ impl FitProblem {
         };
         let s = self.scenario(x).ok()?;
         let (model, _) = Model::from_scenario(&s).ok()?;
-        let (keys, near): (Vec<usize>, Vec<Neighbours>) = (self.bounds.iter().zip(x).enumerate())
+        let (keys, near): (Vec<usize>, Vec<Neighbours>) = self
+            .bounds
+            .iter()
+            .zip(x)
+            .enumerate()
             .filter_map(|(j, (b, v))| Some((j, Neighbours::of(&s, b.key.path, *v).ok()?)))
             .unzip();
         if near.is_empty() {
