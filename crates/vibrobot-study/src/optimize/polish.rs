@@ -12,7 +12,7 @@
 //! ```
 //!
 //! with `a` the body's advance over the orbit; `DP`, `dP/dp`, `da/dr` and `da/dp` come from the
-//! variational equations through every event ([`vibrobot_core::orbit::map_eval_with_parameter`]),
+//! variational equations through every event ([`vibrobot_core::orbit::map_eval_with_parameters`]),
 //! `T'` from the neighbouring members. The orbit is found by Newton's method from the steady
 //! run's last stroboscopic state, so it is the attractor the evaluation reached.
 //!
@@ -158,21 +158,20 @@ pub fn speed_gradient(p: &Problem, values: &[f64], steady: &SteadyState) -> Resu
         .zip(values)
         .map(|(b, v)| {
             let near = Neighbours::of(&s, b.key.path, *v).map_err(|e| e.to_string())?;
-            let ev =
-                model.map_eval_with_parameter(&s, &near, &orbit.relative, n).map_err(|e| e.to_string())?;
-            if ev.moved_breakpoints > 0 {
+            let ev = model
+                .map_eval_with_parameters(&s, std::slice::from_ref(&near), &orbit.relative, n)
+                .map_err(|e| e.to_string())?;
+            if ev.moved_breakpoints[0] > 0 {
                 return Err(format!("{} moves a breakpoint of the forcing", b.key.path));
             }
-            let dp = DVector::from_column_slice(
-                ev.parameter.as_deref().expect("map_eval_with_parameter gives dP/dp"),
-            );
+            let dp = DVector::from_column_slice(&ev.parameters[0]);
             let dr = (DMatrix::identity(m, m) - &ev.jacobian)
                 .lu()
                 .solve(&dp)
                 .ok_or_else(|| "I - DP is singular (a multiplier at 1)".to_string())?;
             let dperiod = n as f64 * (near.plus.period() - near.minus.period()) / (2.0 * near.h);
             let dadvance: f64 = ev.advance_gradient.iter().zip(dr.iter()).map(|(a, b)| a * b).sum::<f64>()
-                + ev.advance_parameter.expect("map_eval_with_parameter gives it");
+                + ev.advance_parameters[0];
             Ok(dadvance / period - orbit.mean_speed_m_s * dperiod / period)
         })
         .collect()
