@@ -153,25 +153,30 @@ pub fn speed_gradient(p: &Problem, values: &[f64], steady: &SteadyState) -> Resu
         model.orbit(&s, &steady.strobe_state, &oopts).map_err(|e| format!("no periodic orbit: {e}"))?;
     let m = orbit.relative.len();
     let period = n as f64 * model.period();
-    p.bounds
+    let near: Vec<Neighbours> = p
+        .bounds
         .iter()
         .zip(values)
-        .map(|(b, v)| {
-            let near = Neighbours::of(&s, b.key.path, *v).map_err(|e| e.to_string())?;
-            let ev = model
-                .map_eval_with_parameters(&s, std::slice::from_ref(&near), &orbit.relative, n)
-                .map_err(|e| e.to_string())?;
-            if ev.moved_breakpoints[0] > 0 {
-                return Err(format!("{} moves a breakpoint of the forcing", b.key.path));
-            }
-            let dp = DVector::from_column_slice(&ev.parameters[0]);
-            let dr = (DMatrix::identity(m, m) - &ev.jacobian)
-                .lu()
-                .solve(&dp)
+        .map(|(b, v)| Neighbours::of(&s, b.key.path, *v))
+        .collect::<Result<_, _>>()
+        .map_err(|e| e.to_string())?;
+    // One run for every key: DP and each dP/dp.
+    let ev = model.map_eval_with_parameters(&s, &near, &orbit.relative, n).map_err(|e| e.to_string())?;
+    if let Some(b) = p.bounds.iter().zip(&ev.moved_breakpoints).find(|(_, moved)| **moved > 0).map(|(b, _)| b)
+    {
+        return Err(format!("{} moves a breakpoint of the forcing", b.key.path));
+    }
+    let lu = (DMatrix::identity(m, m) - &ev.jacobian).lu();
+    near.iter()
+        .zip(&ev.parameters)
+        .zip(&ev.advance_parameters)
+        .map(|((near, dp), dadvance_dp)| {
+            let dr = lu
+                .solve(&DVector::from_column_slice(dp))
                 .ok_or_else(|| "I - DP is singular (a multiplier at 1)".to_string())?;
             let dperiod = n as f64 * (near.plus.period() - near.minus.period()) / (2.0 * near.h);
-            let dadvance: f64 = ev.advance_gradient.iter().zip(dr.iter()).map(|(a, b)| a * b).sum::<f64>()
-                + ev.advance_parameters[0];
+            let dadvance: f64 =
+                ev.advance_gradient.iter().zip(dr.iter()).map(|(a, b)| a * b).sum::<f64>() + dadvance_dp;
             Ok(dadvance / period - orbit.mean_speed_m_s * dperiod / period)
         })
         .collect()
