@@ -10,7 +10,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use vibrobot_core::excitation::{DUTY, SOURCE, WAVEFORM};
-use vibrobot_core::ground::{GroundParams, LawKind};
+use vibrobot_core::ground::{GroundParams, LawKind, INCLINE};
 use vibrobot_core::models::centrifugal::{self, CentrifugalParams, CentrifugalRobot};
 use vibrobot_core::models::solenoid::{
     self, BodyInertia, SolenoidParams, SolenoidRobot, BODY_INERTIA, C1, DELTA0, K1,
@@ -93,6 +93,17 @@ fn main() {
         &[(&SOURCE, "motor")],
         &[(&motor::STALL_TORQUE, 0.6), (&motor::NO_LOAD_SPEED, 55.0), (&motor::ROTOR_INERTIA, 5e-4)],
     );
+    // scenarios/motor_slope.toml: that robot climbing 5 degrees.
+    let motor_slope = built(
+        &centrifugal::SPEC,
+        &[(&SOURCE, "motor")],
+        &[
+            (&motor::STALL_TORQUE, 0.6),
+            (&motor::NO_LOAD_SPEED, 55.0),
+            (&motor::ROTOR_INERTIA, 5e-4),
+            (&INCLINE, 5.0),
+        ],
+    );
     // scenarios/capsule_forward.toml: the capsule robot on dry friction.
     let capsule = SolenoidRobot::new(SolenoidParams {
         m1: 0.1,
@@ -114,6 +125,7 @@ fn main() {
             bench("solenoid 6 Hz (Fig. 7)", &solenoid, m, keep);
             bench("solenoid, 12 V coil, 12 Hz", coil.as_ref(), m, keep);
             bench("centrifugal, 12 V gearmotor", motor.as_ref(), m, keep);
+            bench("gearmotor, 5 deg slope", motor_slope.as_ref(), m, keep);
             bench("capsule 6 Hz (capsule_forward)", &capsule, m, keep);
         }
     }

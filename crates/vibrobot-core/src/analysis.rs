@@ -393,7 +393,7 @@ pub fn run_into<R: Robot>(
     let names = robot.state_names();
     let mut recorder = Recorder::new(names.len(), t_end, t_s, sample_hz, sink);
     let y0 = robot.rest_state();
-    if robot.ground().flies() && robot.ground().load.at(0.0) <= 0.0 {
+    if robot.ground().flies() && robot.normal_load(&robot.initial_mode(0.0, &y0), 0.0, &y0) <= 0.0 {
         // Off the floor from the start (no lift-off event).
         recorder.flight_start = Some(0.0);
     }

@@ -46,6 +46,7 @@ use std::ops::ControlFlow;
 use crate::clutch::{Chassis, Clutch};
 use crate::driver::{Event, Observer, Segment};
 use crate::events::EventKind;
+use crate::ground::coulomb::Slip;
 use crate::ground::{Ground, GroundMode, Law};
 use crate::models::Robot;
 
@@ -161,18 +162,19 @@ pub fn clutch_losses(chassis: &Chassis, clutch: Clutch, v1: f64, p: &mut Power) 
     }
 }
 
-/// The ground's losses in `mode` at time `t` and speed `v1`: rolling resistance on the clutch
-/// law, kinetic friction `mu_k W |v1|` while slipping on the Coulomb law, none in flight.
-pub fn ground_losses(ground: &Ground, mode: GroundMode, t: f64, v1: f64, p: &mut Power) {
+/// The ground's losses in `mode` at speed `v1`: rolling resistance on the clutch law, kinetic
+/// friction `mu_k W |v1|` while slipping on the Coulomb law (`w()`: the floor's normal load in
+/// `mode`, read only there), none in flight.
+pub fn ground_losses(ground: &Ground, mode: GroundMode, w: impl FnOnce() -> f64, v1: f64, p: &mut Power) {
     match (mode, ground.law) {
         (GroundMode::Clutch(c), Law::Clutch(ch)) => clutch_losses(&ch, c, v1, p),
         (GroundMode::Coulomb(slip), Law::Coulomb(c)) => {
             let mu = match slip {
-                crate::ground::coulomb::Slip::Forward => c.mu_k,
-                crate::ground::coulomb::Slip::Backward => c.mu_k_back,
-                crate::ground::coulomb::Slip::Stick => 0.0,
+                Slip::Forward => c.mu_k,
+                Slip::Backward => c.mu_k_back,
+                Slip::Stick => return,
             };
-            p.add(Loss::Friction, mu * ground.load.at(t) * v1.abs());
+            p.add(Loss::Friction, mu * w() * v1.abs());
         }
         _ => {}
     }

@@ -125,3 +125,52 @@ fn steady_input_power_of_a_held_damped_plunger_is_the_forced_oscillator_closed_f
     assert_eq!(st.steady_cost_of_transport, None, "a held robot has no cost of transport");
     assert_eq!(st.speed_per_power_m_per_j(), Some(0.0));
 }
+
+#[test]
+fn motor_on_dry_friction_and_in_flight_balances_its_energy() {
+    // The gearmotor robot of scenarios/centrifugal_motor_12v_gearmotor.toml from rest, on dry
+    // friction (W, and so mu_k W, moves with the rotor's Omega'), and a faster motor (90 rad/s
+    // no-load: m2 r Omega^2 passes M g = 11.3 N at 63.5 rad/s) that hops once spun up. A
+    // friction loss booked on another W than the dynamics use leaves a residual far above the
+    // bound (measured on the first case: 0.12 of the work with the static M g cos(alpha),
+    // 4.5e-4 with the held body's W, which lacks the slip's Omega' term).
+    use vibrobot_core::excitation::SOURCE;
+    use vibrobot_core::ground::{FLIGHT, INCLINE, LAW, MU_K_BACK, MU_S_BACK};
+    use vibrobot_core::models::{centrifugal, motor_rotor as motor};
+    use vibrobot_core::spec::{Key, Value, Values};
+    let slope: &[(&Key, f64)] = &[(&INCLINE, 5.0), (&MU_S_BACK, 0.5), (&MU_K_BACK, 0.4)];
+    let cases: [(&str, &str, f64, bool, &[(&Key, f64)]); 4] = [
+        ("gearmotor", "coulomb", 55.0, false, &[]),
+        ("gearmotor 5 deg uphill, mu_back 0.5/0.4", "coulomb", 55.0, false, slope),
+        ("fast motor", "coulomb", 90.0, true, &[]),
+        ("fast motor", "clutch", 90.0, true, &[]),
+    ];
+    for (name, law, no_load, flight, extra) in cases {
+        let mut v = Values::new();
+        v.set(&SOURCE, Value::Word("motor")).unwrap();
+        v.set(&LAW, Value::Word(law)).unwrap();
+        v.set(&FLIGHT, Value::Flag(flight)).unwrap();
+        let motor_keys =
+            [(&motor::STALL_TORQUE, 0.6), (&motor::NO_LOAD_SPEED, no_load), (&motor::ROTOR_INERTIA, 5e-4)];
+        for (key, x) in motor_keys.iter().chain(extra) {
+            v.set(key, Value::Real(*x)).unwrap();
+        }
+        let model = (centrifugal::SPEC.build)(&v).unwrap().model;
+        let out = model.run(3.0, &Options::default(), &record(100.0)).unwrap();
+        let e = out.summary.energy.unwrap();
+        let loss = |n: &str| e.losses.iter().find(|(k, _)| *k == n).unwrap().1;
+        let rel = e.relative_residual.unwrap();
+        println!(
+            "{name}, {law}, flight {flight}: W_in {:.6e} J, friction {:.4e} J, landings {:.4e} J, \
+             residual {:.2e} J ({rel:.2e}), events {:?}",
+            e.input_work_j,
+            loss("friction_j"),
+            loss("plastic_landing_j"),
+            e.residual_j,
+            out.summary.stats.events,
+        );
+        assert_eq!(loss("friction_j") > 0.0, law == "coulomb", "{name}, {law}");
+        assert_eq!(loss("plastic_landing_j") > 0.0, flight, "{name}, {law}");
+        assert!(rel < 1e-7, "{name}, {law}: residual {:e} J is {rel:e} of the input work", e.residual_j);
+    }
+}

@@ -1,17 +1,18 @@
 //! The DC-motor-driven centrifugal robot (`excitation.source = "motor"`) against closed forms
 //! and against the constant-speed robot it contains.
 
-use std::f64::consts::TAU;
+use std::f64::consts::{FRAC_PI_2, TAU};
 
+use vibrobot_core::events::EventKind;
 use vibrobot_core::excitation::SOURCE;
-use vibrobot_core::ground::{GroundParams, FLIGHT, INCLINE, LAW};
+use vibrobot_core::ground::{FLIGHT, INCLINE, LAW, MU_K, MU_K_BACK, MU_S, MU_S_BACK};
 use vibrobot_core::models::centrifugal::{self, CentrifugalParams, CentrifugalRobot};
 use vibrobot_core::models::motor_rotor::{
     BEARING_DAMPING, NO_LOAD_SPEED, ROTOR_INERTIA, STALL_TORQUE, START_SPEED,
 };
 use vibrobot_core::registry::LumpedModel;
-use vibrobot_core::spec::{Key, Value, Values, ROLLING_RESISTANCE};
-use vibrobot_core::{run, Options, RecordOptions};
+use vibrobot_core::spec::{Key, Value, Values, FREQUENCY, M1, PHASE, ROLLING_RESISTANCE};
+use vibrobot_core::{run, Event, Options, RecordOptions, Run, SimError};
 
 fn rec(sample_hz: f64) -> RecordOptions {
     RecordOptions { sample_hz, keep_samples: true, keep_events: true }
@@ -89,29 +90,177 @@ fn stiff_motor_at_the_rotor_speed_reproduces_the_constant_speed_robot() {
 }
 
 /// The motor in the constant-speed limit at `w`: `Omega_0 = w`, started at `w`, and a rotor
-/// so heavy (`J_r = 1e9 kg m^2`) that no torque on it changes its speed measurably.
-fn constant_speed_motor(w: f64, alpha_deg: f64) -> Box<dyn LumpedModel> {
+/// so heavy (`J_r = 1e9 kg m^2`) that no torque on it changes its speed measurably; on the
+/// ground set by `ground`.
+fn constant_speed_motor(w: f64, ground: &[(&'static Key, Value)]) -> Box<dyn LumpedModel> {
     let mut v = motor(&[(&NO_LOAD_SPEED, w), (&START_SPEED, w), (&ROTOR_INERTIA, 1e9)]);
-    v.set(&INCLINE, Value::Real(alpha_deg)).unwrap();
+    for (key, x) in ground {
+        v.set(key, x.clone()).unwrap();
+    }
     build(&v)
+}
+
+/// The force-driven robot at `f` on the ground set by `ground`.
+fn constant_speed_robot(f: f64, ground: &[(&'static Key, Value)]) -> Box<dyn LumpedModel> {
+    let mut v = Values::new();
+    v.set(&FREQUENCY, Value::Real(f)).unwrap();
+    for (key, x) in ground {
+        v.set(key, x.clone()).unwrap();
+    }
+    build(&v)
+}
+
+fn incline(alpha_deg: f64) -> [(&'static Key, Value); 1] {
+    [(&INCLINE, Value::Real(alpha_deg))]
+}
+
+/// The largest difference of column `name` between two runs sampled alike, and the largest
+/// magnitude in `reference`.
+fn column_gap(out: &Run, reference: &Run, name: &str) -> (f64, f64) {
+    let (x, x_ref) = (out.trajectory.column(name).unwrap(), reference.trajectory.column(name).unwrap());
+    assert_eq!(x.len(), x_ref.len());
+    let worst = x.iter().zip(x_ref).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    (worst, x_ref.iter().fold(0.0, |m: f64, a| m.max(a.abs())))
+}
+
+fn count(out: &Run, kind: EventKind) -> usize {
+    out.events.iter().filter(|e| e.kind == kind).count()
+}
+
+/// The events of `out` and `reference` are the same kinds in the same order, each at the same
+/// instant to `tol` s; clutch grazes aside (whether a tangential touch of `v1 = 0` dips below
+/// zero numerically, and is logged, is round-off).
+fn assert_same_events(out: &Run, reference: &Run, tol: f64, case: &str) {
+    let real = |r: &'_ Run| -> Vec<Event> {
+        let graze = [EventKind::ClutchGraze, EventKind::ClutchGrazeEnd];
+        r.events.iter().filter(|e| !graze.contains(&e.kind)).cloned().collect()
+    };
+    let (a, b) = (real(out), real(reference));
+    assert_eq!(a.len(), b.len(), "{case}: event counts");
+    for (a, b) in a.iter().zip(&b) {
+        assert_eq!(a.kind, b.kind, "{case}: at {} s", b.t);
+        assert!((a.t - b.t).abs() < tol, "{case}: {:?} at {} s, reference {} s", a.kind, a.t, b.t);
+    }
 }
 
 #[test]
 fn motor_on_a_slope_reproduces_the_constant_speed_robot_on_it() {
     for (f, alpha) in [(6.0, 5.0), (9.0, -3.0)] {
-        let ground = GroundParams { incline_deg: alpha, ..GroundParams::default() };
-        let ideal =
-            CentrifugalRobot::new(CentrifugalParams { frequency_hz: f, ground, ..Default::default() })
-                .unwrap();
-        let reference = run(&ideal, 1.0, &tight(), &rec(200.0)).unwrap();
-        let out = constant_speed_motor(TAU * f, alpha).run(1.0, &tight(), &rec(200.0)).unwrap();
-        let (x, x_ref) = (out.trajectory.column("x1").unwrap(), reference.trajectory.column("x1").unwrap());
-        assert_eq!(x.len(), x_ref.len());
-        let worst = x.iter().zip(x_ref).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-        let scale = x_ref.iter().fold(0.0, |m: f64, a| m.max(a.abs()));
+        let ideal = constant_speed_robot(f, &incline(alpha));
+        let reference = ideal.run(1.0, &tight(), &rec(200.0)).unwrap();
+        let out = constant_speed_motor(TAU * f, &incline(alpha)).run(1.0, &tight(), &rec(200.0)).unwrap();
+        let (worst, scale) = column_gap(&out, &reference, "x1");
         assert!(scale > 1e-3, "f = {f}, alpha = {alpha}: the robot hardly moves ({scale} m)");
         assert!(worst < 1e-8 * scale, "f = {f}, alpha = {alpha}: x1 differs by {worst:e} m");
     }
+}
+
+/// The Coulomb law with the given coefficients, on a slope.
+fn dry(mu: [f64; 4], alpha_deg: f64) -> Vec<(&'static Key, Value)> {
+    let mut out = vec![(&LAW, Value::Word("coulomb")), (&INCLINE, Value::Real(alpha_deg))];
+    out.extend([&MU_S, &MU_K, &MU_S_BACK, &MU_K_BACK].into_iter().zip(mu.map(Value::Real)));
+    out
+}
+
+#[test]
+fn motor_on_dry_friction_reproduces_the_constant_speed_robot_on_it() {
+    // The rotor's force m2 r w^2 (4.0 N at 6 Hz, 8.9 N at 9 Hz) against static bands of
+    // 2.3-5.6 N: the body sticks, slips forward and backward, and reverses.
+    let cases = [
+        (6.0, [0.3, 0.25, 0.3, 0.25], 0.0),
+        (9.0, [0.2, 0.15, 0.5, 0.4], 5.0),
+        (6.0, [0.25, 0.2, 0.3, 0.3], -3.0),
+    ];
+    let mut kinds = [0; 4];
+    for (f, mu, alpha) in cases {
+        let case = format!("{f} Hz, mu {mu:?}, {alpha} deg");
+        let ground = dry(mu, alpha);
+        let reference = constant_speed_robot(f, &ground).run(1.0, &tight(), &rec(200.0)).unwrap();
+        let out = constant_speed_motor(TAU * f, &ground).run(1.0, &tight(), &rec(200.0)).unwrap();
+        let (worst, scale) = column_gap(&out, &reference, "x1");
+        let (v_worst, v_scale) = column_gap(&out, &reference, "v1");
+        println!("{case}: x1 off by {worst:.2e} of {scale:.3e} m, v1 by {v_worst:.2e} of {v_scale:.3e} m/s");
+        assert!(scale > 5e-4, "{case}: the robot hardly moves ({scale} m)");
+        assert!(
+            worst < 1e-8 * scale && v_worst < 1e-8 * v_scale,
+            "{case}: x1 {worst:e} m, v1 {v_worst:e} m/s"
+        );
+        assert_same_events(&out, &reference, 1e-9, &case);
+        for (n, kind) in kinds.iter_mut().zip([
+            EventKind::Stick,
+            EventKind::SlipForward,
+            EventKind::SlipBackward,
+            EventKind::SlipReverse,
+        ]) {
+            *n += count(&out, kind);
+        }
+    }
+    assert!(kinds.iter().all(|n| *n > 0), "sticks, slips both ways and reversals: {kinds:?}");
+}
+
+#[test]
+fn motor_in_flight_reproduces_the_constant_speed_robot_in_flight() {
+    // Above lift-off (m2 r w^2 = 15.9 N at 12 Hz, 21.6 N at 14 Hz, against M g = 11.3 N).
+    let flight = (&FLIGHT, Value::Flag(true));
+    let cases = [
+        (12.0, vec![flight.clone()]),
+        (12.0, [dry([0.3, 0.25, 0.3, 0.25], 0.0), vec![flight.clone()]].concat()),
+        (14.0, [dry([0.2, 0.15, 0.5, 0.4], 5.0), vec![flight.clone()]].concat()),
+        // Off the floor from the start: W(0) = M g - m2 r w^2 < 0 with the unbalance on top.
+        (16.0, vec![flight.clone(), (&PHASE, Value::Real(FRAC_PI_2))]),
+    ];
+    for (f, ground) in cases {
+        let case = format!("{f} Hz, {:?}", ground.iter().map(|(k, v)| (k.path, v)).collect::<Vec<_>>());
+        let reference = constant_speed_robot(f, &ground).run(1.0, &tight(), &rec(200.0)).unwrap();
+        let out = constant_speed_motor(TAU * f, &ground).run(1.0, &tight(), &rec(200.0)).unwrap();
+        assert!(count(&out, EventKind::LiftOff) > 2 && count(&out, EventKind::Landing) > 2, "{case}");
+        assert_same_events(&out, &reference, 1e-9, &case);
+        for name in ["x1", "y"] {
+            let (worst, scale) = column_gap(&out, &reference, name);
+            println!("{case}: {name} off by {worst:.2e} of {scale:.3e} m");
+            assert!(worst < 1e-8 * scale, "{case}: {name} differs by {worst:e} m of {scale:e} m");
+        }
+        let (a, b) = (&out.summary.ground.unwrap(), &reference.summary.ground.unwrap());
+        let (share, share_ref) = (a.airborne_fraction.unwrap(), b.airborne_fraction.unwrap());
+        assert!(share > 0.1 && (share - share_ref).abs() < 1e-9, "{case}: airborne {share} vs {share_ref}");
+        assert!((a.min_normal_load_n - b.min_normal_load_n).abs() < 1e-6, "{case}: {a:?} vs {b:?}");
+    }
+}
+
+#[test]
+fn motor_on_dry_friction_stops_at_lift_off_without_flight() {
+    // W = M g - m2 r w^2 sin(w t) first reaches 0 at sin(w t) = M g / (m2 r w^2).
+    let (m, m2, r, f) = (1.15, 0.1, 0.028, 12.0);
+    let w = TAU * f;
+    let exact = (m * 9.81 / (m2 * r * w * w)).asin() / w;
+    match constant_speed_motor(w, &dry([0.3, 0.25, 0.3, 0.25], 0.0)).run(0.5, &tight(), &rec(100.0)) {
+        Err(e @ SimError::LiftOff { t, normal_load_n }) => {
+            assert!((t - exact).abs() < 1e-10 && normal_load_n <= 0.0 && normal_load_n > -1e-9, "{e}");
+            assert!(e.to_string().contains("ground.flight = true"), "{e}");
+        }
+        other => panic!("expected a lift-off error, got {:?}", other.map(|r| r.summary)),
+    }
+}
+
+#[test]
+fn motor_on_dry_friction_in_the_clutch_limit_is_the_clutch_motor() {
+    // No friction forward and a static band no backward force leaves (mu_s_back = 1e9; the
+    // kinetic mu_k_back = 1 is never used): the one-way clutch without rolling resistance. The
+    // spin-up from rest makes Omega, and with it P and W, vary.
+    let clutch = build(&motor(&[])).run(2.0, &tight(), &rec(500.0)).unwrap();
+    let mut v = motor(&[(&MU_S, 0.0), (&MU_K, 0.0), (&MU_S_BACK, 1e9), (&MU_K_BACK, 1.0)]);
+    v.set(&LAW, Value::Word("coulomb")).unwrap();
+    let dry = build(&v).run(2.0, &tight(), &rec(500.0)).unwrap();
+    for name in ["x1", "v1", "phi", "omega"] {
+        let (worst, scale) = column_gap(&dry, &clutch, name);
+        println!("{name}: off by {worst:.2e} of {scale:.3e}");
+        assert!(worst < 1e-8 * scale, "{name} differs by {worst:e} of {scale:e}");
+    }
+    let locks = count(&clutch, EventKind::ClutchLock);
+    assert!(locks > 0, "the clutch never locks: the test shows nothing");
+    // Every lock is a stick, and so is every touch the clutch holds for an instant (a graze).
+    assert_eq!(locks + count(&clutch, EventKind::ClutchGrazeEnd), count(&dry, EventKind::Stick));
+    assert_eq!(count(&dry, EventKind::SlipBackward) + count(&dry, EventKind::SlipReverse), 0);
 }
 
 #[test]
@@ -119,7 +268,7 @@ fn motor_normal_load_and_lift_off_are_the_constant_speed_closed_forms() {
     let (m, m2, r, g) = (1.05 + 0.1, 0.1, 0.028, 9.81);
     for (f, alpha) in [(12.0, 0.0), (15.0, 10.0), (5.0, 0.0)] {
         let w = TAU * f;
-        let out = constant_speed_motor(w, alpha).run(0.5, &tight(), &rec(100.0)).unwrap();
+        let out = constant_speed_motor(w, &incline(alpha)).run(0.5, &tight(), &rec(100.0)).unwrap();
         let ground = out.summary.ground.as_ref().unwrap();
         let (weight, lift) = (m * g * f64::to_radians(alpha).cos(), m2 * r * w * w);
         let min = weight - lift;
@@ -178,15 +327,24 @@ fn bad_motor_values_name_key_and_value() {
         v.set(&NO_LOAD_SPEED, Value::Real(0.0)).unwrap_err().to_string(),
         "motor.no_load_speed_rad_s = 0: must be a finite number > 0"
     );
-    let mut dry = motor(&[]);
+    // Kinetic friction beyond the motor's Painlevé bound (sqrt(K (K - 2)), K = 2 M J_a / (m2 r)^2;
+    // 0.458 for this light body under a bare unbalance, K = 2 M / m2 = 2.1) leaves the slip equations unsolvable.
+    let mut dry = motor(&[(&M1, 0.005), (&ROTOR_INERTIA, 0.0), (&MU_S, 0.5), (&MU_K, 0.46)]);
     dry.set(&LAW, Value::Word("coulomb")).unwrap();
     assert_eq!(
         err(&dry),
-        "ground.law = coulomb: must be clutch for excitation.source = motor (that model has only the clutch law so far)"
+        "ground.mu_k = 0.46: must be < 0.458258 for excitation.source = motor with these masses \
+         (sqrt(K (K - 2)), K = 2 (m1 + m2) J_a / (m2 r)^2: at and above it dry friction leaves the \
+         slip equations of body and rotor without a unique solution, Painlevé's paradox)"
     );
-    let mut flying = motor(&[]);
-    flying.set(&FLIGHT, Value::Flag(true)).unwrap();
-    assert!(err(&flying).starts_with("ground.flight = true: must be false"), "{}", err(&flying));
+    dry.set(&MU_K, Value::Real(0.45)).unwrap();
+    assert!((centrifugal::SPEC.build)(&dry).is_ok());
+    let mut kinetic_above_static = motor(&[(&MU_K, 0.35)]);
+    kinetic_above_static.set(&LAW, Value::Word("coulomb")).unwrap();
+    assert_eq!(
+        err(&kinetic_above_static),
+        "ground.mu_k = 0.35: must be <= ground.mu_s = 0.3 (kinetic friction cannot exceed static friction)"
+    );
     assert_eq!(
         motor(&[]).set(&INCLINE, Value::Real(-91.0)).unwrap_err().to_string(),
         "ground.incline_deg = -91: must be in (-90, 90)"

@@ -95,11 +95,13 @@ impl Coulomb {
         }
     }
 
-    /// `d a1/dp` of [`Self::accel`] (the normal load depends on time alone).
-    pub fn accel_gradient(&self, slip: Slip) -> f64 {
+    /// `(d a1/dp, d a1/dw)` of [`Self::accel`] (constant in each state: it is linear).
+    pub fn accel_gradient(&self, slip: Slip) -> (f64, f64) {
+        let m = self.body_mass;
         match slip {
-            Slip::Forward | Slip::Backward => 1.0 / self.body_mass,
-            Slip::Stick => 0.0,
+            Slip::Forward => (1.0 / m, -self.mu_k / m),
+            Slip::Backward => (1.0 / m, self.mu_k_back / m),
+            Slip::Stick => (0.0, 0.0),
         }
     }
 

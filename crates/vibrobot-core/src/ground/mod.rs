@@ -20,7 +20,15 @@
 //! [`crate::models::motor_rotor`]) marks its ground with [`Ground::with_state_load`]: `load`
 //! then holds only the static part `M_g g cos(alpha)`, the robot computes `W` from its state
 //! ([`crate::models::Robot::normal_load`]), and the summary watches that `W` along the dense
-//! output instead of the closed form ([`crate::analysis`]).
+//! output instead of the closed form ([`crate::analysis`]). Such a robot calls the `_with`
+//! methods ([`Ground::rhs_with`], [`Ground::guard_values_with`], [`Ground::jump_with`],
+//! [`Ground::initial_with`], [`Ground::admissible_with`]) with its own [`Loads`]: where its
+//! `P` and `W` depend on the body's acceleration (the motor's do, through `Omega'`), it hands
+//! the ground their values with the body held (`x1'' = y'' = 0`), on which the law decides as
+//! the clutch decides on the force it must hold, takes the held accelerations of
+//! [`Ground::rhs_with`], and solves the coupling itself from the law's affine
+//! [`Ground::response`]; [`Loads::w_in`] is its actual normal load in a mode (lift-off, the
+//! decision to fly). For a robot with `W(t)` the methods without `_with` read the closed form.
 //!
 //! Lift-off. Under the clutch law without flight the run goes on as the paper's model (its
 //! guards and events exactly as before) and the summary reports when the robot would have
@@ -32,7 +40,8 @@
 //! `M_b a1 = P` (no ground force along x). It lands when `y` falls to 0 (or, found between
 //! samples, at a minimum of `y` below 0): plastically, `y = y' := 0`; the clutch law then sets
 //! a negative `v1` to 0, the Coulomb law keeps `v1`, and the mode is decided as from rest. A
-//! landing where `W <= 0` only stops the fall: the body stays off the floor (no event).
+//! landing where `W <= 0` (in the mode the law would take) only stops the fall: the body
+//! stays off the floor (no event).
 
 pub mod clutch;
 pub mod coulomb;
@@ -480,19 +489,52 @@ impl Ground {
         }
     }
 
+    /// The loads of a robot whose normal load is this ground's `W(t)`, for active force `p`.
+    fn at(&self, t: f64, p: f64) -> TimeLoads<'_> {
+        TimeLoads { load: &self.load, t, p }
+    }
+
     /// Writes `dy[1]` (and the height's rates, in flight) for active force `p`.
     #[inline]
     pub fn rhs(&self, mode: GroundMode, t: f64, y: &[f64], p: f64, dy: &mut [f64]) {
+        self.rhs_with(mode, y, p, || self.load.at(t), dy);
+    }
+
+    /// [`Ground::rhs`] for active force `p` and normal load `w()` (read only where the mode
+    /// needs it: slipping on dry friction, and in flight).
+    #[inline]
+    pub fn rhs_with(&self, mode: GroundMode, y: &[f64], p: f64, w: impl Fn() -> f64, dy: &mut [f64]) {
         dy[1] = match (mode, self.law) {
             (GroundMode::Clutch(c), Law::Clutch(ch)) => ch.accel(c, p, y[1]),
-            (GroundMode::Coulomb(s), Law::Coulomb(c)) => c.accel(s, p, self.load.at(t)),
+            (GroundMode::Coulomb(s), Law::Coulomb(c)) => c.accel(s, p, w()),
             _ => p / self.body_mass(),
         };
         if let Some(h) = self.flight {
             (dy[h], dy[h + 1]) = match mode {
-                GroundMode::Airborne => (y[h + 1], -self.load.at(t) / self.carried_mass),
+                GroundMode::Airborne => (y[h + 1], -w() / self.carried_mass),
                 _ => (0.0, 0.0),
             };
+        }
+    }
+
+    /// How the accelerations of [`Ground::rhs_with`] in `mode` depend on its inputs (constant
+    /// within a mode: every law is affine in `P`, `v1` and `W`).
+    pub fn response(&self, mode: GroundMode) -> Response {
+        match (mode, self.law) {
+            (GroundMode::Clutch(c), Law::Clutch(ch)) => {
+                let (a1_per_p, a1_per_v1) = ch.accel_gradient(c);
+                Response { a1_per_p, a1_per_v1, a1_per_w: 0.0, ay_per_w: 0.0 }
+            }
+            (GroundMode::Coulomb(s), Law::Coulomb(c)) => {
+                let (a1_per_p, a1_per_w) = c.accel_gradient(s);
+                Response { a1_per_p, a1_per_v1: 0.0, a1_per_w, ay_per_w: 0.0 }
+            }
+            _ => Response {
+                a1_per_p: 1.0 / self.body_mass(),
+                a1_per_v1: 0.0,
+                a1_per_w: 0.0,
+                ay_per_w: -1.0 / self.carried_mass,
+            },
         }
     }
 
@@ -501,15 +543,11 @@ impl Ground {
     /// The other rows are left as they are.
     pub fn jacobian_rows(&self, mode: GroundMode, dp_dy: &[f64], jac: &mut [f64]) {
         let n = dp_dy.len();
-        let (per_p, per_v1) = match (mode, self.law) {
-            (GroundMode::Clutch(c), Law::Clutch(ch)) => ch.accel_gradient(c),
-            (GroundMode::Coulomb(s), Law::Coulomb(c)) => (c.accel_gradient(s), 0.0),
-            _ => (1.0 / self.body_mass(), 0.0),
-        };
+        let Response { a1_per_p, a1_per_v1, .. } = self.response(mode);
         for (a, dp) in jac[n..2 * n].iter_mut().zip(dp_dy) {
-            *a = per_p * dp;
+            *a = a1_per_p * dp;
         }
-        jac[n + 1] += per_v1;
+        jac[n + 1] += a1_per_v1;
         if let Some(h) = self.flight {
             jac[h * n..(h + 2) * n].fill(0.0);
             if mode == GroundMode::Airborne {
@@ -529,11 +567,25 @@ impl Ground {
         p_rate: impl FnOnce() -> f64,
         out: &mut [f64],
     ) {
+        self.guard_values_with(mode, y, &self.at(t, p), p_rate, || self.load.rate(t), out);
+    }
+
+    /// [`Ground::guard_values`] under `loads`; `w_rate` gives `dW/dt` along the flow of the
+    /// resting body (asked for only while it sticks on dry friction).
+    pub fn guard_values_with(
+        &self,
+        mode: GroundMode,
+        y: &[f64],
+        loads: &impl Loads,
+        p_rate: impl FnOnce() -> f64,
+        w_rate: impl FnOnce() -> f64,
+        out: &mut [f64],
+    ) {
+        let p = loads.p();
         match (mode, self.law) {
             (GroundMode::Clutch(c), Law::Clutch(ch)) => ch.guard_values(c, y[1], p, p_rate, out),
             (GroundMode::Coulomb(s), Law::Coulomb(c)) => {
-                let rates = || (p_rate(), self.load.rate(t));
-                c.guard_values(s, y[1], p, self.load.at(t), rates, out)
+                c.guard_values(s, y[1], p, loads.w(), || (p_rate(), w_rate()), out)
             }
             _ => {
                 let h = self.flight.expect("airborne only in flight");
@@ -542,7 +594,7 @@ impl Ground {
             }
         }
         if let Some(lift) = self.lift_index(mode) {
-            out[lift] = self.load.at(t);
+            out[lift] = loads.w_in(mode, y);
         }
     }
 
@@ -556,6 +608,18 @@ impl Ground {
         p: f64,
         p_rate: f64,
     ) -> (GroundMode, Option<EventKind>) {
+        self.jump_with(mode, index, y, &self.at(t, p), p_rate)
+    }
+
+    /// [`Ground::jump`] under `loads`.
+    pub fn jump_with(
+        &self,
+        mode: GroundMode,
+        index: usize,
+        y: &mut [f64],
+        loads: &impl Loads,
+        p_rate: f64,
+    ) -> (GroundMode, Option<EventKind>) {
         if mode == GroundMode::Airborne {
             let h = self.flight.expect("airborne only in flight");
             if index == 1 && y[h] >= 0.0 {
@@ -566,7 +630,7 @@ impl Ground {
                 y[1] = y[1].max(0.0);
             }
             // Where the floor carries no load the landing only stops the fall: still off it.
-            let next = self.initial(t, y, p);
+            let next = self.initial_with(y, loads);
             return (next, (next != GroundMode::Airborne).then_some(EventKind::Landing));
         }
         if self.lift_index(mode) == Some(index) {
@@ -575,11 +639,11 @@ impl Ground {
         }
         match (mode, self.law) {
             (GroundMode::Clutch(c), Law::Clutch(ch)) => {
-                let (c, kind) = ch.jump(c, index, &mut y[1], p, p_rate);
+                let (c, kind) = ch.jump(c, index, &mut y[1], loads.p(), p_rate);
                 (GroundMode::Clutch(c), kind)
             }
             (GroundMode::Coulomb(s), Law::Coulomb(c)) => {
-                let (s, kind) = c.jump(s, index, &mut y[1], p, self.load.at(t));
+                let (s, kind) = c.jump(s, index, &mut y[1], loads.p(), loads.w());
                 (GroundMode::Coulomb(s), kind)
             }
             _ => unreachable!("a mode of another law"),
@@ -589,25 +653,82 @@ impl Ground {
     /// Consistent mode at `(t, y)` for active force `p`: off the floor in flight where
     /// `W <= 0` or `y > 0`, else the law's.
     pub fn initial(&self, t: f64, y: &[f64], p: f64) -> GroundMode {
-        let w = self.load.at(t);
-        if self.flight.is_some_and(|h| w <= 0.0 || y[h] > 0.0) {
-            return GroundMode::Airborne;
-        }
-        match self.law {
-            Law::Clutch(ch) => GroundMode::Clutch(ch.initial(y[1], p)),
-            Law::Coulomb(c) => GroundMode::Coulomb(c.initial(y[1], p, w)),
+        self.initial_with(y, &self.at(t, p))
+    }
+
+    /// [`Ground::initial`] under `loads`: the law's mode for `P` and `W` (from rest where
+    /// `v1 = 0`), or off the floor in flight where `y > 0` or the floor would carry no load in
+    /// that mode.
+    pub fn initial_with(&self, y: &[f64], loads: &impl Loads) -> GroundMode {
+        let floor = match self.law {
+            Law::Clutch(ch) => GroundMode::Clutch(ch.initial(y[1], loads.p())),
+            Law::Coulomb(c) => GroundMode::Coulomb(c.initial(y[1], loads.p(), loads.w())),
+        };
+        match self.flight {
+            Some(h) if y[h] > 0.0 || loads.w_in(floor, y) <= 0.0 => GroundMode::Airborne,
+            _ => floor,
         }
     }
 
     /// Dry friction without flight cannot go on where the floor carries no load.
     pub fn admissible(&self, mode: GroundMode, t: f64) -> Result<(), SimError> {
-        let w = self.load.at(t);
-        match (self.law, mode) {
-            (Law::Coulomb(_), GroundMode::Coulomb(_)) if w <= 0.0 => {
-                Err(SimError::LiftOff { t, normal_load_n: w })
+        self.admissible_with(mode, t, || self.load.at(t))
+    }
+
+    /// [`Ground::admissible`] where the floor carries `w()` in `mode`.
+    pub fn admissible_with(&self, mode: GroundMode, t: f64, w: impl FnOnce() -> f64) -> Result<(), SimError> {
+        if let (Law::Coulomb(_), GroundMode::Coulomb(_)) = (self.law, mode) {
+            let w = w();
+            if w <= 0.0 {
+                return Err(SimError::LiftOff { t, normal_load_n: w });
             }
-            _ => Ok(()),
         }
+        Ok(())
+    }
+}
+
+/// How a ground's accelerations depend on the active force, the body's speed and the normal
+/// load in one mode ([`Ground::response`]): `a1 = a1_per_p P + a1_per_v1 v1 + a1_per_w W +
+/// const`, and in flight `y'' = ay_per_w W`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Response {
+    pub a1_per_p: f64,
+    pub a1_per_v1: f64,
+    pub a1_per_w: f64,
+    pub ay_per_w: f64,
+}
+
+/// What a ground law reads of the robot's loads at one instant. A robot whose `P` and `W`
+/// depend on the body's acceleration (the DC motor, through its rotor's `Omega'`) gives them
+/// with the body held (`x1'' = y'' = 0`): the law decides on those, as the clutch decides
+/// on the force it must hold; its actual normal load in a mode is [`Loads::w_in`].
+pub trait Loads {
+    /// The active force along the ground `P`, N.
+    fn p(&self) -> f64;
+    /// The normal load `W`, N.
+    fn w(&self) -> f64;
+    /// The normal load in `mode` at `y`, N (what lift-off watches and dry friction needs).
+    fn w_in(&self, mode: GroundMode, y: &[f64]) -> f64;
+}
+
+/// The loads of a robot whose normal load is its ground's closed form `W(t)`.
+struct TimeLoads<'g> {
+    load: &'g NormalLoad,
+    t: f64,
+    p: f64,
+}
+
+impl Loads for TimeLoads<'_> {
+    fn p(&self) -> f64 {
+        self.p
+    }
+
+    fn w(&self) -> f64 {
+        self.load.at(self.t)
+    }
+
+    fn w_in(&self, _mode: GroundMode, _y: &[f64]) -> f64 {
+        self.load.at(self.t)
     }
 }
 

@@ -280,7 +280,7 @@ impl Robot for CentrifugalRobot {
         let ay = if self.ground.flies() { dy[3] } else { 0.0 };
         let tau = p.m2 * p.r * (gc * cos - gs * sin - dy[1] * sin + ay * cos);
         let mut out = Power { input: tau * w, ..Power::default() };
-        ground_losses(&self.ground, *mode, t, y[1], &mut out);
+        ground_losses(&self.ground, *mode, || self.ground.load.at(t), y[1], &mut out);
         out
     }
 

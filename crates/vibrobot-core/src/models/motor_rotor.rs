@@ -45,11 +45,11 @@
 
 use std::f64::consts::TAU;
 
-use crate::clutch::{Chassis, Clutch};
-use crate::energy::{clutch_losses, Loss, Power, Stored};
+use crate::driver::SimError;
+use crate::energy::{ground_losses, Loss, Power, Stored};
 use crate::error::ParamError;
 use crate::excitation::{reduced_phase, unread_by_source, Excitation, Waveform, SOURCE, WAVEFORM};
-use crate::ground::{self, Body, Ground, GroundParams, LawKind};
+use crate::ground::{self, Body, Ground, GroundMode, GroundParams, LawKind, Loads, Response};
 use crate::hybrid::{Guard, HybridSystem, Jump};
 use crate::models::Robot;
 use crate::registry::Built;
@@ -189,7 +189,7 @@ impl MotorParams {
     }
 }
 
-/// The motor-driven centrifugal robot as a hybrid system with modes [`Clutch`].
+/// The motor-driven centrifugal robot as a hybrid system with modes [`GroundMode`].
 #[derive(Debug, Clone)]
 pub struct MotorRobot {
     pub params: MotorParams,
@@ -197,35 +197,61 @@ pub struct MotorRobot {
     pub total_mass: f64,
     /// Rotor inertia about its axle `J_a = J_r + m2 r^2`, kg m^2.
     pub axle_inertia: f64,
-    chassis: Chassis,
     /// The ground, its normal load from the state ([`Ground::with_state_load`]).
     ground: Ground,
     /// The rotation at the no-load speed: its period sets windows and the step bound.
     nominal: Excitation,
 }
 
-/// The rotor's kinematics at one instant, and the held-body quantities of the clutch law.
+/// The rotor's kinematics at one instant, and the loads of the held body (`x1'' = y'' = 0`).
+#[derive(Debug, Clone, Copy)]
 struct Rotor {
-    /// `m2 r sin(phi)`, kg m.
+    /// `c = m2 r sin(phi)`, kg m.
     c: f64,
-    /// `Omega'` of the held body, rad/s^2.
+    /// `s = m2 r cos(phi)`, kg m.
+    s: f64,
+    /// `Omega'_held`, rad/s^2.
     accel_held: f64,
-    /// The force the clutch must hold, `P` (the weight along the slope included), N.
+    /// The force the ground must hold, `P_held` (the weight along the slope included), N.
     p: f64,
+    /// The normal load of the held body, `W_held`, N.
+    w: f64,
+}
+
+/// The accelerations of one mode, body and rotor solved together, and the normal load there.
+#[derive(Debug, Clone, Copy)]
+struct Motion {
+    a1: f64,
+    ay: f64,
+    omega_dot: f64,
+    /// `W` in the mode, N.
+    w: f64,
+}
+
+/// The held body's loads as the ground reads them ([`Loads`]).
+struct Held<'r> {
+    robot: &'r MotorRobot,
+    rotor: Rotor,
+}
+
+impl Loads for Held<'_> {
+    fn p(&self) -> f64 {
+        self.rotor.p
+    }
+
+    fn w(&self) -> f64 {
+        self.rotor.w
+    }
+
+    fn w_in(&self, mode: GroundMode, y: &[f64]) -> f64 {
+        self.robot.motion(mode, y, &self.rotor).w
+    }
 }
 
 impl MotorRobot {
     pub fn new(params: MotorParams) -> Result<Self, ParamError> {
         for (key, v) in params.keyed() {
             check_real(key, v)?;
-        }
-        let g = &params.ground;
-        let why = "for excitation.source = motor (that model has only the clutch law so far)";
-        if g.law != LawKind::Clutch {
-            return Err(ParamError::new(ground::LAW.path, &"coulomb", format!("clutch {why}")));
-        }
-        if g.flight {
-            return Err(ParamError::new(ground::FLIGHT.path, &true, format!("false {why}")));
         }
         let phase_rad = reduced_phase(params.phase_rad)?;
         let w0 = params.no_load_speed_rad_s;
@@ -236,12 +262,6 @@ impl MotorRobot {
             waveform: Waveform::Harmonic,
         };
         let total_mass = params.m1 + params.m2;
-        let chassis = Chassis {
-            body_mass: total_mass,
-            resistance_n: params.resistance_n,
-            damping_n_s_m: params.damping_n_s_m,
-            graze_speed: params.graze_speed,
-        };
         let axle_inertia = params.rotor_inertia_kg_m2 + params.m2 * params.r * params.r;
         let body = Body {
             mass: total_mass,
@@ -255,14 +275,44 @@ impl MotorRobot {
             graze_speed: params.graze_speed,
         };
         let ground = Ground::new(&params.ground, body)?.with_state_load();
-        Ok(MotorRobot {
+        let robot = MotorRobot {
             params: MotorParams { phase_rad, ..params },
             total_mass,
             axle_inertia,
-            chassis,
             ground,
             nominal,
-        })
+        };
+        robot.check_slip_solvable()?;
+        Ok(robot)
+    }
+
+    /// Under dry friction the slip equations' determinant
+    /// `1 - (c^2 -+ mu_k c s) / (M J_a)` must stay positive at every `phi`: its minimum is
+    /// `1 - (m2 r)^2 (1 + sqrt(1 + mu^2)) / (2 M J_a)`, so `mu < sqrt(K (K - 2))` with
+    /// `K = 2 M J_a / (m2 r)^2` (beyond it Coulomb friction has no unique solution: Painlevé's
+    /// paradox). `K > 2` always; the paper's robot allows `mu < 168`.
+    fn check_slip_solvable(&self) -> Result<(), ParamError> {
+        let g = &self.params.ground;
+        if g.law != LawKind::Coulomb {
+            return Ok(());
+        }
+        let arm = self.params.m2 * self.params.r;
+        let k = 2.0 * self.total_mass * self.axle_inertia / (arm * arm);
+        let bound = (k * (k - 2.0)).sqrt();
+        for (key, mu) in [(&ground::MU_K, g.mu_k), (&ground::MU_K_BACK, g.mu_k_back)] {
+            if mu >= bound {
+                return Err(ParamError::new(
+                    key.path,
+                    &mu,
+                    format!(
+                        "< {bound:.6} for excitation.source = motor with these masses (sqrt(K (K - 2)), \
+                         K = 2 (m1 + m2) J_a / (m2 r)^2: at and above it dry friction leaves the slip \
+                         equations of body and rotor without a unique solution, Painlevé's paradox)"
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// Motor torque on the torque-speed line, `T(Omega)`, N m.
@@ -286,78 +336,123 @@ impl MotorRobot {
         let p = &self.params;
         let (phi, omega) = (y[2], y[3]);
         let (sin, cos) = phi.sin_cos();
+        let (c, s) = (p.m2 * p.r * sin, p.m2 * p.r * cos);
         let accel_held = self.drive_torque(phi, omega) / self.axle_inertia;
-        let slope = self.total_mass * self.ground.slope_accel;
+        let square = omega * omega;
         Rotor {
-            c: p.m2 * p.r * sin,
+            c,
+            s,
             accel_held,
-            p: p.m2 * p.r * (omega * omega * cos + accel_held * sin) - slope,
+            p: c * accel_held + s * square - self.total_mass * self.ground.slope_accel,
+            w: self.ground.load.static_n - c * square + s * accel_held,
         }
     }
 
-    /// The normal load `W = M g cos(alpha) - m2 r (Omega^2 sin(phi) - Omega' cos(phi))` for a
-    /// rotor accelerating at `accel`, N.
-    fn load(&self, y: &[f64], accel: f64) -> f64 {
-        let p = &self.params;
-        let (phi, omega) = (y[2], y[3]);
-        let (sin, cos) = phi.sin_cos();
-        self.ground.load.static_n - p.m2 * p.r * (omega * omega * sin - accel * cos)
+    /// The held body's accelerations `a1`, `ay` from the ground in `mode` solved with the
+    /// rotor's equation (see the module doc): `q = J_a (Omega' - Omega'_held) = c a1 - s ay`.
+    fn solve(&self, mode: GroundMode, rotor: &Rotor, a_held: f64, ay_held: f64) -> Motion {
+        let Response { a1_per_p, a1_per_w, ay_per_w, .. } = self.ground.response(mode);
+        let (c, s, ja) = (rotor.c, rotor.s, self.axle_inertia);
+        let det = 1.0 - (a1_per_p * c * c + a1_per_w * c * s - ay_per_w * s * s) / ja;
+        let q = (c * a_held - s * ay_held) / det / ja;
+        Motion {
+            a1: a_held + (a1_per_p * c + a1_per_w * s) * q,
+            ay: ay_held + ay_per_w * s * q,
+            omega_dot: rotor.accel_held + q,
+            w: rotor.w + s * q,
+        }
     }
 
-    /// `dP/dt` along the held flow (`x1'' = 0`):
-    /// `m2 r (3 Omega Omega' cos(phi) - Omega^3 sin(phi) + Omega'' sin(phi))`, with
-    /// `J_a Omega'' = (T'(Omega) - b) Omega' + m2 g r sin(phi + alpha) Omega`.
-    fn held_force_rate(&self, y: &[f64], rotor: &Rotor) -> f64 {
+    /// The motion in `mode` at `y`.
+    fn motion(&self, mode: GroundMode, y: &[f64], rotor: &Rotor) -> Motion {
+        let mut dy = [0.0; 6];
+        let n = self.dim();
+        self.ground.rhs_with(mode, y, rotor.p, || rotor.w, &mut dy[..n]);
+        self.solve(mode, rotor, dy[1], dy[5])
+    }
+
+    /// `Omega''` along the held flow: `J_a Omega'' = (T'(Omega) - b) Omega' + m2 g r sin(phi + alpha) Omega`.
+    fn held_jerk(&self, y: &[f64], rotor: &Rotor) -> f64 {
         let p = &self.params;
         let (phi, omega) = (y[2], y[3]);
-        let (sin, cos) = phi.sin_cos();
         let slope = -p.stall_torque_nm / p.no_load_speed_rad_s - p.bearing_damping_nm_s;
         let weight = p.m2 * p.ground.g * p.r * (phi + self.incline()).sin();
-        let jerk = (slope * rotor.accel_held + weight * omega) / self.axle_inertia;
-        p.m2 * p.r * (3.0 * omega * rotor.accel_held * cos - omega.powi(3) * sin + jerk * sin)
+        (slope * rotor.accel_held + weight * omega) / self.axle_inertia
+    }
+
+    /// `dP_held/dt` along the held flow: `3 Omega Omega' s - Omega^3 c + Omega'' c`.
+    fn held_force_rate(&self, y: &[f64], rotor: &Rotor) -> f64 {
+        let omega = y[3];
+        3.0 * omega * rotor.accel_held * rotor.s - omega.powi(3) * rotor.c
+            + self.held_jerk(y, rotor) * rotor.c
+    }
+
+    /// `dW_held/dt` along the held flow: `-(3 Omega Omega' c + Omega^3 s - Omega'' s)`.
+    fn held_load_rate(&self, y: &[f64], rotor: &Rotor) -> f64 {
+        let omega = y[3];
+        -(3.0 * omega * rotor.accel_held * rotor.c + omega.powi(3) * rotor.s
+            - self.held_jerk(y, rotor) * rotor.s)
+    }
+
+    fn held(&self, y: &[f64]) -> Held<'_> {
+        Held { robot: self, rotor: self.rotor(y) }
     }
 }
 
 impl HybridSystem for MotorRobot {
-    type Mode = Clutch;
+    type Mode = GroundMode;
 
     fn dim(&self) -> usize {
-        4
+        4 + self.ground.extra_dim()
     }
 
     fn state_names(&self) -> &'static [&'static str] {
-        &["x1", "v1", "phi", "omega"]
+        if self.ground.flies() {
+            &["x1", "v1", "phi", "omega", "y", "vy"]
+        } else {
+            &["x1", "v1", "phi", "omega"]
+        }
     }
 
-    fn rhs(&self, mode: &Clutch, _t: f64, y: &[f64], dy: &mut [f64]) {
+    fn rhs(&self, mode: &GroundMode, _t: f64, y: &[f64], dy: &mut [f64]) {
         let rotor = self.rotor(y);
-        let m = self.total_mass;
-        let effective = m - rotor.c * rotor.c / self.axle_inertia;
-        let a1 = self.chassis.accel(*mode, rotor.p, y[1]) * m / effective;
+        self.ground.rhs_with(*mode, y, rotor.p, || rotor.w, dy);
+        let ay_held = if self.ground.flies() { dy[5] } else { 0.0 };
+        let m = self.solve(*mode, &rotor, dy[1], ay_held);
         dy[0] = y[1];
-        dy[1] = a1;
+        dy[1] = m.a1;
         dy[2] = y[3];
-        dy[3] = rotor.accel_held + rotor.c * a1 / self.axle_inertia;
+        dy[3] = m.omega_dot;
+        if self.ground.flies() {
+            dy[5] = m.ay;
+        }
     }
 
-    fn guards(&self, mode: &Clutch) -> &'static [Guard] {
-        mode.guards()
+    fn guards(&self, mode: &GroundMode) -> &'static [Guard] {
+        self.ground.guards(*mode)
     }
 
-    fn guard_values(&self, mode: &Clutch, _t: f64, y: &[f64], out: &mut [f64]) {
-        let rotor = self.rotor(y);
-        self.chassis.guard_values(*mode, y[1], rotor.p, || self.held_force_rate(y, &rotor), out);
+    fn guard_values(&self, mode: &GroundMode, _t: f64, y: &[f64], out: &mut [f64]) {
+        let held = self.held(y);
+        let rotor = &held.rotor;
+        let p_rate = || self.held_force_rate(y, rotor);
+        let w_rate = || self.held_load_rate(y, rotor);
+        self.ground.guard_values_with(*mode, y, &held, p_rate, w_rate, out);
     }
 
-    fn jump(&self, mode: &Clutch, index: usize, _t: f64, y: &mut [f64]) -> Jump<Clutch> {
-        let rotor = self.rotor(y);
-        let rate = self.held_force_rate(y, &rotor);
-        let (mode, kind) = self.chassis.jump(*mode, index, &mut y[1], rotor.p, rate);
+    fn jump(&self, mode: &GroundMode, index: usize, _t: f64, y: &mut [f64]) -> Jump<GroundMode> {
+        let held = self.held(y);
+        let rate = self.held_force_rate(y, &held.rotor);
+        let (mode, kind) = self.ground.jump_with(*mode, index, y, &held, rate);
         Jump { mode, kind }
     }
 
-    fn initial_mode(&self, _t: f64, y: &[f64]) -> Clutch {
-        self.chassis.initial(y[1], self.rotor(y).p)
+    fn initial_mode(&self, _t: f64, y: &[f64]) -> GroundMode {
+        self.ground.initial_with(y, &self.held(y))
+    }
+
+    fn admissible(&self, mode: &GroundMode, t: f64, y: &[f64]) -> Result<(), SimError> {
+        self.ground.admissible_with(*mode, t, || self.held(y).w_in(*mode, y))
     }
 
     fn max_step(&self) -> f64 {
@@ -368,35 +463,38 @@ impl HybridSystem for MotorRobot {
 impl Robot for MotorRobot {
     const KIND: &'static str = super::centrifugal::SPEC.kind;
 
-    /// Kinetic `1/2 M v1^2 - m2 r sin(phi) v1 Omega + 1/2 J_a Omega^2`, gravitational
-    /// `M g sin(alpha) x1 + m2 g r sin(phi + alpha)`.
+    /// Kinetic `1/2 M (v1^2 + vy^2) - m2 r sin(phi) v1 Omega + m2 r cos(phi) vy Omega +
+    /// 1/2 J_a Omega^2`, gravitational `M g (x1 sin(alpha) + y cos(alpha)) + m2 g r sin(phi + alpha)`
+    /// (the height `y` and its rate in flight, else 0).
     fn stored_energy(&self, _t: f64, y: &[f64]) -> Stored {
         let p = &self.params;
         let (x1, v1, phi, omega) = (y[0], y[1], y[2], y[3]);
-        let sin = phi.sin();
+        let (h, vy) = if self.ground.flies() { (y[4], y[5]) } else { (0.0, 0.0) };
+        let (sin, cos) = phi.sin_cos();
         let lift = p.m2 * p.ground.g * p.r * (phi + self.incline()).sin();
+        let m = self.total_mass;
         Stored {
-            kinetic: 0.5 * self.total_mass * v1 * v1 - p.m2 * p.r * sin * v1 * omega
+            kinetic: 0.5 * m * (v1 * v1 + vy * vy)
+                + p.m2 * p.r * omega * (cos * vy - sin * v1)
                 + 0.5 * self.axle_inertia * omega * omega,
             elastic: 0.0,
             magnetic: 0.0,
-            gravitational: self.total_mass * self.ground.slope_accel * x1 + lift,
+            gravitational: m * self.ground.slope_accel * x1 + self.ground.load.static_n * h + lift,
         }
     }
 
     /// `W` with the rotor's `Omega'` in `mode` (see the module doc).
-    fn normal_load(&self, mode: &Clutch, t: f64, y: &[f64]) -> f64 {
-        let mut dy = [0.0; 4];
-        self.rhs(mode, t, y, &mut dy);
-        self.load(y, dy[3])
+    fn normal_load(&self, mode: &GroundMode, _t: f64, y: &[f64]) -> f64 {
+        self.held(y).w_in(*mode, y)
     }
 
-    /// Motor power `T(Omega) Omega`, the bearing's `b Omega^2` and the clutch's rolling losses.
-    fn power(&self, mode: &Clutch, _t: f64, y: &[f64]) -> Power {
+    /// Motor power `T(Omega) Omega`, the bearing's `b Omega^2` and the ground's losses (dry
+    /// friction on the normal load of the mode).
+    fn power(&self, mode: &GroundMode, _t: f64, y: &[f64]) -> Power {
         let omega = y[3];
         let mut out = Power { input: self.torque(omega) * omega, ..Power::default() };
         out.add(Loss::Bearing, self.params.bearing_damping_nm_s * omega * omega);
-        clutch_losses(&self.chassis, *mode, y[1], &mut out);
+        ground_losses(&self.ground, *mode, || self.held(y).w_in(*mode, y), y[1], &mut out);
         out
     }
 
@@ -439,60 +537,135 @@ impl Robot for MotorRobot {
     }
 
     fn rest_state(&self) -> Vec<f64> {
-        vec![0.0, 0.0, self.params.phase_rad, self.params.start_speed_rad_s]
+        let mut y = vec![0.0; self.dim()];
+        (y[2], y[3]) = (self.params.phase_rad, self.params.start_speed_rad_s);
+        y
     }
 
     fn relative_names(&self) -> &'static [&'static str] {
-        &["v1", "cos_phi", "sin_phi", "omega"]
+        if self.ground.flies() {
+            &["v1", "cos_phi", "sin_phi", "omega", "y", "vy"]
+        } else {
+            &["v1", "cos_phi", "sin_phi", "omega"]
+        }
     }
 
     fn relative_state(&self, y: &[f64]) -> Vec<f64> {
-        vec![y[1], y[2].cos(), y[2].sin(), y[3]]
+        let mut out = vec![y[1], y[2].cos(), y[2].sin(), y[3]];
+        out.extend_from_slice(&y[4..]);
+        out
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::clutch::Clutch;
+    use crate::ground::coulomb::Slip;
 
-    fn robot() -> MotorRobot {
+    fn robot_on(law: &str, flight: bool) -> MotorRobot {
         let mut v = Values::new();
         v.set(&SOURCE, Value::Word("motor")).unwrap();
         v.set(&STALL_TORQUE, Value::Real(0.6)).unwrap();
         v.set(&NO_LOAD_SPEED, Value::Real(55.0)).unwrap();
         v.set(&ROTOR_INERTIA, Value::Real(5e-4)).unwrap();
         v.set(&BEARING_DAMPING, Value::Real(1e-3)).unwrap();
+        v.set(&ground::LAW, Value::Word(if law == "coulomb" { "coulomb" } else { "clutch" })).unwrap();
+        v.set(&ground::MU_K_BACK, Value::Real(0.2)).unwrap();
+        v.set(&ground::INCLINE, Value::Real(4.0)).unwrap();
+        v.set(&ground::FLIGHT, Value::Flag(flight)).unwrap();
         MotorRobot::new(MotorParams::from_values(&v).unwrap()).unwrap()
     }
 
-    #[test]
-    fn held_force_rate_is_the_derivative_along_the_held_flow() {
-        let r = robot();
-        let y = [0.0, 0.0, 0.7, 31.0];
-        let mut dy = [0.0; 4];
-        r.rhs(&Clutch::Stuck, 0.0, &y, &mut dy);
-        let h = 1e-6;
-        let p_at = |s: f64| {
-            let ys: Vec<f64> = y.iter().zip(&dy).map(|(a, b)| a + s * b).collect();
-            r.rotor(&ys).p
-        };
-        let fd = (p_at(h) - p_at(-h)) / (2.0 * h);
-        let exact = r.held_force_rate(&y, &r.rotor(&y));
-        assert!((fd - exact).abs() < 1e-6 * exact.abs(), "fd {fd}, exact {exact}");
+    fn robot() -> MotorRobot {
+        robot_on("clutch", false)
     }
 
     #[test]
-    fn rolling_solves_both_equations_together() {
+    fn held_rates_are_the_derivatives_along_the_held_flow() {
         let r = robot();
-        let p = r.params;
-        let y = [0.0, 0.2, 1.1, 40.0];
+        let y = [0.0, 0.0, 0.7, 31.0];
         let mut dy = [0.0; 4];
-        r.rhs(&Clutch::Roll, 0.0, &y, &mut dy);
+        r.rhs(&GroundMode::Clutch(Clutch::Stuck), 0.0, &y, &mut dy);
+        let h = 1e-6;
+        let at = |s: f64| {
+            let ys: Vec<f64> = y.iter().zip(&dy).map(|(a, b)| a + s * b).collect();
+            r.rotor(&ys)
+        };
+        let rotor = r.rotor(&y);
+        for (name, fd, exact) in [
+            ("P", (at(h).p - at(-h).p) / (2.0 * h), r.held_force_rate(&y, &rotor)),
+            ("W", (at(h).w - at(-h).w) / (2.0 * h), r.held_load_rate(&y, &rotor)),
+        ] {
+            assert!((fd - exact).abs() < 1e-6 * exact.abs(), "{name}: fd {fd}, exact {exact}");
+        }
+    }
+
+    /// The residuals of the body's, the rotor's and (in flight) the vertical equation with the
+    /// ground's tangential reaction `fx` and normal reaction `n` (spec section 3; module doc).
+    fn residuals(r: &MotorRobot, y: &[f64], dy: &[f64], fx: f64, n: f64) -> [f64; 3] {
+        let p = r.params;
         let (phi, om, a1, al) = (y[2], y[3], dy[1], dy[3]);
-        let body = r.total_mass * a1 - p.m2 * p.r * (om * om * phi.cos() + al * phi.sin());
-        let shaft = r.axle_inertia * al
-            - (r.torque(om) - p.bearing_damping_nm_s * om + p.m2 * p.r * a1 * phi.sin()
-                - p.m2 * p.ground.g * p.r * phi.cos());
-        assert!(body.abs() < 1e-13 && shaft.abs() < 1e-15, "residuals {body:e} {shaft:e}");
+        let ay = if r.ground.flies() { dy[5] } else { 0.0 };
+        let (g, alpha) = (p.ground.g, r.incline());
+        let m = r.total_mass;
+        let (c, s) = (p.m2 * p.r * phi.sin(), p.m2 * p.r * phi.cos());
+        [
+            m * a1 - (s * om * om + c * al - m * g * alpha.sin() + fx),
+            m * ay - (c * om * om - s * al - m * g * alpha.cos() + n),
+            r.axle_inertia * al
+                - (r.torque(om) - p.bearing_damping_nm_s * om + c * a1
+                    - s * ay
+                    - p.m2 * g * p.r * (phi + alpha).cos()),
+        ]
+    }
+
+    #[test]
+    fn each_mode_solves_body_and_rotor_together() {
+        let y = [0.0, 0.2, 1.1, 40.0, 0.0, 0.0];
+        let (clutch, dry, flying) = (robot(), robot_on("coulomb", false), robot_on("coulomb", true));
+        let mk = |r: &MotorRobot| (r.params.ground.mu_k, r.params.ground.mu_k_back);
+        let cases: [(&MotorRobot, GroundMode, f64); 4] = [
+            (&clutch, GroundMode::Clutch(Clutch::Roll), 0.0),
+            (&dry, GroundMode::Coulomb(Slip::Forward), -mk(&dry).0),
+            (&dry, GroundMode::Coulomb(Slip::Backward), mk(&dry).1),
+            (&flying, GroundMode::Airborne, 0.0),
+        ];
+        for (r, mode, mu) in cases {
+            let y = &y[..r.dim()];
+            let mut dy = [0.0; 6];
+            r.rhs(&mode, 0.0, y, &mut dy[..r.dim()]);
+            let n = if mode == GroundMode::Airborne { 0.0 } else { r.normal_load(&mode, 0.0, y) };
+            let res = residuals(r, y, &dy, mu * n, n);
+            println!("{mode:?}: a1 = {:.6}, Omega' = {:.6}, W = {n:.6}, residuals {res:?}", dy[1], dy[3]);
+            assert!(dy[1] != 0.0 && n > 1.0 || mode == GroundMode::Airborne, "{mode:?}: a1 {}, W {n}", dy[1]);
+            assert!(res.iter().all(|e| e.abs() < 1e-12), "{mode:?}: residuals {res:?}");
+        }
+        // In flight the height follows M y'' = F_y - M g cos(alpha), here nonzero.
+        let mut dy = [0.0; 6];
+        flying.rhs(&GroundMode::Airborne, 0.0, &y, &mut dy);
+        assert!(dy[5].abs() > 1.0, "y'' = {}", dy[5]);
+    }
+
+    #[test]
+    fn friction_beyond_the_painleve_bound_is_refused() {
+        // A light body under a bare unbalance: M = 0.12 kg, J_a = m2 r^2 = 1e-5 kg m^2, (m2 r)^2 = 1e-6:
+        // K = 2 M J_a / (m2 r)^2 = 2.4, bound sqrt(2.4 * 0.4) = 0.98.
+        let mut p = robot_on("coulomb", false).params;
+        (p.m1, p.m2, p.r, p.rotor_inertia_kg_m2) = (0.02, 0.1, 0.01, 0.0);
+        p.ground.mu_s = 1.0;
+        p.ground.mu_s_back = 1.0;
+        (p.ground.mu_k, p.ground.mu_k_back) = (0.97, 0.2);
+        assert!(MotorRobot::new(p).is_ok());
+        p.ground.mu_k = 0.99;
+        let err = MotorRobot::new(p).unwrap_err();
+        assert_eq!(err.key, "ground.mu_k");
+        assert!(
+            err.to_string()
+                .starts_with("ground.mu_k = 0.99: must be < 0.979796 for excitation.source = motor"),
+            "{err}"
+        );
+        (p.ground.mu_k, p.ground.mu_k_back) = (0.2, 0.99);
+        assert_eq!(MotorRobot::new(p).unwrap_err().key, "ground.mu_k_back");
     }
 }

@@ -715,7 +715,7 @@ impl Robot for SolenoidRobot {
         let mut out = Power { input: -self.excitation.force(t, mode.level) * rate, ..Power::default() };
         out.add(Loss::PlungerDamping, self.params.c1 * rate * rate);
         out.add(Loss::BufferDamping, (self.contact(mode, y) - self.buffer_elastic(y).0) * rate);
-        ground_losses(&self.ground, mode.ground, t, y[1], &mut out);
+        ground_losses(&self.ground, mode.ground, || self.ground.load.at(t), y[1], &mut out);
         out
     }
 
