@@ -56,12 +56,15 @@ fn every_shipped_scenario_runs_and_writes_its_files() {
         let solenoid = s["robot"] == "solenoid";
         let mut expect: Vec<&str> =
             if solenoid { vec!["t", "x1", "v1", "a1", "x2", "v2"] } else { vec!["t", "x1", "v1", "a1"] };
-        // A coil adds its current, a motor the rotor's angle and speed.
+        // A coil adds its current, a motor the rotor's angle and speed, flight the height.
         let source = s["parameters"]["source"].as_str().unwrap_or("force");
         match source {
             "coil" => expect.push("i"),
             "motor" => expect.extend(["phi", "omega"]),
             _ => {}
+        }
+        if s["parameters"]["flight"] == true {
+            expect.extend(["y", "vy"]);
         }
         assert_eq!(ts.header, expect, "{name}");
         // Uniform samples at 2000 Hz from 0 to t_end inclusive.

@@ -1,6 +1,7 @@
 //! `cargo bench -p vibrobot-core`: compute time of the paper's 3-s scenarios, and of the coil-
-//! and motor-driven robots of `scenarios/solenoid_coil_12v.toml` and
-//! `scenarios/centrifugal_motor_12v_gearmotor.toml` (their values repeated below).
+//! and motor-driven robots of `scenarios/solenoid_coil_12v.toml`,
+//! `scenarios/centrifugal_motor_12v_gearmotor.toml`, `scenarios/motor_slope.toml` and
+//! `scenarios/motor_coulomb.toml` (their values repeated below; each run 3 s).
 //!
 //! Each case is run `REPS` times after `WARMUP` untimed runs; the median and the fastest wall time are
 //! printed with the step and right-hand-side counts. "record" runs also sample the dense
@@ -10,7 +11,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use vibrobot_core::excitation::{DUTY, SOURCE, WAVEFORM};
-use vibrobot_core::ground::{GroundParams, LawKind, INCLINE};
+use vibrobot_core::ground::{GroundParams, LawKind, FLIGHT, INCLINE, LAW};
 use vibrobot_core::models::centrifugal::{self, CentrifugalParams, CentrifugalRobot};
 use vibrobot_core::models::solenoid::{
     self, BodyInertia, SolenoidParams, SolenoidRobot, BODY_INERTIA, C1, DELTA0, K1,
@@ -50,15 +51,19 @@ fn bench(name: &str, robot: &dyn LumpedModel, method: Method, keep_samples: bool
     );
 }
 
-/// A model built through the registry from `words` and `reals`.
+/// A model built through the registry from `words`, `reals` and the `flags` set true.
 fn built(
     spec: &vibrobot_core::registry::ModelSpec,
     words: &[(&'static Key, &'static str)],
     reals: &[(&'static Key, f64)],
+    flags: &[&'static Key],
 ) -> Box<dyn LumpedModel> {
     let mut v = Values::new();
     for (key, w) in words {
         v.set(key, Value::Word(w)).unwrap();
+    }
+    for key in flags {
+        v.set(key, Value::Flag(true)).unwrap();
     }
     for (key, x) in reals {
         v.set(key, Value::Real(*x)).unwrap();
@@ -87,11 +92,13 @@ fn main() {
             (&coil::A, 0.0015),
             (&coil::GAP0, 0.01),
         ],
+        &[],
     );
     let motor = built(
         &centrifugal::SPEC,
         &[(&SOURCE, "motor")],
         &[(&motor::STALL_TORQUE, 0.6), (&motor::NO_LOAD_SPEED, 55.0), (&motor::ROTOR_INERTIA, 5e-4)],
+        &[],
     );
     // scenarios/motor_slope.toml: that robot climbing 5 degrees.
     let motor_slope = built(
@@ -103,6 +110,14 @@ fn main() {
             (&motor::ROTOR_INERTIA, 5e-4),
             (&INCLINE, 5.0),
         ],
+        &[],
+    );
+    // scenarios/motor_coulomb.toml: a faster gearmotor on dry friction, hopping once spun up.
+    let motor_coulomb_flight = built(
+        &centrifugal::SPEC,
+        &[(&SOURCE, "motor"), (&LAW, "coulomb")],
+        &[(&motor::STALL_TORQUE, 0.45), (&motor::NO_LOAD_SPEED, 70.0), (&motor::ROTOR_INERTIA, 3e-4)],
+        &[&FLIGHT],
     );
     // scenarios/capsule_forward.toml: the capsule robot on dry friction.
     let capsule = SolenoidRobot::new(SolenoidParams {
@@ -126,6 +141,7 @@ fn main() {
             bench("solenoid, 12 V coil, 12 Hz", coil.as_ref(), m, keep);
             bench("centrifugal, 12 V gearmotor", motor.as_ref(), m, keep);
             bench("gearmotor, 5 deg slope", motor_slope.as_ref(), m, keep);
+            bench("gearmotor 70 rad/s, dry, flight", motor_coulomb_flight.as_ref(), m, keep);
             bench("capsule 6 Hz (capsule_forward)", &capsule, m, keep);
         }
     }

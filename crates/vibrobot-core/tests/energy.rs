@@ -138,14 +138,27 @@ fn motor_on_dry_friction_and_in_flight_balances_its_energy() {
     use vibrobot_core::ground::{FLIGHT, INCLINE, LAW, MU_K_BACK, MU_S_BACK};
     use vibrobot_core::models::{centrifugal, motor_rotor as motor};
     use vibrobot_core::spec::{Key, Value, Values};
+    struct Case<'a> {
+        name: &'a str,
+        law: &'a str,
+        no_load: f64,
+        flight: bool,
+        extra: &'a [(&'a Key, f64)],
+    }
     let slope: &[(&Key, f64)] = &[(&INCLINE, 5.0), (&MU_S_BACK, 0.5), (&MU_K_BACK, 0.4)];
-    let cases: [(&str, &str, f64, bool, &[(&Key, f64)]); 4] = [
-        ("gearmotor", "coulomb", 55.0, false, &[]),
-        ("gearmotor 5 deg uphill, mu_back 0.5/0.4", "coulomb", 55.0, false, slope),
-        ("fast motor", "coulomb", 90.0, true, &[]),
-        ("fast motor", "clutch", 90.0, true, &[]),
+    let cases = [
+        Case { name: "gearmotor", law: "coulomb", no_load: 55.0, flight: false, extra: &[] },
+        Case {
+            name: "gearmotor 5 deg uphill, mu_back 0.5/0.4",
+            law: "coulomb",
+            no_load: 55.0,
+            flight: false,
+            extra: slope,
+        },
+        Case { name: "fast motor", law: "coulomb", no_load: 90.0, flight: true, extra: &[] },
+        Case { name: "fast motor", law: "clutch", no_load: 90.0, flight: true, extra: &[] },
     ];
-    for (name, law, no_load, flight, extra) in cases {
+    for Case { name, law, no_load, flight, extra } in cases {
         let mut v = Values::new();
         v.set(&SOURCE, Value::Word("motor")).unwrap();
         v.set(&LAW, Value::Word(law)).unwrap();

@@ -41,7 +41,9 @@
 //! samples, at a minimum of `y` below 0): plastically, `y = y' := 0`; the clutch law then sets
 //! a negative `v1` to 0, the Coulomb law keeps `v1`, and the mode is decided as from rest. A
 //! landing where `W <= 0` (in the mode the law would take) only stops the fall: the body
-//! stays off the floor (no event).
+//! stays off the floor (no event). A landing guard that fires while the body is not falling
+//! (`y' >= 0`: `y` a hair below 0 by round-off just after a lift-off, where `y = y' = 0`)
+//! changes nothing.
 
 pub mod clutch;
 pub mod coulomb;
@@ -625,13 +627,21 @@ impl Ground {
             if index == 1 && y[h] >= 0.0 {
                 return (mode, None);
             }
+            let before = (y[1], y[h], y[h + 1]);
             (y[h], y[h + 1]) = (0.0, 0.0);
             if let Law::Clutch(_) = self.law {
                 y[1] = y[1].max(0.0);
             }
-            // Where the floor carries no load the landing only stops the fall: still off it.
             let next = self.initial_with(y, loads);
-            return (next, (next != GroundMode::Airborne).then_some(EventKind::Landing));
+            if next != GroundMode::Airborne {
+                return (next, Some(EventKind::Landing));
+            }
+            // Where the floor carries no load the landing only stops a fall; a body not falling
+            // (a round-off dip of `y` below 0 as a flight begins) is left as it is.
+            if before.2 >= 0.0 {
+                (y[1], y[h], y[h + 1]) = before;
+            }
+            return (mode, None);
         }
         if self.lift_index(mode) == Some(index) {
             let next = if self.flies() { GroundMode::Airborne } else { mode };
@@ -773,6 +783,43 @@ mod tests {
         // Struct-built parameters are checked too.
         let p = GroundParams { mu_s: -1.0, ..GroundParams::default() };
         assert_eq!(p.check().unwrap_err().key, "ground.mu_s");
+    }
+
+    #[test]
+    fn a_landing_only_stops_a_fall_where_the_floor_carries_nothing() {
+        // W(t) = 10 - 20 sin(2 t): at t = pi/4 the floor carries -10 N.
+        let body = Body {
+            mass: 1.0,
+            carried_mass: 1.0,
+            lift_n: 20.0,
+            omega: 2.0,
+            phase: 0.0,
+            dim: 2,
+            resistance_n: 0.0,
+            damping_n_s_m: 0.0,
+            graze_speed: 1e-8,
+        };
+        let params = GroundParams { law: LawKind::Coulomb, flight: true, g: 10.0, ..GroundParams::default() };
+        let ground = Ground::new(&params, body).unwrap();
+        let t = std::f64::consts::FRAC_PI_4;
+        // Falling onto a floor that carries nothing: the fall stops, the body stays off it.
+        let mut y = [0.0, 0.3, -1e-9, -0.2];
+        assert_eq!(ground.jump(GroundMode::Airborne, 0, t, &mut y, 0.0, 0.0), (GroundMode::Airborne, None));
+        assert_eq!(y, [0.0, 0.3, 0.0, 0.0]);
+        // Rising with y a hair below 0 (round-off as a flight begins): nothing changes.
+        for (index, vy) in [(0, 1e-25), (1, 1e-25), (0, 0.0)] {
+            let mut y = [0.0, 0.3, -5e-33, vy];
+            assert_eq!(
+                ground.jump(GroundMode::Airborne, index, t, &mut y, 0.0, 0.0),
+                (GroundMode::Airborne, None)
+            );
+            assert_eq!(y, [0.0, 0.3, -5e-33, vy]);
+        }
+        // Where the floor carries load the body lands, keeping v1 on dry friction.
+        let mut y = [0.0, 0.3, -1e-9, -0.2];
+        let landed = ground.jump(GroundMode::Airborne, 0, 0.0, &mut y, 0.0, 0.0);
+        assert_eq!(landed, (GroundMode::Coulomb(Slip::Forward), Some(EventKind::Landing)));
+        assert_eq!(y, [0.0, 0.3, 0.0, 0.0]);
     }
 
     #[test]

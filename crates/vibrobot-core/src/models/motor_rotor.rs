@@ -2,46 +2,77 @@
 //! speed is a state, not a prescribed `w` (extensions spec, section 3; Sommerfeld's non-ideal
 //! energy source, as in Kononenko's *Vibrating Systems with a Limited Power Supply*).
 //!
-//! The unbalance `m2` sits at `(x1 + r cos(phi), r sin(phi))`; the motor's torque falls on a
-//! straight line from the stall torque `T_s` to zero at the no-load speed `Omega_0`, the
-//! bearing loses `b Omega`, and the rotor's inertia about its axle is `J_a = J_r + m2 r^2`.
-//! The Lagrangian gives, with `M = m1 + m2`:
+//! The unbalance `m2` sits at `(x1 + r cos(phi), y + r sin(phi))` (`y`: the body's height, 0
+//! on the floor); the motor's torque falls on a straight line from the stall torque `T_s` to
+//! zero at the no-load speed `Omega_0`, the bearing loses `b Omega`, and the rotor's inertia
+//! about its axle is `J_a = J_r + m2 r^2`. The Lagrangian gives, with `M = m1 + m2`,
+//! `c = m2 r sin(phi)`, `s = m2 r cos(phi)` and the slope `alpha` (`ground.incline_deg`; `phi`
+//! is measured from the ground's direction):
 //!
 //! ```text
 //! T(Omega)   = T_s (1 - Omega / Omega_0)
-//! M x1''     = m2 r (Omega^2 cos(phi) + Omega' sin(phi)) + (clutch reaction, rolling resistance)
-//! J_a Omega' = T(Omega) - b Omega + m2 r x1'' sin(phi) - m2 g r cos(phi)
+//! M x1''     = s Omega^2 + c Omega' - M g sin(alpha) + R          R: the ground's tangential force
+//! M y''      = c Omega^2 - s Omega' - M g cos(alpha) + N          N: the floor's normal force
+//! J_a Omega' = T(Omega) - b Omega - m2 g r cos(phi + alpha) + c x1'' - s y''
 //! ```
 //!
-//! While the clutch holds, `x1'' = 0` and `Omega'` follows from the second equation alone:
-//! `Omega'_held = (T - b Omega - m2 g r cos(phi)) / J_a`. The force the clutch must hold is the
-//! spec's `P = m2 r (Omega^2 cos(phi) + Omega'_held sin(phi))`; it is the net active force `N`
-//! the clutch law sees in every mode ([`crate::clutch`]: lock, graze and release decisions,
-//! and the velocity minimum). While rolling, the two equations are solved together: with
-//! `c = m2 r sin(phi)`, `Omega' = Omega'_held + c x1'' / J_a`, so the body equation
-//! `M x1'' = P + (c^2 / J_a) x1'' - F_r - c_r v1` has the effective inertia `M - c^2 / J_a`
-//! (positive, since `J_a >= m2 r^2` and `M > m2`), and the rolling acceleration is the clutch
-//! law's, scaled by `M / (M - c^2 / J_a)`. The sign of `P - F_r - c_r v1` is therefore the sign
-//! of the rolling acceleration, so the clutch decisions on `P` are the spec's.
+//! On the floor `y'' = 0`, so `N = W = M g cos(alpha) - m2 r (Omega^2 sin(phi) - Omega' cos(phi))`.
 //!
-//! On a slope (`ground.incline_deg = alpha`, [`crate::ground`]) the body carries
-//! `-(m1 + m2) g sin(alpha)` along the ground (in `P`) and the unbalance's weight torque is
-//! `m2 g r cos(phi + alpha)` (the angle `phi` is measured from the ground's direction).
+//! Held body (`x1'' = y'' = 0`): `Omega'_h = (T - b Omega - m2 g r cos(phi + alpha)) / J_a`, the
+//! force the ground must hold `P_h = s Omega^2 + c Omega'_h - M g sin(alpha)` and the load
+//! `W_h = M g cos(alpha) - c Omega^2 + s Omega'_h`. The ground ([`crate::ground`]: the clutch or
+//! the Coulomb law, slopes, flight) decides on these, as the spec's clutch decides on the force
+//! it must hold: release (`P_h - F_r` rising through 0) and lock, the static band
+//! `-mu_s_back W_h <= P_h <= mu_s W_h` and its edges, stick or reverse at a stop, the mode after
+//! a landing; the extremum guards use their rates along the held flow (`held_force_rate`,
+//! `held_load_rate`).
 //!
-//! Normal load. The unbalance's vertical acceleration gives the rotor's upward force
-//! `F_y = m2 r (Omega^2 sin(phi) - Omega' cos(phi))` and `W = M g cos(alpha) - F_y`, which
-//! depends on the state and on `Omega'` (so on the mode): the ground is built
-//! [`Ground::with_state_load`], [`Robot::normal_load`] computes `W`, and the summary's
-//! `min_normal_load_n` and `first_lift_off_s` watch it along the run (the clutch law keeps the
-//! robot on the floor, as the paper's model; the run reports where it would have lifted off).
+//! Moving body. In each mode the ground's accelerations are affine in the loads
+//! ([`Ground::response`]): `x1'' = A_h + a_P dP + a_W dW` and `y'' = B_h + b_W dW`, with
+//! `A_h`, `B_h` its accelerations under `P_h`, `W_h`, and
 //!
-//! With `Omega` held constant (`T_s` huge, `Omega_0 = w`, started at `w`) this is eq. (6). The
-//! robot starts at rest, `phi(0) = phi0`, `Omega(0) = Omega_start` (default 0: the run includes
-//! the spin-up). A motor whose stall torque is below the unbalance's weight torque `m2 g r`
-//! cannot turn the rotor over the top: the rotor rocks, which is no error.
+//! ```text
+//! Roll (clutch)   a_P = 1/M                  A_h = (P_h - F_r - c_r v1) / M
+//! SlipForward     a_P = 1/M, a_W = -mu_k/M   A_h = (P_h - mu_k W_h) / M
+//! SlipBackward    a_P = 1/M, a_W = mu_k_back/M
+//! Airborne        a_P = 1/M, b_W = -1/M      A_h = P_h / M, B_h = -W_h / M  (no ground force)
+//! Stuck, Stick    all 0                      x1'' = 0
+//! ```
 //!
-//! State `[x1, v1, phi, omega]`; modes [`Clutch`]. The averaging windows and the step bound use
-//! the no-load period `2 pi / Omega_0` (the running speed is an outcome, not a parameter).
+//! Since `Omega' = Omega'_h + q / J_a` with `q = c x1'' - s y''`, the changes are `dP = c q / J_a`
+//! and `dW = s q / J_a`, and body, height and rotor solve together through one equation:
+//!
+//! ```text
+//! q (1 - (a_P c^2 + a_W c s - b_W s^2) / J_a) = c A_h - s B_h
+//! ```
+//!
+//! (the spec's "solve them together": under the Coulomb law `mu_k W` is linear in `Omega'`, so
+//! the slip equations are linear in `(x1'', Omega')`). On the floor this is
+//! `x1'' = A_h / det`: the sign of the slip force `P_h -+ mu_k W_h` (and of the clutch's drive)
+//! is the sign of `x1''`, so the law's guards on the held loads are the spec's. The determinant
+//! `det` is `1 - c^2 / (M J_a) > 0` rolling (`J_a >= m2 r^2`, `M > m2`) and
+//! `1 - (m2 r)^2 / (M J_a) > 0` in flight; slipping, its minimum over `phi` is
+//! `1 - (m2 r)^2 (1 + sqrt(1 + mu^2)) / (2 M J_a)`, so a kinetic coefficient at or above
+//! `sqrt(K (K - 2))`, `K = 2 M J_a / (m2 r)^2`, leaves no unique solution (Painlevé's paradox)
+//! and is refused (168.7 for the paper's robot on the shipped gearmotor).
+//!
+//! Normal load and lift-off. `W` in a mode is `W_h + s q / J_a` ([`Robot::normal_load`]); the
+//! ground is built [`Ground::with_state_load`], so the summary's `min_normal_load_n` and
+//! `first_lift_off_s` watch it along the run. Under the clutch law without flight the robot
+//! stays on the floor (the paper's model) and the run reports where it would have lifted off;
+//! under the Coulomb law without flight `W` reaching 0 stops the run with an error; with
+//! `ground.flight = true` the body flies there: `y`, `y'` join the state after the motor's
+//! components, the landing is plastic (`y' := 0`, and `v1 := max(v1, 0)` under the clutch), and
+//! the body stays off the floor where the law's mode would carry no load.
+//!
+//! With `Omega` held constant (`T_s` huge, `Omega_0 = w`, started at `w`) this is eq. (6), on
+//! every ground. The robot starts at rest, `phi(0) = phi0`, `Omega(0) = Omega_start` (default 0:
+//! the run includes the spin-up). A motor whose stall torque is below the unbalance's weight
+//! torque `m2 g r` cannot turn the rotor over the top: the rotor rocks, which is no error.
+//!
+//! State `[x1, v1, phi, omega]` (in flight `[x1, v1, phi, omega, y, vy]`); modes
+//! [`GroundMode`]. The averaging windows and the step bound use the no-load period
+//! `2 pi / Omega_0` (the running speed is an outcome, not a parameter).
 
 use std::f64::consts::TAU;
 
@@ -199,6 +230,8 @@ pub struct MotorRobot {
     pub axle_inertia: f64,
     /// The ground, its normal load from the state ([`Ground::with_state_load`]).
     ground: Ground,
+    /// [`Ground::response`] of every mode, by [`GroundMode::index`].
+    responses: [Response; 7],
     /// The rotation at the no-load speed: its period sets windows and the step bound.
     nominal: Excitation,
 }
@@ -275,13 +308,9 @@ impl MotorRobot {
             graze_speed: params.graze_speed,
         };
         let ground = Ground::new(&params.ground, body)?.with_state_load();
-        let robot = MotorRobot {
-            params: MotorParams { phase_rad, ..params },
-            total_mass,
-            axle_inertia,
-            ground,
-            nominal,
-        };
+        let responses = GroundMode::ALL.map(|mode| ground.response(mode));
+        let params = MotorParams { phase_rad, ..params };
+        let robot = MotorRobot { params, total_mass, axle_inertia, ground, responses, nominal };
         robot.check_slip_solvable()?;
         Ok(robot)
     }
@@ -290,7 +319,7 @@ impl MotorRobot {
     /// `1 - (c^2 -+ mu_k c s) / (M J_a)` must stay positive at every `phi`: its minimum is
     /// `1 - (m2 r)^2 (1 + sqrt(1 + mu^2)) / (2 M J_a)`, so `mu < sqrt(K (K - 2))` with
     /// `K = 2 M J_a / (m2 r)^2` (beyond it Coulomb friction has no unique solution: Painlevé's
-    /// paradox). `K > 2` always; the paper's robot allows `mu < 168`.
+    /// paradox). `K > 2` always; the shipped gearmotor robot allows `mu < 168.7`.
     fn check_slip_solvable(&self) -> Result<(), ParamError> {
         let g = &self.params.ground;
         if g.law != LawKind::Coulomb {
@@ -349,12 +378,12 @@ impl MotorRobot {
     }
 
     /// The held body's accelerations `a1`, `ay` from the ground in `mode` solved with the
-    /// rotor's equation (see the module doc): `q = J_a (Omega' - Omega'_held) = c a1 - s ay`.
+    /// rotor's equation (see the module doc); `q` here is `q / J_a = Omega' - Omega'_held`.
     fn solve(&self, mode: GroundMode, rotor: &Rotor, a_held: f64, ay_held: f64) -> Motion {
-        let Response { a1_per_p, a1_per_w, ay_per_w, .. } = self.ground.response(mode);
-        let (c, s, ja) = (rotor.c, rotor.s, self.axle_inertia);
-        let det = 1.0 - (a1_per_p * c * c + a1_per_w * c * s - ay_per_w * s * s) / ja;
-        let q = (c * a_held - s * ay_held) / det / ja;
+        let Response { a1_per_p, a1_per_w, ay_per_w, .. } = self.responses[mode.index()];
+        let (c, s) = (rotor.c, rotor.s);
+        let det_ja = self.axle_inertia - (a1_per_p * c * c + a1_per_w * c * s - ay_per_w * s * s);
+        let q = (c * a_held - s * ay_held) / det_ja;
         Motion {
             a1: a_held + (a1_per_p * c + a1_per_w * s) * q,
             ay: ay_held + ay_per_w * s * q,
