@@ -41,9 +41,9 @@
 //! samples, at a minimum of `y` below 0): plastically, `y = y' := 0`; the clutch law then sets
 //! a negative `v1` to 0, the Coulomb law keeps `v1`, and the mode is decided as from rest. A
 //! landing where `W <= 0` (in the mode the law would take) only stops the fall: the body
-//! stays off the floor (no event). A landing guard that fires while the body is not falling
-//! (`y' >= 0`: `y` a hair below 0 by round-off just after a lift-off, where `y = y' = 0`)
-//! changes nothing.
+//! stays off the floor (no event); there a landing guard that fires while the body is not
+//! falling (`y' >= 0`: `y` a hair below 0 by round-off just after a lift-off, where
+//! `y = y' = 0`) changes nothing.
 
 pub mod clutch;
 pub mod coulomb;

@@ -377,8 +377,9 @@ impl MotorRobot {
         }
     }
 
-    /// The held body's accelerations `a1`, `ay` from the ground in `mode` solved with the
-    /// rotor's equation (see the module doc); `q` here is `q / J_a = Omega' - Omega'_held`.
+    /// The motion in `mode` from the ground's accelerations under the held loads, `a_held`
+    /// and `ay_held` (`A_h`, `B_h`), solved with the rotor's equation (see the module doc);
+    /// `q` here is `q / J_a = Omega' - Omega'_h`.
     fn solve(&self, mode: GroundMode, rotor: &Rotor, a_held: f64, ay_held: f64) -> Motion {
         let Response { a1_per_p, a1_per_w, ay_per_w, .. } = self.responses[mode.index()];
         let (c, s) = (rotor.c, rotor.s);
