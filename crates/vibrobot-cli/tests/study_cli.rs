@@ -180,39 +180,48 @@ fn bad_sweep_input_is_rejected() {
     );
 }
 
+/// An interrupted sweep writes the rows it finished. The signal comes after a wait that doubles
+/// until at least one row had finished (on a busy machine the first row may take seconds), so
+/// the test does not depend on the machine's speed.
 #[test]
 fn ctrl_c_keeps_the_finished_rows() {
     let tmp = tempfile::tempdir().unwrap();
-    let out = tmp.path().join("partial");
     let sc = scenario("fig6_centrifugal_6hz_1s.toml");
-    let child = Command::new(env!("CARGO_BIN_EXE_vibrobot"))
-        .args([
-            "sweep",
-            &sc,
-            "--vary",
-            "excitation.frequency_hz=1:20:20000",
-            "--set",
-            "simulation.t_end_s=10",
-            "--full",
-        ])
-        .args(["--out", p(&out)])
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(1500));
-    let killed = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
-    assert!(killed.success());
-    let result = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&result.stderr);
-    assert!(!result.status.success(), "an interrupted sweep exits non-zero");
-    assert!(err.contains("interrupted after"), "{err}");
-    let text = fs::read_to_string(out.join("sweep.csv")).unwrap();
-    let rows = text.lines().count() - 1;
-    assert!(rows > 0 && rows < 20000, "{rows} rows kept");
-    let manifest: serde_json::Value =
-        serde_json::from_str(&fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
-    assert_eq!(manifest["interrupted"], true);
-    assert_eq!(manifest["rows"], rows);
+    for (attempt, wait_ms) in [1500u64, 3000, 6000, 12000, 24000].into_iter().enumerate() {
+        let out = tmp.path().join(format!("partial{attempt}"));
+        let child = Command::new(env!("CARGO_BIN_EXE_vibrobot"))
+            .args([
+                "sweep",
+                &sc,
+                "--vary",
+                "excitation.frequency_hz=1:20:20000",
+                "--set",
+                "simulation.t_end_s=10",
+                "--full",
+            ])
+            .args(["--out", p(&out)])
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(wait_ms));
+        let killed = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+        assert!(killed.success());
+        let result = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&result.stderr);
+        assert!(!result.status.success(), "an interrupted sweep exits non-zero");
+        assert!(err.contains("interrupted after"), "{err}");
+        let text = fs::read_to_string(out.join("sweep.csv")).unwrap();
+        let rows = text.lines().count() - 1;
+        assert!(rows < 20000, "{rows} rows: the sweep was not interrupted");
+        let manifest: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+        assert_eq!(manifest["interrupted"], true);
+        assert_eq!(manifest["rows"], rows);
+        if rows > 0 {
+            return;
+        }
+    }
+    panic!("no row finished before any of the interrupts (the last after 24 s)");
 }
 
 #[test]

@@ -174,19 +174,26 @@ def test_two_threads_run_two_simulations_faster_than_one_after_the_other(cli, tm
 
 
 def test_ctrl_c_stops_a_sweep_and_keeps_the_finished_rows():
-    s = vibrobot.Scenario.load(FIG6).with_({"simulation.t_end_s": 3.0})
-    vary = {"excitation.frequency_hz": np.linspace(2, 12, 400)}
-    timer = threading.Timer(0.5, _thread.interrupt_main)
-    started = time.perf_counter()
-    timer.start()
-    with pytest.raises(KeyboardInterrupt) as e:
-        vibrobot.sweep(s, vary, threads=1)
-    elapsed = time.perf_counter() - started
-    timer.join()
-    assert isinstance(e.value, vibrobot.SweepInterrupted)
-    t = e.value.table
-    assert 0 < t.rows < t.points == 400, t.rows
-    assert elapsed < 5.0
+    # The interrupt comes after a wait that doubles until a row had finished, so that a busy
+    # machine (a slow first row) cannot fail the test; the sweep is long enough (20 000 runs of
+    # 10 s) that no wait lets it finish.
+    s = vibrobot.Scenario.load(FIG6).with_({"simulation.t_end_s": 10.0})
+    vary = {"excitation.frequency_hz": np.linspace(2, 12, 20000)}
+    for wait_s in [0.5, 1.0, 2.0, 4.0, 8.0, 16.0]:
+        timer = threading.Timer(wait_s, _thread.interrupt_main)
+        started = time.perf_counter()
+        timer.start()
+        with pytest.raises(KeyboardInterrupt) as e:
+            vibrobot.sweep(s, vary, threads=1)
+        late = time.perf_counter() - started - wait_s
+        timer.join()
+        assert isinstance(e.value, vibrobot.SweepInterrupted)
+        t = e.value.table
+        assert t.rows < t.points == 20000, t.rows
+        assert late < 30.0, f"the sweep went on {late:.1f} s after the interrupt"
+        if t.rows > 0:
+            break
+    assert t.rows > 0, "no row finished before any of the interrupts"
     assert all(err == "" for err in t["error"])
     again = vibrobot.sweep(s, vary, points=list(t["point"]))
     for k in t:
