@@ -16,7 +16,7 @@ use vibrobot_core::models::centrifugal::{self, CentrifugalParams, CentrifugalRob
 use vibrobot_core::models::solenoid::{
     self, BodyInertia, SolenoidParams, SolenoidRobot, BODY_INERTIA, C1, DELTA0, K1,
 };
-use vibrobot_core::models::{coil_solenoid as coil, motor_rotor as motor};
+use vibrobot_core::models::{centrifugal::motor, solenoid::coil};
 use vibrobot_core::registry::LumpedModel;
 use vibrobot_core::spec::{Key, Value, Values, FREQUENCY, M2};
 use vibrobot_core::{Method, Options, RecordOptions};

@@ -17,11 +17,12 @@
 //! energy            = the balance of [`crate::energy`]: input work, losses, stored energy
 //! ```
 
+use crate::ground;
 use std::ops::ControlFlow;
 
-use crate::driver::{simulate, Event, Observer, Options, Segment, SimError, Stats};
+use crate::driver::{simulate, Event, Observer, Options, Segment, Stats};
+use crate::error::SimError;
 use crate::energy::{EnergySample, EnergySummary, Meter, Metered};
-use crate::events::EventKind;
 use crate::hybrid::HybridSystem;
 use crate::models::Robot;
 
@@ -210,11 +211,11 @@ impl<S: HybridSystem> Observer<S> for Recorder<'_> {
 
     fn on_event(&mut self, event: &Event) {
         match event.kind {
-            EventKind::LiftOff => {
+            ground::LIFT_OFF => {
                 self.first_lift_off.get_or_insert(event.t);
                 self.flight_start.get_or_insert(event.t);
             }
-            EventKind::Landing => {
+            ground::LANDING => {
                 if let Some(t0) = self.flight_start.take() {
                     self.airborne_s += event.t - t0;
                 }

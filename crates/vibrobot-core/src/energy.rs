@@ -45,9 +45,8 @@ use std::ops::ControlFlow;
 
 use crate::clutch::{Chassis, Clutch};
 use crate::driver::{Event, Observer, Segment};
-use crate::events::EventKind;
 use crate::ground::coulomb::Slip;
-use crate::ground::{Ground, GroundMode, Law};
+use crate::ground::{self, Ground, GroundMode, Law};
 use crate::models::Robot;
 
 /// A continuous loss.
@@ -314,7 +313,7 @@ impl Meter {
 
     /// One event (after its jump): a landing names the jump it follows.
     pub fn event(&mut self, event: &Event) {
-        if event.kind == EventKind::Landing {
+        if event.kind == ground::LANDING {
             self.landing = true;
         }
     }

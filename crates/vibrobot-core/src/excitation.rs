@@ -17,10 +17,6 @@ use std::f64::consts::TAU;
 use crate::error::ParamError;
 use crate::spec::{check_real, real_key, DefaultValue, Domain, Key, Range, Values, PHASE};
 
-/// Largest accepted `|phi0|`, rad. Beyond it an f64 cannot carry a phase usefully: the
-/// reduction below is off by `k (2 pi - TAU)`, `TAU` the f64 nearest `2 pi`, and `ulp(phi0)`
-/// grows; at `1e6` rad both stay below `1.2e-10` rad. (At `1e17` rad, one ulp is 16 rad.)
-pub const MAX_PHASE_RAD: f64 = 1e6;
 
 /// Checks an initial phase (key `excitation.phase_rad`) and reduces it modulo `2 pi`:
 /// `fmod(phi0, TAU)`, which is exact in floating point, in `(-2 pi, 2 pi)` with the sign of
@@ -218,6 +214,7 @@ impl Excitation {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::spec::MAX_PHASE_RAD;
 
     fn square(duty: f64, phase: f64) -> Excitation {
         Excitation {

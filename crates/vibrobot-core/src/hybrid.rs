@@ -12,7 +12,7 @@
 
 use std::fmt::Debug;
 
-use crate::driver::SimError;
+use crate::error::SimError;
 use crate::events::EventKind;
 
 /// Which sign change of a guard counts as a crossing.

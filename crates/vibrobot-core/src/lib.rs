@@ -42,5 +42,6 @@ pub mod tableau;
 pub use ground::clutch;
 
 pub use analysis::{run, GroundSummary, RecordOptions, Run, Summary, Trajectory};
-pub use driver::{simulate, Event, Observer, Options, Segment, SimError, Stats, StopReason};
+pub use driver::{simulate, Budget, Driver, Event, Observer, Options, Segment, Stats, StopReason};
+pub use error::{ParamError, SimError};
 pub use stepper::Method;

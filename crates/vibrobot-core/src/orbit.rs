@@ -23,7 +23,8 @@ use std::ops::ControlFlow;
 use nalgebra::DMatrix;
 use thiserror::Error;
 
-use crate::driver::{simulate, Event, Observer, Options, Segment, SimError};
+use crate::driver::{simulate, Event, Observer, Options, Segment};
+use crate::error::SimError;
 use crate::events::EventKind;
 use crate::hybrid::HybridSystem;
 use crate::models::Robot;

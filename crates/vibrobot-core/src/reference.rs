@@ -236,7 +236,7 @@ impl HybridSystem for BouncingBall {
     }
     fn jump(&self, _: &(), _: usize, _: f64, y: &mut [f64]) -> Jump<()> {
         y[1] *= -self.e;
-        Jump { mode: (), kind: Some(EventKind::Other("bounce")) }
+        Jump { mode: (), kind: Some(EventKind::other("bounce")) }
     }
     fn initial_mode(&self, _: f64, _: &[f64]) {}
 }

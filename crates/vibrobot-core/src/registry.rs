@@ -12,8 +12,8 @@ use std::any::Any;
 use std::fmt::Debug;
 
 use crate::analysis::{run, run_into, RecordOptions, Run, Sink};
-use crate::driver::{Options, SimError};
-use crate::error::ParamError;
+use crate::driver::{Options};
+use crate::error::{ParamError, SimError};
 pub use crate::models::MODELS;
 use crate::models::{Counterpart, Robot};
 use crate::orbit::{

@@ -49,7 +49,8 @@ use std::cell::{Cell, RefCell};
 
 use std::ops::ControlFlow;
 
-use crate::driver::{simulate, NoObserver, Observer, Options, Segment, SimError};
+use crate::driver::{simulate, NoObserver, Observer, Options, Segment};
+use crate::error::SimError;
 use crate::hybrid::{Guard, HybridSystem, Jump};
 
 /// Relative size of the difference steps.

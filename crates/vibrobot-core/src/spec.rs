@@ -369,15 +369,20 @@ real_key!(
     Range::Positive,
     "excitation (rotor or solenoid) frequency f"
 );
+/// Largest accepted `|phi0|`, rad. Beyond it an f64 cannot carry a phase usefully: the
+/// reduction in [`crate::excitation::reduced_phase`] is off by `k (2 pi - TAU)`, `TAU` the f64 nearest `2 pi`, and `ulp(phi0)`
+/// grows; at `1e6` rad both stay below `1.2e-10` rad. (At `1e17` rad, one ulp is 16 rad.)
+pub const MAX_PHASE_RAD: f64 = 1e6;
+
 real_key!(
     PHASE,
     "excitation.phase_rad",
     "rad",
     DefaultValue::Real(0.0),
     Range::Interval {
-        lo: -crate::excitation::MAX_PHASE_RAD,
+        lo: -MAX_PHASE_RAD,
         lo_open: false,
-        hi: crate::excitation::MAX_PHASE_RAD,
+        hi: MAX_PHASE_RAD,
         hi_open: false
     },
     "phase phi0 of the force at t = 0 (taken modulo 2 pi)"

@@ -38,7 +38,8 @@
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
-use crate::driver::{simulate, Event, NoObserver, Observer, Options, Segment, SimError, Stats};
+use crate::driver::{simulate, Event, NoObserver, Observer, Options, Segment, Stats};
+use crate::error::SimError;
 use crate::energy::{Meter, Metered};
 use crate::events::{EventClass, EventKind};
 use crate::hybrid::HybridSystem;

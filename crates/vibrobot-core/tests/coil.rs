@@ -1,10 +1,9 @@
 //! The coil-driven solenoid robot (`excitation.source = "coil"`) against the RL closed form,
 //! its freewheeling diode and its gap fault.
 
-use vibrobot_core::events::EventKind;
+use vibrobot_core::ground::{clutch, coulomb, FLIGHT, INCLINE, LAW, MU_K, MU_K_BACK, MU_S, MU_S_BACK};
 use vibrobot_core::excitation::{DUTY, SOURCE, WAVEFORM};
-use vibrobot_core::ground::{FLIGHT, INCLINE, LAW, MU_K, MU_K_BACK, MU_S, MU_S_BACK};
-use vibrobot_core::models::coil_solenoid::{A, GAP0, L0, L_INF, RESISTANCE, VOLTAGE};
+use vibrobot_core::models::solenoid::coil::{A, GAP0, L0, L_INF, RESISTANCE, VOLTAGE};
 use vibrobot_core::models::solenoid::{self, BODY_INERTIA, K1};
 use vibrobot_core::registry::LumpedModel;
 use vibrobot_core::spec::{Key, Value, Values, FREQUENCY, M1, M2, ROLLING_RESISTANCE};
@@ -80,9 +79,9 @@ fn freewheeling_diode_idles_the_coil_at_zero_current_until_the_voltage_returns()
     let out = model.run(0.3, &tight(), &rec(10_000.0)).unwrap();
     let i_on = U0 / R_OHM * (1.0 - (-0.05 / tau()).exp());
     let t_idle = 0.05 + tau() * (1.0 + i_on * R_OHM / U0).ln();
-    let idles: Vec<f64> = out.events.iter().filter(|e| e.kind == EventKind::CoilIdle).map(|e| e.t).collect();
+    let idles: Vec<f64> = out.events.iter().filter(|e| e.kind == solenoid::coil::COIL_IDLE).map(|e| e.t).collect();
     let conducts: Vec<f64> =
-        out.events.iter().filter(|e| e.kind == EventKind::CoilConduct).map(|e| e.t).collect();
+        out.events.iter().filter(|e| e.kind == solenoid::coil::COIL_CONDUCT).map(|e| e.t).collect();
     assert_eq!(idles.len(), 3, "{idles:?}");
     assert!((idles[0] - t_idle).abs() < 1e-10, "idle at {} vs {t_idle}", idles[0]);
     assert_eq!(conducts.len(), 2, "{conducts:?}");
@@ -156,10 +155,10 @@ fn coil_on_coulomb_in_the_clutch_limit_reproduces_the_clutch_with_rolling_resist
         }
         assert!(worst < 1e-8, "F_r = {f_r}: largest difference {worst:e}");
         assert!(a.summary.final_displacement_m > 1e-3, "F_r = {f_r}: the robot does not move");
-        let locks = count(&a, EventKind::ClutchLock);
+        let locks = count(&a, clutch::LOCK);
         assert!(locks > 0, "F_r = {f_r}: the clutch never locks, the test shows nothing");
-        assert_eq!(locks, count(&b, EventKind::Stick), "F_r = {f_r}");
-        assert_eq!(count(&b, EventKind::SlipBackward), 0);
+        assert_eq!(locks, count(&b, coulomb::STICK), "F_r = {f_r}");
+        assert_eq!(count(&b, coulomb::SLIP_BACKWARD), 0);
     }
 }
 
@@ -196,8 +195,9 @@ fn closing_gap_stops_the_run_naming_the_time() {
     let v = coil(&[(&WAVEFORM, Value::Word("pulse")), (&DUTY, Value::Real(1.0))]);
     let model = (solenoid::SPEC.build)(&v).map_err(|e| e.to_string()).unwrap().model;
     let err = model.run(1.0, &Options::default(), &rec(100.0)).unwrap_err();
-    let SimError::Fault { t, kind } = err else { panic!("{err}") };
-    assert_eq!(kind, EventKind::MagneticGapClosed);
+    let SimError::Model { t, fault } = &err else { panic!("{err}") };
+    let t = *t;
+    assert_eq!(fault.name, solenoid::coil::MAGNETIC_GAP_CLOSED.name());
     assert!(t > 0.0 && t < 1.0, "t = {t}");
     let text = err.to_string();
     assert!(

@@ -67,7 +67,7 @@ impl<S: vibrobot_core::hybrid::HybridSystem> Observer<S> for Contacts {
         ControlFlow::Continue(())
     }
     fn on_event(&mut self, event: &Event) {
-        if matches!(event.kind, EventKind::ContactClose | EventKind::ContactOpen | EventKind::ContactClamp) {
+        if matches!(event.kind, solenoid::CONTACT_CLOSE | solenoid::CONTACT_OPEN | solenoid::CONTACT_CLAMP) {
             self.0.push(event.clone());
         }
     }
@@ -89,8 +89,8 @@ fn restitution(lambda: f64, v_in: f64) -> (f64, Vec<EventKind>) {
     let mut log = Contacts(Vec::new());
     simulate(&robot, 0.0, &y0, 0.02, &Options::default(), &mut log).unwrap();
     let rate = |e: &Event| e.y[3] - e.y[1];
-    let close = log.0.iter().find(|e| e.kind == EventKind::ContactClose).expect("an impact");
-    let open = log.0.iter().find(|e| e.kind == EventKind::ContactOpen).expect("a release");
+    let close = log.0.iter().find(|e| e.kind == solenoid::CONTACT_CLOSE).expect("an impact");
+    let open = log.0.iter().find(|e| e.kind == solenoid::CONTACT_OPEN).expect("a release");
     (-rate(open) / rate(close), log.0.iter().map(|e| e.kind).collect())
 }
 
@@ -98,12 +98,12 @@ fn restitution(lambda: f64, v_in: f64) -> (f64, Vec<EventKind>) {
 fn one_impact_restitution_falls_from_one_as_the_damping_grows() {
     let v_in = 0.5;
     let (elastic, kinds) = restitution(0.0, v_in);
-    assert_eq!(kinds, [EventKind::ContactClose, EventKind::ContactOpen]);
+    assert_eq!(kinds, [solenoid::CONTACT_CLOSE, solenoid::CONTACT_OPEN]);
     assert!((elastic - 1.0).abs() < 1e-8, "undamped buffer: e = {elastic}");
     let mut last = elastic;
     for lambda in [0.02, 0.05, 0.1, 0.2, 0.4] {
         let (e, kinds) = restitution(lambda, v_in);
-        assert_eq!(kinds, [EventKind::ContactClose, EventKind::ContactOpen], "lambda = {lambda}");
+        assert_eq!(kinds, [solenoid::CONTACT_CLOSE, solenoid::CONTACT_OPEN], "lambda = {lambda}");
         // Hunt and Crossley's small-damping estimate, e = 1 - 2/3 lambda v_in, is first order
         // in lambda v_in: its error is of second order.
         let estimate = 1.0 - 2.0 / 3.0 * lambda * v_in;

@@ -4,8 +4,7 @@
 use std::f64::consts::TAU;
 
 use vibrobot_core::energy::Loss;
-use vibrobot_core::events::EventKind;
-use vibrobot_core::ground::{GroundParams, LawKind};
+use vibrobot_core::ground::{self, GroundParams, LawKind};
 use vibrobot_core::models::centrifugal::{CentrifugalParams, CentrifugalRobot};
 use vibrobot_core::models::solenoid::{SolenoidParams, SolenoidRobot};
 use vibrobot_core::{run, Options, RecordOptions};
@@ -82,10 +81,10 @@ fn a_plastic_landing_loses_the_vertical_kinetic_energy() {
     };
     let robot = CentrifugalRobot::new(p).unwrap();
     let probe = run(&robot, 0.5, &Options::default(), &record(100.0)).unwrap();
-    let lift = probe.events.iter().find(|e| e.kind == EventKind::LiftOff).expect("lift-off").t;
-    let land = probe.events.iter().find(|e| e.kind == EventKind::Landing).expect("landing").t;
+    let lift = probe.events.iter().find(|e| e.kind == ground::LIFT_OFF).expect("lift-off").t;
+    let land = probe.events.iter().find(|e| e.kind == ground::LANDING).expect("landing").t;
     // Stop between the first landing and the next lift-off.
-    let next = probe.events.iter().filter(|e| e.kind == EventKind::LiftOff).nth(1).map_or(0.5, |e| e.t);
+    let next = probe.events.iter().filter(|e| e.kind == ground::LIFT_OFF).nth(1).map_or(0.5, |e| e.t);
     let out = run(&robot, 0.5 * (land + next), &Options::default(), &record(100.0)).unwrap();
     let (m, g, w) = (p.m1 + p.m2, p.ground.g, TAU * p.frequency_hz);
     let phi = |t: f64| w * t + p.phase_rad;
@@ -136,7 +135,7 @@ fn motor_on_dry_friction_and_in_flight_balances_its_energy() {
     // 4.5e-4 with the held body's W, which lacks the slip's Omega' term).
     use vibrobot_core::excitation::SOURCE;
     use vibrobot_core::ground::{FLIGHT, INCLINE, LAW, MU_K_BACK, MU_S_BACK};
-    use vibrobot_core::models::{centrifugal, motor_rotor as motor};
+    use vibrobot_core::models::{centrifugal, centrifugal::motor};
     use vibrobot_core::spec::{Key, Value, Values};
     struct Case<'a> {
         name: &'a str,

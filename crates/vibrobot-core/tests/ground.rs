@@ -2,14 +2,14 @@
 //! the static band's threshold, the climbing limit on a slope, lift-off times, and randomised
 //! stick-slip runs against a brute-force reference.
 
+use vibrobot_core::ground::{self, clutch, coulomb, GroundParams, LawKind};
 use std::f64::consts::TAU;
 
 use proptest::prelude::*;
 use vibrobot_core::events::EventKind;
-use vibrobot_core::ground::{GroundParams, LawKind};
 use vibrobot_core::models::centrifugal::{CentrifugalParams, CentrifugalRobot};
 use vibrobot_core::models::solenoid::{SolenoidParams, SolenoidRobot};
-use vibrobot_core::{run, Event, Options, RecordOptions, Run, SimError};
+use vibrobot_core::{error::ModelFault, run, Event, Options, RecordOptions, Run, SimError};
 
 fn record(sample_hz: f64) -> RecordOptions {
     RecordOptions { sample_hz, keep_samples: true, keep_events: true }
@@ -59,10 +59,10 @@ fn coulomb_in_the_clutch_limit_reproduces_the_clutch_with_rolling_resistance() {
         }
         assert!(worst < 1e-8, "F_r = {f_r}: largest difference {worst:e}");
         // The same sticks: clutch locks are Coulomb sticks (grazes aside).
-        let locks = count(&a, EventKind::ClutchLock);
+        let locks = count(&a, clutch::LOCK);
         assert!(locks > 0, "F_r = {f_r}: the clutch never locks, the test shows nothing");
-        assert_eq!(locks, count(&b, EventKind::Stick), "F_r = {f_r}");
-        assert_eq!(count(&b, EventKind::SlipBackward), 0);
+        assert_eq!(locks, count(&b, coulomb::STICK), "F_r = {f_r}");
+        assert_eq!(count(&b, coulomb::SLIP_BACKWARD), 0);
     }
 }
 
@@ -78,7 +78,7 @@ fn harmonic_force_below_the_static_band_never_moves_and_just_above_it_does() {
         assert!(below.events.is_empty(), "{:?}", below.events);
         assert_eq!(below.summary.final_state, vec![0.0, 0.0]);
         let above = run(&block(1.001 * a_star, ground), 2.0, &tight(), &record(1000.0)).unwrap();
-        let (kind, sign) = if back { (EventKind::SlipBackward, -1.0) } else { (EventKind::SlipForward, 1.0) };
+        let (kind, sign) = if back { (coulomb::SLIP_BACKWARD, -1.0) } else { (coulomb::SLIP_FORWARD, 1.0) };
         assert!(count(&above, kind) >= 1, "{:?}", above.summary.stats.events);
         assert!(sign * above.summary.final_displacement_m > 0.0);
         // It leaves where the edge is crossed: at the maximum of A (cos + mu sin), to first order.
@@ -103,10 +103,10 @@ fn the_clutch_robot_climbs_only_above_its_closed_form_limit() {
     };
     let steep = at(limit * 1.001);
     assert_eq!(steep.summary.final_displacement_m, 0.0);
-    assert_eq!(steep.summary.stats.event_count(EventKind::ClutchRelease), 0);
+    assert_eq!(steep.summary.stats.event_count(clutch::RELEASE), 0);
     let climbable = at(limit * 0.999);
     assert!(climbable.summary.final_displacement_m > 0.0);
-    assert!(climbable.summary.stats.event_count(EventKind::ClutchRelease) >= 3);
+    assert!(climbable.summary.stats.event_count(clutch::RELEASE) >= 3);
     // A gentler slope: slower than on the flat, still forward.
     let flat = at(0.0).summary.mean_speed_m_s;
     let five = at(5.0).summary.mean_speed_m_s;
@@ -142,20 +142,20 @@ fn lift_off_times_are_the_closed_form_on_every_law() {
         for law in [LawKind::Clutch, LawKind::Coulomb] {
             let ground = GroundParams { law, flight: true, ..flat };
             let out = run(&lifting(f, ground), 0.5, &tight(), &record(100.0)).unwrap();
-            let first = out.events.iter().find(|e| e.kind == EventKind::LiftOff).unwrap();
+            let first = out.events.iter().find(|e| e.kind == ground::LIFT_OFF).unwrap();
             assert!((first.t - exact).abs() < 1e-10, "{f} Hz, {law:?}: {} vs {exact}", first.t);
             let g = out.summary.ground.as_ref().unwrap();
             assert_eq!(g.first_lift_off_s, Some(first.t));
             let share = g.airborne_fraction.unwrap();
             assert!(share > 0.0 && share < 1.0, "airborne fraction {share}");
             // Every flight begins with a lift-off and ends with at most one landing.
-            let (lifts, lands) = (count(&out, EventKind::LiftOff), count(&out, EventKind::Landing));
+            let (lifts, lands) = (count(&out, ground::LIFT_OFF), count(&out, ground::LANDING));
             assert!(lands == lifts || lands + 1 == lifts, "{lifts} lift-offs, {lands} landings");
         }
         // Dry friction kept on the floor: an error naming the time and the way out.
         let ground = GroundParams { law: LawKind::Coulomb, ..flat };
         match run(&lifting(f, ground), 0.5, &tight(), &record(100.0)) {
-            Err(e @ SimError::LiftOff { t, normal_load_n }) => {
+            Err(e @ SimError::Model { t, fault: ModelFault { name: "lift_off", value: Some(normal_load_n), .. } }) => {
                 assert!((t - exact).abs() < 1e-10 && normal_load_n <= 0.0 && normal_load_n > -1e-9);
                 assert!(e.to_string().contains("ground.flight = true"), "{e}");
             }
@@ -272,8 +272,8 @@ fn long_sticks(events: &[Event], t_end: f64, hold: f64, start_stuck: bool) -> us
     let mut n = 0;
     for e in events {
         match e.kind {
-            EventKind::Stick => since = Some(e.t),
-            EventKind::SlipForward | EventKind::SlipBackward => {
+            coulomb::STICK => since = Some(e.t),
+            coulomb::SLIP_FORWARD | coulomb::SLIP_BACKWARD => {
                 n += usize::from(since.take().is_some_and(|t0| e.t - t0 > hold));
             }
             _ => {}
@@ -319,9 +319,9 @@ proptest! {
             prop_assert!(!(pair[0].kind == pair[1].kind && pair[0].t == pair[1].t), "fired twice: {:?}", pair);
         }
         // Sticks and slips alternate.
-        let rest: Vec<&Event> = out.events.iter().filter(|e| e.kind != EventKind::SlipReverse).collect();
+        let rest: Vec<&Event> = out.events.iter().filter(|e| e.kind != coulomb::SLIP_REVERSE).collect();
         for pair in rest.windows(2) {
-            prop_assert!((pair[0].kind == EventKind::Stick) != (pair[1].kind == EventKind::Stick), "{:?}", pair);
+            prop_assert!((pair[0].kind == coulomb::STICK) != (pair[1].kind == coulomb::STICK), "{:?}", pair);
         }
         let hold = 1e-4;
         let (x, v, sticks) = brute_force(&robot, &ground, t_end, 1.0 / (2000.0 * f), hold);

@@ -1,18 +1,18 @@
 //! The DC-motor-driven centrifugal robot (`excitation.source = "motor"`) against closed forms
 //! and against the constant-speed robot it contains.
 
+use vibrobot_core::ground::{self, clutch, coulomb, FLIGHT, INCLINE, LAW, MU_K, MU_K_BACK, MU_S, MU_S_BACK};
 use std::f64::consts::{FRAC_PI_2, TAU};
 
 use vibrobot_core::events::EventKind;
 use vibrobot_core::excitation::SOURCE;
-use vibrobot_core::ground::{FLIGHT, INCLINE, LAW, MU_K, MU_K_BACK, MU_S, MU_S_BACK};
 use vibrobot_core::models::centrifugal::{self, CentrifugalParams, CentrifugalRobot};
-use vibrobot_core::models::motor_rotor::{
+use vibrobot_core::models::centrifugal::motor::{
     BEARING_DAMPING, NO_LOAD_SPEED, ROTOR_INERTIA, STALL_TORQUE, START_SPEED,
 };
 use vibrobot_core::registry::LumpedModel;
 use vibrobot_core::spec::{Key, Value, Values, FREQUENCY, M1, PHASE, ROLLING_RESISTANCE};
-use vibrobot_core::{run, Event, Options, RecordOptions, Run, SimError};
+use vibrobot_core::{error::ModelFault, run, Event, Options, RecordOptions, Run, SimError};
 
 fn rec(sample_hz: f64) -> RecordOptions {
     RecordOptions { sample_hz, keep_samples: true, keep_events: true }
@@ -132,7 +132,7 @@ fn count(out: &Run, kind: EventKind) -> usize {
 /// zero numerically, and is logged, is round-off).
 fn assert_same_events(out: &Run, reference: &Run, tol: f64, case: &str) {
     let real = |r: &'_ Run| -> Vec<Event> {
-        let graze = [EventKind::ClutchGraze, EventKind::ClutchGrazeEnd];
+        let graze = [clutch::GRAZE, clutch::GRAZE_END];
         r.events.iter().filter(|e| !graze.contains(&e.kind)).cloned().collect()
     };
     let (a, b) = (real(out), real(reference));
@@ -187,10 +187,10 @@ fn motor_on_dry_friction_reproduces_the_constant_speed_robot_on_it() {
         );
         assert_same_events(&out, &reference, 1e-9, &case);
         for (n, kind) in kinds.iter_mut().zip([
-            EventKind::Stick,
-            EventKind::SlipForward,
-            EventKind::SlipBackward,
-            EventKind::SlipReverse,
+            coulomb::STICK,
+            coulomb::SLIP_FORWARD,
+            coulomb::SLIP_BACKWARD,
+            coulomb::SLIP_REVERSE,
         ]) {
             *n += count(&out, kind);
         }
@@ -213,7 +213,7 @@ fn motor_in_flight_reproduces_the_constant_speed_robot_in_flight() {
         let case = format!("{f} Hz, {:?}", ground.iter().map(|(k, v)| (k.path, v)).collect::<Vec<_>>());
         let reference = constant_speed_robot(f, &ground).run(1.0, &tight(), &rec(200.0)).unwrap();
         let out = constant_speed_motor(TAU * f, &ground).run(1.0, &tight(), &rec(200.0)).unwrap();
-        assert!(count(&out, EventKind::LiftOff) > 2 && count(&out, EventKind::Landing) > 2, "{case}");
+        assert!(count(&out, ground::LIFT_OFF) > 2 && count(&out, ground::LANDING) > 2, "{case}");
         assert_same_events(&out, &reference, 1e-9, &case);
         for name in ["x1", "y"] {
             let (worst, scale) = column_gap(&out, &reference, name);
@@ -234,7 +234,7 @@ fn motor_on_dry_friction_stops_at_lift_off_without_flight() {
     let w = TAU * f;
     let exact = (m * 9.81 / (m2 * r * w * w)).asin() / w;
     match constant_speed_motor(w, &dry([0.3, 0.25, 0.3, 0.25], 0.0)).run(0.5, &tight(), &rec(100.0)) {
-        Err(e @ SimError::LiftOff { t, normal_load_n }) => {
+        Err(e @ SimError::Model { t, fault: ModelFault { name: "lift_off", value: Some(normal_load_n), .. } }) => {
             assert!((t - exact).abs() < 1e-10 && normal_load_n <= 0.0 && normal_load_n > -1e-9, "{e}");
             assert!(e.to_string().contains("ground.flight = true"), "{e}");
         }
@@ -256,11 +256,11 @@ fn motor_on_dry_friction_in_the_clutch_limit_is_the_clutch_motor() {
         println!("{name}: off by {worst:.2e} of {scale:.3e}");
         assert!(worst < 1e-8 * scale, "{name} differs by {worst:e} of {scale:e}");
     }
-    let locks = count(&clutch, EventKind::ClutchLock);
+    let locks = count(&clutch, clutch::LOCK);
     assert!(locks > 0, "the clutch never locks: the test shows nothing");
     // Every lock is a stick, and so is every touch the clutch holds for an instant (a graze).
-    assert_eq!(locks + count(&clutch, EventKind::ClutchGrazeEnd), count(&dry, EventKind::Stick));
-    assert_eq!(count(&dry, EventKind::SlipBackward) + count(&dry, EventKind::SlipReverse), 0);
+    assert_eq!(locks + count(&clutch, clutch::GRAZE_END), count(&dry, coulomb::STICK));
+    assert_eq!(count(&dry, coulomb::SLIP_BACKWARD) + count(&dry, coulomb::SLIP_REVERSE), 0);
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! Periodic orbits of the stroboscopic map against simulations, finite differences and an
 //! independent solution.
 
+use vibrobot_core::ground::clutch;
 use vibrobot_core::driver::NoObserver;
 use vibrobot_core::models::solenoid::{SolenoidParams, SolenoidRobot};
 use vibrobot_core::models::Robot;
@@ -39,7 +40,7 @@ fn period_one_orbit_matches_the_attractor_and_finite_differences() {
         orbit.mean_speed_m_s
     );
     assert_eq!(orbit.stability, Stability::Stable);
-    assert!(orbit.events.iter().any(|e| e.1 == vibrobot_core::events::EventKind::ClutchLock));
+    assert!(orbit.events.iter().any(|e| e.1 == clutch::LOCK));
     // Zero to the accuracy of the difference quotients inside the saltation matrices.
     assert!(modulus(orbit.multipliers.last().unwrap()) < 1e-7, "{:?}", orbit.multipliers);
     // Central differences of the map on the relative state (v1, d, v2), positions shifted

@@ -6,7 +6,7 @@
 use proptest::prelude::*;
 use vibrobot_core::clutch::{LOCK, RELEASE};
 use vibrobot_core::models::centrifugal::{CentrifugalParams, CentrifugalRobot};
-use vibrobot_core::models::solenoid::{BodyInertia, SolenoidParams, SolenoidRobot};
+use vibrobot_core::models::solenoid::{self, BodyInertia, SolenoidParams, SolenoidRobot};
 use vibrobot_core::{reference, run, Options, RecordOptions, Run};
 
 const RECORD: RecordOptions = RecordOptions { sample_hz: 100.0, keep_samples: false, keep_events: true };
@@ -71,7 +71,7 @@ proptest! {
         let robot = SolenoidRobot::new(p).unwrap();
         let t_end = 20.0 / f;
         let out = run(&robot, t_end, &opts(), &RECORD).unwrap();
-        prop_assert_eq!(out.summary.stats.event_count(vibrobot_core::events::EventKind::ContactClose), 0);
+        prop_assert_eq!(out.summary.stats.event_count(solenoid::CONTACT_CLOSE), 0);
         check(&out, robot.body_mass, f0, f, ratio, t_end)?;
     }
 }

@@ -1,7 +1,8 @@
 //! Steady-state detection against known regimes.
 
+use vibrobot_core::ground::clutch;
 use vibrobot_core::models::centrifugal::{CentrifugalParams, CentrifugalRobot};
-use vibrobot_core::models::solenoid::{SolenoidParams, SolenoidRobot};
+use vibrobot_core::models::solenoid::{self, SolenoidParams, SolenoidRobot};
 use vibrobot_core::reference;
 use vibrobot_core::steady::{steady_state, Periodicity, SteadyOptions};
 use vibrobot_core::Options;
@@ -44,7 +45,7 @@ fn centrifugal_motion_is_period_one_after_about_a_period() {
             s.max_speed_m_s
         );
         assert_eq!(
-            s.events_per_period.get(&vibrobot_core::events::EventKind::ClutchLock),
+            s.events_per_period.get(&clutch::LOCK),
             None,
             "no sticking in steady state"
         );
@@ -68,8 +69,8 @@ fn damped_solenoid_regimes() {
         let two = steady_state(&damped(6.0), None, &opts, &sopts, false).unwrap();
         assert_eq!(two.periodicity, Periodicity::Periodic(2), "6 Hz, rtol {rtol}");
         // Period 2: one lock every other period, one impact every period.
-        assert_eq!(two.events_per_period[&vibrobot_core::events::EventKind::ClutchLock], 0.5);
-        assert_eq!(two.events_per_period[&vibrobot_core::events::EventKind::ContactClose], 1.0);
+        assert_eq!(two.events_per_period[&clutch::LOCK], 0.5);
+        assert_eq!(two.events_per_period[&solenoid::CONTACT_CLOSE], 1.0);
         // At 10.5 Hz the motion stays aperiodic (checked to 200 s at rtol 1e-9 ... 1e-12).
         let chaotic = steady_state(&damped(10.5), None, &opts, &sopts, false).unwrap();
         assert_eq!(chaotic.periodicity, Periodicity::Undecided, "10.5 Hz, rtol {rtol}");

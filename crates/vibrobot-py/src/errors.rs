@@ -49,16 +49,11 @@ pub fn study(py: Python<'_>, e: &StudyError) -> PyErr {
 
 /// `SimulationError(message, time, guard)`.
 pub fn simulation(py: Python<'_>, e: &SimError) -> PyErr {
-    let (t, guard) = match e {
-        SimError::StepSizeTooSmall { t, .. }
-        | SimError::TooManySteps { t, .. }
-        | SimError::NonFinite { t }
-        | SimError::Overflow { t, .. }
-        | SimError::Fault { t, .. }
-        | SimError::LiftOff { t, .. } => (Some(*t), None),
-        SimError::Chattering { t, guard, .. } => (Some(*t), Some(*guard)),
-        SimError::InvalidOption { .. } => (None, None),
+    let guard = match e {
+        SimError::Chattering { guard, .. } => Some(*guard),
+        _ => None,
     };
+    let t = e.time();
     raise(py, "SimulationError", (e.to_string(), t, guard))
 }
 

@@ -32,15 +32,21 @@
 //! cross a breakpoint); `control.rs` holds the step-size controller, `locate.rs` the event
 //! location (`first_crossing`, ITP `locate`, `carry`). Observers see each accepted step as a
 //! [`Segment`], not as the Runge–Kutta dense output, so that other solver families can feed them.
+//!
+//! [`simulate`] runs to the end; [`Driver`] is the same run taken one step at a time. The
+//! [`Budget`] of the options (a cancellation flag, a wall-clock deadline) is checked before
+//! every attempted step, so a run stops within one step of being cancelled.
 
 mod control;
 mod locate;
 
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Instant;
 
-use thiserror::Error;
-
+use crate::error::SimError;
 use crate::events::{EventClass, EventKind};
 use crate::hybrid::{Guard, HybridSystem};
 use crate::stepper::{Dense, Method, Stepper};
@@ -67,6 +73,38 @@ pub struct Options {
     pub zeno_events: u32,
     /// Chattering guard: time window, s.
     pub zeno_window: f64,
+    /// Cancellation and a wall-clock limit, checked at every step.
+    pub budget: Budget,
+}
+
+/// What may stop a run from outside, checked at every attempted step: a flag that another
+/// thread sets ([`SimError::Cancelled`]), and a wall-clock deadline ([`SimError::OutOfTime`]).
+/// Both default to none. A server bounds each request's work with them; the command line and
+/// Python stop a run on Ctrl-C with the flag.
+#[derive(Debug, Clone, Default)]
+pub struct Budget {
+    /// The run stops at its next step once this is set.
+    pub cancel: Option<Arc<AtomicBool>>,
+    /// The run stops at the first step after this instant.
+    pub deadline: Option<Instant>,
+}
+
+impl Budget {
+    /// Steps between two readings of the clock (a reading costs about as much as a step).
+    const CLOCK_EVERY: u64 = 64;
+
+    /// The budget's verdict before attempt number `step` at time `t`.
+    fn check(&self, step: u64, t: f64) -> Result<(), SimError> {
+        if self.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed)) {
+            return Err(SimError::Cancelled { t });
+        }
+        if let Some(deadline) = self.deadline {
+            if step % Self::CLOCK_EVERY == 0 && Instant::now() >= deadline {
+                return Err(SimError::OutOfTime { t });
+            }
+        }
+        Ok(())
+    }
 }
 
 impl Default for Options {
@@ -81,6 +119,7 @@ impl Default for Options {
             max_steps: 10_000_000,
             zeno_events: 100,
             zeno_window: 1e-9,
+            budget: Budget::default(),
         }
     }
 }
@@ -123,38 +162,6 @@ pub enum StopReason {
     EndTime,
     /// The observer asked to stop.
     Observer,
-}
-
-/// Why a run failed.
-#[derive(Debug, Error, Clone, PartialEq)]
-pub enum SimError {
-    #[error("step size {h:e} s too small at t = {t} s (tolerances too tight, or a singularity)")]
-    StepSizeTooSmall { t: f64, h: f64 },
-    #[error("step limit of {max_steps} steps reached at t = {t} s (raise simulation.max_steps)")]
-    TooManySteps { t: f64, max_steps: u64 },
-    #[error(
-        "chattering at t = {t} s: {events} events of guard `{guard}` within {window:e} s of each \
-         other (Zeno behaviour; the model has no regularisation for it)"
-    )]
-    Chattering { t: f64, guard: &'static str, events: u32, window: f64 },
-    #[error("state became non-finite at t = {t} s")]
-    NonFinite { t: f64 },
-    #[error(
-        "{what} reached {value:e} at t = {t} s, beyond what the integrator can represent (|value| > \
-         1e150): a parameter is implausibly large (a force amplitude, a stiffness) or a mass \
-         implausibly small"
-    )]
-    Overflow { t: f64, what: String, value: f64 },
-    #[error("run stopped at t = {t} s: {}", kind.fault_text())]
-    Fault { t: f64, kind: EventKind },
-    #[error("invalid option: {option} = {value}: must be {expected}")]
-    InvalidOption { option: &'static str, value: String, expected: &'static str },
-    #[error(
-        "the robot leaves the floor at t = {t} s: the normal load W = {normal_load_n:e} N falls to \
-         zero, where dry friction means nothing (set ground.flight = true to let it fly, lower \
-         the excitation, or use ground.law = \"clutch\")"
-    )]
-    LiftOff { t: f64, normal_load_n: f64 },
 }
 
 /// Final state and statistics.
@@ -282,9 +289,7 @@ pub fn simulate<S: HybridSystem, O: Observer<S>>(
     opts: &Options,
     obs: &mut O,
 ) -> Result<Outcome<S::Mode>, SimError> {
-    validate(opts, t0, t_end)?;
-    assert_eq!(y0.len(), sys.dim(), "initial state has the wrong dimension");
-    Solver::new(sys, t0, y0, t_end, opts, obs)?.run()
+    Driver::new(sys, t0, y0, t_end, opts, obs)?.run()
 }
 
 /// An accepted step on `[t, t1]`, its dense output built.
@@ -299,8 +304,11 @@ struct Accepted {
     h_next: f64,
 }
 
-/// The state of one run of [`simulate`]; each step of the algorithm is a method.
-struct Solver<'a, S: HybridSystem, O> {
+/// One run of [`simulate`], taken a step at a time: [`Driver::step`] attempts one step
+/// (accepted or rejected, an event handled) and says whether the run has ended; in between the
+/// caller may read [`Driver::t`], [`Driver::state`] and [`Driver::mode`] and stop whenever it
+/// likes ([`Driver::finish`]). Each step of the algorithm is a method.
+pub struct Driver<'a, S: HybridSystem, O> {
     sys: &'a S,
     opts: &'a Options,
     obs: &'a mut O,
@@ -324,6 +332,8 @@ struct Solver<'a, S: HybridSystem, O> {
     burst: u32,
     steps_taken: u64,
     stats: Stats,
+    /// Why the run ended, once it has.
+    stopped: Option<StopReason>,
     // Work space. The guard rows hold one value per guard of the current mode and are
     // resized when the mode's guards change (without allocating once they have grown).
     samples_t: Vec<f64>,
@@ -336,9 +346,10 @@ struct Solver<'a, S: HybridSystem, O> {
     g_work: Vec<f64>,
 }
 
-impl<'a, S: HybridSystem, O: Observer<S>> Solver<'a, S, O> {
-    /// The state at `(t0, y0)`: the initial mode, its guards and `f`, and the first step size.
-    fn new(
+impl<'a, S: HybridSystem, O: Observer<S>> Driver<'a, S, O> {
+    /// The run from `(t0, y0)` to `t_end`: the initial mode, its guards and `f`, and the first
+    /// step size. Fails on invalid options or an inadmissible initial state.
+    pub fn new(
         sys: &'a S,
         t0: f64,
         y0: &[f64],
@@ -346,6 +357,8 @@ impl<'a, S: HybridSystem, O: Observer<S>> Solver<'a, S, O> {
         opts: &'a Options,
         obs: &'a mut O,
     ) -> Result<Self, SimError> {
+        validate(opts, t0, t_end)?;
+        assert_eq!(y0.len(), sys.dim(), "initial state has the wrong dimension");
         let n = sys.dim();
         let hmax = opts.max_step.unwrap_or_else(|| sys.max_step());
         let mut stats = Stats::default();
@@ -365,7 +378,7 @@ impl<'a, S: HybridSystem, O: Observer<S>> Solver<'a, S, O> {
         let h = initial_step(&mut f, t0, &y, &f0, order, opts, hmax.min((t_end - t0).max(f64::MIN_POSITIVE)));
         stats.rhs_evals += 1;
         let ng = guards.len();
-        Ok(Solver {
+        Ok(Driver {
             sys,
             opts,
             obs,
@@ -385,6 +398,7 @@ impl<'a, S: HybridSystem, O: Observer<S>> Solver<'a, S, O> {
             burst: 0,
             steps_taken: 0,
             stats,
+            stopped: None,
             samples_t: Vec::with_capacity(opts.guard_samples + 4),
             samples_g: Vec::new(),
             ybuf: vec![0.0; n],
@@ -394,35 +408,74 @@ impl<'a, S: HybridSystem, O: Observer<S>> Solver<'a, S, O> {
         })
     }
 
-    /// The main loop: restart check, attempt, scan, then the event or the plain step.
+    /// The main loop: [`Self::step`] until the run stops.
     fn run(mut self) -> Result<Outcome<S::Mode>, SimError> {
         loop {
-            self.check_restart()?;
-            if self.t >= self.t_end {
-                return Ok(self.finish(StopReason::EndTime));
-            }
-            if self.steps_taken >= self.opts.max_steps {
-                return Err(SimError::TooManySteps { t: self.t, max_steps: self.opts.max_steps });
-            }
-            self.steps_taken += 1;
-            let Some(step) = self.attempt()? else {
-                continue;
-            };
-            let flow = match self.scan(&step) {
-                Some(c) => self.take_event(c, step.h_next)?,
-                None => self.take_step(&step),
-            };
-            if flow.is_break() {
-                return Ok(self.finish(StopReason::Observer));
-            }
-            if self.next_bp <= self.t {
-                self.next_bp = self.sys.next_breakpoint(self.t);
+            if let Some(stop) = self.step()? {
+                return Ok(self.finish(stop));
             }
         }
     }
 
-    fn finish(self, stop: StopReason) -> Outcome<S::Mode> {
+    /// One pass of the algorithm: restart check, the budget, one attempted step, the guard
+    /// scan, then the event or the plain step. `Some(reason)`: the run has ended (and stays
+    /// ended: a further call returns the same).
+    pub fn step(&mut self) -> Result<Option<StopReason>, SimError> {
+        if self.stopped.is_none() {
+            self.stopped = self.advance()?;
+        }
+        Ok(self.stopped)
+    }
+
+    fn advance(&mut self) -> Result<Option<StopReason>, SimError> {
+        self.check_restart()?;
+        if self.t >= self.t_end {
+            return Ok(Some(StopReason::EndTime));
+        }
+        if self.steps_taken >= self.opts.max_steps {
+            return Err(SimError::TooManySteps { t: self.t, max_steps: self.opts.max_steps });
+        }
+        self.opts.budget.check(self.steps_taken, self.t)?;
+        self.steps_taken += 1;
+        let Some(step) = self.attempt()? else {
+            return Ok(None);
+        };
+        let flow = match self.scan(&step) {
+            Some(c) => self.take_event(c, step.h_next)?,
+            None => self.take_step(&step),
+        };
+        if flow.is_break() {
+            return Ok(Some(StopReason::Observer));
+        }
+        if self.next_bp <= self.t {
+            self.next_bp = self.sys.next_breakpoint(self.t);
+        }
+        Ok(None)
+    }
+
+    /// The run as it stands: its time, state, mode and statistics, stopped for `stop`.
+    pub fn finish(self, stop: StopReason) -> Outcome<S::Mode> {
         Outcome { t: self.t, y: self.y, mode: self.mode, stop, stats: self.stats }
+    }
+
+    /// Time reached, s.
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+
+    /// State at [`Self::t`].
+    pub fn state(&self) -> &[f64] {
+        &self.y
+    }
+
+    /// Mode at [`Self::t`].
+    pub fn mode(&self) -> &S::Mode {
+        &self.mode
+    }
+
+    /// Work counters so far.
+    pub fn stats(&self) -> &Stats {
+        &self.stats
     }
 
     /// Attempts one step from `(t, y)` of the controller's size, shortened to land on the
@@ -580,7 +633,8 @@ impl<'a, S: HybridSystem, O: Observer<S>> Solver<'a, S, O> {
         let jump = self.sys.jump(&self.mode, index, self.t, &mut self.y);
         if let Some(kind) = jump.kind {
             if kind.class() == EventClass::Fault {
-                return Err(SimError::Fault { t: self.t, kind });
+                let message = format!("run stopped at t = {} s: {}", self.t, kind.fault_text());
+                return Err(SimError::model(self.t, kind.name(), None, message));
             }
             self.log_event(kind, old[index].name)?;
         }
@@ -707,7 +761,7 @@ mod tests {
         }
         fn jump(&self, _: &(), _: usize, _: f64, y: &mut [f64]) -> Jump<()> {
             y[0] = 0.0;
-            Jump { mode: (), kind: Some(EventKind::Other("hit")) }
+            Jump { mode: (), kind: Some(EventKind::other("hit")) }
         }
         fn initial_mode(&self, _: f64, _: &[f64]) {}
     }
@@ -742,6 +796,55 @@ mod tests {
         let err = simulate(&Ball { e: 0.8 }, 0.0, &[1.0, 1e200], 1.0, &Options::default(), &mut NoObserver)
             .unwrap_err();
         assert_eq!(err, SimError::Overflow { t: 0.0, what: "state component 1".into(), value: 1e200 });
+    }
+
+    #[test]
+    fn stepping_by_hand_is_simulate() {
+        let (ball, opts) = (Ball { e: 0.8 }, Options::default());
+        let (mut log_a, mut log_b) = (Log::default(), Log::default());
+        let whole = simulate(&ball, 0.0, &[1.0, 0.0], 3.0, &opts, &mut log_a).unwrap();
+        let mut d = Driver::new(&ball, 0.0, &[1.0, 0.0], 3.0, &opts, &mut log_b).unwrap();
+        let mut steps = 0;
+        let stop = loop {
+            assert!(d.t() <= 3.0 && d.state().len() == 2);
+            steps += 1;
+            if let Some(stop) = d.step().unwrap() {
+                break stop;
+            }
+        };
+        assert_eq!(stop, StopReason::EndTime);
+        assert_eq!(d.step().unwrap(), Some(StopReason::EndTime), "an ended run stays ended");
+        let by_hand = d.finish(stop);
+        assert_eq!((by_hand.t, &by_hand.y, &by_hand.stats), (whole.t, &whole.y, &whole.stats));
+        assert_eq!(log_a.events, log_b.events);
+        let s = &whole.stats;
+        assert_eq!(steps as u64, s.accepted_steps + s.rejected_steps + 1, "one call per attempt, one to end");
+    }
+
+    #[test]
+    fn a_set_cancel_flag_stops_the_run_at_its_next_step() {
+        let flag = Arc::new(AtomicBool::new(false));
+        let opts = Options { budget: Budget { cancel: Some(flag.clone()), deadline: None }, ..Options::default() };
+        let ball = Ball { e: 0.8 };
+        let mut log = Log::default();
+        let mut d = Driver::new(&ball, 0.0, &[1.0, 0.0], 3.0, &opts, &mut log).unwrap();
+        for _ in 0..5 {
+            assert_eq!(d.step().unwrap(), None);
+        }
+        let t = d.t();
+        flag.store(true, Ordering::Relaxed);
+        assert_eq!(d.step().unwrap_err(), SimError::Cancelled { t });
+        let err = simulate(&ball, 0.0, &[1.0, 0.0], 3.0, &opts, &mut NoObserver).unwrap_err();
+        assert_eq!(err, SimError::Cancelled { t: 0.0 }, "a flag set before the start stops at once");
+    }
+
+    #[test]
+    fn a_past_deadline_stops_the_run() {
+        let deadline = Some(Instant::now());
+        let opts = Options { budget: Budget { cancel: None, deadline }, ..Options::default() };
+        let err = simulate(&Ball { e: 0.8 }, 0.0, &[1.0, 0.0], 3.0, &opts, &mut NoObserver).unwrap_err();
+        assert_eq!(err, SimError::OutOfTime { t: 0.0 });
+        assert_eq!(err.to_string(), "run stopped at t = 0 s: its wall-clock budget is spent");
     }
 
     #[test]
@@ -785,7 +888,7 @@ mod tests {
         }
         fn jump(&self, m: &u8, i: usize, _: f64, _: &mut [f64]) -> Jump<u8> {
             let kind = self.guards(m)[i].name;
-            Jump { mode: m + 1, kind: Some(EventKind::Other(kind)) }
+            Jump { mode: m + 1, kind: Some(EventKind::other(kind)) }
         }
         fn initial_mode(&self, _: f64, _: &[f64]) -> u8 {
             0
@@ -834,7 +937,7 @@ mod tests {
             }
         }
         fn jump(&self, _: &(), _: usize, _: f64, _: &mut [f64]) -> Jump<()> {
-            Jump { mode: (), kind: Some(EventKind::Other("rung")) }
+            Jump { mode: (), kind: Some(EventKind::other("rung")) }
         }
         fn initial_mode(&self, _: f64, _: &[f64]) {}
     }

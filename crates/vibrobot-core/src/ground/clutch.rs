@@ -42,8 +42,18 @@
 //! everywhere, and the event log tells grazes (`clutch_graze`, `clutch_graze_end`) from real
 //! sticking (`clutch_lock`, `clutch_release`).
 
-use crate::events::EventKind;
+use crate::events::{EventClass, EventKind};
 use crate::hybrid::{Direction, Guard};
+
+/// The clutch locks: the body stops with `v1 := 0`.
+pub const LOCK: EventKind = EventKind::new("clutch_lock", EventClass::Lock);
+/// The locked clutch lets go.
+pub const RELEASE: EventKind = EventKind::new("clutch_release", EventClass::Release);
+/// The speed touches zero without sticking.
+pub const GRAZE: EventKind = EventKind::new("clutch_graze", EventClass::Graze);
+/// The end of the instant a graze holds the body.
+pub const GRAZE_END: EventKind = EventKind::new("clutch_graze_end", EventClass::Other);
+
 
 /// Clutch state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -69,10 +79,6 @@ pub const PEAK_GUARD: Guard = Guard { name: "clutch_force_peak", direction: Dire
 static ROLL_GUARDS: [Guard; 2] = [LOCK_GUARD, FORCE_GUARD];
 static HELD_GUARDS: [Guard; 2] = [FORCE_GUARD, PEAK_GUARD];
 
-pub const LOCK: EventKind = EventKind::ClutchLock;
-pub const RELEASE: EventKind = EventKind::ClutchRelease;
-pub const GRAZE: EventKind = EventKind::ClutchGraze;
-pub const GRAZE_END: EventKind = EventKind::ClutchGrazeEnd;
 
 impl Clutch {
     /// Consistent clutch state for body velocity `v1` and net body force `n`.

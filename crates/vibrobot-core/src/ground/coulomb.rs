@@ -26,8 +26,18 @@
 //! passing through zero) is a guard as well: a stop whose `v1` dips through zero and back
 //! between guard samples is caught at it and taken as a stop (`v1 := 0`).
 
-use crate::events::EventKind;
+use crate::events::{EventClass, EventKind};
 use crate::hybrid::{Direction, Guard};
+
+/// Dry friction holds the body: it comes to rest inside the static band.
+pub const STICK: EventKind = EventKind::new("stick", EventClass::Lock);
+/// The body leaves rest forward (the band's upper edge was crossed).
+pub const SLIP_FORWARD: EventKind = EventKind::new("slip_forward", EventClass::Release);
+/// The body leaves rest backward (the band's lower edge was crossed).
+pub const SLIP_BACKWARD: EventKind = EventKind::new("slip_backward", EventClass::Release);
+/// The sliding body stops outside the static band on the other side and reverses.
+pub const SLIP_REVERSE: EventKind = EventKind::new("slip_reverse", EventClass::Other);
+
 
 /// Dry-friction state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -160,8 +170,8 @@ impl Coulomb {
     /// nothing to log). A stop sets `v1 := 0`.
     pub fn jump(&self, slip: Slip, index: usize, v1: &mut f64, p: f64, w: f64) -> (Slip, Option<EventKind>) {
         match (slip, index) {
-            (Slip::Stick, 0) => (Slip::Forward, Some(EventKind::SlipForward)),
-            (Slip::Stick, 1) => (Slip::Backward, Some(EventKind::SlipBackward)),
+            (Slip::Stick, 0) => (Slip::Forward, Some(SLIP_FORWARD)),
+            (Slip::Stick, 1) => (Slip::Backward, Some(SLIP_BACKWARD)),
             // An extremum of an edge inside the band: still stuck.
             (Slip::Stick, _) => (Slip::Stick, None),
             // The extremum of v1 on its own side of zero: nothing happens.
@@ -171,9 +181,9 @@ impl Coulomb {
             (Slip::Forward | Slip::Backward, _) => {
                 *v1 = 0.0;
                 match self.at_rest(p, w) {
-                    Slip::Stick => (Slip::Stick, Some(EventKind::Stick)),
+                    Slip::Stick => (Slip::Stick, Some(STICK)),
                     next if next == slip => (slip, None),
-                    next => (next, Some(EventKind::SlipReverse)),
+                    next => (next, Some(SLIP_REVERSE)),
                 }
             }
         }
@@ -198,7 +208,7 @@ mod tests {
         let mut v = 0.0;
         assert_eq!(
             LAW.jump(Slip::Stick, 0, &mut v, 3.0 - 1e-15, 10.0),
-            (Slip::Forward, Some(EventKind::SlipForward))
+            (Slip::Forward, Some(SLIP_FORWARD))
         );
         assert_eq!(LAW.jump(Slip::Stick, 1, &mut v, -5.0 + 1e-15, 10.0).0, Slip::Backward);
         assert_eq!(LAW.jump(Slip::Stick, 2, &mut v, 0.0, 10.0), (Slip::Stick, None));
@@ -207,24 +217,24 @@ mod tests {
     #[test]
     fn a_stop_sticks_inside_the_band_and_reverses_beyond_the_far_edge() {
         let mut v = 1e-16;
-        assert_eq!(LAW.jump(Slip::Forward, 0, &mut v, 1.0, 10.0), (Slip::Stick, Some(EventKind::Stick)));
+        assert_eq!(LAW.jump(Slip::Forward, 0, &mut v, 1.0, 10.0), (Slip::Stick, Some(STICK)));
         assert_eq!(v, 0.0);
         let mut v = 1e-16;
         assert_eq!(
             LAW.jump(Slip::Forward, 0, &mut v, -6.0, 10.0),
-            (Slip::Backward, Some(EventKind::SlipReverse))
+            (Slip::Backward, Some(SLIP_REVERSE))
         );
         let mut v = -1e-16;
         assert_eq!(
             LAW.jump(Slip::Backward, 0, &mut v, 4.0, 10.0),
-            (Slip::Forward, Some(EventKind::SlipReverse))
+            (Slip::Forward, Some(SLIP_REVERSE))
         );
         // The minimum of v1 above zero changes nothing; below zero it is a stop.
         let mut v = 0.01;
         assert_eq!(LAW.jump(Slip::Forward, 1, &mut v, 2.0, 10.0), (Slip::Forward, None));
         assert_eq!(v, 0.01);
         let mut v = -1e-13;
-        assert_eq!(LAW.jump(Slip::Forward, 1, &mut v, 2.0, 10.0), (Slip::Stick, Some(EventKind::Stick)));
+        assert_eq!(LAW.jump(Slip::Forward, 1, &mut v, 2.0, 10.0), (Slip::Stick, Some(STICK)));
         assert_eq!(v, 0.0);
     }
 

@@ -17,7 +17,7 @@
 //! `match`, not a dynamic call.
 //!
 //! A robot whose exciter's upward force depends on its state (the DC motor's rotor,
-//! [`crate::models::motor_rotor`]) marks its ground with [`Ground::with_state_load`]: `load`
+//! [`crate::models::centrifugal::motor`]) marks its ground with [`Ground::with_state_load`]: `load`
 //! then holds only the static part `M_g g cos(alpha)`, the robot computes `W` from its state
 //! ([`crate::models::Robot::normal_load`]), and the summary watches that `W` along the dense
 //! output instead of the closed form ([`crate::analysis`]). Such a robot calls the `_with`
@@ -34,7 +34,7 @@
 //! guards and events exactly as before) and the summary reports when the robot would have
 //! left the floor first, from the closed form of `W` ([`NormalLoad::first_zero`]). Otherwise
 //! every floor mode has one more guard, `W` falling through zero (`lift_off`): under the
-//! Coulomb law without flight the run stops there with [`SimError::LiftOff`]. With `ground.flight = true` the body leaves the
+//! Coulomb law without flight the run stops there with a lift-off error ([`SimError::Model`]). With `ground.flight = true` the body leaves the
 //! floor (mode [`GroundMode::Airborne`]): a height `y >= 0` and its rate join the state after
 //! the robot's own components, `M_g y'' = F_y(t) - M_g g cos(alpha) = -W(t)` and
 //! `M_b a1 = P` (no ground force along x). It lands when `y` falls to 0 (or, found between
@@ -48,13 +48,18 @@
 pub mod clutch;
 pub mod coulomb;
 
-use crate::driver::SimError;
-use crate::error::ParamError;
-use crate::events::EventKind;
+use crate::error::{ParamError, SimError};
+use crate::events::{EventClass, EventKind};
 use crate::hybrid::{join_guards, Direction, Guard};
 use crate::spec::{check_real, real_key, DefaultValue, Domain, Key, Range, Value, Values};
 use clutch::{Chassis, Clutch};
 use coulomb::{Coulomb, Slip};
+
+/// The normal load falls through zero: the body leaves (or, kept down, would leave) the floor.
+pub const LIFT_OFF: EventKind = EventKind::new("lift_off", EventClass::Other);
+/// The flying body lands (plastically).
+pub const LANDING: EventKind = EventKind::new("landing", EventClass::Impact);
+
 
 /// Key `ground.law`.
 pub const LAW: Key = Key {
@@ -634,7 +639,7 @@ impl Ground {
             }
             let next = self.initial_with(y, loads);
             if next != GroundMode::Airborne {
-                return (next, Some(EventKind::Landing));
+                return (next, Some(LANDING));
             }
             // Where the floor carries no load the landing only stops a fall; a body not falling
             // (a round-off dip of `y` below 0 as a flight begins) is left as it is.
@@ -645,7 +650,7 @@ impl Ground {
         }
         if self.lift_index(mode) == Some(index) {
             let next = if self.flies() { GroundMode::Airborne } else { mode };
-            return (next, Some(EventKind::LiftOff));
+            return (next, Some(LIFT_OFF));
         }
         match (mode, self.law) {
             (GroundMode::Clutch(c), Law::Clutch(ch)) => {
@@ -690,11 +695,21 @@ impl Ground {
         if let (Law::Coulomb(_), GroundMode::Coulomb(_)) = (self.law, mode) {
             let w = w();
             if w <= 0.0 {
-                return Err(SimError::LiftOff { t, normal_load_n: w });
+                return Err(lift_off_error(t, w));
             }
         }
         Ok(())
     }
+}
+
+/// The run's end where dry friction meets a floor that carries no load (`w <= 0` at `t`).
+fn lift_off_error(t: f64, w: f64) -> SimError {
+    let message = format!(
+        "the robot leaves the floor at t = {t} s: the normal load W = {w:e} N falls to zero, where dry \
+         friction means nothing (set ground.flight = true to let it fly, lower the excitation, or use \
+         ground.law = \"clutch\")"
+    );
+    SimError::model(t, LIFT_OFF.name(), Some(w), message)
 }
 
 /// How a ground's accelerations depend on the active force, the body's speed and the normal
@@ -818,7 +833,7 @@ mod tests {
         // Where the floor carries load the body lands, keeping v1 on dry friction.
         let mut y = [0.0, 0.3, -1e-9, -0.2];
         let landed = ground.jump(GroundMode::Airborne, 0, 0.0, &mut y, 0.0, 0.0);
-        assert_eq!(landed, (GroundMode::Coulomb(Slip::Forward), Some(EventKind::Landing)));
+        assert_eq!(landed, (GroundMode::Coulomb(Slip::Forward), Some(LANDING)));
         assert_eq!(y, [0.0, 0.3, 0.0, 0.0]);
     }
 

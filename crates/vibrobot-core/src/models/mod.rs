@@ -5,8 +5,6 @@
 //! line and its entry in [`MODELS`].
 
 pub mod centrifugal;
-pub mod coil_solenoid;
-pub mod motor_rotor;
 pub mod solenoid;
 
 /// Every lumped model, in the order the docs list them.

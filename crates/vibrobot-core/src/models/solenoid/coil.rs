@@ -17,7 +17,7 @@
 //! negative) the coil is idle (`coil_idle`, `i = 0`, `di/dt = 0`) until `u` rises through zero
 //! again (`coil_conduct`; at a square wave's switch-on this happens at the breakpoint). The
 //! model has no end stop at the pole piece: the gap reaching zero stops the run with
-//! [`crate::driver::SimError::Fault`], naming the time.
+//! [`crate::error::SimError::Model`], naming the time.
 //!
 //! How the mechanics are reused: the model holds a [`SolenoidRobot`] of the same mechanical
 //! parameters whose own force is held at zero (a pulse waveform at its off level), evaluates
@@ -37,17 +37,28 @@
 
 use std::sync::Mutex;
 
-use crate::driver::SimError;
 use crate::energy::{Loss, Power, Stored};
-use crate::error::ParamError;
-use crate::events::EventKind;
+use crate::error::{ParamError, SimError};
+use crate::events::{EventClass, EventKind};
 use crate::excitation::{reduced_phase, unread_by_source, Excitation, Level, Waveform, SOURCE};
 use crate::ground::{Ground, GroundParams};
 use crate::hybrid::{Direction, Guard, HybridSystem, Jump};
-use crate::models::solenoid::{SolenoidMode, SolenoidParams, SolenoidRobot, AMPLITUDE};
+use super::{SolenoidMode, SolenoidParams, SolenoidRobot, AMPLITUDE};
 use crate::models::Robot;
 use crate::registry::Built;
 use crate::spec::{check_real, real_key, required, DefaultValue, Domain, Key, Range, Value, Values, R};
+
+/// The coil current reaches zero and the freewheeling diode blocks it.
+pub const COIL_IDLE: EventKind = EventKind::new("coil_idle", EventClass::Other);
+/// The coil voltage turns positive again and the current flows.
+pub const COIL_CONDUCT: EventKind = EventKind::new("coil_conduct", EventClass::Other);
+/// The coil's magnetic gap reaches zero: a fault, the model has no end stop there.
+pub const MAGNETIC_GAP_CLOSED: EventKind = EventKind::fault(
+    "magnetic_gap_closed",
+    "the coil's magnetic gap reached zero (the plunger hit the pole piece, where the coil \
+     model has no end stop): lower coil.voltage_v or the duty, or raise coil.gap0_m or robot.k1",
+);
+
 
 const WHEN: &str = "excitation.source = coil";
 
@@ -386,15 +397,15 @@ impl HybridSystem for CoilSolenoidRobot {
                 CoilState::Conducting => {
                     y[self.current] = 0.0;
                     next.coil = CoilState::CoilIdle;
-                    Some(EventKind::CoilIdle)
+                    Some(COIL_IDLE)
                 }
                 CoilState::CoilIdle => {
                     next.coil = CoilState::Conducting;
-                    Some(EventKind::CoilConduct)
+                    Some(COIL_CONDUCT)
                 }
             }
         } else {
-            Some(EventKind::MagneticGapClosed)
+            Some(MAGNETIC_GAP_CLOSED)
         };
         Jump { mode: next, kind }
     }
@@ -432,7 +443,7 @@ impl HybridSystem for CoilSolenoidRobot {
 }
 
 impl Robot for CoilSolenoidRobot {
-    const KIND: &'static str = super::solenoid::SPEC.kind;
+    const KIND: &'static str = super::SPEC.kind;
 
     /// The mechanics' energies and the coil's magnetic energy `1/2 L(s) i^2`.
     fn stored_energy(&self, t: f64, y: &[f64]) -> Stored {

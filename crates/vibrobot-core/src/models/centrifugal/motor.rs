@@ -76,9 +76,8 @@
 
 use std::f64::consts::TAU;
 
-use crate::driver::SimError;
 use crate::energy::{ground_losses, Loss, Power, Stored};
-use crate::error::ParamError;
+use crate::error::{ParamError, SimError};
 use crate::excitation::{reduced_phase, unread_by_source, Excitation, Waveform, SOURCE, WAVEFORM};
 use crate::ground::{self, Body, Ground, GroundMode, GroundParams, LawKind, Loads, Response};
 use crate::hybrid::{Guard, HybridSystem, Jump};
@@ -491,7 +490,7 @@ impl HybridSystem for MotorRobot {
 }
 
 impl Robot for MotorRobot {
-    const KIND: &'static str = super::centrifugal::SPEC.kind;
+    const KIND: &'static str = super::SPEC.kind;
 
     /// Kinetic `1/2 M (v1^2 + vy^2) - m2 r sin(phi) v1 Omega + m2 r cos(phi) vy Omega +
     /// 1/2 J_a Omega^2`, gravitational `M g (x1 sin(alpha) + y cos(alpha)) + m2 g r sin(phi + alpha)`

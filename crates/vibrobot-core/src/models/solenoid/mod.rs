@@ -49,19 +49,32 @@
 //! State `[x1, v1, x2, v2]` (in flight `[x1, v1, x2, v2, y, vy]`); modes
 //! `(GroundMode, Contact, Level)`.
 
-use crate::driver::SimError;
+
+/// The coil drive of the plunger (`excitation.source = "coil"`).
+pub mod coil;
+
 use crate::energy::{ground_losses, Loss, Power, Stored};
-use crate::error::ParamError;
-use crate::events::EventKind;
+use crate::error::{ParamError, SimError};
+use crate::events::{EventClass, EventKind};
 use crate::excitation::{
     reduced_phase, unread_by_source, Excitation, Level, Waveform, DUTY, SOURCE, WAVEFORM,
 };
 use crate::ground::{self, Body, Ground, GroundMode, GroundParams};
 use crate::hybrid::{Direction, Guard, GuardList, HybridSystem, Jump};
-use crate::models::{coil_solenoid, Counterpart, Robot};
+use crate::models::{Counterpart, Robot};
 use crate::registry::{Built, ModelSpec};
 use crate::spec::{check_real, real_key, DefaultValue, Domain, Key, Range, Value, Values};
 use crate::spec::{FREQUENCY, GRAZE_SPEED, M1, M2, PHASE, R, ROLLING_DAMPING, ROLLING_RESISTANCE};
+
+/// The plunger reaches the buffer.
+pub const CONTACT_CLOSE: EventKind = EventKind::new("contact_close", EventClass::Impact);
+/// The plunger leaves the buffer.
+pub const CONTACT_OPEN: EventKind = EventKind::new("contact_open", EventClass::Other);
+/// The damped buffer's force reaches zero before the gap reopens (it cannot pull).
+pub const CONTACT_CLAMP: EventKind = EventKind::new("contact_clamp", EventClass::Other);
+/// The damped buffer pushes again.
+pub const CONTACT_UNCLAMP: EventKind = EventKind::new("contact_unclamp", EventClass::Other);
+
 
 real_key!(
     K1,
@@ -169,12 +182,12 @@ pub const SPEC: ModelSpec = ModelSpec {
         &DUTY,
         &GRAZE_SPEED,
         &SOURCE,
-        &coil_solenoid::VOLTAGE,
-        &coil_solenoid::RESISTANCE,
-        &coil_solenoid::L_INF,
-        &coil_solenoid::L0,
-        &coil_solenoid::A,
-        &coil_solenoid::GAP0,
+        &coil::VOLTAGE,
+        &coil::RESISTANCE,
+        &coil::L_INF,
+        &coil::L0,
+        &coil::A,
+        &coil::GAP0,
         &ground::LAW,
         &ground::MU_S,
         &ground::MU_K,
@@ -186,7 +199,7 @@ pub const SPEC: ModelSpec = ModelSpec {
     ],
     build: |v| {
         if v.word(&SOURCE) != "force" {
-            return coil_solenoid::build(v);
+            return coil::build(v);
         }
         let mut built = Built::new(SolenoidRobot::new(SolenoidParams::from_values(v))?);
         built.notes.extend(GroundParams::notes(v));
@@ -197,7 +210,7 @@ pub const SPEC: ModelSpec = ModelSpec {
         if v.has(&DUTY) && v.word(&WAVEFORM) == "harmonic" {
             built.notes.push(format!("{} is ignored: the waveform is harmonic", DUTY.path));
         }
-        built.notes.extend(unread_by_source(v, coil_solenoid::KEYS));
+        built.notes.extend(unread_by_source(v, coil::KEYS));
         Ok(built)
     },
 };
@@ -400,10 +413,6 @@ pub struct SolenoidRobot {
     excitation: Excitation,
 }
 
-pub const CONTACT_CLOSE: EventKind = EventKind::ContactClose;
-pub const CONTACT_OPEN: EventKind = EventKind::ContactOpen;
-pub const CONTACT_CLAMP: EventKind = EventKind::ContactClamp;
-pub const CONTACT_UNCLAMP: EventKind = EventKind::ContactUnclamp;
 
 /// Guard of an open contact: the gap closing (`d - delta0` rising through 0).
 pub const CLOSE_GUARD: Guard = Guard { name: "contact_gap", direction: Direction::Up };

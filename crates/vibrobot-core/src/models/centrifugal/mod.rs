@@ -19,13 +19,16 @@
 //! State `[x1, v1]` (in flight `[x1, v1, y, vy]`). Closed-form solution from rest:
 //! [`crate::reference::centrifugal`].
 
-use crate::driver::SimError;
+
+/// The DC-motor drive of the rotor (`excitation.source = "motor"`).
+pub mod motor;
+
 use crate::energy::{ground_losses, Power, Stored};
-use crate::error::ParamError;
+use crate::error::{ParamError, SimError};
 use crate::excitation::{reduced_phase, unread_by_source, Excitation, Level, Waveform, SOURCE, WAVEFORM};
 use crate::ground::{self, Body, Ground, GroundMode, GroundParams};
 use crate::hybrid::{Guard, HybridSystem, Jump};
-use crate::models::{motor_rotor, Counterpart, Robot};
+use crate::models::{Counterpart, Robot};
 use crate::registry::{Built, ModelSpec};
 use crate::spec::{check_real, Key, Value, Values};
 use crate::spec::{FREQUENCY, GRAZE_SPEED, M1, M2, PHASE, R, ROLLING_DAMPING, ROLLING_RESISTANCE};
@@ -44,11 +47,11 @@ pub const SPEC: ModelSpec = ModelSpec {
         &WAVEFORM,
         &GRAZE_SPEED,
         &SOURCE,
-        &motor_rotor::STALL_TORQUE,
-        &motor_rotor::NO_LOAD_SPEED,
-        &motor_rotor::ROTOR_INERTIA,
-        &motor_rotor::BEARING_DAMPING,
-        &motor_rotor::START_SPEED,
+        &motor::STALL_TORQUE,
+        &motor::NO_LOAD_SPEED,
+        &motor::ROTOR_INERTIA,
+        &motor::BEARING_DAMPING,
+        &motor::START_SPEED,
         &ground::LAW,
         &ground::MU_S,
         &ground::MU_K,
@@ -60,7 +63,7 @@ pub const SPEC: ModelSpec = ModelSpec {
     ],
     build: |v| {
         if v.word(&SOURCE) != "force" {
-            return motor_rotor::build(v);
+            return motor::build(v);
         }
         if v.word(&WAVEFORM) != "harmonic" {
             return Err(ParamError::new(
@@ -70,7 +73,7 @@ pub const SPEC: ModelSpec = ModelSpec {
             ));
         }
         let mut built = Built::new(CentrifugalRobot::new(CentrifugalParams::from_values(v))?);
-        built.notes.extend(unread_by_source(v, motor_rotor::KEYS));
+        built.notes.extend(unread_by_source(v, motor::KEYS));
         built.notes.extend(GroundParams::notes(v));
         Ok(built)
     },
