@@ -27,9 +27,9 @@ use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
 use std::time::Instant;
 
 use serde_json::{json, Value};
+use vibrobot_core::model::Robot;
 use vibrobot_core::models::centrifugal::{CentrifugalParams, CentrifugalRobot};
 use vibrobot_core::models::solenoid::{SolenoidParams, SolenoidRobot};
-use vibrobot_core::models::Robot;
 use vibrobot_core::{reference, run, Method, Options, RecordOptions};
 use vibrobot_plot::{xy, Curve, Scale, Style};
 

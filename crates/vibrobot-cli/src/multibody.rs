@@ -10,7 +10,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use vibrobot_core::models::centrifugal::CentrifugalParams;
 use vibrobot_core::models::solenoid::BodyInertia;
-use vibrobot_core::models::Counterpart;
+use vibrobot_core::registry::Counterpart;
 use vibrobot_core::Run;
 use vibrobot_multibody::animation::{hop_exaggeration, side_view_svg};
 use vibrobot_multibody::scenario::{params, summary_json};
@@ -246,11 +246,14 @@ pub fn compare(scenario: Option<&Path>, sets: &[String], out: &Path) -> Result<(
     let mut found = Findings::default();
     for case in &cases {
         let name = case.name;
-        let lumped_run =
-            case.lumped.1.run(&case.lumped.0).with_context(|| format!("{name}: lumped run failed"))?;
+        let lumped_run = case
+            .lumped
+            .1
+            .run_scenario(&case.lumped.0)
+            .with_context(|| format!("{name}: lumped run failed"))?;
         let flight_run = if held_down(&lumped_run) {
             let (s, model) = &case.flight;
-            Some(model.run(s).with_context(|| format!("{name}: lumped run with flight failed"))?)
+            Some(model.run_scenario(s).with_context(|| format!("{name}: lumped run with flight failed"))?)
         } else {
             None
         };
@@ -407,7 +410,7 @@ fn across_lift_off(case: &Case, dir: &OutDir) -> Result<String> {
     let f_lift = lumped_lift_off_hz(&cp);
     let lumped = |flight: bool, f: f64| -> Result<Result<Run, String>> {
         let (s, model) = case.source.lumped(case.name, flight, &[format!("excitation.frequency_hz={f}")])?;
-        Ok(model.run(&s).map_err(|e| e.to_string()))
+        Ok(model.run_scenario(&s).map_err(|e| e.to_string()))
     };
     let mut stopped = None;
     let mut held = |f: f64| -> Result<Option<f64>> {

@@ -28,8 +28,9 @@ pub fn orbit(
     }
     let (s, model) = crate::files::load_lumped(path, sets)?;
     // The attractor from rest is the start.
-    let st =
-        model.steady(&s, &StudyOptions::default().steady(&s), None, false).context("simulation failed")?;
+    let st = model
+        .steady(None, &s.options(), &StudyOptions::default().steady(&s), false)
+        .context("simulation failed")?;
     let found = match st.periodicity {
         Periodicity::Periodic(n) => Some(n),
         _ => None,
@@ -44,9 +45,10 @@ pub fn orbit(
         ),
     };
     let oopts = OrbitOptions { multiple: n, tol, ..OrbitOptions::default() };
-    let orbit = model.orbit(&s, &st.strobe_state, &oopts).context("no periodic orbit")?;
+    let orbit = model.orbit(&st.strobe_state, &s.options(), &oopts).context("no periodic orbit")?;
     let period = n as f64 * model.period();
-    let (t, y) = model.trace(&s, &orbit.state, period, TRACE_SAMPLES).context("simulation failed")?;
+    let (t, y) =
+        model.trace(&orbit.state, period, &s.options(), TRACE_SAMPLES).context("simulation failed")?;
     let stem = path.file_stem().map_or("run".into(), |x| x.to_string_lossy().into_owned());
     let target = out.unwrap_or_else(|| Path::new("out").join(format!("{stem}-orbit")));
     let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;

@@ -30,7 +30,7 @@ struct Done {
 fn simulate(case: &Case, sets: &[String]) -> Result<Done> {
     let scenario = case.scenario(sets)?;
     let (model, _) = Model::from_scenario(&scenario)?;
-    let run = model.run(&scenario).with_context(|| format!("simulating {}", case.name))?;
+    let run = model.run_scenario(&scenario).with_context(|| format!("simulating {}", case.name))?;
     Ok(Done { name: case.name, scenario, model, run })
 }
 
@@ -45,7 +45,8 @@ fn speed_against_frequency(stem: &Path) -> Result<()> {
         let toml = format!("[robot]\nkind = \"centrifugal\"\n[excitation]\nfrequency_hz = {fi}\n[simulation]\nt_end_s = 20.0\n");
         let s = Scenario::parse(&toml, "speed_vs_frequency", &[])?;
         let (model, _) = Model::from_scenario(&s)?;
-        let st = model.steady(&s, &vibrobot_study::StudyOptions::default().steady(&s), None, false)?;
+        let st =
+            model.steady(None, &s.options(), &vibrobot_study::StudyOptions::default().steady(&s), false)?;
         measured.push(st.steady_mean_speed_m_s);
     }
     // The 1-s displacement wavers with the fraction of a period the second ends in: sampled

@@ -31,7 +31,7 @@ pub fn run(path: &Path, sets: &[String], out: Option<PathBuf>) -> Result<()> {
     let started = Instant::now();
     // The data files are written while the run is computed: nothing of it is kept in memory.
     let mut sink = RunFiles::create(dir.root(), model.state_names(), files::figure_decimator(&scenario))?;
-    let run = model.run_into(&scenario, &mut sink);
+    let run = model.run_scenario_into(&scenario, &mut sink);
     let figure = sink.finish()?;
     let run = run.context("simulation failed")?;
     let compute = started.elapsed();

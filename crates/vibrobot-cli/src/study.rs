@@ -68,7 +68,7 @@ pub(crate) fn default_out(scenario: &Path, suffix: &str) -> PathBuf {
 pub fn steady(path: &Path, sets: &[String], args: &SteadyArgs, out: Option<PathBuf>) -> Result<()> {
     let options = args.options()?;
     let (s, model) = crate::files::load_lumped(path, sets)?;
-    let st = model.steady(&s, &options.steady(&s), None, true).context("simulation failed")?;
+    let st = model.steady(None, &s.options(), &options.steady(&s), true).context("simulation failed")?;
     let target = out.unwrap_or_else(|| default_out(path, "steady"));
     let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;
     fs::write(dir.path("strobe.csv"), output::strobe_csv(&model, &st))?;

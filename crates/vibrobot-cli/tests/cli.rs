@@ -358,7 +358,7 @@ fn streamed_timeseries_equals_the_kept_samples() {
         let out = tmp.path().join(name);
         run_ok(&["run", scenario(name).to_str().unwrap(), "--out", out.to_str().unwrap()]);
         let s = Scenario::load(&scenario(name), &[]).unwrap();
-        let tr = Model::from_scenario(&s).unwrap().0.run(&s).unwrap().trajectory;
+        let tr = Model::from_scenario(&s).unwrap().0.run_scenario(&s).unwrap().trajectory;
         let mut expected =
             ["t", "x1", "v1", "a1"].iter().chain(&tr.names[2..]).copied().collect::<Vec<_>>().join(",");
         for k in 0..tr.len() {

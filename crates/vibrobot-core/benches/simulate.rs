@@ -12,19 +12,19 @@ use std::time::Instant;
 
 use vibrobot_core::excitation::{DUTY, SOURCE, WAVEFORM};
 use vibrobot_core::ground::{GroundParams, LawKind, FLIGHT, INCLINE, LAW};
+use vibrobot_core::model::Model;
 use vibrobot_core::models::centrifugal::{self, CentrifugalParams, CentrifugalRobot};
 use vibrobot_core::models::solenoid::{
     self, BodyInertia, SolenoidParams, SolenoidRobot, BODY_INERTIA, C1, DELTA0, K1,
 };
 use vibrobot_core::models::{centrifugal::motor, solenoid::coil};
-use vibrobot_core::registry::LumpedModel;
 use vibrobot_core::spec::{Key, Value, Values, FREQUENCY, M2};
 use vibrobot_core::{Method, Options, RecordOptions};
 
 const REPS: usize = 300;
 const WARMUP: usize = 50;
 
-fn bench(name: &str, robot: &dyn LumpedModel, method: Method, keep_samples: bool) {
+fn bench(name: &str, robot: &Model, method: Method, keep_samples: bool) {
     let opts = Options { method, rtol: 1e-9, atol: 1e-12, ..Options::default() };
     let rec = RecordOptions { sample_hz: 2000.0, keep_samples, keep_events: keep_samples };
     let first = robot.run(3.0, &opts, &rec).expect("benchmark scenario runs");
@@ -57,7 +57,7 @@ fn built(
     words: &[(&'static Key, &'static str)],
     reals: &[(&'static Key, f64)],
     flags: &[&'static Key],
-) -> Box<dyn LumpedModel> {
+) -> Model {
     let mut v = Values::new();
     for (key, w) in words {
         v.set(key, Value::Word(w)).unwrap();
@@ -133,15 +133,17 @@ fn main() {
         ..SolenoidParams::default()
     })
     .unwrap();
+    let (centrifugal, solenoid, capsule) =
+        (Model::new(centrifugal), Model::new(solenoid), Model::new(capsule));
     println!("3 s of simulated time, rtol = 1e-9, atol = 1e-12, {REPS} repetitions");
     for keep in [false, true] {
         for m in [Method::Dop853, Method::Dopri5] {
             bench("centrifugal 6 Hz (Fig. 8)", &centrifugal, m, keep);
             bench("solenoid 6 Hz (Fig. 7)", &solenoid, m, keep);
-            bench("solenoid, 12 V coil, 12 Hz", coil.as_ref(), m, keep);
-            bench("centrifugal, 12 V gearmotor", motor.as_ref(), m, keep);
-            bench("gearmotor, 5 deg slope", motor_slope.as_ref(), m, keep);
-            bench("gearmotor 70 rad/s, dry, flight", motor_coulomb_flight.as_ref(), m, keep);
+            bench("solenoid, 12 V coil, 12 Hz", &coil, m, keep);
+            bench("centrifugal, 12 V gearmotor", &motor, m, keep);
+            bench("gearmotor, 5 deg slope", &motor_slope, m, keep);
+            bench("gearmotor 70 rad/s, dry, flight", &motor_coulomb_flight, m, keep);
             bench("capsule 6 Hz (capsule_forward)", &capsule, m, keep);
         }
     }

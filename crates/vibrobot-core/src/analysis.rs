@@ -17,14 +17,19 @@
 //! energy            = the balance of [`crate::energy`]: input work, losses, stored energy
 //! ```
 
-use crate::ground;
 use std::ops::ControlFlow;
 
+use crate::ground;
+
 use crate::driver::{simulate, Event, Observer, Options, Segment, Stats};
-use crate::error::SimError;
 use crate::energy::{EnergySample, EnergySummary, Meter, Metered};
+use crate::error::SimError;
 use crate::hybrid::HybridSystem;
-use crate::models::Robot;
+use crate::model::{Model, Robot};
+use crate::registry::with_robot;
+use crate::sensitivity::{
+    parameter_sensitivity, parameter_sensitivity_at, Parameter, ParameterSensitivity, SampledSensitivity,
+};
 
 /// Uniform samples of a run: `t`, each state component, and the body acceleration `a1`.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -443,4 +448,75 @@ pub fn run_into<R: Robot>(
         energy: Some(energy),
     };
     Ok(Run { trajectory: Trajectory::empty(names), events: Vec::new(), summary, energy: meter.samples })
+}
+
+/// Runs of a built model from rest, and their sensitivities to parameters.
+impl Model {
+    /// Runs from rest over `[0, t_end]` (see [`run`]).
+    pub fn run(&self, t_end: f64, opts: &Options, rec: &RecordOptions) -> Result<Run, SimError> {
+        with_robot!(self, r => run(r, t_end, opts, rec))
+    }
+
+    /// Runs from rest, streaming samples and events into `sink` (see [`run_into`]).
+    pub fn run_into(
+        &self,
+        t_end: f64,
+        opts: &Options,
+        sample_hz: f64,
+        energy_hz: Option<f64>,
+        sink: &mut dyn Sink,
+    ) -> Result<Run, SimError> {
+        with_robot!(self, r => run_into(r, t_end, opts, sample_hz, energy_hz, sink))
+    }
+
+    /// The sensitivities of the run from rest over `[0, t_end]` to the parameters `params`
+    /// (each a family of models built from the same scenario with one value moved), in one
+    /// run (see [`parameter_sensitivity`]).
+    pub fn parameter_sensitivity(
+        &self,
+        params: &[Parameter<'_, Model>],
+        t_end: f64,
+        opts: &Options,
+    ) -> Result<ParameterSensitivity, SimError> {
+        with_robot!(self, r => parameter_sensitivity(r, families(r, params)?, 0.0, &r.rest_state(), t_end, opts))
+    }
+
+    /// [`Self::parameter_sensitivity`] sampled at `times` (see [`parameter_sensitivity_at`]).
+    pub fn parameter_sensitivity_at(
+        &self,
+        params: &[Parameter<'_, Model>],
+        times: &[f64],
+        opts: &Options,
+    ) -> Result<SampledSensitivity, SimError> {
+        with_robot!(self, r => parameter_sensitivity_at(r, families(r, params)?, 0.0, &r.rest_state(), times, opts))
+    }
+}
+
+/// The families `params` as families of robots of `robot`'s type `R` (an error names a member
+/// of another type, or an `h` that is not > 0).
+pub(crate) fn families<'a, R: Robot>(
+    _robot: &R,
+    params: &[Parameter<'a, Model>],
+) -> Result<Vec<Parameter<'a, R>>, SimError> {
+    let member = |m: &'a Model| {
+        m.downcast::<R>().ok_or_else(|| SimError::InvalidOption {
+            option: "parameter",
+            value: format!("a member of kind {} ({m:?})", m.kind()),
+            expected: "members built from the same scenario as the model (the same model type)",
+        })
+    };
+    params
+        .iter()
+        .map(|p| {
+            let (plus, minus) = (member(p.plus)?, member(p.minus)?);
+            if !(p.h > 0.0 && p.h.is_finite()) {
+                return Err(SimError::InvalidOption {
+                    option: "parameter.h",
+                    value: p.h.to_string(),
+                    expected: "a finite number > 0",
+                });
+            }
+            Ok(Parameter { plus, minus, h: p.h })
+        })
+        .collect()
 }

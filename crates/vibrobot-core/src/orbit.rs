@@ -23,11 +23,13 @@ use std::ops::ControlFlow;
 use nalgebra::DMatrix;
 use thiserror::Error;
 
+use crate::analysis::families;
 use crate::driver::{simulate, Event, Observer, Options, Segment};
 use crate::error::SimError;
 use crate::events::EventKind;
 use crate::hybrid::HybridSystem;
-use crate::models::Robot;
+use crate::model::{Model, Robot};
+use crate::registry::with_robot;
 use crate::sensitivity::{Parameter, Variational};
 
 /// Settings of the Newton iteration.
@@ -340,4 +342,45 @@ pub fn trace<R: Robot>(
     };
     simulate(robot, 0.0, y0, t_end, opts, &mut obs)?;
     Ok((obs.t, obs.y))
+}
+
+/// The stroboscopic map and periodic orbits of a built model.
+impl Model {
+    /// The period-`multiple` map at relative state `rel` with its Jacobian (see [`map_eval`]).
+    pub fn map_eval(&self, rel: &[f64], multiple: usize, opts: &Options) -> Result<MapEval, SimError> {
+        with_robot!(self, r => map_eval(r, rel, multiple, opts))
+    }
+
+    /// [`Self::map_eval`] with `dP/dp` of each parameter of `params` (see
+    /// [`map_eval_with_parameters`]).
+    pub fn map_eval_with_parameters(
+        &self,
+        params: &[Parameter<'_, Model>],
+        rel: &[f64],
+        multiple: usize,
+        opts: &Options,
+    ) -> Result<MapEval, SimError> {
+        with_robot!(self, r => map_eval_with_parameters(r, families(r, params)?, rel, multiple, opts))
+    }
+
+    /// The map alone (see [`map`]).
+    pub fn map(&self, rel: &[f64], multiple: usize, opts: &Options) -> Result<Vec<f64>, SimError> {
+        with_robot!(self, r => map(r, rel, multiple, opts))
+    }
+
+    /// The periodic orbit near the full state `guess` (see [`periodic_orbit`]).
+    pub fn orbit(&self, guess: &[f64], opts: &Options, oopts: &OrbitOptions) -> Result<Orbit, OrbitError> {
+        with_robot!(self, r => periodic_orbit(r, guess, opts, oopts))
+    }
+
+    /// `count + 1` evenly spaced states of the run from `y0` over `[0, t_end]` (see [`trace`]).
+    pub fn trace(
+        &self,
+        y0: &[f64],
+        t_end: f64,
+        opts: &Options,
+        count: usize,
+    ) -> Result<(Vec<f64>, Vec<Vec<f64>>), SimError> {
+        with_robot!(self, r => trace(r, y0, t_end, opts, count))
+    }
 }

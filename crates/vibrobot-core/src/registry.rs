@@ -1,299 +1,117 @@
-//! The model registry: a list of model specifications.
+//! The model registry: the list of model specifications, and the one place that knows every
+//! robot type.
 //!
-//! A [`ModelSpec`] says everything the rest of vibrobot needs to know of a model: its kind
-//! name (`robot.kind`), the keys it reads ([`crate::spec::Key`], with unit, default, range
-//! and meaning), and how it is built from typed values. Each model declares its spec in its own
-//! file; [`MODELS`] lists them. The scenario layer derives the key table, unknown-key
-//! rejection and the notes on keys another model reads from this list, and the studies run
-//! any built model through [`LumpedModel`], so a new model is one file plus its registration
-//! in [`crate::models`] (its `mod` line and its entry in [`MODELS`]).
+//! [`MODELS`] lists the [`ModelSpec`]s (the scenario layer derives the key table, unknown-key
+//! rejection and the notes on keys another model reads from it). [`with_robot!`] turns a
+//! [`Model`] back into its concrete robot, so that an analysis written once over `R: Robot`
+//! serves every model: each analysis module adds its [`Model`] methods with one line of it
+//! (`with_robot!(self, r => steady_state(r, ...))`). A new robot is its folder under
+//! [`crate::models`], its spec in [`MODELS`] (a new `robot.kind`) and its line in
+//! [`with_robot!`].
 
-use std::any::Any;
-use std::fmt::Debug;
+use crate::model::Robot;
+pub use crate::model::{Built, Model, ModelSpec};
+use crate::models::centrifugal::{CentrifugalParams, CentrifugalRobot};
+use crate::models::solenoid::{ContactLaw, SolenoidParams, SolenoidRobot};
+use crate::models::{centrifugal, solenoid};
+use crate::spec::Value;
 
-use crate::analysis::{run, run_into, RecordOptions, Run, Sink};
-use crate::driver::{Options};
-use crate::error::{ParamError, SimError};
-pub use crate::models::MODELS;
-use crate::models::{Counterpart, Robot};
-use crate::orbit::{
-    map, map_eval, map_eval_with_parameters, periodic_orbit, trace, MapEval, Orbit, OrbitError, OrbitOptions,
-};
-use crate::sensitivity::{
-    parameter_sensitivity, parameter_sensitivity_at, Parameter, ParameterSensitivity, SampledSensitivity,
-};
-use crate::spec::{Key, Value, Values};
-use crate::steady::{steady_state, stroboscope, SteadyOptions, SteadyState};
+/// Every lumped model, in the order the docs list them.
+pub static MODELS: &[&ModelSpec] = &[&centrifugal::SPEC, &solenoid::SPEC];
 
 /// The model registered as `kind`.
 pub fn model(kind: &str) -> Option<&'static ModelSpec> {
     MODELS.iter().copied().find(|m| m.kind == kind)
 }
 
-/// A model's specification.
-pub struct ModelSpec {
-    /// `robot.kind` of the model.
-    pub kind: &'static str,
-    /// The keys the model reads.
-    pub keys: &'static [&'static Key],
-    /// Builds the model from checked values (absent keys at their defaults); checks the
-    /// model's own cross-key rules.
-    pub build: fn(&Values) -> Result<Built, ParamError>,
+/// `with_robot!(model, r => expr)`: `expr` with `r` the concrete robot of `model` (a
+/// `&Model`), for every robot type.
+macro_rules! with_robot {
+    ($model:expr, $r:ident => $body:expr) => {{
+        let model: &$crate::model::Model = $model;
+        if let Some($r) = model.downcast::<$crate::models::centrifugal::CentrifugalRobot>() {
+            $body
+        } else if let Some($r) = model.downcast::<$crate::models::centrifugal::motor::MotorRobot>() {
+            $body
+        } else if let Some($r) = model.downcast::<$crate::models::solenoid::SolenoidRobot>() {
+            $body
+        } else if let Some($r) = model.downcast::<$crate::models::solenoid::coil::CoilSolenoidRobot>() {
+            $body
+        } else {
+            unreachable!("{} is a robot missing from with_robot!", model.kind())
+        }
+    }};
+}
+pub(crate) use with_robot;
+
+/// The parameters of a lumped model that a multibody model of the same robot takes over.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Counterpart {
+    Centrifugal(CentrifugalParams),
+    Solenoid(SolenoidParams),
 }
 
-impl std::fmt::Debug for ModelSpec {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("ModelSpec").field("kind", &self.kind).finish_non_exhaustive()
-    }
-}
-
-impl ModelSpec {
-    /// Whether the model reads `key`.
-    pub fn reads(&self, path: &str) -> bool {
-        self.keys.iter().any(|k| k.path == path)
-    }
-}
-
-/// A built model, and notes on given keys it does not use.
-pub struct Built {
-    pub model: Box<dyn LumpedModel>,
-    pub notes: Vec<String>,
-}
-
-impl Built {
-    pub fn new(model: impl LumpedModel + 'static) -> Built {
-        Built { model: Box::new(model), notes: Vec::new() }
-    }
-}
-
-/// What the studies and the command line do with a built model, whatever its equations.
-pub trait LumpedModel: Debug + Send + Sync {
-    /// `robot.kind` of the model.
-    fn kind(&self) -> &'static str;
+/// The robot's own properties.
+impl Model {
     /// Names of the state components (time-series columns after `t`).
-    fn state_names(&self) -> &'static [&'static str];
+    pub fn state_names(&self) -> &'static [&'static str] {
+        with_robot!(self, r => crate::hybrid::HybridSystem::state_names(r))
+    }
+
     /// Names of the stroboscopic (relative) state components.
-    fn relative_names(&self) -> &'static [&'static str];
+    pub fn relative_names(&self) -> &'static [&'static str] {
+        with_robot!(self, r => r.relative_names())
+    }
+
     /// The stroboscopic (relative) state of a full state.
-    fn relative_state(&self, y: &[f64]) -> Vec<f64>;
+    pub fn relative_state(&self, y: &[f64]) -> Vec<f64> {
+        with_robot!(self, r => r.relative_state(y))
+    }
+
+    /// State at rest at `t = 0`.
+    pub fn rest_state(&self) -> Vec<f64> {
+        with_robot!(self, r => r.rest_state())
+    }
+
     /// Excitation period, s.
-    fn period(&self) -> f64;
+    pub fn period(&self) -> f64 {
+        with_robot!(self, r => r.excitation().period())
+    }
+
     /// Default figure title.
-    fn title(&self) -> String;
+    pub fn title(&self) -> String {
+        with_robot!(self, r => r.title())
+    }
+
     /// Resolved parameters with units in their names (`summary.json`).
-    fn parameters(&self) -> Vec<(&'static str, Option<Value>)>;
+    pub fn parameters(&self) -> Vec<(&'static str, Option<Value>)> {
+        with_robot!(self, r => r.parameters())
+    }
+
     /// Closed-form steady mean speed, where the model has one.
-    fn reference_mean_speed(&self) -> Option<f64>;
-    /// What a multibody model of the same robot takes over.
-    fn counterpart(&self) -> Option<Counterpart>;
-    /// Runs from rest over `[0, t_end]` (see [`run`]).
-    fn run(&self, t_end: f64, opts: &Options, rec: &RecordOptions) -> Result<Run, SimError>;
-    /// Runs from rest, streaming samples and events into `sink` (see [`run_into`]).
-    fn run_into(
-        &self,
-        t_end: f64,
-        opts: &Options,
-        sample_hz: f64,
-        energy_hz: Option<f64>,
-        sink: &mut dyn Sink,
-    ) -> Result<Run, SimError>;
-    /// Steady-state search (see [`steady_state`]).
-    fn steady(
-        &self,
-        y0: Option<&[f64]>,
-        opts: &Options,
-        sopts: &SteadyOptions,
-        keep_strobe: bool,
-    ) -> Result<SteadyState, SimError>;
-    /// Stroboscopic samples (see [`stroboscope`]).
-    fn stroboscope(
-        &self,
-        y0: Option<&[f64]>,
-        opts: &Options,
-        skip: usize,
-        count: usize,
-    ) -> Result<(Vec<Vec<f64>>, Vec<f64>), SimError>;
-    /// The period-`multiple` stroboscopic map at relative state `rel` with its Jacobian (see
-    /// [`map_eval`]).
-    fn map_eval(&self, rel: &[f64], multiple: usize, opts: &Options) -> Result<MapEval, SimError>;
-    /// [`Self::map_eval`] with `dP/dp` of each parameter of `params` (its members at `p +- h`,
-    /// built models of this one's type; see [`map_eval_with_parameters`]).
-    fn map_eval_with_parameters(
-        &self,
-        params: &[Parameter<'_, dyn LumpedModel>],
-        rel: &[f64],
-        multiple: usize,
-        opts: &Options,
-    ) -> Result<MapEval, SimError>;
-    /// The sensitivities of the run from rest over `[0, t_end]` to the parameters `params`
-    /// (as in [`Self::map_eval_with_parameters`]), in one run (see [`parameter_sensitivity`]).
-    fn parameter_sensitivity(
-        &self,
-        params: &[Parameter<'_, dyn LumpedModel>],
-        t_end: f64,
-        opts: &Options,
-    ) -> Result<ParameterSensitivity, SimError>;
-    /// [`Self::parameter_sensitivity`] sampled at `times` (see [`parameter_sensitivity_at`]).
-    fn parameter_sensitivity_at(
-        &self,
-        params: &[Parameter<'_, dyn LumpedModel>],
-        times: &[f64],
-        opts: &Options,
-    ) -> Result<SampledSensitivity, SimError>;
-    /// The model as [`Any`], to find the members of a parameter family as its own type.
-    fn as_any(&self) -> &dyn Any;
-    /// The map alone (see [`map`]).
-    fn map(&self, rel: &[f64], multiple: usize, opts: &Options) -> Result<Vec<f64>, SimError>;
-    /// The periodic orbit near `guess` (see [`periodic_orbit`]).
-    fn orbit(&self, guess: &[f64], opts: &Options, oopts: &OrbitOptions) -> Result<Orbit, OrbitError>;
-    /// Evenly spaced states of the run from `y0` (see [`trace`]).
-    fn trace(
-        &self,
-        y0: &[f64],
-        t_end: f64,
-        opts: &Options,
-        count: usize,
-    ) -> Result<(Vec<f64>, Vec<Vec<f64>>), SimError>;
-}
+    pub fn reference_mean_speed(&self) -> Option<f64> {
+        with_robot!(self, r => r.reference_mean_speed())
+    }
 
-impl<R: Robot + Debug + Send + 'static> LumpedModel for R {
-    fn kind(&self) -> &'static str {
-        R::KIND
+    /// What a multibody model of the same robot takes over: the centrifugal robot at constant
+    /// speed, the force-driven solenoid robot on the linear buffer (the multibody model has no
+    /// Hunt–Crossley buffer).
+    pub fn counterpart(&self) -> Option<Counterpart> {
+        if let Some(r) = self.downcast::<CentrifugalRobot>() {
+            return Some(Counterpart::Centrifugal(r.params));
+        }
+        let r = self.downcast::<SolenoidRobot>()?;
+        (r.params.contact_law == ContactLaw::Linear).then_some(Counterpart::Solenoid(r.params))
     }
-    fn state_names(&self) -> &'static [&'static str] {
-        crate::hybrid::HybridSystem::state_names(self)
-    }
-    fn relative_names(&self) -> &'static [&'static str] {
-        Robot::relative_names(self)
-    }
-    fn relative_state(&self, y: &[f64]) -> Vec<f64> {
-        Robot::relative_state(self, y)
-    }
-    fn period(&self) -> f64 {
-        self.excitation().period()
-    }
-    fn title(&self) -> String {
-        Robot::title(self)
-    }
-    fn parameters(&self) -> Vec<(&'static str, Option<Value>)> {
-        Robot::parameters(self)
-    }
-    fn reference_mean_speed(&self) -> Option<f64> {
-        Robot::reference_mean_speed(self)
-    }
-    fn counterpart(&self) -> Option<Counterpart> {
-        Robot::counterpart(self)
-    }
-    fn run(&self, t_end: f64, opts: &Options, rec: &RecordOptions) -> Result<Run, SimError> {
-        run(self, t_end, opts, rec)
-    }
-    fn run_into(
-        &self,
-        t_end: f64,
-        opts: &Options,
-        sample_hz: f64,
-        energy_hz: Option<f64>,
-        sink: &mut dyn Sink,
-    ) -> Result<Run, SimError> {
-        run_into(self, t_end, opts, sample_hz, energy_hz, sink)
-    }
-    fn steady(
-        &self,
-        y0: Option<&[f64]>,
-        opts: &Options,
-        sopts: &SteadyOptions,
-        keep_strobe: bool,
-    ) -> Result<SteadyState, SimError> {
-        steady_state(self, y0, opts, sopts, keep_strobe)
-    }
-    fn stroboscope(
-        &self,
-        y0: Option<&[f64]>,
-        opts: &Options,
-        skip: usize,
-        count: usize,
-    ) -> Result<(Vec<Vec<f64>>, Vec<f64>), SimError> {
-        stroboscope(self, y0, opts, skip, count)
-    }
-    fn map_eval(&self, rel: &[f64], multiple: usize, opts: &Options) -> Result<MapEval, SimError> {
-        map_eval(self, rel, multiple, opts)
-    }
-    fn map_eval_with_parameters(
-        &self,
-        params: &[Parameter<'_, dyn LumpedModel>],
-        rel: &[f64],
-        multiple: usize,
-        opts: &Options,
-    ) -> Result<MapEval, SimError> {
-        map_eval_with_parameters(self, families::<R>(params)?, rel, multiple, opts)
-    }
-    fn parameter_sensitivity(
-        &self,
-        params: &[Parameter<'_, dyn LumpedModel>],
-        t_end: f64,
-        opts: &Options,
-    ) -> Result<ParameterSensitivity, SimError> {
-        parameter_sensitivity(self, families::<R>(params)?, 0.0, &self.rest_state(), t_end, opts)
-    }
-    fn parameter_sensitivity_at(
-        &self,
-        params: &[Parameter<'_, dyn LumpedModel>],
-        times: &[f64],
-        opts: &Options,
-    ) -> Result<SampledSensitivity, SimError> {
-        parameter_sensitivity_at(self, families::<R>(params)?, 0.0, &self.rest_state(), times, opts)
-    }
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-    fn map(&self, rel: &[f64], multiple: usize, opts: &Options) -> Result<Vec<f64>, SimError> {
-        map(self, rel, multiple, opts)
-    }
-    fn orbit(&self, guess: &[f64], opts: &Options, oopts: &OrbitOptions) -> Result<Orbit, OrbitError> {
-        periodic_orbit(self, guess, opts, oopts)
-    }
-    fn trace(
-        &self,
-        y0: &[f64],
-        t_end: f64,
-        opts: &Options,
-        count: usize,
-    ) -> Result<(Vec<f64>, Vec<Vec<f64>>), SimError> {
-        trace(self, y0, t_end, opts, count)
-    }
-}
-
-/// The families `params` as families of models of type `R` (an error names a member that is
-/// another model, or an `h` that is not > 0).
-fn families<'a, R: Robot + 'static>(
-    params: &[Parameter<'a, dyn LumpedModel>],
-) -> Result<Vec<Parameter<'a, R>>, SimError> {
-    let member = |m: &'a dyn LumpedModel| {
-        m.as_any().downcast_ref::<R>().ok_or_else(|| SimError::InvalidOption {
-            option: "parameter",
-            value: format!("a member of kind {} ({m:?})", m.kind()),
-            expected: "members built from the same scenario as the model (the same model type)",
-        })
-    };
-    params
-        .iter()
-        .map(|p| {
-            let (plus, minus) = (member(p.plus)?, member(p.minus)?);
-            if !(p.h > 0.0 && p.h.is_finite()) {
-                return Err(SimError::InvalidOption {
-                    option: "parameter.h",
-                    value: p.h.to_string(),
-                    expected: "a finite number > 0",
-                });
-            }
-            Ok(Parameter { plus, minus, h: p.h })
-        })
-        .collect()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::driver::Options;
+    use crate::error::SimError;
+    use crate::sensitivity::Parameter;
+    use crate::spec::Values;
 
     #[test]
     fn every_model_builds_from_defaults_and_names_its_kind() {
@@ -306,18 +124,49 @@ mod tests {
         assert!(model("solenoid").is_some() && model("tank").is_none());
     }
 
+    /// Every robot type a spec builds (each drive of each kind) is in `with_robot!`.
+    #[test]
+    fn every_drive_of_every_model_dispatches() {
+        use crate::excitation::SOURCE;
+        use crate::models::centrifugal::motor::{NO_LOAD_SPEED, ROTOR_INERTIA, STALL_TORQUE};
+        use crate::models::solenoid::coil::{A, GAP0, L0, L_INF, RESISTANCE, VOLTAGE};
+        use crate::spec::{Key, Value};
+        let motor: &[(&'static Key, f64)] =
+            &[(&STALL_TORQUE, 0.6), (&NO_LOAD_SPEED, 55.0), (&ROTOR_INERTIA, 5e-4)];
+        let coil: &[(&'static Key, f64)] =
+            &[(&VOLTAGE, 12.0), (&RESISTANCE, 40.0), (&L_INF, 0.03), (&L0, 0.2), (&A, 0.0015), (&GAP0, 0.01)];
+        let cases = [
+            ("centrifugal", "force", &[][..]),
+            ("centrifugal", "motor", motor),
+            ("solenoid", "force", &[]),
+            ("solenoid", "coil", coil),
+        ];
+        let mut types = std::collections::BTreeSet::new();
+        for (kind, source, reals) in cases {
+            let mut v = Values::new();
+            v.set(&SOURCE, Value::Word(source)).unwrap();
+            for (key, x) in reals {
+                v.set(key, Value::Real(*x)).unwrap();
+            }
+            let b = (model(kind).unwrap().build)(&v).map_err(|e| e.to_string()).unwrap();
+            assert_eq!(b.model.state_names()[0], "x1", "{kind} with {source}");
+            types.insert(format!("{:?}", b.model).split([' ', '{', '(']).next().unwrap().to_string());
+        }
+        assert_eq!(types.len(), 4, "four robot types: {types:?}");
+    }
+
     #[test]
     fn a_parameter_family_of_another_model_is_named() {
         let build = |kind| (model(kind).unwrap().build)(&Values::new()).unwrap().model;
         let (solenoid, centrifugal) = (build("solenoid"), build("centrifugal"));
         let rel = solenoid.relative_state(&[0.0; 4]);
-        let other = Parameter { plus: &*centrifugal, minus: &*solenoid, h: 1e-6 };
+        let other = Parameter { plus: &centrifugal, minus: &solenoid, h: 1e-6 };
         let err = solenoid.map_eval_with_parameters(&[other], &rel, 1, &Options::default()).unwrap_err();
         assert!(
             matches!(&err, SimError::InvalidOption { option: "parameter", value, .. } if value.contains("centrifugal")),
             "{err}"
         );
-        let zero = Parameter { plus: &*solenoid, minus: &*solenoid, h: 0.0 };
+        let zero = Parameter { plus: &solenoid, minus: &solenoid, h: 0.0 };
         let err = solenoid.parameter_sensitivity(&[zero], 0.1, &Options::default()).unwrap_err();
         assert!(
             matches!(&err, SimError::InvalidOption { option: "parameter.h", value, .. } if value == "0"),

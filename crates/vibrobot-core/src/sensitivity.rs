@@ -459,8 +459,8 @@ pub fn parameter_sensitivity_at<S: HybridSystem>(
 mod tests {
     use super::*;
 
+    use crate::model::Robot;
     use crate::models::solenoid::{SolenoidParams, SolenoidRobot};
-    use crate::models::Robot;
     use crate::reference::{damped_solenoid_scenario, BouncingBall as Ball};
 
     /// Through a bounce, against central differences of whole runs.

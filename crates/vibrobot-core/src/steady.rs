@@ -39,11 +39,12 @@ use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
 use crate::driver::{simulate, Event, NoObserver, Observer, Options, Segment, Stats};
-use crate::error::SimError;
 use crate::energy::{Meter, Metered};
+use crate::error::SimError;
 use crate::events::{EventClass, EventKind};
 use crate::hybrid::HybridSystem;
-use crate::models::Robot;
+use crate::model::{Model, Robot};
+use crate::registry::with_robot;
 
 /// Settings of the steady-state search.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -483,4 +484,29 @@ pub fn stroboscope<R: Robot>(
     let t_end = (skip + count.max(1) - 1) as f64 * period;
     simulate(robot, 0.0, &start, t_end, opts, &mut obs)?;
     Ok((obs.samples, obs.last))
+}
+
+/// Steady states of a built model.
+impl Model {
+    /// Steady-state search from `y0` (at rest when `None`; see [`steady_state`]).
+    pub fn steady(
+        &self,
+        y0: Option<&[f64]>,
+        opts: &Options,
+        sopts: &SteadyOptions,
+        keep_strobe: bool,
+    ) -> Result<SteadyState, SimError> {
+        with_robot!(self, r => steady_state(r, y0, opts, sopts, keep_strobe))
+    }
+
+    /// `count` stroboscopic samples after `skip` periods (see [`stroboscope`]).
+    pub fn stroboscope(
+        &self,
+        y0: Option<&[f64]>,
+        opts: &Options,
+        skip: usize,
+        count: usize,
+    ) -> Result<(Vec<Vec<f64>>, Vec<f64>), SimError> {
+        with_robot!(self, r => stroboscope(r, y0, opts, skip, count))
+    }
 }

@@ -1,11 +1,11 @@
 //! The coil-driven solenoid robot (`excitation.source = "coil"`) against the RL closed form,
 //! its freewheeling diode and its gap fault.
 
-use vibrobot_core::ground::{clutch, coulomb, FLIGHT, INCLINE, LAW, MU_K, MU_K_BACK, MU_S, MU_S_BACK};
 use vibrobot_core::excitation::{DUTY, SOURCE, WAVEFORM};
+use vibrobot_core::ground::{clutch, coulomb, FLIGHT, INCLINE, LAW, MU_K, MU_K_BACK, MU_S, MU_S_BACK};
+use vibrobot_core::model::Model;
 use vibrobot_core::models::solenoid::coil::{A, GAP0, L0, L_INF, RESISTANCE, VOLTAGE};
 use vibrobot_core::models::solenoid::{self, BODY_INERTIA, K1};
-use vibrobot_core::registry::LumpedModel;
 use vibrobot_core::spec::{Key, Value, Values, FREQUENCY, M1, M2, ROLLING_RESISTANCE};
 use vibrobot_core::{Options, RecordOptions, SimError};
 
@@ -40,7 +40,7 @@ fn coil(extra: &[(&'static Key, Value)]) -> Values {
 }
 
 /// Plunger and body so heavy that the gap stays at `s0`: the coil is a plain RL circuit.
-fn held(extra: &[(&'static Key, Value)]) -> Box<dyn LumpedModel> {
+fn held(extra: &[(&'static Key, Value)]) -> Model {
     let mut keys = vec![
         (&M1, Value::Real(1e12)),
         (&M2, Value::Real(1e12)),
@@ -79,7 +79,8 @@ fn freewheeling_diode_idles_the_coil_at_zero_current_until_the_voltage_returns()
     let out = model.run(0.3, &tight(), &rec(10_000.0)).unwrap();
     let i_on = U0 / R_OHM * (1.0 - (-0.05 / tau()).exp());
     let t_idle = 0.05 + tau() * (1.0 + i_on * R_OHM / U0).ln();
-    let idles: Vec<f64> = out.events.iter().filter(|e| e.kind == solenoid::coil::COIL_IDLE).map(|e| e.t).collect();
+    let idles: Vec<f64> =
+        out.events.iter().filter(|e| e.kind == solenoid::coil::COIL_IDLE).map(|e| e.t).collect();
     let conducts: Vec<f64> =
         out.events.iter().filter(|e| e.kind == solenoid::coil::COIL_CONDUCT).map(|e| e.t).collect();
     assert_eq!(idles.len(), 3, "{idles:?}");
@@ -116,7 +117,7 @@ fn coil_drives_the_robot_forward() {
 
 /// The robot of scenarios/solenoid_coil_12v.toml (a 20-g plunger on a 150 N/m spring, 10 mm
 /// from the pole, 12 V pulses at 12 Hz), with `extra` keys.
-fn walking(extra: &[(&'static Key, Value)]) -> Box<dyn LumpedModel> {
+fn walking(extra: &[(&'static Key, Value)]) -> Model {
     let mut keys = vec![
         (&M2, Value::Real(0.02)),
         (&K1, Value::Real(150.0)),
@@ -216,7 +217,7 @@ fn bad_coil_values_name_key_and_value() {
     assert_eq!(set(&mut v, &GAP0, f64::NAN), "coil.gap0_m = NaN: must be a finite number > 0");
     let mut missing = Values::new();
     missing.set(&SOURCE, Value::Word("coil")).unwrap();
-    let err = |v: &Values| (solenoid::SPEC.build)(v).err().expect("an error").to_string();
+    let err = |v: &Values| (solenoid::SPEC.build)(v).expect_err("an error").to_string();
     assert_eq!(err(&missing), "coil.voltage_v = (missing): must be given when excitation.source = coil");
     v.set(&SOURCE, Value::Word("motor")).unwrap();
     assert_eq!(err(&v), "excitation.source = motor: must be force or coil for the solenoid robot");

@@ -7,9 +7,9 @@
 //! regression (more steps or evaluations) or a change of behaviour (other events).
 
 use vibrobot_core::driver::NoObserver;
+use vibrobot_core::model::Robot;
 use vibrobot_core::models::centrifugal::{CentrifugalParams, CentrifugalRobot};
 use vibrobot_core::models::solenoid::{SolenoidParams, SolenoidRobot};
-use vibrobot_core::models::Robot;
 use vibrobot_core::{simulate, Method, Options, Stats};
 
 /// Work counters of one run: accepted and rejected steps, right-hand-side evaluations, and

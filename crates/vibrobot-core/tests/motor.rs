@@ -1,16 +1,16 @@
 //! The DC-motor-driven centrifugal robot (`excitation.source = "motor"`) against closed forms
 //! and against the constant-speed robot it contains.
 
-use vibrobot_core::ground::{self, clutch, coulomb, FLIGHT, INCLINE, LAW, MU_K, MU_K_BACK, MU_S, MU_S_BACK};
 use std::f64::consts::{FRAC_PI_2, TAU};
+use vibrobot_core::ground::{self, clutch, coulomb, FLIGHT, INCLINE, LAW, MU_K, MU_K_BACK, MU_S, MU_S_BACK};
 
 use vibrobot_core::events::EventKind;
 use vibrobot_core::excitation::SOURCE;
-use vibrobot_core::models::centrifugal::{self, CentrifugalParams, CentrifugalRobot};
+use vibrobot_core::model::Model;
 use vibrobot_core::models::centrifugal::motor::{
     BEARING_DAMPING, NO_LOAD_SPEED, ROTOR_INERTIA, STALL_TORQUE, START_SPEED,
 };
-use vibrobot_core::registry::LumpedModel;
+use vibrobot_core::models::centrifugal::{self, CentrifugalParams, CentrifugalRobot};
 use vibrobot_core::spec::{Key, Value, Values, FREQUENCY, M1, PHASE, ROLLING_RESISTANCE};
 use vibrobot_core::{error::ModelFault, run, Event, Options, RecordOptions, Run, SimError};
 
@@ -33,7 +33,7 @@ fn motor(extra: &[(&'static Key, f64)]) -> Values {
     v
 }
 
-fn build(v: &Values) -> Box<dyn LumpedModel> {
+fn build(v: &Values) -> Model {
     (centrifugal::SPEC.build)(v).unwrap().model
 }
 
@@ -92,7 +92,7 @@ fn stiff_motor_at_the_rotor_speed_reproduces_the_constant_speed_robot() {
 /// The motor in the constant-speed limit at `w`: `Omega_0 = w`, started at `w`, and a rotor
 /// so heavy (`J_r = 1e9 kg m^2`) that no torque on it changes its speed measurably; on the
 /// ground set by `ground`.
-fn constant_speed_motor(w: f64, ground: &[(&'static Key, Value)]) -> Box<dyn LumpedModel> {
+fn constant_speed_motor(w: f64, ground: &[(&'static Key, Value)]) -> Model {
     let mut v = motor(&[(&NO_LOAD_SPEED, w), (&START_SPEED, w), (&ROTOR_INERTIA, 1e9)]);
     for (key, x) in ground {
         v.set(key, x.clone()).unwrap();
@@ -101,7 +101,7 @@ fn constant_speed_motor(w: f64, ground: &[(&'static Key, Value)]) -> Box<dyn Lum
 }
 
 /// The force-driven robot at `f` on the ground set by `ground`.
-fn constant_speed_robot(f: f64, ground: &[(&'static Key, Value)]) -> Box<dyn LumpedModel> {
+fn constant_speed_robot(f: f64, ground: &[(&'static Key, Value)]) -> Model {
     let mut v = Values::new();
     v.set(&FREQUENCY, Value::Real(f)).unwrap();
     for (key, x) in ground {
@@ -234,7 +234,9 @@ fn motor_on_dry_friction_stops_at_lift_off_without_flight() {
     let w = TAU * f;
     let exact = (m * 9.81 / (m2 * r * w * w)).asin() / w;
     match constant_speed_motor(w, &dry([0.3, 0.25, 0.3, 0.25], 0.0)).run(0.5, &tight(), &rec(100.0)) {
-        Err(e @ SimError::Model { t, fault: ModelFault { name: "lift_off", value: Some(normal_load_n), .. } }) => {
+        Err(
+            e @ SimError::Model { t, fault: ModelFault { name: "lift_off", value: Some(normal_load_n), .. } },
+        ) => {
             assert!((t - exact).abs() < 1e-10 && normal_load_n <= 0.0 && normal_load_n > -1e-9, "{e}");
             assert!(e.to_string().contains("ground.flight = true"), "{e}");
         }
@@ -317,7 +319,7 @@ fn weak_motor_rocks_the_rotor_without_turning_it_over() {
 
 #[test]
 fn bad_motor_values_name_key_and_value() {
-    let err = |v: &Values| (centrifugal::SPEC.build)(v).err().expect("an error").to_string();
+    let err = |v: &Values| (centrifugal::SPEC.build)(v).expect_err("an error").to_string();
     let mut v = motor(&[]);
     assert_eq!(
         v.set(&ROTOR_INERTIA, Value::Real(-1e-4)).unwrap_err().to_string(),

@@ -1,10 +1,10 @@
 //! Periodic orbits of the stroboscopic map against simulations, finite differences and an
 //! independent solution.
 
-use vibrobot_core::ground::clutch;
 use vibrobot_core::driver::NoObserver;
+use vibrobot_core::ground::clutch;
+use vibrobot_core::model::Robot;
 use vibrobot_core::models::solenoid::{SolenoidParams, SolenoidRobot};
-use vibrobot_core::models::Robot;
 use vibrobot_core::orbit::{periodic_orbit, OrbitError, OrbitOptions, Stability};
 use vibrobot_core::reference::damped_solenoid_scenario;
 use vibrobot_core::steady::{steady_state, SteadyOptions};

@@ -6,9 +6,9 @@ use std::ops::ControlFlow;
 use vibrobot_core::excitation::Waveform;
 use vibrobot_core::ground::{GroundParams, LawKind};
 use vibrobot_core::hybrid::{difference_jacobian, HybridSystem};
+use vibrobot_core::model::Robot;
 use vibrobot_core::models::centrifugal::{CentrifugalParams, CentrifugalRobot};
 use vibrobot_core::models::solenoid::{BodyInertia, ContactLaw, SolenoidParams, SolenoidRobot};
-use vibrobot_core::models::Robot;
 use vibrobot_core::reference::damped_solenoid_scenario;
 use vibrobot_core::{simulate, Observer, Options, Segment};
 

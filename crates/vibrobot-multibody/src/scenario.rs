@@ -3,7 +3,7 @@
 
 use serde_json::{json, Value as Json};
 use vibrobot_core::models::solenoid::BODY_INERTIA;
-use vibrobot_core::models::Counterpart;
+use vibrobot_core::registry::Counterpart;
 use vibrobot_core::spec::{ROLLING_DAMPING, ROLLING_RESISTANCE};
 use vibrobot_scenario::keys::ROTOR;
 use vibrobot_scenario::output::motion_json;

@@ -31,7 +31,7 @@ fn lumped(py: Python<'_>, s: &Scenario) -> PyResult<Outcome> {
     s.check_output_size(model.state_names().len() + 2).map_err(|e| errors::scenario(py, &e))?;
     let (run, secs) = py.detach(|| {
         let started = Instant::now();
-        (model.run(s), started.elapsed().as_secs_f64())
+        (model.run_scenario(s), started.elapsed().as_secs_f64())
     });
     let run = run.map_err(|e| errors::simulation(py, &e))?;
     let summary = summary_json(&model, &s.options(), &run);

@@ -105,7 +105,7 @@ pub fn steady<'py>(
     let options = options(tol, periods, state_tol, max_multiple, full)?;
     let s = &scenario.inner;
     let (model, _) = Model::from_scenario(s).map_err(|e| errors::scenario(py, &e))?;
-    let st = py.detach(|| model.steady(s, &options.steady(s), None, true));
+    let st = py.detach(|| model.steady(None, &s.options(), &options.steady(s), true));
     let st = st.map_err(|e| errors::simulation(py, &e))?;
     // steady.json's fields, with its integrator counts flat (the keys `Steady` documents)
     // and without the settings (the caller gave them).

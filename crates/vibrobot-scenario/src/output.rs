@@ -341,7 +341,7 @@ pub fn summary_json(model: &Model, opts: &Options, run: &Run) -> Value {
     let mut m = motion_json(run);
     m.insert("robot".into(), json!(model.kind()));
     m.insert("model".into(), json!("lumped"));
-    m.insert("parameters".into(), model.parameters());
+    m.insert("parameters".into(), model.parameters_json());
     if let Some(g) = &s.ground {
         m.insert("min_normal_load_n".into(), json!(g.min_normal_load_n));
         m.insert("first_lift_off_s".into(), json!(g.first_lift_off_s));
@@ -489,12 +489,12 @@ mod tests {
             let s = Scenario::load(&path, &[]).unwrap();
             let (model, _) = Model::from_scenario(&s).unwrap();
             let dir = tempfile::tempdir().unwrap();
-            let kept = model.run(&s).unwrap();
+            let kept = model.run_scenario(&s).unwrap();
             write_timeseries(&dir.path().join("kept.csv"), &kept).unwrap();
             write_events(&dir.path().join("kept_events.csv"), &kept).unwrap();
             let decimator = Decimator::new(0.0, s.t_end(), kept.trajectory.len(), 2000);
             let mut files = RunFiles::create(dir.path(), model.state_names(), decimator).unwrap();
-            let streamed = model.run_into(&s, &mut files).unwrap();
+            let streamed = model.run_scenario_into(&s, &mut files).unwrap();
             let figure = files.finish().unwrap();
             let read = |f: &str| std::fs::read_to_string(dir.path().join(f)).unwrap();
             assert_eq!(read("timeseries.csv"), read("kept.csv"), "{name}");

@@ -5,12 +5,10 @@
 
 use serde_json::{json, Value as Json};
 use vibrobot_core::analysis::Sink;
-use vibrobot_core::models::Counterpart;
-use vibrobot_core::orbit::{MapEval, Orbit, OrbitError, OrbitOptions};
-use vibrobot_core::registry::{LumpedModel, ModelSpec, MODELS};
-use vibrobot_core::sensitivity::{Parameter, ParameterSensitivity, SampledSensitivity};
+use vibrobot_core::model::Model as CoreModel;
+use vibrobot_core::registry::{ModelSpec, MODELS};
+use vibrobot_core::sensitivity::Parameter;
 use vibrobot_core::spec::Value;
-use vibrobot_core::steady::{SteadyOptions, SteadyState};
 use vibrobot_core::{Run, SimError};
 
 use crate::keys;
@@ -36,17 +34,18 @@ impl Neighbours {
         Ok(Neighbours { plus: at(value + h)?, minus: at(value - h)?, h })
     }
 
-    /// The families of `near` as the core's parameters.
-    fn parameters(near: &[Neighbours]) -> Vec<Parameter<'_, dyn LumpedModel>> {
-        near.iter().map(|n| Parameter { plus: &*n.plus.inner, minus: &*n.minus.inner, h: n.h }).collect()
+    /// The families of `near` as the core's parameters (for [`CoreModel::map_eval_with_parameters`]
+    /// and the parameter sensitivities).
+    pub fn parameters(near: &[Neighbours]) -> Vec<Parameter<'_, CoreModel>> {
+        near.iter().map(|n| Parameter { plus: &n.plus.model, minus: &n.minus.model, h: n.h }).collect()
     }
 }
 
-/// A built model, ready to run.
+/// A built model of a scenario, and the specification it was built from.
 #[derive(Debug)]
 pub struct Model {
     pub spec: &'static ModelSpec,
-    inner: Box<dyn LumpedModel>,
+    model: CoreModel,
 }
 
 /// The JSON of a parameter value.
@@ -92,142 +91,32 @@ impl Model {
             notes.push(format!("{path} is ignored: it applies to the {} robot only", readers.join(" and ")));
         }
         notes.extend(built.notes);
-        Ok((Model { spec, inner: built.model }, notes))
+        Ok((Model { spec, model: built.model }, notes))
     }
 
-    pub fn kind(&self) -> &'static str {
-        self.inner.kind()
-    }
-
-    /// Runs the scenario's time span.
-    pub fn run(&self, s: &Scenario) -> Result<Run, SimError> {
-        self.inner.run(s.t_end(), &s.options(), &s.record_options())
+    /// Runs the scenario's time span with its integrator and output settings.
+    pub fn run_scenario(&self, s: &Scenario) -> Result<Run, SimError> {
+        self.model.run(s.t_end(), &s.options(), &s.record_options())
     }
 
     /// Runs the scenario's time span, handing samples and events to `sink` as they come; the
     /// energy account is kept about 2000 times over the run (for the energy figure).
-    pub fn run_into(&self, s: &Scenario, sink: &mut dyn Sink) -> Result<Run, SimError> {
+    pub fn run_scenario_into(&self, s: &Scenario, sink: &mut dyn Sink) -> Result<Run, SimError> {
         let energy_hz = (s.t_end() > 0.0).then(|| ENERGY_SAMPLES / s.t_end());
-        self.inner.run_into(s.t_end(), &s.options(), s.sample_hz(), energy_hz, sink)
+        self.model.run_into(s.t_end(), &s.options(), s.sample_hz(), energy_hz, sink)
     }
 
-    /// Names of the state components.
-    pub fn state_names(&self) -> &'static [&'static str] {
-        self.inner.state_names()
+    /// Resolved physical parameters, with units in the names, as the JSON of `summary.json`.
+    pub fn parameters_json(&self) -> Json {
+        Json::Object(self.model.parameters().iter().map(|(k, v)| (k.to_string(), json_of(v))).collect())
     }
+}
 
-    /// Steady-state search from `y0` (at rest when `None`), with the scenario's integrator.
-    pub fn steady(
-        &self,
-        s: &Scenario,
-        sopts: &SteadyOptions,
-        y0: Option<&[f64]>,
-        keep_strobe: bool,
-    ) -> Result<SteadyState, SimError> {
-        self.inner.steady(y0, &s.options(), sopts, keep_strobe)
-    }
-
-    /// Stroboscopic samples after `skip` periods.
-    pub fn stroboscope(
-        &self,
-        s: &Scenario,
-        y0: Option<&[f64]>,
-        skip: usize,
-        count: usize,
-    ) -> Result<(Vec<Vec<f64>>, Vec<f64>), SimError> {
-        self.inner.stroboscope(y0, &s.options(), skip, count)
-    }
-
-    /// The periodic orbit near the full state `guess`, with the scenario's integrator.
-    pub fn orbit(&self, s: &Scenario, guess: &[f64], oopts: &OrbitOptions) -> Result<Orbit, OrbitError> {
-        self.inner.orbit(guess, &s.options(), oopts)
-    }
-
-    /// The period-`multiple` stroboscopic map at `rel`, with its Jacobian.
-    pub fn map_eval(&self, s: &Scenario, rel: &[f64], multiple: usize) -> Result<MapEval, SimError> {
-        self.inner.map_eval(rel, multiple, &s.options())
-    }
-
-    /// [`Self::map_eval`] with `dP/dp` for each parameter of `near` (`self` is the model at
-    /// their values), from one run carrying `S` and every parameter.
-    pub fn map_eval_with_parameters(
-        &self,
-        s: &Scenario,
-        near: &[Neighbours],
-        rel: &[f64],
-        multiple: usize,
-    ) -> Result<MapEval, SimError> {
-        self.inner.map_eval_with_parameters(&Neighbours::parameters(near), rel, multiple, &s.options())
-    }
-
-    /// The sensitivities of the scenario's run from rest to the parameters of `near` (`self`
-    /// is the model at their values), from one run without `S`: [`ParameterSensitivity`].
-    pub fn parameter_sensitivity(
-        &self,
-        s: &Scenario,
-        near: &[Neighbours],
-    ) -> Result<ParameterSensitivity, SimError> {
-        self.inner.parameter_sensitivity(&Neighbours::parameters(near), s.t_end(), &s.options())
-    }
-
-    /// [`Self::parameter_sensitivity`] sampled at `times` (increasing, from 0): [`SampledSensitivity`].
-    pub fn parameter_sensitivity_at(
-        &self,
-        s: &Scenario,
-        near: &[Neighbours],
-        times: &[f64],
-    ) -> Result<SampledSensitivity, SimError> {
-        self.inner.parameter_sensitivity_at(&Neighbours::parameters(near), times, &s.options())
-    }
-
-    /// The period-`multiple` stroboscopic map at `rel`.
-    pub fn map(&self, s: &Scenario, rel: &[f64], multiple: usize) -> Result<Vec<f64>, SimError> {
-        self.inner.map(rel, multiple, &s.options())
-    }
-
-    /// `count + 1` evenly spaced states of the run from `y0` over `[0, t_end]`.
-    pub fn trace(
-        &self,
-        s: &Scenario,
-        y0: &[f64],
-        t_end: f64,
-        count: usize,
-    ) -> Result<(Vec<f64>, Vec<Vec<f64>>), SimError> {
-        self.inner.trace(y0, t_end, &s.options(), count)
-    }
-
-    /// Excitation period, s.
-    pub fn period(&self) -> f64 {
-        self.inner.period()
-    }
-
-    /// The stroboscopic (relative) state of a full state.
-    pub fn relative_state(&self, y: &[f64]) -> Vec<f64> {
-        self.inner.relative_state(y)
-    }
-
-    /// Names of the stroboscopic (relative) state components.
-    pub fn relative_names(&self) -> &'static [&'static str] {
-        self.inner.relative_names()
-    }
-
-    /// Closed-form steady mean speed, where the model has one (the ideal centrifugal robot).
-    pub fn reference_mean_speed(&self) -> Option<f64> {
-        self.inner.reference_mean_speed()
-    }
-
-    /// Default figure title.
-    pub fn title(&self) -> String {
-        self.inner.title()
-    }
-
-    /// What a multibody model of the same robot takes over.
-    pub fn counterpart(&self) -> Option<Counterpart> {
-        self.inner.counterpart()
-    }
-
-    /// Resolved physical parameters, with units in the names, for `summary.json`.
-    pub fn parameters(&self) -> Json {
-        Json::Object(self.inner.parameters().iter().map(|(k, v)| (k.to_string(), json_of(v))).collect())
+/// The built model: every analysis of [`vibrobot_core::Model`] (`steady`, `orbit`, `map_eval`,
+/// ...), with the scenario's integrator options passed as `&s.options()`.
+impl std::ops::Deref for Model {
+    type Target = CoreModel;
+    fn deref(&self) -> &CoreModel {
+        &self.model
     }
 }

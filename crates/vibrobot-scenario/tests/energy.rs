@@ -21,7 +21,7 @@ fn every_shipped_scenario_balances_its_energy() {
             continue;
         }
         let (model, _) = Model::from_scenario(&s).unwrap();
-        let run = model.run(&s).unwrap();
+        let run = model.run_scenario(&s).unwrap();
         let e = run.summary.energy.expect("a lumped run accounts its energy");
         let name = path.file_name().unwrap().to_string_lossy();
         println!(

@@ -29,7 +29,7 @@ fn final_state(s: &Scenario, key: &str, v: f64) -> Vec<f64> {
     t.set("simulation.rtol", Value::Real(1e-12)).unwrap();
     t.set("simulation.atol", Value::Real(1e-15)).unwrap();
     let (model, _) = Model::from_scenario(&t).unwrap();
-    model.run(&t).unwrap().summary.final_state
+    model.run_scenario(&t).unwrap().summary.final_state
 }
 
 /// `dy(t_end)/dp` against central differences of whole runs (`H = 1e-4 |p|` and `H / 2`,
@@ -38,7 +38,13 @@ fn final_state(s: &Scenario, key: &str, v: f64) -> Vec<f64> {
 fn check(s: &Scenario, key: &str, tol: f64) -> f64 {
     let p = value(s, key);
     let (model, _) = Model::from_scenario(s).unwrap();
-    let sens = model.parameter_sensitivity(s, &[Neighbours::of(s, key, p).unwrap()]).unwrap();
+    let sens = model
+        .parameter_sensitivity(
+            &Neighbours::parameters(&[Neighbours::of(s, key, p).unwrap()]),
+            s.t_end(),
+            &s.options(),
+        )
+        .unwrap();
     let dy_dp = &sens.dy_dp[0];
     let quotient = |step: f64| -> Vec<f64> {
         let (yp, ym) = (final_state(s, key, p + step), final_state(s, key, p - step));
@@ -73,7 +79,13 @@ fn parameter_sensitivities_match_differences_on_every_shipped_scenario() {
                 let (model, _) = Model::from_scenario(&s).unwrap();
                 let f = value(&s, "excitation.frequency_hz");
                 let near = Neighbours::of(&s, "excitation.frequency_hz", f).unwrap();
-                assert!(model.parameter_sensitivity(&s, &[near]).unwrap().moved_breakpoints[0] > 0);
+                assert!(
+                    model
+                        .parameter_sensitivity(&Neighbours::parameters(&[near]), s.t_end(), &s.options())
+                        .unwrap()
+                        .moved_breakpoints[0]
+                        > 0
+                );
                 &["robot.k1", "robot.m2"]
             }
             ("solenoid", _) => &["robot.k1", "robot.m2", "excitation.frequency_hz"],

@@ -341,7 +341,7 @@ fn run_scenario(s: Scenario, limits: &Limits, cancel: Arc<AtomicBool>) -> Result
     let (model, notes) = Model::from_scenario(&s)?;
     s.check_output_size(model.state_names().len() + 2)?;
     let mut sink = Collect::new(model.state_names().len(), true, limits, cancel.clone());
-    let run = model.run_into(&s, &mut sink).map_err(|e| ApiError::bad(e.to_string(), None))?;
+    let run = model.run_scenario_into(&s, &mut sink).map_err(|e| ApiError::bad(e.to_string(), None))?;
     if cancel.load(Ordering::Relaxed) {
         return Ok(None);
     }
@@ -445,7 +445,8 @@ async fn sweep(
             p.set(key.path, Value::Real(x))?;
             let (model, _) = Model::from_scenario(&p)?;
             let mut sink = Collect::new(0, false, &limits, cancel.clone());
-            let run = model.run_into(&p, &mut sink).map_err(|e| ApiError::bad(e.to_string(), None))?;
+            let run =
+                model.run_scenario_into(&p, &mut sink).map_err(|e| ApiError::bad(e.to_string(), None))?;
             if cancel.load(Ordering::Relaxed) {
                 return Ok(None);
             }

@@ -88,7 +88,7 @@ async fn a_run_answers_the_same_as_the_library_and_its_toml_runs_again() {
     let text = include_str!("../../../scenarios/fig7_solenoid_6hz_3s.toml");
     let s = Scenario::parse(text, "fig7", &[]).unwrap();
     let (model, _) = vibrobot_scenario::Model::from_scenario(&s).unwrap();
-    let lib = model.run(&s).unwrap();
+    let lib = model.run_scenario(&s).unwrap();
     assert_eq!(out["summary"]["steady_mean_speed_m_s"], json!(lib.summary.steady_mean_speed_m_s));
     assert_eq!(out["summary"]["final_displacement_m"], json!(lib.summary.final_displacement_m));
     // The TOML download is a scenario `vibrobot run` accepts, with the same values.

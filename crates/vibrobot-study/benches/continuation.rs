@@ -38,7 +38,7 @@ fn brute_force(base: &Scenario, f: f64, speed: f64) -> Vec<(f64, bool)> {
         .iter()
         .map(|&state_tol| {
             let sopts = SteadyOptions { t_max: 300.0, state_tol, ..SteadyOptions::default() };
-            let st = model.steady(&s, &sopts, None, false).unwrap();
+            let st = model.steady(None, &s.options(), &sopts, false).unwrap();
             let agrees = (st.steady_mean_speed_m_s - speed).abs() <= 1e-8 * speed.abs();
             (st.t_end_s / model.period(), agrees && st.periodicity == Periodicity::Periodic(1))
         })

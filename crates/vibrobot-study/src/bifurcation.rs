@@ -46,7 +46,7 @@ pub fn bifurcation(study: &Study, opts: &BifurcationOptions) -> Vec<Column> {
     let point = |i: usize, y0: Option<&[f64]>| -> Result<(Vec<Vec<f64>>, Vec<f64>), PointError> {
         let s = study.scenario(i)?;
         let (model, _) = Model::from_scenario(&s)?;
-        Ok(model.stroboscope(&s, y0, opts.skip, opts.samples)?)
+        Ok(model.stroboscope(y0, &s.options(), opts.skip, opts.samples)?)
     };
     if opts.continuation {
         let mut state: Option<Vec<f64>> = None;

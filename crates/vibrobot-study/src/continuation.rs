@@ -203,7 +203,7 @@ pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Vec
 
     // The start: the attractor from rest, then Newton.
     let (s0, model0) = family.at(opts.start)?;
-    let st = model0.steady(&s0, &StudyOptions::default().steady(&s0), None, false)?;
+    let st = model0.steady(None, &s0.options(), &StudyOptions::default().steady(&s0), false)?;
     periods += st.t_end_s / model0.period();
     let multiple = match (opts.multiple, st.periodicity) {
         (Some(n), _) => n,
@@ -217,7 +217,7 @@ pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Vec
         }
     };
     let oopts = OrbitOptions { multiple, tol: opts.tol, ..OrbitOptions::default() };
-    let first = model0.orbit(&s0, &st.strobe_state, &oopts)?;
+    let first = model0.orbit(&st.strobe_state, &s0.options(), &oopts)?;
     periods += (first.iterations + 1) as f64 * multiple as f64;
     let m = first.relative.len();
     let tracer = Tracer { family, opts, range, m };
@@ -291,7 +291,12 @@ impl Tracer<'_> {
         let r: Vec<f64> = u.rows(0, m).iter().copied().collect();
         let (s, model) = self.family.at(p)?;
         let near = Neighbours::of(&s, self.family.key, p)?;
-        let ev = model.map_eval_with_parameters(&s, std::slice::from_ref(&near), &r, multiple)?;
+        let ev = model.map_eval_with_parameters(
+            &Neighbours::parameters(std::slice::from_ref(&near)),
+            &r,
+            multiple,
+            &s.options(),
+        )?;
         *periods += multiple as f64;
         let f = DVector::from_iterator(m, ev.image.iter().zip(&r).map(|(a, b)| a - b));
         let mut jac = DMatrix::zeros(m, m + 1);
@@ -384,7 +389,7 @@ impl Tracer<'_> {
     ) -> Result<DVector<f64>, ContinuationError> {
         let r: Vec<f64> = u.rows(0, self.m).iter().copied().collect();
         let (s, model) = self.family.at(self.param(u[self.m]))?;
-        let image = model.map(&s, &r, n)?;
+        let image = model.map(&r, n, &s.options())?;
         *periods += n as f64;
         Ok(DVector::from_iterator(self.m, r.iter().zip(&image).map(|(a, b)| a - b)))
     }

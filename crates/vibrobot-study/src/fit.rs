@@ -286,7 +286,7 @@ impl FitProblem {
     pub fn predict_trace(&self, trace: &Trace, x: &[f64]) -> Result<Vec<Vec<f64>>, PointError> {
         let s = self.scenario(x)?;
         let (model, _) = Model::from_scenario(&s)?;
-        let run = model.run(&s)?;
+        let run = model.run_scenario(&s)?;
         let tr = &run.trajectory;
         Ok(trace
             .columns
@@ -325,7 +325,7 @@ impl FitProblem {
                     Some(t) => {
                         sf.set(keys::T_END.path, Value::Real(t))?;
                         let (model, _) = Model::from_scenario(&sf)?;
-                        Some(model.run(&sf)?.trajectory)
+                        Some(model.run_scenario(&sf)?.trajectory)
                     }
                     None => None,
                 };
@@ -405,7 +405,7 @@ impl FitProblem {
             .collect();
         at.sort_by(f64::total_cmp);
         at.dedup();
-        let sens = model.parameter_sensitivity_at(&s, &near, &at).ok()?;
+        let sens = model.parameter_sensitivity_at(&Neighbours::parameters(&near), &at, &s.options()).ok()?;
         if sens.y.len() < at.len() {
             return None;
         }

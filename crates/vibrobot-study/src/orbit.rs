@@ -23,7 +23,7 @@ pub fn orbit_json(model: &Model, orbit: &Orbit, steady_speed: Option<f64>) -> Js
     let events: Vec<Json> = orbit.events.iter().map(|(t, k)| json!({"t_s": t, "kind": k.name()})).collect();
     json!({
         "robot": model.kind(),
-        "parameters": model.parameters(),
+        "parameters": model.parameters_json(),
         "period_multiple": orbit.multiple,
         "period_s": orbit.multiple as f64 * model.period(),
         "section_state": state,

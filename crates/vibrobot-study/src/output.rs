@@ -11,7 +11,7 @@ use crate::sweep::StudyOptions;
 pub fn steady_json(model: &Model, s: &Scenario, options: &StudyOptions, st: &SteadyState) -> Json {
     serde_json::json!({
         "robot": model.kind(),
-        "parameters": model.parameters(),
+        "parameters": model.parameters_json(),
         "periodicity": st.periodicity.label(),
         "converged": st.converged,
         "transient_s": st.transient_s,

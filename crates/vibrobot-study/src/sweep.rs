@@ -161,7 +161,7 @@ impl Study {
 /// The steady state of scenario `s` (a point of a sweep, or of an optimisation).
 pub fn steady_point(s: &Scenario, options: &StudyOptions) -> Result<PointResult, PointError> {
     let (model, _) = Model::from_scenario(s)?;
-    let steady = model.steady(s, &options.steady(s), None, false)?;
+    let steady = model.steady(None, &s.options(), &options.steady(s), false)?;
     Ok(PointResult { steady, reference_mean_speed: model.reference_mean_speed() })
 }
 

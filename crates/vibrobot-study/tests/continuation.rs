@@ -17,7 +17,7 @@ fn brute_force(f: f64, state_tol: f64) -> (Periodicity, f64) {
     s.set("excitation.frequency_hz", Value::Real(f)).unwrap();
     let (model, _) = Model::from_scenario(&s).unwrap();
     let sopts = SteadyOptions { t_max: 300.0, state_tol, ..SteadyOptions::default() };
-    let st = model.steady(&s, &sopts, None, false).unwrap();
+    let st = model.steady(None, &s.options(), &sopts, false).unwrap();
     (st.periodicity, st.steady_mean_speed_m_s)
 }
 
@@ -79,7 +79,7 @@ fn doubled_branches_start_at_the_doublings_and_have_the_brute_force_speeds() {
         let mut s = s.clone();
         s.set("excitation.frequency_hz", Value::Real(p)).unwrap();
         let (model, _) = Model::from_scenario(&s).unwrap();
-        let image = model.map(&s, r, 1).unwrap();
+        let image = model.map(r, 1, &s.options()).unwrap();
         r.iter().zip(&image).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
     };
     for (b, (lo, hi)) in doubled.iter().zip(&doublings) {

@@ -24,7 +24,7 @@ fn scenario(sets: &[String]) -> Scenario {
 fn synthetic(noise: f64, rng: &mut Xoshiro256PlusPlus) -> String {
     let s = scenario(&["simulation.t_end_s=3".into()]);
     let (model, _) = Model::from_scenario(&s).unwrap();
-    let tr = model.run(&s).unwrap().trajectory;
+    let tr = model.run_scenario(&s).unwrap().trajectory;
     let (x, v) = (tr.column("x1").unwrap(), tr.column("v1").unwrap());
     let mut text = String::from("t,x1,v1,w_x1,w_v1\n");
     for k in (0..tr.len()).step_by(20) {
@@ -68,7 +68,7 @@ fn every_column(extra: &[&str]) -> String {
     sets.extend(extra.iter().map(|s| s.to_string()));
     let s = scenario(&sets);
     let (model, _) = Model::from_scenario(&s).unwrap();
-    let tr = model.run(&s).unwrap().trajectory;
+    let tr = model.run_scenario(&s).unwrap().trajectory;
     let mut text = String::from("t,x1,v1,a1,x2,w_a1\n");
     for k in 0..150 {
         let t = 0.003 + k as f64 * 0.01;

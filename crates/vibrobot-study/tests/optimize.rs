@@ -158,7 +158,7 @@ fn the_speed_gradient_matches_differences_of_the_orbit_speed() {
         let s = p.scenario(v).unwrap();
         let (model, _) = Model::from_scenario(&s).unwrap();
         let oopts = OrbitOptions { multiple: n, tol: 1e-13, ..OrbitOptions::default() };
-        model.orbit(&s, &steady.strobe_state, &oopts).unwrap().mean_speed_m_s
+        model.orbit(&steady.strobe_state, &s.options(), &oopts).unwrap().mean_speed_m_s
     };
     for (j, g) in gradient.iter().enumerate() {
         let quotient = |h: f64| {

@@ -19,7 +19,7 @@
 //! A robot whose exciter's upward force depends on its state (the DC motor's rotor,
 //! [`crate::models::centrifugal::motor`]) marks its ground with [`Ground::with_state_load`]: `load`
 //! then holds only the static part `M_g g cos(alpha)`, the robot computes `W` from its state
-//! ([`crate::models::Robot::normal_load`]), and the summary watches that `W` along the dense
+//! ([`crate::model::Robot::normal_load`]), and the summary watches that `W` along the dense
 //! output instead of the closed form ([`crate::analysis`]). Such a robot calls the `_with`
 //! methods ([`Ground::rhs_with`], [`Ground::guard_values_with`], [`Ground::jump_with`],
 //! [`Ground::initial_with`], [`Ground::admissible_with`]) with its own [`Loads`]: where its
@@ -59,7 +59,6 @@ use coulomb::{Coulomb, Slip};
 pub const LIFT_OFF: EventKind = EventKind::new("lift_off", EventClass::Other);
 /// The flying body lands (plastically).
 pub const LANDING: EventKind = EventKind::new("landing", EventClass::Impact);
-
 
 /// Key `ground.law`.
 pub const LAW: Key = Key {

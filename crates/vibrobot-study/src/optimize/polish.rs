@@ -149,8 +149,9 @@ pub fn speed_gradient(p: &Problem, values: &[f64], steady: &SteadyState) -> Resu
     let s = p.scenario(values).map_err(|e| e.to_string())?;
     let (model, _) = Model::from_scenario(&s).map_err(|e| e.to_string())?;
     let oopts = OrbitOptions { multiple: n, ..OrbitOptions::default() };
-    let orbit =
-        model.orbit(&s, &steady.strobe_state, &oopts).map_err(|e| format!("no periodic orbit: {e}"))?;
+    let orbit = model
+        .orbit(&steady.strobe_state, &s.options(), &oopts)
+        .map_err(|e| format!("no periodic orbit: {e}"))?;
     let m = orbit.relative.len();
     let period = n as f64 * model.period();
     let near: Vec<Neighbours> = p
@@ -161,7 +162,9 @@ pub fn speed_gradient(p: &Problem, values: &[f64], steady: &SteadyState) -> Resu
         .collect::<Result<_, _>>()
         .map_err(|e| e.to_string())?;
     // One run for every key: DP and each dP/dp.
-    let ev = model.map_eval_with_parameters(&s, &near, &orbit.relative, n).map_err(|e| e.to_string())?;
+    let ev = model
+        .map_eval_with_parameters(&Neighbours::parameters(&near), &orbit.relative, n, &s.options())
+        .map_err(|e| e.to_string())?;
     if let Some(b) = p.bounds.iter().zip(&ev.moved_breakpoints).find(|(_, moved)| **moved > 0).map(|(b, _)| b)
     {
         return Err(format!("{} moves a breakpoint of the forcing", b.key.path));

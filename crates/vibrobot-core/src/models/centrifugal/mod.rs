@@ -19,17 +19,15 @@
 //! State `[x1, v1]` (in flight `[x1, v1, y, vy]`). Closed-form solution from rest:
 //! [`crate::reference::centrifugal`].
 
-
 /// The DC-motor drive of the rotor (`excitation.source = "motor"`).
 pub mod motor;
 
-use crate::energy::{ground_losses, Power, Stored};
 use crate::error::{ParamError, SimError};
 use crate::excitation::{reduced_phase, unread_by_source, Excitation, Level, Waveform, SOURCE, WAVEFORM};
 use crate::ground::{self, Body, Ground, GroundMode, GroundParams};
 use crate::hybrid::{Guard, HybridSystem, Jump};
-use crate::models::{Counterpart, Robot};
-use crate::registry::{Built, ModelSpec};
+use crate::model::{Built, ModelSpec, Robot};
+use crate::power::{ground_losses, Power, Stored};
 use crate::spec::{check_real, Key, Value, Values};
 use crate::spec::{FREQUENCY, GRAZE_SPEED, M1, M2, PHASE, R, ROLLING_DAMPING, ROLLING_RESISTANCE};
 
@@ -320,10 +318,6 @@ impl Robot for CentrifugalRobot {
             && p.ground.incline_deg == 0.0
             && !(p.ground.flight && self.ground.load.static_n <= self.ground.load.lift_n))
             .then(|| crate::reference::centrifugal_mean_speed(p.m1, p.m2, p.r, p.frequency_hz))
-    }
-
-    fn counterpart(&self) -> Option<Counterpart> {
-        Some(Counterpart::Centrifugal(self.params))
     }
 
     fn excitation(&self) -> &Excitation {

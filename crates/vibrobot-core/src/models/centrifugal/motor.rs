@@ -76,13 +76,12 @@
 
 use std::f64::consts::TAU;
 
-use crate::energy::{ground_losses, Loss, Power, Stored};
 use crate::error::{ParamError, SimError};
 use crate::excitation::{reduced_phase, unread_by_source, Excitation, Waveform, SOURCE, WAVEFORM};
 use crate::ground::{self, Body, Ground, GroundMode, GroundParams, LawKind, Loads, Response};
 use crate::hybrid::{Guard, HybridSystem, Jump};
-use crate::models::Robot;
-use crate::registry::Built;
+use crate::model::{Built, Robot};
+use crate::power::{ground_losses, Loss, Power, Stored};
 use crate::spec::{check_real, real_key, required, DefaultValue, Domain, Key, Range, Value, Values};
 use crate::spec::{FREQUENCY, GRAZE_SPEED, M1, M2, PHASE, R, ROLLING_DAMPING, ROLLING_RESISTANCE};
 

@@ -49,11 +49,9 @@
 //! State `[x1, v1, x2, v2]` (in flight `[x1, v1, x2, v2, y, vy]`); modes
 //! `(GroundMode, Contact, Level)`.
 
-
 /// The coil drive of the plunger (`excitation.source = "coil"`).
 pub mod coil;
 
-use crate::energy::{ground_losses, Loss, Power, Stored};
 use crate::error::{ParamError, SimError};
 use crate::events::{EventClass, EventKind};
 use crate::excitation::{
@@ -61,8 +59,8 @@ use crate::excitation::{
 };
 use crate::ground::{self, Body, Ground, GroundMode, GroundParams};
 use crate::hybrid::{Direction, Guard, GuardList, HybridSystem, Jump};
-use crate::models::{Counterpart, Robot};
-use crate::registry::{Built, ModelSpec};
+use crate::model::{Built, ModelSpec, Robot};
+use crate::power::{ground_losses, Loss, Power, Stored};
 use crate::spec::{check_real, real_key, DefaultValue, Domain, Key, Range, Value, Values};
 use crate::spec::{FREQUENCY, GRAZE_SPEED, M1, M2, PHASE, R, ROLLING_DAMPING, ROLLING_RESISTANCE};
 
@@ -74,7 +72,6 @@ pub const CONTACT_OPEN: EventKind = EventKind::new("contact_open", EventClass::O
 pub const CONTACT_CLAMP: EventKind = EventKind::new("contact_clamp", EventClass::Other);
 /// The damped buffer pushes again.
 pub const CONTACT_UNCLAMP: EventKind = EventKind::new("contact_unclamp", EventClass::Other);
-
 
 real_key!(
     K1,
@@ -412,7 +409,6 @@ pub struct SolenoidRobot {
     pub ground: Ground,
     excitation: Excitation,
 }
-
 
 /// Guard of an open contact: the gap closing (`d - delta0` rising through 0).
 pub const CLOSE_GUARD: Guard = Guard { name: "contact_gap", direction: Direction::Up };
@@ -770,11 +766,6 @@ impl Robot for SolenoidRobot {
         }
         out.extend(p.ground.parameters());
         out
-    }
-
-    /// The multibody model has the linear buffer only: no counterpart under Hunt–Crossley.
-    fn counterpart(&self) -> Option<Counterpart> {
-        (self.params.contact_law == ContactLaw::Linear).then_some(Counterpart::Solenoid(self.params))
     }
 
     fn excitation(&self) -> &Excitation {

@@ -1,0 +1,138 @@
+//! The energy terms a model reports at one instant: its stored energies ([`Stored`]), the
+//! actuator's power and each dissipation rate ([`Power`], by [`Loss`]), and the losses booked
+//! at jumps ([`JumpLoss`]). [`crate::energy`] integrates them over a run; each loss is defined
+//! there.
+
+use crate::clutch::{Chassis, Clutch};
+use crate::ground::coulomb::Slip;
+use crate::ground::{Ground, GroundMode, Law};
+
+/// A continuous loss.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Loss {
+    /// Coulomb rolling resistance `F_r v1` (clutch law, rolling).
+    RollingResistance,
+    /// Viscous rolling resistance `c_r v1^2`.
+    RollingDamping,
+    /// Dry friction `mu_k W |v1|` (Coulomb law, slipping).
+    Friction,
+    /// The plunger damper `c1 d'^2`.
+    PlungerDamping,
+    /// The buffer's damping (see the module doc).
+    BufferDamping,
+    /// The coil's `R i^2`.
+    CoilResistance,
+    /// The motor bearing's `b Omega^2`.
+    Bearing,
+}
+
+impl Loss {
+    /// Every continuous loss, in the order of [`Power::loss`].
+    pub const ALL: [Loss; 7] = [
+        Loss::RollingResistance,
+        Loss::RollingDamping,
+        Loss::Friction,
+        Loss::PlungerDamping,
+        Loss::BufferDamping,
+        Loss::CoilResistance,
+        Loss::Bearing,
+    ];
+
+    /// The name in `summary.json`, J.
+    pub fn name(self) -> &'static str {
+        match self {
+            Loss::RollingResistance => "rolling_resistance_j",
+            Loss::RollingDamping => "rolling_damping_j",
+            Loss::Friction => "friction_j",
+            Loss::PlungerDamping => "plunger_damping_j",
+            Loss::BufferDamping => "buffer_damping_j",
+            Loss::CoilResistance => "coil_resistance_j",
+            Loss::Bearing => "bearing_j",
+        }
+    }
+}
+
+/// A loss booked at jumps of the state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JumpLoss {
+    /// Plastic landings (`y' := 0`, and the clutch's `v1 := 0` of a backward landing).
+    PlasticLanding,
+    /// Every other reset (clutch locks, the diode, a landing where the floor carries nothing).
+    OtherResets,
+}
+
+impl JumpLoss {
+    pub const ALL: [JumpLoss; 2] = [JumpLoss::PlasticLanding, JumpLoss::OtherResets];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            JumpLoss::PlasticLanding => "plastic_landing_j",
+            JumpLoss::OtherResets => "other_resets_j",
+        }
+    }
+}
+
+/// Stored energies at one instant, J.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Stored {
+    pub kinetic: f64,
+    pub elastic: f64,
+    pub magnetic: f64,
+    pub gravitational: f64,
+}
+
+impl Stored {
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.elastic + self.magnetic + self.gravitational
+    }
+
+    /// `self - before`, term by term.
+    pub fn change_from(&self, before: &Stored) -> Stored {
+        Stored {
+            kinetic: self.kinetic - before.kinetic,
+            elastic: self.elastic - before.elastic,
+            magnetic: self.magnetic - before.magnetic,
+            gravitational: self.gravitational - before.gravitational,
+        }
+    }
+}
+
+/// The actuator's power and each dissipation rate at one instant, W.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Power {
+    pub input: f64,
+    /// By [`Loss::ALL`].
+    pub loss: [f64; 7],
+}
+
+impl Power {
+    pub fn add(&mut self, loss: Loss, rate: f64) {
+        self.loss[loss as usize] += rate;
+    }
+}
+
+/// The rolling losses of a clutch in state `clutch` at speed `v1` (none while held).
+pub fn clutch_losses(chassis: &Chassis, clutch: Clutch, v1: f64, p: &mut Power) {
+    if clutch == Clutch::Roll {
+        p.add(Loss::RollingResistance, chassis.resistance_n * v1);
+        p.add(Loss::RollingDamping, chassis.damping_n_s_m * v1 * v1);
+    }
+}
+
+/// The ground's losses in `mode` at speed `v1`: rolling resistance on the clutch law, kinetic
+/// friction `mu_k W |v1|` while slipping on the Coulomb law (`w()`: the floor's normal load in
+/// `mode`, read only there), none in flight.
+pub fn ground_losses(ground: &Ground, mode: GroundMode, w: impl FnOnce() -> f64, v1: f64, p: &mut Power) {
+    match (mode, ground.law) {
+        (GroundMode::Clutch(c), Law::Clutch(ch)) => clutch_losses(&ch, c, v1, p),
+        (GroundMode::Coulomb(slip), Law::Coulomb(c)) => {
+            let mu = match slip {
+                Slip::Forward => c.mu_k,
+                Slip::Backward => c.mu_k_back,
+                Slip::Stick => return,
+            };
+            p.add(Loss::Friction, mu * w() * v1.abs());
+        }
+        _ => {}
+    }
+}
