@@ -64,8 +64,8 @@ take out/optimize/convergence-gap.png optimize_convergence_gap.png
 # fit: a trace made by the model itself with other values, then fitted from the file's values
 v run scenarios/solenoid_damped.toml --set robot.c1=0.8 --set robot.rolling_damping_n_s_m=2.5 \
   --set simulation.t_end_s=3 --set output.sample_hz=100 --out out/trace
-cut -d, -f1-3 out/trace/timeseries.csv > trace.csv
-v fit scenarios/solenoid_damped.toml --data trace.csv --set simulation.t_end_s=3 \
+cut -d, -f1-3 out/trace/timeseries.csv > out/trace.csv
+v fit scenarios/solenoid_damped.toml --data out/trace.csv --set simulation.t_end_s=3 \
   --vary robot.c1=0.1:2 --vary robot.rolling_damping_n_s_m=0.5:5 --out out/fit
 take out/fit/fit.png fit_trace.png
 v fit scenarios/fig6_centrifugal_6hz_1s.toml --points scenarios/points/paper_centrifugal.toml \
@@ -74,8 +74,8 @@ take out/fitpoints/fit.png fit_points.png
 
 # Multibody
 v compare scenarios/fig8_centrifugal_6hz_3s.toml --set excitation.frequency_hz=12 --out out/compare
-ls out/compare >&2
-for f in out/compare/*.png; do take "$f" "compare_12hz_$(basename "$f")"; done
+take out/compare/fig8_centrifugal_6hz_3s.png compare_12hz.png
+take out/compare/lift_off.png compare_lift_off.png
 
 # Performance: bench/compare.sh's work-precision diagram, as recorded in bench/out/
 take "$repo/bench/out/work_precision_solenoid_6_hz.png" work_precision_solenoid_6hz.png

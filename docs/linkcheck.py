@@ -92,6 +92,7 @@ def main():
     errors = []
     pages = check_book(errors)
     check_markdown(errors)
+    errors = list(dict.fromkeys(errors))  # a page may repeat a link (e.g. an image and its caption)
     for e in errors:
         print(f"linkcheck: {e}", file=sys.stderr)
     if errors:
