@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# The README's Slurm job-array recipe, run for real on this machine.
+# The user guide's Slurm job-array recipe (docs/src/clusters.md), run for real on this machine.
 #
 # Installs Slurm (Debian's slurm-wlm with munge) if it is missing, starts a one-node cluster on
 # localhost (munged, slurmctld -D and slurmd -D as root, with their sockets, state, spool, logs and
-# config in a temporary directory), builds the release binary, submits the README's
+# config in a temporary directory), builds the release binary, submits the guide's
 # `sbatch --array` example for a 40-point grid in 4 shards, waits for the array, runs
 # `vibrobot sweep merge` and checks the merged sweep.csv against the unsharded sweep byte for byte.
 # Stops the daemons it started on every exit; exits non-zero on any failure.
@@ -141,8 +141,8 @@ until [[ $(sinfo -h -n localhost -o %t 2>/dev/null) == idle ]]; do
 done
 echo "slurm.sh: one-node cluster up after $((SECONDS - up)) s: $(sinfo -h -o '%P %D %c %t')"
 
-# --- the README's job array ----------------------------------------------------------------------
-# job.sh is the README's line, with this grid and $shards shards.
+# --- the guide's job array -----------------------------------------------------------------------
+# job.sh is the guide's line, with this grid and $shards shards.
 cat >"$work/job/job.sh" <<EOF
 #!/usr/bin/env bash
 set -euo pipefail

@@ -1,6 +1,7 @@
 """The peer: the paper's two robots in SciPy, as a competent SciPy user writes them.
 
-Equations: ../shared/spec/models.md (the same as vibrobot's, with the paper's parameters).
+Equations: the user guide's docs/src/models/paper-robots.md (the same as vibrobot's, with the
+paper's parameters).
 `solve_ivp` has no state reset, so each clutch or contact switch ends the call (terminal
 events with directions) and the loop restarts it in the new mode. The clutch release depends
 on time explicitly, so `max_step` is a quarter excitation period (without it SciPy strides

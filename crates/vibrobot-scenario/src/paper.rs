@@ -1,6 +1,6 @@
 //! The paper's catalogue: its cases (the shipped scenario files, compiled in, with their
 //! frequency and duration), the parameters it prints, the cases `vibrobot compare` runs, and
-//! the figures it reports (`shared/spec/models.md`, "What the paper reports"), each tied to the
+//! the figures it reports (the user guide's `docs/src/studies/reproduce.md`), each tied to the
 //! case and the measure of a run it is set beside. `vibrobot reproduce`, its `report.md` and
 //! `vibrobot compare` read them from here.
 

@@ -8,7 +8,7 @@ On one machine::
     with LocalCluster(n_workers=2, threads_per_worker=1) as cluster, Client(cluster) as client:
         table = vibrobot.distributed.sweep(client, scenario, vary={...})
 
-On a Slurm cluster, the same call with a ``dask_jobqueue.SLURMCluster`` (see the README).
+On a Slurm cluster, the same call with a ``dask_jobqueue.SLURMCluster`` (see the user guide, docs/src/clusters.md).
 """
 
 from typing import Any, Iterable, List, Mapping, Optional
