@@ -1,7 +1,7 @@
 //! Every scenario key: the scenario's own (which model, integrator, output, multibody
 //! geometry) and the keys of every registered model ([`vibrobot_core::registry::MODELS`]).
 //!
-//! [`all`] is the one list the key table (`vibrobot keys`, the README), unknown-key
+//! [`all`] is the one list the key table (`vibrobot keys`, the guide's key page), unknown-key
 //! rejection and `--set`/`--vary` checks read.
 
 use std::sync::LazyLock;
@@ -246,7 +246,7 @@ pub fn is_own(key: &Key) -> bool {
     key.path == KIND.path || OWN.iter().any(|k| k.path == key.path)
 }
 
-/// The key table as Markdown (`vibrobot keys`, the README's scenario reference).
+/// The key table as Markdown (`vibrobot keys`, and the guide's `docs/src/reference/keys.md`).
 pub fn table() -> String {
     let mut out = String::from("| key | unit | default | valid range | meaning |\n|---|---|---|---|---|\n");
     for k in all() {

@@ -1,7 +1,7 @@
 //! The scenario file: typed values for the keys of [`crate::keys`], with strict validation.
 //!
 //! Every key is optional except `robot.kind`; [`crate::keys::all`] lists them with unit,
-//! default and valid range (the README's scenario reference is that table). Unknown keys are
+//! default and valid range (the guide's key page is that table). Unknown keys are
 //! rejected, values are checked for type, finiteness and range, and every message names the
 //! key and the value. `--set section.key=value` overrides any key before validation (text is
 //! read at this edge only); studies set typed values with [`Scenario::set`].
