@@ -31,6 +31,10 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 git clone -q "$repo" "$work/clone"
 mkdir -p "$work/bin"
+if ((python_too)); then
+    python3 -m venv "$work/venv"                 # the guide's `python3 -m venv .venv && . .venv/bin/activate`
+    export PATH="$work/venv/bin:$PATH"
+fi
 if ((cargo_too)); then
     export CARGO_TARGET_DIR="$work/clone/target"
     export PATH="$work/cargo/bin:$PATH"      # where `cargo install --path` puts vibrobot, below
@@ -65,7 +69,8 @@ while IFS=$'\t' read -r file cmd; do
         *SLURM_ARRAY_TASK_ID*|*JOB_COMPLETION_INDEX*|*/shared/*|"set -euo pipefail") reason="needs a cluster" ;;
         "cargo run --release -- "*) ((cargo_too)) || run="vibrobot ${cmd#cargo run --release -- }" ;;
         cargo\ *) ((cargo_too)) || reason="cargo (use --cargo)" ;;
-        *pip\ install*|python3\ -m\ venv*|python\ *) ((python_too)) || reason="Python (use --python)" ;;
+        python3\ -m\ venv*) reason="the virtual environment (made by this script with --python)" ;;
+        *pip\ install*|python\ *) ((python_too)) || reason="Python (use --python)" ;;
     esac
     if [[ -n $reason ]]; then
         echo "SKIP  [$file] $cmd  ($reason)"; skip=$((skip + 1)); continue
@@ -84,5 +89,16 @@ while IFS=$'\t' read -r file cmd; do
         fail=$((fail + 1))
     fi
 done <"$work/commands"
+if ((python_too)); then    # the Python chapter's API example, as one script
+    python3 - docs/src/python.md >"$work/example.py" <<'PY'
+import re, sys
+print(re.findall(r"```python\n(.*?)```", open(sys.argv[1], encoding="utf-8").read(), flags=re.S)[0])
+PY
+    if python "$work/example.py" >"$work/log" 2>&1; then
+        echo "ok    [docs/src/python.md] the API example"; pass=$((pass + 1))
+    else
+        echo "FAIL  [docs/src/python.md] the API example"; tail -20 "$work/log"; fail=$((fail + 1))
+    fi
+fi
 echo "$pass passed, $fail failed, $skip skipped"
 ((fail == 0))
