@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The targets of issue 12 on this machine, with the release binary: (1) a 3-parameter fit
+# The optimiser's and the fitter's targets on this machine, with the release binary: (1) a 3-parameter fit
 # (excitation.amplitude_n, robot.c1, robot.rolling_damping_n_s_m) of a 3-s trace of the damped
 # solenoid (x1, v1 at 100 Hz, made by vibrobot at 3.979 N, 0.5 N s/m, 2 N s/m) from four starts,
 # target < 5 s; (2) a 2-parameter optimisation (frequency x impact gap) of the damped solenoid's

@@ -276,7 +276,6 @@ fn bad_input_is_rejected_with_a_clear_message() {
     rejects(Some(OK), &["simulation.t_end_s=-1"], "simulation.t_end_s = -1: must be a finite number > 0");
     rejects(Some(OK), &["simulation.rtol=0"], "simulation.rtol = 0: must be in [2.2e-15, 0.1]");
     rejects(Some(OK), &["simulation.method=rk4"], "simulation.method: unknown variant `rk4`");
-    // Accepted once, silently wrong (issue 8, part 5).
     rejects(
         Some(OK),
         &["simulation.rtol=1e-16"],
@@ -340,11 +339,16 @@ fn step_limit_is_reported() {
     assert!(!tmp.path().join("x").exists());
 }
 
+/// The guide's key page (written by `docs/keys.sh`) is the registry's table as it stands.
 #[test]
-fn readme_scenario_reference_is_current() {
-    let readme = fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../README.md")).unwrap();
+fn guide_key_reference_is_current() {
+    let page = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/src/reference/keys.md");
+    let page = fs::read_to_string(page).unwrap();
     let keys = String::from_utf8(run_ok(&["keys"]).stdout).unwrap();
-    assert!(readme.contains(&keys), "README's scenario reference differs from `vibrobot keys`");
+    assert!(
+        page.ends_with(&keys),
+        "docs/src/reference/keys.md differs from `vibrobot keys`: run docs/keys.sh"
+    );
 }
 
 /// `timeseries.csv`, streamed while the run is computed, holds the rows of a run that kept its

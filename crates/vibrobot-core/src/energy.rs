@@ -1,4 +1,4 @@
-//! Energy accounting of a lumped run (extensions spec, section 4).
+//! Energy accounting of a lumped run (the user guide's energy chapter, `docs/src/models/energy.md`).
 //!
 //! Over `[0, t]` every lumped model balances
 //!

@@ -42,7 +42,7 @@ real_key!(
     "fraction of the period at +F0 (square, pulse)"
 );
 
-/// Key `excitation.source`: what drives the exciter (extensions spec, section 3).
+/// Key `excitation.source`: what drives the exciter (the user guide's actuator chapter, `docs/src/models/actuators.md`).
 pub const SOURCE: Key = Key {
     path: "excitation.source",
     unit: "-",

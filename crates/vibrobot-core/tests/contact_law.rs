@@ -1,4 +1,4 @@
-//! The Hunt–Crossley buffer law (extensions spec, section 2): the force law against hand
+//! The Hunt–Crossley buffer law (the user guide's buffer chapter, `docs/src/models/buffer.md`): the force law against hand
 //! values, the undamped limit against the linear law, a single impact's restitution, and the
 //! errors of its keys.
 

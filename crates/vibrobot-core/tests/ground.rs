@@ -1,4 +1,4 @@
-//! Ground laws (extensions spec, section 1): the Coulomb law against the clutch in its limit,
+//! Ground laws (the user guide's ground chapter, `docs/src/models/ground.md`): the Coulomb law against the clutch in its limit,
 //! the static band's threshold, the climbing limit on a slope, lift-off times, and randomised
 //! stick-slip runs against a brute-force reference.
 

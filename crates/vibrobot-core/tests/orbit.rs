@@ -70,7 +70,7 @@ fn period_one_orbit_matches_the_attractor_and_finite_differences() {
     }
 }
 
-/// Period 3 at 10 Hz, the case of issue 15: an independent Newton solution of the 3-period map
+/// Period 3 at 10 Hz, an independent Newton solution of the 3-period map
 /// gives mean speed 0.0837004 m/s and multipliers of modulus 0.730, 0.730 and 0.
 #[test]
 fn period_three_orbit_at_10_hz_matches_the_independent_solution() {

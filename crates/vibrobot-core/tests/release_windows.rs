@@ -1,4 +1,4 @@
-//! Short release windows while the clutch holds (issue 8, part 1): a rolling resistance just
+//! Short release windows while the clutch holds: a rolling resistance just
 //! below the force amplitude opens a window of `N - F_r > 0` once per period, arbitrarily short
 //! as `F_r / F0 -> 1`. Every window must be found, whatever its length, on both robots,
 //! against the piecewise closed form [`reference::release_windows`].

@@ -95,7 +95,7 @@ fn damped_scenario(f: f64) -> SolenoidRobot {
     SolenoidRobot::new(reference::damped_solenoid_scenario(f)).unwrap()
 }
 
-/// The reported period is the minimal one (issue 15). At 10 Hz the attractor is period 3
+/// The reported period is the minimal one. At 10 Hz the attractor is period 3
 /// (an independent Newton solution of the 3-period map: multipliers of modulus 0.730, 0.730
 /// and 0); its rotating transient makes the 6-period residual pass first (1.35e-6 against
 /// 8.2e-7 at that sample), which was reported as period 6.

@@ -1,4 +1,4 @@
-//! Ground law `coulomb`: dry friction in both directions (extensions spec, section 1).
+//! Ground law `coulomb`: dry friction in both directions (the user guide's ground chapter, `docs/src/models/ground.md`).
 //!
 //! With `P` the active force on the body along the ground (gravity along the slope
 //! included) and `W` the normal load:

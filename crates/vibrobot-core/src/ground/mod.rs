@@ -1,5 +1,5 @@
 //! Ground laws: how the body's contact with the floor turns the active force on it into
-//! motion (extensions spec, section 1). Each law is one file; [`Ground`] is the one interface
+//! motion (the user guide's ground chapter, `docs/src/models/ground.md`). Each law is one file; [`Ground`] is the one interface
 //! both robots use.
 //!
 //! A robot hands the ground its *active force along the ground* `P(t, y)` (every force on the

@@ -251,8 +251,8 @@ impl HybridSystem for CentrifugalRobot {
 impl Robot for CentrifugalRobot {
     const KIND: &'static str = SPEC.kind;
 
-    /// The unbalance at `(x1 + r cos(phi), y + r sin(phi))` turning at `w` (the spec's terms,
-    /// with the height `y` and its rate in flight): kinetic
+    /// The unbalance at `(x1 + r cos(phi), y + r sin(phi))` turning at `w` (as the user guide's
+    /// energy chapter writes it, with the height `y` and its rate in flight): kinetic
     /// `1/2 M (v1^2 + vy^2) - m2 r w sin(phi) v1 + m2 r w cos(phi) vy + 1/2 m2 r^2 w^2`,
     /// gravitational `M g (x1 sin(alpha) + y cos(alpha)) + m2 g r sin(phi + alpha)`.
     fn stored_energy(&self, t: f64, y: &[f64]) -> Stored {

@@ -1,5 +1,5 @@
 //! The centrifugal robot driven by a DC motor (`excitation.source = "motor"`): the rotor's
-//! speed is a state, not a prescribed `w` (extensions spec, section 3; Sommerfeld's non-ideal
+//! speed is a state, not a prescribed `w` (the user guide's actuator chapter, `docs/src/models/actuators.md`; Sommerfeld's non-ideal
 //! energy source, as in Kononenko's *Vibrating Systems with a Limited Power Supply*).
 //!
 //! The unbalance `m2` sits at `(x1 + r cos(phi), y + r sin(phi))` (`y`: the body's height, 0
@@ -21,7 +21,7 @@
 //! Held body (`x1'' = y'' = 0`): `Omega'_h = (T - b Omega - m2 g r cos(phi + alpha)) / J_a`, the
 //! force the ground must hold `P_h = s Omega^2 + c Omega'_h - M g sin(alpha)` and the load
 //! `W_h = M g cos(alpha) - c Omega^2 + s Omega'_h`. The ground ([`crate::ground`]: the clutch or
-//! the Coulomb law, slopes, flight) decides on these, as the spec's clutch decides on the force
+//! the Coulomb law, slopes, flight) decides on these, as the clutch decides on the force
 //! it must hold: release (`P_h - F_r` rising through 0) and lock, the static band
 //! `-mu_s_back W_h <= P_h <= mu_s W_h` and its edges, stick or reverse at a stop, the mode after
 //! a landing; the extremum guards use their rates along the held flow (`held_force_rate`,
@@ -46,10 +46,10 @@
 //! q (1 - (a_P c^2 + a_W c s - b_W s^2) / J_a) = c A_h - s B_h
 //! ```
 //!
-//! (the spec's "solve them together": under the Coulomb law `mu_k W` is linear in `Omega'`, so
+//! (solved together: under the Coulomb law `mu_k W` is linear in `Omega'`, so
 //! the slip equations are linear in `(x1'', Omega')`). On the floor this is
 //! `x1'' = A_h / det`: the sign of the slip force `P_h -+ mu_k W_h` (and of the clutch's drive)
-//! is the sign of `x1''`, so the law's guards on the held loads are the spec's. The determinant
+//! is the sign of `x1''`, so the law's guards on the held loads are those of the constant-speed robot. The determinant
 //! `det` is `1 - c^2 / (M J_a) > 0` rolling (`J_a >= m2 r^2`, `M > m2`) and
 //! `1 - (m2 r)^2 / (M J_a) > 0` in flight; slipping, its minimum over `phi` is
 //! `1 - (m2 r)^2 (1 + sqrt(1 + mu^2)) / (2 M J_a)`, so a kinetic coefficient at or above
@@ -630,7 +630,7 @@ mod tests {
     }
 
     /// The residuals of the body's, the rotor's and (in flight) the vertical equation with the
-    /// ground's tangential reaction `fx` and normal reaction `n` (spec section 3; module doc).
+    /// ground's tangential reaction `fx` and normal reaction `n` (module doc).
     fn residuals(r: &MotorRobot, y: &[f64], dy: &[f64], fx: f64, n: f64) -> [f64; 3] {
         let p = r.params;
         let (phi, om, a1, al) = (y[2], y[3], dy[1], dy[3]);

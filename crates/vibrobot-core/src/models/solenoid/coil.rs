@@ -1,5 +1,5 @@
 //! The solenoid robot driven by its coil (`excitation.source = "coil"`): the force comes from
-//! the coil current, a state, under a voltage waveform (extensions spec, section 3; the
+//! the coil current, a state, under a voltage waveform (the user guide's actuator chapter, `docs/src/models/actuators.md`; the
 //! lumped-reluctance inductance of the electromagnetic-actuator literature).
 //!
 //! The mechanics are the solenoid robot's ([`crate::models::solenoid`], eqs (1)–(4), its

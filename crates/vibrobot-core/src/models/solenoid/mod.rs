@@ -18,7 +18,7 @@
 //! `c1`, `c2`, `F_r` and `c_r` are extensions (default 0). Without any damping the plunger's
 //! free oscillation never decays, and the motion never becomes periodic.
 //!
-//! The buffer never pulls (extensions spec, section 2): with `delta = d - delta0` its force is
+//! The buffer never pulls (the user guide's buffer chapter, `docs/src/models/buffer.md`): with `delta = d - delta0` its force is
 //! `max(0, k2 delta + c2 delta')`. With `c2 > 0` the damped force reaches zero before the gap
 //! reopens (the plunger leaves faster than the rubber recovers): the clamp engages
 //! (`contact_clamp`, contact [`Contact::Clamped`], no buffer force while `delta > 0`) and lets
@@ -221,7 +221,7 @@ pub enum BodyInertia {
     Physical,
 }
 
-/// The buffer's force law (extensions spec, section 2), with `delta = d - delta0`; the
+/// The buffer's force law (the user guide's buffer chapter), with `delta = d - delta0`; the
 /// buffer never pulls, so either law's force is `max(0, law)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ContactLaw {
