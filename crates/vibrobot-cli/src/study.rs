@@ -15,7 +15,7 @@ use vibrobot_study::figure::{bifurcation_figure, sweep_figure, Drawn};
 use vibrobot_study::output;
 use vibrobot_study::shard::{self, Manifest, Shard};
 use vibrobot_study::table::{self, Table};
-use vibrobot_study::{Grid, Study, StudyOptions};
+use vibrobot_study::{Source, Grid, Study, StudyOptions};
 
 /// Steady-state settings shared by `steady` and `sweep`.
 #[derive(Args, Debug, Clone)]
@@ -39,23 +39,8 @@ pub struct SteadyArgs {
 
 impl SteadyArgs {
     pub(crate) fn options(&self) -> Result<StudyOptions> {
-        let ok = |v: f64| v.is_finite() && v > 0.0;
-        if !ok(self.tol) {
-            bail!("--tol {}: must be a finite number > 0", self.tol);
-        }
-        if !ok(self.state_tol) {
-            bail!("--state-tol {}: must be a finite number > 0", self.state_tol);
-        }
-        if self.periods < 1 || self.max_multiple < 1 {
-            bail!("--periods and --max-multiple must be at least 1");
-        }
-        Ok(StudyOptions {
-            tol: self.tol,
-            periods: self.periods,
-            state_tol: self.state_tol,
-            max_multiple: self.max_multiple,
-            stop_early: !self.full,
-        })
+        StudyOptions::new(self.tol, self.periods, self.state_tol, self.max_multiple, !self.full)
+            .map_err(|e| anyhow::anyhow!("--{} {}: must be {}", e.name.replace('_', "-"), e.value, e.expected))
     }
 }
 
@@ -147,15 +132,8 @@ pub(crate) fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
 
 fn study(path: &Path, vary: &[String], log: bool, sets: &[String], options: StudyOptions) -> Result<Study> {
     let grid = Grid::parse(vary, log)?;
-    let study = Study {
-        base: read_table(path)?,
-        origin: path.display().to_string(),
-        sets: sets.to_vec(),
-        grid,
-        options,
-    };
-    study.check()?;
-    Ok(study)
+    let source = Source { table: read_table(path)?, origin: path.display().to_string(), sets: sets.to_vec() };
+    Ok(Study::new(source, grid, options)?)
 }
 
 /// Writes `text` to `path` through a temporary file in the same directory.

@@ -164,7 +164,7 @@ fn bad_sweep_input_is_rejected() {
     rejects(&["sweep", sc, "--vary", "robot.m1=1:heavy:3"], "`heavy` is not a number");
     rejects(
         &["sweep", sc, "--vary", "robot.kind=1:2:3"],
-        "--vary robot.kind: this key does not take a number",
+        "robot.kind cannot be varied: it does not take a number",
     );
     rejects(
         &["sweep", sc, "--vary", "robot.m1=1:2:3", "--shard", "4/4"],

@@ -31,17 +31,7 @@ fn options(
     max_multiple: usize,
     full: bool,
 ) -> PyResult<StudyOptions> {
-    for (name, v) in [("tol", tol), ("state_tol", state_tol)] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(PyValueError::new_err(format!("{name} = {v}: must be a finite number > 0")));
-        }
-    }
-    for (name, n) in [("periods", periods), ("max_multiple", max_multiple)] {
-        if n < 1 {
-            return Err(PyValueError::new_err(format!("{name} = {n}: must be at least 1")));
-        }
-    }
-    Ok(StudyOptions { tol, periods, state_tol, max_multiple, stop_early: !full })
+    StudyOptions::new(tol, periods, state_tol, max_multiple, !full).map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
 /// The steady-state settings of `vibrobot steady` and `vibrobot sweep` by default, as the
@@ -83,10 +73,7 @@ fn study(
     if grid.axes.iter().map(|a| a.values.len() as u128).product::<u128>() > MAX_POINTS as u128 {
         return Err(PyValueError::new_err(format!("the grid has more than {MAX_POINTS} points")));
     }
-    let base = scenario.inner.to_toml().parse().expect("a scenario's TOML parses");
-    let study = Study { base, origin: "scenario".into(), sets: Vec::new(), grid, options };
-    study.check().map_err(|e| errors::study(py, &e))?;
-    Ok(study)
+    Study::of_scenario(scenario.inner.clone(), "scenario", grid, options).map_err(|e| errors::study(py, &e))
 }
 
 /// The steady state of a scenario from rest: the fields of `vibrobot steady`'s

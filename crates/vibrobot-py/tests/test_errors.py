@@ -81,6 +81,7 @@ def test_bad_study_arguments_name_themselves(base):
     with pytest.raises(ScenarioError, match="does not take a number") as e:
         vibrobot.sweep(base, {"simulation.method": [1.0]})
     assert e.value.key == "simulation.method"
+    assert "--vary" not in str(e.value), "a Python error names no command-line flag"
     with pytest.raises(ValueError, match="threads = 0"):
         vibrobot.sweep(base, f, threads=0)
     with pytest.raises(ValueError, match="tol = -1: must be a finite number > 0"):

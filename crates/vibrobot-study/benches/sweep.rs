@@ -12,20 +12,15 @@ use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use vibrobot_scenario::scenario::parse_table;
-use vibrobot_study::{Grid, Study, StudyOptions};
+use vibrobot_study::{Grid, Source, Study, StudyOptions};
 
 const CENTRIFUGAL: &str = "[robot]\nkind = \"centrifugal\"\n[simulation]\nt_end_s = 10.0\n";
 const SOLENOID: &str = "[robot]\nkind = \"solenoid\"\nc1 = 0.5\nrolling_damping_n_s_m = 2.0\n\
                         [excitation]\namplitude_n = 3.979\n[simulation]\nt_end_s = 10.0\n";
 
 fn study(base: &str, vary: &[String], stop_early: bool) -> Study {
-    Study {
-        base: parse_table(base, "bench").unwrap(),
-        origin: "bench".into(),
-        sets: vec![],
-        grid: Grid::parse(vary, false).unwrap(),
-        options: StudyOptions { stop_early, ..StudyOptions::default() },
-    }
+    let source = Source { table: parse_table(base, "bench").unwrap(), origin: "bench".into(), sets: vec![] };
+    Study::new(source, Grid::parse(vary, false).unwrap(), StudyOptions { stop_early, ..StudyOptions::default() }).unwrap()
 }
 
 /// Wall time of the whole study on `threads` threads, and the failed-point count.

@@ -146,7 +146,7 @@ pub enum ContinuationError {
     Simulation(#[from] SimError),
     #[error(transparent)]
     Orbit(#[from] OrbitError),
-    #[error("--vary {key}: this key does not take a number")]
+    #[error("{key} cannot be varied: it does not take a number")]
     NotNumeric { key: String },
     #[error("the motion from rest at {key} = {value} is {what}: give --multiple n")]
     NoPeriod { key: String, value: f64, what: String },

@@ -32,4 +32,4 @@ pub mod sweep;
 pub mod table;
 
 pub use grid::{Axis, Grid, GridError};
-pub use sweep::{PointError, Row, Study, StudyOptions};
+pub use sweep::{OptionError, PointError, Row, Source, Study, StudyOptions};

@@ -47,7 +47,7 @@ pub enum OptimizeError {
     BoundSyntax { spec: String },
     #[error("--vary {spec}: no such key `{key}` (see `vibrobot keys`)")]
     UnknownKey { spec: String, key: String },
-    #[error("--vary {spec}: `{key}` does not take a number (it takes {takes})")]
+    #[error("{spec}: `{key}` cannot be varied: it does not take a number (it takes {takes})")]
     NotNumeric { spec: String, key: String, takes: String },
     #[error("--vary {spec}: `{value}` is not a number")]
     NotANumber { spec: String, value: String },

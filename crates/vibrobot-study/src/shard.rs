@@ -97,16 +97,16 @@ pub struct Manifest {
 
 impl Manifest {
     pub fn new(study: &Study, shard: Option<Shard>, rows: usize, interrupted: bool) -> Manifest {
-        let scenario = toml::to_string(&study.base).expect("a TOML table serialises");
+        let scenario = toml::to_string(&study.source.table).expect("a TOML table serialises");
         let identity = serde_json::json!({
-            "scenario": scenario, "sets": study.sets, "grid": study.grid, "options": study.options,
+            "scenario": scenario, "sets": study.source.sets, "grid": study.grid, "options": study.options,
         });
         let digest = Sha256::digest(identity.to_string().as_bytes());
         Manifest {
             vibrobot_version: env!("CARGO_PKG_VERSION").to_string(),
             scenario_hash: digest.iter().map(|b| format!("{b:02x}")).collect(),
             scenario,
-            sets: study.sets.clone(),
+            sets: study.source.sets.clone(),
             grid: study.grid.clone(),
             options: study.options,
             points: study.grid.len(),

@@ -1,7 +1,8 @@
 //! Steady-state runs at every point of a grid, in parallel and in grid order.
 //!
-//! A point is the base scenario with the `--set` overrides and then the point's values
-//! applied; it is validated, built and run through [`Model::steady`]. A point that fails
+//! A point is the base scenario (its overrides applied and checked once, when the study is
+//! made) with the point's values set; it is validated, built and run through
+//! [`vibrobot_core::Model::steady`]. A point that fails
 //! (an invalid value, a simulation error) gives a row with its error message; it never stops
 //! the study.
 
@@ -33,7 +34,7 @@ pub enum PointError {
 pub enum StudyError {
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
-    #[error("--vary {key}: this key does not take a number ({message})")]
+    #[error("{key} cannot be varied: it does not take a number ({message})")]
     NotNumeric { key: String, message: String },
 }
 
@@ -66,7 +67,40 @@ impl Default for StudyOptions {
     }
 }
 
+/// A steady-state setting out of its range: its name (`tol`, `periods`, `state_tol`,
+/// `max_multiple`), the value and what it must be. Each front end names the setting its own
+/// way (`--state-tol`, `state_tol=`).
+#[derive(Debug, Clone, thiserror::Error, PartialEq)]
+#[error("{name} = {value}: must be {expected}")]
+pub struct OptionError {
+    pub name: &'static str,
+    pub value: String,
+    pub expected: &'static str,
+}
+
 impl StudyOptions {
+    /// The settings, checked: tolerances finite and > 0, counts at least 1.
+    pub fn new(
+        tol: f64,
+        periods: usize,
+        state_tol: f64,
+        max_multiple: usize,
+        stop_early: bool,
+    ) -> Result<StudyOptions, OptionError> {
+        for (name, v) in [("tol", tol), ("state_tol", state_tol)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(OptionError { name, value: v.to_string(), expected: "a finite number > 0" });
+            }
+        }
+        for (name, n) in [("periods", periods), ("max_multiple", max_multiple)] {
+            if n < 1 {
+                return Err(OptionError { name, value: n.to_string(), expected: "at least 1" });
+            }
+        }
+        Ok(StudyOptions { tol, periods, state_tol, max_multiple, stop_early })
+    }
+
+    /// The core's steady-state options at scenario `s` (its time limit and extrema rate).
     pub fn steady(&self, s: &Scenario) -> SteadyOptions {
         SteadyOptions {
             tol: self.tol,
@@ -80,13 +114,24 @@ impl StudyOptions {
     }
 }
 
-/// A study: a base scenario, overrides, a grid and the steady-state settings.
-#[derive(Debug, Clone)]
-pub struct Study {
-    pub base: toml::Table,
+/// Where a study's base scenario came from, as its manifest records it (a merge of shards
+/// checks that the parts share it): the scenario's TOML as given and the overrides.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Source {
+    /// The scenario file's text, as a TOML table (before the overrides).
+    pub table: toml::Table,
     /// Name of the base scenario in messages.
     pub origin: String,
+    /// `--set` overrides, as given.
     pub sets: Vec<String>,
+}
+
+/// A study: a base scenario (checked once, with its overrides applied), a grid and the
+/// steady-state settings.
+#[derive(Debug, Clone)]
+pub struct Study {
+    pub base: Scenario,
+    pub source: Source,
     pub grid: Grid,
     pub options: StudyOptions,
 }
@@ -108,27 +153,40 @@ pub struct Row {
 }
 
 impl Study {
-    /// The scenario at point `index` (base, overrides, then the point's values, set typed).
-    pub fn scenario(&self, index: usize) -> Result<Scenario, ScenarioError> {
-        let mut s = Scenario::from_table(self.base.clone(), &self.origin, &self.sets)?;
-        for (axis, v) in self.grid.axes.iter().zip(self.grid.point(index)) {
-            let key = keys::find(&axis.key).expect("grid keys are checked when parsed");
-            s.set(key.path, value_for(key, v))?;
-        }
-        Ok(s)
+    /// The study of the scenario `source` over `grid`: checks the base scenario once, and that
+    /// every varied key takes a number.
+    pub fn new(source: Source, grid: Grid, options: StudyOptions) -> Result<Study, StudyError> {
+        let base = Scenario::from_table(source.table.clone(), &source.origin, &source.sets)?;
+        Study::of(base, source, grid, options)
     }
 
-    /// Checks the base scenario, and that every varied key takes a number, before a run.
-    pub fn check(&self) -> Result<(), StudyError> {
-        Scenario::from_table(self.base.clone(), &self.origin, &self.sets)?;
-        for axis in &self.grid.axes {
+    /// The study of `base`, a scenario already built (from Python, from the page), over `grid`;
+    /// `origin` names it in messages and the manifest.
+    pub fn of_scenario(base: Scenario, origin: &str, grid: Grid, options: StudyOptions) -> Result<Study, StudyError> {
+        let table = base.to_toml().parse().expect("a scenario's TOML parses");
+        let source = Source { table, origin: origin.to_string(), sets: Vec::new() };
+        Study::of(base, source, grid, options)
+    }
+
+    fn of(base: Scenario, source: Source, grid: Grid, options: StudyOptions) -> Result<Study, StudyError> {
+        for axis in &grid.axes {
             let key = keys::find(&axis.key).expect("grid keys are checked when parsed");
             if !matches!(key.domain, Domain::Real(_) | Domain::Count { .. }) {
                 let message = format!("it takes {}", key.domain.describe());
                 return Err(StudyError::NotNumeric { key: axis.key.clone(), message });
             }
         }
-        Ok(())
+        Ok(Study { base, source, grid, options })
+    }
+
+    /// The scenario at point `index` (the base with the point's values set, typed).
+    pub fn scenario(&self, index: usize) -> Result<Scenario, ScenarioError> {
+        let mut s = self.base.clone();
+        for (axis, v) in self.grid.axes.iter().zip(self.grid.point(index)) {
+            let key = keys::find(&axis.key).expect("grid keys are checked when parsed");
+            s.set(key.path, value_for(key, v))?;
+        }
+        Ok(s)
     }
 
     /// Runs point `index`.

@@ -263,7 +263,7 @@ fn bad_input_is_named() {
     );
     assert_eq!(
         bound("robot.body_inertia=1:2"),
-        "--vary robot.body_inertia=1:2: `robot.body_inertia` does not take a number (it takes paper, physical)"
+        "robot.body_inertia=1:2: `robot.body_inertia` cannot be varied: it does not take a number (it takes paper, physical)"
     );
     assert_eq!(
         bound("robot.mass=1:2"),

@@ -8,17 +8,12 @@ use vibrobot_scenario::ScenarioError;
 use vibrobot_study::bifurcation::{bifurcation, BifurcationOptions};
 use vibrobot_study::shard::{merge, Manifest, Shard, ShardError};
 use vibrobot_study::table::{self, Table, TableError};
-use vibrobot_study::{Grid, PointError, Row, Study, StudyOptions};
+use vibrobot_study::{Grid, PointError, Row, Source, Study, StudyOptions};
 
 fn study(base: &str, vary: &[&str]) -> Study {
     let vary: Vec<String> = vary.iter().map(|s| s.to_string()).collect();
-    Study {
-        base: parse_table(base, "test").unwrap(),
-        origin: "test".into(),
-        sets: vec![],
-        grid: Grid::parse(&vary, false).unwrap(),
-        options: StudyOptions::default(),
-    }
+    let source = Source { table: parse_table(base, "test").unwrap(), origin: "test".into(), sets: vec![] };
+    Study::new(source, Grid::parse(&vary, false).unwrap(), StudyOptions::default()).unwrap()
 }
 
 const CENTRIFUGAL: &str = "[robot]\nkind = \"centrifugal\"\n[simulation]\nt_end_s = 10.0\n";
