@@ -15,7 +15,7 @@ use vibrobot_study::figure::{bifurcation_figure, sweep_figure, Drawn};
 use vibrobot_study::output;
 use vibrobot_study::shard::{self, Manifest, Shard};
 use vibrobot_study::table::{self, Table};
-use vibrobot_study::{Source, Grid, Study, StudyOptions};
+use vibrobot_study::{Grid, Source, Study, StudyOptions};
 
 /// Steady-state settings shared by `steady` and `sweep`.
 #[derive(Args, Debug, Clone)]
@@ -39,8 +39,9 @@ pub struct SteadyArgs {
 
 impl SteadyArgs {
     pub(crate) fn options(&self) -> Result<StudyOptions> {
-        StudyOptions::new(self.tol, self.periods, self.state_tol, self.max_multiple, !self.full)
-            .map_err(|e| anyhow::anyhow!("--{} {}: must be {}", e.name.replace('_', "-"), e.value, e.expected))
+        StudyOptions::new(self.tol, self.periods, self.state_tol, self.max_multiple, !self.full).map_err(
+            |e| anyhow::anyhow!("--{} {}: must be {}", e.name.replace('_', "-"), e.value, e.expected),
+        )
     }
 }
 

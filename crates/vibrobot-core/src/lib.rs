@@ -2,23 +2,37 @@
 //!
 //! Physics and numerics of vibration-driven robots, with no file I/O.
 //!
-//! The layers, bottom up:
-//! - [`tableau`]: Butcher tableaux of DOPRI5 and DOP853, as data;
-//! - [`stepper`]: one Runge–Kutta step, its error norm and its dense output;
-//! - [`hybrid`]: what a hybrid system (modes, guards, jumps, breakpoints) provides;
-//! - [`driver`]: step-size control, event location on the dense output, mode transitions,
-//!   and the [`driver::Segment`] through which observers see each step;
-//! - [`ground`] (the laws [`ground::clutch`] and [`ground::coulomb`]), [`excitation`]: the
-//!   pieces the robots share;
-//! - [`spec`]: every parameter key with its unit, default, range and meaning;
-//! - [`models`]: the paper's two robots, one file each;
-//! - [`registry`]: the list of model specifications, and the interface of a built model;
-//! - [`analysis`]: running a model and summarising its motion;
-//! - [`energy`]: the energy balance of a run (input work, losses, stored energy);
-//! - [`steady`]: transient length, steady mean speed and periodicity (stroboscopic map);
-//! - [`sensitivity`], [`orbit`]: sensitivities through events, periodic orbits and their
-//!   Floquet multipliers;
-//! - [`reference`]: closed-form solutions used as oracles.
+//! The layers, bottom up; a module imports only from its own layer or those below:
+//! 1. **The engine**, which knows no robot: [`tableau`] (Butcher tableaux of DOPRI5 and
+//!    DOP853, as data), [`stepper`] (one Runge–Kutta step, its error norm and dense output),
+//!    [`error`], [`events`] (event labels and their classes), [`hybrid`] (what a hybrid
+//!    system provides: modes, guards, jumps, breakpoints), [`driver`] (step-size control,
+//!    event location, mode transitions; [`simulate`], the step-at-a-time [`Driver`], the
+//!    [`Budget`] that cancels a run), [`sensitivity`] (variational equations through events).
+//! 2. **The pieces robots share**: [`spec`] (every parameter key with its unit, default, range
+//!    and meaning), [`excitation`], [`ground`] (the laws [`ground::clutch`] and
+//!    [`ground::coulomb`], lift-off and flight), [`power`] (the energy terms a model reports).
+//! 3. **The model interface**, [`model`]: what a robot implements ([`model::Robot`]), its
+//!    registration ([`model::ModelSpec`]) and the built, type-erased [`Model`].
+//! 4. **The models**, [`models`]: the paper's two robots, one folder each with their drives.
+//! 5. **The registry**, [`registry`]: the list of model specifications and the one place that
+//!    knows every robot type (`with_robot!`).
+//! 6. **The analyses**, written once over every model, each adding its [`Model`] methods in its
+//!    own file: [`analysis`] (a run and its summary), [`energy`] (the energy balance),
+//!    [`steady`] (transient, steady mean speed, periodicity), [`orbit`] (periodic orbits and
+//!    their Floquet multipliers); and [`reference`](mod@reference), closed-form solutions used
+//!    as oracles.
+//!
+//! ```
+//! use vibrobot_core::{registry, spec::Values, Options, RecordOptions};
+//!
+//! // The paper's centrifugal robot at its defaults (6 Hz), one simulated second.
+//! let model = (registry::model("centrifugal").unwrap().build)(&Values::new()).unwrap().model;
+//! let record = RecordOptions { sample_hz: 1000.0, keep_samples: true, keep_events: true };
+//! let run = model.run(1.0, &Options::default(), &record).unwrap();
+//! assert_eq!(run.trajectory.t.len(), 1001);
+//! assert!(run.summary.final_displacement_m > 0.0, "the clutch lets it move forward only");
+//! ```
 
 pub mod analysis;
 pub mod driver;
@@ -46,4 +60,5 @@ pub use ground::clutch;
 pub use analysis::{run, GroundSummary, RecordOptions, Run, Summary, Trajectory};
 pub use driver::{simulate, Budget, Driver, Event, Observer, Options, Segment, Stats, StopReason};
 pub use error::{ParamError, SimError};
+pub use model::Model;
 pub use stepper::Method;

@@ -2,12 +2,12 @@
 //! robot type.
 //!
 //! [`MODELS`] lists the [`ModelSpec`]s (the scenario layer derives the key table, unknown-key
-//! rejection and the notes on keys another model reads from it). [`with_robot!`] turns a
+//! rejection and the notes on keys another model reads from it). `with_robot!` turns a
 //! [`Model`] back into its concrete robot, so that an analysis written once over `R: Robot`
 //! serves every model: each analysis module adds its [`Model`] methods with one line of it
 //! (`with_robot!(self, r => steady_state(r, ...))`). A new robot is its folder under
 //! [`crate::models`], its spec in [`MODELS`] (a new `robot.kind`) and its line in
-//! [`with_robot!`].
+//! `with_robot!`.
 
 use crate::model::Robot;
 pub use crate::model::{Built, Model, ModelSpec};

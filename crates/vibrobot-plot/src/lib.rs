@@ -10,9 +10,9 @@
 //! - [`scatter`]: stroboscopic samples against a parameter (bifurcation diagrams);
 //! - [`energy`]: a run's energy account: work, stacked losses, stored energy, residual.
 //!
-//! PNGs are drawn through [`raster`], which sets text and thick lines itself (plotters
+//! PNGs are drawn through the `raster` module, which sets text and thick lines itself (plotters
 //! mis-spaces glyphs and lets spikes in thick lines shoot past the data). A time series
-//! denser than the pixel columns (a long run) is drawn as its solid band by [`envelope`]. Legends
+//! denser than the pixel columns (a long run) is drawn as its solid band by the `envelope` module. Legends
 //! sit in a band of their own above the axes, so they never cover data; tick labels carry
 //! only the decimals their spacing needs.
 

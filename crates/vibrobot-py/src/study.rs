@@ -31,7 +31,8 @@ fn options(
     max_multiple: usize,
     full: bool,
 ) -> PyResult<StudyOptions> {
-    StudyOptions::new(tol, periods, state_tol, max_multiple, !full).map_err(|e| PyValueError::new_err(e.to_string()))
+    StudyOptions::new(tol, periods, state_tol, max_multiple, !full)
+        .map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
 /// The steady-state settings of `vibrobot steady` and `vibrobot sweep` by default, as the

@@ -367,7 +367,7 @@ impl FitProblem {
 
     /// The columns of the Jacobian of a trace's residuals at `x`, `sqrt(w) d(model)/dx_j`,
     /// that the sensitivities give, one entry per key: from one run with the sensitivities to
-    /// every key that takes a real value ([`Model::parameter_sensitivity_at`]), at the model's
+    /// every key that takes a real value ([`vibrobot_core::Model::parameter_sensitivity_at`]), at the model's
     /// samples that bracket the trace's times (those its values are interpolated from).
     /// `None` for a key without one (a key that takes no real value, or one that moves a
     /// breakpoint of the forcing), and for every key when the data are points or the run fails.

@@ -162,7 +162,12 @@ impl Study {
 
     /// The study of `base`, a scenario already built (from Python, from the page), over `grid`;
     /// `origin` names it in messages and the manifest.
-    pub fn of_scenario(base: Scenario, origin: &str, grid: Grid, options: StudyOptions) -> Result<Study, StudyError> {
+    pub fn of_scenario(
+        base: Scenario,
+        origin: &str,
+        grid: Grid,
+        options: StudyOptions,
+    ) -> Result<Study, StudyError> {
         let table = base.to_toml().parse().expect("a scenario's TOML parses");
         let source = Source { table, origin: origin.to_string(), sets: Vec::new() };
         Study::of(base, source, grid, options)

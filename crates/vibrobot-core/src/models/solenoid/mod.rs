@@ -49,7 +49,6 @@
 //! State `[x1, v1, x2, v2]` (in flight `[x1, v1, x2, v2, y, vy]`); modes
 //! `(GroundMode, Contact, Level)`.
 
-/// The coil drive of the plunger (`excitation.source = "coil"`).
 pub mod coil;
 
 use crate::error::{ParamError, SimError};
