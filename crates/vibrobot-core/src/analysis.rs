@@ -12,7 +12,8 @@
 //! min_normal_load   = min of W(t) over [0, t_end], exact where W is a function of time
 //!                     alone; where it depends on the state (the DC motor), [`LoadWatch`]
 //! first_lift_off    = where W first falls through zero: the first `lift_off` event where
-//!                     the ground watches W, else the closed form of W, or [`LoadWatch`]
+//!                     the ground watches W (0 for a robot in the air from the start), else
+//!                     the closed form of W, or [`LoadWatch`]
 //! airborne_fraction = time between `lift_off` and `landing` events / t_end (in flight only)
 //! energy            = the balance of [`crate::energy`]: input work, losses, stored energy
 //! ```
@@ -400,8 +401,9 @@ pub fn run_into<R: Robot>(
     let mut recorder = Recorder::new(names.len(), t_end, t_s, sample_hz, sink);
     let y0 = robot.rest_state();
     if robot.ground().flies() && robot.normal_load(&robot.initial_mode(0.0, &y0), 0.0, &y0) <= 0.0 {
-        // Off the floor from the start (no lift-off event).
+        // Off the floor from the start (no lift-off event): it left the floor at t = 0.
         recorder.flight_start = Some(0.0);
+        recorder.first_lift_off = Some(0.0);
     }
     let mut meter = Meter::new(robot, 0.0, &y0, energy_hz.map(|hz| 1.0 / hz));
     let mut metered = Metered { inner: &mut recorder, meter: &mut meter };

@@ -124,6 +124,27 @@ fn lifting(f: f64, ground: GroundParams) -> CentrifugalRobot {
     CentrifugalRobot::new(CentrifugalParams { frequency_hz: f, ground, ..Default::default() }).unwrap()
 }
 
+/// A robot off the floor at t = 0 (W(0) < 0: the unbalance on top at 16 Hz) left it at 0, with
+/// flight (its first event is a landing) as without.
+#[test]
+fn a_robot_airborne_from_the_start_lifted_off_at_zero() {
+    let top = |flight| {
+        let ground = GroundParams { flight, ..GroundParams::default() };
+        let p = CentrifugalParams {
+            frequency_hz: 16.0,
+            phase_rad: std::f64::consts::FRAC_PI_2,
+            ground,
+            ..Default::default()
+        };
+        run(&CentrifugalRobot::new(p).unwrap(), 0.5, &tight(), &record(100.0)).unwrap()
+    };
+    let (flying, kept) = (top(true), top(false));
+    assert_eq!(flying.events[0].kind, ground::LANDING, "the first event is a landing");
+    for out in [&flying, &kept] {
+        assert_eq!(out.summary.ground.as_ref().unwrap().first_lift_off_s, Some(0.0));
+    }
+}
+
 #[test]
 fn lift_off_times_are_the_closed_form_on_every_law() {
     for (f, alpha) in [(12.0, 0.0), (15.0, 10.0), (11.0, -4.0)] {
