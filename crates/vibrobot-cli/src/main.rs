@@ -172,6 +172,10 @@ enum Command {
         /// Open the page in the default browser (`xdg-open`).
         #[arg(long)]
         open: bool,
+        /// Wall-clock budget of one request's run or sweep, s; a run that needs longer is
+        /// stopped and refused.
+        #[arg(long, default_value_t = vibrobot_serve::Limits::default().max_request_s)]
+        max_request_s: f64,
     },
 }
 
@@ -221,7 +225,9 @@ fn main() -> ExitCode {
         Command::Compare { scenario, sets, out } => multibody::compare(scenario.as_deref(), &sets, &out),
         Command::Optimize(args) => optimize::optimize(&args),
         Command::Fit(args) => fit::fit(&args),
-        Command::Serve { port, bind, open } => serve::serve(std::net::SocketAddr::new(bind, port), open),
+        Command::Serve { port, bind, open, max_request_s } => {
+            serve::serve(std::net::SocketAddr::new(bind, port), open, max_request_s)
+        }
         Command::Keys => {
             print!("{}", vibrobot_scenario::keys::table());
             Ok(())

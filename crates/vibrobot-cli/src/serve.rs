@@ -4,12 +4,16 @@ use std::net::SocketAddr;
 
 use anyhow::Context;
 
-pub fn serve(addr: SocketAddr, open: bool) -> anyhow::Result<()> {
+pub fn serve(addr: SocketAddr, open: bool, max_request_s: f64) -> anyhow::Result<()> {
+    if !(max_request_s > 0.0 && max_request_s.is_finite()) {
+        anyhow::bail!("--max-request-s {max_request_s}: must be a positive number of seconds");
+    }
+    let limits = vibrobot_serve::Limits { max_request_s, ..vibrobot_serve::Limits::default() };
     let rt = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()
         .context("starting the server's runtime")?;
-    rt.block_on(vibrobot_serve::serve(addr, |bound| {
+    rt.block_on(vibrobot_serve::serve(addr, limits, |bound| {
         let url = format!("http://{bound}/");
         println!("vibrobot serve: {url} (Ctrl-C stops)");
         if open {

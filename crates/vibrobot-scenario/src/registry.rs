@@ -11,7 +11,7 @@ use vibrobot_core::registry::{LumpedModel, ModelSpec, MODELS};
 use vibrobot_core::sensitivity::{Parameter, ParameterSensitivity, SampledSensitivity};
 use vibrobot_core::spec::Value;
 use vibrobot_core::steady::{SteadyOptions, SteadyState};
-use vibrobot_core::{Run, SimError};
+use vibrobot_core::{Budget, Options, Run, SimError};
 
 use crate::keys;
 use crate::scenario::{Scenario, ScenarioError};
@@ -107,8 +107,20 @@ impl Model {
     /// Runs the scenario's time span, handing samples and events to `sink` as they come; the
     /// energy account is kept about 2000 times over the run (for the energy figure).
     pub fn run_into(&self, s: &Scenario, sink: &mut dyn Sink) -> Result<Run, SimError> {
+        self.run_into_with_budget(s, &Budget::default(), sink)
+    }
+
+    /// [`Self::run_into`] bounded by `budget` (a cancellation flag, a deadline): the run
+    /// stops with [`SimError::Cancelled`] or [`SimError::OutOfTime`] within one step.
+    pub fn run_into_with_budget(
+        &self,
+        s: &Scenario,
+        budget: &Budget,
+        sink: &mut dyn Sink,
+    ) -> Result<Run, SimError> {
         let energy_hz = (s.t_end() > 0.0).then(|| ENERGY_SAMPLES / s.t_end());
-        self.inner.run_into(s.t_end(), &s.options(), s.sample_hz(), energy_hz, sink)
+        let opts = Options { budget: budget.clone(), ..s.options() };
+        self.inner.run_into(s.t_end(), &opts, s.sample_hz(), energy_hz, sink)
     }
 
     /// Names of the state components.

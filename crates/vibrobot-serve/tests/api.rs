@@ -139,12 +139,14 @@ async fn run_length_and_output_size_are_bounded() {
             .await;
     assert_eq!(status, StatusCode::BAD_REQUEST);
     assert_eq!(out["key"], "output.max_bytes");
-    // 30 s at 1 MHz would be 3e7 rows of 6 numbers: refused before it runs.
+    // 30 s at 1 MHz would be 3e7 rows of 6 numbers: refused before it runs, with the rate
+    // the page allows.
     let mut big = values;
     big.insert("simulation.t_end_s".into(), json!(30.0));
     let (status, out) = call_json("POST", "/api/run", Some(with(big, "output.sample_hz", json!(1e6)))).await;
     assert_eq!(status, StatusCode::BAD_REQUEST, "{out}");
-    assert!(out["error"].as_str().unwrap().contains("max_bytes"), "{out}");
+    assert_eq!(out["key"], "output.sample_hz", "{out}");
+    assert!(out["error"].as_str().unwrap().contains("at most 3333 Hz"), "{out}");
 }
 
 #[tokio::test]

@@ -1,0 +1,111 @@
+//! The computations of the API: a run that keeps its samples and events, and a sweep's
+//! runs; each bounded by its request's [`Budget`].
+
+use std::ops::ControlFlow;
+
+use serde_json::{json, Value as JsonValue};
+use vibrobot_core::analysis::Sink;
+use vibrobot_core::spec::{Key, Value};
+use vibrobot_core::{Budget, Event};
+use vibrobot_scenario::output::summary_json;
+use vibrobot_scenario::{Model, Scenario};
+
+use crate::bounds::RunSize;
+use crate::errors::ApiError;
+use crate::Limits;
+
+/// Keeps the samples and events of a run (or nothing, for a sweep point).
+pub struct Collect {
+    keep: bool,
+    max_events: usize,
+    pub t: Vec<f64>,
+    pub y: Vec<Vec<f64>>,
+    pub a1: Vec<f64>,
+    pub events: Vec<Event>,
+}
+
+impl Collect {
+    fn new(columns: usize, keep: bool, limits: &Limits) -> Self {
+        Collect {
+            keep,
+            max_events: limits.max_events,
+            t: Vec::new(),
+            y: vec![Vec::new(); columns],
+            a1: Vec::new(),
+            events: Vec::new(),
+        }
+    }
+}
+
+impl Sink for Collect {
+    fn sample(&mut self, t: f64, y: &[f64], a1: f64) -> ControlFlow<()> {
+        if self.keep {
+            self.t.push(t);
+            for (col, v) in self.y.iter_mut().zip(y) {
+                col.push(*v);
+            }
+            self.a1.push(a1);
+        }
+        ControlFlow::Continue(())
+    }
+
+    fn event(&mut self, event: &Event) {
+        if self.keep && self.events.len() < self.max_events {
+            self.events.push(event.clone());
+        }
+    }
+}
+
+/// A finished run of a request.
+pub struct Done {
+    pub scenario: Scenario,
+    pub model: Model,
+    pub notes: Vec<String>,
+    pub summary: JsonValue,
+    pub samples: Collect,
+}
+
+/// Builds the model of `s` and checks the size of its answer.
+fn model_of(s: &Scenario, limits: &Limits) -> Result<(Model, Vec<String>), ApiError> {
+    let (model, notes) = Model::from_scenario(s)?;
+    let columns = model.state_names().len() + 2;
+    s.check_output_size(columns)?;
+    RunSize::of(s).check_output(columns, limits)?;
+    Ok((model, notes))
+}
+
+/// Runs `s` to its end within `budget`, keeping the samples.
+pub fn run_scenario(s: Scenario, limits: &Limits, budget: &Budget) -> Result<Done, ApiError> {
+    let (model, notes) = model_of(&s, limits)?;
+    let mut sink = Collect::new(model.state_names().len(), true, limits);
+    let run = model
+        .run_into_with_budget(&s, budget, &mut sink)
+        .map_err(|e| ApiError::simulation(e, s.t_end(), limits.max_request_s))?;
+    let summary = summary_json(&model, &s.options(), &run);
+    Ok(Done { scenario: s, model, notes, summary, samples: sink })
+}
+
+/// The steady mean speed of `base` at each of `xs` of the real key `key`, within `budget`
+/// (one budget for the whole sweep).
+pub fn sweep_speeds(
+    base: &Scenario,
+    key: &'static Key,
+    xs: &[f64],
+    limits: &Limits,
+    budget: &Budget,
+) -> Result<Vec<JsonValue>, ApiError> {
+    let mut out = Vec::with_capacity(xs.len());
+    for &x in xs {
+        let mut p = base.clone();
+        p.set(key.path, Value::Real(x)).map_err(|e| ApiError::scenario(e, |_| Some(json!(x))))?;
+        let (model, _) = model_of(&p, limits)?;
+        let mut sink = Collect::new(0, false, limits);
+        let run = model.run_into_with_budget(&p, budget, &mut sink).map_err(|e| {
+            let mut err = ApiError::simulation(e, p.t_end(), limits.max_request_s);
+            err.message = format!("at {} = {x}: {}", key.path, err.message);
+            err
+        })?;
+        out.push(json!({ "x": x, "steady_mean_speed_m_s": run.summary.steady_mean_speed_m_s }));
+    }
+    Ok(out)
+}
