@@ -1,39 +1,15 @@
 //! The server's API, through its router (no socket) and, for concurrency and cancellation,
 //! over a real loopback socket.
 
+mod common;
+
 use axum::body::Body;
 use axum::http::{Request, StatusCode};
-use http_body_util::BodyExt;
+use common::{call, call_json, http, shipped, spawn_server, with};
 use serde_json::{json, Value};
 use tower::ServiceExt;
 use vibrobot_scenario::Scenario;
 use vibrobot_serve::{router, Limits};
-
-async fn call(method: &str, uri: &str, body: Option<Value>) -> (StatusCode, Vec<u8>) {
-    let req = Request::builder().method(method).uri(uri).header("content-type", "application/json");
-    let req = req.body(body.map_or_else(Body::empty, |b| Body::from(b.to_string()))).unwrap();
-    let resp = router(Limits::default()).oneshot(req).await.unwrap();
-    let status = resp.status();
-    (status, resp.into_body().collect().await.unwrap().to_bytes().to_vec())
-}
-
-async fn call_json(method: &str, uri: &str, body: Option<Value>) -> (StatusCode, Value) {
-    let (status, bytes) = call(method, uri, body).await;
-    (status, serde_json::from_slice(&bytes).unwrap())
-}
-
-/// The values of the shipped scenario `name`, as `GET /api/scenarios` lists them.
-async fn shipped(name: &str) -> serde_json::Map<String, Value> {
-    let (status, list) = call_json("GET", "/api/scenarios", None).await;
-    assert_eq!(status, StatusCode::OK);
-    let s = list.as_array().unwrap().iter().find(|s| s["name"] == name).unwrap();
-    s["values"].as_object().unwrap().clone()
-}
-
-fn with(mut values: serde_json::Map<String, Value>, key: &str, v: Value) -> Value {
-    values.insert(key.into(), v);
-    json!({ "scenario": values })
-}
 
 #[tokio::test]
 async fn the_page_and_its_files_are_served() {
@@ -186,13 +162,15 @@ async fn the_csv_is_the_runs_timeseries() {
 /// Eight requests at once over a socket, at different frequencies, each answered as if alone.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn concurrent_requests_get_their_own_answers() {
-    let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
-    let addr = listener.local_addr().unwrap();
-    tokio::spawn(async move { axum::serve(listener, router(Limits::default())).await.unwrap() });
+    let addr = spawn_server(Limits::default()).await;
     let values = shipped("fig8_centrifugal_6hz_3s").await;
     let post = |f: f64| {
         let body = with(values.clone(), "excitation.frequency_hz", json!(f)).to_string();
-        tokio::spawn(async move { http_post(addr, "/api/run", &body).await })
+        tokio::spawn(async move {
+            let (status, body) = http(addr, "/api/run", &[], &body).await;
+            assert_eq!(status, 200, "{body}");
+            body
+        })
     };
     let freqs: Vec<f64> = (0..8).map(|i| 3.0 + i as f64).collect();
     let tasks: Vec<_> = freqs.iter().map(|f| post(*f)).collect();
@@ -203,21 +181,4 @@ async fn concurrent_requests_get_their_own_answers() {
                 .await;
         assert_eq!(together["summary"], alone["summary"], "f = {f}");
     }
-}
-
-/// A minimal HTTP/1.1 POST over a socket; returns the body.
-async fn http_post(addr: std::net::SocketAddr, path: &str, body: &str) -> String {
-    use tokio::io::{AsyncReadExt, AsyncWriteExt};
-    let mut s = tokio::net::TcpStream::connect(addr).await.unwrap();
-    let head = format!(
-        "POST {path} HTTP/1.1\r\nhost: x\r\ncontent-type: application/json\r\ncontent-length: {}\r\nconnection: close\r\n\r\n",
-        body.len()
-    );
-    s.write_all(head.as_bytes()).await.unwrap();
-    s.write_all(body.as_bytes()).await.unwrap();
-    let mut out = String::new();
-    s.read_to_string(&mut out).await.unwrap();
-    let (head, body) = out.split_once("\r\n\r\n").unwrap();
-    assert!(head.starts_with("HTTP/1.1 200"), "{head}");
-    body.to_string()
 }
