@@ -18,7 +18,7 @@ const SERIES = {
   phi: ["rotor angle phi", "rad"],
   omega: ["rotor speed omega", "rad/s"],
 };
-const SECTIONS = { robot: "Robot", ground: "Ground", excitation: "Excitation", coil: "Coil (source = coil)", motor: "Motor (source = motor)", simulation: "Simulation", output: "Output" };
+const SECTIONS = { robot: "Robot", excitation: "Excitation", coil: "Coil (source = coil)", motor: "Motor (source = motor)", ground: "Ground", simulation: "Simulation", output: "Output" };
 const EVENT_COLOURS = ["#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf", "#e377c2", "#7f7f7f", "#bcbd22"];
 const SWEEP_FIELDS = ["key", "from", "to", "points"];
 // A number as typed: digits with at most one point, an optional exponent.
@@ -202,13 +202,15 @@ function sliderRange(key, v) {
 function buildControls() {
   const box = $("controls");
   box.innerHTML = "";
-  const sections = new Map();
+  // Sections in the order of SECTIONS (what drives the robot before the ground it runs on).
+  const sections = new Map(Object.keys(SECTIONS).map((sec) => [sec, []]));
   for (const key of app.models[app.kind].keys) {
     const sec = key.path.split(".")[0];
     if (!sections.has(sec)) sections.set(sec, []);
     sections.get(sec).push(key);
   }
   for (const [sec, keys] of sections) {
+    if (!keys.length) continue;
     const div = document.createElement("div");
     div.className = "section";
     div.dataset.section = sec;
