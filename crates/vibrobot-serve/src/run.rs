@@ -109,3 +109,39 @@ pub fn sweep_speeds(
     }
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use std::sync::atomic::AtomicBool;
+    use std::sync::Arc;
+    use std::time::{Duration, Instant};
+
+    use super::*;
+    use crate::errors::Stopped;
+    use crate::SCENARIOS;
+
+    fn fig7() -> Scenario {
+        let (_, text) = SCENARIOS.iter().find(|(n, _)| *n == "fig7_solenoid_6hz_3s").unwrap();
+        Scenario::parse(text, "fig7", &[]).unwrap()
+    }
+
+    #[test]
+    fn a_run_stops_at_its_first_step_once_cancelled_or_out_of_time() {
+        let limits = Limits::default();
+        assert!(run_scenario(fig7(), &limits, &Budget::default()).is_ok());
+        let cancelled = Budget { cancel: Some(Arc::new(AtomicBool::new(true))), deadline: None };
+        let e = run_scenario(fig7(), &limits, &cancelled).err().expect("cancelled");
+        assert_eq!(e.stopped, Some(Stopped::Cancelled), "{e:?}");
+        let late = Budget { cancel: None, deadline: Some(Instant::now() - Duration::from_millis(1)) };
+        let e = run_scenario(fig7(), &limits, &late).err().expect("out of time");
+        assert_eq!(
+            (e.stopped, e.key.as_deref()),
+            (Some(Stopped::OutOfTime), Some("simulation.t_end_s")),
+            "{e:?}"
+        );
+        // A sweep shares one budget over its points.
+        let key = vibrobot_scenario::keys::find("excitation.frequency_hz").unwrap();
+        let e = sweep_speeds(&fig7(), key, &[5.0, 6.0], &limits, &cancelled).err().expect("cancelled");
+        assert_eq!(e.stopped, Some(Stopped::Cancelled));
+    }
+}

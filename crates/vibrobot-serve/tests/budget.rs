@@ -130,3 +130,12 @@ async fn slow_headers_and_bodies_are_cut_off() {
     let read = tokio::time::timeout(Duration::from_secs(5), s.read_to_end(&mut buf)).await;
     assert!(read.is_ok(), "the connection of unfinished headers was closed");
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn an_idle_connection_is_closed() {
+    let addr = spawn_server(Limits { read_timeout_s: 0.3, ..Limits::default() }).await;
+    let mut s = tokio::net::TcpStream::connect(addr).await.unwrap();
+    let mut buf = Vec::new();
+    let read = tokio::time::timeout(Duration::from_secs(5), s.read_to_end(&mut buf)).await;
+    assert!(read.is_ok(), "a connection that sends nothing is closed after the read timeout");
+}

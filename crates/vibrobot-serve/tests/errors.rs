@@ -65,22 +65,17 @@ async fn a_scenario_error_names_the_key_and_the_value_sent() {
     assert_eq!((&out["key"], &out["value"]), (&json!("robot.m1"), &json!("heavy")));
 }
 
+/// A run length beyond the page's bound is answered with the bound (not with the samples it
+/// would give); one too short for two samples is refused.
 #[tokio::test]
-async fn a_huge_run_length_names_the_pages_bound() {
+async fn run_lengths_beyond_the_pages_bound_or_of_one_sample_are_refused() {
     let values = shipped("fig7_solenoid_6hz_3s").await;
-    let (status, out) = run_refused(with(values, "simulation.t_end_s", json!(1e308))).await;
-    assert_eq!(status, StatusCode::BAD_REQUEST);
-    assert_eq!(out["key"], "simulation.t_end_s", "{out}");
-    assert!(out["error"].as_str().unwrap().contains("at most 30 s"), "{out}");
-}
-
-#[tokio::test]
-async fn a_run_of_one_sample_is_refused() {
-    let values = shipped("fig7_solenoid_6hz_3s").await;
-    let (status, out) = run_refused(with(values, "simulation.t_end_s", json!(0.0001))).await;
-    assert_eq!(status, StatusCode::BAD_REQUEST);
-    assert_eq!(out["key"], "simulation.t_end_s", "{out}");
-    assert!(out["error"].as_str().unwrap().contains("one sample"), "{out}");
+    for (t_end, says) in [(1e308, "at most 30 s"), (0.0001, "one sample")] {
+        let (status, out) = run_refused(with(values.clone(), "simulation.t_end_s", json!(t_end))).await;
+        assert_eq!(status, StatusCode::BAD_REQUEST);
+        assert_eq!((&out["key"], &out["value"]), (&json!("simulation.t_end_s"), &json!(t_end)), "{out}");
+        assert!(out["error"].as_str().unwrap().contains(says), "{out}");
+    }
 }
 
 #[tokio::test]
