@@ -214,6 +214,7 @@ test("a reply that is not JSON, and a slow one, are shown as such", async () => 
   const n = await runs();
   await enter("robot.m1", "1.05");
   await page.locator("#busy").waitFor({ state: "visible" });
+  assert.ok(await app(() => window.vibrobot.anim === null), "the animation pauses while a run is in flight");
   await page.waitForFunction((n) => window.vibrobot.runs > n, n);
   assert.equal(await page.locator("#busy").isVisible(), false, "the busy sign goes once the run is drawn");
   assert.equal(await page.locator("#error").isVisible(), false);

@@ -106,15 +106,16 @@ pub fn key_json(k: &Key, kind: &str, limits: &Limits) -> JsonValue {
     })
 }
 
-/// A valid value of `key` standing in for one not given, to learn whether the model reads it.
-fn probe(key: &Key) -> Value {
+/// Valid values of `key` standing in for one not given, to learn whether the model reads it:
+/// several, since a cross-key rule (`mu_k_back <= mu_s_back`) may refuse one of them.
+fn probes(key: &Key) -> Vec<Value> {
     match key.domain {
-        Domain::Real(Range::Interval { lo, hi, .. }) => Value::Real(0.5 * (lo + hi)),
-        Domain::Real(_) => Value::Real(1.0),
-        Domain::Count { min, .. } => Value::Count(min.max(1)),
-        Domain::Flag => Value::Flag(false),
-        Domain::Choice(words) => Value::Word(words[0]),
-        Domain::Text => Value::Text("probe".into()),
+        Domain::Real(Range::Interval { lo, hi, .. }) => vec![Value::Real(0.5 * (lo + hi))],
+        Domain::Real(_) => [1.0, 1e-3, 1e3].map(Value::Real).to_vec(),
+        Domain::Count { min, .. } => vec![Value::Count(min.max(1))],
+        Domain::Flag => vec![Value::Flag(false)],
+        Domain::Choice(words) => vec![Value::Word(words[0])],
+        Domain::Text => vec![Value::Text("probe".into())],
     }
 }
 
@@ -136,7 +137,7 @@ pub fn unread(s: &Scenario) -> Vec<&'static str> {
                 derived.push(*key);
                 continue;
             }
-            DefaultValue::Required => Some(probe(key)),
+            DefaultValue::Required => probes(key).into_iter().next(),
             _ => key.default_value(),
         };
         if let Some(v) = value {
@@ -150,8 +151,12 @@ pub fn unread(s: &Scenario) -> Vec<&'static str> {
         s.model.keys.iter().map(|k| k.path).filter(|p| noted(&notes, p)).collect();
     // A derived default would change the run if given, so each is probed on its own.
     for key in derived {
-        let mut p = full.clone();
-        if p.set(key.path, probe(key)).is_ok() && ignored(&p).is_some_and(|n| noted(&n, key.path)) {
+        let notes = probes(key).into_iter().find_map(|v| {
+            let mut p = full.clone();
+            p.set(key.path, v).ok()?;
+            ignored(&p)
+        });
+        if notes.is_some_and(|n| noted(&n, key.path)) {
             out.push(key.path);
         }
     }

@@ -79,6 +79,16 @@ async fn the_keys_a_model_does_not_read_follow_its_source_and_law() {
     let motor = unread(&out);
     assert!(motor.contains(&"excitation.frequency_hz".to_string()), "{motor:?}");
     assert!(!motor.contains(&"motor.stall_torque_nm".to_string()), "{motor:?}");
+    // Under the coil the coil's keys are read; the clutch reads no friction coefficient,
+    // derived ones (`mu_k_back = mu_k`) included.
+    let mut coil = shipped("fig7_solenoid_6hz_3s").await;
+    coil.insert("excitation.source".into(), json!("coil"));
+    let (_, out) = call_json("POST", "/api/keys", Some(json!({ "scenario": coil }))).await;
+    let coil = unread(&out);
+    for k in ["ground.mu_s", "ground.mu_k", "ground.mu_s_back", "ground.mu_k_back"] {
+        assert!(coil.contains(&k.to_string()), "{k} is not read on the clutch: {coil:?}");
+    }
+    assert!(!coil.iter().any(|k| k.starts_with("coil.")), "{coil:?}");
     // A run answers them too.
     let (_, run) =
         call_json("POST", "/api/run", Some(json!({ "scenario": shipped("fig7_solenoid_6hz_3s").await })))
