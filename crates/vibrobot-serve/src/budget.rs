@@ -101,14 +101,15 @@ impl Drop for Gauge<'_> {
     }
 }
 
-/// Runs `work` on the blocking pool in a run slot, with the request's [`Budget`]: its flag
-/// (set if the request is dropped or replaced) and a deadline [`Limits::max_request_s`] after
-/// the slot was taken. `route` names the kind of request a newer one of the same client replaces.
+/// Runs `work` on the blocking pool in `slots` run slots (one a thread it uses), with the
+/// request's [`Budget`]: its flag (set if the request is dropped or replaced) and a deadline
+/// [`Limits::max_request_s`] after the slots were taken. `route` names the kind of request a
+/// newer one of the same client replaces.
 pub async fn bounded<T: Send + 'static>(
     work_state: &Arc<Work>,
     limits: &Limits,
     headers: &HeaderMap,
-    route: &'static str,
+    (route, slots): (&'static str, usize),
     work: impl FnOnce(Budget) -> Result<T, ApiError> + Send + 'static,
 ) -> Result<T, ApiError> {
     let cancel = Arc::new(AtomicBool::new(false));
@@ -127,7 +128,8 @@ pub async fn bounded<T: Send + 'static>(
     let budget_s = Duration::from_secs_f64(limits.max_request_s);
     let permit = {
         let _waiting = Gauge::up(&work_state.counters.waiting);
-        tokio::time::timeout(budget_s, work_state.slots.clone().acquire_owned()).await
+        let slots = slots.clamp(1, limits.concurrent_runs) as u32;
+        tokio::time::timeout(budget_s, work_state.slots.clone().acquire_many_owned(slots)).await
     };
     let Ok(permit) = permit else {
         return Err(ApiError::new(

@@ -28,7 +28,8 @@
 //!   that the integrator checks before every step ([`budget`]);
 //! - a run stops within one step when its client goes away or a newer request of the same
 //!   page replaces it, and frees its slot at once; at most [`Limits::concurrent_runs`] run at
-//!   once, the others wait (at most the time budget);
+//!   once (a sweep computes on [`Limits::sweep_threads`] and takes as many slots), the others
+//!   wait (at most the time budget);
 //! - headers and bodies must arrive within [`Limits::read_timeout_s`] (10 s), bodies be at
 //!   most [`Limits::max_body_bytes`] (1 MB); at most [`Limits::max_connections`] connections
 //!   are served at once.
@@ -82,6 +83,8 @@ pub struct Limits {
     pub max_request_s: f64,
     /// Runs computed at once; further requests wait.
     pub concurrent_runs: usize,
+    /// Threads of one sweep; it takes as many of the [`Limits::concurrent_runs`] slots.
+    pub sweep_threads: usize,
     /// Time a client has to send a request's headers, and then its body, s.
     pub read_timeout_s: f64,
     /// Largest request body, bytes.
@@ -102,6 +105,7 @@ impl Default for Limits {
             max_steps: 10_000_000,
             max_request_s: 10.0,
             concurrent_runs: 4,
+            sweep_threads: 2,
             read_timeout_s: 10.0,
             max_body_bytes: 1_000_000,
             max_connections: 256,

@@ -88,7 +88,7 @@ async fn run_request(
 ) -> Result<Done, ApiError> {
     let s = scenario_request(f, state)?;
     let limits = state.limits;
-    bounded(&state.work, &limits, headers, route, move |budget| run_scenario(s, &limits, &budget)).await
+    bounded(&state.work, &limits, headers, (route, 1), move |budget| run_scenario(s, &limits, &budget)).await
 }
 
 pub async fn run(
@@ -201,8 +201,9 @@ pub async fn sweep(
     }
     let n = points as usize;
     let xs: Vec<f64> = (0..n).map(|i| from + (to - from) * i as f64 / (n - 1) as f64).collect();
-    let speeds = bounded(&state.work, &limits, &headers, "sweep", move |budget| {
-        sweep_speeds(&s, key, &xs, &limits, &budget)
+    let threads = limits.sweep_threads.min(n);
+    let speeds = bounded(&state.work, &limits, &headers, ("sweep", threads), move |budget| {
+        sweep_speeds(&s, key, &xs, threads, &limits, &budget)
     })
     .await?;
     Ok(Json(json!({ "key": key.path, "unit": key.unit, "unit_text": unit_text(key.unit), "points": speeds })))

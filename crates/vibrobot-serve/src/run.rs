@@ -86,16 +86,17 @@ pub fn run_scenario(s: Scenario, limits: &Limits, budget: &Budget) -> Result<Don
 }
 
 /// The steady mean speed of `base` at each of `xs` of the real key `key`, within `budget`
-/// (one budget for the whole sweep).
+/// (one budget for the whole sweep), computed on `threads` threads (each takes every
+/// `threads`-th point); the first failing point, in sweep order, fails the sweep.
 pub fn sweep_speeds(
     base: &Scenario,
     key: &'static Key,
     xs: &[f64],
+    threads: usize,
     limits: &Limits,
     budget: &Budget,
 ) -> Result<Vec<JsonValue>, ApiError> {
-    let mut out = Vec::with_capacity(xs.len());
-    for &x in xs {
+    let point = |x: f64| -> Result<JsonValue, ApiError> {
         let mut p = base.clone();
         p.set(key.path, Value::Real(x)).map_err(|e| ApiError::scenario(e, |_| Some(json!(x))))?;
         let (model, _) = model_of(&p, limits)?;
@@ -105,9 +106,36 @@ pub fn sweep_speeds(
             err.message = format!("at {} = {x}: {}", key.path, err.message);
             err
         })?;
-        out.push(json!({ "x": x, "steady_mean_speed_m_s": run.summary.steady_mean_speed_m_s }));
-    }
-    Ok(out)
+        Ok(json!({ "x": x, "steady_mean_speed_m_s": run.summary.steady_mean_speed_m_s }))
+    };
+    let threads = threads.clamp(1, xs.len().max(1));
+    let mut out: Vec<Option<Result<JsonValue, ApiError>>> = (0..xs.len()).map(|_| None).collect();
+    std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..threads)
+            .map(|w| {
+                let point = &point;
+                scope.spawn(move || {
+                    let mut done = Vec::new();
+                    for i in (w..xs.len()).step_by(threads) {
+                        let r = point(xs[i]);
+                        let failed = r.is_err();
+                        done.push((i, r));
+                        if failed {
+                            break; // the sweep fails; its other points are of no use
+                        }
+                    }
+                    done
+                })
+            })
+            .collect();
+        for w in workers {
+            for (i, r) in w.join().expect("a sweep point does not panic") {
+                out[i] = Some(r);
+            }
+        }
+    });
+    // A point is missing only after another failed: the first error in sweep order is answered.
+    out.into_iter().flatten().collect()
 }
 
 #[cfg(test)]
@@ -141,7 +169,7 @@ mod tests {
         );
         // A sweep shares one budget over its points.
         let key = vibrobot_scenario::keys::find("excitation.frequency_hz").unwrap();
-        let e = sweep_speeds(&fig7(), key, &[5.0, 6.0], &limits, &cancelled).err().expect("cancelled");
+        let e = sweep_speeds(&fig7(), key, &[5.0, 6.0], 2, &limits, &cancelled).err().expect("cancelled");
         assert_eq!(e.stopped, Some(Stopped::Cancelled));
     }
 }

@@ -774,7 +774,7 @@ function buildSweepForm() {
   sel.value = read.includes("excitation.frequency_hz") ? "excitation.frequency_hz" : read.find((p) => p.startsWith("motor.") || p.startsWith("coil.")) || read[0];
   sel.onchange();
   $("sweep-plot").hidden = true;
-  $("sweep-status").textContent = "";
+  $("sweep-status").textContent = "runs the scenario at each point";
 }
 
 async function sweep() {
