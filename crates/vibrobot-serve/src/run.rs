@@ -169,7 +169,7 @@ mod tests {
         );
         // A sweep shares one budget over its points.
         let key = vibrobot_scenario::keys::find("excitation.frequency_hz").unwrap();
-        let e = sweep_speeds(&fig7(), key, &[5.0, 6.0], 2, &limits, &cancelled).err().expect("cancelled");
+        let e = sweep_speeds(&fig7(), key, &[5.0, 6.0], 2, &limits, &cancelled).expect_err("cancelled");
         assert_eq!(e.stopped, Some(Stopped::Cancelled));
     }
 }
