@@ -57,9 +57,15 @@ use budget::Work;
 
 include!(concat!(env!("OUT_DIR"), "/scenarios.rs"));
 
-const INDEX_HTML: &str = include_str!("../web/index.html");
-const APP_JS: &str = include_str!("../web/app.js");
-const STYLE_CSS: &str = include_str!("../web/style.css");
+/// The page's files: path, content, media type.
+const FILES: &[(&str, &str, &str)] = &[
+    ("/", include_str!("../web/index.html"), "text/html; charset=utf-8"),
+    ("/style.css", include_str!("../web/style.css"), "text/css; charset=utf-8"),
+    ("/plot.js", include_str!("../web/plot.js"), "text/javascript; charset=utf-8"),
+    ("/controls.js", include_str!("../web/controls.js"), "text/javascript; charset=utf-8"),
+    ("/robot.js", include_str!("../web/robot.js"), "text/javascript; charset=utf-8"),
+    ("/app.js", include_str!("../web/app.js"), "text/javascript; charset=utf-8"),
+];
 
 /// What one request may ask for, and how long it may take.
 #[derive(Debug, Clone, Copy)]
@@ -137,10 +143,10 @@ pub struct AppState {
 /// The server's routes; every answer of an API route is JSON (or the CSV asked for).
 pub fn router(limits: Limits) -> Router {
     let state = AppState { limits, work: Arc::new(Work::new(&limits)) };
-    Router::new()
-        .route("/", get(|| async { page(INDEX_HTML, "text/html; charset=utf-8") }))
-        .route("/app.js", get(|| async { page(APP_JS, "text/javascript; charset=utf-8") }))
-        .route("/style.css", get(|| async { page(STYLE_CSS, "text/css; charset=utf-8") }))
+    let files = FILES.iter().fold(Router::new(), |r, &(path, body, mime)| {
+        r.route(path, get(move || async move { page(body, mime) }))
+    });
+    files
         .route("/api/models", get(routes::models))
         .route("/api/scenarios", get(routes::scenarios))
         .route("/api/status", get(routes::status))

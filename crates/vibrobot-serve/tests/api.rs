@@ -13,7 +13,16 @@ use vibrobot_serve::{router, Limits};
 
 #[tokio::test]
 async fn the_page_and_its_files_are_served() {
-    for (uri, mime) in [("/", "text/html"), ("/app.js", "text/javascript"), ("/style.css", "text/css")] {
+    // Every file the page refers to.
+    let page = include_str!("../web/index.html");
+    let mut files = vec![("/", "text/html")];
+    for (attr, mime) in [("src=\"", "text/javascript"), ("href=\"", "text/css")] {
+        for part in page.split(attr).skip(1) {
+            files.push((part.split('"').next().unwrap(), mime));
+        }
+    }
+    assert!(files.len() >= 6, "{files:?}");
+    for (uri, mime) in files {
         let req = Request::builder().uri(uri).body(Body::empty()).unwrap();
         let resp = router(Limits::default()).oneshot(req).await.unwrap();
         assert_eq!(resp.status(), StatusCode::OK, "{uri}");
