@@ -21,8 +21,8 @@ use crate::ground;
 use std::ops::ControlFlow;
 
 use crate::driver::{simulate, Event, Observer, Options, Segment, Stats};
-use crate::energy::{EnergySample, EnergySummary, Meter, Metered};
 use crate::error::SimError;
+use crate::energy::{EnergySample, EnergySummary, Meter, Metered};
 use crate::hybrid::HybridSystem;
 use crate::models::Robot;
 

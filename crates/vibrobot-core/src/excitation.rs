@@ -17,6 +17,7 @@ use std::f64::consts::TAU;
 use crate::error::ParamError;
 use crate::spec::{check_real, real_key, DefaultValue, Domain, Key, Range, Values, PHASE};
 
+
 /// Checks an initial phase (key `excitation.phase_rad`) and reduces it modulo `2 pi`:
 /// `fmod(phi0, TAU)`, which is exact in floating point, in `(-2 pi, 2 pi)` with the sign of
 /// `phi0`.

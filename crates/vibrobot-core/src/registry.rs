@@ -12,7 +12,7 @@ use std::any::Any;
 use std::fmt::Debug;
 
 use crate::analysis::{run, run_into, RecordOptions, Run, Sink};
-use crate::driver::Options;
+use crate::driver::{Options};
 use crate::error::{ParamError, SimError};
 pub use crate::models::MODELS;
 use crate::models::{Counterpart, Robot};

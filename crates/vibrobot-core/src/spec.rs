@@ -379,7 +379,12 @@ real_key!(
     "excitation.phase_rad",
     "rad",
     DefaultValue::Real(0.0),
-    Range::Interval { lo: -MAX_PHASE_RAD, lo_open: false, hi: MAX_PHASE_RAD, hi_open: false },
+    Range::Interval {
+        lo: -MAX_PHASE_RAD,
+        lo_open: false,
+        hi: MAX_PHASE_RAD,
+        hi_open: false
+    },
     "phase phi0 of the force at t = 0 (taken modulo 2 pi)"
 );
 real_key!(

@@ -39,8 +39,8 @@ use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
 use crate::driver::{simulate, Event, NoObserver, Observer, Options, Segment, Stats};
-use crate::energy::{Meter, Metered};
 use crate::error::SimError;
+use crate::energy::{Meter, Metered};
 use crate::events::{EventClass, EventKind};
 use crate::hybrid::HybridSystem;
 use crate::models::Robot;

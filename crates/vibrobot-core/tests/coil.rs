@@ -1,8 +1,8 @@
 //! The coil-driven solenoid robot (`excitation.source = "coil"`) against the RL closed form,
 //! its freewheeling diode and its gap fault.
 
-use vibrobot_core::excitation::{DUTY, SOURCE, WAVEFORM};
 use vibrobot_core::ground::{clutch, coulomb, FLIGHT, INCLINE, LAW, MU_K, MU_K_BACK, MU_S, MU_S_BACK};
+use vibrobot_core::excitation::{DUTY, SOURCE, WAVEFORM};
 use vibrobot_core::models::solenoid::coil::{A, GAP0, L0, L_INF, RESISTANCE, VOLTAGE};
 use vibrobot_core::models::solenoid::{self, BODY_INERTIA, K1};
 use vibrobot_core::registry::LumpedModel;
@@ -79,8 +79,7 @@ fn freewheeling_diode_idles_the_coil_at_zero_current_until_the_voltage_returns()
     let out = model.run(0.3, &tight(), &rec(10_000.0)).unwrap();
     let i_on = U0 / R_OHM * (1.0 - (-0.05 / tau()).exp());
     let t_idle = 0.05 + tau() * (1.0 + i_on * R_OHM / U0).ln();
-    let idles: Vec<f64> =
-        out.events.iter().filter(|e| e.kind == solenoid::coil::COIL_IDLE).map(|e| e.t).collect();
+    let idles: Vec<f64> = out.events.iter().filter(|e| e.kind == solenoid::coil::COIL_IDLE).map(|e| e.t).collect();
     let conducts: Vec<f64> =
         out.events.iter().filter(|e| e.kind == solenoid::coil::COIL_CONDUCT).map(|e| e.t).collect();
     assert_eq!(idles.len(), 3, "{idles:?}");

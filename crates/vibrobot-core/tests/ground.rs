@@ -2,8 +2,8 @@
 //! the static band's threshold, the climbing limit on a slope, lift-off times, and randomised
 //! stick-slip runs against a brute-force reference.
 
-use std::f64::consts::TAU;
 use vibrobot_core::ground::{self, clutch, coulomb, GroundParams, LawKind};
+use std::f64::consts::TAU;
 
 use proptest::prelude::*;
 use vibrobot_core::events::EventKind;
@@ -155,12 +155,7 @@ fn lift_off_times_are_the_closed_form_on_every_law() {
         // Dry friction kept on the floor: an error naming the time and the way out.
         let ground = GroundParams { law: LawKind::Coulomb, ..flat };
         match run(&lifting(f, ground), 0.5, &tight(), &record(100.0)) {
-            Err(
-                e @ SimError::Model {
-                    t,
-                    fault: ModelFault { name: "lift_off", value: Some(normal_load_n), .. },
-                },
-            ) => {
+            Err(e @ SimError::Model { t, fault: ModelFault { name: "lift_off", value: Some(normal_load_n), .. } }) => {
                 assert!((t - exact).abs() < 1e-10 && normal_load_n <= 0.0 && normal_load_n > -1e-9);
                 assert!(e.to_string().contains("ground.flight = true"), "{e}");
             }

@@ -1,15 +1,15 @@
 //! The DC-motor-driven centrifugal robot (`excitation.source = "motor"`) against closed forms
 //! and against the constant-speed robot it contains.
 
-use std::f64::consts::{FRAC_PI_2, TAU};
 use vibrobot_core::ground::{self, clutch, coulomb, FLIGHT, INCLINE, LAW, MU_K, MU_K_BACK, MU_S, MU_S_BACK};
+use std::f64::consts::{FRAC_PI_2, TAU};
 
 use vibrobot_core::events::EventKind;
 use vibrobot_core::excitation::SOURCE;
+use vibrobot_core::models::centrifugal::{self, CentrifugalParams, CentrifugalRobot};
 use vibrobot_core::models::centrifugal::motor::{
     BEARING_DAMPING, NO_LOAD_SPEED, ROTOR_INERTIA, STALL_TORQUE, START_SPEED,
 };
-use vibrobot_core::models::centrifugal::{self, CentrifugalParams, CentrifugalRobot};
 use vibrobot_core::registry::LumpedModel;
 use vibrobot_core::spec::{Key, Value, Values, FREQUENCY, M1, PHASE, ROLLING_RESISTANCE};
 use vibrobot_core::{error::ModelFault, run, Event, Options, RecordOptions, Run, SimError};
@@ -234,9 +234,7 @@ fn motor_on_dry_friction_stops_at_lift_off_without_flight() {
     let w = TAU * f;
     let exact = (m * 9.81 / (m2 * r * w * w)).asin() / w;
     match constant_speed_motor(w, &dry([0.3, 0.25, 0.3, 0.25], 0.0)).run(0.5, &tight(), &rec(100.0)) {
-        Err(
-            e @ SimError::Model { t, fault: ModelFault { name: "lift_off", value: Some(normal_load_n), .. } },
-        ) => {
+        Err(e @ SimError::Model { t, fault: ModelFault { name: "lift_off", value: Some(normal_load_n), .. } }) => {
             assert!((t - exact).abs() < 1e-10 && normal_load_n <= 0.0 && normal_load_n > -1e-9, "{e}");
             assert!(e.to_string().contains("ground.flight = true"), "{e}");
         }

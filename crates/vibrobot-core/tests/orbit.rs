@@ -1,8 +1,8 @@
 //! Periodic orbits of the stroboscopic map against simulations, finite differences and an
 //! independent solution.
 
-use vibrobot_core::driver::NoObserver;
 use vibrobot_core::ground::clutch;
+use vibrobot_core::driver::NoObserver;
 use vibrobot_core::models::solenoid::{SolenoidParams, SolenoidRobot};
 use vibrobot_core::models::Robot;
 use vibrobot_core::orbit::{periodic_orbit, OrbitError, OrbitOptions, Stability};

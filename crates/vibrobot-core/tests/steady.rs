@@ -44,7 +44,11 @@ fn centrifugal_motion_is_period_one_after_about_a_period() {
             "{f} Hz: {}",
             s.max_speed_m_s
         );
-        assert_eq!(s.events_per_period.get(&clutch::LOCK), None, "no sticking in steady state");
+        assert_eq!(
+            s.events_per_period.get(&clutch::LOCK),
+            None,
+            "no sticking in steady state"
+        );
     }
 }
 

@@ -824,8 +824,7 @@ mod tests {
     #[test]
     fn a_set_cancel_flag_stops_the_run_at_its_next_step() {
         let flag = Arc::new(AtomicBool::new(false));
-        let opts =
-            Options { budget: Budget { cancel: Some(flag.clone()), deadline: None }, ..Options::default() };
+        let opts = Options { budget: Budget { cancel: Some(flag.clone()), deadline: None }, ..Options::default() };
         let ball = Ball { e: 0.8 };
         let mut log = Log::default();
         let mut d = Driver::new(&ball, 0.0, &[1.0, 0.0], 3.0, &opts, &mut log).unwrap();

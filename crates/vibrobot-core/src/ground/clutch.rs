@@ -54,6 +54,7 @@ pub const GRAZE: EventKind = EventKind::new("clutch_graze", EventClass::Graze);
 /// The end of the instant a graze holds the body.
 pub const GRAZE_END: EventKind = EventKind::new("clutch_graze_end", EventClass::Other);
 
+
 /// Clutch state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Clutch {
@@ -77,6 +78,7 @@ pub const PEAK_GUARD: Guard = Guard { name: "clutch_force_peak", direction: Dire
 
 static ROLL_GUARDS: [Guard; 2] = [LOCK_GUARD, FORCE_GUARD];
 static HELD_GUARDS: [Guard; 2] = [FORCE_GUARD, PEAK_GUARD];
+
 
 impl Clutch {
     /// Consistent clutch state for body velocity `v1` and net body force `n`.

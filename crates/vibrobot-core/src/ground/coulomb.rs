@@ -38,6 +38,7 @@ pub const SLIP_BACKWARD: EventKind = EventKind::new("slip_backward", EventClass:
 /// The sliding body stops outside the static band on the other side and reverses.
 pub const SLIP_REVERSE: EventKind = EventKind::new("slip_reverse", EventClass::Other);
 
+
 /// Dry-friction state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Slip {
@@ -205,7 +206,10 @@ mod tests {
         assert_eq!(LAW.initial(-1e-9, 100.0, 10.0), Slip::Backward);
         // At the edge itself P may read a hair inside the band: the edge decides.
         let mut v = 0.0;
-        assert_eq!(LAW.jump(Slip::Stick, 0, &mut v, 3.0 - 1e-15, 10.0), (Slip::Forward, Some(SLIP_FORWARD)));
+        assert_eq!(
+            LAW.jump(Slip::Stick, 0, &mut v, 3.0 - 1e-15, 10.0),
+            (Slip::Forward, Some(SLIP_FORWARD))
+        );
         assert_eq!(LAW.jump(Slip::Stick, 1, &mut v, -5.0 + 1e-15, 10.0).0, Slip::Backward);
         assert_eq!(LAW.jump(Slip::Stick, 2, &mut v, 0.0, 10.0), (Slip::Stick, None));
     }
@@ -216,9 +220,15 @@ mod tests {
         assert_eq!(LAW.jump(Slip::Forward, 0, &mut v, 1.0, 10.0), (Slip::Stick, Some(STICK)));
         assert_eq!(v, 0.0);
         let mut v = 1e-16;
-        assert_eq!(LAW.jump(Slip::Forward, 0, &mut v, -6.0, 10.0), (Slip::Backward, Some(SLIP_REVERSE)));
+        assert_eq!(
+            LAW.jump(Slip::Forward, 0, &mut v, -6.0, 10.0),
+            (Slip::Backward, Some(SLIP_REVERSE))
+        );
         let mut v = -1e-16;
-        assert_eq!(LAW.jump(Slip::Backward, 0, &mut v, 4.0, 10.0), (Slip::Forward, Some(SLIP_REVERSE)));
+        assert_eq!(
+            LAW.jump(Slip::Backward, 0, &mut v, 4.0, 10.0),
+            (Slip::Forward, Some(SLIP_REVERSE))
+        );
         // The minimum of v1 above zero changes nothing; below zero it is a stop.
         let mut v = 0.01;
         assert_eq!(LAW.jump(Slip::Forward, 1, &mut v, 2.0, 10.0), (Slip::Forward, None));

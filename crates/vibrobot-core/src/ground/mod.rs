@@ -60,6 +60,7 @@ pub const LIFT_OFF: EventKind = EventKind::new("lift_off", EventClass::Other);
 /// The flying body lands (plastically).
 pub const LANDING: EventKind = EventKind::new("landing", EventClass::Impact);
 
+
 /// Key `ground.law`.
 pub const LAW: Key = Key {
     path: "ground.law",

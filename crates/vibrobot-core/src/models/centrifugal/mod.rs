@@ -19,6 +19,7 @@
 //! State `[x1, v1]` (in flight `[x1, v1, y, vy]`). Closed-form solution from rest:
 //! [`crate::reference::centrifugal`].
 
+
 /// The DC-motor drive of the rotor (`excitation.source = "motor"`).
 pub mod motor;
 

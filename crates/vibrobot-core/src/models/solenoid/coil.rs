@@ -37,13 +37,13 @@
 
 use std::sync::Mutex;
 
-use super::{SolenoidMode, SolenoidParams, SolenoidRobot, AMPLITUDE};
 use crate::energy::{Loss, Power, Stored};
 use crate::error::{ParamError, SimError};
 use crate::events::{EventClass, EventKind};
 use crate::excitation::{reduced_phase, unread_by_source, Excitation, Level, Waveform, SOURCE};
 use crate::ground::{Ground, GroundParams};
 use crate::hybrid::{Direction, Guard, HybridSystem, Jump};
+use super::{SolenoidMode, SolenoidParams, SolenoidRobot, AMPLITUDE};
 use crate::models::Robot;
 use crate::registry::Built;
 use crate::spec::{check_real, real_key, required, DefaultValue, Domain, Key, Range, Value, Values, R};
@@ -58,6 +58,7 @@ pub const MAGNETIC_GAP_CLOSED: EventKind = EventKind::fault(
     "the coil's magnetic gap reached zero (the plunger hit the pole piece, where the coil \
      model has no end stop): lower coil.voltage_v or the duty, or raise coil.gap0_m or robot.k1",
 );
+
 
 const WHEN: &str = "excitation.source = coil";
 

@@ -49,6 +49,7 @@
 //! State `[x1, v1, x2, v2]` (in flight `[x1, v1, x2, v2, y, vy]`); modes
 //! `(GroundMode, Contact, Level)`.
 
+
 /// The coil drive of the plunger (`excitation.source = "coil"`).
 pub mod coil;
 
@@ -73,6 +74,7 @@ pub const CONTACT_OPEN: EventKind = EventKind::new("contact_open", EventClass::O
 pub const CONTACT_CLAMP: EventKind = EventKind::new("contact_clamp", EventClass::Other);
 /// The damped buffer pushes again.
 pub const CONTACT_UNCLAMP: EventKind = EventKind::new("contact_unclamp", EventClass::Other);
+
 
 real_key!(
     K1,
@@ -410,6 +412,7 @@ pub struct SolenoidRobot {
     pub ground: Ground,
     excitation: Excitation,
 }
+
 
 /// Guard of an open contact: the gap closing (`d - delta0` rising through 0).
 pub const CLOSE_GUARD: Guard = Guard { name: "contact_gap", direction: Direction::Up };
