@@ -18,15 +18,21 @@ pub fn label(key: &Key, kind: &str) -> String {
         Domain::Choice(_) | Domain::Flag | Domain::Text => name.replace('_', " "),
         _ => short_meaning(key.meaning, kind, name),
     };
+    let words = powers(&words);
     match unit_text(key.unit) {
         Some(u) => format!("{words} [{u}]"),
         None => words,
     }
 }
 
-/// The unit as read (`m/s^2` as `m/s²`); `None` for a pure number.
+/// Squares and cubes as superscripts (`w^2` as `w²`).
+fn powers(text: &str) -> String {
+    text.replace("^2", "²").replace("^3", "³")
+}
+
+/// The unit as read (`m/s^2` as `m/s²`, `ohm` as `Ω`); `None` for a pure number.
 pub fn unit_text(unit: &str) -> Option<String> {
-    (unit != "-").then(|| unit.replace("^2", "²").replace("^3", "³"))
+    (unit != "-").then(|| powers(unit).replace("ohm", "Ω"))
 }
 
 /// The first clause of `meaning` that concerns the `kind` robot, without parentheses, and the
@@ -57,7 +63,12 @@ fn short_meaning(meaning: &str, kind: &str, name: &str) -> String {
             text = head.to_string();
         }
     }
-    if name.len() <= 3 && !text.split_whitespace().any(|w| w == name) {
+    // A clause that says what the key does ("sets the default amplitude"): the symbol first.
+    if text.starts_with("sets ") {
+        return format!("{name}: {text}");
+    }
+    let symbol = name.len() <= 3 && !name.contains('_');
+    if symbol && !text.split_whitespace().any(|w| w == name) {
         text = format!("{text} {name}");
     }
     text
@@ -166,7 +177,7 @@ pub fn unread(s: &Scenario) -> Vec<&'static str> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use vibrobot_core::spec::{FREQUENCY, M1, M2, PHASE};
+    use vibrobot_core::spec::{FREQUENCY, M1, M2, PHASE, R};
 
     #[test]
     fn labels_read_as_words_with_units() {
@@ -178,5 +189,12 @@ mod tests {
         assert_eq!(label(&keys::T_END, "solenoid"), "simulated time [s]");
         assert_eq!(label(&vibrobot_core::ground::G, "solenoid"), "gravity g [m/s²]");
         assert_eq!(label(&vibrobot_core::ground::LAW, "solenoid"), "law");
+        assert_eq!(label(&R, "solenoid"), "r: sets the default amplitude m2 r w² [m]");
+        assert_eq!(label(&R, "centrifugal"), "rotor eccentricity r [m]");
+        let coil = |p| {
+            *vibrobot_core::registry::model("solenoid").unwrap().keys.iter().find(|k| k.path == p).unwrap()
+        };
+        assert_eq!(label(coil("coil.a_m"), "solenoid"), "gap length scale a of L [m]");
+        assert_eq!(label(coil("coil.resistance_ohm"), "solenoid"), "coil resistance R [Ω]");
     }
 }
