@@ -63,16 +63,12 @@ impl ApiError {
     }
 
     /// A scenario refused by its validation: `400` at the key it names, with the value the
-    /// request gave there (`given` looks a key up in the request).
+    /// request gave there (`given` looks a key up in the request; null for a key not given,
+    /// such as a required one).
     pub fn scenario(e: ScenarioError, given: impl Fn(&str) -> Option<JsonValue>) -> Self {
         let mut out = ApiError::new(StatusCode::BAD_REQUEST, e.to_string());
         if let Some(key) = e.key() {
-            let value = match (&e, given(key)) {
-                (_, Some(v)) => v,
-                (ScenarioError::Invalid { value, .. }, None) => JsonValue::String(value.clone()),
-                _ => JsonValue::Null,
-            };
-            out = out.at(key, value);
+            out = out.at(key, given(key).unwrap_or(JsonValue::Null));
         }
         out
     }

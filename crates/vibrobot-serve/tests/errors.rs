@@ -61,8 +61,11 @@ async fn a_scenario_error_names_the_key_and_the_value_sent() {
     let (status, out) = run_refused(with(values.clone(), "robot.m1", json!(-1.5))).await;
     assert_eq!(status, StatusCode::BAD_REQUEST);
     assert_eq!((&out["key"], &out["value"]), (&json!("robot.m1"), &json!(-1.5)));
-    let (_, out) = run_refused(with(values, "robot.m1", json!("heavy"))).await;
+    let (_, out) = run_refused(with(values.clone(), "robot.m1", json!("heavy"))).await;
     assert_eq!((&out["key"], &out["value"]), (&json!("robot.m1"), &json!("heavy")));
+    // A required key not given: named, with no value.
+    let (_, out) = run_refused(with(values, "excitation.source", json!("coil"))).await;
+    assert_eq!((&out["key"], &out["value"]), (&json!("coil.voltage_v"), &json!(null)), "{out}");
 }
 
 /// A run length beyond the page's bound is answered with the bound (not with the samples it
