@@ -141,6 +141,15 @@ pub async fn bounded<T: Send + 'static>(
         ));
     };
     let permit = permit.expect("the semaphore is never closed");
+    if cancel.load(Ordering::Relaxed) {
+        // Replaced while it waited: its slots go straight to the next request.
+        work_state.counters.cancelled.fetch_add(1, Ordering::Relaxed);
+        return Err(ApiError::simulation(
+            vibrobot_core::SimError::Cancelled { t: 0.0 },
+            0.0,
+            limits.max_request_s,
+        ));
+    }
     let budget = Budget { cancel: Some(cancel.clone()), deadline: Some(Instant::now() + budget_s) };
     let state = work_state.clone();
     tokio::task::spawn_blocking(move || {
