@@ -158,3 +158,46 @@ fn bad_contact_values_name_key_and_value() {
     );
     assert!(build(&[hc, (&solenoid::CONTACT_DAMPING, Value::Real(0.1))]).unwrap().is_empty());
 }
+
+/// A restitution at an impact speed sets the damping exactly; it comes with its speed, not
+/// beside a damping, and inside (0, 1].
+#[test]
+fn restitution_input_sets_the_damping_and_its_errors_name_the_keys() {
+    let hc = (&solenoid::CONTACT_LAW, Value::Word("hunt_crossley"));
+    let (e, v) = (
+        (&solenoid::CONTACT_RESTITUTION, Value::Real(0.8)),
+        (&solenoid::CONTACT_IMPACT_SPEED, Value::Real(3.2)),
+    );
+    let mut values = Values::new();
+    for (k, x) in [hc.clone(), e.clone(), v.clone()] {
+        values.set(k, x).unwrap();
+    }
+    let model = (model("solenoid").unwrap().build)(&values).unwrap().model;
+    let p = model.downcast::<SolenoidRobot>().unwrap().params;
+    let ContactLaw::HuntCrossley { damping_s_m, .. } = p.contact_law else { panic!("{p:?}") };
+    assert_eq!(damping_s_m, solenoid::restitution::damping_for(0.8, 3.2));
+    assert!((damping_s_m - 0.1166).abs() < 5e-5, "{damping_s_m}");
+    assert_eq!(
+        build(&[hc.clone(), e.clone()]).unwrap_err(),
+        "robot.contact_restitution = 0.8: must be given with robot.contact_impact_speed_m_s (the impact speed it holds at)"
+    );
+    assert_eq!(
+        build(&[hc.clone(), v.clone()]).unwrap_err(),
+        "robot.contact_impact_speed_m_s = 3.2: must be given with robot.contact_restitution (the impact speed it holds at)"
+    );
+    assert_eq!(
+        build(&[hc.clone(), e.clone(), v.clone(), (&solenoid::CONTACT_DAMPING, Value::Real(0.1))]).unwrap_err(),
+        "robot.contact_damping_s_m = 0.1: must be absent when robot.contact_restitution is given (it sets the damping)"
+    );
+    assert_eq!(
+        build(&[hc.clone(), (&solenoid::CONTACT_RESTITUTION, Value::Real(1.5)), v.clone()]).unwrap_err(),
+        "robot.contact_restitution = 1.5: must be in (0, 1]"
+    );
+    assert_eq!(
+        build(&[e, v]).unwrap(),
+        [
+            "robot.contact_restitution is ignored: robot.contact_law is linear",
+            "robot.contact_impact_speed_m_s is ignored: robot.contact_law is linear"
+        ]
+    );
+}

@@ -50,6 +50,7 @@
 //! `(GroundMode, Contact, Level)`.
 
 pub mod coil;
+pub mod restitution;
 
 use crate::error::{ParamError, SimError};
 use crate::events::{EventClass, EventKind};
@@ -134,7 +135,23 @@ real_key!(
     "s/m",
     DefaultValue::Real(0.0),
     Range::NonNegative,
-    "Hunt-Crossley damping lambda, about 3 (1 - e) / (2 v_impact) for restitution e (solenoid, contact_law = hunt_crossley)"
+    "Hunt-Crossley damping lambda (solenoid, contact_law = hunt_crossley); or give contact_restitution and contact_impact_speed_m_s"
+);
+real_key!(
+    CONTACT_RESTITUTION,
+    "robot.contact_restitution",
+    "-",
+    DefaultValue::Derived("none: contact_damping_s_m is used"),
+    Range::Interval { lo: 0.0, lo_open: true, hi: 1.0, hi_open: false },
+    "Hunt-Crossley restitution e at contact_impact_speed_m_s, converted exactly to lambda (solenoid, contact_law = hunt_crossley)"
+);
+real_key!(
+    CONTACT_IMPACT_SPEED,
+    "robot.contact_impact_speed_m_s",
+    "m/s",
+    DefaultValue::Derived("none"),
+    Range::Positive,
+    "impact speed at which contact_restitution holds (solenoid, contact_law = hunt_crossley)"
 );
 /// Key `robot.body_inertia`.
 pub const BODY_INERTIA: Key = Key {
@@ -167,6 +184,8 @@ pub const SPEC: ModelSpec = ModelSpec {
         &CONTACT_LAW,
         &CONTACT_EXPONENT,
         &CONTACT_DAMPING,
+        &CONTACT_RESTITUTION,
+        &CONTACT_IMPACT_SPEED,
         &DELTA0,
         &BODY_INERTIA,
         &ROLLING_RESISTANCE,
@@ -194,6 +213,7 @@ pub const SPEC: ModelSpec = ModelSpec {
         &ground::FLIGHT,
     ],
     build: |v| {
+        ContactLaw::check_restitution(v)?;
         if v.word(&SOURCE) != "force" {
             return coil::build(v);
         }
@@ -237,14 +257,45 @@ pub enum ContactLaw {
 }
 
 impl ContactLaw {
-    /// The law of `v` ([`CONTACT_LAW`] and its keys).
+    /// The law of `v` ([`CONTACT_LAW`] and its keys): the damping as given, or converted from
+    /// a restitution at an impact speed ([`restitution::damping_for`]).
     pub fn from_values(v: &Values) -> Self {
+        let damping_s_m = match (v.real_opt(&CONTACT_RESTITUTION), v.real_opt(&CONTACT_IMPACT_SPEED)) {
+            (Some(e), Some(speed)) => restitution::damping_for(e, speed),
+            _ => v.real(&CONTACT_DAMPING),
+        };
         match v.word(&CONTACT_LAW) {
-            "hunt_crossley" => ContactLaw::HuntCrossley {
-                exponent: v.real(&CONTACT_EXPONENT),
-                damping_s_m: v.real(&CONTACT_DAMPING),
-            },
+            "hunt_crossley" => ContactLaw::HuntCrossley { exponent: v.real(&CONTACT_EXPONENT), damping_s_m },
             _ => ContactLaw::Linear,
+        }
+    }
+
+    /// A restitution needs its impact speed and the other way round, and excludes a damping
+    /// given beside it.
+    fn check_restitution(v: &Values) -> Result<(), ParamError> {
+        let (e, speed) = (v.real_opt(&CONTACT_RESTITUTION), v.real_opt(&CONTACT_IMPACT_SPEED));
+        let missing = |given: &Key, value: f64, other: &Key| {
+            ParamError::new(
+                given.path,
+                &value,
+                format!("given with {} (the impact speed it holds at)", other.path),
+            )
+        };
+        match (e, speed) {
+            (Some(e), None) => Err(missing(&CONTACT_RESTITUTION, e, &CONTACT_IMPACT_SPEED)),
+            (None, Some(s)) => Err(missing(&CONTACT_IMPACT_SPEED, s, &CONTACT_RESTITUTION)),
+            (Some(e), Some(s)) => {
+                check_real(&CONTACT_RESTITUTION, e)?;
+                check_real(&CONTACT_IMPACT_SPEED, s)?;
+                if v.has(&CONTACT_DAMPING) {
+                    let d = v.real(&CONTACT_DAMPING);
+                    let expected =
+                        format!("absent when {} is given (it sets the damping)", CONTACT_RESTITUTION.path);
+                    return Err(ParamError::new(CONTACT_DAMPING.path, &d, expected));
+                }
+                Ok(())
+            }
+            (None, None) => Ok(()),
         }
     }
 
@@ -253,7 +304,7 @@ impl ContactLaw {
         if v.word(&CONTACT_LAW) != "linear" {
             return Vec::new();
         }
-        [&CONTACT_EXPONENT, &CONTACT_DAMPING]
+        [&CONTACT_EXPONENT, &CONTACT_DAMPING, &CONTACT_RESTITUTION, &CONTACT_IMPACT_SPEED]
             .into_iter()
             .filter(|k| v.has(k))
             .map(|k| format!("{} is ignored: {} is linear", k.path, CONTACT_LAW.path))
