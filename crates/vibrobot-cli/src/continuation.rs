@@ -6,8 +6,11 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use vibrobot_scenario::keys;
+use vibrobot_scenario::number::significant;
 use vibrobot_scenario::outdir::OutDir;
 use vibrobot_study::continuation::{branch_csv, branch_figure, continue_orbit, ContinuationOptions};
+
+use crate::out_path::default_out;
 
 /// Parses `KEY=START:STOP`.
 fn range(spec: &str) -> Result<(String, f64, f64)> {
@@ -50,7 +53,7 @@ pub fn run(
     let branches = continue_orbit(&s, &opts).context("continuation failed")?;
     let elapsed = started.elapsed();
     let stem = path.file_stem().map_or("run".into(), |x| x.to_string_lossy().into_owned());
-    let target = out.unwrap_or_else(|| Path::new("out").join(format!("{stem}-continue")));
+    let target = out.unwrap_or_else(|| default_out(path, Some("continue"), sets));
     let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;
     fs::write(dir.path("branch.csv"), branch_csv(&branches, &key, model.relative_names()))?;
     let title = format!("{stem}: periodic orbits against {key}");
@@ -63,14 +66,15 @@ pub fn run(
         branches.len(),
         elapsed.as_secs_f64(),
     );
+    let unit = keys::find(&key).map_or(String::new(), |k| crate::optimize::unit_suffix(k.unit));
     for b in &branches {
         println!("{}: {} points ({:.0} periods)", b.name, b.points.len(), b.periods_simulated);
         for p in b.points.iter().filter(|p| !p.labels.is_empty()) {
             let labels: Vec<&str> = p.labels.iter().map(|l| l.name()).collect();
             println!("  {key} = {:.6}: {}", p.parameter, labels.join(", "));
         }
-        if let Some(why) = &b.stopped {
-            println!("  stopped: {why}");
+        if let Some(end) = &b.stopped {
+            println!("  branch ends at {key} = {}{unit}: {}", significant(end.parameter, 5), end.reason);
         }
         for why in &b.switch_failures {
             println!("  {why}");

@@ -7,12 +7,14 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::Args;
 use vibrobot_plot::{stacked_xy, Axes, Curve, Scale, Style};
+use vibrobot_scenario::number::{signed, significant, with_error};
 use vibrobot_scenario::outdir::OutDir;
 use vibrobot_scenario::Scenario;
 use vibrobot_study::fit::{self, points, Data, Fit, FitProblem, Trace};
 use vibrobot_study::optimize::parse_bounds;
 
-use crate::study::default_out;
+use crate::optimize::unit_suffix;
+use crate::out_path::default_out;
 
 /// Arguments of `vibrobot fit`.
 #[derive(Args, Debug)]
@@ -38,7 +40,7 @@ pub struct FitArgs {
     /// Seed of the drawn starts.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Output directory [default: out/<scenario>-fit].
+    /// Output directory [default: out/<scenario>-fit, with +KEY=VALUE appended for each --set].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
 }
@@ -58,27 +60,41 @@ pub fn fit(a: &FitArgs) -> Result<()> {
     let started = Instant::now();
     let f = fit::fit(&problem, a.starts, a.seed)?;
     let elapsed = started.elapsed().as_secs_f64();
-    let target = a.out.clone().unwrap_or_else(|| default_out(&a.scenario, "fit"));
+    let target = a.out.clone().unwrap_or_else(|| default_out(&a.scenario, Some("fit"), &a.set));
     let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;
     write(dir.root(), &problem, &f)?;
     if let Data::Points(points) = &problem.data {
         for (p, r) in points.iter().zip(&f.residuals) {
+            // Two significant digits of the tolerance, and as many decimals for the values.
+            let (value, tolerance) = with_error(p.value, p.tolerance, 4);
+            let (model, _) = with_error(p.value + r * p.tolerance, p.tolerance, 4);
+            let unit = p.measure.unit();
             println!(
-                "{}: reported {} ± {}, model {} ({r:+.2} tolerances)",
+                "{}: reported {value} ± {tolerance} {unit}, model {model} {unit} ({} tolerances)",
                 p.describe(),
-                p.value,
-                p.tolerance,
-                p.value + r * p.tolerance
+                signed(*r, 2)
             );
         }
     }
     let written = dir.commit()?;
     for ((b, x), se) in problem.bounds.iter().zip(&f.x).zip(&f.standard_errors) {
-        println!("{} = {x} ± {se}", b.key.path);
+        let unit = unit_suffix(b.key.unit);
+        if b.at_bound(*x) {
+            println!(
+                "{} = {}{unit}, at its bound ({} .. {}{unit}): no standard error",
+                b.key.path,
+                significant(*x, 6),
+                b.lo,
+                b.hi
+            );
+        } else {
+            let (x, se) = with_error(*x, *se, 6);
+            println!("{} = {x} ± {se}{unit}", b.key.path);
+        }
     }
     println!(
         "residual norm {} over {} values ({} dof), {} starts in {elapsed:.2} s; wrote {}",
-        f.residual_norm,
+        significant(f.residual_norm, 4),
         problem.len(),
         f.dof,
         f.starts,
@@ -115,11 +131,7 @@ fn overlay(stem: &Path, p: &FitProblem, trace: &Trace, x: &[f64]) -> Result<()> 
         .columns
         .iter()
         .map(|c| {
-            let unit = match c.name {
-                "v1" => "m/s",
-                "a1" => "m/s²",
-                _ => "m",
-            };
+            let unit = points::column_unit(c.name);
             (format!("{}, {unit}", c.name), format!("{} data − fit, {unit}", c.name))
         })
         .collect();

@@ -1,6 +1,7 @@
 //! `vibrobot`: simulate vibration-driven robots from scenario files.
 
 mod continuation;
+mod examples;
 mod files;
 mod fit;
 mod interrupt;
@@ -8,6 +9,7 @@ mod interrupt;
 mod multibody;
 mod optimize;
 mod orbit;
+mod out_path;
 mod report;
 mod reproduce;
 mod run;
@@ -19,32 +21,12 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-const EXAMPLES: &str = "\
-Examples:
-  vibrobot reproduce                                   # the paper's Figs. 5-8 and report.md in out/reproduce
-  vibrobot run scenarios/fig6_centrifugal_6hz_1s.toml  # one scenario into out/fig6_centrifugal_6hz_1s
-  vibrobot run scenarios/fig8_centrifugal_6hz_3s.toml --set excitation.frequency_hz=9 --out out/nine
-  vibrobot run scenarios/fig7_solenoid_6hz_3s.toml --set robot.body_inertia=physical
-  vibrobot steady scenarios/solenoid_damped.toml        # transient, steady speed, periodicity
-  vibrobot sweep scenarios/fig6_centrifugal_6hz_1s.toml --vary excitation.frequency_hz=1:20:1000 --set simulation.t_end_s=10
-  vibrobot sweep scenarios/solenoid_damped.toml --vary excitation.frequency_hz=2:12:100 --vary robot.delta0=0.002:0.02:100
-  vibrobot sweep scenarios/solenoid_damped.toml --vary excitation.frequency_hz=2:12:400 --shard 3/10 --out parts
-  vibrobot sweep merge parts --out out/merged
-  vibrobot bifurcation scenarios/solenoid_damped.toml --vary excitation.frequency_hz=2:12:300
-  vibrobot orbit scenarios/solenoid_damped.toml --set excitation.frequency_hz=10   # periodic orbit, multipliers
-  vibrobot continue scenarios/solenoid_damped.toml --vary excitation.frequency_hz=3:7   # branch, bifurcations
-  vibrobot run scenarios/fig8_centrifugal_6hz_3s.toml --set robot.model=multibody   # rapier model, animation.svg
-  vibrobot compare                                     # lumped against multibody, out/compare/compare.md
-  vibrobot compare scenarios/fig8_centrifugal_6hz_3s.toml --set excitation.frequency_hz=12   # one scenario
-  vibrobot keys                                        # every scenario key with unit, default and range
-  vibrobot serve --open                                # the interactive page on http://127.0.0.1:8080";
-
 #[derive(Parser)]
 #[command(
     name = "vibrobot",
     version,
     about = "Hybrid event-driven simulator of vibration-driven robots with overrunning clutches",
-    after_help = EXAMPLES
+    after_help = examples::OVERVIEW
 )]
 struct Cli {
     #[command(subcommand)]
@@ -54,19 +36,20 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run one scenario file; write timeseries.csv, events.csv, summary.json and a figure.
-    #[command(after_help = EXAMPLES)]
+    #[command(after_help = examples::RUN)]
     Run {
         /// Scenario file (TOML); see `vibrobot keys` for its keys.
         scenario: PathBuf,
         /// Override a scenario value, e.g. `--set excitation.frequency_hz=9` (repeatable).
         #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
         set: Vec<String>,
-        /// Output directory [default: out/<scenario file name>]. Written whole or not at all.
+        /// Output directory [default: out/<scenario file name>, with +KEY=VALUE appended for each
+        /// --set]. Written whole or not at all.
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
     /// Run the paper's scenarios (Figs. 5-8); write their figures and report.md.
-    #[command(after_help = EXAMPLES)]
+    #[command(after_help = examples::REPRODUCE)]
     Reproduce {
         /// Output directory. Written whole or not at all.
         #[arg(long, value_name = "DIR", default_value = "out/reproduce")]
@@ -74,7 +57,7 @@ enum Command {
     },
     /// The periodic orbit of the stroboscopic map near the attractor: Newton with the exact
     /// Jacobian (sensitivities through every event), Floquet multipliers, stability.
-    #[command(after_help = EXAMPLES)]
+    #[command(after_help = examples::ORBIT)]
     Orbit {
         /// Scenario file (TOML); `simulation.t_end_s` limits the run to the attractor.
         scenario: PathBuf,
@@ -87,13 +70,13 @@ enum Command {
         /// Newton tolerance on |P(r) - r| / (1 + |r|).
         #[arg(long, default_value_t = 1e-10)]
         tol: f64,
-        /// Output directory [default: out/<scenario>-orbit].
+        /// Output directory [default: out/<scenario>-orbit, with +KEY=VALUE appended for each --set].
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
     /// Follow a periodic orbit in one parameter (pseudo-arclength continuation); label folds,
     /// period doublings, torus bifurcations and changes of the event sequence.
-    #[command(after_help = EXAMPLES)]
+    #[command(after_help = examples::CONTINUE)]
     Continue {
         /// Scenario file (TOML); the orbit starts from the attractor at START.
         scenario: PathBuf,
@@ -109,12 +92,12 @@ enum Command {
         /// Largest arclength step, as a fraction of the range.
         #[arg(long, default_value_t = 0.005)]
         max_step: f64,
-        /// Output directory [default: out/<scenario>-continue].
+        /// Output directory [default: out/<scenario>-continue, with +KEY=VALUE appended for each --set].
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
     /// Run until the motion is steady: transient length, steady mean speed, periodicity.
-    #[command(after_help = EXAMPLES)]
+    #[command(after_help = examples::STEADY)]
     Steady {
         /// Scenario file (TOML); `simulation.t_end_s` is the time limit.
         scenario: PathBuf,
@@ -123,12 +106,12 @@ enum Command {
         set: Vec<String>,
         #[command(flatten)]
         steady: study::SteadyArgs,
-        /// Output directory [default: out/<scenario>-steady].
+        /// Output directory [default: out/<scenario>-steady, with +KEY=VALUE appended for each --set].
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
     /// Steady-state runs over a grid of scenario values: a table, a curve or a design map.
-    #[command(after_help = EXAMPLES, args_conflicts_with_subcommands = true)]
+    #[command(after_help = examples::SWEEP, args_conflicts_with_subcommands = true)]
     Sweep {
         #[command(subcommand)]
         merge: Option<SweepCommand>,
@@ -136,31 +119,32 @@ enum Command {
         args: study::SweepArgs,
     },
     /// Stroboscopic samples against a parameter: the bifurcation diagram.
-    #[command(after_help = EXAMPLES)]
+    #[command(after_help = examples::BIFURCATION)]
     Bifurcation(study::BifurcationArgs),
     /// Lumped against multibody: one scenario, or the paper's cases (3, 6, 9 Hz centrifugal; 6 Hz solenoid).
     #[cfg(feature = "multibody")]
-    #[command(after_help = EXAMPLES)]
+    #[command(after_help = examples::COMPARE)]
     Compare {
         /// Scenario file (TOML) to compare; without it, the paper's cases.
         scenario: Option<PathBuf>,
         /// Override a scenario value (repeatable), e.g. `excitation.frequency_hz=12`.
         #[arg(long = "set", value_name = "KEY.PATH=VALUE", requires = "scenario")]
         sets: Vec<String>,
-        /// Output directory. Written whole or not at all.
-        #[arg(long, value_name = "DIR", default_value = "out/compare")]
-        out: PathBuf,
+        /// Output directory [default: out/compare; for a scenario file out/<scenario>-compare, with
+        /// +KEY=VALUE appended for each --set]. Written whole or not at all.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
     },
     /// The design within bounds that maximises or minimises a steady-state field (CMA-ES).
-    #[command(after_help = EXAMPLES)]
+    #[command(after_help = examples::OPTIMIZE)]
     Optimize(optimize::OptimizeArgs),
     /// The scenario values that best explain a measured trace (least squares, Levenberg-Marquardt).
-    #[command(after_help = EXAMPLES)]
+    #[command(after_help = examples::FIT)]
     Fit(fit::FitArgs),
     /// List every scenario key with its unit, default, valid range and meaning.
     Keys,
     /// Serve the interactive page (sliders, live plots, the robot animated) in the browser.
-    #[command(after_help = EXAMPLES)]
+    #[command(after_help = examples::SERVE)]
     Serve {
         /// TCP port; 0 picks a free one.
         #[arg(long, default_value_t = 8080)]
@@ -218,7 +202,13 @@ fn main() -> ExitCode {
         Command::Sweep { args, .. } => study::sweep(&args),
         Command::Bifurcation(args) => study::bifurcation_cmd(&args),
         #[cfg(feature = "multibody")]
-        Command::Compare { scenario, sets, out } => multibody::compare(scenario.as_deref(), &sets, &out),
+        Command::Compare { scenario, sets, out } => {
+            let out = out.unwrap_or_else(|| match &scenario {
+                Some(path) => out_path::default_out(path, Some("compare"), &sets),
+                None => PathBuf::from("out/compare"),
+            });
+            multibody::compare(scenario.as_deref(), &sets, &out)
+        }
         Command::Optimize(args) => optimize::optimize(&args),
         Command::Fit(args) => fit::fit(&args),
         Command::Serve { port, bind, open } => serve::serve(std::net::SocketAddr::new(bind, port), open),

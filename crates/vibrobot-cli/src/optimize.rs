@@ -7,6 +7,7 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use vibrobot_plot::{heatmap_with_path, xy, Curve, Map, Scale, Style};
+use vibrobot_scenario::number::significant;
 use vibrobot_scenario::outdir::OutDir;
 use vibrobot_scenario::Scenario;
 use vibrobot_study::optimize::polish::{Polish, Status};
@@ -14,7 +15,8 @@ use vibrobot_study::optimize::{
     self, landscape, parse_bounds, Constraint, Objective, Outcome, Problem, Settings, Stage, Stop,
 };
 
-use crate::study::{default_out, pool, progress, SteadyArgs};
+use crate::out_path::default_out;
+use crate::study::{pool, progress, SteadyArgs};
 
 /// Arguments of `vibrobot optimize`.
 #[derive(Args, Debug)]
@@ -47,7 +49,7 @@ pub struct OptimizeArgs {
     /// Points per varied key of the coarse sweep drawn under the path (1 or 2 keys; 0: none).
     #[arg(long, default_value_t = 41)]
     pub landscape: usize,
-    /// Output directory [default: out/<scenario>-optimize].
+    /// Output directory [default: out/<scenario>-optimize, with +KEY=VALUE appended for each --set].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Worker threads [default: all cores].
@@ -67,7 +69,7 @@ pub fn optimize(a: &OptimizeArgs) -> Result<()> {
     settings.check(bounds.len())?;
     let base = Scenario::load(&a.scenario, &a.set)?;
     let problem = Problem::new(base, bounds, objective, constraints, a.steady.options()?)?;
-    let target = a.out.clone().unwrap_or_else(|| default_out(&a.scenario, "optimize"));
+    let target = a.out.clone().unwrap_or_else(|| default_out(&a.scenario, Some("optimize"), &a.set));
     let cancel = crate::interrupt::first_signal_cancels();
     let pool = pool(a.threads)?;
     let bar = progress(settings.evaluations);
@@ -95,12 +97,13 @@ pub fn optimize(a: &OptimizeArgs) -> Result<()> {
                 .bounds
                 .iter()
                 .zip(&best.values)
-                .map(|(b, v)| format!("{} = {v}", b.key.path))
+                .map(|(b, v)| format!("{} = {}{}", b.key.path, significant(*v, 6), unit_suffix(b.key.unit)))
                 .collect();
             println!(
-                "{} = {} at {} ({} evaluations in {elapsed:.2} s; polish: {}); wrote {}",
+                "{} = {}{} at {} ({} evaluations in {elapsed:.2} s; polish: {}); wrote {}",
                 field,
-                best.objective.expect("a feasible point has an objective"),
+                significant(best.objective.expect("a feasible point has an objective"), 6),
+                problem.objective.field.unit(),
                 point.join(", "),
                 outcome.history.len(),
                 polish_summary(&outcome.polish),
@@ -124,6 +127,14 @@ pub fn optimize(a: &OptimizeArgs) -> Result<()> {
         bail!("no evaluated point met every constraint (see {})", written.join("history.csv").display());
     }
     Ok(())
+}
+
+/// ` UNIT` of a key, nothing for a dimensionless one.
+pub(crate) fn unit_suffix(unit: &str) -> String {
+    match unit {
+        "-" | "" => String::new(),
+        unit => format!(" {unit}"),
+    }
 }
 
 /// What the polish did, in a few words.

@@ -6,9 +6,12 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Context, Result};
 use vibrobot_core::orbit::OrbitOptions;
 use vibrobot_core::steady::Periodicity;
+use vibrobot_scenario::number::fixed;
 use vibrobot_scenario::outdir::OutDir;
 use vibrobot_study::orbit::{orbit_figures, orbit_json};
 use vibrobot_study::StudyOptions;
+
+use crate::out_path::default_out;
 
 /// Samples of the orbit's time history.
 const TRACE_SAMPLES: usize = 1000;
@@ -47,8 +50,7 @@ pub fn orbit(
     let orbit = model.orbit(&s, &st.strobe_state, &oopts).context("no periodic orbit")?;
     let period = n as f64 * model.period();
     let (t, y) = model.trace(&s, &orbit.state, period, TRACE_SAMPLES).context("simulation failed")?;
-    let stem = path.file_stem().map_or("run".into(), |x| x.to_string_lossy().into_owned());
-    let target = out.unwrap_or_else(|| Path::new("out").join(format!("{stem}-orbit")));
+    let target = out.unwrap_or_else(|| default_out(path, Some("orbit"), sets));
     let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;
     let steady_speed = found.filter(|&m| m == n).map(|_| st.steady_mean_speed_m_s);
     let json = orbit_json(&model, &orbit, steady_speed);
@@ -58,8 +60,8 @@ pub fn orbit(
     let written = dir.commit()?;
     let moduli: Vec<String> = orbit.multipliers.iter().map(|z| format!("{:.6}", z.0.hypot(z.1))).collect();
     println!(
-        "period-{n} orbit: mean speed {:.9} m/s, |multipliers| [{}], {:?}, {} Newton iterations (residual {:.1e})",
-        orbit.mean_speed_m_s,
+        "period-{n} orbit: mean speed {} m/s, |multipliers| [{}], {:?}, {} Newton iterations (residual {:.1e})",
+        fixed(orbit.mean_speed_m_s, 9),
         moduli.join(", "),
         orbit.stability,
         orbit.iterations,

@@ -4,17 +4,17 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
+use vibrobot_scenario::number::fixed;
 use vibrobot_scenario::outdir::OutDir;
 use vibrobot_scenario::output::RunFiles;
 use vibrobot_scenario::{Model, Scenario};
 
 use crate::files;
+use crate::out_path::default_out;
 
 pub fn run(path: &Path, sets: &[String], out: Option<PathBuf>) -> Result<()> {
     let scenario = Scenario::load(path, sets)?;
-    let target = out.clone().unwrap_or_else(|| {
-        Path::new("out").join(path.file_stem().map_or("run".into(), |s| s.to_string_lossy().into_owned()))
-    });
+    let target = out.clone().unwrap_or_else(|| default_out(path, None, sets));
     if scenario.is_multibody() {
         #[cfg(feature = "multibody")]
         return crate::multibody::run(&scenario, &target);
@@ -48,16 +48,19 @@ pub fn run(path: &Path, sets: &[String], out: Option<PathBuf>) -> Result<()> {
         }
     }
     println!(
-        "{} robot, {} s: x1 = {:.6} m, mean speed {:.6} m/s, steady {:.6} m/s",
+        "{} robot, {} s: x1 = {} m, mean speed {} m/s, steady {} m/s",
         model.kind(),
         s.t_end_s,
-        s.final_displacement_m,
-        s.mean_speed_m_s,
-        s.steady_mean_speed_m_s
+        fixed(s.final_displacement_m, 6),
+        fixed(s.mean_speed_m_s, 6),
+        fixed(s.steady_mean_speed_m_s, 6)
     );
     println!(
-        "  speed {:.6} .. {:.6} m/s, acceleration {:.4} .. {:.4} m/s^2",
-        s.min_speed_m_s, s.max_speed_m_s, s.min_accel_m_s2, s.max_accel_m_s2
+        "  speed {} .. {} m/s, acceleration {} .. {} m/s^2",
+        fixed(s.min_speed_m_s, 6),
+        fixed(s.max_speed_m_s, 6),
+        fixed(s.min_accel_m_s2, 4),
+        fixed(s.max_accel_m_s2, 4)
     );
     println!(
         "  {} steps ({} rejected), {} RHS evaluations, events {:?}, {:.3} ms (with timeseries.csv)",

@@ -1,6 +1,7 @@
 //! `vibrobot serve`: the interactive page (crate `vibrobot-serve`).
 
 use std::net::SocketAddr;
+use std::process::Stdio;
 
 use anyhow::Context;
 
@@ -13,10 +14,24 @@ pub fn serve(addr: SocketAddr, open: bool) -> anyhow::Result<()> {
         let url = format!("http://{bound}/");
         println!("vibrobot serve: {url} (Ctrl-C stops)");
         if open {
-            if let Err(e) = std::process::Command::new("xdg-open").arg(&url).spawn() {
-                eprintln!("could not open a browser ({e}); open {url} yourself");
-            }
+            open_browser(url);
         }
     }))
     .with_context(|| format!("serving on {addr}"))
+}
+
+/// Opens `url` with `xdg-open` in a thread of its own; its messages are not shown: where no
+/// browser opens, one line says so and gives the address.
+fn open_browser(url: String) {
+    std::thread::spawn(move || {
+        let status = std::process::Command::new("xdg-open")
+            .arg(&url)
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .status();
+        if !status.is_ok_and(|s| s.success()) {
+            eprintln!("no browser could be opened: open {url} yourself");
+        }
+    });
 }

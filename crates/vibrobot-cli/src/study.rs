@@ -8,6 +8,7 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
+use vibrobot_scenario::number::fixed;
 use vibrobot_scenario::outdir::OutDir;
 use vibrobot_scenario::scenario::read_table;
 use vibrobot_study::bifurcation::{self, BifurcationOptions};
@@ -16,6 +17,8 @@ use vibrobot_study::output;
 use vibrobot_study::shard::{self, Manifest, Shard};
 use vibrobot_study::table::{self, Table};
 use vibrobot_study::{Grid, Study, StudyOptions};
+
+use crate::out_path::default_out;
 
 /// Steady-state settings shared by `steady` and `sweep`.
 #[derive(Args, Debug, Clone)]
@@ -59,30 +62,25 @@ impl SteadyArgs {
     }
 }
 
-pub(crate) fn default_out(scenario: &Path, suffix: &str) -> PathBuf {
-    let stem = scenario.file_stem().map_or("run".into(), |s| s.to_string_lossy().into_owned());
-    Path::new("out").join(format!("{stem}-{suffix}"))
-}
-
 /// `vibrobot steady`.
 pub fn steady(path: &Path, sets: &[String], args: &SteadyArgs, out: Option<PathBuf>) -> Result<()> {
     let options = args.options()?;
     let (s, model) = crate::files::load_lumped(path, sets)?;
     let st = model.steady(&s, &options.steady(&s), None, true).context("simulation failed")?;
-    let target = out.unwrap_or_else(|| default_out(path, "steady"));
+    let target = out.unwrap_or_else(|| default_out(path, Some("steady"), sets));
     let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;
     fs::write(dir.path("strobe.csv"), output::strobe_csv(&model, &st))?;
     let json = output::steady_json(&model, &s, &options, &st);
     fs::write(dir.path("steady.json"), serde_json::to_string_pretty(&json)? + "\n")?;
     let written = dir.commit()?;
     println!(
-        "{}: {} after a transient of {:.4} s; steady mean speed {:.6} m/s (speed {:.6} .. {:.6} m/s)",
+        "{}: {} after a transient of {:.4} s; steady mean speed {} m/s (speed {} .. {} m/s)",
         model.kind(),
         st.periodicity.label(),
         st.transient_s,
-        st.steady_mean_speed_m_s,
-        st.min_speed_m_s,
-        st.max_speed_m_s
+        fixed(st.steady_mean_speed_m_s, 6),
+        fixed(st.min_speed_m_s, 6),
+        fixed(st.max_speed_m_s, 6)
     );
     if !st.converged {
         println!(
@@ -108,7 +106,7 @@ pub struct SweepArgs {
     /// Override a scenario value for every point (repeatable).
     #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
     pub set: Vec<String>,
-    /// Output directory [default: out/<scenario>-sweep]. With --shard: the shared directory
+    /// Output directory [default: out/<scenario>-sweep, with +KEY=VALUE appended for each --set]. With --shard: the shared directory
     /// that receives this shard's part file.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -122,15 +120,18 @@ pub struct SweepArgs {
     pub steady: SteadyArgs,
 }
 
+/// A progress bar on stderr over `n` points (hidden when stderr is not a terminal).
 pub(crate) fn progress(n: usize) -> ProgressBar {
+    progress_of(n, "{bar:40} {pos}/{len} points  {per_sec}  eta {eta}")
+}
+
+/// A progress bar over `n` steps drawn by `template` (hidden when stderr is not a terminal).
+pub(crate) fn progress_of(n: usize, template: &str) -> ProgressBar {
     if !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();
     }
     let bar = ProgressBar::new(n as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} points  {per_sec}  eta {eta}")
-            .expect("valid progress template"),
-    );
+    bar.set_style(ProgressStyle::with_template(template).expect("valid progress template"));
     bar
 }
 
@@ -181,7 +182,7 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
         Some(s) => s.indices(total),
         None => (0..total).collect(),
     };
-    let target = a.out.clone().unwrap_or_else(|| default_out(scenario, "sweep"));
+    let target = a.out.clone().unwrap_or_else(|| default_out(scenario, Some("sweep"), &a.set));
     let cancel = crate::interrupt::first_signal_cancels();
     let bar = progress(indices.len());
     let started = Instant::now();
@@ -263,7 +264,7 @@ pub struct BifurcationArgs {
     /// Stroboscopic samples kept at each value.
     #[arg(long, default_value_t = 40)]
     pub samples: usize,
-    /// Output directory [default: out/<scenario>-bifurcation].
+    /// Output directory [default: out/<scenario>-bifurcation, with +KEY=VALUE appended for each --set].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
 }
@@ -279,7 +280,7 @@ pub fn bifurcation_cmd(a: &BifurcationArgs) -> Result<()> {
     let started = Instant::now();
     let cols = bifurcation::bifurcation(&study, &opts);
     let key = &study.grid.axes[0].key;
-    let target = a.out.clone().unwrap_or_else(|| default_out(&a.scenario, "bifurcation"));
+    let target = a.out.clone().unwrap_or_else(|| default_out(&a.scenario, Some("bifurcation"), &a.set));
     let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;
     fs::write(dir.path("bifurcation.csv"), bifurcation::render(key, names, &cols))?;
     bifurcation_figure(&dir.path("bifurcation"), key, names, &cols, a.continuation)?;

@@ -89,6 +89,37 @@ pub struct Key {
     pub meaning: &'static str,
 }
 
+/// Short names of the keys figures plot, with the paper's symbols; [`Key::label`] falls back
+/// on the first clause of a key's meaning for the others.
+const SHORT_NAMES: &[(&str, &str)] = &[
+    ("robot.m1", "body mass m₁"),
+    ("robot.m2", "rotor or plunger mass m₂"),
+    ("robot.r", "eccentricity r"),
+    ("robot.k1", "return spring k₁"),
+    ("robot.c1", "plunger damping c₁"),
+    ("robot.k2", "buffer stiffness k₂"),
+    ("robot.c2", "buffer damping c₂"),
+    ("robot.delta0", "gap δ₀"),
+    ("robot.rolling_resistance_n", "rolling resistance F_r"),
+    ("robot.rolling_damping_n_s_m", "rolling damping c_r"),
+    ("robot.contact_exponent", "Hunt–Crossley exponent n"),
+    ("robot.contact_damping_s_m", "Hunt–Crossley damping λ"),
+    ("excitation.frequency_hz", "frequency f"),
+    ("excitation.amplitude_n", "force amplitude F₀"),
+    ("excitation.duty", "duty cycle"),
+    ("excitation.phase_rad", "phase φ₀"),
+    ("ground.incline_deg", "incline α"),
+    ("ground.mu_s", "static friction μ_s"),
+    ("ground.mu_k", "kinetic friction μ_k"),
+    ("ground.mu_s_back", "static friction backwards μ_s,back"),
+    ("ground.mu_k_back", "kinetic friction backwards μ_k,back"),
+    ("coil.voltage_v", "coil voltage U₀"),
+    ("coil.resistance_ohm", "coil resistance R"),
+    ("motor.stall_torque_nm", "stall torque T_s"),
+    ("motor.no_load_speed_rad_s", "no-load speed Ω₀"),
+    ("simulation.t_end_s", "simulated time"),
+];
+
 /// A number as the docs print it: plain strictly between 1e-4 and 1e6, scientific elsewhere.
 fn doc_number(v: f64) -> String {
     let a = v.abs();
@@ -96,6 +127,28 @@ fn doc_number(v: f64) -> String {
         format!("{v}")
     } else {
         format!("{v:e}")
+    }
+}
+
+impl Key {
+    /// The key as an axis names it, in the figures' style `name, unit` (`gap δ₀, m`; no unit
+    /// for a dimensionless key).
+    pub fn label(&self) -> String {
+        let name = SHORT_NAMES.iter().find(|(path, _)| *path == self.path).map_or_else(
+            || {
+                let clause = self.meaning.split([';', '(', ',']).next().unwrap_or(self.meaning).trim();
+                if clause.is_empty() {
+                    self.path.to_string()
+                } else {
+                    clause.to_string()
+                }
+            },
+            |(_, name)| name.to_string(),
+        );
+        match self.unit {
+            "-" | "" => name,
+            unit => format!("{name}, {}", unit.replace("^2", "²")),
+        }
     }
 }
 
@@ -407,6 +460,22 @@ mod tests {
         assert_eq!(Domain::Count { min: 1, max: u64::MAX }.describe(), ">= 1");
         assert_eq!(M1.default_text(), "1.05");
         assert_eq!(GRAZE_SPEED.default_text(), "1e-8");
+    }
+
+    #[test]
+    fn labels_name_the_quantity_and_its_unit() {
+        assert_eq!(FREQUENCY.label(), "frequency f, Hz");
+        assert_eq!(M1.label(), "body mass m₁, kg");
+        assert_eq!(ROLLING_DAMPING.label(), "rolling damping c_r, N s/m");
+        // Without a short name: the first clause of the meaning.
+        let key = Key {
+            path: "test.length_m",
+            unit: "kg m^2",
+            default: DefaultValue::Required,
+            domain: Domain::Real(Range::Finite),
+            meaning: "a length (in a test); more",
+        };
+        assert_eq!(key.label(), "a length, kg m²");
     }
 
     #[test]

@@ -6,9 +6,11 @@
 //! - [`registry`]: which model a scenario's `robot.kind` builds, and running it;
 //! - [`output`]: the files a run writes (`timeseries.csv`, `events.csv`, `summary.json`);
 //! - [`outdir`]: an output directory that appears whole or not at all;
-//! - [`paper`]: the paper's cases, printed parameters and reported figures.
+//! - [`paper`]: the paper's cases, printed parameters and reported figures;
+//! - [`number`]: numbers printed to the digits that mean something, never `-0`.
 
 pub mod keys;
+pub mod number;
 pub mod outdir;
 pub mod output;
 pub mod paper;

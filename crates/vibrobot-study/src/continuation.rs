@@ -129,12 +129,29 @@ pub struct Branch {
     pub name: String,
     pub points: Vec<BranchPoint>,
     /// `None`: the branch reached the end of the range.
-    pub stopped: Option<String>,
+    pub stopped: Option<End>,
     /// Simulated time spent on the branch (every run, in excitation periods; for a doubled
     /// branch, locating its doubling and switching included).
     pub periods_simulated: f64,
     /// Period doublings of this branch where no doubled branch was found, and why.
     pub switch_failures: Vec<String>,
+}
+
+/// Where a branch ended before the end of the range, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct End {
+    /// The parameter of the branch's last point.
+    pub parameter: f64,
+    /// What happened there, in words.
+    pub reason: String,
+    /// Whether a doubled branch ended by meeting the primary branch again.
+    pub returned: bool,
+}
+
+impl End {
+    fn at(parameter: f64, reason: impl Into<String>) -> End {
+        End { parameter, reason: reason.into(), returned: false }
+    }
 }
 
 /// Why no branch could start.
@@ -251,7 +268,7 @@ pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Vec
             primary.periods_simulated += spent;
             match doubled {
                 Ok(d) => {
-                    if d.stopped.as_deref().is_some_and(|w| w.starts_with(RETURNED)) {
+                    if d.stopped.as_ref().is_some_and(|end| end.returned) {
                         returned.extend(d.points.last().map(|p| p.parameter));
                     }
                     branches.push(d);
@@ -267,8 +284,21 @@ pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Vec
     Ok(branches)
 }
 
-/// How a doubled branch's `stopped` begins when it ends on the primary branch.
-const RETURNED: &str = "returned to the period";
+/// Why a branch ends where the corrector finds no orbit even at the smallest step, in words
+/// that say where: next to a change of the event sequence (among the last few points) the map
+/// is not smooth, the usual end of a branch of a hybrid system.
+fn corrector_failed(points: &[BranchPoint]) -> String {
+    let near = points.iter().rev().take(5).find(|p| p.labels.contains(&Label::EventSequence));
+    match near {
+        Some(p) => format!(
+            "the corrector did not converge next to the change of the event sequence at {}, where the \
+             map is not smooth; the branch is followed no further",
+            vibrobot_scenario::number::significant(p.parameter, 6)
+        ),
+        None => "the corrector did not converge even at the smallest step; the branch is followed no further"
+            .into(),
+    }
+}
 
 /// What the continuation of any branch shares: the family, the settings, the unknowns' size.
 struct Tracer<'a> {
@@ -430,13 +460,13 @@ impl Tracer<'_> {
             let Some((v, speed, ev, iterations)) = self.correct(&pred, &t, multiple, &mut periods) else {
                 ds *= 0.5;
                 if ds < min_step {
-                    stopped = Some(format!("the corrector failed at {} = {}", opts.key, self.param(u[m])));
+                    stopped = Some(End::at(self.param(u[m]), corrector_failed(&points)));
                     break;
                 }
                 continue;
             };
             let Some(mut t_new) = self.tangent(&ev.jac, &t) else {
-                stopped = Some(format!("singular tangent at {} = {}", opts.key, self.param(v[m])));
+                stopped = Some(End::at(self.param(v[m]), "the tangent is singular here"));
                 break;
             };
             if t_new.dot(&t) < 0.0 {
@@ -445,16 +475,16 @@ impl Tracer<'_> {
             if let (Some(n), Some(g)) = (from, &gap) {
                 match self.half_gap(&v, n, &mut periods) {
                     Ok(g_new) if g_new.dot(g) < 0.0 => {
-                        stopped = Some(format!(
-                            "{RETURNED}-{n} branch at a period doubling near {} = {:.4}",
-                            opts.key,
-                            self.param(v[m])
-                        ));
+                        stopped = Some(End {
+                            parameter: self.param(v[m]),
+                            reason: format!("it meets the period-{n} branch again at a period doubling"),
+                            returned: true,
+                        });
                         break;
                     }
                     Ok(g_new) => gap = Some(g_new),
                     Err(err) => {
-                        stopped = Some(format!("at {} = {}: {err}", opts.key, self.param(v[m])));
+                        stopped = Some(End::at(self.param(v[m]), err.to_string()));
                         break;
                     }
                 }

@@ -77,6 +77,8 @@ pub enum OptimizeError {
 #[derive(Debug, Clone, Copy)]
 pub struct Field {
     pub name: &'static str,
+    /// The axis label of figures (`steady mean speed, m/s`).
+    pub label: &'static str,
     get: Getter,
 }
 
@@ -92,6 +94,12 @@ impl Field {
         self.get.number(p).filter(|v| v.is_finite())
     }
 
+    /// The unit of the field's values (` m/s`, with its leading space; empty for a number
+    /// without a unit).
+    pub fn unit(&self) -> String {
+        self.label.rsplit_once(", ").map_or(String::new(), |(_, unit)| format!(" {unit}"))
+    }
+
     /// The field called `name`.
     pub fn find(name: &str) -> Option<Field> {
         fields().find(|f| f.name == name)
@@ -100,10 +108,11 @@ impl Field {
 
 /// The numeric result columns of `sweep.csv`.
 fn fields() -> impl Iterator<Item = Field> {
-    COLUMNS
-        .iter()
-        .filter(|c| matches!(c.get, Getter::Real(_) | Getter::Count(_)))
-        .map(|c| Field { name: c.name, get: c.get })
+    COLUMNS.iter().filter(|c| matches!(c.get, Getter::Real(_) | Getter::Count(_))).map(|c| Field {
+        name: c.name,
+        label: c.label,
+        get: c.get,
+    })
 }
 
 fn field_names() -> String {
@@ -123,6 +132,11 @@ pub struct Bound {
 }
 
 impl Bound {
+    /// Whether `x` lies on (or beyond) one of the bounds.
+    pub fn at_bound(&self, x: f64) -> bool {
+        x <= self.lo || x >= self.hi
+    }
+
     /// Parses `KEY=LO:HI` (a key that takes a number, `LO < HI`).
     pub fn parse(spec: &str) -> Result<Bound, OptimizeError> {
         let syntax = || OptimizeError::BoundSyntax { spec: spec.into() };

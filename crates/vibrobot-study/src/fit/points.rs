@@ -30,6 +30,15 @@ pub const STEADY_T_MAX: f64 = 20.0;
 
 /// The columns a point can read.
 const STATES: [&str; 4] = ["x1", "v1", "a1", "x2"];
+/// The unit of a state column (`x1`, `v1`, `a1`, `x2`), as figures and reports write it.
+pub fn column_unit(column: &str) -> &'static str {
+    match column {
+        "v1" | "v2" => "m/s",
+        "a1" => "m/s²",
+        _ => "m",
+    }
+}
+
 /// Every key of a point.
 const KEYS: [&str; 8] = ["quantity", "t_s", "from_s", "to_s", "frequency_hz", "value", "tolerance", "source"];
 /// The keys every point has.
@@ -66,6 +75,11 @@ impl Measure {
             Measure::Min { to, .. } | Measure::Max { to, .. } => Some(*to),
             Measure::SteadyMeanSpeed => None,
         }
+    }
+
+    /// The unit of the value (`m`, `m/s`, `m/s²`).
+    pub fn unit(&self) -> &'static str {
+        self.column().map_or("m/s", column_unit)
     }
 
     /// "x1 at 1 s", "v1 max over 0.5–1 s", "steady mean speed".
