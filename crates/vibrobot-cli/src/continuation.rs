@@ -56,7 +56,8 @@ pub fn run(
     let target = out.unwrap_or_else(|| default_out(path, Some("continue"), sets));
     let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;
     fs::write(dir.path("branch.csv"), branch_csv(&branches, &key, model.relative_names()))?;
-    let title = format!("{stem}: periodic orbits against {key}");
+    let against = vibrobot_study::figure::key_label(&key);
+    let title = format!("Periodic orbits against {} ({stem})", vibrobot_study::figure::label_name(&against));
     branch_figure(&dir.path("branch"), &title, &key, &branches)?;
     let written = dir.commit()?;
     let points: usize = branches.iter().map(|b| b.points.len()).sum();

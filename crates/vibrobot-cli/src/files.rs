@@ -27,6 +27,12 @@ pub fn title(s: &Scenario, model: &Model) -> String {
     s.title().map_or_else(|| model.title(), str::to_owned)
 }
 
+/// Title of a run's figures: the scenario's title, the duration and the scenario's `name`,
+/// so that runs of one robot at other durations or from other files tell themselves apart.
+pub fn run_title(s: &Scenario, model: &Model, name: &str) -> String {
+    format!("{}, {} s ({name})", title(s, model), s.t_end())
+}
+
 /// The plotted series of a run.
 pub fn series<'a>(label: String, run: &'a Run) -> Series<'a> {
     let tr = &run.trajectory;
@@ -42,24 +48,31 @@ pub fn figure_decimator(s: &Scenario) -> Decimator {
     Decimator::new(0.0, s.t_end(), s.timeseries_rows() as usize, FIGURE_BUCKETS)
 }
 
-/// Writes the data files, the resolved scenario and the figure of a run that kept its samples
-/// and events into `dir`.
-pub fn write_run(dir: &Path, s: &Scenario, model: &Model, run: &Run) -> Result<()> {
+/// Writes the data files, the resolved scenario and the figure of a run of the scenario `name`
+/// that kept its samples and events into `dir`.
+pub fn write_run(dir: &Path, name: &str, s: &Scenario, model: &Model, run: &Run) -> Result<()> {
     fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let ctx = |f: &str| format!("writing {}", dir.join(f).display());
     write_timeseries(&dir.join("timeseries.csv"), run).with_context(|| ctx("timeseries.csv"))?;
     write_events(&dir.join("events.csv"), run).with_context(|| ctx("events.csv"))?;
-    finish_run(dir, s, model, run, &decimate(&run.trajectory, FIGURE_BUCKETS))
+    finish_run(dir, name, s, model, run, &decimate(&run.trajectory, FIGURE_BUCKETS))
 }
 
-/// Writes `summary.json`, the resolved scenario and the figure (from `figure`) of a run into
-/// `dir`, whose data files are already written.
-pub fn finish_run(dir: &Path, s: &Scenario, model: &Model, run: &Run, figure: &Decimated) -> Result<()> {
+/// Writes `summary.json`, the resolved scenario and the figure (from `figure`) of a run of the
+/// scenario `name` into `dir`, whose data files are already written.
+pub fn finish_run(
+    dir: &Path,
+    name: &str,
+    s: &Scenario,
+    model: &Model,
+    run: &Run,
+    figure: &Decimated,
+) -> Result<()> {
     let ctx = |f: &str| format!("writing {}", dir.join(f).display());
     write_summary(&dir.join("summary.json"), model, &s.options(), run)
         .with_context(|| ctx("summary.json"))?;
     fs::write(dir.join("scenario.toml"), s.to_toml()).with_context(|| ctx("scenario.toml"))?;
-    let title = title(s, model);
+    let title = run_title(s, model, name);
     let steps;
     let figure = if figure.thinned {
         steps = figure.steps();

@@ -112,7 +112,10 @@ pub fn write(folder: &Path, problem: &FitProblem, f: &Fit) -> Result<()> {
     match &problem.data {
         Data::Trace(trace) => overlay(&stem, problem, trace, &f.x)?,
         Data::Points(points) => {
-            fit::figure::points(&stem, &format!("Fit to {}", problem.origin), points, &f.residuals)?;
+            let keys: Vec<&str> = problem.bounds.iter().map(|b| b.key.path).collect();
+            let title =
+                format!("{} fitted to the {} points of {}", keys.join(", "), points.len(), problem.origin);
+            fit::figure::points(&stem, &title, points, &f.residuals)?;
         }
     }
     Ok(())

@@ -23,6 +23,8 @@ use vibrobot_scenario::output::{write_events, write_json, write_timeseries};
 use vibrobot_scenario::paper::{self, Comparison};
 use vibrobot_scenario::{Model, Scenario, ScenarioError};
 
+use vibrobot_study::figure::capitalised;
+
 use crate::files;
 use crate::study::progress_of;
 
@@ -53,7 +55,7 @@ fn write(dir: &Path, s: &Scenario, p: &MultibodyParams, mb: &MultibodyRun, title
 }
 
 fn title(s: &Scenario) -> String {
-    format!("{} robot (multibody), f = {} Hz", s.kind(), s.frequency_hz())
+    format!("{} robot (multibody), f = {} Hz, {} s", capitalised(s.kind()), s.frequency_hz(), s.t_end())
 }
 
 /// `vibrobot run` of a multibody scenario.
@@ -273,9 +275,17 @@ pub fn compare(scenario: Option<&Path>, sets: &[String], out: &Path) -> Result<(
             vec![files::series("lumped".into(), &lumped_run), files::series("multibody".into(), &mb.run)];
         let title = if let Some(fr) = &flight_run {
             series.push(files::series("lumped, flight".into(), fr));
-            format!("{} at {f} Hz: lumped without and with flight, and multibody", case.lumped.1.kind())
+            format!(
+                "{} robot at {f} Hz, {} s: lumped without and with flight, and multibody",
+                capitalised(case.lumped.1.kind()),
+                case.mb_s.t_end()
+            )
         } else {
-            format!("{} at {f} Hz: lumped and multibody", case.lumped.1.kind())
+            format!(
+                "{} robot at {f} Hz, {} s: lumped and multibody",
+                capitalised(case.lumped.1.kind()),
+                case.mb_s.t_end()
+            )
         };
         kinematics(&dir.path(name), &title, &series)?;
         fs::write(dir.path(&format!("{name}_animation.svg")), animation(p, &mb, &title))?;
@@ -503,7 +513,7 @@ fn across_lift_off(case: &Case, dir: &OutDir, bar: &ProgressBar) -> Result<Strin
     }
     let title = format!(
         "{} robot across lift-off (lumped lift-off at {f_lift:.2} Hz), {} s runs",
-        case.lumped.1.kind(),
+        capitalised(case.lumped.1.kind()),
         case.mb_s.t_end()
     );
     xy(&dir.path("lift_off"), &title, "frequency f, Hz", "mean speed, m/s", &curves, Scale::default())?;

@@ -10,6 +10,7 @@ use vibrobot_plot::{heatmap_with_path, xy, Curve, Map, Scale, Style};
 use vibrobot_scenario::number::significant;
 use vibrobot_scenario::outdir::OutDir;
 use vibrobot_scenario::Scenario;
+use vibrobot_study::figure::{capitalised, key_label, label_name};
 use vibrobot_study::optimize::polish::{Polish, Status};
 use vibrobot_study::optimize::{
     self, landscape, parse_bounds, Constraint, Objective, Outcome, Problem, Settings, Stage, Stop,
@@ -177,12 +178,11 @@ fn convergence_figure(stem: &Path, p: &Problem, o: &Outcome) -> Result<()> {
             Curve { label: "gradient polish".into(), x: &polish.0, y: &polish.1, style: Style::Markers },
         );
     }
-    let field = p.objective.field.name;
     xy(
         stem,
         &format!("Convergence of {}", p.objective.spec()),
         "evaluation",
-        field,
+        p.objective.field.label,
         &curves,
         Scale::default(),
     )?;
@@ -239,7 +239,6 @@ fn feasible_only(p: &Problem) -> &'static str {
 /// The coarse landscape with the path of improvements drawn on it: a curve over one key, a
 /// map over two.
 fn landscape_figure(stem: &Path, p: &Problem, o: &Outcome, land: &optimize::Landscape) -> Result<()> {
-    let field = p.objective.field.name;
     let mut path: Vec<&[f64]> = Vec::new();
     let mut last = None;
     for (r, b) in o.history.iter().zip(o.best_so_far(p)) {
@@ -266,8 +265,14 @@ fn landscape_figure(stem: &Path, p: &Problem, o: &Outcome, land: &optimize::Land
                 },
                 Curve { label: "optimiser's evaluations".into(), x: &px, y: &py, style: Style::Markers },
             ];
-            let title = format!("{field} against {}{}", ax.key, feasible_only(p));
-            xy(stem, &title, &ax.key, field, &curves, Scale::default())?;
+            let x_label = key_label(&ax.key);
+            let title = format!(
+                "{} against {}{}",
+                capitalised(label_name(p.objective.field.label)),
+                label_name(&x_label),
+                feasible_only(p)
+            );
+            xy(stem, &title, &x_label, p.objective.field.label, &curves, Scale::default())?;
         }
         [ax, ay] => {
             // Grid order has the first key slowest; the map wants rows of constant y.
@@ -276,17 +281,26 @@ fn landscape_figure(stem: &Path, p: &Problem, o: &Outcome, land: &optimize::Land
             for (k, v) in land.objective.iter().enumerate() {
                 values[(k % ny) * nx + k / ny] = *v;
             }
+            let (x_label, y_label) = (key_label(&ax.key), key_label(&ay.key));
+            let missing = if p.constraints.is_empty() {
+                "the run failed"
+            } else {
+                "infeasible: a constraint fails (or the run failed)"
+            };
             let map = Map {
-                x_label: &ax.key,
-                y_label: &ay.key,
-                value_label: field,
+                x_label: &x_label,
+                y_label: &y_label,
+                value_label: p.objective.field.label,
+                missing,
                 xs: &ax.values,
                 ys: &ay.values,
                 values: &values,
             };
             let points: Vec<(f64, f64)> = path.iter().map(|v| (v[0], v[1])).collect();
-            let title =
-                format!("{field}: the optimiser's improvements over a {nx} x {ny} sweep{}", feasible_only(p));
+            let title = format!(
+                "{}: the optimiser's improvements over a {nx} × {ny} sweep",
+                capitalised(label_name(p.objective.field.label))
+            );
             heatmap_with_path(stem, &title, &map, &points)?;
         }
         _ => unreachable!("a landscape has one or two keys"),

@@ -55,7 +55,7 @@ pub fn orbit(
     let steady_speed = found.filter(|&m| m == n).map(|_| st.steady_mean_speed_m_s);
     let json = orbit_json(&model, &orbit, steady_speed);
     fs::write(dir.path("orbit.json"), serde_json::to_string_pretty(&json)? + "\n")?;
-    let title = format!("{}: period-{n} orbit", crate::files::title(&s, &model));
+    let title = format!("{}, period-{n} orbit", crate::files::title(&s, &model));
     orbit_figures(&dir.path("orbit"), &title, &model, &t, &y)?;
     let written = dir.commit()?;
     let moduli: Vec<String> = orbit.multipliers.iter().map(|z| format!("{:.6}", z.0.hypot(z.1))).collect();

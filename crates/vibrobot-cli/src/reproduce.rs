@@ -62,21 +62,23 @@ fn speed_against_frequency(stem: &Path) -> Result<()> {
         .iter()
         .map(|c| (c.frequency_hz, paper::reported(c, Measure::Displacement).value))
         .unzip();
+    // vibrobot keeps one colour in both panels; the paper's values are the black open diamonds
+    // of every figure.
     let speeds = [
-        Curve { label: "vibrobot, steady mean speed".into(), x: &f, y: &measured, style: Style::Markers },
+        Curve { label: "vibrobot".into(), x: &f, y: &measured, style: Style::Markers },
         Curve {
             label: "closed form m₂ r ω / (m₁ + m₂)".into(), x: &f, y: &exact, style: Style::Reference
         },
     ];
     let displacements = [
-        Curve { label: "vibrobot, Fig. 6 scenario".into(), x: &fine, y: &one_second, style: Style::Line },
-        Curve { label: "paper Fig. 6".into(), x: &pf, y: &pv, style: Style::Markers },
+        Curve { label: "vibrobot".into(), x: &fine, y: &one_second, style: Style::Line },
+        Curve { label: "paper, Fig. 6".into(), x: &pf, y: &pv, style: Style::Reported },
     ];
     let panels = [
-        Axes { y_label: "mean speed, m/s", curves: &speeds },
-        Axes { y_label: "displacement in 1 s, m", curves: &displacements },
+        Axes { y_label: "steady mean speed, m/s", curves: &speeds },
+        Axes { y_label: "displacement in 1 s (Fig. 6 scenario), m", curves: &displacements },
     ];
-    let title = "Centrifugal robot against frequency";
+    let title = "Centrifugal robot against frequency, printed parameters";
     stacked_xy(stem, title, "frequency f, Hz", &panels, Scale::default())?;
     Ok(())
 }
@@ -105,7 +107,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
     let mut done = Vec::new();
     for case in paper::CASES {
         let d = simulate(case, &[])?;
-        files::write_run(&dir.root().join(case.name), &d.scenario, &d.model, &d.run)?;
+        files::write_run(&dir.root().join(case.name), case.name, &d.scenario, &d.model, &d.run)?;
         println!(
             "{:<26} x1({} s) = {:.4} m",
             case.name, d.run.summary.t_end_s, d.run.summary.final_displacement_m
@@ -119,16 +121,25 @@ pub fn reproduce(out: &Path) -> Result<()> {
     }
 
     let by = |case: &Case| done.iter().find(|d| d.name == case.name).expect("case ran");
-    // Titles say which of the paper's figures a run stands for (and for Figs. 7-8, which are
-    // SolidWorks Motion results at a frequency the paper does not state, what was assumed).
-    let single = |stem: &str, d: &Done, paper: &str| -> Result<()> {
-        let title = format!("{} ({paper})", files::title(&d.scenario, &d.model));
-        kinematics(&dir.path(stem), &title, &[files::series(title.clone(), &d.run)])?;
+    // Titles name the run; the legend says which of the paper's figures it stands beside (and
+    // for Figs. 7-8, which are SolidWorks Motion results at a frequency the paper does not
+    // state, that the curve is vibrobot's equations at an assumed 6 Hz, not SolidWorks').
+    let single = |stem: &str, d: &Done, legend: &str| -> Result<()> {
+        let title = files::run_title(&d.scenario, &d.model, d.name);
+        kinematics(&dir.path(stem), &title, &[files::series(legend.into(), &d.run)])?;
         Ok(())
     };
-    single("fig5_solenoid", by(&paper::FIG5), "paper Fig. 5")?;
-    single("fig7_solenoid", by(&paper::FIG7), "paper Fig. 7, SolidWorks Motion; 6 Hz assumed")?;
-    single("fig8_centrifugal", by(&paper::FIG8), "paper Fig. 8, SolidWorks Motion; 6 Hz assumed")?;
+    single("fig5_solenoid", by(&paper::FIG5), "vibrobot's lumped equations, for the paper's Fig. 5")?;
+    single(
+        "fig7_solenoid",
+        by(&paper::FIG7),
+        "vibrobot's lumped equations at 6 Hz (assumed), beside the paper's Fig. 7, a SolidWorks Motion run",
+    )?;
+    single(
+        "fig8_centrifugal",
+        by(&paper::FIG8),
+        "vibrobot's lumped equations at 6 Hz (assumed), beside the paper's Fig. 8, a SolidWorks Motion run",
+    )?;
     let fig6: Vec<_> = [&paper::FIG6_3HZ, &paper::FIG6_6HZ, &paper::FIG6_9HZ]
         .iter()
         .map(|c| {
@@ -136,7 +147,11 @@ pub fn reproduce(out: &Path) -> Result<()> {
             files::series(format!("f = {} Hz", d.scenario.frequency_hz()), &d.run)
         })
         .collect();
-    kinematics(&dir.path("fig6_centrifugal"), "Centrifugal robot at 3, 6 and 9 Hz (paper Fig. 6)", &fig6)?;
+    kinematics(
+        &dir.path("fig6_centrifugal"),
+        "Centrifugal robot at 3, 6 and 9 Hz, 1 s: vibrobot's lumped equations, for the paper's Fig. 6",
+        &fig6,
+    )?;
     speed_against_frequency(&dir.path("speed_vs_frequency"))?;
 
     let cases: Vec<(&str, &Run)> = done.iter().map(|d| (d.name, &d.run)).collect();

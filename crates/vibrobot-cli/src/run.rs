@@ -35,7 +35,8 @@ pub fn run(path: &Path, sets: &[String], out: Option<PathBuf>) -> Result<()> {
     let figure = sink.finish()?;
     let run = run.context("simulation failed")?;
     let compute = started.elapsed();
-    files::finish_run(dir.root(), &scenario, &model, &run, &figure)?;
+    let name = path.file_stem().map_or("run".into(), |s| s.to_string_lossy().into_owned());
+    files::finish_run(dir.root(), &name, &scenario, &model, &run, &figure)?;
     let written = dir.commit().with_context(|| format!("moving output into {}", target.display()))?;
     let s = &run.summary;
     if let Some(g) = s.ground.as_ref().filter(|g| g.airborne_fraction.is_none()) {

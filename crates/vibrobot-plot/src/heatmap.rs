@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::{both, msg, tick, Figure, PlotError};
+use crate::{both, legend, msg, tick, Entry, Figure, Marker, PlotError, Style, LEGEND_BAND};
 
 /// Viridis-like colour ramp (perceptually ordered, readable in grey), `u` in `[0, 1]`.
 fn ramp(u: f64) -> RGBColor {
@@ -25,12 +25,14 @@ fn ramp(u: f64) -> RGBColor {
 }
 
 /// A value over a 2-D grid: `values[iy * xs.len() + ix]` at `(xs[ix], ys[iy])`, `None`
-/// where a point failed (drawn grey).
+/// where a point has no value (drawn grey, explained by `missing` in a legend above the map).
 pub struct Map<'a> {
     pub x_label: &'a str,
     pub y_label: &'a str,
     /// Label of the colour bar.
     pub value_label: &'a str,
+    /// What a grey cell means (`the run failed`, `a constraint fails`).
+    pub missing: &'a str,
     pub xs: &'a [f64],
     pub ys: &'a [f64],
     pub values: &'a [Option<f64>],
@@ -59,6 +61,31 @@ impl Figure for Heatmap<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let m = self.map;
         let root = root.titled(self.title, ("sans-serif", 24)).map_err(msg)?;
+        let grey = RGBColor(200, 200, 200);
+        let ink = RGBColor(213, 94, 0);
+        let mut entries = Vec::new();
+        if m.values.iter().any(|v| !v.is_some_and(f64::is_finite)) {
+            entries.push(Entry {
+                label: m.missing,
+                style: Style::Shape(Marker::Square),
+                colour: grey.to_rgba(),
+            });
+        }
+        if !self.path.is_empty() {
+            entries.push(Entry {
+                label: "the optimiser's improvements",
+                style: Style::Line,
+                colour: ink.to_rgba(),
+            });
+            entries.push(Entry { label: "best (ringed)", style: Style::Markers, colour: ink.to_rgba() });
+        }
+        let root = if entries.is_empty() {
+            root
+        } else {
+            let (band, rest) = root.split_vertically(LEGEND_BAND);
+            legend(&band, &entries)?;
+            rest
+        };
         let (main, bar) = root.split_horizontally(root.dim_in_pixel().0 - 150);
         let finite = m.values.iter().flatten().copied().filter(|v| v.is_finite());
         let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
@@ -87,13 +114,12 @@ impl Figure for Heatmap<'_> {
             let (iy, ix) = (k / nx, k % nx);
             let colour = match v {
                 Some(v) if v.is_finite() => ramp((v - lo) / (hi - lo)).filled(),
-                _ => RGBColor(200, 200, 200).filled(),
+                _ => grey.filled(),
             };
             Rectangle::new([(ex[ix], ey[iy]), (ex[ix + 1], ey[iy + 1])], colour)
         });
         chart.draw_series(cells).map_err(msg)?;
         if let Some(&last) = self.path.last() {
-            let ink = RGBColor(213, 94, 0);
             chart
                 .draw_series(LineSeries::new(self.path.iter().copied(), WHITE.stroke_width(4)))
                 .map_err(msg)?;

@@ -33,7 +33,8 @@ impl Figure for Kinematics<'_> {
         let (title, series) = (self.title, self.series);
         let err = msg;
         let root = root.titled(title, ("sans-serif", 24)).map_err(err)?;
-        let root = if series.len() > 1 {
+        // A single run's label is a legend too where it says more than the title.
+        let root = if series.len() > 1 || series.first().is_some_and(|s| s.label != title) {
             let (band, rest) = root.split_vertically(LEGEND_BAND);
             let entries: Vec<Entry> = series
                 .iter()

@@ -20,6 +20,7 @@ mod energy;
 mod envelope;
 mod heatmap;
 mod kinematics;
+mod marker;
 mod raster;
 mod scatter;
 mod xy;
@@ -37,6 +38,7 @@ use thiserror::Error;
 pub use energy::{energy, Account};
 pub use heatmap::{heatmap, heatmap_with_path, Map};
 pub use kinematics::{kinematics, Series};
+pub use marker::Marker;
 pub use scatter::{scatter, Panel};
 pub use xy::{stacked_xy, xy, Axes, Curve, Scale, Style};
 
@@ -182,14 +184,19 @@ pub(crate) fn legend<DB: DrawingBackend>(
     let (mut x, y) = ((w as i32 - total) / 2, h as i32 / 2);
     for (e, width) in entries.iter().zip(widths) {
         let c = e.colour;
+        let centre = (x + sample / 2, y);
         match e.style {
-            Style::Line => band.draw(&PathElement::new(vec![(x, y), (x + sample, y)], c.stroke_width(3))),
+            Style::Line => {
+                band.draw(&PathElement::new(vec![(x, y), (x + sample, y)], c.stroke_width(3))).map_err(msg)?
+            }
             Style::Reference => band
-                .draw(&PathElement::new(vec![(x, y), (x + 10, y)], c.stroke_width(1)))
-                .and(band.draw(&PathElement::new(vec![(x + 16, y), (x + sample, y)], c.stroke_width(1)))),
-            Style::Markers => band.draw(&Circle::new((x + sample / 2, y), 4, c.filled())),
+                .draw(&PathElement::new(vec![(x, y), (x + 10, y)], c.stroke_width(2)))
+                .and(band.draw(&PathElement::new(vec![(x + 16, y), (x + sample, y)], c.stroke_width(2))))
+                .map_err(msg)?,
+            Style::Markers => marker::draw(band, Marker::Circle, centre, c)?,
+            Style::Shape(m) => marker::draw(band, m, centre, c)?,
+            Style::Reported => marker::draw(band, Marker::OpenDiamond, centre, c)?,
         }
-        .map_err(msg)?;
         band.draw_text(e.label, &font, (x + sample + gap, y)).map_err(msg)?;
         x += width + space;
     }
@@ -372,8 +379,15 @@ mod tests {
         }
         let ys = [0.1, 0.2, 0.3];
         let values: Vec<Option<f64>> = (0..60).map(|k| if k == 7 { None } else { Some(k as f64) }).collect();
-        let map =
-            Map { x_label: "f", y_label: "gap", value_label: "speed, m/s", xs: &x, ys: &ys, values: &values };
+        let map = Map {
+            x_label: "f",
+            y_label: "gap",
+            value_label: "speed, m/s",
+            missing: "failed",
+            xs: &x,
+            ys: &ys,
+            values: &values,
+        };
         check(&heatmap(&dir.path().join("map"), "Design map", &map).unwrap(), "Design map", "speed, m/s");
         let bad = Map { values: &values[..10], ..map };
         assert!(heatmap(&dir.path().join("bad"), "x", &bad).is_err());

@@ -7,6 +7,7 @@ use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use crate::marker::{self, Marker};
 use crate::{
     both, legend, msg, padded, tick, Entry, Figure, PlotError, COLOURS, GRID_MAJOR, GRID_MINOR, LEGEND_BAND,
     MINOR_LINES,
@@ -16,9 +17,16 @@ use crate::{
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Style {
     Line,
+    /// Filled circles.
     Markers,
-    /// A thin dashed line, for a reference (closed form) under the data.
+    /// Markers of another shape (so that kinds of points differ without colour).
+    Shape(Marker),
+    /// A dashed dark line, for a reference (closed form), drawn over the data.
     Reference,
+    /// Black open diamonds, over the data: values reported by a paper or measured, in every
+    /// figure the same, so that no data colour means "the paper" in one figure and a
+    /// frequency in another.
+    Reported,
 }
 
 /// One curve of an [`xy`] plot.
@@ -66,13 +74,56 @@ fn labeller(log: bool, span: f64) -> impl Fn(&f64) -> String {
     move |v: &f64| if log { format!("{v:.0e}") } else { tick(*v, span) }
 }
 
+impl Style {
+    /// Whether the style is one of the fixed, colourless ones (references and reported values).
+    fn fixed_colour(self) -> Option<RGBAColor> {
+        match self {
+            Style::Reference => Some(BLACK.mix(0.75)),
+            Style::Reported => Some(BLACK.to_rgba()),
+            _ => None,
+        }
+    }
+
+    /// The drawing order: lines, then data markers, then references over them (so that dense
+    /// data never hides a closed form), then labelled points and reported values on top.
+    fn layer(self) -> u8 {
+        match self {
+            Style::Line => 0,
+            Style::Markers => 1,
+            Style::Reference => 2,
+            Style::Shape(_) => 3,
+            Style::Reported => 4,
+        }
+    }
+}
+
+/// The colours of a figure's series, by label: a label keeps its colour in every panel.
+#[derive(Default)]
+struct Palette {
+    labels: Vec<String>,
+}
+
+impl Palette {
+    fn colour(&mut self, label: &str, style: Style) -> RGBAColor {
+        if let Some(c) = style.fixed_colour() {
+            return c;
+        }
+        let i = self.labels.iter().position(|l| l == label).unwrap_or_else(|| {
+            self.labels.push(label.to_string());
+            self.labels.len() - 1
+        });
+        COLOURS[i % COLOURS.len()].to_rgba()
+    }
+}
+
 impl Xy<'_> {
-    /// Draws panel `axes` on `area`; its curves take colours from `first_colour` on.
+    /// Draws panel `axes` on `area`; a label already coloured in an earlier panel keeps its
+    /// colour (`palette`), a new one takes the next.
     fn panel<DB: DrawingBackend, X, Y>(
         &self,
         area: &DrawingArea<DB, Shift>,
         axes: &Axes,
-        first_colour: usize,
+        palette: &mut Palette,
         x: X,
         y: Y,
     ) -> Result<(), String>
@@ -82,21 +133,10 @@ impl Xy<'_> {
         Y: AsRangedCoord<Value = f64>,
         Y::CoordDescType: ValueFormatter<f64>,
     {
-        // References are grey; the data series take the next colours, figure-wide. Curves with
-        // the same label and style are pieces of one series: one colour, one legend entry.
-        let mut next = first_colour;
-        let mut colours: Vec<RGBAColor> = Vec::with_capacity(axes.curves.len());
-        for (i, c) in axes.curves.iter().enumerate() {
-            let earlier = axes.curves[..i].iter().position(|o| o.label == c.label && o.style == c.style);
-            colours.push(match (earlier, c.style) {
-                (Some(j), _) => colours[j],
-                (None, Style::Reference) => BLACK.mix(0.7),
-                (None, _) => {
-                    next += 1;
-                    COLOURS[(next - 1) % COLOURS.len()].to_rgba()
-                }
-            });
-        }
+        // References and reported values are black; the data series take colours by label,
+        // figure-wide. Curves with the same label and style are pieces of one series: one
+        // colour, one legend entry.
+        let colours: Vec<RGBAColor> = axes.curves.iter().map(|c| palette.colour(&c.label, c.style)).collect();
         let colour = |i: usize| colours[i];
         let entries: Vec<Entry> = axes
             .curves
@@ -131,23 +171,36 @@ impl Xy<'_> {
             .bold_line_style(GRID_MAJOR)
             .draw()
             .map_err(msg)?;
-        for (i, c) in axes.curves.iter().enumerate() {
+        let mut order: Vec<usize> = (0..axes.curves.len()).collect();
+        order.sort_by_key(|&i| axes.curves[i].style.layer());
+        let base = area.get_base_pixel();
+        for i in order {
+            let c = &axes.curves[i];
             let pts: Vec<(f64, f64)> =
                 c.x.iter()
                     .copied()
                     .zip(c.y.iter().copied())
                     .filter(|(x, y)| x.is_finite() && y.is_finite())
                     .collect();
-            match c.style {
-                Style::Line => chart.draw_series(LineSeries::new(pts, colour(i).stroke_width(2))),
-                Style::Markers => {
-                    chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, colour(i).filled())))
+            let shape = match c.style {
+                Style::Line => {
+                    chart.draw_series(LineSeries::new(pts, colour(i).stroke_width(2))).map_err(msg)?;
+                    continue;
                 }
                 Style::Reference => {
-                    chart.draw_series(DashedLineSeries::new(pts, 8, 5, colour(i).stroke_width(1)))
+                    chart
+                        .draw_series(DashedLineSeries::new(pts, 10, 6, colour(i).stroke_width(2)))
+                        .map_err(msg)?;
+                    continue;
                 }
+                Style::Markers => Marker::Circle,
+                Style::Shape(m) => m,
+                Style::Reported => Marker::OpenDiamond,
+            };
+            for p in pts {
+                let (px, py) = chart.backend_coord(&p);
+                marker::draw(&area, shape, (px - base.0, py - base.1), colour(i))?;
             }
-            .map_err(msg)?;
         }
         Ok(())
     }
@@ -158,26 +211,25 @@ impl Figure for Xy<'_> {
         let root = root.titled(self.title, ("sans-serif", 24)).map_err(msg)?;
         let areas = root.split_evenly((self.panels.len().max(1), 1));
         let xs = || self.panels.iter().flat_map(|a| a.curves.iter().flat_map(|c| c.x.iter().copied()));
-        let mut first_colour = 0;
+        let mut palette = Palette::default();
         for (area, axes) in areas.iter().zip(self.panels) {
             let ys = || axes.curves.iter().flat_map(|c| c.y.iter().copied());
             match (self.scale.log_x, self.scale.log_y) {
-                (false, false) => self.panel(area, axes, first_colour, padded(xs()), padded(ys())),
+                (false, false) => self.panel(area, axes, &mut palette, padded(xs()), padded(ys())),
                 (true, false) => {
-                    self.panel(area, axes, first_colour, log_range(xs())?.log_scale(), padded(ys()))
+                    self.panel(area, axes, &mut palette, log_range(xs())?.log_scale(), padded(ys()))
                 }
                 (false, true) => {
-                    self.panel(area, axes, first_colour, padded(xs()), log_range(ys())?.log_scale())
+                    self.panel(area, axes, &mut palette, padded(xs()), log_range(ys())?.log_scale())
                 }
                 (true, true) => self.panel(
                     area,
                     axes,
-                    first_colour,
+                    &mut palette,
                     log_range(xs())?.log_scale(),
                     log_range(ys())?.log_scale(),
                 ),
             }?;
-            first_colour += axes.curves.iter().filter(|c| c.style != Style::Reference).count();
         }
         Ok(())
     }

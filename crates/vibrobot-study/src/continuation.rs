@@ -36,7 +36,7 @@ use vibrobot_core::orbit::{MapEval, OrbitError, OrbitOptions, Stability};
 use vibrobot_core::spec::Value;
 use vibrobot_core::steady::Periodicity;
 use vibrobot_core::SimError;
-use vibrobot_plot::{xy, Curve, PlotError, Scale, Style};
+use vibrobot_plot::{xy, Curve, Marker, PlotError, Scale, Style};
 use vibrobot_scenario::output::Num;
 use vibrobot_scenario::registry::Neighbours;
 use vibrobot_scenario::{Model, Scenario, ScenarioError};
@@ -702,14 +702,28 @@ pub fn branch_figure(
             style: if *stable { Style::Line } else { Style::Reference },
         })
         .collect();
-    let marked: Vec<&BranchPoint> = branches
+    // One marker shape per kind of bifurcation, so that they differ without colour.
+    let kinds = [
+        (Label::Fold, "fold", Marker::Triangle),
+        (Label::PeriodDoubling, "period doubling", Marker::Square),
+        (Label::Torus, "torus (Neimark–Sacker)", Marker::Diamond),
+    ];
+    let marked: Vec<(&str, Marker, Vec<f64>, Vec<f64>)> = kinds
         .iter()
-        .flat_map(|b| &b.points)
-        .filter(|p| p.labels.iter().any(|l| *l != Label::EventSequence))
+        .map(|&(label, name, marker)| {
+            let (x, y): (Vec<f64>, Vec<f64>) = branches
+                .iter()
+                .flat_map(|b| &b.points)
+                .filter(|p| p.labels.contains(&label))
+                .map(|p| (p.parameter, p.mean_speed_m_s))
+                .unzip();
+            (name, marker, x, y)
+        })
+        .filter(|(.., x, _)| !x.is_empty())
         .collect();
-    let (mx, my): (Vec<f64>, Vec<f64>) = marked.iter().map(|p| (p.parameter, p.mean_speed_m_s)).unzip();
-    if !mx.is_empty() {
-        curves.push(Curve { label: "fold / doubling / torus".into(), x: &mx, y: &my, style: Style::Markers });
+    for (name, marker, x, y) in &marked {
+        curves.push(Curve { label: name.to_string(), x, y, style: Style::Shape(*marker) });
     }
-    xy(stem, title, key, "mean speed, m/s", &curves, Scale::default())
+    let x_label = crate::figure::key_label(key);
+    xy(stem, title, &x_label, "mean speed over the orbit, m/s", &curves, Scale::default())
 }

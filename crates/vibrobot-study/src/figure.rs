@@ -34,6 +34,23 @@ fn column(t: &Table, name: &str) -> Result<Vec<Option<f64>>, FigureError> {
     t.column(name).ok_or_else(|| FigureError::MissingColumn(name.to_string()))
 }
 
+/// The axis label of the scenario key `path` from the key registry (`frequency f, Hz`), or
+/// the path itself for a key it does not know.
+pub fn key_label(path: &str) -> String {
+    vibrobot_scenario::keys::find(path).map_or_else(|| path.to_string(), |k| k.label())
+}
+
+/// The name in a label `name, unit` (for titles: `frequency f`).
+pub fn label_name(label: &str) -> &str {
+    label.rsplit_once(", ").map_or(label, |(name, _)| name)
+}
+
+/// `s` with its first letter upper-case, for the start of a title.
+pub fn capitalised(s: &str) -> String {
+    let mut chars = s.chars();
+    chars.next().map_or_else(String::new, |c| c.to_uppercase().chain(chars).collect())
+}
+
 /// Values spaced by a constant ratio other than 1 (a logarithmic range, drawn on a log axis).
 fn geometric(values: &[f64]) -> bool {
     let positive = values.iter().all(|v| *v > 0.0);
@@ -56,7 +73,12 @@ pub fn sweep_figure(stem: &Path, grid: &Grid, t: &Table) -> Result<Drawn, Figure
             let x = nan(column(t, &ax.key)?);
             let y = nan(speed);
             let r = nan(t.column("reference_mean_speed_m_s").unwrap_or_default());
-            let mut curves = vec![Curve { label: "vibrobot".into(), x: &x, y: &y, style: Style::Markers }];
+            let mut curves = vec![Curve {
+                label: "vibrobot, steady-state runs".into(),
+                x: &x,
+                y: &y,
+                style: Style::Markers,
+            }];
             if r.iter().any(|v| v.is_finite()) {
                 curves.push(Curve {
                     label: "closed form m₂ r ω / (m₁ + m₂)".into(),
@@ -66,7 +88,9 @@ pub fn sweep_figure(stem: &Path, grid: &Grid, t: &Table) -> Result<Drawn, Figure
                 });
             }
             let scale = Scale { log_x: geometric(&ax.values), log_y: false };
-            xy(stem, &format!("Steady mean speed against {}", ax.key), &ax.key, label, &curves, scale)?;
+            let x_label = key_label(&ax.key);
+            let title = format!("Steady mean speed against {}", label_name(&x_label));
+            xy(stem, &title, &x_label, label, &curves, scale)?;
             Ok(Drawn::Curve)
         }
         [ax, ay] => {
@@ -79,11 +103,14 @@ pub fn sweep_figure(stem: &Path, grid: &Grid, t: &Table) -> Result<Drawn, Figure
                     values[(p % ny) * nx + p / ny] = *v;
                 }
             }
-            let title = format!("Steady mean speed over {} and {}", ax.key, ay.key);
+            let (x_label, y_label) = (key_label(&ax.key), key_label(&ay.key));
+            let title =
+                format!("Steady mean speed over {} and {}", label_name(&x_label), label_name(&y_label));
             let map = Map {
-                x_label: &ax.key,
-                y_label: &ay.key,
+                x_label: &x_label,
+                y_label: &y_label,
                 value_label: label,
+                missing: "the run failed (sweep.csv gives why)",
                 xs: &ax.values,
                 ys: &ay.values,
                 values: &values,
@@ -95,14 +122,34 @@ pub fn sweep_figure(stem: &Path, grid: &Grid, t: &Table) -> Result<Drawn, Figure
     }
 }
 
-/// Axis label of a stroboscopic component.
-fn component_label(name: &str) -> String {
-    match name {
-        "v1" => "body speed v₁(kT), m/s".to_string(),
-        "d" => "relative displacement x₂ − x₁ (kT), m".to_string(),
-        "v2" => "plunger speed v₂(kT), m/s".to_string(),
-        other => other.to_string(),
-    }
+/// A state component as the models name it: its quantity, symbol and unit.
+fn component(name: &str) -> Option<(&'static str, &'static str, &'static str)> {
+    Some(match name {
+        "x1" => ("body displacement", "x₁", "m"),
+        "v1" => ("body speed", "v₁", "m/s"),
+        "x2" => ("plunger displacement", "x₂", "m"),
+        "v2" => ("plunger speed", "v₂", "m/s"),
+        "d" => ("plunger relative displacement", "x₂ − x₁", "m"),
+        "i" => ("coil current", "i", "A"),
+        "omega" => ("rotor speed", "ω", "rad/s"),
+        "phi" => ("rotor angle", "φ", "rad"),
+        "cos_phi" => ("rotor angle's cosine", "cos φ", ""),
+        "sin_phi" => ("rotor angle's sine", "sin φ", ""),
+        "y" => ("height", "y", "m"),
+        "vy" => ("vertical speed", "v_y", "m/s"),
+        _ => return None,
+    })
+}
+
+/// Axis label of a state component, `quantity symbol, unit` (`body speed v₁, m/s`); `at`
+/// follows the symbol (`(kT)` for stroboscopic samples).
+pub(crate) fn component_label(name: &str, at: &str) -> String {
+    let Some((quantity, symbol, unit)) = component(name) else {
+        return name.to_string();
+    };
+    let symbol = if symbol.contains(' ') { format!("({symbol})") } else { symbol.to_string() };
+    let unit = if unit.is_empty() { String::new() } else { format!(", {unit}") };
+    format!("{quantity} {symbol}{at}{unit}")
 }
 
 /// `stem.png` and `stem.svg`: one panel per component `names` of the samples in `columns`
@@ -118,7 +165,7 @@ pub fn bifurcation_figure(
         .iter()
         .enumerate()
         .map(|(i, n)| Panel {
-            y_label: component_label(n),
+            y_label: component_label(n, "(kT)"),
             points: columns
                 .iter()
                 .filter_map(|c| c.outcome.as_ref().ok().map(|s| (c.value, s)))
@@ -126,8 +173,9 @@ pub fn bifurcation_figure(
                 .collect(),
         })
         .collect();
-    let how = if continuation { "continued" } else { "from rest" };
-    scatter(stem, &format!("Stroboscopic map against {key} ({how})"), key, &panels)?;
+    let how = if continuation { "each value continued from the last" } else { "each value from rest" };
+    let x_label = key_label(key);
+    scatter(stem, &format!("Stroboscopic map against {} ({how})", label_name(&x_label)), &x_label, &panels)?;
     Ok(())
 }
 

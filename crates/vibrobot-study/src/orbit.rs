@@ -7,6 +7,8 @@ use vibrobot_core::orbit::{Orbit, Stability};
 use vibrobot_plot::{stacked_xy, xy, Axes, Curve, PlotError, Scale, Style};
 use vibrobot_scenario::Model;
 
+use crate::figure::component_label;
+
 /// `orbit.json`: the section state, the period multiple, the mean speed, the event sequence,
 /// the Floquet multipliers and the stability of an orbit, with what Newton's method did.
 pub fn orbit_json(model: &Model, orbit: &Orbit, steady_speed: Option<f64>) -> Json {
@@ -57,36 +59,26 @@ pub fn orbit_figures(
     let x0 = y.first().map_or(0.0, |s| s[0]);
     let x: Vec<f64> = y.iter().map(|s| s[0] - x0).collect();
     let v: Vec<f64> = y.iter().map(|s| s[1]).collect();
-    let speed = [Curve { label: "v1".into(), x: t, y: &v, style: Style::Line }];
-    let shift = [Curve { label: "x1 - x1(0)".into(), x: t, y: &x, style: Style::Line }];
+    // One colour for the orbit in both panels: the legend names the plotted function.
+    let speed = [Curve { label: "the orbit".into(), x: t, y: &v, style: Style::Line }];
+    let shift = [Curve { label: "the orbit".into(), x: t, y: &x, style: Style::Line }];
+    let shift_label = "body displacement x₁ − x₁(0), m";
+    let speed_label = component_label("v1", "");
     let panels =
-        [Axes { y_label: "speed, m/s", curves: &speed }, Axes { y_label: "displacement, m", curves: &shift }];
+        [Axes { y_label: &speed_label, curves: &speed }, Axes { y_label: shift_label, curves: &shift }];
     let mut files = stacked_xy(stem, title, "time in the orbit, s", &panels, Scale::default())?;
     let names = model.relative_names();
     let rel: Vec<Vec<f64>> = y.iter().map(|s| model.relative_state(s)).collect();
     let (px, py, lx, ly) = if names.len() >= 3 {
         let a: Vec<f64> = rel.iter().map(|r| r[1]).collect();
         let b: Vec<f64> = rel.iter().map(|r| r[2]).collect();
-        (a, b, labelled(names[1]), labelled(names[2]))
+        (a, b, component_label(names[1], ""), component_label(names[2], ""))
     } else {
-        (x.clone(), v.clone(), labelled("x1 - x1(0)"), labelled("v1"))
+        (x.clone(), v.clone(), shift_label.to_string(), speed_label.clone())
     };
-    let phase = [Curve { label: "orbit".into(), x: &px, y: &py, style: Style::Line }];
+    let phase = [Curve { label: "the orbit".into(), x: &px, y: &py, style: Style::Line }];
     let phase_stem =
         stem.with_file_name(format!("{}-phase", stem.file_name().unwrap_or_default().to_string_lossy()));
-    files.extend(xy(&phase_stem, &format!("{title}: phase portrait"), &lx, &ly, &phase, Scale::default())?);
+    files.extend(xy(&phase_stem, &format!("{title}, phase portrait"), &lx, &ly, &phase, Scale::default())?);
     Ok(files)
-}
-
-/// An axis label with the unit of a state component (names as the models give them).
-fn labelled(name: &str) -> String {
-    let unit = match name {
-        "v1" | "v2" => "m/s",
-        "d" => "m (x2 - x1)",
-        n if n.starts_with('x') => "m",
-        "i" => "A",
-        "omega" => "rad/s",
-        _ => return name.to_string(),
-    };
-    format!("{name}, {unit}")
 }

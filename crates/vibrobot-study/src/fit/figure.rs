@@ -34,7 +34,13 @@ pub fn points(
         Axes { y_label: "value / reported value", curves: &top },
         Axes { y_label: "(model − reported) / tolerance", curves: &bottom },
     ];
-    stacked_xy(stem, title, "point (as numbered in the file)", &panels, Scale::default())
+    stacked_xy(
+        stem,
+        title,
+        "point, numbered as in the points file (fit.json and report.md list each)",
+        &panels,
+        Scale::default(),
+    )
 }
 
 /// The curves of a panel: a bar per point, the reported level, the model's markers.
