@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::smooth::smooth;
 use crate::{stacked_xy, Axes, Curve, PlotError, Scale, Style};
 
 /// The cumulative account of a run, sampled at times `t` (J).
@@ -19,7 +20,8 @@ pub struct Account<'a> {
 
 /// Writes `STEM.png` and `STEM.svg`. The top panel stacks the losses: each curve is the sum of
 /// the losses up to it (`+ name`), and the stored-energy change on top of them all meets the
-/// input work where the balance closes.
+/// input work where the balance closes. Without losses, input work and stored energy share the
+/// top panel.
 pub fn energy(stem: &Path, title: &str, a: &Account) -> Result<Vec<PathBuf>, PlotError> {
     let largest = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let visible = 1e-9 * largest(a.input);
@@ -43,34 +45,50 @@ pub fn energy(stem: &Path, title: &str, a: &Account) -> Result<Vec<PathBuf>, Plo
     let exponent = largest(a.residual).log10().floor();
     let (unit, residual) = if exponent.is_finite() && exponent < -3.0 {
         let scale = 10f64.powf(exponent);
-        (format!("residual [1e{exponent} J]"), a.residual.iter().map(|r| r / scale).collect())
+        (format!("balance residual, 1e{exponent} J"), a.residual.iter().map(|r| r / scale).collect())
     } else {
-        ("residual [J]".to_string(), a.residual.to_vec())
+        ("balance residual, J".to_string(), a.residual.to_vec())
     };
-    let mut top = vec![Curve { label: "input work".into(), x: a.t, y: a.input, style: Style::Line }];
-    top.extend(stacked.iter().map(|(label, y)| Curve {
-        label: label.clone(),
-        x: a.t,
-        y,
-        style: Style::Line,
-    }));
+    // The account is sampled once per integrator step: drawn through a monotone cubic, the
+    // curves have no kinks at the samples (and no wiggles between them).
+    let t = smooth(a.t, a.t).0;
+    let drawn = |y: &[f64]| smooth(a.t, y).1;
+    let (input, stored, with_stored, residual) =
+        (drawn(a.input), drawn(a.stored), drawn(&with_stored), drawn(&residual));
+    let stacked: Vec<(String, Vec<f64>)> = stacked.iter().map(|(label, y)| (label.clone(), drawn(y))).collect();
+    let line = |label: &str, y| Curve { label: label.into(), x: &t, y, style: Style::Line };
+    let bottom = [line("input work − losses − stored change", &residual)];
+    if stacked.is_empty() {
+        // Nothing is lost: the losses panel would repeat the stored energy, so work and stored
+        // energy share one panel.
+        let top = [
+            line("input work", &input),
+            Curve {
+                label: "stored energy change (no losses)".into(),
+                x: &t,
+                y: &stored,
+                style: Style::Reference,
+            },
+        ];
+        let panels = [
+            Axes { y_label: "energy, J", curves: &top },
+            Axes { y_label: &unit, curves: &bottom },
+        ];
+        return stacked_xy(stem, title, "time t, s", &panels, Scale::default());
+    }
+    let mut top = vec![line("input work", &input)];
+    top.extend(stacked.iter().map(|(label, y)| line(label, y)));
     top.push(Curve {
         label: "all losses + stored change".into(),
-        x: a.t,
+        x: &t,
         y: &with_stored,
         style: Style::Reference,
     });
-    let middle = [Curve { label: "stored energy change".into(), x: a.t, y: a.stored, style: Style::Line }];
-    let bottom = [Curve {
-        label: "input work - losses - stored change".into(),
-        x: a.t,
-        y: &residual,
-        style: Style::Line,
-    }];
+    let middle = [line("stored energy change", &stored)];
     let panels = [
-        Axes { y_label: "work, losses (stacked) [J]", curves: &top },
-        Axes { y_label: "stored energy [J]", curves: &middle },
+        Axes { y_label: "work, losses stacked, J", curves: &top },
+        Axes { y_label: "stored energy change, J", curves: &middle },
         Axes { y_label: &unit, curves: &bottom },
     ];
-    stacked_xy(stem, title, "t [s]", &panels, Scale::default())
+    stacked_xy(stem, title, "time t, s", &panels, Scale::default())
 }

@@ -23,6 +23,7 @@ mod kinematics;
 mod marker;
 mod raster;
 mod scatter;
+mod smooth;
 mod xy;
 
 use std::ops::Range;

@@ -129,7 +129,7 @@ fn component(name: &str) -> Option<(&'static str, &'static str, &'static str)> {
         "v1" => ("body speed", "v₁", "m/s"),
         "x2" => ("plunger displacement", "x₂", "m"),
         "v2" => ("plunger speed", "v₂", "m/s"),
-        "d" => ("plunger relative displacement", "x₂ − x₁", "m"),
+        "d" => ("relative displacement", "x₂ − x₁", "m"),
         "i" => ("coil current", "i", "A"),
         "omega" => ("rotor speed", "ω", "rad/s"),
         "phi" => ("rotor angle", "φ", "rad"),
