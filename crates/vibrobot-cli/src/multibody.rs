@@ -16,7 +16,7 @@ use vibrobot_core::Run;
 use vibrobot_multibody::animation::{hop_exaggeration, side_view_svg};
 use vibrobot_multibody::scenario::{params, summary_json};
 use vibrobot_multibody::{simulate, Exciter, MultibodyParams, MultibodyRun};
-use vibrobot_plot::{kinematics, xy, Curve, Scale, Style};
+use vibrobot_plot::{kinematics, xy, Curve, Marker, Scale, Style};
 use vibrobot_scenario::number::{fixed, signed};
 use vibrobot_scenario::outdir::OutDir;
 use vibrobot_scenario::output::{write_events, write_json, write_timeseries};
@@ -498,8 +498,13 @@ fn across_lift_off(case: &Case, dir: &OutDir, bar: &ProgressBar) -> Result<Strin
     let mb_v: Vec<f64> = points.iter().map(|q| q.mb.0).collect();
     let (centred_f, centred_v): (Vec<f64>, Vec<f64>) =
         points.iter().filter_map(|q| q.centred.map(|c| (q.frequency_hz, c.0))).unzip();
+    // Where two series coincide both stay visible: the lumped line is dashed over the one with
+    // flight, the axle-at-centre points are open diamonds around the multibody dots.
+    let all_v = || held_v.iter().chain(&mb_v).chain(&flight_v).chain(&centred_v).copied();
+    let (lo, hi) = all_v().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    let lift_label = format!("lumped lift-off, {f_lift:.2} Hz");
     let mut curves = vec![
-        Curve { label: "lumped".into(), x: &held_f, y: &held_v, style: Style::Line },
+        Curve { label: "lumped".into(), x: &held_f, y: &held_v, style: Style::Dashed },
         Curve { label: "multibody".into(), x: &coarse, y: &mb_v, style: Style::Markers },
         Curve { label: "lumped, flight".into(), x: &fine, y: &flight_v, style: Style::Line },
     ];
@@ -508,9 +513,11 @@ fn across_lift_off(case: &Case, dir: &OutDir, bar: &ProgressBar) -> Result<Strin
             label: "multibody, axle at centre".into(),
             x: &centred_f,
             y: &centred_v,
-            style: Style::Markers,
+            style: Style::Shape(Marker::OpenDiamond),
         });
     }
+    let (lift_x, lift_y) = ([f_lift, f_lift], [lo, hi]);
+    curves.push(Curve { label: lift_label, x: &lift_x, y: &lift_y, style: Style::Reference });
     let title = format!(
         "{} robot across lift-off (lumped lift-off at {f_lift:.2} Hz), {} s runs",
         capitalised(case.lumped.1.kind()),

@@ -55,7 +55,8 @@ pub fn energy(stem: &Path, title: &str, a: &Account) -> Result<Vec<PathBuf>, Plo
     let drawn = |y: &[f64]| smooth(a.t, y).1;
     let (input, stored, with_stored, residual) =
         (drawn(a.input), drawn(a.stored), drawn(&with_stored), drawn(&residual));
-    let stacked: Vec<(String, Vec<f64>)> = stacked.iter().map(|(label, y)| (label.clone(), drawn(y))).collect();
+    let stacked: Vec<(String, Vec<f64>)> =
+        stacked.iter().map(|(label, y)| (label.clone(), drawn(y))).collect();
     let line = |label: &str, y| Curve { label: label.into(), x: &t, y, style: Style::Line };
     let bottom = [line("input work − losses − stored change", &residual)];
     if stacked.is_empty() {
@@ -70,10 +71,7 @@ pub fn energy(stem: &Path, title: &str, a: &Account) -> Result<Vec<PathBuf>, Plo
                 style: Style::Reference,
             },
         ];
-        let panels = [
-            Axes { y_label: "energy, J", curves: &top },
-            Axes { y_label: &unit, curves: &bottom },
-        ];
+        let panels = [Axes { y_label: "energy, J", curves: &top }, Axes { y_label: &unit, curves: &bottom }];
         return stacked_xy(stem, title, "time t, s", &panels, Scale::default());
     }
     let mut top = vec![line("input work", &input)];

@@ -190,7 +190,7 @@ pub(crate) fn legend<DB: DrawingBackend>(
             Style::Line => {
                 band.draw(&PathElement::new(vec![(x, y), (x + sample, y)], c.stroke_width(3))).map_err(msg)?
             }
-            Style::Reference => band
+            Style::Reference | Style::Dashed => band
                 .draw(&PathElement::new(vec![(x, y), (x + 10, y)], c.stroke_width(2)))
                 .and(band.draw(&PathElement::new(vec![(x + 16, y), (x + sample, y)], c.stroke_width(2))))
                 .map_err(msg)?,

@@ -70,7 +70,11 @@ mod tests {
             assert!((ys[k] - y[i]).abs() < 1e-15);
         }
         // Between the equal samples at 1 and 2 it stays at 1; it never leaves the samples' range.
-        assert!(ts.iter().zip(&ys).filter(|(t, _)| (1.0..=2.0).contains(*t)).all(|(_, y)| (*y - 1.0).abs() < 1e-12));
+        assert!(ts
+            .iter()
+            .zip(&ys)
+            .filter(|(t, _)| (1.0..=2.0).contains(*t))
+            .all(|(_, y)| (*y - 1.0).abs() < 1e-12));
         assert!(ys.iter().all(|y| (-1.0..=3.0).contains(y)));
     }
 

@@ -17,6 +17,9 @@ use crate::{
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Style {
     Line,
+    /// A dashed line in the series' colour, over the solid lines (so that a curve that lies on
+    /// another stays visible).
+    Dashed,
     /// Filled circles.
     Markers,
     /// Markers of another shape (so that kinds of points differ without colour).
@@ -89,10 +92,11 @@ impl Style {
     fn layer(self) -> u8 {
         match self {
             Style::Line => 0,
-            Style::Markers => 1,
-            Style::Reference => 2,
-            Style::Shape(_) => 3,
-            Style::Reported => 4,
+            Style::Dashed => 1,
+            Style::Markers => 2,
+            Style::Reference => 3,
+            Style::Shape(_) => 4,
+            Style::Reported => 5,
         }
     }
 }
@@ -187,7 +191,7 @@ impl Xy<'_> {
                     chart.draw_series(LineSeries::new(pts, colour(i).stroke_width(2))).map_err(msg)?;
                     continue;
                 }
-                Style::Reference => {
+                Style::Reference | Style::Dashed => {
                     chart
                         .draw_series(DashedLineSeries::new(pts, 10, 6, colour(i).stroke_width(2)))
                         .map_err(msg)?;
