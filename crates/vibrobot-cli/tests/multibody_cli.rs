@@ -147,3 +147,47 @@ fn compare_one_scenario_above_lift_off() {
     assert!(sweep[0].starts_with("| 9 |") && sweep[10].starts_with("| 14 |"), "{md}");
     assert!(out.join("lift_off.png").exists() && out.join("lift_off.svg").exists());
 }
+
+/// Whether `text` prints a number that rounds to zero with a minus sign (`-0.0000`, `-0.0 %`).
+fn has_negative_zero(text: &str) -> bool {
+    text.match_indices("-0.").any(|(i, _)| {
+        let rest = &text[i + 3..];
+        let zeros = rest.len() - rest.trim_start_matches('0').len();
+        zeros > 0 && !rest[zeros..].starts_with(|c: char| c.is_ascii_digit())
+    })
+}
+
+#[test]
+fn negative_zero_is_recognised() {
+    assert!(has_negative_zero("| -0.0000 … 0.2754 |") && has_negative_zero("(-0.0 %)"));
+    assert!(!has_negative_zero("-0.0020 … 0.25") && !has_negative_zero("t-05, 1e-0.5"));
+}
+
+/// `script` runs a command under a pseudo-terminal, where a progress bar is drawn.
+fn under_a_terminal(cwd: &Path, command: &str) -> Option<Output> {
+    Command::new("script")
+        .args(["-qec", command, "/dev/null"])
+        .current_dir(cwd)
+        .stdin(std::process::Stdio::null())
+        .output()
+        .ok()
+}
+
+#[test]
+fn compare_of_a_file_with_overrides_shows_progress_and_its_own_folder() {
+    let cwd = tempfile::tempdir().unwrap();
+    let sc = scenario("fig6_centrifugal_9hz_1s.toml");
+    let command = format!("{} compare {sc} --set excitation.phase_rad=0", env!("CARGO_BIN_EXE_vibrobot"));
+    let Some(o) = under_a_terminal(cwd.path(), &command) else {
+        eprintln!("no `script` on this machine: the progress bar is not checked");
+        return;
+    };
+    let shown = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{shown}");
+    assert!(shown.contains("/68 runs  fig6_centrifugal_9hz_1s"), "no progress bar: {shown}");
+    let dir = cwd.path().join("out/fig6_centrifugal_9hz_1s-compare+excitation.phase_rad=0");
+    let md = fs::read_to_string(dir.join("compare.md")).unwrap();
+    // The lumped robot's least speed is a round-off below zero.
+    assert!(!has_negative_zero(&md), "{md}");
+    assert!(!cwd.path().join("out/compare").exists(), "the paper cases' folder is not touched");
+}
