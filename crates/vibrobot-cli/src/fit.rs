@@ -112,9 +112,11 @@ pub fn write(folder: &Path, problem: &FitProblem, f: &Fit) -> Result<()> {
     match &problem.data {
         Data::Trace(trace) => overlay(&stem, problem, trace, &f.x)?,
         Data::Points(points) => {
-            let keys: Vec<&str> = problem.bounds.iter().map(|b| b.key.path).collect();
-            let title =
-                format!("{} fitted to the {} points of {}", keys.join(", "), points.len(), problem.origin);
+            let keys = match problem.bounds.as_slice() {
+                [b] => b.key.path.to_string(),
+                bounds => format!("{} keys", bounds.len()),
+            };
+            let title = format!("{keys} fitted to the {} points of {}", points.len(), problem.origin);
             fit::figure::points(&stem, &title, points, &f.residuals)?;
         }
     }

@@ -60,7 +60,7 @@ fn edges(c: &[f64]) -> Vec<f64> {
 impl Figure for Heatmap<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let m = self.map;
-        let root = root.titled(self.title, ("sans-serif", 24)).map_err(msg)?;
+        let root = crate::titled(root, self.title)?;
         let grey = RGBColor(200, 200, 200);
         let ink = RGBColor(213, 94, 0);
         let mut entries = Vec::new();
@@ -202,6 +202,7 @@ mod tests {
             x_label: "f",
             y_label: "gap",
             value_label: "speed, m/s",
+            missing: "failed",
             xs: &xs,
             ys: &ys,
             values: &values,

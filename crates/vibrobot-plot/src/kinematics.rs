@@ -32,7 +32,7 @@ impl Figure for Kinematics<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let (title, series) = (self.title, self.series);
         let err = msg;
-        let root = root.titled(title, ("sans-serif", 24)).map_err(err)?;
+        let root = crate::titled(root, title)?;
         // A single run's label is a legend too where it says more than the title.
         let root = if series.len() > 1 || series.first().is_some_and(|s| s.label != title) {
             let (band, rest) = root.split_vertically(LEGEND_BAND);

@@ -111,6 +111,25 @@ pub(crate) fn both(stem: &Path, size: (u32, u32), fig: &impl Figure) -> Result<V
     Ok(vec![png, svg])
 }
 
+/// Draws `title` centred at the top of `root` and returns the area below it: in 24 px, or
+/// smaller down to 14 px where a long title would be wider than the figure (never clipped).
+pub(crate) fn titled<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+) -> Result<DrawingArea<DB, Shift>, String> {
+    let width = root.dim_in_pixel().0 as i64 - 24;
+    let mut size = 24;
+    while size > 14 {
+        let (w, _) =
+            root.estimate_text_size(title, &("sans-serif", size).into_text_style(root)).map_err(msg)?;
+        if i64::from(w) <= width {
+            break;
+        }
+        size -= 1;
+    }
+    root.titled(title, ("sans-serif", size)).map_err(msg)
+}
+
 /// Data range with a 5 % margin (and a non-empty span for constant data).
 pub(crate) fn padded(values: impl Iterator<Item = f64>) -> Range<f64> {
     let (lo, hi) = values
@@ -289,6 +308,45 @@ mod tests {
         assert!(longest <= 10, "a {longest}-px line of the series colour: the legend draws a line");
     }
 
+    /// A title longer than the figure is wide is set smaller, not clipped: the title band's
+    /// outermost columns stay white; series of the same label share a colour across panels; a
+    /// reference is drawn over dense markers.
+    #[test]
+    fn long_titles_fit_and_labels_keep_their_colour() {
+        let dir = tempfile::tempdir().unwrap();
+        let x: Vec<f64> = (0..400).map(|i| i as f64).collect();
+        let y: Vec<f64> = x.iter().map(|v| 0.5 * v).collect();
+        let title =
+            "A title as long as a scenario's, its duration, its file name and what it stands beside, \
+                     with more words than fit into eleven hundred pixels";
+        let top = [
+            Curve { label: "model".into(), x: &x, y: &y, style: Style::Markers },
+            Curve { label: "closed form".into(), x: &x, y: &y, style: Style::Reference },
+        ];
+        let bottom = [Curve { label: "model".into(), x: &x, y: &y, style: Style::Markers }];
+        let panels = [Axes { y_label: "a", curves: &top }, Axes { y_label: "b", curves: &bottom }];
+        let files = stacked_xy(&dir.path().join("t"), title, "x", &panels, Scale::default()).unwrap();
+        let img = pixels(&files[0]);
+        let inked = |x: u32| (0..30).any(|y| img.get_pixel(x, y).0.iter().any(|c| *c < 128));
+        let w = img.width();
+        assert!(!(0..4).chain(w - 4..w).any(inked), "the title is clipped");
+        // Both panels draw "model" in the first colour; the bottom panel has no second colour.
+        let count = |c: RGBColor, rows: std::ops::Range<u32>| {
+            rows.flat_map(|y| (0..w).map(move |x| (x, y)))
+                .filter(|&(x, y)| img.get_pixel(x, y).0 == [c.0, c.1, c.2])
+                .count()
+        };
+        let h = img.height();
+        assert!(count(COLOURS[0], h / 2..h) > 100, "the bottom panel's model is in the first colour");
+        assert_eq!(count(COLOURS[1], 0..h), 0, "no second colour for the same label");
+        // The dashed reference lies on the markers and is drawn over them: its grey shows.
+        let dark = (0..w).flat_map(|x| (0..h / 2).map(move |y| (x, y))).filter(|&(x, y)| {
+            let p = img.get_pixel(x, y).0;
+            p[0] < 100 && p[1] < 100 && p[2] < 100
+        });
+        assert!(dark.count() > 500, "the reference is hidden under the markers");
+    }
+
     /// A long run as `vibrobot run` hands it over: per time interval the minimum and maximum
     /// of an oscillation between -1 and 1, as steps (each point held until the next), 2000
     /// intervals over 5000 s.
@@ -330,7 +388,8 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let (t, y) = decimated_run();
         let x: Vec<f64> = t.iter().map(|t| 0.09 * t).collect();
-        let s = Series { label: "long".into(), t: &t, a: &y, v: &y, x: &x };
+        // Labelled as `vibrobot run` labels a single run, by its title: no legend band.
+        let s = Series { label: "Long run".into(), t: &t, a: &y, v: &y, x: &x };
         let files = kinematics(&dir.path().join("long"), "Long run", &[s]).unwrap();
         let img = pixels(&files[0]);
         // The acceleration panel: the top third, below the title.

@@ -21,7 +21,7 @@ struct Scatter<'a> {
 
 impl Figure for Scatter<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
-        let root = root.titled(self.title, ("sans-serif", 24)).map_err(msg)?;
+        let root = crate::titled(root, self.title)?;
         let areas = root.split_evenly((self.panels.len().max(1), 1));
         let x = padded(self.panels.iter().flat_map(|p| p.points.iter().map(|q| q.0)));
         for (i, (area, panel)) in areas.iter().zip(self.panels).enumerate() {

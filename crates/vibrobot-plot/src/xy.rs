@@ -212,7 +212,7 @@ impl Xy<'_> {
 
 impl Figure for Xy<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
-        let root = root.titled(self.title, ("sans-serif", 24)).map_err(msg)?;
+        let root = crate::titled(root, self.title)?;
         let areas = root.split_evenly((self.panels.len().max(1), 1));
         let xs = || self.panels.iter().flat_map(|a| a.curves.iter().flat_map(|c| c.x.iter().copied()));
         let mut palette = Palette::default();
