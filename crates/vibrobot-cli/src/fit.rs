@@ -160,6 +160,6 @@ fn overlay(stem: &Path, p: &FitProblem, trace: &Trace, x: &[f64]) -> Result<()> 
         panels.push(Axes { y_label: l, curves: &curves[i] });
         panels.push(Axes { y_label: lr, curves: &residual_curves[i] });
     }
-    stacked_xy(stem, &format!("Fit to {}", p.origin), "t, s", &panels, Scale::default())?;
+    stacked_xy(stem, &format!("Fit to {}", p.origin), "time t, s", &panels, Scale::default())?;
     Ok(())
 }

@@ -147,7 +147,7 @@ fn reproduce_writes_figures_and_report() {
         assert!(out.join(format!("{f}.png")).exists() && out.join(format!("{f}.svg")).exists(), "{f}");
     }
     let report = fs::read_to_string(out.join("report.md")).unwrap();
-    assert!(report.contains("| Fig. | quantity | paper | vibrobot |"));
+    assert!(report.contains("| Fig. | quantity | paper's words | paper, SI | vibrobot |"));
     // The closed-form values appear in the table: 6 Hz acceleration +-m2 r w^2 / (m1 + m2).
     assert!(report.contains("-3.460 … 3.460 m/s²"), "{report}");
     assert!(report.contains("## Notes"));
