@@ -58,20 +58,11 @@ fn the_end_of_a_branch_is_said_in_words() {
 fn optimize_and_fit_print_meaningful_digits_with_units() {
     let tmp = tempfile::tempdir().unwrap();
     let c = scenario("fig6_centrifugal_3hz_1s.toml");
-    let printed = ok(&[
-        "optimize",
-        &c,
-        "--vary",
-        "excitation.frequency_hz=2:4",
-        "--objective",
-        "max:steady_mean_speed_m_s",
-        "--evaluations",
-        "24",
-        "--landscape",
-        "0",
-        "--out",
-        &out(tmp.path(), "o"),
-    ]);
+    let search = "--vary excitation.frequency_hz=2:4 --objective max:steady_mean_speed_m_s --evaluations 24";
+    let o = out(tmp.path(), "o");
+    let args: Vec<&str> =
+        ["optimize", &c].into_iter().chain(search.split(' ')).chain(["--out", &o]).collect();
+    let printed = ok(&args);
     let first = printed.lines().next().unwrap();
     // Six significant digits, with units (full precision stays in optimum.json).
     assert!(first.starts_with("steady_mean_speed_m_s = 0.0"), "{first}");
