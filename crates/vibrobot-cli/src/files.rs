@@ -11,6 +11,7 @@ use vibrobot_scenario::output::{
     decimate, write_events, write_summary, write_timeseries, Decimated, Decimator,
 };
 use vibrobot_scenario::{Model, Scenario};
+pub use vibrobot_study::figure::series;
 
 /// Loads a scenario and builds its lumped model; prints the notes on keys it does not use.
 pub fn load_lumped(path: &Path, sets: &[String]) -> Result<(Scenario, Model)> {
@@ -31,12 +32,6 @@ pub fn title(s: &Scenario, model: &Model) -> String {
 /// so that runs of one robot at other durations or from other files tell themselves apart.
 pub fn run_title(s: &Scenario, model: &Model, name: &str) -> String {
     format!("{}, {} s ({name})", title(s, model), s.t_end())
-}
-
-/// The plotted series of a run.
-pub fn series<'a>(label: String, run: &'a Run) -> Series<'a> {
-    let tr = &run.trajectory;
-    Series { label, t: &tr.t, a: &tr.a1, v: &tr.y[1], x: &tr.y[0] }
 }
 
 /// Intervals of the min/max decimation of a run's figure: the figure is 1100 px wide, so

@@ -4,7 +4,8 @@
 use std::path::Path;
 
 use thiserror::Error;
-use vibrobot_plot::{heatmap, scatter, xy, Curve, Map, Panel, PlotError, Scale, Style};
+use vibrobot_core::Run;
+use vibrobot_plot::{heatmap, scatter, xy, Curve, Map, Panel, PlotError, Scale, Series, Style};
 
 use crate::bifurcation::Column;
 use crate::grid::Grid;
@@ -32,6 +33,12 @@ pub enum Drawn {
 
 fn column(t: &Table, name: &str) -> Result<Vec<Option<f64>>, FigureError> {
     t.column(name).ok_or_else(|| FigureError::MissingColumn(name.to_string()))
+}
+
+/// The plotted series of a run: acceleration, speed and displacement of the body, labelled.
+pub fn series(label: String, run: &Run) -> Series<'_> {
+    let tr = &run.trajectory;
+    Series { label, t: &tr.t, a: &tr.a1, v: &tr.y[1], x: &tr.y[0] }
 }
 
 /// The axis label of the scenario key `path` from the key registry (`frequency f, Hz`), or

@@ -12,7 +12,9 @@
 //! - [`orbit`]: the files of a periodic orbit (`orbit.json`, its figures);
 //! - [`optimize`]: the design that maximises or minimises a steady-state field, within bounds
 //!   and limits (CMA-ES);
-//! - [`fit`]: the parameters that best explain a measured trace (Levenberg–Marquardt).
+//! - [`fit`]: the parameters that best explain a measured trace (Levenberg–Marquardt);
+//! - `compare` (feature `multibody`, which brings in rapier): the lumped models against the
+//!   multibody ones, the paper's cases or one scenario file.
 //!
 //! Results do not depend on the number of threads: every point is an independent,
 //! deterministic run, and rows are kept in grid order. Memory is bounded by the table: a
@@ -20,6 +22,8 @@
 
 pub mod bifurcation;
 pub mod columns;
+#[cfg(feature = "multibody")]
+pub mod compare;
 pub mod continuation;
 pub mod figure;
 pub mod fit;
