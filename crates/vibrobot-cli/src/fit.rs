@@ -6,7 +6,6 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use clap::Args;
-use vibrobot_plot::{stacked_xy, Axes, Curve, Scale, Style};
 use vibrobot_scenario::number::{signed, significant, with_error};
 use vibrobot_scenario::outdir::OutDir;
 use vibrobot_scenario::Scenario;
@@ -110,7 +109,10 @@ pub fn write(folder: &Path, problem: &FitProblem, f: &Fit) -> Result<()> {
     fs::write(folder.join("fitted.toml"), problem.scenario(&f.x)?.to_toml())?;
     let stem = folder.join("fit");
     match &problem.data {
-        Data::Trace(trace) => overlay(&stem, problem, trace, &f.x)?,
+        Data::Trace(trace) => {
+            let model = problem.predict_trace(trace, &f.x)?;
+            fit::figure::trace(&stem, &format!("Fit to {}", problem.origin), trace, &model)?;
+        }
         Data::Points(points) => {
             let keys = match problem.bounds.as_slice() {
                 [b] => b.key.path.to_string(),
@@ -120,46 +122,5 @@ pub fn write(folder: &Path, problem: &FitProblem, f: &Fit) -> Result<()> {
             fit::figure::points(&stem, &title, points, &f.residuals)?;
         }
     }
-    Ok(())
-}
-
-/// Data and fit of each column in one panel, its residuals in the panel below.
-fn overlay(stem: &Path, p: &FitProblem, trace: &Trace, x: &[f64]) -> Result<()> {
-    let model = p.predict_trace(trace, x)?;
-    let residuals: Vec<Vec<f64>> = trace
-        .columns
-        .iter()
-        .zip(&model)
-        .map(|(c, m)| m.iter().zip(&c.values).map(|(m, d)| d - m).collect())
-        .collect();
-    let labels: Vec<(String, String)> = trace
-        .columns
-        .iter()
-        .map(|c| {
-            let unit = points::column_unit(c.name);
-            (format!("{}, {unit}", c.name), format!("{} data − fit, {unit}", c.name))
-        })
-        .collect();
-    let curves: Vec<[Curve; 2]> = trace
-        .columns
-        .iter()
-        .zip(&model)
-        .map(|(c, m)| {
-            [
-                Curve { label: format!("{} data", c.name), x: &trace.t, y: &c.values, style: Style::Markers },
-                Curve { label: format!("{} fit", c.name), x: &trace.t, y: m, style: Style::Line },
-            ]
-        })
-        .collect();
-    let residual_curves: Vec<[Curve; 1]> = residuals
-        .iter()
-        .map(|r| [Curve { label: "residual".into(), x: &trace.t, y: r, style: Style::Markers }])
-        .collect();
-    let mut panels = Vec::new();
-    for (i, (l, lr)) in labels.iter().enumerate() {
-        panels.push(Axes { y_label: l, curves: &curves[i] });
-        panels.push(Axes { y_label: lr, curves: &residual_curves[i] });
-    }
-    stacked_xy(stem, &format!("Fit to {}", p.origin), "time t, s", &panels, Scale::default())?;
     Ok(())
 }

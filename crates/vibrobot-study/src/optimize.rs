@@ -19,6 +19,7 @@
 //! point evaluated, so it respects every constraint.
 
 pub mod cmaes;
+pub mod figure;
 pub mod polish;
 
 use std::sync::atomic::{AtomicBool, Ordering};

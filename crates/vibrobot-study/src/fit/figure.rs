@@ -1,11 +1,12 @@
-//! The figure of a points fit: each reported point with its tolerance bar beside the fitted
-//! model's value, numbered as the points of the file.
+//! The figures of a fit: of a trace, data and model with the residuals; of reported points,
+//! each point with its tolerance bar beside the fitted model's value, numbered as the points
+//! of the file.
 
 use std::path::{Path, PathBuf};
 
 use vibrobot_plot::{stacked_xy, Axes, Curve, PlotError, Scale, Style};
 
-use super::Point;
+use super::{Point, Trace};
 
 /// Writes `STEM.png` and `STEM.svg`: above, model and reported value (with its tolerance
 /// bar) as fractions of the reported value; below, the normalised residual `(model −
@@ -62,4 +63,45 @@ fn panel<'a>(
     c.push(Curve { label: "reported".into(), x: n, y: level, style: Style::Reference });
     c.push(Curve { label: "fitted model".into(), x: n, y: model, style: Style::Markers });
     c
+}
+
+/// Writes `STEM.png` and `STEM.svg` of a trace fit: the data and the fitted `model` (one series
+/// per column of `trace`, at its times) of each column in one panel, its residuals in the
+/// panel below.
+pub fn trace(stem: &Path, title: &str, trace: &Trace, model: &[Vec<f64>]) -> Result<Vec<PathBuf>, PlotError> {
+    let residuals: Vec<Vec<f64>> = trace
+        .columns
+        .iter()
+        .zip(model)
+        .map(|(c, m)| m.iter().zip(&c.values).map(|(m, d)| d - m).collect())
+        .collect();
+    let labels: Vec<(String, String)> = trace
+        .columns
+        .iter()
+        .map(|c| {
+            let unit = super::points::column_unit(c.name);
+            (format!("{}, {unit}", c.name), format!("{} data − fit, {unit}", c.name))
+        })
+        .collect();
+    let curves: Vec<[Curve; 2]> = trace
+        .columns
+        .iter()
+        .zip(model)
+        .map(|(c, m)| {
+            [
+                Curve { label: format!("{} data", c.name), x: &trace.t, y: &c.values, style: Style::Markers },
+                Curve { label: format!("{} fit", c.name), x: &trace.t, y: m, style: Style::Line },
+            ]
+        })
+        .collect();
+    let residual_curves: Vec<[Curve; 1]> = residuals
+        .iter()
+        .map(|r| [Curve { label: "residual".into(), x: &trace.t, y: r, style: Style::Markers }])
+        .collect();
+    let mut panels = Vec::new();
+    for (i, (l, lr)) in labels.iter().enumerate() {
+        panels.push(Axes { y_label: l, curves: &curves[i] });
+        panels.push(Axes { y_label: lr, curves: &residual_curves[i] });
+    }
+    stacked_xy(stem, title, "time t, s", &panels, Scale::default())
 }
