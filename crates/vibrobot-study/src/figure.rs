@@ -134,6 +134,7 @@ fn component(name: &str) -> Option<(&'static str, &'static str, &'static str)> {
     Some(match name {
         "x1" => ("body displacement", "x₁", "m"),
         "v1" => ("body speed", "v₁", "m/s"),
+        "a1" => ("body acceleration", "a₁", "m/s²"),
         "x2" => ("plunger displacement", "x₂", "m"),
         "v2" => ("plunger speed", "v₂", "m/s"),
         "d" => ("relative displacement", "x₂ − x₁", "m"),

@@ -67,7 +67,8 @@ fn panel<'a>(
 
 /// Writes `STEM.png` and `STEM.svg` of a trace fit: the data and the fitted `model` (one series
 /// per column of `trace`, at its times) of each column in one panel, its residuals in the
-/// panel below.
+/// panel below. Every panel draws data, model and residual alike (the data in one colour, the
+/// model dashed over it, the residuals in another), the y axis naming the column.
 pub fn trace(stem: &Path, title: &str, trace: &Trace, model: &[Vec<f64>]) -> Result<Vec<PathBuf>, PlotError> {
     let residuals: Vec<Vec<f64>> = trace
         .columns
@@ -80,7 +81,7 @@ pub fn trace(stem: &Path, title: &str, trace: &Trace, model: &[Vec<f64>]) -> Res
         .iter()
         .map(|c| {
             let unit = super::points::column_unit(c.name);
-            (format!("{}, {unit}", c.name), format!("{} data − fit, {unit}", c.name))
+            (crate::figure::component_label(c.name, ""), format!("data − fitted model, {unit}"))
         })
         .collect();
     let curves: Vec<[Curve; 2]> = trace
@@ -89,14 +90,14 @@ pub fn trace(stem: &Path, title: &str, trace: &Trace, model: &[Vec<f64>]) -> Res
         .zip(model)
         .map(|(c, m)| {
             [
-                Curve { label: format!("{} data", c.name), x: &trace.t, y: &c.values, style: Style::Markers },
-                Curve { label: format!("{} fit", c.name), x: &trace.t, y: m, style: Style::Line },
+                Curve { label: "data".into(), x: &trace.t, y: &c.values, style: Style::Markers },
+                Curve { label: "fitted model".into(), x: &trace.t, y: m, style: Style::Reference },
             ]
         })
         .collect();
     let residual_curves: Vec<[Curve; 1]> = residuals
         .iter()
-        .map(|r| [Curve { label: "residual".into(), x: &trace.t, y: r, style: Style::Markers }])
+        .map(|r| [Curve { label: "data − fitted model".into(), x: &trace.t, y: r, style: Style::Markers }])
         .collect();
     let mut panels = Vec::new();
     for (i, (l, lr)) in labels.iter().enumerate() {
