@@ -30,13 +30,13 @@ Examples:
 
 pub const ORBIT: &str = "\
 Examples:
-  vibrobot orbit scenarios/solenoid_damped.toml --set excitation.frequency_hz=10   # multipliers, stability
+  vibrobot orbit scenarios/solenoid_damped.toml --set excitation.frequency_hz=10 --set simulation.t_end_s=60
   vibrobot orbit scenarios/solenoid_damped.toml --set excitation.frequency_hz=11.5 --multiple 2";
 
 pub const CONTINUE: &str = "\
 Examples:
   vibrobot continue scenarios/solenoid_damped.toml --vary excitation.frequency_hz=3:7   # branch, bifurcations
-  vibrobot continue scenarios/solenoid_damped.toml --vary robot.delta0=0.004:0.012 --max-step 0.01";
+  vibrobot continue scenarios/solenoid_damped.toml --vary robot.delta0=0.006:0.012 --max-step 0.01";
 
 pub const STEADY: &str = "\
 Examples:
@@ -65,7 +65,7 @@ pub const OPTIMIZE: &str = "\
 Examples:
   vibrobot optimize scenarios/solenoid_damped.toml --vary excitation.frequency_hz=2:12 --vary robot.delta0=0.002:0.02 \\
       --objective max:steady_mean_speed_m_s --constraint 'max_accel_m_s2<=40' --seed 1 --evaluations 1000
-  vibrobot optimize scenarios/fig6_centrifugal_6hz_1s.toml --vary excitation.frequency_hz=2:12 \\
+  vibrobot optimize scenarios/solenoid_damped.toml --vary excitation.frequency_hz=2:12 \\
       --objective min:steady_cost_of_transport --evaluations 200";
 
 pub const FIT: &str = "\
