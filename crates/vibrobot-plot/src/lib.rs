@@ -20,8 +20,10 @@ mod energy;
 mod envelope;
 mod heatmap;
 mod kinematics;
+mod marker;
 mod raster;
 mod scatter;
+mod smooth;
 mod xy;
 
 use std::ops::Range;
@@ -37,6 +39,7 @@ use thiserror::Error;
 pub use energy::{energy, Account};
 pub use heatmap::{heatmap, heatmap_with_path, Map};
 pub use kinematics::{kinematics, Series};
+pub use marker::Marker;
 pub use scatter::{scatter, Panel};
 pub use xy::{stacked_xy, xy, Axes, Curve, Scale, Style};
 
@@ -106,6 +109,25 @@ pub(crate) fn both(stem: &Path, size: (u32, u32), fig: &impl Figure) -> Result<V
         root.present().map_err(|e| fail(&svg, msg(e)))?;
     }
     Ok(vec![png, svg])
+}
+
+/// Draws `title` centred at the top of `root` and returns the area below it: in 24 px, or
+/// smaller down to 14 px where a long title would be wider than the figure (never clipped).
+pub(crate) fn titled<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+) -> Result<DrawingArea<DB, Shift>, String> {
+    let width = root.dim_in_pixel().0 as i64 - 24;
+    let mut size = 24;
+    while size > 14 {
+        let (w, _) =
+            root.estimate_text_size(title, &("sans-serif", size).into_text_style(root)).map_err(msg)?;
+        if i64::from(w) <= width {
+            break;
+        }
+        size -= 1;
+    }
+    root.titled(title, ("sans-serif", size)).map_err(msg)
 }
 
 /// Data range with a 5 % margin (and a non-empty span for constant data).
@@ -182,14 +204,19 @@ pub(crate) fn legend<DB: DrawingBackend>(
     let (mut x, y) = ((w as i32 - total) / 2, h as i32 / 2);
     for (e, width) in entries.iter().zip(widths) {
         let c = e.colour;
+        let centre = (x + sample / 2, y);
         match e.style {
-            Style::Line => band.draw(&PathElement::new(vec![(x, y), (x + sample, y)], c.stroke_width(3))),
-            Style::Reference => band
-                .draw(&PathElement::new(vec![(x, y), (x + 10, y)], c.stroke_width(1)))
-                .and(band.draw(&PathElement::new(vec![(x + 16, y), (x + sample, y)], c.stroke_width(1)))),
-            Style::Markers => band.draw(&Circle::new((x + sample / 2, y), 4, c.filled())),
+            Style::Line => {
+                band.draw(&PathElement::new(vec![(x, y), (x + sample, y)], c.stroke_width(3))).map_err(msg)?
+            }
+            Style::Reference | Style::Dashed => band
+                .draw(&PathElement::new(vec![(x, y), (x + 10, y)], c.stroke_width(2)))
+                .and(band.draw(&PathElement::new(vec![(x + 16, y), (x + sample, y)], c.stroke_width(2))))
+                .map_err(msg)?,
+            Style::Markers => marker::draw(band, Marker::Circle, centre, c)?,
+            Style::Shape(m) => marker::draw(band, m, centre, c)?,
+            Style::Reported => marker::draw(band, Marker::OpenDiamond, centre, c)?,
         }
-        .map_err(msg)?;
         band.draw_text(e.label, &font, (x + sample + gap, y)).map_err(msg)?;
         x += width + space;
     }
@@ -281,6 +308,45 @@ mod tests {
         assert!(longest <= 10, "a {longest}-px line of the series colour: the legend draws a line");
     }
 
+    /// A title longer than the figure is wide is set smaller, not clipped: the title band's
+    /// outermost columns stay white; series of the same label share a colour across panels; a
+    /// reference is drawn over dense markers.
+    #[test]
+    fn long_titles_fit_and_labels_keep_their_colour() {
+        let dir = tempfile::tempdir().unwrap();
+        let x: Vec<f64> = (0..400).map(|i| i as f64).collect();
+        let y: Vec<f64> = x.iter().map(|v| 0.5 * v).collect();
+        let title =
+            "A title as long as a scenario's, its duration, its file name and what it stands beside, \
+                     with more words than fit into eleven hundred pixels";
+        let top = [
+            Curve { label: "model".into(), x: &x, y: &y, style: Style::Markers },
+            Curve { label: "closed form".into(), x: &x, y: &y, style: Style::Reference },
+        ];
+        let bottom = [Curve { label: "model".into(), x: &x, y: &y, style: Style::Markers }];
+        let panels = [Axes { y_label: "a", curves: &top }, Axes { y_label: "b", curves: &bottom }];
+        let files = stacked_xy(&dir.path().join("t"), title, "x", &panels, Scale::default()).unwrap();
+        let img = pixels(&files[0]);
+        let inked = |x: u32| (0..30).any(|y| img.get_pixel(x, y).0.iter().any(|c| *c < 128));
+        let w = img.width();
+        assert!(!(0..4).chain(w - 4..w).any(inked), "the title is clipped");
+        // Both panels draw "model" in the first colour; the bottom panel has no second colour.
+        let count = |c: RGBColor, rows: std::ops::Range<u32>| {
+            rows.flat_map(|y| (0..w).map(move |x| (x, y)))
+                .filter(|&(x, y)| img.get_pixel(x, y).0 == [c.0, c.1, c.2])
+                .count()
+        };
+        let h = img.height();
+        assert!(count(COLOURS[0], h / 2..h) > 100, "the bottom panel's model is in the first colour");
+        assert_eq!(count(COLOURS[1], 0..h), 0, "no second colour for the same label");
+        // The dashed reference lies on the markers and is drawn over them: its grey shows.
+        let dark = (0..w).flat_map(|x| (0..h / 2).map(move |y| (x, y))).filter(|&(x, y)| {
+            let p = img.get_pixel(x, y).0;
+            p[0] < 100 && p[1] < 100 && p[2] < 100
+        });
+        assert!(dark.count() > 500, "the reference is hidden under the markers");
+    }
+
     /// A long run as `vibrobot run` hands it over: per time interval the minimum and maximum
     /// of an oscillation between -1 and 1, as steps (each point held until the next), 2000
     /// intervals over 5000 s.
@@ -322,7 +388,8 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let (t, y) = decimated_run();
         let x: Vec<f64> = t.iter().map(|t| 0.09 * t).collect();
-        let s = Series { label: "long".into(), t: &t, a: &y, v: &y, x: &x };
+        // Labelled as `vibrobot run` labels a single run, by its title: no legend band.
+        let s = Series { label: "Long run".into(), t: &t, a: &y, v: &y, x: &x };
         let files = kinematics(&dir.path().join("long"), "Long run", &[s]).unwrap();
         let img = pixels(&files[0]);
         // The acceleration panel: the top third, below the title.
@@ -372,8 +439,15 @@ mod tests {
         }
         let ys = [0.1, 0.2, 0.3];
         let values: Vec<Option<f64>> = (0..60).map(|k| if k == 7 { None } else { Some(k as f64) }).collect();
-        let map =
-            Map { x_label: "f", y_label: "gap", value_label: "speed, m/s", xs: &x, ys: &ys, values: &values };
+        let map = Map {
+            x_label: "f",
+            y_label: "gap",
+            value_label: "speed, m/s",
+            missing: "failed",
+            xs: &x,
+            ys: &ys,
+            values: &values,
+        };
         check(&heatmap(&dir.path().join("map"), "Design map", &map).unwrap(), "Design map", "speed, m/s");
         let bad = Map { values: &values[..10], ..map };
         assert!(heatmap(&dir.path().join("bad"), "x", &bad).is_err());
