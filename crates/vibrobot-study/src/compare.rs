@@ -212,8 +212,11 @@ pub fn compare(
     for case in &cases {
         let name = case.name;
         observer.begin(name);
-        let lumped_run =
-            case.lumped.1.run_scenario(&case.lumped.0).with_context(|| format!("{name}: lumped run failed"))?;
+        let lumped_run = case
+            .lumped
+            .1
+            .run_scenario(&case.lumped.0)
+            .with_context(|| format!("{name}: lumped run failed"))?;
         let flight_run = if held_down(&lumped_run) {
             let (s, model) = &case.flight;
             Some(model.run_scenario(s).with_context(|| format!("{name}: lumped run with flight failed"))?)
