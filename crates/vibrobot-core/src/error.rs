@@ -62,6 +62,15 @@ pub enum SimError {
     Overflow { t: f64, what: String, value: f64 },
     #[error("invalid option: {option} = {value}: must be {expected}")]
     InvalidOption { option: &'static str, value: String, expected: &'static str },
+    /// A solver the model cannot use: `option = value` is not available with `reason` (the
+    /// scenario setting that rules it out, in words).
+    #[error("{option} = {value}: not available with {reason}")]
+    Unsupported { option: &'static str, value: &'static str, reason: String },
+    #[error(
+        "the exact solver could not certify guard `{guard}` on the step from t = {t} s (its \
+         bounds failed to exclude or isolate a crossing; use simulation.method = dop853)"
+    )]
+    Uncertified { t: f64, guard: &'static str },
     #[error("run cancelled at t = {t} s")]
     Cancelled { t: f64 },
     #[error("run stopped at t = {t} s: its wall-clock budget is spent")]
@@ -86,8 +95,9 @@ impl SimError {
             | SimError::Overflow { t, .. }
             | SimError::Cancelled { t }
             | SimError::OutOfTime { t }
+            | SimError::Uncertified { t, .. }
             | SimError::Model { t, .. } => Some(*t),
-            SimError::InvalidOption { .. } => None,
+            SimError::InvalidOption { .. } | SimError::Unsupported { .. } => None,
         }
     }
 }

@@ -152,6 +152,15 @@ pub trait HybridSystem {
     fn mode_after_breakpoint(&self, mode: &Self::Mode, _t: f64) -> Self::Mode {
         *mode
     }
+
+    /// The premise of the exact solver ([`crate::exact`]): `Ok(w)` if in every mode the
+    /// right-hand side and every guard are affine in the state and in `cos(w t)`, `sin(w t)`
+    /// (piecewise-constant forcing: affine in the state alone within each mode, any `w`);
+    /// otherwise the setting that makes the model nonlinear within a mode, in words
+    /// (`excitation.source = coil (nonlinear within a mode)`), for the error that refuses it.
+    fn linear_in_modes(&self) -> Result<f64, String> {
+        Err("this model (it does not declare itself linear within its modes)".to_string())
+    }
 }
 
 /// Relative size of the steps of [`difference_jacobian`].

@@ -8,6 +8,8 @@
 //! - [`hybrid`]: what a hybrid system (modes, guards, jumps, breakpoints) provides;
 //! - [`driver`]: step-size control, event location on the dense output, mode transitions,
 //!   and the [`driver::Segment`] through which observers see each step;
+//! - [`exact`]: the closed-form flow of models linear within each mode, with certified event
+//!   location, feeding the same observers;
 //! - [`ground`] (the laws [`ground::clutch`] and [`ground::coulomb`]), [`excitation`]: the
 //!   pieces the robots share;
 //! - [`spec`]: every parameter key with its unit, default, range and meaning;
@@ -25,6 +27,7 @@ pub mod driver;
 pub mod energy;
 pub mod error;
 pub mod events;
+pub mod exact;
 pub mod excitation;
 pub mod ground;
 pub mod hybrid;

@@ -17,33 +17,44 @@
 
 use crate::tableau::{Tableau, DOP853, DOPRI5};
 
-/// Which Runge–Kutta pair to use.
+/// Which solver to use: a Runge–Kutta pair, or the closed-form flow of a model that is
+/// linear within each mode ([`crate::exact`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Method {
     /// Dormand–Prince 5(4), 4th-order dense output (`ode45`, SciPy `RK45`).
     Dopri5,
     /// Dormand–Prince 8(5,3), 7th-order dense output (SciPy `DOP853`).
     Dop853,
+    /// Matrix exponentials and certified event location ([`crate::exact`]); no tableau.
+    Exact,
 }
 
 impl Method {
+    /// The pair's tableau. Panics for [`Method::Exact`], which no stepper is built for (the
+    /// driver refuses it before building one).
     pub fn tableau(self) -> &'static Tableau {
         match self {
             Method::Dopri5 => &DOPRI5,
             Method::Dop853 => &DOP853,
+            Method::Exact => panic!("the exact solver has no Runge-Kutta tableau"),
         }
     }
 
     /// Exponent order used by the step-size controller (`q + 1`, `q` the lower order).
+    /// Panics for [`Method::Exact`], as [`Method::tableau`].
     pub fn error_exponent(self) -> f64 {
         match self {
             Method::Dopri5 => 5.0,
             Method::Dop853 => 8.0,
+            Method::Exact => panic!("the exact solver has no step-size controller"),
         }
     }
 
     pub fn name(self) -> &'static str {
-        self.tableau().name
+        match self {
+            Method::Exact => "exact",
+            rk => rk.tableau().name,
+        }
     }
 }
 
@@ -242,7 +253,7 @@ impl Stepper {
         let sum_sq = |e: &[f64]| e.iter().enumerate().map(|(i, ei)| (ei / scale(i)).powi(2)).sum::<f64>();
         match self.method {
             Method::Dopri5 => (sum_sq(&self.err) / n).sqrt(),
-            Method::Dop853 => {
+            Method::Dop853 | Method::Exact => {
                 let (e5, e3) = (sum_sq(&self.err[..self.n]), sum_sq(&self.err[self.n..]));
                 let den = e5 + 0.01 * e3;
                 if den <= 0.0 {

@@ -63,8 +63,8 @@ pub const METHOD: Key = key(
     "simulation.method",
     "-",
     DefaultValue::Word("dop853"),
-    Domain::Choice(&["dop853", "dopri5"]),
-    "Runge-Kutta pair",
+    Domain::Choice(&["dop853", "dopri5", "exact"]),
+    "Runge-Kutta pair, or exact: closed-form flows and certified events (models linear within each mode)",
 );
 pub const RTOL: Key = real(
     "simulation.rtol",

@@ -310,6 +310,7 @@ impl Scenario {
         Options {
             method: match v.word(&keys::METHOD) {
                 "dopri5" => Method::Dopri5,
+                "exact" => Method::Exact,
                 _ => Method::Dop853,
             },
             rtol: v.real(&keys::RTOL),

@@ -28,7 +28,7 @@ pub(super) struct Crossing {
 /// it into a shrinking window around the midpoint, so it converges superlinearly on simple
 /// roots and never needs more than one evaluation beyond bisection's count, also at the
 /// nearly tangent crossings of a graze where regula falsi stalls.
-fn locate(
+pub(crate) fn locate(
     g: &mut impl FnMut(f64) -> f64,
     dir: Direction,
     mut a: f64,
@@ -84,7 +84,7 @@ fn locate(
 /// at restart: the last value known to be before the surface. `values` holds the new
 /// guards' values at the jump on entry; those of guards that carry are replaced. Guard
 /// `skip` of `old` (the one just handled) never carries.
-pub(super) fn carry(
+pub(crate) fn carry(
     old: &[Guard],
     before: &[f64],
     at: &[f64],

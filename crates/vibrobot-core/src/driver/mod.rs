@@ -51,7 +51,8 @@ use crate::events::{EventClass, EventKind};
 use crate::hybrid::{Guard, HybridSystem};
 use crate::stepper::{Dense, Method, Stepper};
 use control::{initial_step, Controller};
-use locate::{carry, first_crossing, Crossing};
+pub(crate) use locate::{carry, locate};
+use locate::{first_crossing, Crossing};
 
 /// Integrator settings. `Options::default()` is DOP853 at `rtol = 1e-9`, `atol = 1e-12`.
 #[derive(Debug, Clone)]
@@ -94,7 +95,7 @@ impl Budget {
     const CLOCK_EVERY: u64 = 64;
 
     /// The budget's verdict before attempt number `step` at time `t`.
-    fn check(&self, step: u64, t: f64) -> Result<(), SimError> {
+    pub(crate) fn check(&self, step: u64, t: f64) -> Result<(), SimError> {
         if self.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed)) {
             return Err(SimError::Cancelled { t });
         }
@@ -240,11 +241,11 @@ fn min_step(t: f64) -> f64 {
 
 /// Width to which an event time at `t` is located: `event_tol`, or four ulps of `t` where
 /// that is wider.
-fn event_tol(opts: &Options, t: f64) -> f64 {
+pub(crate) fn event_tol(opts: &Options, t: f64) -> f64 {
     opts.event_tol.max(4.0 * f64::EPSILON * t.abs())
 }
 
-fn validate(opts: &Options, t0: f64, t_end: f64) -> Result<(), SimError> {
+pub(crate) fn validate(opts: &Options, t0: f64, t_end: f64) -> Result<(), SimError> {
     let bad = |option, value: &dyn std::fmt::Display, expected| {
         Err(SimError::InvalidOption { option, value: value.to_string(), expected })
     };
@@ -267,7 +268,7 @@ fn validate(opts: &Options, t0: f64, t_end: f64) -> Result<(), SimError> {
 }
 
 /// The first state component or rate beyond [`OVERFLOW`] (or not finite), as an error.
-fn overflow<S: HybridSystem>(sys: &S, t: f64, y: &[f64], dy: &[f64]) -> Result<(), SimError> {
+pub(crate) fn overflow<S: HybridSystem>(sys: &S, t: f64, y: &[f64], dy: &[f64]) -> Result<(), SimError> {
     let bad = |v: f64| v.is_nan() || v.abs() > OVERFLOW;
     let name =
         |i: usize| sys.state_names().get(i).map_or_else(|| format!("state component {i}"), |n| n.to_string());
@@ -280,7 +281,8 @@ fn overflow<S: HybridSystem>(sys: &S, t: f64, y: &[f64], dy: &[f64]) -> Result<(
     Ok(())
 }
 
-/// Integrates `sys` from `(t0, y0)` to `t_end`, reporting steps and events to `obs`.
+/// Integrates `sys` from `(t0, y0)` to `t_end`, reporting steps and events to `obs`: with
+/// the Runge–Kutta pair of the options, or with [`crate::exact`] for [`Method::Exact`].
 pub fn simulate<S: HybridSystem, O: Observer<S>>(
     sys: &S,
     t0: f64,
@@ -289,6 +291,9 @@ pub fn simulate<S: HybridSystem, O: Observer<S>>(
     opts: &Options,
     obs: &mut O,
 ) -> Result<Outcome<S::Mode>, SimError> {
+    if opts.method == Method::Exact {
+        return crate::exact::simulate(sys, t0, y0, t_end, opts, obs);
+    }
     Driver::new(sys, t0, y0, t_end, opts, obs)?.run()
 }
 
@@ -358,6 +363,10 @@ impl<'a, S: HybridSystem, O: Observer<S>> Driver<'a, S, O> {
         obs: &'a mut O,
     ) -> Result<Self, SimError> {
         validate(opts, t0, t_end)?;
+        if opts.method == Method::Exact {
+            let expected = "a Runge-Kutta pair (the exact solver runs through simulate)";
+            return Err(SimError::InvalidOption { option: "method", value: "exact".into(), expected });
+        }
         assert_eq!(y0.len(), sys.dim(), "initial state has the wrong dimension");
         let n = sys.dim();
         let hmax = opts.max_step.unwrap_or_else(|| sys.max_step());

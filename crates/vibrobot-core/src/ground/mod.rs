@@ -684,6 +684,12 @@ impl Ground {
         }
     }
 
+    /// Whether the exact solver ([`crate::exact`]) has been checked on this ground: `Err`
+    /// names the setting it is not available with.
+    pub fn exact_premise(&self) -> Result<(), String> {
+        Ok(())
+    }
+
     /// Dry friction without flight cannot go on where the floor carries no load.
     pub fn admissible(&self, mode: GroundMode, t: f64) -> Result<(), SimError> {
         self.admissible_with(mode, t, || self.load.at(t))

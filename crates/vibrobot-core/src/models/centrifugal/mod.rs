@@ -246,6 +246,12 @@ impl HybridSystem for CentrifugalRobot {
     fn max_step(&self) -> f64 {
         0.25 * self.excitation.period()
     }
+
+    /// Linear within each mode: the rotor's forces are harmonic at `w`.
+    fn linear_in_modes(&self) -> Result<f64, String> {
+        self.ground.exact_premise()?;
+        Ok(self.excitation.omega())
+    }
 }
 
 impl Robot for CentrifugalRobot {

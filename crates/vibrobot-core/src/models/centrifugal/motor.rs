@@ -486,6 +486,10 @@ impl HybridSystem for MotorRobot {
     fn max_step(&self) -> f64 {
         0.25 * self.nominal.period()
     }
+
+    fn linear_in_modes(&self) -> Result<f64, String> {
+        Err("excitation.source = motor (nonlinear within a mode)".to_string())
+    }
 }
 
 impl Robot for MotorRobot {

@@ -429,6 +429,10 @@ impl HybridSystem for CoilSolenoidRobot {
         0.25 * self.voltage.period()
     }
 
+    fn linear_in_modes(&self) -> Result<f64, String> {
+        Err("excitation.source = coil (nonlinear within a mode)".to_string())
+    }
+
     fn next_breakpoint(&self, t: f64) -> f64 {
         self.voltage.next_breakpoint(t)
     }

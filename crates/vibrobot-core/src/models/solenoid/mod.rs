@@ -691,6 +691,16 @@ impl HybridSystem for SolenoidRobot {
     fn mode_after_breakpoint(&self, mode: &SolenoidMode, t: f64) -> SolenoidMode {
         SolenoidMode { level: self.excitation.level_after(t), ..*mode }
     }
+
+    /// Linear within each mode under the linear buffer law (the force is harmonic at `w` or
+    /// constant on each piece); the Hunt–Crossley law is not.
+    fn linear_in_modes(&self) -> Result<f64, String> {
+        if let ContactLaw::HuntCrossley { .. } = self.params.contact_law {
+            return Err(format!("{} = hunt_crossley (nonlinear within a mode)", CONTACT_LAW.path));
+        }
+        self.ground.exact_premise()?;
+        Ok(self.excitation.omega())
+    }
 }
 
 impl Robot for SolenoidRobot {
