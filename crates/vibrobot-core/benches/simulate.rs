@@ -6,20 +6,26 @@
 //! Each case is run `REPS` times after `WARMUP` untimed runs; the median and the fastest wall time are
 //! printed with the step and right-hand-side counts. "record" runs also sample the dense
 //! output at 2000 Hz into memory, as `vibrobot run` does; "bare" runs only track the summary.
+//!
+//! The exact solver beside DOP853 (rtol 1e-9) on Fig. 7 and `scenarios/solenoid_damped.toml`:
+//! the engine alone (no observer), the two runs interleaved in pairs so that the load of a
+//! shared machine falls on both alike; per simulated second and per event.
 
 use std::hint::black_box;
 use std::time::Instant;
 
+use vibrobot_core::driver::NoObserver;
 use vibrobot_core::excitation::{DUTY, SOURCE, WAVEFORM};
 use vibrobot_core::ground::{GroundParams, LawKind, FLIGHT, INCLINE, LAW};
 use vibrobot_core::model::Model;
 use vibrobot_core::models::centrifugal::{self, CentrifugalParams, CentrifugalRobot};
+use vibrobot_core::models::solenoid::SolenoidRobot as Solenoid;
 use vibrobot_core::models::solenoid::{
     self, BodyInertia, SolenoidParams, SolenoidRobot, BODY_INERTIA, C1, DELTA0, K1,
 };
 use vibrobot_core::models::{centrifugal::motor, solenoid::coil};
 use vibrobot_core::spec::{Key, Value, Values, FREQUENCY, M2};
-use vibrobot_core::{Method, Options, RecordOptions};
+use vibrobot_core::{simulate, Method, Options, RecordOptions};
 
 const REPS: usize = 300;
 const WARMUP: usize = 50;
@@ -48,6 +54,47 @@ fn bench(name: &str, robot: &Model, method: Method, keep_samples: bool) {
         times[0] * 1e6,
         s.accepted_steps + s.rejected_steps,
         s.rhs_evals
+    );
+}
+
+/// Pairs of runs of `robot` over `t_end` with DOP853 and the exact solver, interleaved:
+/// medians per simulated second, their ratio, and the exact solver's cost per event.
+fn versus(name: &str, robot: &Solenoid, t_end: f64) {
+    let dop = Options { method: Method::Dop853, rtol: 1e-9, atol: 1e-12, ..Options::default() };
+    let exact = Options { method: Method::Exact, ..dop.clone() };
+    let y0 = [0.0; 4];
+    let once = |opts: &Options| {
+        let t0 = Instant::now();
+        let out = black_box(simulate(black_box(robot), 0.0, &y0, t_end, opts, &mut NoObserver).unwrap());
+        (t0.elapsed().as_secs_f64(), out.stats)
+    };
+    for _ in 0..WARMUP {
+        once(&dop);
+        once(&exact);
+    }
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    let (mut sa, mut sb) = (None, None);
+    for _ in 0..REPS {
+        let (ta, stats_a) = once(&dop);
+        let (tb, stats_b) = once(&exact);
+        a.push(ta);
+        b.push(tb);
+        (sa, sb) = (Some(stats_a), Some(stats_b));
+    }
+    a.sort_by(f64::total_cmp);
+    b.sort_by(f64::total_cmp);
+    let (ma, mb) = (a[REPS / 2] / t_end, b[REPS / 2] / t_end);
+    let (sa, sb) = (sa.unwrap(), sb.unwrap());
+    let events: u64 = sb.events.values().sum();
+    println!(
+        "{name:<28} per simulated s: DOP853 {:>7.1} us ({} steps), exact {:>6.1} us ({} substeps), ratio {:>5.1}x; \
+         exact per event {:>5.0} ns ({events} events)",
+        ma * 1e6,
+        sa.accepted_steps + sa.rejected_steps,
+        mb * 1e6,
+        sb.accepted_steps,
+        ma / mb,
+        b[REPS / 2] / events as f64 * 1e9,
     );
 }
 
@@ -133,6 +180,12 @@ fn main() {
         ..SolenoidParams::default()
     })
     .unwrap();
+    // scenarios/solenoid_damped.toml: Fig. 7's robot with plunger damping and rolling damping.
+    let damped =
+        Solenoid::new(SolenoidParams { c1: 0.5, damping_n_s_m: 2.0, ..SolenoidParams::default() }).unwrap();
+    println!("exact solver beside DOP853 at rtol = 1e-9, no observer, {REPS} interleaved pairs");
+    versus("solenoid 6 Hz (Fig. 7), 3 s", &solenoid, 3.0);
+    versus("solenoid_damped, 10 s", &damped, 10.0);
     let (centrifugal, solenoid, capsule) =
         (Model::new(centrifugal), Model::new(solenoid), Model::new(capsule));
     println!("3 s of simulated time, rtol = 1e-9, atol = 1e-12, {REPS} repetitions");

@@ -39,6 +39,7 @@
 
 mod control;
 mod locate;
+mod switching;
 
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
@@ -47,12 +48,13 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use crate::error::SimError;
-use crate::events::{EventClass, EventKind};
-use crate::hybrid::{Guard, HybridSystem};
+use crate::events::EventKind;
+use crate::hybrid::HybridSystem;
 use crate::stepper::{Dense, Method, Stepper};
 use control::{initial_step, Controller};
-pub(crate) use locate::{carry, locate};
+pub(crate) use locate::locate;
 use locate::{first_crossing, Crossing};
+pub(crate) use switching::{Context, Switching};
 
 /// Integrator settings. `Options::default()` is DOP853 at `rtol = 1e-9`, `atol = 1e-12`.
 #[derive(Debug, Clone)]
@@ -241,7 +243,7 @@ fn min_step(t: f64) -> f64 {
 
 /// Width to which an event time at `t` is located: `event_tol`, or four ulps of `t` where
 /// that is wider.
-pub(crate) fn event_tol(opts: &Options, t: f64) -> f64 {
+fn event_tol(opts: &Options, t: f64) -> f64 {
     opts.event_tol.max(4.0 * f64::EPSILON * t.abs())
 }
 
@@ -325,16 +327,9 @@ pub struct Driver<'a, S: HybridSystem, O> {
     y: Vec<f64>,
     /// `f(t, y)` in the current mode: the next step's first stage.
     f0: Vec<f64>,
-    mode: S::Mode,
-    guards: &'static [Guard],
-    /// One value per guard: at `t`, or carried across the last jump (see [`carry`]).
-    g_prev: Vec<f64>,
+    /// The mode, its guards and their carried values.
+    sw: Switching<S::Mode>,
     next_bp: f64,
-    /// A jump or a mode change happened at `t`: check the guards before the next step.
-    restart: bool,
-    /// Time of the last logged event and the number of events in the current burst.
-    last_event_t: f64,
-    burst: u32,
     steps_taken: u64,
     stats: Stats,
     /// Why the run ended, once it has.
@@ -344,11 +339,8 @@ pub struct Driver<'a, S: HybridSystem, O> {
     samples_t: Vec<f64>,
     samples_g: Vec<f64>,
     ybuf: Vec<f64>,
-    /// Guard values at `(t, y)` when a restart or an event is handled.
-    g_now: Vec<f64>,
     /// Guard values at the end of the step.
     g_end: Vec<f64>,
-    g_work: Vec<f64>,
 }
 
 impl<'a, S: HybridSystem, O: Observer<S>> Driver<'a, S, O> {
@@ -373,11 +365,8 @@ impl<'a, S: HybridSystem, O: Observer<S>> Driver<'a, S, O> {
         let mut stats = Stats::default();
         let st = Stepper::new(opts.method, n, opts.rtol, opts.atol);
         let y = y0.to_vec();
-        let mode = sys.initial_mode(t0, &y);
-        sys.admissible(&mode, t0, &y)?;
-        let guards = sys.guards(&mode);
-        let mut g_prev = vec![0.0; guards.len()];
-        sys.guard_values(&mode, t0, &y, &mut g_prev);
+        let sw = Switching::new(sys, t0, &y)?;
+        let mode = sw.mode;
         let mut f0 = vec![0.0; n];
         sys.rhs(&mode, t0, &y, &mut f0);
         stats.rhs_evals += 1;
@@ -386,7 +375,7 @@ impl<'a, S: HybridSystem, O: Observer<S>> Driver<'a, S, O> {
         let order = opts.method.error_exponent();
         let h = initial_step(&mut f, t0, &y, &f0, order, opts, hmax.min((t_end - t0).max(f64::MIN_POSITIVE)));
         stats.rhs_evals += 1;
-        let ng = guards.len();
+        let ng = sw.guards.len();
         Ok(Driver {
             sys,
             opts,
@@ -398,22 +387,15 @@ impl<'a, S: HybridSystem, O: Observer<S>> Driver<'a, S, O> {
             t: t0,
             y,
             f0,
-            mode,
-            guards,
-            g_prev,
+            sw,
             next_bp: sys.next_breakpoint(t0),
-            restart: false,
-            last_event_t: f64::NEG_INFINITY,
-            burst: 0,
             steps_taken: 0,
             stats,
             stopped: None,
             samples_t: Vec::with_capacity(opts.guard_samples + 4),
             samples_g: Vec::new(),
             ybuf: vec![0.0; n],
-            g_now: vec![0.0; ng],
             g_end: vec![0.0; ng],
-            g_work: vec![0.0; ng],
         })
     }
 
@@ -464,7 +446,7 @@ impl<'a, S: HybridSystem, O: Observer<S>> Driver<'a, S, O> {
 
     /// The run as it stands: its time, state, mode and statistics, stopped for `stop`.
     pub fn finish(self, stop: StopReason) -> Outcome<S::Mode> {
-        Outcome { t: self.t, y: self.y, mode: self.mode, stop, stats: self.stats }
+        Outcome { t: self.t, y: self.y, mode: self.sw.mode, stop, stats: self.stats }
     }
 
     /// Time reached, s.
@@ -479,7 +461,7 @@ impl<'a, S: HybridSystem, O: Observer<S>> Driver<'a, S, O> {
 
     /// Mode at [`Self::t`].
     pub fn mode(&self) -> &S::Mode {
-        &self.mode
+        &self.sw.mode
     }
 
     /// Work counters so far.
@@ -490,7 +472,7 @@ impl<'a, S: HybridSystem, O: Observer<S>> Driver<'a, S, O> {
     /// Attempts one step from `(t, y)` of the controller's size, shortened to land on the
     /// next stop; builds its dense output if accepted (`None`: rejected, retry smaller).
     fn attempt(&mut self) -> Result<Option<Accepted>, SimError> {
-        let (sys, mode, t) = (self.sys, self.mode, self.t);
+        let (sys, mode, t) = (self.sys, self.sw.mode, self.t);
         let t_stop = self.t_end.min(self.next_bp);
         let mut hs = self.ctl.h.min(self.hmax);
         let lands = t + LAND_FACTOR * hs >= t_stop;
@@ -527,24 +509,25 @@ impl<'a, S: HybridSystem, O: Observer<S>> Driver<'a, S, O> {
     /// Samples the guards on the accepted step (ends and `guard_samples` interior points of
     /// the dense output) and locates the earliest crossing, if any.
     fn scan(&mut self, step: &Accepted) -> Option<Crossing> {
-        let (sys, mode, t, ng) = (self.sys, self.mode, self.t, self.guards.len());
+        let (sys, mode, t, ng) = (self.sys, self.sw.mode, self.t, self.sw.guards.len());
         self.g_end.resize(ng, 0.0);
         sys.guard_values(&mode, step.t1, &self.st.y1, &mut self.g_end);
         if ng == 0 {
             return None;
         }
         let m = self.opts.guard_samples;
-        self.g_work.resize(ng, 0.0);
+        let work = &mut self.sw.g_work;
+        work.resize(ng, 0.0);
         self.samples_t.clear();
         self.samples_g.clear();
         self.samples_t.push(t);
-        self.samples_g.extend_from_slice(&self.g_prev);
+        self.samples_g.extend_from_slice(&self.sw.g_prev);
         for j in 1..=m {
             let ts = t + step.hs * j as f64 / (m + 1) as f64;
             self.st.dense.eval(ts, &mut self.ybuf);
-            sys.guard_values(&mode, ts, &self.ybuf, &mut self.g_work);
+            sys.guard_values(&mode, ts, &self.ybuf, work);
             self.samples_t.push(ts);
-            self.samples_g.extend_from_slice(&self.g_work);
+            self.samples_g.extend_from_slice(work);
         }
         self.samples_t.push(step.t1);
         self.samples_g.extend_from_slice(&self.g_end);
@@ -555,12 +538,12 @@ impl<'a, S: HybridSystem, O: Observer<S>> Driver<'a, S, O> {
         };
         let tol = event_tol(self.opts, step.t1);
         first_crossing(
-            self.guards,
+            self.sw.guards,
             &mut self.samples_t,
             &mut self.samples_g,
             &mut eval,
             tol,
-            &mut self.g_work,
+            &mut self.sw.g_work,
         )
     }
 
@@ -570,14 +553,14 @@ impl<'a, S: HybridSystem, O: Observer<S>> Driver<'a, S, O> {
     /// bracket (under `event_tol` wide) belongs to the next mode.
     fn take_event(&mut self, c: Crossing, h_next: f64) -> Result<ControlFlow<()>, SimError> {
         self.st.dense.t_end = c.before;
-        let flow = self.obs.on_step(self.sys, &self.mode, &self.st.dense);
+        let flow = self.obs.on_step(self.sys, &self.sw.mode, &self.st.dense);
         self.t = c.t;
         self.st.dense.eval(self.t, &mut self.y);
         self.count_stepper_rhs();
         if flow.is_break() {
             return Ok(flow);
         }
-        self.guards_now();
+        self.sw.guards_now(self.sys, self.t, &self.y);
         self.fire(c.index)?;
         self.ctl.after_event(h_next);
         Ok(flow)
@@ -586,7 +569,7 @@ impl<'a, S: HybridSystem, O: Observer<S>> Driver<'a, S, O> {
     /// Completes a step without an event: moves to its end and crosses the breakpoint
     /// there, if it landed on one.
     fn take_step(&mut self, step: &Accepted) -> ControlFlow<()> {
-        let flow = self.obs.on_step(self.sys, &self.mode, &self.st.dense);
+        let flow = self.obs.on_step(self.sys, &self.sw.mode, &self.st.dense);
         self.t = step.t1;
         self.y.copy_from_slice(&self.st.y1);
         if flow.is_break() {
@@ -594,7 +577,7 @@ impl<'a, S: HybridSystem, O: Observer<S>> Driver<'a, S, O> {
             return flow;
         }
         self.f0.copy_from_slice(&self.st.f1);
-        self.g_prev.copy_from_slice(&self.g_end);
+        self.sw.g_prev.copy_from_slice(&self.g_end);
         if step.lands && step.t_stop == self.next_bp && self.t < self.t_end {
             self.cross_breakpoint();
         }
@@ -603,102 +586,42 @@ impl<'a, S: HybridSystem, O: Observer<S>> Driver<'a, S, O> {
         flow
     }
 
-    /// At breakpoint `t`: the mode of the next smooth piece, its guards (carried from the
-    /// values at the end of the step just taken), and the next breakpoint.
+    /// At breakpoint `t`: the mode of the next smooth piece (see
+    /// [`Switching::cross_breakpoint`]) with a fresh `f(t, y)` if it changed, and the next
+    /// breakpoint.
     fn cross_breakpoint(&mut self) {
-        let new_mode = self.sys.mode_after_breakpoint(&self.mode, self.t);
-        if new_mode != self.mode {
-            self.mode = new_mode;
-            let old = self.guards;
-            if self.sys.guards(&self.mode) != old {
-                self.g_now.clone_from(&self.g_prev);
-                self.enter_guards(old, None);
-            }
-            self.begin_restart();
+        if self.sw.cross_breakpoint(self.sys, self.t, &self.y) {
+            self.refresh_rhs();
         }
         self.next_bp = self.sys.next_breakpoint(self.t);
     }
 
-    /// Restart check: while a guard's carried value and its value at `(t, y)` differ in its
-    /// direction, that guard fires now (two surfaces crossed at one instant, a forcing that
-    /// jumps at a breakpoint).
+    /// Restart check ([`Switching::check_restart`]), with a fresh `f(t, y)` after each jump.
     fn check_restart(&mut self) -> Result<(), SimError> {
-        while self.restart {
-            self.restart = false;
-            self.guards_now();
-            let (guards, before, now) = (self.guards, &self.g_prev, &self.g_now);
-            match (0..guards.len()).find(|&i| guards[i].direction.crossed(before[i], now[i])) {
-                Some(i) => self.fire(i)?,
-                None => self.g_prev.copy_from_slice(&self.g_now),
-            }
-        }
-        Ok(())
+        let (sys, f0, t) = (self.sys, &mut self.f0, self.t);
+        let mut fresh = 0;
+        let mut cx = Context { sys, opts: self.opts, obs: &mut *self.obs, stats: &mut self.stats };
+        let done = self.sw.check_restart(&mut cx, t, &mut self.y, |mode, y| {
+            sys.rhs(mode, t, y, f0);
+            fresh += 1;
+        });
+        self.stats.rhs_evals += fresh;
+        done
     }
 
-    /// Applies the jump of guard `index` at `(t, y)`, logs the event, and enters the new
-    /// mode; `g_prev` and `g_now` hold the guard values before the surface and at it.
+    /// Applies the jump of guard `index` at `(t, y)` ([`Switching::fire`]), with a fresh
+    /// `f(t, y)`.
     fn fire(&mut self, index: usize) -> Result<(), SimError> {
-        let old = self.guards;
-        let jump = self.sys.jump(&self.mode, index, self.t, &mut self.y);
-        if let Some(kind) = jump.kind {
-            if kind.class() == EventClass::Fault {
-                let message = format!("run stopped at t = {} s: {}", self.t, kind.fault_text());
-                return Err(SimError::model(self.t, kind.name(), None, message));
-            }
-            self.log_event(kind, old[index].name)?;
-        }
-        self.mode = jump.mode;
-        self.sys.admissible(&self.mode, self.t, &self.y)?;
-        // The guard just handled never carries over: it starts on its far side.
-        self.enter_guards(old, Some(index));
-        self.begin_restart();
+        let mut cx = Context { sys: self.sys, opts: self.opts, obs: &mut *self.obs, stats: &mut self.stats };
+        self.sw.fire(&mut cx, index, self.t, &mut self.y)?;
+        self.refresh_rhs();
         Ok(())
     }
 
-    /// Counts and reports an event at `t`; a burst of more than `zeno_events` events each
-    /// within `zeno_window` of the previous one is [`SimError::Chattering`].
-    fn log_event(&mut self, kind: EventKind, guard: &'static str) -> Result<(), SimError> {
-        let t = self.t;
-        *self.stats.events.entry(kind).or_insert(0) += 1;
-        self.obs.on_event(&Event { t, kind, guard, y: self.y.clone() });
-        if t - self.last_event_t <= self.opts.zeno_window {
-            self.burst += 1;
-            if self.burst > self.opts.zeno_events {
-                return Err(SimError::Chattering {
-                    t,
-                    guard,
-                    events: self.burst,
-                    window: self.opts.zeno_window,
-                });
-            }
-        } else {
-            self.burst = 0;
-        }
-        self.last_event_t = t;
-        Ok(())
-    }
-
-    /// Takes the guards of the current mode at `(t, y)`, those shared with `old` carrying
-    /// their value from `g_prev` (before the surface) and `g_now` (at it), see [`carry`].
-    fn enter_guards(&mut self, old: &'static [Guard], skip: Option<usize>) {
-        self.guards = self.sys.guards(&self.mode);
-        self.g_work.resize(self.guards.len(), 0.0);
-        self.sys.guard_values(&self.mode, self.t, &self.y, &mut self.g_work);
-        carry(old, &self.g_prev, &self.g_now, skip, self.guards, &mut self.g_work);
-        std::mem::swap(&mut self.g_prev, &mut self.g_work);
-    }
-
-    /// After a jump or a mode change at `t`: a fresh `f(t, y)`, and a restart check first.
-    fn begin_restart(&mut self) {
-        self.sys.rhs(&self.mode, self.t, &self.y, &mut self.f0);
+    /// `f(t, y)` in the current mode, after a jump or a mode change.
+    fn refresh_rhs(&mut self) {
+        self.sys.rhs(&self.sw.mode, self.t, &self.y, &mut self.f0);
         self.stats.rhs_evals += 1;
-        self.restart = true;
-    }
-
-    /// Guard values of the current mode at `(t, y)` into `g_now`.
-    fn guards_now(&mut self) {
-        self.g_now.resize(self.guards.len(), 0.0);
-        self.sys.guard_values(&self.mode, self.t, &self.y, &mut self.g_now);
     }
 
     /// Adds the stepper's right-hand-side evaluations since the last call to the statistics.
@@ -711,7 +634,7 @@ impl<'a, S: HybridSystem, O: Observer<S>> Driver<'a, S, O> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::hybrid::{Direction, Jump};
+    use crate::hybrid::{Direction, Guard, Jump};
     use crate::reference::{BouncingBall as Ball, BALL_G as G};
 
     /// Recording observer.

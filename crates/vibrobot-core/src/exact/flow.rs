@@ -9,7 +9,6 @@ use super::system::{balance, balanced_norm, tail, Affine, DEGREE, THETA};
 pub struct ModeFlow {
     pub n: usize,
     pub m: usize,
-    pub ng: usize,
     /// Substep, s: `THETA / |D^-1 A D|_inf`, at most the largest step allowed.
     pub h: f64,
     /// The first `n` rows of each `T_k`, `k = 0..=DEGREE` (`n x m` each, row-major).
@@ -18,9 +17,11 @@ pub struct ModeFlow {
     whole: Vec<f64>,
     /// `c_i^T T_k` for guard `i`, degree `k`: `ng x LEN x m`.
     guard_rows: Vec<f64>,
-    /// Balancing scales `D`.
+    /// Balancing scales `D` and `|c_i^T D|_1` per guard, for [`Self::remainder`] (which the
+    /// tests evaluate; the run relies on its bound, stated in the module doc).
+    #[cfg_attr(not(test), allow(dead_code))]
     scale: Vec<f64>,
-    /// `|c_i^T D|_1` per guard.
+    #[cfg_attr(not(test), allow(dead_code))]
     guard_norms: Vec<f64>,
 }
 
@@ -72,7 +73,7 @@ impl ModeFlow {
         }
         let guard_norms =
             (0..ng).map(|g| (0..m).map(|j| (affine.c[g * m + j] * scale[j]).abs()).sum()).collect();
-        ModeFlow { n, m, ng, h, taylor, whole, guard_rows, scale, guard_norms }
+        ModeFlow { n, m, h, taylor, whole, guard_rows, scale, guard_norms }
     }
 
     /// Taylor coefficients in `s` of guard `i` on the substep from `z0`.
@@ -104,10 +105,73 @@ impl ModeFlow {
         }
     }
 
+    /// The state's Taylor coefficients on the substep from `z0`: `T_k z0` (first `n` rows),
+    /// `LEN x n`, for [`Self::sum_series`] at many instants.
+    pub fn series(&self, z0: &[f64]) -> Vec<f64> {
+        let m = self.m;
+        self.taylor.chunks_exact(m).map(|row| row.iter().zip(z0).map(|(a, b)| a * b).sum()).collect()
+    }
+
+    /// The state at `t0 + s h` from the coefficients of [`Self::series`].
+    pub fn sum_series(&self, series: &[f64], s: f64, y: &mut [f64]) {
+        let n = self.n;
+        y[..n].fill(0.0);
+        for coeffs in series.chunks_exact(n).rev() {
+            for (v, c) in y.iter_mut().zip(coeffs) {
+                *v = *v * s + c;
+            }
+        }
+    }
+
     /// Bound on `|g_i - P_i|` on the substep from `z0`, where `P_i` is the Taylor polynomial
     /// of [`Self::guard_poly`]: `|c_i^T D|_1 tail(THETA) |D^-1 z0|_inf`.
+    #[cfg(test)]
     pub fn remainder(&self, i: usize, z0: &[f64]) -> f64 {
         let size = z0.iter().zip(&self.scale).map(|(z, d)| (z / d).abs()).fold(0.0, f64::max);
         self.guard_norms[i] * tail(THETA) * size
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::exact::system::augmented;
+
+    /// `x'' = -wn^2 x + F cos(w t)`: the flow over a substep and inside it against the closed
+    /// form, and the guard `x` with its remainder bound.
+    #[test]
+    fn a_forced_oscillator_follows_its_closed_form() {
+        let (wn, w, force) = (40.0f64, 9.0f64, 3.0);
+        let m = 5;
+        let mut a = vec![0.0; m * m];
+        a[1] = 1.0; // x' = v
+        a[m] = -wn * wn; // v' = -wn^2 x + F cos
+        a[m + 2] = force;
+        a[2 * m + 3] = -w;
+        a[3 * m + 2] = w;
+        let c = vec![1.0, 0.0, 0.0, 0.0, 0.0];
+        let flow = ModeFlow::new(&Affine { n: 2, a, c }, 1.0);
+        assert!(flow.h > 0.02 && flow.h < 0.06, "h = {}", flow.h);
+        // From rest: x = F / (wn^2 - w^2) (cos(w t) - cos(wn t)).
+        let x = |t: f64| force / (wn * wn - w * w) * ((w * t).cos() - (wn * t).cos());
+        let v = |t: f64| force / (wn * wn - w * w) * (wn * (wn * t).sin() - w * (w * t).sin());
+        let (mut t, mut y) = (0.0, vec![0.0, 0.0]);
+        let mut p = [0.0; LEN];
+        for _ in 0..100 {
+            let z0 = augmented(&y, w, t);
+            flow.guard_poly(0, &z0, &mut p);
+            let mut inside = [0.0; 2];
+            flow.state_at(&z0, 0.37, &mut inside);
+            let series = flow.series(&z0);
+            let mut summed = [0.0; 2];
+            flow.sum_series(&series, 0.37, &mut summed);
+            let tm = t + 0.37 * flow.h;
+            assert!((inside[0] - x(tm)).abs() < 1e-15 && (summed[0] - inside[0]).abs() < 1e-17);
+            assert!((crate::exact::poly::eval(&p, 0.37) - inside[0]).abs() < 1e-17);
+            assert!(flow.remainder(0, &z0) < 1e-19, "{}", flow.remainder(0, &z0));
+            flow.advance(&z0, &mut y);
+            t += flow.h;
+        }
+        assert!((y[0] - x(t)).abs() < 1e-14 && (y[1] - v(t)).abs() < 1e-12, "{y:?} at {t}");
     }
 }

@@ -62,8 +62,8 @@
 //!
 //! **Guarantee.** Assuming the model's premise (its rhs and guards affine in `z` within
 //! each mode, checked at a generic point), every crossing of `P_i` on the substep is found
-//! and the first is returned, located by ITP to the event tolerance (`1e-13` s by default),
-//! except an excursion past the surface that lasts less than the tolerance; the exact guard
+//! and the first is returned, located by ITP to four ulps of `t` (the option `event_tol` is the Runge–Kutta
+//! driver's), except an excursion past the surface that lasts less than that; the exact guard
 //! differs from `P_i` by at most `R_i` plus the rounding of its coefficients (about `1e-16`
 //! relative), so every excursion of the exact guard deeper than that is an excursion of
 //! `P_i`. A search that does not decide within 4096 pieces stops the run with
