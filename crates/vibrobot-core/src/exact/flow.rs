@@ -2,7 +2,7 @@
 //! Taylor rows, and the state at any instant of the substep.
 
 use super::poly::{Poly, LEN};
-use super::system::{balance, balanced_norm, tail, Affine, DEGREE, THETA};
+use super::system::{balance, balanced_norm, Affine, DEGREE, THETA};
 
 /// One mode's flow on substeps of length `h`: `z(t0 + s h) = sum_k s^k T_k z(t0)` for
 /// `0 <= s <= 1`, with `T_k = (A h)^k / k!`.
@@ -128,7 +128,7 @@ impl ModeFlow {
     #[cfg(test)]
     pub fn remainder(&self, i: usize, z0: &[f64]) -> f64 {
         let size = z0.iter().zip(&self.scale).map(|(z, d)| (z / d).abs()).fold(0.0, f64::max);
-        self.guard_norms[i] * tail(THETA) * size
+        self.guard_norms[i] * super::system::tail(THETA) * size
     }
 }
 

@@ -125,12 +125,12 @@ impl Affine {
             (0..n).map(|j| 0.01 * (1.0 + 0.37 * j as f64) * if j % 2 == 0 { 1.0 } else { -1.3 }).collect();
         let z = augmented(&y, w, t);
         eval(t, &y, out);
-        for i in 0..rows {
+        for (i, &value) in out.iter().enumerate().take(rows) {
             let r = if i < n { &self.a[i * m..(i + 1) * m] } else { &self.c[(i - n) * m..(i - n + 1) * m] };
             let terms: Vec<f64> = r.iter().zip(&z).map(|(a, b)| a * b).collect();
             let model: f64 = terms.iter().sum();
-            let size: f64 = terms.iter().map(|v| v.abs()).sum::<f64>() + out[i].abs();
-            if (model - out[i]).abs() > AFFINE_CHECK * size.max(f64::MIN_POSITIVE) {
+            let size: f64 = terms.iter().map(|v| v.abs()).sum::<f64>() + value.abs();
+            if (model - value).abs() > AFFINE_CHECK * size.max(f64::MIN_POSITIVE) {
                 let what = if i < n { format!("rate {i}") } else { format!("guard {}", i - n) };
                 return Err(format!("its {what} is not affine in the state within a mode"));
             }
