@@ -8,7 +8,9 @@
 //!    [`error`], [`events`] (event labels and their classes), [`hybrid`] (what a hybrid
 //!    system provides: modes, guards, jumps, breakpoints), [`driver`] (step-size control,
 //!    event location, mode transitions; [`simulate`], the step-at-a-time [`Driver`], the
-//!    [`Budget`] that cancels a run), [`sensitivity`] (variational equations through events).
+//!    [`Budget`] that cancels a run), [`exact`] (the closed-form flow of models linear
+//!    within each mode, with certified event location, feeding the same observers),
+//!    [`sensitivity`] (variational equations through events).
 //! 2. **The pieces robots share**: [`spec`] (every parameter key with its unit, default, range
 //!    and meaning), [`excitation`], [`ground`] (the laws [`ground::clutch`] and
 //!    [`ground::coulomb`], lift-off and flight), [`power`] (the energy terms a model reports).
@@ -39,6 +41,7 @@ pub mod driver;
 pub mod energy;
 pub mod error;
 pub mod events;
+pub mod exact;
 pub mod excitation;
 pub mod ground;
 pub mod hybrid;
