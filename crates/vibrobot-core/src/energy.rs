@@ -63,8 +63,26 @@ pub struct EnergySummary {
     pub relative_residual: Option<f64>,
     /// `W_in / t`, W.
     pub mean_input_power_w: f64,
-    /// `W_in / (M_g g |x1(t) - x1(0)|)` (`None`: the robot did not move, or no gravity).
+    /// The gross work `∫ |P_in| dt`, J: the scale that [`EnergySummary::has_net_input`]
+    /// compares the net work with.
+    pub gross_input_work_j: f64,
+    /// `W_in / (M_g g |x1(t) - x1(0)|)` (`None`: the robot did not move, no gravity, or no
+    /// net input work).
     pub cost_of_transport: Option<f64>,
+}
+
+/// The net input work counts as none when `|W_in|` is at most this fraction of the gross
+/// work `∫ |P_in| dt`. A lossless robot in periodic motion gives back what it takes: its net
+/// work over a period is the round-off of its exchange (about 1e-12 of the gross work on
+/// the ideal centrifugal robot), far below the quadrature's own error on a lossy one
+/// (about 1e-11 of the work, see the module doc), which this threshold leaves alone.
+pub const NO_NET_INPUT: f64 = 1e-9;
+
+impl EnergySummary {
+    /// Whether the actuator did net work: `|W_in| > NO_NET_INPUT * ∫ |P_in| dt`.
+    pub fn has_net_input(&self) -> bool {
+        self.input_work_j.abs() > NO_NET_INPUT * self.gross_input_work_j
+    }
 }
 
 /// One sample of the cumulative account (for the energy figure).
@@ -102,6 +120,8 @@ pub struct Meter {
     start: Stored,
     x0: f64,
     input: f64,
+    /// `∫ |P_in| dt`.
+    gross: f64,
     losses: [f64; 9],
     /// The state at the end of the last step (or the start).
     last_y: Vec<f64>,
@@ -122,6 +142,7 @@ impl Meter {
             start,
             x0: y0[0],
             input: 0.0,
+            gross: 0.0,
             losses: [0.0; 9],
             last_y: y0.to_vec(),
             landing: false,
@@ -161,6 +182,7 @@ impl Meter {
                 seg.eval(t, &mut self.y);
                 let p = robot.power(mode, t, &self.y);
                 self.input += weight * h * p.input;
+                self.gross += weight * h * p.input.abs();
                 for (acc, rate) in self.losses.iter_mut().zip(p.loss) {
                     *acc += weight * h * rate;
                 }
@@ -202,6 +224,7 @@ impl Meter {
             let stored_j = stored_change.total();
             self.samples.push(EnergySample { t, input_j: self.input, losses_j: self.losses, stored_j });
         }
+        let net = self.input.abs() > NO_NET_INPUT * self.gross;
         EnergySummary {
             input_work_j: self.input,
             losses: names.zip(self.losses).collect(),
@@ -209,7 +232,9 @@ impl Meter {
             residual_j,
             relative_residual: (self.input != 0.0).then(|| residual_j.abs() / self.input.abs()),
             mean_input_power_w: if duration > 0.0 { self.input / duration } else { 0.0 },
-            cost_of_transport: (distance > 0.0 && weight > 0.0).then(|| self.input / (weight * distance)),
+            gross_input_work_j: self.gross,
+            cost_of_transport: (net && distance > 0.0 && weight > 0.0)
+                .then(|| self.input / (weight * distance)),
         }
     }
 }

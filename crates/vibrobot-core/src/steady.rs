@@ -32,7 +32,9 @@
 //! continued, with the [`crate::energy`] account, over one steady period `nT` (periodic) or
 //! `K` periods (otherwise); its mean input power `W_in / (nT)`, cost of transport
 //! `W_in / (M_g g |Δx1|)` and speed per input power `steady_mean_speed / mean power` are the
-//! steady ones. (The continuation is not part of the search: its steps are not counted in
+//! steady ones; where the net work is round-off of a lossless exchange
+//! ([`crate::energy::NO_NET_INPUT`] of the gross work `∫ |P_in| dt`) the motion takes no net
+//! input power, and the last two are none. (The continuation is not part of the search: its steps are not counted in
 //! the statistics, and the search's inner loop carries no energy account.)
 
 use std::collections::BTreeMap;
@@ -126,8 +128,13 @@ pub struct SteadyState {
     pub strobe_state: Vec<f64>,
     /// Mean input power over the steady motion (see the module doc), W.
     pub steady_mean_input_power_w: f64,
-    /// Cost of transport over the steady motion (`None`: it does not move).
+    /// Cost of transport over the steady motion (`None`: it does not move, or takes no net
+    /// input power).
     pub steady_cost_of_transport: Option<f64>,
+    /// The steady motion takes no net input power: its mean input power is round-off of a
+    /// lossless exchange (see [`crate::energy::NO_NET_INPUT`]), and the cost of transport and
+    /// speed per power are none.
+    pub steady_no_net_input_power: bool,
 }
 
 /// A divisor `m` of an accepted period `n` is ruled out when its stroboscopic residual stays
@@ -143,9 +150,9 @@ struct Candidate {
 }
 
 impl SteadyState {
-    /// Steady mean speed per mean input power, m/J (`None`: no input power).
+    /// Steady mean speed per mean input power, m/J (`None`: no net input power).
     pub fn speed_per_power_m_per_j(&self) -> Option<f64> {
-        (self.steady_mean_input_power_w != 0.0)
+        (!self.steady_no_net_input_power && self.steady_mean_input_power_w != 0.0)
             .then(|| self.steady_mean_speed_m_s / self.steady_mean_input_power_w)
     }
 
@@ -413,6 +420,7 @@ pub fn steady_state<R: Robot>(
         strobe_state: obs.last,
         steady_mean_input_power_w: energy.mean_input_power_w,
         steady_cost_of_transport: energy.cost_of_transport,
+        steady_no_net_input_power: !energy.has_net_input(),
     })
 }
 

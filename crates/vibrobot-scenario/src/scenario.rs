@@ -214,17 +214,35 @@ impl Scenario {
 
     /// Sets `path` to a typed value (checked against its key), as a study does for a point.
     pub fn set(&mut self, path: &str, value: Value) -> Result<(), ScenarioError> {
-        let key =
-            keys::find(path).ok_or_else(|| ScenarioError::invalid(path, &value, "is not a scenario key"))?;
-        if key.path == KIND.path {
-            return Err(ScenarioError::invalid(
-                path,
-                &value,
-                "cannot be varied (choose the scenario instead)",
-            ));
+        self.set_all([(path, value)])
+    }
+
+    /// Sets several keys at once: each value is checked against its key, then what involves
+    /// several keys is checked once, on the result. So the order of the values does not
+    /// matter (`t_end_s` raised and `sample_hz` lowered together pass either way round). On
+    /// an error the scenario is left as it was.
+    pub fn set_all<'a>(
+        &mut self,
+        values: impl IntoIterator<Item = (&'a str, Value)>,
+    ) -> Result<(), ScenarioError> {
+        let mut next = self.clone();
+        let mut given = Vec::new();
+        for (path, value) in values {
+            let key = keys::find(path)
+                .ok_or_else(|| ScenarioError::invalid(path, &value, "is not a scenario key"))?;
+            if key.path == KIND.path {
+                return Err(ScenarioError::invalid(
+                    path,
+                    &value,
+                    "cannot be varied (choose the scenario instead)",
+                ));
+            }
+            next.values.set(key, value)?;
+            given.push(key.path);
         }
-        self.values.set(key, value)?;
-        self.check()
+        next.check_blaming(&given)?;
+        *self = next;
+        Ok(())
     }
 
     /// `robot.kind`.
@@ -239,16 +257,35 @@ impl Scenario {
 
     /// Checks what involves several keys (the checks of single keys are their domains').
     fn check(&self) -> Result<(), ScenarioError> {
+        self.check_blaming(&[])
+    }
+
+    /// [`Scenario::check`], naming in its error the key of those just set (`given`) that the
+    /// check involves: a `simulation.t_end_s` set alone is blamed for too many samples, not
+    /// the `output.sample_hz` the user did not touch.
+    fn check_blaming(&self, given: &[&str]) -> Result<(), ScenarioError> {
         let samples = self.t_end() * self.sample_hz();
         if samples > 5e7 {
-            return Err(ScenarioError::invalid(
-                keys::SAMPLE_HZ.path,
-                self.sample_hz(),
-                format!(
-                    "gives {samples:.3e} samples over t_end_s = {}; at most 5e7 are written",
-                    self.t_end()
-                ),
-            ));
+            let blame_t_end = given.contains(&keys::T_END.path) && !given.contains(&keys::SAMPLE_HZ.path);
+            return Err(if blame_t_end {
+                ScenarioError::invalid(
+                    keys::T_END.path,
+                    self.t_end(),
+                    format!(
+                        "gives {samples:.3e} samples at output.sample_hz = {}; at most 5e7 are written",
+                        self.sample_hz()
+                    ),
+                )
+            } else {
+                ScenarioError::invalid(
+                    keys::SAMPLE_HZ.path,
+                    self.sample_hz(),
+                    format!(
+                        "gives {samples:.3e} samples over t_end_s = {}; at most 5e7 are written",
+                        self.t_end()
+                    ),
+                )
+            });
         }
         Ok(())
     }
@@ -487,5 +524,25 @@ rotor = "full"
         assert_eq!(s.frequency_hz(), 9.0);
         assert_eq!(s.options().method, Method::Dopri5);
         assert_eq!(s.title(), Some("Nine Hz"));
+    }
+
+    #[test]
+    fn keys_set_together_are_checked_together() {
+        let base = Scenario::parse("[robot]\nkind = \"centrifugal\"\n", "t", &[]).unwrap();
+        let (t_end, rate) =
+            ((keys::T_END.path, Value::Real(30000.0)), (keys::SAMPLE_HZ.path, Value::Real(1.0)));
+        let mut a = base.clone();
+        a.set_all([t_end.clone(), rate.clone()]).unwrap();
+        let mut b = base.clone();
+        b.set_all([rate, t_end.clone()]).unwrap();
+        assert_eq!(a, b);
+        assert_eq!(a.t_end(), 30000.0);
+
+        // Alone, the raised time span is blamed, with its own value, and nothing is set.
+        let mut c = base.clone();
+        let e = c.set_all([t_end]).unwrap_err();
+        assert_eq!(e.key(), Some(keys::T_END.path));
+        assert!(e.to_string().starts_with("simulation.t_end_s = 30000: gives 6.000e7 samples"), "{e}");
+        assert_eq!(c, base);
     }
 }

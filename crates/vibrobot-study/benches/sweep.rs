@@ -20,7 +20,12 @@ const SOLENOID: &str = "[robot]\nkind = \"solenoid\"\nc1 = 0.5\nrolling_damping_
 
 fn study(base: &str, vary: &[String], stop_early: bool) -> Study {
     let source = Source { table: parse_table(base, "bench").unwrap(), origin: "bench".into(), sets: vec![] };
-    Study::new(source, Grid::parse(vary, false).unwrap(), StudyOptions { stop_early, ..StudyOptions::default() }).unwrap()
+    Study::new(
+        source,
+        Grid::parse(vary, false).unwrap(),
+        StudyOptions { stop_early, ..StudyOptions::default() },
+    )
+    .unwrap()
 }
 
 /// Wall time of the whole study on `threads` threads, and the failed-point count.

@@ -8,6 +8,7 @@
 //! sweep is run up and down).
 
 use rayon::prelude::*;
+use vibrobot_core::{Budget, Options};
 use vibrobot_scenario::output::Num;
 use vibrobot_scenario::Model;
 
@@ -42,11 +43,18 @@ pub fn component_names(study: &Study) -> Result<&'static [&'static str], PointEr
 
 /// Runs the diagram over the single axis of `study`.
 pub fn bifurcation(study: &Study, opts: &BifurcationOptions) -> Vec<Column> {
+    bifurcation_within(study, opts, &Budget::default())
+}
+
+/// [`bifurcation`], every run under `budget`: once its flag is set, the run under way stops
+/// at its next step and the values not yet run fail at once ([`vibrobot_core::SimError::Cancelled`]).
+pub fn bifurcation_within(study: &Study, opts: &BifurcationOptions, budget: &Budget) -> Vec<Column> {
     let axis: &Axis = &study.grid.axes[0];
     let point = |i: usize, y0: Option<&[f64]>| -> Result<(Vec<Vec<f64>>, Vec<f64>), PointError> {
         let s = study.scenario(i)?;
         let (model, _) = Model::from_scenario(&s)?;
-        Ok(model.stroboscope(y0, &s.options(), opts.skip, opts.samples)?)
+        let options = Options { budget: budget.clone(), ..s.options() };
+        Ok(model.stroboscope(y0, &options, opts.skip, opts.samples)?)
     };
     if opts.continuation {
         let mut state: Option<Vec<f64>> = None;

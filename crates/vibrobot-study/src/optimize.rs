@@ -322,12 +322,10 @@ impl Problem {
         Ok(Problem { base, bounds, objective, constraints, options })
     }
 
-    /// The scenario at the key values `values`.
+    /// The scenario at the key values `values` (set together, then checked).
     pub fn scenario(&self, values: &[f64]) -> Result<Scenario, ScenarioError> {
         let mut s = self.base.clone();
-        for (b, v) in self.bounds.iter().zip(values) {
-            s.set(b.key.path, value_for(b.key, *v))?;
-        }
+        s.set_all(self.bounds.iter().zip(values).map(|(b, v)| (b.key.path, value_for(b.key, *v))))?;
         Ok(s)
     }
 

@@ -1,11 +1,71 @@
-//! The files of `vibrobot orbit`: `orbit.json` and the figure of one orbit.
+//! The periodic orbit near the attractor a simulation reaches from rest ([`find`], as
+//! `vibrobot orbit` and Python's `vibrobot.orbit` search it), and its files: `orbit.json` and
+//! the figure of one orbit.
 
 use std::path::{Path, PathBuf};
 
 use serde_json::{json, Value as Json};
-use vibrobot_core::orbit::{Orbit, Stability};
+use vibrobot_core::orbit::{Orbit, OrbitError, OrbitOptions, Stability};
+use vibrobot_core::steady::Periodicity;
+use vibrobot_core::{Options, SimError};
 use vibrobot_plot::{stacked_xy, xy, Axes, Curve, PlotError, Scale, Style};
-use vibrobot_scenario::Model;
+use vibrobot_scenario::{Model, Scenario};
+
+use crate::sweep::StudyOptions;
+
+/// Samples of an orbit's time history (the figure's and Python's trace).
+pub const TRACE_SAMPLES: usize = 1000;
+
+/// A periodic orbit found from the attractor, with one period of its time history.
+#[derive(Debug, Clone)]
+pub struct Found {
+    pub orbit: Orbit,
+    /// The steady mean speed of the simulation from rest, where its period is the orbit's.
+    pub steady_speed: Option<f64>,
+    /// `TRACE_SAMPLES + 1` instants over one orbit, s, and the full state at each.
+    pub t: Vec<f64>,
+    pub y: Vec<Vec<f64>>,
+}
+
+/// Why no orbit was found.
+#[derive(Debug, Clone, thiserror::Error, PartialEq)]
+pub enum FindError {
+    #[error("simulation failed: {0}")]
+    Simulation(#[from] SimError),
+    /// The motion from rest is not periodic within the time limit: a period multiple must
+    /// be given (each front end names its own argument).
+    #[error("the motion from rest is {motion} within simulation.t_end_s = {t_end} s: give a period multiple to look for a period-n orbit near where it ended")]
+    NoPeriod { motion: String, t_end: f64 },
+    #[error("no periodic orbit: {0}")]
+    Orbit(#[from] OrbitError),
+}
+
+/// The period-`multiple` orbit (default: the period the simulation from rest finds) near
+/// where the simulation from rest of `s` ends, Newton to `tol`; every run with `opts` (the
+/// scenario's integrator options, perhaps with a budget).
+pub fn find(
+    s: &Scenario,
+    model: &Model,
+    multiple: Option<usize>,
+    tol: f64,
+    opts: &Options,
+) -> Result<Found, FindError> {
+    let st = model.steady(None, opts, &StudyOptions::default().steady(s), false)?;
+    let found = match st.periodicity {
+        Periodicity::Periodic(n) => Some(n),
+        _ => None,
+    };
+    let n = match (multiple, found) {
+        (Some(m), _) => m,
+        (None, Some(n)) => n,
+        (None, None) => return Err(FindError::NoPeriod { motion: st.periodicity.label(), t_end: s.t_end() }),
+    };
+    let oopts = OrbitOptions { multiple: n, tol, ..OrbitOptions::default() };
+    let orbit = model.orbit(&st.strobe_state, opts, &oopts)?;
+    let (t, y) = model.trace(&orbit.state, n as f64 * model.period(), opts, TRACE_SAMPLES)?;
+    let steady_speed = found.filter(|&m| m == n).map(|_| st.steady_mean_speed_m_s);
+    Ok(Found { orbit, steady_speed, t, y })
+}
 
 /// `orbit.json`: the section state, the period multiple, the mean speed, the event sequence,
 /// the Floquet multipliers and the stability of an orbit, with what Newton's method did.

@@ -25,6 +25,7 @@ pub fn steady_json(model: &Model, s: &Scenario, options: &StudyOptions, st: &Ste
         "steady_mean_input_power_w": st.steady_mean_input_power_w,
         "steady_cost_of_transport": st.steady_cost_of_transport,
         "steady_speed_per_power_m_per_j": st.speed_per_power_m_per_j(),
+        "steady_no_net_input_power": st.steady_no_net_input_power,
         "t_end_s": st.t_end_s,
         "time_limit_s": s.t_end(),
         "settings": options,

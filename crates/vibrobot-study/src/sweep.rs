@@ -162,7 +162,12 @@ impl Study {
 
     /// The study of `base`, a scenario already built (from Python, from the page), over `grid`;
     /// `origin` names it in messages and the manifest.
-    pub fn of_scenario(base: Scenario, origin: &str, grid: Grid, options: StudyOptions) -> Result<Study, StudyError> {
+    pub fn of_scenario(
+        base: Scenario,
+        origin: &str,
+        grid: Grid,
+        options: StudyOptions,
+    ) -> Result<Study, StudyError> {
         let table = base.to_toml().parse().expect("a scenario's TOML parses");
         let source = Source { table, origin: origin.to_string(), sets: Vec::new() };
         Study::of(base, source, grid, options)
@@ -179,13 +184,15 @@ impl Study {
         Ok(Study { base, source, grid, options })
     }
 
-    /// The scenario at point `index` (the base with the point's values set, typed).
+    /// The scenario at point `index` (the base with the point's values set, typed, and
+    /// checked together: the order of the axes does not matter).
     pub fn scenario(&self, index: usize) -> Result<Scenario, ScenarioError> {
         let mut s = self.base.clone();
-        for (axis, v) in self.grid.axes.iter().zip(self.grid.point(index)) {
+        let values = self.grid.axes.iter().zip(self.grid.point(index)).map(|(axis, v)| {
             let key = keys::find(&axis.key).expect("grid keys are checked when parsed");
-            s.set(key.path, value_for(key, v))?;
-        }
+            (key.path, value_for(key, v))
+        });
+        s.set_all(values)?;
         Ok(s)
     }
 
