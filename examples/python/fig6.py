@@ -1,6 +1,6 @@
 """Fig. 6 of the paper from Python: the centrifugal robot at 3, 6 and 9 Hz over 1 s, body
 acceleration, speed and displacement against time. Needs the vibrobot package and
-matplotlib (`pip install ./crates/vibrobot-py matplotlib`).
+matplotlib (`pip install "./crates/vibrobot-py[examples]"`).
 
     python examples/python/fig6.py [OUT.png]      # default: out/python/fig6.png
 """

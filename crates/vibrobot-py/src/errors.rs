@@ -57,6 +57,11 @@ pub fn simulation(py: Python<'_>, e: &SimError) -> PyErr {
     raise(py, "SimulationError", (e.to_string(), t, guard))
 }
 
+/// `SimulationError(message)`: a failure with no simulated time of its own (no orbit found).
+pub fn simulation_message(py: Python<'_>, message: String) -> PyErr {
+    raise(py, "SimulationError", (message, None::<f64>, None::<&str>))
+}
+
 /// A multibody error: a parameter (a scenario error) or a failed simulation.
 pub fn multibody(py: Python<'_>, e: &MultibodyError) -> PyErr {
     match e {

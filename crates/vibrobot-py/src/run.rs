@@ -13,6 +13,7 @@ use vibrobot_scenario::{Model, Scenario};
 
 use crate::convert::json;
 use crate::errors;
+use crate::interrupt::{cancellable, watched_or_raise};
 
 /// Runs `s` with the interpreter lock released and wraps the result in `vibrobot.RunResult`.
 pub fn run<'py>(py: Python<'py>, s: &Scenario) -> PyResult<Bound<'py, PyAny>> {
@@ -29,10 +30,12 @@ type Outcome = (Run, serde_json::Value, Vec<String>, f64);
 fn lumped(py: Python<'_>, s: &Scenario) -> PyResult<Outcome> {
     let (model, notes) = Model::from_scenario(s).map_err(|e| errors::scenario(py, &e))?;
     s.check_output_size(model.state_names().len() + 2).map_err(|e| errors::scenario(py, &e))?;
-    let (run, secs) = py.detach(|| {
+    // The scenario's run (`Model::run_scenario`), with Ctrl-C stopping it.
+    let (run, secs) = watched_or_raise(py, |cancel| {
         let started = Instant::now();
-        (model.run_scenario(s), started.elapsed().as_secs_f64())
-    });
+        let options = cancellable(s.options(), cancel);
+        (model.run(s.t_end(), &options, &s.record_options()), started.elapsed().as_secs_f64())
+    })?;
     let run = run.map_err(|e| errors::simulation(py, &e))?;
     let summary = summary_json(&model, &s.options(), &run);
     Ok((run, summary, notes, secs))

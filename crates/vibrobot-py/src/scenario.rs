@@ -3,8 +3,9 @@
 
 use std::path::PathBuf;
 
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::types::{PyDict, PyString, PyTuple};
 use vibrobot_scenario::{keys, Scenario};
 
 use crate::convert::{py_value, toml_value, value};
@@ -29,6 +30,51 @@ fn with_given(
     }
 }
 
+/// The `set=` argument of `load`: None, one `key=value` string, or a sequence of them.
+fn overrides(set: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<String>> {
+    let Some(set) = set else { return Ok(Vec::new()) };
+    if let Ok(one) = set.cast::<PyString>() {
+        return Ok(vec![one.extract()?]);
+    }
+    let type_error = || {
+        let given = set.repr().map_or_else(|_| "?".to_string(), |r| r.to_string());
+        PyTypeError::new_err(format!(
+            "set = {given}: must be a \"section.key=value\" string or a list of them"
+        ))
+    };
+    let mut out = Vec::new();
+    for item in set.try_iter().map_err(|_| type_error())? {
+        out.push(item?.extract::<String>().map_err(|_| type_error())?);
+    }
+    Ok(out)
+}
+
+/// A scenario error of `load`: where it is about a key given in `set`, it names that
+/// override and its `.value` is the value's text as given there.
+fn set_error(py: Python<'_>, e: &vibrobot_scenario::ScenarioError, sets: &[String]) -> PyErr {
+    let given = e
+        .key()
+        .and_then(|k| sets.iter().filter_map(|s| s.split_once('=')).rev().find(|(p, _)| p.trim() == k));
+    match (e, given) {
+        (vibrobot_scenario::ScenarioError::Field { key, message, .. }, Some((path, value))) => {
+            let value = value.trim();
+            errors::scenario_error(
+                py,
+                format!("set {}={value}: {message}", path.trim()),
+                Some(key.clone()),
+                Some(PyString::new(py, value).into_any().unbind()),
+            )
+        }
+        (_, Some((_, value))) => errors::scenario_error(
+            py,
+            e.to_string(),
+            e.key().map(str::to_string),
+            Some(PyString::new(py, value.trim()).into_any().unbind()),
+        ),
+        (_, None) => errors::scenario(py, e),
+    }
+}
+
 /// Every `(path, value)` of a dict, nested sections flattened to `section.key`.
 fn flatten<'py>(
     prefix: &str,
@@ -49,13 +95,12 @@ fn flatten<'py>(
 #[pymethods]
 impl PyScenario {
     /// Reads a scenario file (TOML); `set` holds `section.key=value` overrides as on the
-    /// command line (`--set`).
+    /// command line (`--set`): one string or a list of them.
     #[staticmethod]
     #[pyo3(signature = (path, set=None))]
-    fn load(py: Python<'_>, path: PathBuf, set: Option<Vec<String>>) -> PyResult<PyScenario> {
-        Scenario::load(&path, &set.unwrap_or_default())
-            .map(|inner| PyScenario { inner })
-            .map_err(|e| errors::scenario(py, &e))
+    fn load(py: Python<'_>, path: PathBuf, set: Option<&Bound<'_, PyAny>>) -> PyResult<PyScenario> {
+        let sets = overrides(set)?;
+        Scenario::load(&path, &sets).map(|inner| PyScenario { inner }).map_err(|e| set_error(py, &e, &sets))
     }
 
     /// Parses scenario text (TOML).
@@ -90,7 +135,8 @@ impl PyScenario {
 
     /// A copy with overrides: `s.with_({"excitation.frequency_hz": 9})` or
     /// `s.with_(**{"excitation.frequency_hz": 9})`. Values are typed as given (no text
-    /// round trip) and checked against their keys.
+    /// round trip) and checked against their keys; all are applied, then what involves
+    /// several keys is checked once (their order does not matter).
     #[pyo3(signature = (overrides=None, /, **kwargs))]
     fn with_(
         &self,
@@ -104,10 +150,12 @@ impl PyScenario {
                 given.push((k.extract::<String>()?, v));
             }
         }
+        let typed = given
+            .iter()
+            .map(|(path, v)| Ok((path.as_str(), value(path, v)?)))
+            .collect::<PyResult<Vec<_>>>()?;
         let mut inner = self.inner.clone();
-        for (path, v) in &given {
-            inner.set(path, value(path, v)?).map_err(|e| with_given(py, &e, &given))?;
-        }
+        inner.set_all(typed).map_err(|e| with_given(py, &e, &given))?;
         Ok(PyScenario { inner })
     }
 

@@ -1,16 +1,16 @@
 //! `steady`, `sweep` and `bifurcation`: the studies of `vibrobot-study`, with the
-//! interpreter lock released. A sweep's points run on their own thread pool while the
-//! calling thread checks for Ctrl-C; an interrupt lets the points under way finish and
-//! returns the finished rows.
+//! interpreter lock released and Ctrl-C watched ([`crate::interrupt`]). An interrupted
+//! sweep lets the points under way finish and returns the finished rows; an interrupted
+//! steady state or bifurcation diagram stops at its next step and raises.
 
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Duration;
+use std::sync::atomic::AtomicUsize;
 
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use serde_json::Value as Json;
+use vibrobot_core::Budget;
 use vibrobot_scenario::{keys, Model};
 use vibrobot_study::bifurcation::{self, BifurcationOptions};
 use vibrobot_study::columns::{Getter, COLUMNS};
@@ -21,6 +21,8 @@ use vibrobot_study::{table, Axis, Grid, Study, StudyOptions};
 
 use crate::convert::json;
 use crate::errors;
+use crate::interrupt::{cancellable, watched_or_raise, watched_with};
+use crate::progress::{count, Reporter};
 use crate::scenario::PyScenario;
 
 /// Steady-state settings, checked; errors name the argument and its value.
@@ -31,7 +33,8 @@ fn options(
     max_multiple: usize,
     full: bool,
 ) -> PyResult<StudyOptions> {
-    StudyOptions::new(tol, periods, state_tol, max_multiple, !full).map_err(|e| PyValueError::new_err(e.to_string()))
+    StudyOptions::new(tol, periods, state_tol, max_multiple, !full)
+        .map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
 /// The steady-state settings of `vibrobot steady` and `vibrobot sweep` by default, as the
@@ -92,7 +95,9 @@ pub fn steady<'py>(
     let options = options(tol, periods, state_tol, max_multiple, full)?;
     let s = &scenario.inner;
     let (model, _) = Model::from_scenario(s).map_err(|e| errors::scenario(py, &e))?;
-    let st = py.detach(|| model.steady(None, &s.options(), &options.steady(s), true));
+    let st = watched_or_raise(py, |cancel| {
+        model.steady(None, &cancellable(s.options(), cancel), &options.steady(s), true)
+    })?;
     let st = st.map_err(|e| errors::simulation(py, &e))?;
     // steady.json's fields, with its integrator counts flat (the keys `Steady` documents)
     // and without the settings (the caller gave them).
@@ -112,46 +117,37 @@ pub fn steady<'py>(
     Ok(d)
 }
 
+/// A pool of `threads` worker threads (all cores: `None`).
+pub fn pool(threads: Option<usize>) -> PyResult<rayon::ThreadPool> {
+    if threads == Some(0) {
+        return Err(PyValueError::new_err("threads = 0: must be at least 1 (or None: all cores)"));
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(|e| PyRuntimeError::new_err(format!("cannot start the worker threads: {e}")))
+}
+
 /// Runs `indices` of `study` on a pool of `threads` (all cores: `None`) while this thread
-/// checks for Ctrl-C; returns the finished rows and the interrupt, if one came.
+/// checks for Ctrl-C and reports to `progress(done, total)`, if given; returns the finished
+/// rows and the interrupt, if one came.
 fn run_points(
     py: Python<'_>,
     study: &Study,
     indices: &[usize],
     threads: Option<usize>,
+    progress: Option<Py<PyAny>>,
 ) -> PyResult<(Vec<Row>, Option<PyErr>)> {
-    if threads == Some(0) {
-        return Err(PyValueError::new_err("threads = 0: must be at least 1 (or None: all cores)"));
+    let pool = pool(threads)?;
+    let done = AtomicUsize::new(0);
+    let mut reporter = Reporter::new(&done, progress, indices.len());
+    let (rows, interrupt) = watched_with(py, &mut |py| reporter.tick(py), |cancel| {
+        pool.install(|| study.run(indices, cancel, &|| count(&done)))
+    })?;
+    if interrupt.is_none() {
+        reporter.tick(py)?;
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.unwrap_or(0))
-        .build()
-        .map_err(|e| PyRuntimeError::new_err(format!("cannot start the sweep's threads: {e}")))?;
-    let cancel = AtomicBool::new(false);
-    let caller = std::thread::current();
-    py.detach(|| {
-        std::thread::scope(|scope| {
-            let worker = scope.spawn(|| {
-                let rows = pool.install(|| study.run(indices, &cancel, &|| ()));
-                caller.unpark();
-                rows
-            });
-            let mut interrupt = None;
-            while !worker.is_finished() {
-                std::thread::park_timeout(Duration::from_millis(50));
-                if interrupt.is_none() {
-                    if let Err(e) = Python::attach(|py| py.check_signals()) {
-                        cancel.store(true, Ordering::Relaxed);
-                        interrupt = Some(e);
-                    }
-                }
-            }
-            match worker.join() {
-                Ok(rows) => Ok((rows, interrupt)),
-                Err(_) => Err(PyRuntimeError::new_err("a sweep point panicked (a bug: please report it)")),
-            }
-        })
-    })
+    Ok((rows, interrupt))
 }
 
 /// The sweep table of `rows` by column (the columns of `sweep.csv`): numbers as float64
@@ -194,7 +190,7 @@ fn table_columns<'py>(py: Python<'py>, grid: &Grid, rows: &[Row]) -> PyResult<Bo
 /// at every point or at `points` (grid indices). Returns the table by column, the number of
 /// grid points, and the interrupt (KeyboardInterrupt) if one stopped it.
 #[pyfunction]
-#[pyo3(signature = (scenario, axes, points, threads, tol, periods, state_tol, max_multiple, full))]
+#[pyo3(signature = (scenario, axes, points, threads, progress, tol, periods, state_tol, max_multiple, full))]
 #[allow(clippy::too_many_arguments)]
 pub fn sweep<'py>(
     py: Python<'py>,
@@ -202,6 +198,7 @@ pub fn sweep<'py>(
     axes: Vec<(String, Vec<f64>)>,
     points: Option<Vec<usize>>,
     threads: Option<usize>,
+    progress: Option<Py<PyAny>>,
     tol: f64,
     periods: usize,
     state_tol: f64,
@@ -214,7 +211,7 @@ pub fn sweep<'py>(
     if let Some(i) = indices.iter().find(|&&i| i >= total) {
         return Err(PyValueError::new_err(format!("points: {i} is not a point of a grid of {total}")));
     }
-    let (rows, interrupt) = run_points(py, &study, &indices, threads)?;
+    let (rows, interrupt) = run_points(py, &study, &indices, threads, progress)?;
     Ok((table_columns(py, &study.grid, &rows)?, total, interrupt))
 }
 
@@ -242,7 +239,10 @@ pub fn bifurcation_diagram<'py>(
     let names = bifurcation::component_names(&study)
         .map_err(|e| errors::scenario_error(py, e.to_string(), None, None))?;
     let opts = BifurcationOptions { skip, samples, continuation };
-    let cols = py.detach(|| bifurcation::bifurcation(&study, &opts));
+    let cols = watched_or_raise(py, |cancel| {
+        let budget = Budget { cancel: Some(cancel.clone()), deadline: None };
+        bifurcation::bifurcation_within(&study, &opts, &budget)
+    })?;
     let mut flat = Vec::with_capacity(cols.len() * samples * names.len());
     let mut errors = Vec::with_capacity(cols.len());
     for c in &cols {

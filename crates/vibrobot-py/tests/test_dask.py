@@ -29,3 +29,21 @@ def test_a_dask_sweep_equals_the_single_machine_sweep():
 def test_chunks_cover_the_grid_once_in_order():
     assert vibrobot.distributed.chunks(7, 3) == [[0, 1, 2], [3, 4], [5, 6]]
     assert vibrobot.distributed.chunks(2, 5) == [[0], [1]]
+
+
+def test_a_chunk_takes_the_workers_threads_and_submit_returns_futures():
+    s = vibrobot.Scenario.load(SCENARIOS / "fig6_centrifugal_6hz_1s.toml")
+    vary = {"excitation.frequency_hz": np.linspace(3, 9, 5)}
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=2, processes=True, host="127.0.0.1", dashboard_address=None
+    ) as cluster, distributed.Client(cluster) as client:
+        # threads=None: the worker's own count (2 here), not every core of the machine.
+        assert client.submit(vibrobot.distributed._worker_threads).result() == 2
+        futures = vibrobot.distributed.submit(client, s, vary, chunks_per_worker=2)
+        assert len(futures) == 2 and all(isinstance(f, distributed.Future) for f in futures)
+        distributed.wait(futures)
+        table = vibrobot.Table.concat(client.gather(futures))
+    alone = vibrobot.sweep(s, vary)
+    for k in alone:
+        assert same_column(table[k], alone[k]), k
+    assert vibrobot.distributed._worker_threads() is None, "outside a worker: no count"

@@ -97,3 +97,45 @@ def test_a_failing_point_gives_a_row_not_an_exception(base):
     assert list(t["error"]) == ["", "robot.m1 = -1: must be a finite number > 0"]
     assert np.isfinite(t["steady_mean_speed_m_s"][0]) and np.isnan(t["steady_mean_speed_m_s"][1])
     assert t["accepted_steps"][1] == 0 and not t["converged"][1]
+
+
+def test_overrides_are_applied_together_then_checked(base):
+    # Raising the time span and lowering the sample rate pass in either order; alone, the
+    # time span is blamed with the value given.
+    longer, sparser = {"simulation.t_end_s": 30000.0}, {"output.sample_hz": 1}
+    a = base.with_({**longer, **sparser})
+    b = base.with_({**sparser, **longer})
+    assert a == b and a.t_end_s == 30000.0
+    with pytest.raises(ScenarioError) as e:
+        base.with_({"simulation.t_end_s": 1e9})
+    assert (e.value.key, e.value.value) == ("simulation.t_end_s", 1e9)
+    assert str(e.value).startswith("simulation.t_end_s = 1000000000: gives 2.000e12 samples at output.sample_hz = 2000")
+    t = vibrobot.sweep(base, {"simulation.t_end_s": [30000.0], "output.sample_hz": [1.0]})
+    assert list(t["error"]) == [""], "a point's values are checked together too"
+
+
+def test_argument_errors_name_the_python_argument(base):
+    f = {"excitation.frequency_hz": [3.0]}
+    with pytest.raises(ValueError, match=r"threads = -1: must be at least 1") as e:
+        vibrobot.sweep(base, f, threads=-1)
+    assert not isinstance(e.value, OverflowError)
+    with pytest.raises(TypeError, match=r"threads = 1.5"):
+        vibrobot.sweep(base, f, threads=1.5)
+
+
+def test_load_overrides_name_the_override_and_its_text(tmp_path):
+    path = SCENARIOS / "fig6_centrifugal_6hz_1s.toml"
+    with pytest.raises(ScenarioError) as e:
+        vibrobot.Scenario.load(path, set=["robot.m1=abc"])
+    assert (e.value.key, e.value.value) == ("robot.m1", "abc")
+    assert str(e.value) == 'set robot.m1=abc: invalid type: string "abc", expected f64'
+    with pytest.raises(ScenarioError) as e:
+        vibrobot.Scenario.load(path, set=["robot.m1=-2"])
+    assert (e.value.key, e.value.value) == ("robot.m1", "-2")
+    one = vibrobot.Scenario.load(path, set="robot.m1=2")
+    assert one == vibrobot.Scenario.load(path, set=["robot.m1=2"]) == vibrobot.Scenario.load(path, set=("robot.m1=2",))
+    assert one.to_dict()["robot.m1"] == 2.0
+    with pytest.raises(TypeError, match=r"set = 5: must be a \"section.key=value\" string or a list of them"):
+        vibrobot.Scenario.load(path, set=5)
+    with pytest.raises(TypeError, match=r"set = \[1\]"):
+        vibrobot.Scenario.load(path, set=[1])

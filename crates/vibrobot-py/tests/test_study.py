@@ -198,3 +198,21 @@ def test_ctrl_c_stops_a_sweep_and_keeps_the_finished_rows():
     again = vibrobot.sweep(s, vary, points=list(t["point"]))
     for k in t:
         assert same_column(t[k], again[k]), k
+
+
+def test_no_net_input_power_gives_no_ratios(run_cli):
+    # The ideal centrifugal robot is lossless in its steady motion: its net input work over a
+    # period is round-off, so its cost of transport and speed per power are none, with the
+    # reason, in steady.json, sweep.csv and Python alike.
+    out = run_cli("steady", str(FIG6))
+    expected = read_json(out / "steady.json")
+    assert expected["steady_no_net_input_power"] is True
+    assert expected["steady_cost_of_transport"] is None and expected["steady_speed_per_power_m_per_j"] is None
+    st = vibrobot.steady(vibrobot.Scenario.load(FIG6))
+    assert st.steady_no_net_input_power is True
+    assert st.steady_cost_of_transport is None and st.steady_speed_per_power_m_per_j is None
+    t = vibrobot.sweep(vibrobot.Scenario.load(FIG6), {"excitation.frequency_hz": [6.0]})
+    assert np.isnan(t["steady_cost_of_transport"][0]) and np.isnan(t["steady_speed_per_power_m_per_j"][0])
+    # A robot with losses keeps its ratios.
+    damped = vibrobot.steady(vibrobot.Scenario.load(SCENARIOS / "solenoid_damped.toml"))
+    assert damped.steady_no_net_input_power is False and damped.steady_speed_per_power_m_per_j is not None

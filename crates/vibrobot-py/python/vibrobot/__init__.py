@@ -15,32 +15,46 @@ Dask cluster.
 """
 
 import math
-from typing import Any, Iterable, Mapping, Optional, Sequence
+from typing import Any, Callable, Iterable, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
 from . import _vibrobot
 from ._vibrobot import Scenario, __version__, keys
-from .errors import ScenarioError, SimulationError, SweepInterrupted
-from .results import Bifurcation, RunResult, Steady, Table
+from .errors import OptimizeInterrupted, ScenarioError, SimulationError, SweepInterrupted
+from .results import Bifurcation, Continuation, Fit, Optimum, Orbit, RunResult, Steady, Table
 
 __all__ = [
     "Scenario",
     "ScenarioError",
     "SimulationError",
     "SweepInterrupted",
+    "OptimizeInterrupted",
     "RunResult",
     "Steady",
     "Table",
     "Bifurcation",
+    "Orbit",
+    "Continuation",
+    "Optimum",
+    "Fit",
     "steady",
     "sweep",
     "bifurcation",
+    "orbit",
+    "continuation",
+    "optimize",
+    "fit",
     "grid_points",
     "keys",
     "STEADY_DEFAULTS",
     "__version__",
 ]
+
+def __dir__() -> list:
+    # The package's names, not the modules it imports (numpy, math, typing).
+    return sorted([*__all__, "distributed", "errors", "results"])
+
 
 #: The steady-state settings used when an argument is None (those of ``vibrobot steady``).
 STEADY_DEFAULTS: Mapping[str, Any] = dict(_vibrobot.STEADY_DEFAULTS)
@@ -78,6 +92,53 @@ def steady(
     return Steady(_vibrobot.steady(scenario, **_options(tol, periods, state_tol, max_multiple, full)))
 
 
+def _threads(threads: Optional[int]) -> Optional[int]:
+    if threads is None:
+        return None
+    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)):
+        raise TypeError(f"threads = {threads!r}: must be a whole number >= 1 (or None: all cores)")
+    if threads < 1:
+        raise ValueError(f"threads = {threads!r}: must be at least 1 (or None: all cores)")
+    return int(threads)
+
+
+#: What ``progress=`` takes: False, True (a tqdm bar if tqdm is installed, else a line on
+#: stderr now and then), or a callable ``f(done, total)``.
+Progress = Union[bool, Callable[[int, int], Any]]
+
+
+def _progress(progress: Progress, total: int, what: str) -> Optional[Callable[[int, int], Any]]:
+    """The callback of ``progress=``, called with the points done so far."""
+    if progress is False or progress is None:
+        return None
+    if callable(progress):
+        return progress
+    if progress is not True:
+        raise TypeError(f"progress = {progress!r}: must be True, False or a callable f(done, total)")
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        import sys
+
+        shown = [-1]
+
+        def line(done: int, total: int) -> None:
+            tenth = done * 10 // max(total, 1)
+            if tenth != shown[0] or done == total:
+                shown[0] = tenth
+                print(f"vibrobot {what}: {done} of {total} points", file=sys.stderr, flush=True)
+
+        return line
+    bar = tqdm(total=total, desc=f"vibrobot {what}", unit="point")
+
+    def update(done: int, total: int) -> None:
+        bar.update(done - bar.n)
+        if done == total:
+            bar.close()
+
+    return update
+
+
 def _axes(vary: Mapping[str, Iterable[float]]) -> list:
     if not vary:
         raise ValueError("vary = {}: give at least one key and its values")
@@ -106,6 +167,7 @@ def sweep(
     state_tol: Optional[float] = None,
     max_multiple: Optional[int] = None,
     full: bool = False,
+    progress: Progress = False,
 ) -> Table:
     """Steady states over a grid, as ``vibrobot sweep``: one row per point.
 
@@ -115,11 +177,16 @@ def sweep(
     these grid indices (as a Dask chunk does). The steady-state settings are those of
     :func:`steady`. A point that fails gives a row with its ``error``; it never stops the
     sweep. Ctrl-C lets the points under way finish and raises :class:`SweepInterrupted`,
-    whose ``.table`` holds the finished rows.
+    whose ``.table`` holds the finished rows. ``progress``: True for a progress bar (tqdm
+    where installed, else a line on stderr at every tenth), or ``f(done, total)`` called
+    about every 50 ms while the sweep runs.
     """
     opts = _options(tol, periods, state_tol, max_multiple, full)
     pts = None if points is None else [int(p) for p in points]
-    columns, total, interrupt = _vibrobot.sweep(scenario, _axes(vary), pts, threads, **opts)
+    axes = _axes(vary)
+    count = len(pts) if pts is not None else math.prod(len(a) for _, a in axes)
+    report = _progress(progress, count, "sweep")
+    columns, total, interrupt = _vibrobot.sweep(scenario, axes, pts, _threads(threads), report, **opts)
     table = Table(columns, total)
     if interrupt is not None:
         if isinstance(interrupt, KeyboardInterrupt):
@@ -145,3 +212,148 @@ def bifurcation(
     ((k, a),) = _axes({key: values})
     names, array, errors = _vibrobot.bifurcation(scenario, k, a, int(skip), int(samples), bool(continuation))
     return Bifurcation(k, np.array(a), list(names), array, list(errors))
+
+
+def orbit(scenario: Scenario, *, multiple: Optional[int] = None, tol: float = 1e-10) -> Orbit:
+    """The periodic orbit near the attractor a simulation from rest reaches, as ``vibrobot
+    orbit`` finds it: Newton on the period-``multiple`` stroboscopic map (None: the period
+    the simulation finds) from where the simulation ended, to ``tol`` on
+    ``|P(r) - r| / (1 + |r|)``. ``simulation.t_end_s`` limits that simulation. Raises
+    ValueError where the motion is not periodic and no ``multiple`` is given, and
+    :class:`SimulationError` where no orbit is found.
+    """
+    m = None if multiple is None else _whole("multiple", multiple)
+    fields, trace = _vibrobot.orbit(scenario, m, float(tol))
+    return Orbit(fields, trace)
+
+
+def continuation(
+    scenario: Scenario,
+    key: str,
+    start: float,
+    stop: float,
+    *,
+    multiple: Optional[int] = None,
+    max_step: float = 0.005,
+) -> Continuation:
+    """The periodic orbit followed in ``key`` from ``start`` to ``stop`` (pseudo-arclength
+    continuation), as ``vibrobot continue --vary KEY=START:STOP``: the orbit starts from the
+    attractor at ``start`` (period ``multiple``, None: the period found), steps are at most
+    ``max_step`` of the range; folds, period doublings, torus bifurcations and changes of the
+    event sequence are labelled, and a period-2n branch is followed from each period
+    doubling. Ctrl-C takes effect when the continuation ends.
+    """
+    m = None if multiple is None else _whole("multiple", multiple)
+    names, branches = _vibrobot.continuation(scenario, str(key), float(start), float(stop), m, float(max_step))
+    return Continuation(str(key), list(names), list(branches))
+
+
+def optimize(
+    scenario: Scenario,
+    vary: Mapping[str, Sequence[float]],
+    objective: str,
+    *,
+    constraints: Sequence[str] = (),
+    seed: int = 1,
+    evaluations: int = 1000,
+    polish: int = 50,
+    threads: Optional[int] = None,
+    progress: Progress = False,
+    tol: Optional[float] = None,
+    periods: Optional[int] = None,
+    state_tol: Optional[float] = None,
+    max_multiple: Optional[int] = None,
+    full: bool = False,
+) -> Optimum:
+    """The design that maximises or minimises a steady-state field, as ``vibrobot
+    optimize``: ``vary`` maps each key to its bounds ``(low, high)``; ``objective`` is
+    ``"max:FIELD"`` or ``"min:FIELD"`` (a numeric column of :func:`sweep`'s table);
+    ``constraints`` are ``"FIELD<=V"`` or ``"FIELD>=V"``. CMA-ES with restarts from
+    ``seed`` within ``evaluations`` steady-state runs, then ``polish`` iterations of a
+    gradient polish (steady mean speed over real keys). The result depends on the seed
+    only, not on ``threads``. The steady-state settings are those of :func:`steady`;
+    ``progress`` as for :func:`sweep` (evaluations). Ctrl-C lets the evaluations under way
+    finish and raises :class:`OptimizeInterrupted`, whose ``.result`` holds the best so far.
+    """
+    bounds = _bounds(vary)
+    opts = _options(tol, periods, state_tol, max_multiple, full)
+    report = _progress(progress, _whole("evaluations", evaluations), "optimize")
+    fields, history, interrupted = _vibrobot.optimize(
+        scenario, bounds, str(objective), [str(c) for c in constraints], _whole("seed", seed),
+        _whole("evaluations", evaluations), _whole("polish", polish), _threads(threads), report, **opts,
+    )
+    result = Optimum(fields, history)
+    if interrupted:
+        raise OptimizeInterrupted(result)
+    return result
+
+
+def _bounds(vary: Mapping[str, Sequence[float]]) -> list:
+    out = []
+    for key, b in vary.items():
+        a = np.asarray(b, dtype=np.float64)
+        if a.shape != (2,):
+            raise ScenarioError(f"vary {key}: bounds {b!r}: give (low, high)", str(key), b)
+        out.append((str(key), float(a[0]), float(a[1])))
+    return out
+
+
+def fit(
+    scenario: Scenario,
+    vary: Mapping[str, Sequence[float]],
+    *,
+    data: Any = None,
+    points: Any = None,
+    starts: int = 4,
+    seed: int = 1,
+) -> Fit:
+    """The values of the keys of ``vary`` (each within its bounds ``(low, high)``) that best
+    explain a measured trace or reported points, as ``vibrobot fit`` (Levenberg–Marquardt
+    from the scenario's own values, then ``starts - 1`` points drawn from ``seed``).
+
+    ``data``: the trace, a CSV file (path) or columns (a dict or DataFrame of ``t`` in s
+    and any of ``x1``, ``v1``, ``a1``, ``x2``, with optional weights ``w_x1``, ...); the run
+    spans the trace. ``points``: reported points instead, a TOML or CSV file (path) as
+    ``vibrobot fit --points`` reads. Ctrl-C takes effect when the fit ends.
+    """
+    import os
+
+    trace_text = points_text = None
+    if (data is None) == (points is None):
+        raise ValueError("give data= (a measured trace) or points= (reported points), one of them")
+    if points is not None:
+        if not isinstance(points, (str, os.PathLike)):
+            raise TypeError(f"points = {points!r}: must be the path of a TOML or CSV file")
+        origin = os.fspath(points)
+        with open(origin) as f:
+            points_text = f.read()
+    elif isinstance(data, (str, os.PathLike)):
+        origin = os.fspath(data)
+        with open(origin) as f:
+            trace_text = f.read()
+    else:
+        origin = "data"
+        trace_text = _csv_text(data)
+    fields, fitted, prediction = _vibrobot.fit(
+        scenario, _bounds(vary), trace_text, points_text, origin, _whole("starts", starts), _whole("seed", seed)
+    )
+    return Fit(fields, fitted, prediction)
+
+
+def _csv_text(columns: Any) -> str:
+    """Columns (a mapping or DataFrame of numbers) as CSV text, each number as its shortest
+    round-trip text (so the library reads the same float64 values)."""
+    names = [str(n) for n in columns.keys()]
+    cols = [np.asarray(columns[n], dtype=np.float64).reshape(-1) for n in columns.keys()]
+    lines = [",".join(names)]
+    lines += [",".join(repr(float(c[i])) for c in cols) for i in range(len(cols[0]) if cols else 0)]
+    return "\n".join(lines) + "\n"
+
+
+def _whole(name: str, value: Any) -> int:
+    """A whole-number argument, named in its error (negative values included)."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name} = {value!r}: must be a whole number")
+    if value < 0:
+        raise ValueError(f"{name} = {value!r}: must be at least 0")
+    return int(value)

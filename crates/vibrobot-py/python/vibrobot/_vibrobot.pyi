@@ -1,7 +1,7 @@
 """Type stubs of the native module (Rust, pyo3). Units are SI throughout."""
 
 from os import PathLike
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -18,8 +18,9 @@ class Scenario:
     output settings. Keys, units, defaults and valid ranges: :func:`keys`."""
 
     @staticmethod
-    def load(path: Union[str, PathLike[str]], set: Optional[Sequence[str]] = None) -> Scenario:
-        """Reads a scenario file (TOML); ``set``: ``section.key=value`` overrides as ``--set``."""
+    def load(path: Union[str, PathLike[str]], set: Union[None, str, Sequence[str]] = None) -> Scenario:
+        """Reads a scenario file (TOML); ``set``: ``section.key=value`` overrides as ``--set``
+        (one string or a list of them)."""
     @staticmethod
     def from_toml(text: str) -> Scenario:
         """Parses scenario text (TOML)."""
@@ -58,6 +59,7 @@ def sweep(
     axes: List[Tuple[str, Sequence[float]]],
     points: Optional[List[int]],
     threads: Optional[int],
+    progress: Optional[Callable[[int, int], Any]],
     tol: float,
     periods: int,
     state_tol: float,

@@ -49,3 +49,16 @@ class SweepInterrupted(KeyboardInterrupt):
 
     def __str__(self) -> str:
         return f"sweep interrupted after {self.table.rows} of {self.table.points} points; the finished rows are in .table"
+
+
+class OptimizeInterrupted(KeyboardInterrupt):
+    """Ctrl-C during :func:`vibrobot.optimize`: the evaluations under way finished, no more
+    were started. ``result`` holds the search so far (a :class:`vibrobot.Optimum` whose
+    ``best`` is the best point found, ``stop`` = ``"interrupted"``)."""
+
+    def __init__(self, result: Any) -> None:
+        super().__init__(result)
+        self.result = result
+
+    def __str__(self) -> str:
+        return f"optimisation interrupted after {self.result['evaluations']} evaluations; the best so far is in .result"

@@ -1,6 +1,6 @@
 """What runs and studies return: numpy arrays in SI units."""
 
-from typing import Any, Dict, Iterator, List, Mapping, Optional, Sequence
+from typing import Any, Dict, List, Mapping, Optional, Sequence
 
 import numpy as np
 
@@ -13,7 +13,47 @@ def _pandas() -> Any:
     return pandas
 
 
-class RunResult:
+def short_names(names: Sequence[str]) -> Dict[str, str]:
+    """Column names usable as Python identifiers (``df.query``, attribute access): a scenario
+    key loses its section (``excitation.frequency_hz`` -> ``frequency_hz``), unless another
+    column has that name, then its dot becomes ``_`` (``robot_m1``)."""
+    bare = [n.rsplit(".", 1)[-1] for n in names]
+    return {n: (b if bare.count(b) == 1 and (b == n or b not in names) else n.replace(".", "_")) for n, b in zip(names, bare)}
+
+
+def _renamed(columns: Mapping[str, Any], names: str) -> Dict[str, Any]:
+    if names == "full":
+        return dict(columns)
+    if names == "short":
+        short = short_names(list(columns))
+        return {short[k]: v for k, v in columns.items()}
+    raise ValueError(f"names = {names!r}: must be 'full' (the names of the CSV files) or 'short' (identifiers)")
+
+
+class _Columns:
+    """Columns as attributes (``result.x1``), listed by ``dir()`` for tab completion. The
+    class gives ``_column_map``: the columns, or None while unpickling (so that a lookup
+    before the state is restored fails as AttributeError, not by recursion)."""
+
+    def _column_map(self) -> Optional[Mapping[str, Any]]:  # pragma: no cover - overridden
+        return None
+
+    def __getattr__(self, name: str) -> Any:
+        columns = self._column_map()
+        if name.startswith("__") or columns is None:
+            raise AttributeError(name)
+        try:
+            return columns[name]
+        except KeyError:
+            kind = type(self).__name__
+            raise AttributeError(f"a {kind} has no column {name!r} (columns: {', '.join(columns)})") from None
+
+    def __dir__(self) -> List[str]:
+        columns = self._column_map() or {}
+        return sorted(set(super().__dir__()) | {c for c in columns if c.isidentifier()})
+
+
+class RunResult(_Columns):
     """One run from rest over ``[0, simulation.t_end_s]``.
 
     Columns (numpy float64 arrays, one value per uniform sample at ``output.sample_hz``,
@@ -50,11 +90,8 @@ class RunResult:
         """Column names, in the order of ``timeseries.csv``."""
         return list(self.columns)
 
-    def __getattr__(self, name: str) -> np.ndarray:
-        try:
-            return self.__dict__["columns"][name]
-        except KeyError:
-            raise AttributeError(f"a run has no column {name!r} (columns: {', '.join(self.columns)})") from None
+    def _column_map(self) -> Optional[Mapping[str, Any]]:
+        return self.__dict__.get("columns")
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.columns[name]
@@ -77,9 +114,10 @@ class RunResult:
             self._events = out
         return self._events
 
-    def to_pandas(self) -> Any:
-        """The samples as a pandas DataFrame (needs pandas)."""
-        return _pandas().DataFrame(self.columns)
+    def to_pandas(self, names: str = "full") -> Any:
+        """The samples as a pandas DataFrame (needs pandas); ``names="short"`` gives
+        identifiers (see :func:`short_names`)."""
+        return _pandas().DataFrame(_renamed(self.columns, names))
 
     def __repr__(self) -> str:
         s = self.summary
@@ -89,8 +127,9 @@ class RunResult:
         )
 
 
-class Table(Mapping[str, np.ndarray]):
-    """A sweep's result table by column (the columns of ``sweep.csv``), one row per grid
+class Table(_Columns, Dict[str, np.ndarray]):
+    """A sweep's result table by column, a dict (so ``pandas.DataFrame(table)`` is the
+    table) (the columns of ``sweep.csv``), one row per grid
     point in grid order:
 
     - ``point`` (int64): the grid index; then each varied key (float64);
@@ -102,51 +141,51 @@ class Table(Mapping[str, np.ndarray]):
     - ``transient_s``, ``t_end_s`` (s), ``locks_per_period``, ``grazes_per_period``,
       ``impacts_per_period`` (float64);
     - ``steady_mean_input_power_w`` (W), ``steady_cost_of_transport`` (-, NaN where the
-      robot does not move), ``steady_speed_per_power_m_per_j`` (m/J, NaN without input
-      power): float64, over one steady period;
+      robot does not move or takes no net input power), ``steady_speed_per_power_m_per_j``
+      (m/J, NaN without net input power): float64, over one steady period. No net input
+      power: the net work over the period is at most 1e-9 of the gross work, round-off of
+      a lossless exchange (``Steady.steady_no_net_input_power`` says so);
     - ``accepted_steps``, ``rejected_steps``, ``rhs_evals`` (int64, 0 where the point failed);
     - ``error`` (text, empty unless the point failed).
 
     ``points`` is the number of points of the whole grid; ``rows`` the number of rows here.
     """
 
-    def __init__(self, columns: Dict[str, Any], points: int) -> None:
-        self.columns: Dict[str, np.ndarray] = {
-            k: (np.asarray(v, dtype=str) if isinstance(v, list) else v) for k, v in columns.items()
-        }
+    def __init__(self, columns: Mapping[str, Any], points: int) -> None:
+        super().__init__((k, np.asarray(v, dtype=str) if isinstance(v, list) else v) for k, v in columns.items())
         self.points = points
+
+    def _column_map(self) -> Optional[Mapping[str, Any]]:
+        return self
+
+    @property
+    def columns(self) -> Dict[str, np.ndarray]:
+        """The columns by name (the table itself)."""
+        return self
 
     @property
     def rows(self) -> int:
-        return len(self.columns["point"])
+        return len(self["point"])
 
-    def __getitem__(self, key: str) -> np.ndarray:
-        return self.columns[key]
-
-    def __iter__(self) -> Iterator[str]:
-        return iter(self.columns)
-
-    def __len__(self) -> int:
-        return len(self.columns)
-
-    def to_pandas(self) -> Any:
-        """The table as a pandas DataFrame (needs pandas)."""
-        return _pandas().DataFrame(self.columns)
+    def to_pandas(self, names: str = "full") -> Any:
+        """The table as a pandas DataFrame (needs pandas); ``names="short"`` gives
+        identifiers for ``df.query`` (see :func:`short_names`)."""
+        return _pandas().DataFrame(_renamed(self, names))
 
     @staticmethod
     def concat(parts: Sequence["Table"]) -> "Table":
         """The rows of ``parts`` (of one grid) in grid order."""
         if not parts:
             raise ValueError("Table.concat needs at least one part")
-        columns = {k: np.concatenate([p.columns[k] for p in parts]) for k in parts[0].columns}
+        columns = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
         order = np.argsort(columns["point"], kind="stable")
         return Table({k: v[order] for k, v in columns.items()}, parts[0].points)
 
     def __repr__(self) -> str:
-        return f"<vibrobot.Table {self.rows} of {self.points} points, columns {', '.join(self.columns)}>"
+        return f"<vibrobot.Table {self.rows} of {self.points} points, columns {', '.join(self)}>"
 
 
-class Steady(dict):  # type: ignore[type-arg]
+class Steady(_Columns, Dict[str, Any]):
     """The steady state of a run from rest (the fields of ``vibrobot steady``'s
     ``steady.json``, as keys and attributes): ``periodicity``, ``period_multiple`` (None
     unless periodic), ``converged``, ``transient_s`` (s), ``steady_mean_speed_m_s``,
@@ -154,18 +193,21 @@ class Steady(dict):  # type: ignore[type-arg]
     ``min_speed_m_s``, ``max_speed_m_s`` (m/s), ``min_accel_m_s2``, ``max_accel_m_s2``
     (m/s^2, over the steady window), ``steady_mean_input_power_w`` (W),
     ``steady_cost_of_transport`` (-, None where the robot does not move),
-    ``steady_speed_per_power_m_per_j`` (m/J, None without input power), over one steady
-    period, ``events_per_period``, ``t_end_s`` (simulated, s),
+    ``steady_speed_per_power_m_per_j`` (m/J, None without net input power), over one
+    steady period, ``steady_no_net_input_power`` (True where the net work over that
+    period is at most 1e-9 of the gross work, round-off of a lossless exchange: the reason
+    for those two Nones), ``events_per_period``, ``t_end_s`` (simulated, s),
     ``time_limit_s``, ``accepted_steps``, ``rejected_steps``, ``rhs_evals``, ``parameters``;
     and the stroboscopic samples ``strobe_t`` (s) and ``strobe`` (one row per sample, one
     column per name of ``relative_names``: ``v1`` m/s, and ``d`` = x2 - x1 m, ``v2`` m/s
     for the solenoid robot)."""
 
-    def __getattr__(self, name: str) -> Any:
-        try:
-            return self[name]
-        except KeyError:
-            raise AttributeError(name) from None
+    def _column_map(self) -> Optional[Mapping[str, Any]]:
+        return self
+
+    def __repr__(self) -> str:
+        speed = self.get("steady_mean_speed_m_s")
+        return f"<vibrobot.Steady {self.get('robot')}: {self.get('periodicity')}, steady mean speed {speed:.6g} m/s>"
 
 
 class Bifurcation:
@@ -184,3 +226,202 @@ class Bifurcation:
     def component(self, name: str) -> np.ndarray:
         """The samples of one component, shape ``(values, samples)``."""
         return self.samples[:, :, self.names.index(name)]
+
+    def to_pandas(self, names: str = "full") -> Any:
+        """One row per value and sample (the rows of ``bifurcation.csv``): the key, ``sample``
+        and each component; a failed value has NaN samples (needs pandas)."""
+        count = self.samples.shape[1]
+        columns: Dict[str, Any] = {self.key: np.repeat(self.values, count), "sample": np.tile(np.arange(count), len(self.values))}
+        for c, n in enumerate(self.names):
+            columns[n] = self.samples[:, :, c].ravel()
+        return _pandas().DataFrame(_renamed(columns, names))
+
+    def __repr__(self) -> str:
+        failed = sum(e is not None for e in self.errors)
+        lo, hi = (float(self.values.min()), float(self.values.max())) if len(self.values) else (np.nan, np.nan)
+        return (
+            f"<vibrobot.Bifurcation {self.key} from {lo:g} to {hi:g}: {len(self.values)} values x "
+            f"{self.samples.shape[1]} samples of {', '.join(self.names)}, {failed} failed>"
+        )
+
+
+class Orbit(_Columns, Dict[str, Any]):
+    """A periodic orbit (the fields of ``vibrobot orbit``'s ``orbit.json``, as keys and
+    attributes): ``period_multiple``, ``period_s`` (s), ``section_state`` and
+    ``section_relative_state`` (by component, SI units), ``mean_speed_m_s`` (m/s),
+    ``simulated_steady_mean_speed_m_s`` (m/s, None unless the simulation from rest found
+    this period), ``multipliers`` (``re``, ``im``, ``modulus``), ``stability``,
+    ``multipliers_on_unit_circle``, ``events`` (``t_s`` from the section, ``kind``),
+    ``tangential_events``, ``newton_iterations``, ``residual``, ``robot``, ``parameters``.
+
+    ``trace`` holds one period of the state by column (``t`` in s from the section, then
+    the model's state: ``x1`` m, ``v1`` m/s, ...), 1001 samples; ``floquet`` the
+    multipliers as a complex array, largest modulus first."""
+
+    def __init__(self, fields: Mapping[str, Any], trace: Mapping[str, np.ndarray]) -> None:
+        super().__init__(fields)
+        self.trace = dict(trace)
+
+    def _column_map(self) -> Optional[Mapping[str, Any]]:
+        return self
+
+    @property
+    def floquet(self) -> np.ndarray:
+        """The Floquet multipliers, complex, largest modulus first."""
+        return np.array([complex(m["re"], m["im"]) for m in self["multipliers"]], dtype=np.complex128)
+
+    def to_pandas(self, names: str = "full") -> Any:
+        """One period of the state as a DataFrame (needs pandas)."""
+        return _pandas().DataFrame(_renamed(self.trace, names))
+
+    def __repr__(self) -> str:
+        moduli = ", ".join(f"{abs(z):.6g}" for z in self.floquet)
+        return (
+            f"<vibrobot.Orbit {self.get('robot')} period-{self['period_multiple']}: mean speed "
+            f"{self['mean_speed_m_s']:.9g} m/s, {self['stability']}, |multipliers| [{moduli}]>"
+        )
+
+
+class Continuation:
+    """Periodic orbits followed in one parameter (``vibrobot continue``): ``branches``, one
+    dict per branch, the primary one first, then each period-``2n`` branch switched onto at
+    a period doubling. A branch holds ``name`` (``period-n``, ``period-2n from P``),
+    ``multiple``, ``stopped`` (why it ended early, None where it reached the end of the
+    range), ``periods_simulated``, ``switch_failures`` and, one entry per point:
+    ``parameter`` (the key's unit), ``mean_speed_m_s`` (m/s), ``section`` (points x
+    components of ``names``: the relative state at the section), ``multiplier_re`` and
+    ``multiplier_im`` (points x multipliers, largest modulus first), ``stability``,
+    ``events`` (the event kinds of one orbit, ``;``-joined) and ``labels`` (``fold``,
+    ``period_doubling``, ``torus``, ``event_sequence`` between the previous point and this
+    one, ``;``-joined).
+
+    ``columns`` (and :meth:`to_pandas`) are the rows of ``branch.csv``, all branches."""
+
+    def __init__(self, key: str, names: List[str], branches: List[Dict[str, Any]]) -> None:
+        self.key = key
+        self.names = names
+        self.branches = branches
+
+    @property
+    def columns(self) -> Dict[str, np.ndarray]:
+        """The columns of ``branch.csv``: ``branch``, the key, ``mean_speed_m_s``,
+        ``section_<name>``, ``multiplier_<i>_modulus``, ``multiplier_1_re``,
+        ``multiplier_1_im``, ``stability``, ``events``, ``label``."""
+        bs = self.branches
+        cat = lambda f: np.concatenate([np.asarray(f(b)) for b in bs]) if bs else np.array([])  # noqa: E731
+        out: Dict[str, np.ndarray] = {
+            "branch": cat(lambda b: np.array([b["name"]] * len(b["parameter"]), dtype=str)),
+            self.key: cat(lambda b: b["parameter"]),
+            "mean_speed_m_s": cat(lambda b: b["mean_speed_m_s"]),
+        }
+        for i, n in enumerate(self.names):
+            out[f"section_{n}"] = cat(lambda b: b["section"][:, i])
+        moduli = [np.hypot(b["multiplier_re"], b["multiplier_im"]) for b in bs]
+        for i in range(len(self.names)):
+            out[f"multiplier_{i + 1}_modulus"] = np.concatenate([m[:, i] for m in moduli]) if bs else np.array([])
+        first = lambda b, part: b[part][:, 0] if b[part].shape[1] else np.full(len(b["parameter"]), np.nan)  # noqa: E731
+        out["multiplier_1_re"] = cat(lambda b: first(b, "multiplier_re"))
+        out["multiplier_1_im"] = cat(lambda b: first(b, "multiplier_im"))
+        for name, field in (("stability", "stability"), ("events", "events"), ("label", "labels")):
+            out[name] = cat(lambda b: np.array(b[field], dtype=str))
+        return out
+
+    def to_pandas(self, names: str = "full") -> Any:
+        """The rows of ``branch.csv`` as a DataFrame (needs pandas)."""
+        return _pandas().DataFrame(_renamed(self.columns, names))
+
+    def __repr__(self) -> str:
+        parts = ", ".join(f"{b['name']}: {len(b['parameter'])} points" for b in self.branches)
+        return f"<vibrobot.Continuation in {self.key}: {len(self.branches)} branch(es) ({parts})>"
+
+
+def _csv_columns(text: str) -> Dict[str, np.ndarray]:
+    """The columns of CSV text as written by the library: a column of numbers (empty fields
+    as NaN; the shortest round-trip text, so exact) as float64, of whole numbers as int64,
+    of ``true``/``false`` as bool, else text."""
+    import csv
+    import io
+
+    rows = list(csv.reader(io.StringIO(text)))
+    header, body = rows[0], rows[1:]
+    out: Dict[str, np.ndarray] = {}
+    for i, name in enumerate(header):
+        cells = [r[i] for r in body]
+        if cells and all(c in ("true", "false") for c in cells):
+            out[name] = np.array([c == "true" for c in cells], dtype=bool)
+            continue
+        try:
+            if cells and all(c.lstrip("-").isdigit() for c in cells):
+                out[name] = np.array([int(c) for c in cells], dtype=np.int64)
+            else:
+                out[name] = np.array([float(c) if c != "" else np.nan for c in cells], dtype=np.float64)
+        except ValueError:
+            out[name] = np.array(cells, dtype=str)
+    return out
+
+
+class Optimum(_Columns, Dict[str, Any]):
+    """An optimisation's result (the fields of ``vibrobot optimize``'s ``optimum.json``, as
+    keys and attributes): ``objective`` (``spec``, ``field``, ``value``), ``best`` (the
+    best feasible point by key, None if no point was feasible), ``constraints``,
+    ``bounds``, ``evaluations``, ``feasible_evaluations``, ``restarts``, ``stop``
+    (``budget`` or ``interrupted``), ``polish``, ``settings``, ``steady_state`` and
+    ``history`` (the improvements).
+
+    ``trace`` is ``history.csv`` by column, one entry per evaluation in order:
+    ``evaluation`` (from 1), ``stage`` (``search``, ``polish``), ``restart``,
+    ``generation``, the varied keys, ``objective``, each constraint's field, ``violation``,
+    ``feasible``, ``best_so_far`` and ``error``."""
+
+    def __init__(self, fields: Mapping[str, Any], history_csv: str) -> None:
+        super().__init__(fields)
+        self.trace = _csv_columns(history_csv)
+
+    def _column_map(self) -> Optional[Mapping[str, Any]]:
+        return self
+
+    def to_pandas(self, names: str = "full") -> Any:
+        """The evaluations (``trace``) as a DataFrame (needs pandas)."""
+        return _pandas().DataFrame(_renamed(self.trace, names))
+
+    def __repr__(self) -> str:
+        o = self["objective"]
+        where = "no feasible point" if self["best"] is None else ", ".join(f"{k} = {v:.6g}" for k, v in self["best"].items())
+        return (
+            f"<vibrobot.Optimum {o['spec']} = {o['value']!r} at {where} "
+            f"({self['evaluations']} evaluations, stop: {self['stop']})>"
+        )
+
+
+class Fit(_Columns, Dict[str, Any]):
+    """A fit (the fields of ``vibrobot fit``'s ``fit.json``, as keys and attributes): the
+    fitted ``parameters`` (``key``, ``value``, ``standard_error``, ``bounds``,
+    ``jacobian``), the residual norm, degrees of freedom, starts and the rest of that file.
+
+    ``scenario`` is the fitted scenario (``fitted.toml``); ``prediction`` the model's trace
+    at the fit by column (``t`` s, then each fitted column: ``x1`` m, ``v1`` m/s, ``a1``
+    m/s^2, ``x2`` m), None for a fit to reported points; ``fitted`` the fitted value of
+    each key."""
+
+    def __init__(self, fields: Mapping[str, Any], scenario: Any, prediction: Optional[Mapping[str, np.ndarray]]) -> None:
+        super().__init__(fields)
+        self.scenario = scenario
+        self.prediction = None if prediction is None else dict(prediction)
+
+    def _column_map(self) -> Optional[Mapping[str, Any]]:
+        return self
+
+    @property
+    def fitted(self) -> Dict[str, float]:
+        """The fitted value of each key."""
+        return {p["key"]: p["value"] for p in self["parameters"]}
+
+    def to_pandas(self, names: str = "full") -> Any:
+        """The model's trace at the fit as a DataFrame (needs pandas; a fit to points has none)."""
+        if self.prediction is None:
+            raise ValueError("a fit to reported points has no trace")
+        return _pandas().DataFrame(_renamed(self.prediction, names))
+
+    def __repr__(self) -> str:
+        fitted = ", ".join(f"{p['key']} = {p['value']:.6g} ± {p['standard_error']:.2g}" for p in self["parameters"])
+        return f"<vibrobot.Fit {fitted}>"

@@ -1,0 +1,141 @@
+"""orbit, continuation, optimize and fit against `vibrobot orbit`, `continue`, `optimize`
+and `fit`: the same numbers bit for bit (orbit.json, branch.csv, optimum.json and
+history.csv, fit.json and fitted.toml field by field), and results that pickle."""
+
+import copy
+import pickle
+
+import numpy as np
+import pytest
+from conftest import SCENARIOS, numbers, read_csv, read_json, same_bits, same_column
+
+import vibrobot
+
+DAMPED = SCENARIOS / "solenoid_damped.toml"
+FIG6 = SCENARIOS / "fig6_centrifugal_6hz_1s.toml"
+
+
+def round_trips(x):
+    for c in (pickle.loads(pickle.dumps(x)), copy.deepcopy(x)):
+        assert type(c) is type(x)
+        yield c
+
+
+def test_orbit_matches_the_command_line(run_cli):
+    sets = ["excitation.frequency_hz=10", "simulation.t_end_s=200"]
+    out = run_cli("orbit", str(DAMPED), *[a for s in sets for a in ("--set", s)])
+    o = vibrobot.orbit(vibrobot.Scenario.load(DAMPED, set=sets))
+    assert dict(o) == read_json(out / "orbit.json")
+    assert o.period_multiple == 3 and o.stability == "stable"
+    assert list(o.trace) == ["t", "x1", "v1", "x2", "v2"] and len(o.trace["t"]) == 1001
+    assert o.trace["t"][-1] == o.period_s
+    assert o.floquet.dtype == np.complex128 and abs(o.floquet[0]) == o.multipliers[0]["modulus"]
+    assert repr(o).startswith("<vibrobot.Orbit solenoid period-3: mean speed")
+    for c in round_trips(o):
+        assert dict(c) == dict(o) and same_bits(c.trace["v1"], o.trace["v1"])
+    with pytest.raises(ValueError, match=r"give multiple=n"):
+        vibrobot.orbit(vibrobot.Scenario.load(DAMPED, set=["excitation.frequency_hz=10.5", "simulation.t_end_s=5"]))
+    with pytest.raises(ValueError, match=r"multiple = 0: must be at least 1"):
+        vibrobot.orbit(vibrobot.Scenario.load(DAMPED), multiple=0)
+    with pytest.raises(ValueError, match=r"multiple = -1: must be at least 0"):
+        vibrobot.orbit(vibrobot.Scenario.load(DAMPED), multiple=-1)
+
+
+def test_continuation_matches_the_command_line(run_cli):
+    out = run_cli(
+        "continue", str(DAMPED), "--vary", "excitation.frequency_hz=5.6:6", "--max-step", "0.05",
+        "--set", "simulation.t_end_s=200",
+    )
+    s = vibrobot.Scenario.load(DAMPED, set=["simulation.t_end_s=200"])
+    c = vibrobot.continuation(s, "excitation.frequency_hz", 5.6, 6.0, max_step=0.05)
+    header, cols = read_csv(out / "branch.csv")
+    table = c.columns
+    assert list(table) == header
+    for h in header:
+        if table[h].dtype == np.float64:
+            assert same_bits(table[h], numbers(cols[h])), h
+        else:
+            assert list(table[h]) == cols[h], h
+    assert "period_doubling" in ";".join(table["label"])
+    assert repr(c).startswith("<vibrobot.Continuation in excitation.frequency_hz: ")
+    for r in round_trips(c):
+        assert same_column(r.columns["mean_speed_m_s"], table["mean_speed_m_s"])
+    with pytest.raises(ValueError, match=r"max_step = 2.0: must be in \(0, 1\]"):
+        vibrobot.continuation(s, "excitation.frequency_hz", 5.6, 6.0, max_step=2.0)
+    with pytest.raises(vibrobot.ScenarioError, match="no such key"):
+        vibrobot.continuation(s, "robot.mass", 1.0, 2.0)
+
+
+def test_optimize_matches_the_command_line(run_cli):
+    out = run_cli(
+        "optimize", str(DAMPED), "--vary", "excitation.frequency_hz=3:6", "--objective", "max:steady_mean_speed_m_s",
+        "--constraint", "max_accel_m_s2<=40", "--evaluations", "16", "--landscape", "0", "--threads", "2",
+    )
+    s = vibrobot.Scenario.load(DAMPED)
+    o = vibrobot.optimize(
+        s, {"excitation.frequency_hz": (3, 6)}, "max:steady_mean_speed_m_s", constraints=["max_accel_m_s2<=40"],
+        evaluations=16, threads=1,
+    )
+    assert dict(o) == read_json(out / "optimum.json")
+    header, cols = read_csv(out / "history.csv")
+    assert list(o.trace) == header
+    for h in header:
+        col = o.trace[h]
+        if col.dtype == np.float64:
+            assert same_bits(col, numbers(cols[h])), h
+        elif col.dtype == bool:
+            assert list(col) == [c == "true" for c in cols[h]], h
+        else:
+            assert [str(v) for v in col] == cols[h], h
+    assert 3 <= o.best["excitation.frequency_hz"] <= 6 and o.stop == "budget"
+    assert o.objective["value"] == np.nanmax(o.trace["objective"][o.trace["feasible"]])
+    assert repr(o).startswith("<vibrobot.Optimum max:steady_mean_speed_m_s = ")
+    for c in round_trips(o):
+        assert dict(c) == dict(o)
+    with pytest.raises(ValueError, match=r"^objective fastest: expected max:FIELD or min:FIELD"):
+        vibrobot.optimize(s, {"excitation.frequency_hz": (3, 6)}, "fastest")
+    with pytest.raises(vibrobot.ScenarioError, match=r"vary excitation.frequency_hz: bounds \(6.0, 3.0\)"):
+        vibrobot.optimize(s, {"excitation.frequency_hz": (6, 3)}, "max:steady_mean_speed_m_s")
+    with pytest.raises(ValueError, match=r"^evaluations 2: must be at least"):
+        vibrobot.optimize(s, {"excitation.frequency_hz": (3, 6)}, "max:steady_mean_speed_m_s", evaluations=2)
+
+
+def test_fit_to_a_trace_matches_the_command_line(run_cli):
+    run = run_cli("run", str(DAMPED), "--set", "simulation.t_end_s=1", "--set", "output.sample_hz=100")
+    trace = run / "timeseries.csv"
+    sets = ["robot.c1=1", "output.sample_hz=100"]
+    out = run_cli(
+        "fit", str(DAMPED), "--data", str(trace), "--vary", "robot.c1=0.1:2", *[a for s in sets for a in ("--set", s)],
+        "--starts", "1",
+    )
+    s = vibrobot.Scenario.load(DAMPED, set=sets)
+    f = vibrobot.fit(s, {"robot.c1": (0.1, 2)}, data=trace, starts=1)
+    expected = read_json(out / "fit.json")
+    assert dict(f) == expected
+    assert f.scenario == vibrobot.Scenario.load(out / "fitted.toml")
+    assert abs(f.fitted["robot.c1"] - 0.5) < 1e-6
+    # The same trace as columns in memory gives the same fit (only the data's name differs).
+    header, cols = read_csv(trace)
+    g = vibrobot.fit(s, {"robot.c1": (0.1, 2)}, data={h: numbers(cols[h]) for h in header}, starts=1)
+    assert g["parameters"] == f["parameters"]
+    assert list(f.prediction) == ["t", "x1", "v1", "a1", "x2"]
+    assert same_bits(f.prediction["t"], numbers(cols["t"]))
+    assert repr(f).startswith("<vibrobot.Fit robot.c1 = 0.5")
+    for c in round_trips(f):
+        assert dict(c) == dict(f) and c.scenario == f.scenario
+    with pytest.raises(ValueError, match="one of them"):
+        vibrobot.fit(s, {"robot.c1": (0.1, 2)})
+
+
+def test_fit_to_points_matches_the_command_line(run_cli, tmp_path):
+    points = tmp_path / "points.csv"
+    points.write_text(
+        "quantity,t_s,frequency_hz,value,tolerance,source\n"
+        "x1,1,3,0.0369,0.001,run at 3 Hz\n"
+        "x1,1,9,0.1286,0.001,run at 9 Hz\n"
+        "steady_mean_speed,,6,0.0918,0.001,closed form\n"
+    )
+    out = run_cli("fit", str(FIG6), "--points", str(points), "--vary", "robot.r=0.01:0.05", "--set", "robot.r=0.02", "--starts", "1")
+    f = vibrobot.fit(vibrobot.Scenario.load(FIG6, set="robot.r=0.02"), {"robot.r": (0.01, 0.05)}, points=points, starts=1)
+    assert dict(f) == read_json(out / "fit.json")
+    assert f.prediction is None
