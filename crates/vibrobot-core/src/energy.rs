@@ -73,9 +73,10 @@ pub struct EnergySummary {
 
 /// The net input work counts as none when `|W_in|` is at most this fraction of the gross
 /// work `∫ |P_in| dt`. A lossless robot in periodic motion gives back what it takes: its net
-/// work over a period is the round-off of its exchange (about 1e-12 of the gross work on
-/// the ideal centrifugal robot), far below the quadrature's own error on a lossy one
-/// (about 1e-11 of the work, see the module doc), which this threshold leaves alone.
+/// work over a period is the round-off of its exchange (on the ideal centrifugal robot of
+/// Fig. 6 a steady power of 9e-13 W, where the rotor's power swings by tenths of a watt),
+/// while a lossy robot's net work exceeds the quadrature's error (about 1e-11 of the work,
+/// see the module doc) by far, and this threshold leaves it alone.
 pub const NO_NET_INPUT: f64 = 1e-9;
 
 impl EnergySummary {

@@ -12,7 +12,6 @@ use vibrobot_study::optimize::{
     history_csv, optimize, optimum_json, Bound as KeyBounds, Constraint, Objective, OptimizeError, Problem,
     Settings, Stop,
 };
-use vibrobot_study::StudyOptions;
 
 use crate::convert::json;
 use crate::errors;
@@ -89,8 +88,7 @@ pub fn search<'py>(
     max_multiple: usize,
     full: bool,
 ) -> PyResult<(Bound<'py, PyAny>, String, bool)> {
-    let options = StudyOptions::new(tol, periods, state_tol, max_multiple, !full)
-        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let options = crate::study::options(tol, periods, state_tol, max_multiple, full)?;
     let bounds = bounds(py, vary)?;
     let objective = Objective::parse(objective).map_err(|e| setup_error(py, &e))?;
     let constraints = constraints

@@ -26,7 +26,7 @@ use crate::progress::{count, Reporter};
 use crate::scenario::PyScenario;
 
 /// Steady-state settings, checked; errors name the argument and its value.
-fn options(
+pub fn options(
     tol: f64,
     periods: usize,
     state_tol: f64,

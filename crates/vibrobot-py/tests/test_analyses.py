@@ -94,9 +94,9 @@ def test_optimize_matches_the_command_line(run_cli):
         assert dict(c) == dict(o)
     with pytest.raises(ValueError, match=r"^objective fastest: expected max:FIELD or min:FIELD"):
         vibrobot.optimize(s, {"excitation.frequency_hz": (3, 6)}, "fastest")
-    with pytest.raises(vibrobot.ScenarioError, match=r"vary excitation.frequency_hz: bounds \(6.0, 3.0\)"):
+    with pytest.raises(vibrobot.ScenarioError, match=r"vary excitation.frequency_hz: bounds \(6, 3\): must be finite numbers, low < high"):
         vibrobot.optimize(s, {"excitation.frequency_hz": (6, 3)}, "max:steady_mean_speed_m_s")
-    with pytest.raises(ValueError, match=r"^evaluations 2: must be at least"):
+    with pytest.raises(ValueError, match=r"^evaluations = 2: must be at least"):
         vibrobot.optimize(s, {"excitation.frequency_hz": (3, 6)}, "max:steady_mean_speed_m_s", evaluations=2)
 
 

@@ -244,6 +244,8 @@ def continuation(
     doubling. Ctrl-C takes effect when the continuation ends.
     """
     m = None if multiple is None else _whole("multiple", multiple)
+    if not 0 < max_step <= 1:
+        raise ValueError(f"max_step = {max_step!r}: must be in (0, 1] (a fraction of the parameter range)")
     names, branches = _vibrobot.continuation(scenario, str(key), float(start), float(stop), m, float(max_step))
     return Continuation(str(key), list(names), list(branches))
 
