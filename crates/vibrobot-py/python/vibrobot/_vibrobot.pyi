@@ -74,3 +74,34 @@ def bifurcation(
     samples: int,
     continuation: bool,
 ) -> Tuple[List[str], npt.NDArray[np.float64], List[Optional[str]]]: ...
+def orbit(
+    scenario: Scenario, multiple: Optional[int], tol: float
+) -> Tuple[Dict[str, Any], Dict[str, npt.NDArray[np.float64]]]: ...
+def continuation(
+    scenario: Scenario, key: str, start: float, stop: float, multiple: Optional[int], max_step: float
+) -> Tuple[List[str], List[Dict[str, Any]]]: ...
+def optimize(
+    scenario: Scenario,
+    vary: List[Tuple[str, float, float]],
+    objective: str,
+    constraints: List[str],
+    seed: int,
+    evaluations: int,
+    polish: int,
+    threads: Optional[int],
+    progress: Optional[Callable[[int, int], Any]],
+    tol: float,
+    periods: int,
+    state_tol: float,
+    max_multiple: int,
+    full: bool,
+) -> Tuple[Dict[str, Any], str, bool]: ...
+def fit(
+    scenario: Scenario,
+    vary: List[Tuple[str, float, float]],
+    trace: Optional[str],
+    points: Optional[str],
+    origin: str,
+    starts: int,
+    seed: int,
+) -> Tuple[Dict[str, Any], Scenario, Optional[Dict[str, npt.NDArray[np.float64]]]]: ...
