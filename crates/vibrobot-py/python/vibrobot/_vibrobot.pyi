@@ -1,7 +1,7 @@
 """Type stubs of the native module (Rust, pyo3). Units are SI throughout."""
 
 from os import PathLike
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -18,8 +18,9 @@ class Scenario:
     output settings. Keys, units, defaults and valid ranges: :func:`keys`."""
 
     @staticmethod
-    def load(path: Union[str, PathLike[str]], set: Optional[Sequence[str]] = None) -> Scenario:
-        """Reads a scenario file (TOML); ``set``: ``section.key=value`` overrides as ``--set``."""
+    def load(path: Union[str, PathLike[str]], set: Union[None, str, Sequence[str]] = None) -> Scenario:
+        """Reads a scenario file (TOML); ``set``: ``section.key=value`` overrides as ``--set``
+        (one string or a list of them)."""
     @staticmethod
     def from_toml(text: str) -> Scenario:
         """Parses scenario text (TOML)."""
@@ -58,6 +59,7 @@ def sweep(
     axes: List[Tuple[str, Sequence[float]]],
     points: Optional[List[int]],
     threads: Optional[int],
+    progress: Optional[Callable[[int, int], Any]],
     tol: float,
     periods: int,
     state_tol: float,
@@ -72,3 +74,34 @@ def bifurcation(
     samples: int,
     continuation: bool,
 ) -> Tuple[List[str], npt.NDArray[np.float64], List[Optional[str]]]: ...
+def orbit(
+    scenario: Scenario, multiple: Optional[int], tol: float
+) -> Tuple[Dict[str, Any], Dict[str, npt.NDArray[np.float64]]]: ...
+def continuation(
+    scenario: Scenario, key: str, start: float, stop: float, multiple: Optional[int], max_step: float
+) -> Tuple[List[str], List[Dict[str, Any]]]: ...
+def optimize(
+    scenario: Scenario,
+    vary: List[Tuple[str, float, float]],
+    objective: str,
+    constraints: List[str],
+    seed: int,
+    evaluations: int,
+    polish: int,
+    threads: Optional[int],
+    progress: Optional[Callable[[int, int], Any]],
+    tol: float,
+    periods: int,
+    state_tol: float,
+    max_multiple: int,
+    full: bool,
+) -> Tuple[Dict[str, Any], str, bool]: ...
+def fit(
+    scenario: Scenario,
+    vary: List[Tuple[str, float, float]],
+    trace: Optional[str],
+    points: Optional[str],
+    origin: str,
+    starts: int,
+    seed: int,
+) -> Tuple[Dict[str, Any], Scenario, Optional[Dict[str, npt.NDArray[np.float64]]]]: ...
