@@ -26,7 +26,8 @@ fn branch<'py>(py: Python<'py>, b: &Branch, width: usize) -> PyResult<Bound<'py,
     };
     d.set_item("name", &b.name)?;
     d.set_item("multiple", b.multiple)?;
-    d.set_item("stopped", &b.stopped)?;
+    d.set_item("stopped", b.stopped.as_ref().map(|end| end.reason.clone()))?;
+    d.set_item("stopped_at", b.stopped.as_ref().map(|end| end.parameter))?;
     d.set_item("periods_simulated", b.periods_simulated)?;
     d.set_item("switch_failures", &b.switch_failures)?;
     d.set_item("parameter", PyArray1::from_iter(py, b.points.iter().map(|p| p.parameter)))?;

@@ -287,7 +287,7 @@ class Continuation:
     dict per branch, the primary one first, then each period-``2n`` branch switched onto at
     a period doubling. A branch holds ``name`` (``period-n``, ``period-2n from P``),
     ``multiple``, ``stopped`` (why it ended early, None where it reached the end of the
-    range), ``periods_simulated``, ``switch_failures`` and, one entry per point:
+    range) and ``stopped_at`` (the parameter there), ``periods_simulated``, ``switch_failures`` and, one entry per point:
     ``parameter`` (the key's unit), ``mean_speed_m_s`` (m/s), ``section`` (points x
     components of ``names``: the relative state at the section), ``multiplier_re`` and
     ``multiplier_im`` (points x multipliers, largest modulus first), ``stability``,
