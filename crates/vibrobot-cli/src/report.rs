@@ -135,8 +135,9 @@ fn explanations<'a>(by: &dyn Fn(&Case) -> &'a Run, variants: &[(&str, &Run)]) ->
         "
 ## Notes
 
-The model numbers come from the equations of `shared/spec/models.md` with the parameters the
-paper prints (m1 = 1.05 kg, m2 = 0.1 kg, r = 0.028 m, delta0 = 0.009 m, k1 = 22 N/m,
+The model numbers come from the paper's equations (the user guide's chapter on the paper's
+robots, `docs/src/models/paper-robots.md`, states them with the misprints fixed) with the
+parameters the paper prints (m1 = 1.05 kg, m2 = 0.1 kg, r = 0.028 m, delta0 = 0.009 m, k1 = 22 N/m,
 k2 = 1000 N/m); nothing was tuned to match. \"paper / vibrobot\" divides the paper's number by
 the model's peak (acceleration, speed) or final (displacement, mean speed) value.
 
@@ -153,7 +154,7 @@ model gives exactly this, see row 6 Hz). The paper's ±0.68 m/s² (Fig. 6) and �
 the printed 2.8e-3 kg·m. Speed ranges and mean speeds scale with the same factor.
 
 **M — minimum speed.** With an ideal overrunning clutch the steady motion is
-v1 = (A/w)(1 + sin wt) (closed form of the spec): the speed touches zero once per period
+v1 = (A/w)(1 + sin wt) (its closed form): the speed touches zero once per period
 (logged as `clutch_graze` events) and its mean equals its amplitude. vibrobot's steady-window
 minimum is {min6} m/s at 6 Hz and {min9} m/s at 9 Hz. The paper's positive minima
 (0.04 m/s at 6 Hz, 0.086 m/s at 9 Hz, 38 mm/s in Fig. 8) cannot occur in eqs (5)–(7) for any
