@@ -50,8 +50,8 @@
 //!
 //! On each substep each guard is the polynomial `P_i(s) = sum_k s^k c_i^T T_k z0`, within
 //! `R_i = |c_i^T D|_1 tail(THETA) |D^-1 z0|_inf` of the exact guard
-//! ([`flow::ModeFlow::remainder`]). For each guard, oriented so that a crossing is `P` rising
-//! through zero, [`roots::first_crossing`] covers the substep by pieces, halving left first;
+//! (`ModeFlow::remainder` in `flow.rs`). For each guard, oriented so that a crossing is `P` rising
+//! through zero, `first_crossing` (in `roots.rs`) covers the substep by pieces, halving left first;
 //! on each piece enclosures of `P`, `P'` and `P''` from its shifted coefficients (quadratic
 //! bounds of the tail, widened for rounding) decide one of:
 //! - `P <= 0` throughout (no crossing), or `P` monotone (the ends decide), or `P` convex (the
