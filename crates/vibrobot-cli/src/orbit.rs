@@ -4,17 +4,11 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
-use vibrobot_core::orbit::OrbitOptions;
-use vibrobot_core::steady::Periodicity;
 use vibrobot_scenario::number::fixed;
 use vibrobot_scenario::outdir::OutDir;
-use vibrobot_study::orbit::{orbit_figures, orbit_json};
-use vibrobot_study::StudyOptions;
+use vibrobot_study::orbit::{orbit_figures, orbit_json, FindError, Found};
 
 use crate::out_path::default_out;
-
-/// Samples of the orbit's time history.
-const TRACE_SAMPLES: usize = 1000;
 
 pub fn orbit(
     path: &Path,
@@ -31,30 +25,16 @@ pub fn orbit(
     }
     let (s, model) = crate::files::load_lumped(path, sets)?;
     // The attractor from rest is the start.
-    let st = model
-        .steady(None, &s.options(), &StudyOptions::default().steady(&s), false)
-        .context("simulation failed")?;
-    let found = match st.periodicity {
-        Periodicity::Periodic(n) => Some(n),
-        _ => None,
-    };
-    let n = match (multiple, found) {
-        (Some(m), _) => m,
-        (None, Some(n)) => n,
-        (None, None) => bail!(
-            "the motion from rest is {} within simulation.t_end_s = {} s: give --multiple n to look for a period-n orbit near where it ended",
-            st.periodicity.label(),
-            s.t_end()
+    let found = vibrobot_study::orbit::find(&s, &model, multiple, tol, &s.options());
+    let Found { orbit, steady_speed, t, y } = match found {
+        Err(FindError::NoPeriod { motion, t_end }) => bail!(
+            "the motion from rest is {motion} within simulation.t_end_s = {t_end} s: give --multiple n to look for a period-n orbit near where it ended"
         ),
+        found => found?,
     };
-    let oopts = OrbitOptions { multiple: n, tol, ..OrbitOptions::default() };
-    let orbit = model.orbit(&st.strobe_state, &s.options(), &oopts).context("no periodic orbit")?;
-    let period = n as f64 * model.period();
-    let (t, y) =
-        model.trace(&orbit.state, period, &s.options(), TRACE_SAMPLES).context("simulation failed")?;
+    let n = orbit.multiple;
     let target = out.unwrap_or_else(|| default_out(path, Some("orbit"), sets));
     let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;
-    let steady_speed = found.filter(|&m| m == n).map(|_| st.steady_mean_speed_m_s);
     let json = orbit_json(&model, &orbit, steady_speed);
     fs::write(dir.path("orbit.json"), serde_json::to_string_pretty(&json)? + "\n")?;
     let title = format!("{}, period-{n} orbit", crate::files::title(&s, &model));
