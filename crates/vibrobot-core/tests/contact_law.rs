@@ -193,6 +193,8 @@ fn restitution_input_sets_the_damping_and_its_errors_name_the_keys() {
         build(&[hc.clone(), (&solenoid::CONTACT_RESTITUTION, Value::Real(1.5)), v.clone()]).unwrap_err(),
         "robot.contact_restitution = 1.5: must be in (0, 1]"
     );
+    let damping = (&solenoid::CONTACT_DAMPING, Value::Real(0.1));
+    assert_eq!(build(&[e.clone(), v.clone(), damping]).unwrap().len(), 3, "all ignored under the linear law");
     assert_eq!(
         build(&[e, v]).unwrap(),
         [

@@ -270,9 +270,13 @@ impl ContactLaw {
         }
     }
 
-    /// A restitution needs its impact speed and the other way round, and excludes a damping
-    /// given beside it.
+    /// Under Hunt–Crossley, a restitution needs its impact speed and the other way round, and
+    /// excludes a damping given beside it (under the linear law all three are ignored, and
+    /// noted).
     fn check_restitution(v: &Values) -> Result<(), ParamError> {
+        if v.word(&CONTACT_LAW) != "hunt_crossley" {
+            return Ok(());
+        }
         let (e, speed) = (v.real_opt(&CONTACT_RESTITUTION), v.real_opt(&CONTACT_IMPACT_SPEED));
         let missing = |given: &Key, value: f64, other: &Key| {
             ParamError::new(
