@@ -81,8 +81,8 @@ impl GuardList {
         GuardList { guards, len: a.len() + b.len() }
     }
 
-    pub fn as_slice(&self) -> &[Guard] {
-        &self.guards[..self.len]
+    pub const fn as_slice(&self) -> &[Guard] {
+        self.guards.split_at(self.len).0
     }
 }
 

@@ -3,10 +3,6 @@
 //! at jumps ([`JumpLoss`]). [`crate::energy`] integrates them over a run; each loss is defined
 //! there.
 
-use crate::clutch::{Chassis, Clutch};
-use crate::ground::coulomb::Slip;
-use crate::ground::{Ground, GroundMode, Law};
-
 /// A continuous loss.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Loss {
@@ -108,31 +104,5 @@ pub struct Power {
 impl Power {
     pub fn add(&mut self, loss: Loss, rate: f64) {
         self.loss[loss as usize] += rate;
-    }
-}
-
-/// The rolling losses of a clutch in state `clutch` at speed `v1` (none while held).
-pub fn clutch_losses(chassis: &Chassis, clutch: Clutch, v1: f64, p: &mut Power) {
-    if clutch == Clutch::Roll {
-        p.add(Loss::RollingResistance, chassis.resistance_n * v1);
-        p.add(Loss::RollingDamping, chassis.damping_n_s_m * v1 * v1);
-    }
-}
-
-/// The ground's losses in `mode` at speed `v1`: rolling resistance on the clutch law, kinetic
-/// friction `mu_k W |v1|` while slipping on the Coulomb law (`w()`: the floor's normal load in
-/// `mode`, read only there), none in flight.
-pub fn ground_losses(ground: &Ground, mode: GroundMode, w: impl FnOnce() -> f64, v1: f64, p: &mut Power) {
-    match (mode, ground.law) {
-        (GroundMode::Clutch(c), Law::Clutch(ch)) => clutch_losses(&ch, c, v1, p),
-        (GroundMode::Coulomb(slip), Law::Coulomb(c)) => {
-            let mu = match slip {
-                Slip::Forward => c.mu_k,
-                Slip::Backward => c.mu_k_back,
-                Slip::Stick => return,
-            };
-            p.add(Loss::Friction, mu * w() * v1.abs());
-        }
-        _ => {}
     }
 }

@@ -42,8 +42,11 @@
 //! everywhere, and the event log tells grazes (`clutch_graze`, `clutch_graze_end`) from real
 //! sticking (`clutch_lock`, `clutch_release`).
 
+use super::{Body, GroundLaw, GroundParams, Loads, Response};
 use crate::events::{EventClass, EventKind};
 use crate::hybrid::{Direction, Guard};
+use crate::power::{Loss, Power};
+use crate::spec::{Key, Value, ROLLING_DAMPING, ROLLING_RESISTANCE};
 
 /// The clutch locks: the body stops with `v1 := 0`.
 pub const LOCK: EventKind = EventKind::new("clutch_lock", EventClass::Lock);
@@ -110,39 +113,58 @@ pub struct Chassis {
     pub graze_speed: f64,
 }
 
-impl Chassis {
-    /// Body acceleration for net active body force `n` and speed `v1`.
-    pub fn accel(&self, clutch: Clutch, n: f64, v1: f64) -> f64 {
+impl GroundLaw for Chassis {
+    type Mode = Clutch;
+    const NAME: &'static str = "clutch";
+    const MODES: &'static [Clutch] = &[Clutch::Roll, Clutch::Stuck, Clutch::Touch];
+    const GUARDS: &'static [&'static [Guard]] = &[&ROLL_GUARDS, &HELD_GUARDS, &HELD_GUARDS];
+    const NEEDS_LOAD: bool = false;
+    const KEYS: &'static [&'static Key] = &[&ROLLING_RESISTANCE, &ROLLING_DAMPING];
+
+    fn new(_: &GroundParams, body: &Body) -> Chassis {
+        Chassis {
+            body_mass: body.mass,
+            resistance_n: body.resistance_n,
+            damping_n_s_m: body.damping_n_s_m,
+            graze_speed: body.graze_speed,
+        }
+    }
+
+    fn index(clutch: Clutch) -> usize {
+        clutch as usize
+    }
+
+    fn body_mass(&self) -> f64 {
+        self.body_mass
+    }
+
+    /// `M_b a1 = N - F_r - c_r v1` rolling, `a1 = 0` held (`N = p`).
+    fn accel(&self, clutch: Clutch, n: f64, v1: f64, _: impl FnOnce() -> f64) -> f64 {
         match clutch {
             Clutch::Roll => (n - self.resistance_n - self.damping_n_s_m * v1) / self.body_mass,
             Clutch::Stuck | Clutch::Touch => 0.0,
         }
     }
 
-    /// `(d a1/dn, d a1/dv1)` of [`Self::accel`] (constant in each state: it is affine).
-    pub fn accel_gradient(&self, clutch: Clutch) -> (f64, f64) {
-        match clutch {
+    fn response(&self, clutch: Clutch) -> Response {
+        let (a1_per_p, a1_per_v1) = match clutch {
             Clutch::Roll => (1.0 / self.body_mass, -self.damping_n_s_m / self.body_mass),
             Clutch::Stuck | Clutch::Touch => (0.0, 0.0),
-        }
+        };
+        Response { a1_per_p, a1_per_v1, a1_per_w: 0.0, ay_per_w: 0.0 }
     }
 
-    /// Consistent clutch state for speed `v1` and net active body force `n`.
-    pub fn initial(&self, v1: f64, n: f64) -> Clutch {
-        Clutch::initial(v1, n - self.resistance_n)
-    }
-
-    /// Values of `clutch.guards()`: `[v1, M_b a1]` while rolling, `[D, dD/dt]` while held;
-    /// `n_rate` gives `dN/dt` along the held flow (asked for only while held).
-    pub fn guard_values(
+    /// `[v1, M_b a1]` while rolling, `[D, dD/dt]` while held (`dD/dt = dN/dt`, `N = P`).
+    fn guard_values(
         &self,
         clutch: Clutch,
         v1: f64,
-        n: f64,
+        loads: &impl Loads,
         n_rate: impl FnOnce() -> f64,
+        _: impl FnOnce() -> f64,
         out: &mut [f64],
     ) {
-        let drive = n - self.resistance_n;
+        let drive = loads.p() - self.resistance_n;
         match clutch {
             Clutch::Roll => {
                 out[0] = v1;
@@ -155,18 +177,16 @@ impl Chassis {
         }
     }
 
-    /// Jump when guard `index` of `clutch` fires, for net active body force `n` rising at
-    /// `n_rate`: the new state and the event kind (`None`: nothing to log). Resets `v1` when
-    /// the body comes to rest against the clutch.
-    pub fn jump(
+    /// Resets `v1` when the body comes to rest against the clutch.
+    fn jump(
         &self,
         clutch: Clutch,
         index: usize,
         v1: &mut f64,
-        n: f64,
+        loads: &impl Loads,
         n_rate: f64,
     ) -> (Clutch, Option<EventKind>) {
-        let drive = n - self.resistance_n;
+        let drive = loads.p() - self.resistance_n;
         let (body_mass, graze_speed) = (self.body_mass, self.graze_speed);
         match (clutch, index) {
             // A maximum of the drive below zero: still held, nothing to log.
@@ -191,16 +211,44 @@ impl Chassis {
             }
         }
     }
+
+    /// The drive `D = N - F_r` decides from rest.
+    fn initial(&self, v1: f64, loads: &impl Loads) -> Clutch {
+        Clutch::initial(v1, loads.p() - self.resistance_n)
+    }
+
+    /// The clutch takes no backward speed.
+    fn land(&self, v1: f64) -> f64 {
+        v1.max(0.0)
+    }
+
+    /// Rolling resistance `F_r v1 + c_r v1^2` while rolling, none while held.
+    fn losses(&self, clutch: Clutch, v1: f64, _: impl FnOnce() -> f64, power: &mut Power) {
+        if clutch == Clutch::Roll {
+            power.add(Loss::RollingResistance, self.resistance_n * v1);
+            power.add(Loss::RollingDamping, self.damping_n_s_m * v1 * v1);
+        }
+    }
+
+    fn parameters(_: &GroundParams) -> Vec<(&'static str, Option<Value>)> {
+        Vec::new()
+    }
 }
 
 #[cfg(test)]
 mod tests {
+    use super::super::Given;
     use super::*;
+
+    /// Active force `n` (the clutch reads no normal load).
+    fn n(n: f64) -> Given {
+        Given { p: n, w: f64::NAN }
+    }
 
     #[test]
     fn lock_resets_velocity_and_graze_does_not() {
         let ch = Chassis { body_mass: 1.0, resistance_n: 0.0, damping_n_s_m: 0.0, graze_speed: 1e-8 };
-        let roll = |v: &mut f64, n, rate| ch.jump(Clutch::Roll, 0, v, n, rate);
+        let roll = |v: &mut f64, force, rate| ch.jump(Clutch::Roll, 0, v, &n(force), rate);
         let mut v = -1e-15;
         assert_eq!(roll(&mut v, -1.0, 0.0), (Clutch::Stuck, Some(LOCK)));
         assert_eq!(v, 0.0);
@@ -208,38 +256,38 @@ mod tests {
         // N = -1e-5 N rising at 150 N/s: dv = 1e-10 / 300 ~ 3e-13 m/s, a graze, held briefly.
         assert_eq!(roll(&mut v, -1e-5, 150.0), (Clutch::Touch, Some(GRAZE)));
         assert_eq!(v, 0.0);
-        assert_eq!(ch.jump(Clutch::Touch, 0, &mut v, 0.0, 150.0), (Clutch::Roll, Some(GRAZE_END)));
+        assert_eq!(ch.jump(Clutch::Touch, 0, &mut v, &n(0.0), 150.0), (Clutch::Roll, Some(GRAZE_END)));
         // Touching with N >= 0: keeps rolling.
         assert_eq!(roll(&mut v, 1e-9, 150.0), (Clutch::Roll, Some(GRAZE)));
         // The same force falling: a real lock.
         assert_eq!(roll(&mut v, -1e-5, -150.0).0, Clutch::Stuck);
-        assert_eq!(ch.jump(Clutch::Stuck, 0, &mut v, 0.0, 1.0), (Clutch::Roll, Some(RELEASE)));
+        assert_eq!(ch.jump(Clutch::Stuck, 0, &mut v, &n(0.0), 1.0), (Clutch::Roll, Some(RELEASE)));
         // Velocity minimum: silent above zero, a projected graze below.
         let mut v = 0.02;
-        assert_eq!(ch.jump(Clutch::Roll, 1, &mut v, 0.0, 1.0), (Clutch::Roll, None));
+        assert_eq!(ch.jump(Clutch::Roll, 1, &mut v, &n(0.0), 1.0), (Clutch::Roll, None));
         assert_eq!(v, 0.02);
         let mut v = -1e-12;
-        assert_eq!(ch.jump(Clutch::Roll, 1, &mut v, 0.0, 1.0), (Clutch::Roll, Some(GRAZE)));
+        assert_eq!(ch.jump(Clutch::Roll, 1, &mut v, &n(0.0), 1.0), (Clutch::Roll, Some(GRAZE)));
         assert_eq!(v, 0.0);
     }
 
     #[test]
     fn coulomb_resistance_holds_the_body_below_its_threshold() {
         let ch = Chassis { body_mass: 2.0, resistance_n: 0.5, damping_n_s_m: 1.0, graze_speed: 1e-8 };
-        assert_eq!(ch.initial(0.0, 0.4), Clutch::Stuck);
-        assert_eq!(ch.initial(0.0, 0.6), Clutch::Roll);
-        assert_eq!(ch.accel(Clutch::Roll, 1.5, 0.5), (1.5 - 0.5 - 0.5) / 2.0);
+        assert_eq!(ch.initial(0.0, &n(0.4)), Clutch::Stuck);
+        assert_eq!(ch.initial(0.0, &n(0.6)), Clutch::Roll);
+        assert_eq!(ch.accel(Clutch::Roll, 1.5, 0.5, || f64::NAN), (1.5 - 0.5 - 0.5) / 2.0);
         let mut g = [0.0; 2];
-        ch.guard_values(Clutch::Stuck, 0.0, 0.4, || -3.0, &mut g);
+        ch.guard_values(Clutch::Stuck, 0.0, &n(0.4), || -3.0, || f64::NAN, &mut g);
         assert!((g[0] + 0.1).abs() < 1e-15);
         assert_eq!(g[1], -3.0);
         // A maximum of the drive while held changes nothing.
         let mut v = 0.0;
-        assert_eq!(ch.jump(Clutch::Stuck, 1, &mut v, 0.4, 0.0), (Clutch::Stuck, None));
-        assert_eq!(ch.jump(Clutch::Touch, 1, &mut v, 0.4, 0.0), (Clutch::Touch, None));
+        assert_eq!(ch.jump(Clutch::Stuck, 1, &mut v, &n(0.4), 0.0), (Clutch::Stuck, None));
+        assert_eq!(ch.jump(Clutch::Touch, 1, &mut v, &n(0.4), 0.0), (Clutch::Touch, None));
         // Touching zero with a positive N below the resistance: the wheels hold the body.
         let mut v = 0.0;
-        assert_eq!(ch.jump(Clutch::Roll, 0, &mut v, 0.3, -1.0), (Clutch::Stuck, Some(LOCK)));
+        assert_eq!(ch.jump(Clutch::Roll, 0, &mut v, &n(0.3), -1.0), (Clutch::Stuck, Some(LOCK)));
     }
 
     #[test]

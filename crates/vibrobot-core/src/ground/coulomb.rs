@@ -26,8 +26,44 @@
 //! passing through zero) is a guard as well: a stop whose `v1` dips through zero and back
 //! between guard samples is caught at it and taken as a stop (`v1 := 0`).
 
+use super::{Body, GroundLaw, GroundParams, Loads, Response};
 use crate::events::{EventClass, EventKind};
 use crate::hybrid::{Direction, Guard};
+use crate::power::{Loss, Power};
+use crate::spec::{real_key, DefaultValue, Domain, Key, Range, Value};
+
+real_key!(
+    MU_S,
+    "ground.mu_s",
+    "-",
+    DefaultValue::Real(0.3),
+    Range::NonNegative,
+    "static friction coefficient against forward motion (coulomb)"
+);
+real_key!(
+    MU_K,
+    "ground.mu_k",
+    "-",
+    DefaultValue::Real(0.25),
+    Range::NonNegative,
+    "kinetic friction coefficient against forward motion, <= mu_s (coulomb)"
+);
+real_key!(
+    MU_S_BACK,
+    "ground.mu_s_back",
+    "-",
+    DefaultValue::Derived("= mu_s"),
+    Range::NonNegative,
+    "static friction coefficient against backward motion (coulomb)"
+);
+real_key!(
+    MU_K_BACK,
+    "ground.mu_k_back",
+    "-",
+    DefaultValue::Derived("= mu_k"),
+    Range::NonNegative,
+    "kinetic friction coefficient against backward motion, <= mu_s_back (coulomb)"
+);
 
 /// Dry friction holds the body: it comes to rest inside the static band.
 pub const STICK: EventKind = EventKind::new("stick", EventClass::Lock);
@@ -95,25 +131,6 @@ pub struct Coulomb {
 }
 
 impl Coulomb {
-    /// Body acceleration for active force `p` and normal load `w`.
-    pub fn accel(&self, slip: Slip, p: f64, w: f64) -> f64 {
-        match slip {
-            Slip::Forward => (p - self.mu_k * w) / self.body_mass,
-            Slip::Backward => (p + self.mu_k_back * w) / self.body_mass,
-            Slip::Stick => 0.0,
-        }
-    }
-
-    /// `(d a1/dp, d a1/dw)` of [`Self::accel`] (constant in each state: it is linear).
-    pub fn accel_gradient(&self, slip: Slip) -> (f64, f64) {
-        let m = self.body_mass;
-        match slip {
-            Slip::Forward => (1.0 / m, -self.mu_k / m),
-            Slip::Backward => (1.0 / m, self.mu_k_back / m),
-            Slip::Stick => (0.0, 0.0),
-        }
-    }
-
     /// The mode at rest: `p` against the static band (strictly outside: slip).
     pub fn at_rest(&self, p: f64, w: f64) -> Slip {
         if p > self.mu_s * w {
@@ -124,31 +141,66 @@ impl Coulomb {
             Slip::Stick
         }
     }
+}
 
-    /// Consistent mode for speed `v1`.
-    pub fn initial(&self, v1: f64, p: f64, w: f64) -> Slip {
-        if v1 > 0.0 {
-            Slip::Forward
-        } else if v1 < 0.0 {
-            Slip::Backward
-        } else {
-            self.at_rest(p, w)
+impl GroundLaw for Coulomb {
+    type Mode = Slip;
+    const NAME: &'static str = "coulomb";
+    const MODES: &'static [Slip] = &[Slip::Stick, Slip::Forward, Slip::Backward];
+    const GUARDS: &'static [&'static [Guard]] = &[&STICK_GUARDS, &FORWARD_GUARDS, &BACKWARD_GUARDS];
+    const NEEDS_LOAD: bool = true;
+    const KEYS: &'static [&'static Key] = &[&MU_S, &MU_K, &MU_S_BACK, &MU_K_BACK];
+
+    fn new(params: &GroundParams, body: &Body) -> Coulomb {
+        Coulomb {
+            body_mass: body.mass,
+            mu_s: params.mu_s,
+            mu_k: params.mu_k,
+            mu_s_back: params.mu_s_back,
+            mu_k_back: params.mu_k_back,
         }
     }
 
-    /// Values of `slip.guards()`; `rates` gives `(dP/dt, dW/dt)` (asked for only while stuck).
-    pub fn guard_values(
+    fn index(slip: Slip) -> usize {
+        slip as usize
+    }
+
+    fn body_mass(&self) -> f64 {
+        self.body_mass
+    }
+
+    fn accel(&self, slip: Slip, p: f64, _: f64, w: impl FnOnce() -> f64) -> f64 {
+        match slip {
+            Slip::Forward => (p - self.mu_k * w()) / self.body_mass,
+            Slip::Backward => (p + self.mu_k_back * w()) / self.body_mass,
+            Slip::Stick => 0.0,
+        }
+    }
+
+    fn response(&self, slip: Slip) -> Response {
+        let m = self.body_mass;
+        let (a1_per_p, a1_per_w) = match slip {
+            Slip::Forward => (1.0 / m, -self.mu_k / m),
+            Slip::Backward => (1.0 / m, self.mu_k_back / m),
+            Slip::Stick => (0.0, 0.0),
+        };
+        Response { a1_per_p, a1_per_v1: 0.0, a1_per_w, ay_per_w: 0.0 }
+    }
+
+    /// The band's edges and their rates while stuck; `v1` and the slip force while sliding.
+    fn guard_values(
         &self,
         slip: Slip,
         v1: f64,
-        p: f64,
-        w: f64,
-        rates: impl FnOnce() -> (f64, f64),
+        loads: &impl Loads,
+        p_rate: impl FnOnce() -> f64,
+        w_rate: impl FnOnce() -> f64,
         out: &mut [f64],
     ) {
+        let (p, w) = (loads.p(), loads.w());
         match slip {
             Slip::Stick => {
-                let (p_rate, w_rate) = rates();
+                let (p_rate, w_rate) = (p_rate(), w_rate());
                 out[0] = p - self.mu_s * w;
                 out[1] = p + self.mu_s_back * w;
                 out[2] = p_rate - self.mu_s * w_rate;
@@ -165,9 +217,15 @@ impl Coulomb {
         }
     }
 
-    /// Jump when guard `index` of `slip` fires: the new state and the event kind (`None`:
-    /// nothing to log). A stop sets `v1 := 0`.
-    pub fn jump(&self, slip: Slip, index: usize, v1: &mut f64, p: f64, w: f64) -> (Slip, Option<EventKind>) {
+    /// A stop sets `v1 := 0`.
+    fn jump(
+        &self,
+        slip: Slip,
+        index: usize,
+        v1: &mut f64,
+        loads: &impl Loads,
+        _: f64,
+    ) -> (Slip, Option<EventKind>) {
         match (slip, index) {
             (Slip::Stick, 0) => (Slip::Forward, Some(SLIP_FORWARD)),
             (Slip::Stick, 1) => (Slip::Backward, Some(SLIP_BACKWARD)),
@@ -179,7 +237,7 @@ impl Coulomb {
             // v1 reaches zero (at the guard, or found past it at its extremum).
             (Slip::Forward | Slip::Backward, _) => {
                 *v1 = 0.0;
-                match self.at_rest(p, w) {
+                match self.at_rest(loads.p(), loads.w()) {
                     Slip::Stick => (Slip::Stick, Some(STICK)),
                     next if next == slip => (slip, None),
                     next => (next, Some(SLIP_REVERSE)),
@@ -187,10 +245,46 @@ impl Coulomb {
             }
         }
     }
+
+    fn initial(&self, v1: f64, loads: &impl Loads) -> Slip {
+        if v1 > 0.0 {
+            Slip::Forward
+        } else if v1 < 0.0 {
+            Slip::Backward
+        } else {
+            self.at_rest(loads.p(), loads.w())
+        }
+    }
+
+    /// A landing keeps the body's speed.
+    fn land(&self, v1: f64) -> f64 {
+        v1
+    }
+
+    /// Kinetic friction `mu_k W |v1|` while slipping.
+    fn losses(&self, slip: Slip, v1: f64, w: impl FnOnce() -> f64, power: &mut Power) {
+        let mu = match slip {
+            Slip::Forward => self.mu_k,
+            Slip::Backward => self.mu_k_back,
+            Slip::Stick => return,
+        };
+        power.add(Loss::Friction, mu * w() * v1.abs());
+    }
+
+    fn parameters(params: &GroundParams) -> Vec<(&'static str, Option<Value>)> {
+        let real = |name, v| (name, Some(Value::Real(v)));
+        vec![
+            real("mu_s", params.mu_s),
+            real("mu_k", params.mu_k),
+            real("mu_s_back", params.mu_s_back),
+            real("mu_k_back", params.mu_k_back),
+        ]
+    }
 }
 
 #[cfg(test)]
 mod tests {
+    use super::super::Given;
     use super::*;
 
     const LAW: Coulomb = Coulomb { body_mass: 2.0, mu_s: 0.3, mu_k: 0.2, mu_s_back: 0.5, mu_k_back: 0.4 };
@@ -202,41 +296,69 @@ mod tests {
         assert_eq!(LAW.at_rest(3.0 + 1e-12, 10.0), Slip::Forward);
         assert_eq!(LAW.at_rest(-5.0, 10.0), Slip::Stick);
         assert_eq!(LAW.at_rest(-5.1, 10.0), Slip::Backward);
-        assert_eq!(LAW.initial(-1e-9, 100.0, 10.0), Slip::Backward);
+        assert_eq!(LAW.initial(-1e-9, &Given { p: 100.0, w: 10.0 }), Slip::Backward);
         // At the edge itself P may read a hair inside the band: the edge decides.
         let mut v = 0.0;
-        assert_eq!(LAW.jump(Slip::Stick, 0, &mut v, 3.0 - 1e-15, 10.0), (Slip::Forward, Some(SLIP_FORWARD)));
-        assert_eq!(LAW.jump(Slip::Stick, 1, &mut v, -5.0 + 1e-15, 10.0).0, Slip::Backward);
-        assert_eq!(LAW.jump(Slip::Stick, 2, &mut v, 0.0, 10.0), (Slip::Stick, None));
+        assert_eq!(
+            LAW.jump(Slip::Stick, 0, &mut v, &Given { p: 3.0 - 1e-15, w: 10.0 }, 0.0),
+            (Slip::Forward, Some(SLIP_FORWARD))
+        );
+        assert_eq!(
+            LAW.jump(Slip::Stick, 1, &mut v, &Given { p: -5.0 + 1e-15, w: 10.0 }, 0.0).0,
+            Slip::Backward
+        );
+        assert_eq!(LAW.jump(Slip::Stick, 2, &mut v, &Given { p: 0.0, w: 10.0 }, 0.0), (Slip::Stick, None));
     }
 
     #[test]
     fn a_stop_sticks_inside_the_band_and_reverses_beyond_the_far_edge() {
         let mut v = 1e-16;
-        assert_eq!(LAW.jump(Slip::Forward, 0, &mut v, 1.0, 10.0), (Slip::Stick, Some(STICK)));
+        assert_eq!(
+            LAW.jump(Slip::Forward, 0, &mut v, &Given { p: 1.0, w: 10.0 }, 0.0),
+            (Slip::Stick, Some(STICK))
+        );
         assert_eq!(v, 0.0);
         let mut v = 1e-16;
-        assert_eq!(LAW.jump(Slip::Forward, 0, &mut v, -6.0, 10.0), (Slip::Backward, Some(SLIP_REVERSE)));
+        assert_eq!(
+            LAW.jump(Slip::Forward, 0, &mut v, &Given { p: -6.0, w: 10.0 }, 0.0),
+            (Slip::Backward, Some(SLIP_REVERSE))
+        );
         let mut v = -1e-16;
-        assert_eq!(LAW.jump(Slip::Backward, 0, &mut v, 4.0, 10.0), (Slip::Forward, Some(SLIP_REVERSE)));
+        assert_eq!(
+            LAW.jump(Slip::Backward, 0, &mut v, &Given { p: 4.0, w: 10.0 }, 0.0),
+            (Slip::Forward, Some(SLIP_REVERSE))
+        );
         // The minimum of v1 above zero changes nothing; below zero it is a stop.
         let mut v = 0.01;
-        assert_eq!(LAW.jump(Slip::Forward, 1, &mut v, 2.0, 10.0), (Slip::Forward, None));
+        assert_eq!(
+            LAW.jump(Slip::Forward, 1, &mut v, &Given { p: 2.0, w: 10.0 }, 0.0),
+            (Slip::Forward, None)
+        );
         assert_eq!(v, 0.01);
         let mut v = -1e-13;
-        assert_eq!(LAW.jump(Slip::Forward, 1, &mut v, 2.0, 10.0), (Slip::Stick, Some(STICK)));
+        assert_eq!(
+            LAW.jump(Slip::Forward, 1, &mut v, &Given { p: 2.0, w: 10.0 }, 0.0),
+            (Slip::Stick, Some(STICK))
+        );
         assert_eq!(v, 0.0);
     }
 
     #[test]
     fn accelerations_and_guards_follow_the_table() {
-        assert_eq!(LAW.accel(Slip::Forward, 4.0, 10.0), (4.0 - 2.0) / 2.0);
-        assert_eq!(LAW.accel(Slip::Backward, -6.0, 10.0), (-6.0 + 4.0) / 2.0);
-        assert_eq!(LAW.accel(Slip::Stick, 100.0, 10.0), 0.0);
+        assert_eq!(LAW.accel(Slip::Forward, 4.0, 0.0, || 10.0), (4.0 - 2.0) / 2.0);
+        assert_eq!(LAW.accel(Slip::Backward, -6.0, 0.0, || 10.0), (-6.0 + 4.0) / 2.0);
+        assert_eq!(LAW.accel(Slip::Stick, 100.0, 0.0, || 10.0), 0.0);
         let mut g = [0.0; 4];
-        LAW.guard_values(Slip::Stick, 0.0, 1.0, 10.0, || (2.0, -1.0), &mut g);
+        LAW.guard_values(Slip::Stick, 0.0, &Given { p: 1.0, w: 10.0 }, || 2.0, || -1.0, &mut g);
         assert_eq!(g, [1.0 - 3.0, 1.0 + 5.0, 2.0 + 0.3, 2.0 - 0.5]);
-        LAW.guard_values(Slip::Backward, -0.5, 1.0, 10.0, || unreachable!(), &mut g[..2]);
+        LAW.guard_values(
+            Slip::Backward,
+            -0.5,
+            &Given { p: 1.0, w: 10.0 },
+            || unreachable!(),
+            || unreachable!(),
+            &mut g[..2],
+        );
         assert_eq!(&g[..2], &[-0.5, 1.0 + 4.0]);
     }
 }

@@ -13,8 +13,9 @@
 //! (for both robots a function of time alone: `F_y = m2 r w^2 sin(w t + phi0)` for the
 //! centrifugal robot, 0 for the solenoid robot) and supplies the body's modes, its
 //! acceleration, the guards of each mode with their values, the jumps and the initial mode.
-//! The laws ([`clutch`], [`coulomb`]) are variants of an enum, so the right-hand side is one
-//! `match`, not a dynamic call.
+//! Each law ([`clutch`], [`coulomb`]) implements [`GroundLaw`] in its own file; the list in
+//! `ground_laws!` below makes them the variants of [`Law`] and [`GroundMode`], so the
+//! right-hand side is one `match`, not a dynamic call. A new law is its file and its line there.
 //!
 //! A robot whose exciter's upward force depends on its state (the DC motor's rotor,
 //! [`crate::models::centrifugal::motor`]) marks its ground with [`Ground::with_state_load`]: `load`
@@ -38,8 +39,9 @@
 //! floor (mode [`GroundMode::Airborne`]): a height `y >= 0` and its rate join the state after
 //! the robot's own components, `M_g y'' = F_y(t) - M_g g cos(alpha) = -W(t)` and
 //! `M_b a1 = P` (no ground force along x). It lands when `y` falls to 0 (or, found between
-//! samples, at a minimum of `y` below 0): plastically, `y = y' := 0`; the clutch law then sets
-//! a negative `v1` to 0, the Coulomb law keeps `v1`, and the mode is decided as from rest. A
+//! samples, at a minimum of `y` below 0): plastically, `y = y' := 0`; the law then sets `v1`
+//! ([`GroundLaw::land`]: the clutch takes no backward speed, the Coulomb law keeps `v1`), and
+//! the mode is decided as from rest. A
 //! landing where `W <= 0` (in the mode the law would take) only stops the fall: the body
 //! stays off the floor (no event); there a landing guard that fires while the body is not
 //! falling (`y' >= 0`: `y` a hair below 0 by round-off just after a lift-off, where
@@ -47,13 +49,23 @@
 
 pub mod clutch;
 pub mod coulomb;
+mod law;
 
 use crate::error::{ParamError, SimError};
 use crate::events::{EventClass, EventKind};
-use crate::hybrid::{join_guards, Direction, Guard};
+use crate::hybrid::{Direction, Guard, GuardList};
+use crate::power::Power;
 use crate::spec::{check_real, real_key, DefaultValue, Domain, Key, Range, Value, Values};
-use clutch::{Chassis, Clutch};
-use coulomb::{Coulomb, Slip};
+use clutch::Chassis;
+use coulomb::Coulomb;
+pub use coulomb::{MU_K, MU_K_BACK, MU_S, MU_S_BACK};
+use law::ground_laws;
+pub use law::GroundLaw;
+
+ground_laws! {
+    Clutch(Chassis),
+    Coulomb(Coulomb),
+}
 
 /// The normal load falls through zero: the body leaves (or, kept down, would leave) the floor.
 pub const LIFT_OFF: EventKind = EventKind::new("lift_off", EventClass::Other);
@@ -65,41 +77,9 @@ pub const LAW: Key = Key {
     path: "ground.law",
     unit: "-",
     default: DefaultValue::Word("clutch"),
-    domain: Domain::Choice(&["clutch", "coulomb"]),
+    domain: Domain::Choice(LAW_NAMES),
     meaning: "the paper's overrunning clutch, or dry friction both ways (Coulomb)",
 };
-real_key!(
-    MU_S,
-    "ground.mu_s",
-    "-",
-    DefaultValue::Real(0.3),
-    Range::NonNegative,
-    "static friction coefficient against forward motion (coulomb)"
-);
-real_key!(
-    MU_K,
-    "ground.mu_k",
-    "-",
-    DefaultValue::Real(0.25),
-    Range::NonNegative,
-    "kinetic friction coefficient against forward motion, <= mu_s (coulomb)"
-);
-real_key!(
-    MU_S_BACK,
-    "ground.mu_s_back",
-    "-",
-    DefaultValue::Derived("= mu_s"),
-    Range::NonNegative,
-    "static friction coefficient against backward motion (coulomb)"
-);
-real_key!(
-    MU_K_BACK,
-    "ground.mu_k_back",
-    "-",
-    DefaultValue::Derived("= mu_k"),
-    Range::NonNegative,
-    "kinetic friction coefficient against backward motion, <= mu_s_back (coulomb)"
-);
 real_key!(
     INCLINE,
     "ground.incline_deg",
@@ -117,13 +97,6 @@ pub const FLIGHT: Key = Key {
     domain: Domain::Flag,
     meaning: "let the lumped robot leave the floor where the normal load falls to zero (ballistic flight, plastic landing)",
 };
-
-/// Which ground law.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum LawKind {
-    Clutch,
-    Coulomb,
-}
 
 /// The ground keys' values.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -149,10 +122,7 @@ impl GroundParams {
     pub fn from_values(v: &Values) -> Self {
         let (mu_s, mu_k) = (v.real(&MU_S), v.real(&MU_K));
         GroundParams {
-            law: match v.word(&LAW) {
-                "coulomb" => LawKind::Coulomb,
-                _ => LawKind::Clutch,
-            },
+            law: LawKind::of_word(v.word(&LAW)).expect("a checked value of ground.law"),
             mu_s,
             mu_k,
             mu_s_back: v.real_opt(&MU_S_BACK).unwrap_or(mu_s),
@@ -191,15 +161,13 @@ impl GroundParams {
 
     /// Notes on given ground keys the law does not read.
     pub fn notes(v: &Values) -> Vec<String> {
-        let law = v.word(&LAW);
-        let unused: &[&Key] = match law {
-            "coulomb" => &[&crate::spec::ROLLING_RESISTANCE, &crate::spec::ROLLING_DAMPING],
-            _ => &[&MU_S, &MU_K, &MU_S_BACK, &MU_K_BACK],
-        };
-        unused
+        let law = LawKind::of_word(v.word(&LAW)).expect("a checked value of ground.law");
+        LawKind::ALL
             .iter()
+            .filter(|other| **other != law)
+            .flat_map(|other| other.keys())
             .filter(|k| v.has(k))
-            .map(|k| format!("{} is ignored: ground.law is {law}", k.path))
+            .map(|k| format!("{} is ignored: ground.law is {}", k.path, law.name()))
             .collect()
     }
 
@@ -207,27 +175,13 @@ impl GroundParams {
     pub fn parameters(&self) -> Vec<(&'static str, Option<Value>)> {
         let real = |name, v| (name, Some(Value::Real(v)));
         let mut out = vec![
-            ("ground_law", Some(Value::Word(self.law_name()))),
+            ("ground_law", Some(Value::Word(self.law.name()))),
             real("incline_deg", self.incline_deg),
             real("g_m_s2", self.g),
             ("flight", Some(Value::Flag(self.flight))),
         ];
-        if self.law == LawKind::Coulomb {
-            out.extend([
-                real("mu_s", self.mu_s),
-                real("mu_k", self.mu_k),
-                real("mu_s_back", self.mu_s_back),
-                real("mu_k_back", self.mu_k_back),
-            ]);
-        }
+        out.extend(self.law.parameters(self));
         out
-    }
-
-    fn law_name(&self) -> &'static str {
-        match self.law {
-            LawKind::Clutch => "clutch",
-            LawKind::Coulomb => "coulomb",
-        }
     }
 }
 
@@ -318,22 +272,6 @@ pub struct Body {
     pub graze_speed: f64,
 }
 
-/// The law a [`Ground`] applies.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Law {
-    Clutch(Chassis),
-    Coulomb(Coulomb),
-}
-
-/// The body's mode on (or over) the ground.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum GroundMode {
-    Clutch(Clutch),
-    Coulomb(Slip),
-    /// Off the floor (`ground.flight = true` only).
-    Airborne,
-}
-
 /// Guard of every floor mode: the normal load `W` falling through zero.
 pub const LIFT_GUARD: Guard = Guard { name: "normal_load", direction: Direction::Down };
 /// Guard of `Airborne`: the height `y` falling to zero.
@@ -341,52 +279,10 @@ pub const LAND_GUARD: Guard = Guard { name: "height", direction: Direction::Down
 /// Guard of `Airborne`: the vertical speed rising through zero (a minimum of `y`).
 pub const LOWEST_GUARD: Guard = Guard { name: "vertical_speed", direction: Direction::Up };
 
-static ROLL_LIFT_GUARDS: [Guard; 3] = join_guards(Clutch::Roll.guards(), &[LIFT_GUARD]);
-static HELD_LIFT_GUARDS: [Guard; 3] = join_guards(Clutch::Stuck.guards(), &[LIFT_GUARD]);
-static STICK_GUARDS: [Guard; 5] = join_guards(Slip::Stick.guards(), &[LIFT_GUARD]);
-static FORWARD_GUARDS: [Guard; 3] = join_guards(Slip::Forward.guards(), &[LIFT_GUARD]);
-static BACKWARD_GUARDS: [Guard; 3] = join_guards(Slip::Backward.guards(), &[LIFT_GUARD]);
 static AIRBORNE_GUARDS: [Guard; 2] = [LAND_GUARD, LOWEST_GUARD];
 
-impl GroundMode {
-    /// Every mode, in the order of [`GroundMode::index`].
-    pub const ALL: [GroundMode; 7] = [
-        GroundMode::Clutch(Clutch::Roll),
-        GroundMode::Clutch(Clutch::Stuck),
-        GroundMode::Clutch(Clutch::Touch),
-        GroundMode::Coulomb(Slip::Stick),
-        GroundMode::Coulomb(Slip::Forward),
-        GroundMode::Coulomb(Slip::Backward),
-        GroundMode::Airborne,
-    ];
-
-    /// Position in [`GroundMode::ALL`] (for tables of guards built per mode).
-    pub const fn index(self) -> usize {
-        match self {
-            GroundMode::Clutch(Clutch::Roll) => 0,
-            GroundMode::Clutch(Clutch::Stuck) => 1,
-            GroundMode::Clutch(Clutch::Touch) => 2,
-            GroundMode::Coulomb(Slip::Stick) => 3,
-            GroundMode::Coulomb(Slip::Forward) => 4,
-            GroundMode::Coulomb(Slip::Backward) => 5,
-            GroundMode::Airborne => 6,
-        }
-    }
-
-    /// The guards of this mode: the law's, then the lift-off guard on the floor where `lift`
-    /// is watched (always under the Coulomb law).
-    pub const fn guards(self, lift: bool) -> &'static [Guard] {
-        match self {
-            GroundMode::Clutch(c) if !lift => c.guards(),
-            GroundMode::Clutch(Clutch::Roll) => &ROLL_LIFT_GUARDS,
-            GroundMode::Clutch(Clutch::Stuck | Clutch::Touch) => &HELD_LIFT_GUARDS,
-            GroundMode::Coulomb(Slip::Stick) => &STICK_GUARDS,
-            GroundMode::Coulomb(Slip::Forward) => &FORWARD_GUARDS,
-            GroundMode::Coulomb(Slip::Backward) => &BACKWARD_GUARDS,
-            GroundMode::Airborne => &AIRBORNE_GUARDS,
-        }
-    }
-}
+/// [`GroundMode::GUARDS`], for the guard lists the ground hands out.
+static GUARD_TABLE: [[GuardList; 2]; GroundMode::COUNT] = GroundMode::GUARDS;
 
 /// A ground law with the normal load it carries.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -404,6 +300,8 @@ pub struct Ground {
     watch_lift: bool,
     /// Whether `W` depends on the robot's state, not on time alone ([`Ground::with_state_load`]).
     state_load: bool,
+    /// Whether the law needs a loaded floor ([`GroundLaw::NEEDS_LOAD`]).
+    needs_load: bool,
 }
 
 impl Ground {
@@ -411,21 +309,7 @@ impl Ground {
     pub fn new(params: &GroundParams, body: Body) -> Result<Ground, ParamError> {
         params.check()?;
         let alpha = params.incline_deg.to_radians();
-        let law = match params.law {
-            LawKind::Clutch => Law::Clutch(Chassis {
-                body_mass: body.mass,
-                resistance_n: body.resistance_n,
-                damping_n_s_m: body.damping_n_s_m,
-                graze_speed: body.graze_speed,
-            }),
-            LawKind::Coulomb => Law::Coulomb(Coulomb {
-                body_mass: body.mass,
-                mu_s: params.mu_s,
-                mu_k: params.mu_k,
-                mu_s_back: params.mu_s_back,
-                mu_k_back: params.mu_k_back,
-            }),
-        };
+        let law = Law::new(params.law, params, &body);
         let load = NormalLoad {
             static_n: body.carried_mass * params.g * alpha.cos(),
             lift_n: body.lift_n,
@@ -438,8 +322,9 @@ impl Ground {
             slope_accel: params.g * alpha.sin(),
             carried_mass: body.carried_mass,
             flight: params.flight.then_some(body.dim),
-            watch_lift: params.flight || params.law == LawKind::Coulomb,
+            watch_lift: params.flight || params.law.needs_load(),
             state_load: false,
+            needs_load: params.law.needs_load(),
         })
     }
 
@@ -454,12 +339,14 @@ impl Ground {
         self.state_load
     }
 
-    /// The guards of `mode` (see [`GroundMode::guards`]).
+    /// The guards of `mode`: the law's, then the lift-off guard on the floor where `W` is
+    /// watched ([`Ground::watches_lift`]).
     pub fn guards(&self, mode: GroundMode) -> &'static [Guard] {
-        mode.guards(self.watch_lift)
+        GUARD_TABLE[mode.index()][usize::from(self.watch_lift)].as_slice()
     }
 
-    /// Whether the floor modes watch `W` (see [`GroundMode::guards`]).
+    /// Whether the floor modes watch `W` falling through zero (in flight, and under a law
+    /// that needs a loaded floor).
     pub fn watches_lift(&self) -> bool {
         self.watch_lift
     }
@@ -488,13 +375,6 @@ impl Ground {
         self.flight.is_some()
     }
 
-    fn body_mass(&self) -> f64 {
-        match self.law {
-            Law::Clutch(ch) => ch.body_mass,
-            Law::Coulomb(c) => c.body_mass,
-        }
-    }
-
     /// The loads of a robot whose normal load is this ground's `W(t)`, for active force `p`.
     fn at(&self, t: f64, p: f64) -> TimeLoads<'_> {
         TimeLoads { load: &self.load, t, p }
@@ -510,11 +390,7 @@ impl Ground {
     /// needs it: slipping on dry friction, and in flight).
     #[inline]
     pub fn rhs_with(&self, mode: GroundMode, y: &[f64], p: f64, w: impl Fn() -> f64, dy: &mut [f64]) {
-        dy[1] = match (mode, self.law) {
-            (GroundMode::Clutch(c), Law::Clutch(ch)) => ch.accel(c, p, y[1]),
-            (GroundMode::Coulomb(s), Law::Coulomb(c)) => c.accel(s, p, w()),
-            _ => p / self.body_mass(),
-        };
+        dy[1] = self.law.accel(mode, p, y[1], &w).unwrap_or_else(|| p / self.law.body_mass());
         if let Some(h) = self.flight {
             (dy[h], dy[h + 1]) = match mode {
                 GroundMode::Airborne => (y[h + 1], -w() / self.carried_mass),
@@ -526,22 +402,12 @@ impl Ground {
     /// How the accelerations of [`Ground::rhs_with`] in `mode` depend on its inputs (constant
     /// within a mode: every law is affine in `P`, `v1` and `W`).
     pub fn response(&self, mode: GroundMode) -> Response {
-        match (mode, self.law) {
-            (GroundMode::Clutch(c), Law::Clutch(ch)) => {
-                let (a1_per_p, a1_per_v1) = ch.accel_gradient(c);
-                Response { a1_per_p, a1_per_v1, a1_per_w: 0.0, ay_per_w: 0.0 }
-            }
-            (GroundMode::Coulomb(s), Law::Coulomb(c)) => {
-                let (a1_per_p, a1_per_w) = c.accel_gradient(s);
-                Response { a1_per_p, a1_per_v1: 0.0, a1_per_w, ay_per_w: 0.0 }
-            }
-            _ => Response {
-                a1_per_p: 1.0 / self.body_mass(),
-                a1_per_v1: 0.0,
-                a1_per_w: 0.0,
-                ay_per_w: -1.0 / self.carried_mass,
-            },
-        }
+        self.law.response(mode).unwrap_or(Response {
+            a1_per_p: 1.0 / self.law.body_mass(),
+            a1_per_v1: 0.0,
+            a1_per_w: 0.0,
+            ay_per_w: -1.0 / self.carried_mass,
+        })
     }
 
     /// The ground's rows of the state Jacobian (row-major, `n x n`, `n = dp_dy.len()`): row 1,
@@ -587,17 +453,10 @@ impl Ground {
         w_rate: impl FnOnce() -> f64,
         out: &mut [f64],
     ) {
-        let p = loads.p();
-        match (mode, self.law) {
-            (GroundMode::Clutch(c), Law::Clutch(ch)) => ch.guard_values(c, y[1], p, p_rate, out),
-            (GroundMode::Coulomb(s), Law::Coulomb(c)) => {
-                c.guard_values(s, y[1], p, loads.w(), || (p_rate(), w_rate()), out)
-            }
-            _ => {
-                let h = self.flight.expect("airborne only in flight");
-                (out[0], out[1]) = (y[h], y[h + 1]);
-                return;
-            }
+        if !self.law.guard_values(mode, y[1], loads, p_rate, w_rate, out) {
+            let h = self.flight.expect("airborne only in flight");
+            (out[0], out[1]) = (y[h], y[h + 1]);
+            return;
         }
         if let Some(lift) = self.lift_index(mode) {
             out[lift] = loads.w_in(mode, y);
@@ -633,9 +492,7 @@ impl Ground {
             }
             let before = (y[1], y[h], y[h + 1]);
             (y[h], y[h + 1]) = (0.0, 0.0);
-            if let Law::Clutch(_) = self.law {
-                y[1] = y[1].max(0.0);
-            }
+            y[1] = self.law.land(y[1]);
             let next = self.initial_with(y, loads);
             if next != GroundMode::Airborne {
                 return (next, Some(LANDING));
@@ -651,17 +508,7 @@ impl Ground {
             let next = if self.flies() { GroundMode::Airborne } else { mode };
             return (next, Some(LIFT_OFF));
         }
-        match (mode, self.law) {
-            (GroundMode::Clutch(c), Law::Clutch(ch)) => {
-                let (c, kind) = ch.jump(c, index, &mut y[1], loads.p(), p_rate);
-                (GroundMode::Clutch(c), kind)
-            }
-            (GroundMode::Coulomb(s), Law::Coulomb(c)) => {
-                let (s, kind) = c.jump(s, index, &mut y[1], loads.p(), loads.w());
-                (GroundMode::Coulomb(s), kind)
-            }
-            _ => unreachable!("a mode of another law"),
-        }
+        self.law.jump(mode, index, &mut y[1], loads, p_rate)
     }
 
     /// Consistent mode at `(t, y)` for active force `p`: off the floor in flight where
@@ -674,30 +521,28 @@ impl Ground {
     /// `v1 = 0`), or off the floor in flight where `y > 0` or the floor would carry no load in
     /// that mode.
     pub fn initial_with(&self, y: &[f64], loads: &impl Loads) -> GroundMode {
-        let floor = match self.law {
-            Law::Clutch(ch) => GroundMode::Clutch(ch.initial(y[1], loads.p())),
-            Law::Coulomb(c) => GroundMode::Coulomb(c.initial(y[1], loads.p(), loads.w())),
-        };
+        let floor = self.law.initial(y[1], loads);
         match self.flight {
             Some(h) if y[h] > 0.0 || loads.w_in(floor, y) <= 0.0 => GroundMode::Airborne,
             _ => floor,
         }
     }
 
-    /// Whether the exact solver ([`crate::exact`]) has been checked on this ground: `Err`
-    /// names the setting it is not available with.
-    pub fn exact_premise(&self) -> Result<(), String> {
-        Ok(())
+    /// Adds the ground's dissipation rates in `mode` at speed `v1` to `power` (`w()`: the
+    /// floor's normal load in `mode`, read only where the law needs it; none in flight).
+    pub fn losses(&self, mode: GroundMode, v1: f64, w: impl FnOnce() -> f64, power: &mut Power) {
+        self.law.losses(mode, v1, w, power);
     }
 
-    /// Dry friction without flight cannot go on where the floor carries no load.
+    /// A law that needs a loaded floor (dry friction) cannot go on where the floor carries
+    /// none.
     pub fn admissible(&self, mode: GroundMode, t: f64) -> Result<(), SimError> {
         self.admissible_with(mode, t, || self.load.at(t))
     }
 
     /// [`Ground::admissible`] where the floor carries `w()` in `mode`.
     pub fn admissible_with(&self, mode: GroundMode, t: f64, w: impl FnOnce() -> f64) -> Result<(), SimError> {
-        if let (Law::Coulomb(_), GroundMode::Coulomb(_)) = (self.law, mode) {
+        if self.needs_load && mode != GroundMode::Airborne {
             let w = w();
             if w <= 0.0 {
                 return Err(lift_off_error(t, w));
@@ -741,6 +586,28 @@ pub trait Loads {
     fn w_in(&self, mode: GroundMode, y: &[f64]) -> f64;
 }
 
+/// Loads given as numbers, for the laws' tests.
+#[cfg(test)]
+pub(crate) struct Given {
+    pub p: f64,
+    pub w: f64,
+}
+
+#[cfg(test)]
+impl Loads for Given {
+    fn p(&self) -> f64 {
+        self.p
+    }
+
+    fn w(&self) -> f64 {
+        self.w
+    }
+
+    fn w_in(&self, _mode: GroundMode, _y: &[f64]) -> f64 {
+        self.w
+    }
+}
+
 /// The loads of a robot whose normal load is its ground's closed form `W(t)`.
 struct TimeLoads<'g> {
     load: &'g NormalLoad,
@@ -764,6 +631,7 @@ impl Loads for TimeLoads<'_> {
 
 #[cfg(test)]
 mod tests {
+    use super::coulomb::Slip;
     use super::*;
 
     #[test]

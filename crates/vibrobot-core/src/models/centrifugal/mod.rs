@@ -26,7 +26,7 @@ use crate::excitation::{reduced_phase, unread_by_source, Excitation, Level, Wave
 use crate::ground::{self, Body, Ground, GroundMode, GroundParams};
 use crate::hybrid::{Guard, HybridSystem, Jump};
 use crate::model::{Built, ModelSpec, Robot};
-use crate::power::{ground_losses, Power, Stored};
+use crate::power::{Power, Stored};
 use crate::spec::{check_real, Key, Value, Values};
 use crate::spec::{FREQUENCY, GRAZE_SPEED, M1, M2, PHASE, R, ROLLING_DAMPING, ROLLING_RESISTANCE};
 
@@ -248,7 +248,6 @@ impl HybridSystem for CentrifugalRobot {
 
     /// Linear within each mode: the rotor's forces are harmonic at `w`.
     fn linear_in_modes(&self) -> Result<f64, String> {
-        self.ground.exact_premise()?;
         Ok(self.excitation.omega())
     }
 }
@@ -286,7 +285,7 @@ impl Robot for CentrifugalRobot {
         let ay = if self.ground.flies() { dy[3] } else { 0.0 };
         let tau = p.m2 * p.r * (gc * cos - gs * sin - dy[1] * sin + ay * cos);
         let mut out = Power { input: tau * w, ..Power::default() };
-        ground_losses(&self.ground, *mode, || self.ground.load.at(t), y[1], &mut out);
+        self.ground.losses(*mode, y[1], || self.ground.load.at(t), &mut out);
         out
     }
 

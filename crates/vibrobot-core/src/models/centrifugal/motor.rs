@@ -81,7 +81,7 @@ use crate::excitation::{reduced_phase, unread_by_source, Excitation, Waveform, S
 use crate::ground::{self, Body, Ground, GroundMode, GroundParams, LawKind, Loads, Response};
 use crate::hybrid::{Guard, HybridSystem, Jump};
 use crate::model::{Built, Robot};
-use crate::power::{ground_losses, Loss, Power, Stored};
+use crate::power::{Loss, Power, Stored};
 use crate::spec::{check_real, real_key, required, DefaultValue, Domain, Key, Range, Value, Values};
 use crate::spec::{FREQUENCY, GRAZE_SPEED, M1, M2, PHASE, R, ROLLING_DAMPING, ROLLING_RESISTANCE};
 
@@ -526,7 +526,7 @@ impl Robot for MotorRobot {
         let omega = y[3];
         let mut out = Power { input: self.torque(omega) * omega, ..Power::default() };
         out.add(Loss::Bearing, self.params.bearing_damping_nm_s * omega * omega);
-        ground_losses(&self.ground, *mode, || self.held(y).w_in(*mode, y), y[1], &mut out);
+        self.ground.losses(*mode, y[1], || self.held(y).w_in(*mode, y), &mut out);
         out
     }
 

@@ -60,7 +60,7 @@ use crate::excitation::{
 use crate::ground::{self, Body, Ground, GroundMode, GroundParams};
 use crate::hybrid::{Direction, Guard, GuardList, HybridSystem, Jump};
 use crate::model::{Built, ModelSpec, Robot};
-use crate::power::{ground_losses, Loss, Power, Stored};
+use crate::power::{Loss, Power, Stored};
 use crate::spec::{check_real, real_key, DefaultValue, Domain, Key, Range, Value, Values};
 use crate::spec::{FREQUENCY, GRAZE_SPEED, M1, M2, PHASE, R, ROLLING_DAMPING, ROLLING_RESISTANCE};
 
@@ -477,16 +477,17 @@ pub const UNCLAMP_GUARD: Guard = Guard { name: "contact_force", direction: Direc
 const CONTACT_GUARDS: [&[Guard]; 4] =
     [&[CLOSE_GUARD], &[OPEN_GUARD], &[OPEN_GUARD, CLAMP_GUARD], &[OPEN_GUARD, UNCLAMP_GUARD]];
 
-/// The guards of every mode: the ground mode's (see [`GroundMode::guards`]) followed by the
+/// The guards of every mode: the ground mode's (see [`GroundMode::GUARDS`]) followed by the
 /// contact's, by ground mode, lift-off watched or not, and contact guard set.
-static GUARDS: [[[GuardList; 4]; 2]; GroundMode::ALL.len()] = {
-    let mut table = [[[GuardList::join(&[], &[]); 4]; 2]; GroundMode::ALL.len()];
+static GUARDS: [[[GuardList; 4]; 2]; GroundMode::COUNT] = {
+    let ground = GroundMode::GUARDS;
+    let mut table = [[[GuardList::join(&[], &[]); 4]; 2]; GroundMode::COUNT];
     let mut i = 0;
-    while i < GroundMode::ALL.len() {
+    while i < GroundMode::COUNT {
         let mut j = 0;
         while j < 4 {
-            table[i][0][j] = GuardList::join(GroundMode::ALL[i].guards(false), CONTACT_GUARDS[j]);
-            table[i][1][j] = GuardList::join(GroundMode::ALL[i].guards(true), CONTACT_GUARDS[j]);
+            table[i][0][j] = GuardList::join(ground[i][0].as_slice(), CONTACT_GUARDS[j]);
+            table[i][1][j] = GuardList::join(ground[i][1].as_slice(), CONTACT_GUARDS[j]);
             j += 1;
         }
         i += 1;
@@ -752,7 +753,6 @@ impl HybridSystem for SolenoidRobot {
         if let ContactLaw::HuntCrossley { .. } = self.params.contact_law {
             return Err(format!("{} = hunt_crossley (nonlinear within a mode)", CONTACT_LAW.path));
         }
-        self.ground.exact_premise()?;
         Ok(self.excitation.omega())
     }
 }
@@ -784,7 +784,7 @@ impl Robot for SolenoidRobot {
         let mut out = Power { input: -self.excitation.force(t, mode.level) * rate, ..Power::default() };
         out.add(Loss::PlungerDamping, self.params.c1 * rate * rate);
         out.add(Loss::BufferDamping, (self.contact(mode, y) - self.buffer_elastic(y).0) * rate);
-        ground_losses(&self.ground, mode.ground, || self.ground.load.at(t), y[1], &mut out);
+        self.ground.losses(mode.ground, y[1], || self.ground.load.at(t), &mut out);
         out
     }
 
