@@ -16,9 +16,11 @@
 //!   `c1 d'^2`, the buffer's damping `(F_c - k2 delta^n) delta'` (closed: the Kelvin–Voigt or
 //!   Hunt–Crossley damper; clamped: the elastic energy the rubber gives up while it pushes
 //!   nothing), the coil's `R i^2` and the bearing's `b Omega^2`;
-//! - at jumps ([`JumpLoss`]): a reset of the state (a plastic landing's `y' := 0`, with the
-//!   clutch's `v1 := 0` of a backward landing; a clutch lock's `v1 := 0`, a diode's `i := 0`)
-//!   loses the stored energy before the jump minus that after it, booked at the jump.
+//! - at jumps ([`JumpLoss`]): a reset of the state (a plastic landing's `y' := 0` with the
+//!   law's friction impulse; a clutch lock's `v1 := 0`, a diode's `i := 0`) loses
+//!   `E- + W_impulsive - E+`, booked at the jump, where `W_impulsive` is the work of a
+//!   kinematic drive's impulse ([`crate::model::Robot::impulsive_work`]: the constant-speed
+//!   rotor's, which keeps its speed through a landing), added to `W_in` too.
 //!
 //! The residual is what the numbers leave over; a test keeps it below `1e-7 W_in` on every
 //! shipped scenario.
@@ -157,10 +159,15 @@ impl Meter {
         m
     }
 
-    /// Books a jump from the last state to `y`.
+    /// Books a jump from the last state to `y`: the actuator's impulsive work, and what the
+    /// jump loses, `E- + W_impulsive - E+`.
     fn book_jump<R: Robot>(&mut self, robot: &R, t: f64, y: &[f64]) {
         if y != self.last_y.as_slice() {
-            let lost = robot.stored_energy(t, &self.last_y).total() - robot.stored_energy(t, y).total();
+            let work = robot.impulsive_work(t, &self.last_y, y);
+            self.input += work;
+            self.gross += work.abs();
+            let lost =
+                robot.stored_energy(t, &self.last_y).total() + work - robot.stored_energy(t, y).total();
             let k = if self.landing { JumpLoss::PlasticLanding } else { JumpLoss::OtherResets };
             self.losses[7 + k as usize] += lost;
         }

@@ -52,6 +52,12 @@ pub trait Robot: HybridSystem + Debug + Send + Sync + 'static {
     }
     /// The actuator's power and each dissipation rate in `mode` at `(t, y)`.
     fn power(&self, mode: &Self::Mode, t: f64, y: &[f64]) -> Power;
+    /// The actuator's work in a jump at `t` from `before` to `after`, J: an impulse that a
+    /// kinematic drive supplies to keep its prescribed motion (a finite force or torque
+    /// supplies none, the default).
+    fn impulsive_work(&self, _t: f64, _before: &[f64], _after: &[f64]) -> f64 {
+        0.0
+    }
 }
 
 /// A model's specification: one entry of [`crate::registry::MODELS`].

@@ -68,12 +68,14 @@ fn solenoid_force_work_matches_a_hand_quadrature() {
 }
 
 #[test]
-fn a_plastic_landing_loses_the_vertical_kinetic_energy() {
+fn a_plastic_landing_loses_the_body_s_kinetic_energy_and_the_drive_works_through_it() {
     // The centrifugal robot at 12 Hz on dry friction leaves the floor (m2 r w^2 > M g). In
     // flight M y'' = m2 r w^2 sin(phi) - M g, from lift-off at t_l with y' = 0:
     // y'(t) = -(m2 r w / M)(cos(phi(t)) - cos(phi(t_l))) - g (t - t_l). At touchdown the
-    // landing sets y' = 0: it loses 1/2 M y'^2 + m2 r w cos(phi) y' (the kinetic energy's
-    // cross term of body and unbalance in the vertical; the Coulomb law keeps v1).
+    // normal impulse Λn = -M y'- sets y' = 0 and dry friction's impulse acts on v1 (the body
+    // sticks if M |v1-| <= mu_s Λn, else slides on with Λt = -mu_k Λn). The constant-speed
+    // drive supplies the impulsive torque m2 r (cos(phi) Δy' - sin(phi) Δv1), whose work
+    // w Λphi is input work; the landing loses the body's 1/2 M (y'-^2 + v1-^2 - v1+^2).
     let p = CentrifugalParams {
         frequency_hz: 12.0,
         ground: GroundParams { law: LawKind::Coulomb, flight: true, ..GroundParams::default() },
@@ -82,20 +84,39 @@ fn a_plastic_landing_loses_the_vertical_kinetic_energy() {
     let robot = CentrifugalRobot::new(p).unwrap();
     let probe = run(&robot, 0.5, &Options::default(), &record(100.0)).unwrap();
     let lift = probe.events.iter().find(|e| e.kind == ground::LIFT_OFF).expect("lift-off").t;
-    let land = probe.events.iter().find(|e| e.kind == ground::LANDING).expect("landing").t;
+    let landing = probe.events.iter().find(|e| e.kind == ground::LANDING).expect("landing");
+    let land = landing.t;
+    // The speed that arrives: the state a nanosecond before the landing, carried to it with
+    // the flight's M x1'' = m2 r w^2 cos(phi) (an error of order 1e-18 m/s).
+    let (m, g, w) = (p.m1 + p.m2, p.ground.g, TAU * p.frequency_hz);
+    let phi = |t: f64| w * t + p.phase_rad;
+    let dt = 1e-9;
+    let before = run(&robot, land - dt, &Options::default(), &record(100.0)).unwrap();
+    let v1_in = before.summary.final_state[1] + p.m2 * p.r * w * w * phi(land).cos() / m * dt;
     // Stop between the first landing and the next lift-off.
     let next = probe.events.iter().filter(|e| e.kind == ground::LIFT_OFF).nth(1).map_or(0.5, |e| e.t);
     let out = run(&robot, 0.5 * (land + next), &Options::default(), &record(100.0)).unwrap();
-    let (m, g, w) = (p.m1 + p.m2, p.ground.g, TAU * p.frequency_hz);
-    let phi = |t: f64| w * t + p.phase_rad;
     let vy = -(p.m2 * p.r * w / m) * (phi(land).cos() - phi(lift).cos()) - g * (land - lift);
-    let exact = 0.5 * m * vy * vy + p.m2 * p.r * w * phi(land).cos() * vy;
+    let normal = -m * vy;
+    let v1_out = if m * v1_in.abs() <= p.ground.mu_s * normal {
+        0.0
+    } else {
+        v1_in - v1_in.signum() * p.ground.mu_k * normal / m
+    };
+    let lost = 0.5 * m * (vy * vy + v1_in * v1_in - v1_out * v1_out);
+    let drive = w * p.m2 * p.r * (-phi(land).cos() * vy - phi(land).sin() * (v1_out - v1_in));
     let e = out.summary.energy.unwrap();
     let booked = e.losses.iter().find(|(n, _)| *n == "plastic_landing_j").unwrap().1;
-    println!("lift-off {lift:.6} s, landing {land:.6} s at y' = {vy:.6} m/s: loss {booked:e} J, closed form {exact:e} J");
-    assert!(vy < -0.01 && exact > 0.0);
-    assert!((booked - exact).abs() < 1e-8 * exact, "{booked} vs {exact}");
+    println!(
+        "lift-off {lift:.6} s, landing {land:.6} s at y' = {vy:.6} m/s, v1 {v1_in:.6} -> {v1_out:.6} m/s: \
+         loss {booked:e} J, closed form {lost:e} J; the drive's impulsive work {drive:e} J"
+    );
+    assert!(vy < -0.01 && lost > 0.0 && v1_out.abs() < v1_in.abs());
+    assert!((landing.y[1] - v1_out).abs() < 1e-9 * v1_in.abs(), "v1+ {} vs {v1_out}", landing.y[1]);
+    assert!((booked - lost).abs() < 1e-8 * lost, "{booked} vs {lost}");
     assert!(e.relative_residual.unwrap() < 1e-9, "{:?}", e.relative_residual);
+    // Without the drive's impulsive work the balance would be off by it.
+    assert!(drive.abs() > 1e3 * e.residual_j.abs(), "{drive} vs residual {}", e.residual_j);
 }
 
 #[test]

@@ -364,3 +364,47 @@ fn bad_motor_values_name_key_and_value() {
     let notes = (centrifugal::SPEC.build)(&v).unwrap().notes;
     assert_eq!(notes[0], "motor.stall_torque_nm is ignored: excitation.source = force");
 }
+
+#[test]
+fn a_landing_conserves_the_rotor_s_momentum_and_loses_kinetic_energy() {
+    // scenarios/motor_coulomb.toml: the gearmotor robot hopping on dry friction. The finite
+    // motor gives no impulsive torque, so `p_phi = J_a Omega + m2 r (cos(phi) vy - sin(phi) v1)`
+    // is the same just before and after each landing and `Omega` jumps with `v1` and `vy`; the
+    // landing loses kinetic energy `T = 1/2 M (v1^2 + vy^2) + m2 r Omega (cos(phi) vy -
+    // sin(phi) v1) + 1/2 J_a Omega^2`. The state before is taken a nanosecond early (p_phi
+    // moves by the drive torque, ~0.45 N m, times that: ~5e-10 N m s).
+    let mut v = motor(&[(&STALL_TORQUE, 0.45), (&NO_LOAD_SPEED, 70.0), (&ROTOR_INERTIA, 3e-4)]);
+    for (key, x) in dry([0.3, 0.25, 0.3, 0.25], 0.0) {
+        v.set(key, x).unwrap();
+    }
+    v.set(&FLIGHT, Value::Flag(true)).unwrap();
+    let model = build(&v);
+    let p = CentrifugalParams::default();
+    let (m, arm, ja) = (p.m1 + p.m2, p.m2 * p.r, 3e-4 + p.m2 * p.r * p.r);
+    let momentum = |y: &[f64]| ja * y[3] + arm * (y[2].cos() * y[5] - y[2].sin() * y[1]);
+    let kinetic = |y: &[f64]| {
+        0.5 * m * (y[1] * y[1] + y[5] * y[5])
+            + arm * y[3] * (y[2].cos() * y[5] - y[2].sin() * y[1])
+            + 0.5 * ja * y[3] * y[3]
+    };
+    let out = model.run(1.0, &tight(), &rec(100.0)).unwrap();
+    let landings: Vec<&Event> = out.events.iter().filter(|e| e.kind == ground::LANDING).collect();
+    assert!(landings.len() >= 5, "{} landings", landings.len());
+    let mut largest_jump: f64 = 0.0;
+    for landing in landings {
+        let before = model.run(landing.t - 1e-9, &tight(), &rec(100.0)).unwrap().summary.final_state;
+        let after = &landing.y;
+        let jump = after[3] - before[3];
+        let (p0, p1) = (momentum(&before), momentum(after));
+        let lost = kinetic(&before) - kinetic(after);
+        println!(
+            "landing at {:.6} s: vy {:.4} m/s, Omega {:+.4} rad/s, p_phi {p0:.9} -> {p1:.9}, loses {lost:.3e} J",
+            landing.t, before[5], jump
+        );
+        assert!(before[5] < -0.01 && after[5] == 0.0);
+        assert!((p1 - p0).abs() < 1e-3 * ja * jump.abs(), "p_phi {p0} -> {p1} (Omega jumps {jump})");
+        assert!(lost > 0.0, "a landing gains {lost} J");
+        largest_jump = largest_jump.max(jump.abs());
+    }
+    assert!(largest_jump > 0.05, "Omega jumps at most {largest_jump} rad/s");
+}

@@ -42,7 +42,7 @@
 //! everywhere, and the event log tells grazes (`clutch_graze`, `clutch_graze_end`) from real
 //! sticking (`clutch_lock`, `clutch_release`).
 
-use super::{Body, GroundLaw, GroundParams, Loads, Response};
+use super::{Body, GroundLaw, GroundParams, Landing, Loads, Response};
 use crate::events::{EventClass, EventKind};
 use crate::hybrid::{Direction, Guard};
 use crate::power::{Loss, Power};
@@ -217,9 +217,10 @@ impl GroundLaw for Chassis {
         Clutch::initial(v1, loads.p() - self.resistance_n)
     }
 
-    /// The clutch takes no backward speed.
-    fn land(&self, v1: f64) -> f64 {
-        v1.max(0.0)
+    /// No tangential impulse, unless the body would roll back: then the clutch locks
+    /// impulsively (`v1+ = 0`, `Λt >= 0`).
+    fn land(&self, landing: &Landing) -> f64 {
+        landing.v1_free.max(0.0)
     }
 
     /// Rolling resistance `F_r v1 + c_r v1^2` while rolling, none while held.

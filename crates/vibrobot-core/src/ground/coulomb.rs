@@ -26,7 +26,7 @@
 //! passing through zero) is a guard as well: a stop whose `v1` dips through zero and back
 //! between guard samples is caught at it and taken as a stop (`v1 := 0`).
 
-use super::{Body, GroundLaw, GroundParams, Loads, Response};
+use super::{Body, GroundLaw, GroundParams, Landing, Loads, Response};
 use crate::events::{EventClass, EventKind};
 use crate::hybrid::{Direction, Guard};
 use crate::power::{Loss, Power};
@@ -256,9 +256,23 @@ impl GroundLaw for Coulomb {
         }
     }
 
-    /// A landing keeps the body's speed.
-    fn land(&self, v1: f64) -> f64 {
-        v1
+    /// The body sticks (`v1+ = 0`) where the impulse `Λt*` that stops it is at most
+    /// `mu_s Λn` (`mu_s_back` where it pushes forward, against backward slip); else it slides
+    /// on with `Λt = -+ mu_k Λn` (`mu_k_back` likewise), solved with `Λn`'s dependence on `Λt`.
+    /// A landing without normal impulse (the body not falling) keeps `v1`.
+    fn land(&self, landing: &Landing) -> f64 {
+        let Landing { v1_free, tangential_mass, normal_free, normal_per_tangential } = *landing;
+        if normal_free <= 0.0 {
+            return v1_free;
+        }
+        let stop = -v1_free * tangential_mass;
+        let (mu_s, mu_k, sign) =
+            if stop < 0.0 { (self.mu_s, self.mu_k, -1.0) } else { (self.mu_s_back, self.mu_k_back, 1.0) };
+        if stop.abs() <= mu_s * (normal_free + normal_per_tangential * stop) {
+            return 0.0;
+        }
+        let impulse = sign * mu_k * normal_free / (1.0 - sign * mu_k * normal_per_tangential);
+        v1_free + impulse / tangential_mass
     }
 
     /// Kinetic friction `mu_k W |v1|` while slipping.

@@ -13,7 +13,7 @@ use crate::hybrid::Guard;
 use crate::power::Power;
 use crate::spec::{Key, Value};
 
-use super::{Body, GroundParams, Loads, Response};
+use super::{Body, GroundParams, Landing, Loads, Response};
 
 /// A ground law (one file under [`crate::ground`] and one line in its `ground_laws!` list).
 pub trait GroundLaw: Copy + std::fmt::Debug + PartialEq {
@@ -66,8 +66,9 @@ pub trait GroundLaw: Copy + std::fmt::Debug + PartialEq {
     ) -> (Self::Mode, Option<EventKind>);
     /// The consistent mode at speed `v1` (from rest where `v1 = 0`).
     fn initial(&self, v1: f64, loads: &impl Loads) -> Self::Mode;
-    /// The body speed just after a plastic landing that arrives at `v1`.
-    fn land(&self, v1: f64) -> f64;
+    /// The body speed `v1+` just after a plastic landing: the law's tangential impulse
+    /// applied to the landing's momentum equations.
+    fn land(&self, landing: &Landing) -> f64;
     /// Adds the law's dissipation rates in `mode` at speed `v1` to `power`.
     fn losses(&self, mode: Self::Mode, v1: f64, w: impl FnOnce() -> f64, power: &mut Power);
     /// The law's own resolved values for `summary.json`.
@@ -260,9 +261,9 @@ macro_rules! ground_laws {
                 }
             }
 
-            fn land(&self, v1: f64) -> f64 {
+            fn land(&self, landing: &Landing) -> f64 {
                 match self {
-                    $(Law::$variant(law) => law.land(v1),)+
+                    $(Law::$variant(law) => law.land(landing),)+
                 }
             }
 

@@ -39,9 +39,11 @@
 //! floor (mode [`GroundMode::Airborne`]): a height `y >= 0` and its rate join the state after
 //! the robot's own components, `M_g y'' = F_y(t) - M_g g cos(alpha) = -W(t)` and
 //! `M_b a1 = P` (no ground force along x). It lands when `y` falls to 0 (or, found between
-//! samples, at a minimum of `y` below 0): plastically, `y = y' := 0`; the law then sets `v1`
-//! ([`GroundLaw::land`]: the clutch takes no backward speed, the Coulomb law keeps `v1`), and
-//! the mode is decided as from rest. A
+//! samples, at a minimum of `y` below 0): plastically, `y = y' := 0`, as an impact with a
+//! normal impulse `Λn` and the law's tangential one ([`Landing`], [`GroundLaw::land`]: the
+//! clutch locks impulsively against a backward `v1`; dry friction sticks where the stopping
+//! impulse is at most `mu_s Λn`, else slides on with `Λt = -+ mu_k Λn`), and the mode is
+//! decided as from rest. A
 //! landing where `W <= 0` (in the mode the law would take) only stops the fall: the body
 //! stays off the floor (no event); there a landing guard that fires while the body is not
 //! falling (`y' >= 0`: `y` a hair below 0 by round-off just after a lift-off, where
@@ -491,8 +493,14 @@ impl Ground {
                 return (mode, None);
             }
             let before = (y[1], y[h], y[h + 1]);
+            let landing = loads.landing(y).unwrap_or(Landing {
+                v1_free: y[1],
+                tangential_mass: self.law.body_mass(),
+                normal_free: -self.carried_mass * y[h + 1],
+                normal_per_tangential: 0.0,
+            });
             (y[h], y[h + 1]) = (0.0, 0.0);
-            y[1] = self.law.land(y[1]);
+            y[1] = self.law.land(&landing);
             let next = self.initial_with(y, loads);
             if next != GroundMode::Airborne {
                 return (next, Some(LANDING));
@@ -584,6 +592,36 @@ pub trait Loads {
     fn w(&self) -> f64;
     /// The normal load in `mode` at `y`, N (what lift-off watches and dry friction needs).
     fn w_in(&self, mode: GroundMode, y: &[f64]) -> f64;
+    /// How the body's momenta answer a landing at `y` ([`Landing`]), where a coordinate
+    /// coupled to the body's makes them differ from a point mass's (`None`: the body is a
+    /// point mass, `M_b` along the ground and `M_g` across it).
+    fn landing(&self, _y: &[f64]) -> Option<Landing> {
+        None
+    }
+}
+
+/// A landing as the ground's law sees it: an impact at fixed positions, with a normal impulse
+/// `Λn >= 0` just large enough for `y'+ = 0` and a tangential one `Λt` from the law. The
+/// robot's momentum equations (its mass matrix, with the momenta of every coordinate driven
+/// by a finite force conserved) make both affine in `Λt`:
+///
+/// ```text
+/// v1+ = v1_free + Λt / tangential_mass,     Λn = normal_free + normal_per_tangential Λt
+/// ```
+///
+/// For a point mass `v1_free = v1-`, `tangential_mass = M_b`, `normal_free = -M_g y'-` and no
+/// coupling; a robot with a coupled coordinate (the DC motor's rotor, whose momentum is
+/// conserved) gives its own through [`Loads::landing`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Landing {
+    /// The body speed after the landing without a tangential impulse, m/s.
+    pub v1_free: f64,
+    /// The mass a tangential impulse moves, kg.
+    pub tangential_mass: f64,
+    /// The normal impulse without a tangential one, N s.
+    pub normal_free: f64,
+    /// The change of the normal impulse per unit tangential impulse.
+    pub normal_per_tangential: f64,
 }
 
 /// Loads given as numbers, for the laws' tests.
@@ -690,10 +728,12 @@ mod tests {
         let params = GroundParams { law: LawKind::Coulomb, flight: true, g: 10.0, ..GroundParams::default() };
         let ground = Ground::new(&params, body).unwrap();
         let t = std::f64::consts::FRAC_PI_4;
-        // Falling onto a floor that carries nothing: the fall stops, the body stays off it.
+        // Falling onto a floor that carries nothing: the fall stops, the body stays off it. The
+        // impact's normal impulse 0.2 N s brings dry friction's: the stopping impulse 0.3 N s is
+        // beyond mu_s 0.2, so the body slides on, slowed by mu_k 0.2 = 0.05 N s.
         let mut y = [0.0, 0.3, -1e-9, -0.2];
         assert_eq!(ground.jump(GroundMode::Airborne, 0, t, &mut y, 0.0, 0.0), (GroundMode::Airborne, None));
-        assert_eq!(y, [0.0, 0.3, 0.0, 0.0]);
+        assert!((y[1] - 0.25).abs() < 1e-15 && y[2..] == [0.0, 0.0], "{y:?}");
         // Rising with y a hair below 0 (round-off as a flight begins): nothing changes.
         for (index, vy) in [(0, 1e-25), (1, 1e-25), (0, 0.0)] {
             let mut y = [0.0, 0.3, -5e-33, vy];
@@ -703,11 +743,20 @@ mod tests {
             );
             assert_eq!(y, [0.0, 0.3, -5e-33, vy]);
         }
-        // Where the floor carries load the body lands, keeping v1 on dry friction.
+        // Where the floor carries load the body lands, sliding on with the friction impulse;
+        // a slower landing sticks (stopping impulse 0.05 <= mu_s 0.2 = 0.06 N s).
         let mut y = [0.0, 0.3, -1e-9, -0.2];
         let landed = ground.jump(GroundMode::Airborne, 0, 0.0, &mut y, 0.0, 0.0);
         assert_eq!(landed, (GroundMode::Coulomb(Slip::Forward), Some(LANDING)));
-        assert_eq!(y, [0.0, 0.3, 0.0, 0.0]);
+        assert!((y[1] - 0.25).abs() < 1e-15 && y[2..] == [0.0, 0.0], "{y:?}");
+        let mut y = [0.0, 0.05, -1e-9, -0.2];
+        let landed = ground.jump(GroundMode::Airborne, 0, 0.0, &mut y, 0.0, 0.0);
+        assert_eq!(landed, (GroundMode::Coulomb(Slip::Stick), Some(LANDING)));
+        assert_eq!(y, [0.0, 0.0, 0.0, 0.0]);
+        // Backward, the backward coefficients (here equal) and a forward impulse.
+        let mut y = [0.0, -0.3, -1e-9, -0.2];
+        ground.jump(GroundMode::Airborne, 0, 0.0, &mut y, 0.0, 0.0);
+        assert!((y[1] + 0.25).abs() < 1e-15, "{y:?}");
     }
 
     #[test]

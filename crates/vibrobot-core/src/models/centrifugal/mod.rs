@@ -289,6 +289,16 @@ impl Robot for CentrifugalRobot {
         out
     }
 
+    /// The drive keeps `w` through a jump: it supplies the impulsive torque
+    /// `Λphi = Δp_phi = m2 r (cos(phi) Δvy - sin(phi) Δv1)`, and its work `w Λphi`.
+    fn impulsive_work(&self, t: f64, before: &[f64], after: &[f64]) -> f64 {
+        let p = &self.params;
+        let (phi, w, _, _) = self.rotation(t);
+        let (sin, cos) = phi.sin_cos();
+        let dvy = if self.ground.flies() { after[3] - before[3] } else { 0.0 };
+        w * p.m2 * p.r * (cos * dvy - sin * (after[1] - before[1]))
+    }
+
     fn title(&self) -> String {
         format!("Centrifugal robot, f = {} Hz", self.params.frequency_hz)
     }

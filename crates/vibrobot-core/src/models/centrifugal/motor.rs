@@ -62,8 +62,14 @@
 //! stays on the floor (the paper's model) and the run reports where it would have lifted off;
 //! under the Coulomb law without flight `W` reaching 0 stops the run with an error; with
 //! `ground.flight = true` the body flies there: `y`, `y'` join the state after the motor's
-//! components, the landing is plastic (`y' := 0`, and `v1 := max(v1, 0)` under the clutch), and
-//! the body stays off the floor where the law's mode would carry no load.
+//! components, and the body stays off the floor where the law's mode would carry no load. The
+//! landing is plastic (`y' := 0`) with the law's tangential impulse, and the motor gives no
+//! impulsive torque: the rotor's momentum `p_phi = J_a Omega + s y' - c x1'` is conserved, so
+//! `Omega` jumps by `(c Δx1' - s Δy') / J_a`. With `Δy' = -y'-` and `det = M J_a - c^2` the
+//! momentum equations give `x1'+ = x1'- - c s Δy' / det + Λt J_a / det` and the normal impulse
+//! `Λn = M Δy' (M J_a - (m2 r)^2) / det + (c s / det) Λt` ([`Loads::landing`]). Every jump
+//! conserves `p_phi` this way (the clutch's lock and dry friction's stop too, where `x1'` is
+//! already 0 to round-off).
 //!
 //! With `Omega` held constant (`T_s` huge, `Omega_0 = w`, started at `w`) this is eq. (6), on
 //! every ground. The robot starts at rest, `phi(0) = phi0`, `Omega(0) = Omega_start` (default 0:
@@ -78,7 +84,7 @@ use std::f64::consts::TAU;
 
 use crate::error::{ParamError, SimError};
 use crate::excitation::{reduced_phase, unread_by_source, Excitation, Waveform, SOURCE, WAVEFORM};
-use crate::ground::{self, Body, Ground, GroundMode, GroundParams, LawKind, Loads, Response};
+use crate::ground::{self, Body, Ground, GroundMode, GroundParams, Landing, LawKind, Loads, Response};
 use crate::hybrid::{Guard, HybridSystem, Jump};
 use crate::model::{Built, Robot};
 use crate::power::{Loss, Power, Stored};
@@ -277,6 +283,22 @@ impl Loads for Held<'_> {
     fn w_in(&self, mode: GroundMode, y: &[f64]) -> f64 {
         self.robot.motion(mode, y, &self.rotor).w
     }
+
+    /// The landing's momentum equations with the rotor's momentum conserved (see the module
+    /// doc): with `dvy = -vy-` and `det = M J_a - c^2`, `v1_free = v1- - c s dvy / det`,
+    /// tangential mass `det / J_a`, `Λn = M dvy (M J_a - (m2 r)^2) / det + (c s / det) Λt`.
+    fn landing(&self, y: &[f64]) -> Option<Landing> {
+        let (m, ja) = (self.robot.total_mass, self.robot.axle_inertia);
+        let Rotor { c, s, .. } = self.rotor;
+        let dvy = -y[5];
+        let det = m * ja - c * c;
+        Some(Landing {
+            v1_free: y[1] - c * s * dvy / det,
+            tangential_mass: det / ja,
+            normal_free: m * dvy * (m * ja - c * c - s * s) / det,
+            normal_per_tangential: c * s / det,
+        })
+    }
 }
 
 impl MotorRobot {
@@ -425,6 +447,15 @@ impl MotorRobot {
     fn held(&self, y: &[f64]) -> Held<'_> {
         Held { robot: self, rotor: self.rotor(y) }
     }
+
+    /// The body's vertical speed `vy` (0 on a robot that cannot fly).
+    fn vertical_speed(&self, y: &[f64]) -> f64 {
+        if self.ground.flies() {
+            y[5]
+        } else {
+            0.0
+        }
+    }
 }
 
 impl HybridSystem for MotorRobot {
@@ -471,7 +502,12 @@ impl HybridSystem for MotorRobot {
     fn jump(&self, mode: &GroundMode, index: usize, _t: f64, y: &mut [f64]) -> Jump<GroundMode> {
         let held = self.held(y);
         let rate = self.held_force_rate(y, &held.rotor);
+        let before = (y[1], self.vertical_speed(y));
         let (mode, kind) = self.ground.jump_with(*mode, index, y, &held, rate);
+        // The motor gives no impulsive torque: the rotor's momentum
+        // `p_phi = J_a Omega + s vy - c v1` is the same after the jump.
+        let Rotor { c, s, .. } = held.rotor;
+        y[3] += (c * (y[1] - before.0) - s * (self.vertical_speed(y) - before.1)) / self.axle_inertia;
         Jump { mode, kind }
     }
 
