@@ -210,9 +210,10 @@ impl Meter {
         }
     }
 
-    /// One event (after its jump): a landing names the jump it follows.
+    /// One event (after its jump): a landing (of the body or of one of its wheels) names the
+    /// jump it follows.
     pub fn event(&mut self, event: &Event) {
-        if event.kind == ground::LANDING {
+        if event.kind == ground::LANDING || event.kind == ground::WHEEL_LANDING {
             self.landing = true;
         }
     }

@@ -12,7 +12,8 @@
 //!    within each mode, with certified event location, feeding the same observers),
 //!    [`sensitivity`] (variational equations through events).
 //! 2. **The pieces robots share**: [`spec`] (every parameter key with its unit, default, range
-//!    and meaning), [`excitation`], [`ground`] (the laws [`ground::clutch`] and
+//!    and meaning), [`chassis`] (the wheeled frame's keys, which the multibody model reads
+//!    too), [`excitation`], [`ground`] (the laws [`ground::clutch`] and
 //!    [`ground::coulomb`], lift-off and flight), [`power`] (the energy terms a model reports).
 //! 3. **The model interface**, [`model`]: what a robot implements ([`model::Robot`]), its
 //!    registration ([`model::ModelSpec`]) and the built, type-erased [`Model`].
@@ -37,6 +38,7 @@
 //! ```
 
 pub mod analysis;
+pub mod chassis;
 pub mod driver;
 pub mod energy;
 pub mod error;

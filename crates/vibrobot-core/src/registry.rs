@@ -11,6 +11,7 @@
 
 use crate::model::Robot;
 pub use crate::model::{Built, Model, ModelSpec};
+use crate::models::centrifugal::planar::PlanarRobot;
 use crate::models::centrifugal::{CentrifugalParams, CentrifugalRobot};
 use crate::models::solenoid::{ContactLaw, SolenoidParams, SolenoidRobot};
 use crate::models::{centrifugal, solenoid};
@@ -32,6 +33,8 @@ macro_rules! with_robot {
         if let Some($r) = model.downcast::<$crate::models::centrifugal::CentrifugalRobot>() {
             $body
         } else if let Some($r) = model.downcast::<$crate::models::centrifugal::motor::MotorRobot>() {
+            $body
+        } else if let Some($r) = model.downcast::<$crate::models::centrifugal::planar::PlanarRobot>() {
             $body
         } else if let Some($r) = model.downcast::<$crate::models::solenoid::SolenoidRobot>() {
             $body
@@ -94,11 +97,14 @@ impl Model {
     }
 
     /// What a multibody model of the same robot takes over: the centrifugal robot at constant
-    /// speed, the force-driven solenoid robot on the linear buffer (the multibody model has no
-    /// Hunt–Crossley buffer).
+    /// speed (on either body), the force-driven solenoid robot on the linear buffer (the
+    /// multibody model has no Hunt–Crossley buffer).
     pub fn counterpart(&self) -> Option<Counterpart> {
         if let Some(r) = self.downcast::<CentrifugalRobot>() {
             return Some(Counterpart::Centrifugal(r.params));
+        }
+        if let Some(r) = self.downcast::<PlanarRobot>() {
+            return Some(Counterpart::Centrifugal(r.params.centrifugal));
         }
         let r = self.downcast::<SolenoidRobot>()?;
         (r.params.contact_law == ContactLaw::Linear).then_some(Counterpart::Solenoid(r.params))
@@ -124,7 +130,7 @@ mod tests {
         assert!(model("solenoid").is_some() && model("tank").is_none());
     }
 
-    /// Every robot type a spec builds (each drive of each kind) is in `with_robot!`.
+    /// Every robot type a spec builds (each drive and body of each kind) is in `with_robot!`.
     #[test]
     fn every_drive_of_every_model_dispatches() {
         use crate::excitation::SOURCE;
@@ -136,15 +142,17 @@ mod tests {
         let coil: &[(&'static Key, f64)] =
             &[(&VOLTAGE, 12.0), (&RESISTANCE, 40.0), (&L_INF, 0.03), (&L0, 0.2), (&A, 0.0015), (&GAP0, 0.01)];
         let cases = [
-            ("centrifugal", "force", &[][..]),
-            ("centrifugal", "motor", motor),
-            ("solenoid", "force", &[]),
-            ("solenoid", "coil", coil),
+            ("centrifugal", "force", &[][..], "point"),
+            ("centrifugal", "motor", motor, "point"),
+            ("centrifugal", "force", &[], "planar"),
+            ("solenoid", "force", &[], "point"),
+            ("solenoid", "coil", coil, "point"),
         ];
         let mut types = std::collections::BTreeSet::new();
-        for (kind, source, reals) in cases {
+        for (kind, source, reals, body) in cases {
             let mut v = Values::new();
             v.set(&SOURCE, Value::Word(source)).unwrap();
+            v.set(&crate::spec::BODY, Value::Word(body)).unwrap();
             for (key, x) in reals {
                 v.set(key, Value::Real(*x)).unwrap();
             }
@@ -152,7 +160,7 @@ mod tests {
             assert_eq!(b.model.state_names()[0], "x1", "{kind} with {source}");
             types.insert(format!("{:?}", b.model).split([' ', '{', '(']).next().unwrap().to_string());
         }
-        assert_eq!(types.len(), 4, "four robot types: {types:?}");
+        assert_eq!(types.len(), 5, "five robot types: {types:?}");
     }
 
     #[test]

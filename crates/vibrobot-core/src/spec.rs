@@ -435,6 +435,14 @@ real_key!(
     Range::Interval { lo: -MAX_PHASE_RAD, lo_open: false, hi: MAX_PHASE_RAD, hi_open: false },
     "phase phi0 of the force at t = 0 (taken modulo 2 pi)"
 );
+/// Key `robot.body`.
+pub const BODY: Key = Key {
+    path: "robot.body",
+    unit: "-",
+    default: DefaultValue::Word("point"),
+    domain: Domain::Choice(&["point", "planar"]),
+    meaning: "the lumped body: the paper's point mass, or a pitching planar frame on two axles with wheels (centrifugal robot at constant speed on the clutch law)",
+};
 real_key!(
     GRAZE_SPEED,
     "simulation.graze_speed_m_s",

@@ -9,6 +9,8 @@
 
 use std::fmt::Write;
 
+use vibrobot_core::chassis::{AXLE_BELOW_CENTRE, FRAME_HEIGHT, FRAME_LENGTH};
+
 use crate::params::{Exciter, MultibodyParams};
 use crate::run::Frame;
 
@@ -53,9 +55,9 @@ pub fn side_view_svg(p: &MultibodyParams, frames: &[Frame], title: &str, rise_zo
     let py = |y: f64| ground_y - y * SCALE;
     let rest = frames.first().map_or(0.0, |f| f.height);
     let drawn_height = |h: f64| if h > rest { rest + rise_zoom * (h - rest) } else { h };
-    let (hx, hy) = (0.08 * SCALE, 0.02 * SCALE);
+    let (hx, hy) = (0.5 * FRAME_LENGTH * SCALE, 0.5 * FRAME_HEIGHT * SCALE);
     let rw = p.wheel_radius_m * SCALE;
-    let (dx, axle_y) = (0.5 * p.wheelbase_m * SCALE, 0.01 * SCALE);
+    let (dx, axle_y) = (0.5 * p.wheelbase_m * SCALE, AXLE_BELOW_CENTRE * SCALE);
     let exciter_y = -p.exciter_height_m * SCALE;
     let dur = format!("{t_end}s");
     let anim = |kind: &str, vals: String| {

@@ -13,6 +13,7 @@
 //! Impulse joints are used (not multibody joints, whose default damping jams light wheels).
 
 use rapier3d_f64::prelude::*;
+use vibrobot_core::chassis::{AXLE_BELOW_CENTRE, FRAME_HEIGHT, FRAME_LENGTH, FRAME_WIDTH};
 use vibrobot_core::excitation::{reduced_phase, Excitation, Waveform};
 
 use crate::params::{Exciter, MultibodyParams, RotorModel, GRAVITY};
@@ -21,9 +22,7 @@ use crate::params::{Exciter, MultibodyParams, RotorModel, GRAVITY};
 pub const WHEELS: [&str; 4] = ["fl", "fr", "rl", "rr"];
 
 /// Frame box half-extents (length, height, width), m.
-const FRAME_HALF: (f64, f64, f64) = (0.08, 0.02, 0.05);
-/// Height of the frame's centre above the axles, m.
-const AXLE_OFFSET: f64 = 0.01;
+const FRAME_HALF: (f64, f64, f64) = (0.5 * FRAME_LENGTH, 0.5 * FRAME_HEIGHT, 0.5 * FRAME_WIDTH);
 /// Settling time before a run starts, s.
 const SETTLE_S: f64 = 0.05;
 /// Radius of the (collision-free) rotor and plunger spheres, m.
@@ -89,7 +88,7 @@ impl Robot3d {
             &mut world.bodies,
         );
         let (hx, hy, hz) = FRAME_HALF;
-        let frame_y = rw + AXLE_OFFSET;
+        let frame_y = rw + AXLE_BELOW_CENTRE;
         let frame_mass = p.m1;
         let frame = world
             .bodies
@@ -126,7 +125,7 @@ impl Robot3d {
                 &mut world.bodies,
             );
             let joint = RevoluteJointBuilder::new(-Vector::Z)
-                .local_anchor1(Vector::new(sx * dx, -AXLE_OFFSET, sz * dz))
+                .local_anchor1(Vector::new(sx * dx, -AXLE_BELOW_CENTRE, sz * dz))
                 .local_anchor2(Vector::ZERO)
                 .contacts_enabled(false)
                 .limits([0.0, 1.5]);

@@ -2,10 +2,11 @@
 //! `[multibody]` keys, and what a run's `summary.json` says.
 
 use serde_json::{json, Value as Json};
+use vibrobot_core::models::centrifugal::planar::PITCH_INERTIA;
 use vibrobot_core::models::solenoid::BODY_INERTIA;
 use vibrobot_core::registry::Counterpart;
-use vibrobot_core::spec::{ROLLING_DAMPING, ROLLING_RESISTANCE};
-use vibrobot_scenario::keys::ROTOR;
+use vibrobot_core::spec::{BODY, ROLLING_DAMPING, ROLLING_RESISTANCE};
+use vibrobot_scenario::keys::{MULTIBODY, ROTOR};
 use vibrobot_scenario::output::motion_json;
 use vibrobot_scenario::{Model, Scenario, ScenarioError};
 
@@ -16,7 +17,15 @@ use crate::run::MultibodyRun;
 /// and notes on what the multibody model does not use.
 pub fn params(s: &Scenario) -> Result<(MultibodyParams, Vec<String>), ScenarioError> {
     let (lumped, mut notes) = Model::lumped_counterpart(s)?;
+    // The lumped model's notes on the geometry keys are its own: the multibody model reads them.
+    notes.retain(|n| !MULTIBODY.iter().any(|k| n.starts_with(&format!("{} is ignored", k.path))));
     let v = &s.values;
+    for key in [&BODY, &PITCH_INERTIA].into_iter().filter(|k| v.has(k)) {
+        notes.push(format!(
+            "{} is ignored by the multibody model (its frame is the box of the geometry keys)",
+            key.path
+        ));
+    }
     if v.has(&ROLLING_RESISTANCE) || v.has(&ROLLING_DAMPING) {
         notes.push(format!(
             "{} and {} are ignored by the multibody model",

@@ -113,44 +113,9 @@ pub const MAX_BYTES: Key = key(
     "largest timeseries.csv a lumped run may write; a run that could exceed it is refused before it starts",
 );
 
-// The multibody model's geometry and numerics (`robot.model = "multibody"`).
-pub const WHEEL_RADIUS: Key =
-    real("multibody.wheel_radius_m", "m", DefaultValue::Real(0.02), Range::Positive, "wheel radius");
-pub const WHEEL_MASS: Key = real(
-    "multibody.wheel_mass_kg",
-    "kg",
-    DefaultValue::Real(0.02),
-    Range::Positive,
-    "mass of one wheel (a solid sphere)",
-);
-pub const WHEELBASE: Key = real(
-    "multibody.wheelbase_m",
-    "m",
-    DefaultValue::Real(0.12),
-    Range::Positive,
-    "distance between front and rear axles",
-);
-pub const TRACK: Key = real(
-    "multibody.track_m",
-    "m",
-    DefaultValue::Real(0.10),
-    Range::Positive,
-    "distance between left and right wheels",
-);
-pub const EXCITER_HEIGHT: Key = real(
-    "multibody.exciter_height_m",
-    "m",
-    DefaultValue::Real(0.03),
-    Range::Finite,
-    "rotor axle / plunger line above the frame's centre",
-);
-pub const FRICTION: Key = real(
-    "multibody.friction",
-    "-",
-    DefaultValue::Real(0.9),
-    Range::Positive,
-    "wheel-ground friction coefficient",
-);
+// The multibody model's chassis and numerics (`robot.model = "multibody"`); the chassis is the
+// core's, which the centrifugal robot's planar body reads too.
+pub use vibrobot_core::chassis::{EXCITER_HEIGHT, FRICTION, TRACK, WHEELBASE, WHEEL_MASS, WHEEL_RADIUS};
 pub const TIME_STEP: Key = real(
     "multibody.time_step_s",
     "s",

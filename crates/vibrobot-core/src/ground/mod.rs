@@ -73,6 +73,9 @@ ground_laws! {
 pub const LIFT_OFF: EventKind = EventKind::new("lift_off", EventClass::Other);
 /// The flying body lands (plastically).
 pub const LANDING: EventKind = EventKind::new("landing", EventClass::Impact);
+/// A body on several contacts puts a second one down (plastically) while another is on the
+/// floor (the planar body's second wheel).
+pub const WHEEL_LANDING: EventKind = EventKind::new("wheel_landing", EventClass::Impact);
 
 /// Key `ground.law`.
 pub const LAW: Key = Key {

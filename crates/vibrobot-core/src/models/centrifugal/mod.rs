@@ -20,15 +20,19 @@
 //! [`crate::reference::centrifugal`].
 
 pub mod motor;
+pub mod planar;
+pub mod unbalance;
 
+use crate::chassis::{EXCITER_HEIGHT, WHEELBASE, WHEEL_MASS, WHEEL_RADIUS};
 use crate::error::{ParamError, SimError};
 use crate::excitation::{reduced_phase, unread_by_source, Excitation, Level, Waveform, SOURCE, WAVEFORM};
 use crate::ground::{self, Body, Ground, GroundMode, GroundParams};
 use crate::hybrid::{Guard, HybridSystem, Jump};
 use crate::model::{Built, ModelSpec, Robot};
 use crate::power::{Power, Stored};
-use crate::spec::{check_real, Key, Value, Values};
+use crate::spec::{check_real, Key, Value, Values, BODY};
 use crate::spec::{FREQUENCY, GRAZE_SPEED, M1, M2, PHASE, R, ROLLING_DAMPING, ROLLING_RESISTANCE};
+use unbalance::{Turn, Unbalance};
 
 /// The centrifugal robot in the registry: `robot.kind = "centrifugal"`.
 pub const SPEC: ModelSpec = ModelSpec {
@@ -57,24 +61,43 @@ pub const SPEC: ModelSpec = ModelSpec {
         &ground::INCLINE,
         &ground::G,
         &ground::FLIGHT,
+        &BODY,
+        &planar::PITCH_INERTIA,
+        &WHEEL_RADIUS,
+        &WHEEL_MASS,
+        &WHEELBASE,
+        &EXCITER_HEIGHT,
     ],
     build: |v| {
-        if v.word(&SOURCE) != "force" {
-            return motor::build(v);
+        if v.word(&BODY) == "planar" {
+            return planar::build(v);
         }
-        if v.word(&WAVEFORM) != "harmonic" {
-            return Err(ParamError::new(
-                WAVEFORM.path,
-                &v.word(&WAVEFORM),
-                "harmonic for the centrifugal robot (an unbalanced rotor's force is)",
-            ));
-        }
-        let mut built = Built::new(CentrifugalRobot::new(CentrifugalParams::from_values(v))?);
-        built.notes.extend(unread_by_source(v, motor::KEYS));
-        built.notes.extend(GroundParams::notes(v));
+        let mut built = if v.word(&SOURCE) != "force" { motor::build(v)? } else { build_point(v)? };
+        built.notes.extend(planar::unread_by_point(v));
         Ok(built)
     },
 };
+
+/// The point-mass robot at constant speed.
+fn build_point(v: &Values) -> Result<Built, ParamError> {
+    harmonic(v)?;
+    let mut built = Built::new(CentrifugalRobot::new(CentrifugalParams::from_values(v))?);
+    built.notes.extend(unread_by_source(v, motor::KEYS));
+    built.notes.extend(GroundParams::notes(v));
+    Ok(built)
+}
+
+/// The rotor's force is harmonic: any other `excitation.waveform` is an error.
+fn harmonic(v: &Values) -> Result<(), ParamError> {
+    if v.word(&WAVEFORM) != "harmonic" {
+        return Err(ParamError::new(
+            WAVEFORM.path,
+            &v.word(&WAVEFORM),
+            "harmonic for the centrifugal robot (an unbalanced rotor's force is)",
+        ));
+    }
+    Ok(())
+}
 
 /// Parameters of the centrifugal robot (units, defaults and ranges: the keys named).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -181,12 +204,16 @@ impl CentrifugalRobot {
         self.excitation.force(t, Level::Smooth)
     }
 
-    /// Rotor angle `phi = w t + phi0`, its rate `w`, and gravity along the slope and normal to
-    /// it per unit mass (`g sin(alpha)`, `g cos(alpha)`).
-    fn rotation(&self, t: f64) -> (f64, f64, f64, f64) {
-        let w = self.excitation.omega();
+    /// The rotor's angle at `t`, and gravity along the slope and normal to it per unit mass
+    /// (`g sin(alpha)`, `g cos(alpha)`).
+    fn rotation(&self, t: f64) -> (Turn, f64, f64) {
         let g_normal = self.ground.load.static_n / self.total_mass;
-        (w * t + self.excitation.phase_rad, w, self.ground.slope_accel, g_normal)
+        (Turn::at(&self.excitation, t), self.ground.slope_accel, g_normal)
+    }
+
+    /// The rotor.
+    fn unbalance(&self) -> Unbalance {
+        Unbalance { m2: self.params.m2, r: self.params.r }
     }
 
     /// Active force along the ground `P = F_c(t) - M g sin(alpha)`, N.
@@ -260,31 +287,27 @@ impl Robot for CentrifugalRobot {
     /// `1/2 M (v1^2 + vy^2) - m2 r w sin(phi) v1 + m2 r w cos(phi) vy + 1/2 m2 r^2 w^2`,
     /// gravitational `M g (x1 sin(alpha) + y cos(alpha)) + m2 g r sin(phi + alpha)`.
     fn stored_energy(&self, t: f64, y: &[f64]) -> Stored {
-        let p = &self.params;
-        let (phi, w, gs, gc) = self.rotation(t);
-        let (sin, cos) = phi.sin_cos();
+        let (turn, gs, gc) = self.rotation(t);
         let (h, vy) = if self.ground.flies() { (y[2], y[3]) } else { (0.0, 0.0) };
         let m = self.total_mass;
-        let u = p.m2 * p.r * w;
+        let rotor = self.unbalance();
         Stored {
-            kinetic: 0.5 * m * (y[1] * y[1] + vy * vy) - u * sin * y[1] + u * cos * vy + 0.5 * u * p.r * w,
+            kinetic: rotor.kinetic(&turn, 0.5 * m * (y[1] * y[1] + vy * vy), [y[1], vy]),
             elastic: 0.0,
             magnetic: 0.0,
-            gravitational: m * (gs * y[0] + gc * h) + p.m2 * p.r * (gc * sin + gs * cos),
+            gravitational: rotor.gravitational(&turn, m * (gs * y[0] + gc * h), gs, gc),
         }
     }
 
     /// Shaft power `tau w`, `tau = m2 g r cos(phi + alpha) - m2 r x1'' sin(phi) + m2 r y'' cos(phi)`
     /// (the torque that holds the speed; `y'' = 0` on the floor), and the ground's losses.
     fn power(&self, mode: &GroundMode, t: f64, y: &[f64]) -> Power {
-        let p = &self.params;
-        let (phi, w, gs, gc) = self.rotation(t);
-        let (sin, cos) = phi.sin_cos();
+        let (turn, gs, gc) = self.rotation(t);
         let mut dy = [0.0; 4];
         self.rhs(mode, t, y, &mut dy[..y.len()]);
         let ay = if self.ground.flies() { dy[3] } else { 0.0 };
-        let tau = p.m2 * p.r * (gc * cos - gs * sin - dy[1] * sin + ay * cos);
-        let mut out = Power { input: tau * w, ..Power::default() };
+        let tau = self.unbalance().torque(&turn, [dy[1], ay], gs, gc);
+        let mut out = Power { input: tau * turn.w, ..Power::default() };
         self.ground.losses(*mode, y[1], || self.ground.load.at(t), &mut out);
         out
     }
@@ -292,11 +315,9 @@ impl Robot for CentrifugalRobot {
     /// The drive keeps `w` through a jump: it supplies the impulsive torque
     /// `Λphi = Δp_phi = m2 r (cos(phi) Δvy - sin(phi) Δv1)`, and its work `w Λphi`.
     fn impulsive_work(&self, t: f64, before: &[f64], after: &[f64]) -> f64 {
-        let p = &self.params;
-        let (phi, w, _, _) = self.rotation(t);
-        let (sin, cos) = phi.sin_cos();
+        let (turn, _, _) = self.rotation(t);
         let dvy = if self.ground.flies() { after[3] - before[3] } else { 0.0 };
-        w * p.m2 * p.r * (cos * dvy - sin * (after[1] - before[1]))
+        self.unbalance().impulsive_work(&turn, [after[1] - before[1], dvy])
     }
 
     fn title(&self) -> String {

@@ -62,7 +62,7 @@ use crate::hybrid::{Direction, Guard, GuardList, HybridSystem, Jump};
 use crate::model::{Built, ModelSpec, Robot};
 use crate::power::{Loss, Power, Stored};
 use crate::spec::{check_real, real_key, DefaultValue, Domain, Key, Range, Value, Values};
-use crate::spec::{FREQUENCY, GRAZE_SPEED, M1, M2, PHASE, R, ROLLING_DAMPING, ROLLING_RESISTANCE};
+use crate::spec::{BODY, FREQUENCY, GRAZE_SPEED, M1, M2, PHASE, R, ROLLING_DAMPING, ROLLING_RESISTANCE};
 
 /// The plunger reaches the buffer.
 pub const CONTACT_CLOSE: EventKind = EventKind::new("contact_close", EventClass::Impact);
@@ -211,8 +211,16 @@ pub const SPEC: ModelSpec = ModelSpec {
         &ground::INCLINE,
         &ground::G,
         &ground::FLIGHT,
+        &BODY,
     ],
     build: |v| {
+        if v.word(&BODY) != "point" {
+            return Err(ParamError::new(
+                BODY.path,
+                &v.word(&BODY),
+                "point for the solenoid robot (the planar body is the centrifugal robot's)",
+            ));
+        }
         ContactLaw::check_restitution(v)?;
         if v.word(&SOURCE) != "force" {
             return coil::build(v);

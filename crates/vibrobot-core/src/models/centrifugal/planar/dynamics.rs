@@ -1,0 +1,189 @@
+//! The planar body's constrained motion in one mode: the constraint rows of its contacts,
+//! rolling wheels and locked clutches, the directions of their forces, and their multipliers,
+//! at the level of accelerations (the reactions) and of velocities (the plastic impulses).
+//! The equations are in the module documentation of [`super`].
+
+use super::frame::{Frame, Pose};
+use super::modes::{Contact, PlanarMode};
+
+/// Where the generalized velocities `u = (vx, vy, Omega, omega_f, omega_r)` sit in the state.
+pub const U: [usize; 5] = [1, 3, 5, 6, 7];
+
+/// Most rows a mode has: both contacts with their rolling rows, and the one clutch row of a
+/// body held on both axles.
+const MAX_ROWS: usize = 5;
+
+/// A constraint row, named by what its multiplier is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Row {
+    /// Wheel `i` on the floor; the multiplier is its normal load `N_i`, N.
+    Normal(usize),
+    /// Wheel `i` rolls without slipping; the multiplier is the floor's tangential force `T_i`
+    /// on it, N.
+    Rolling(usize),
+    /// Clutch `i` locked; the multiplier is its torque `K_i` on the wheel, N m (forward > 0).
+    Clutch(usize),
+}
+
+/// The rows `A u = 0` of a mode at one pose, the directions `B` of their forces (`B = A` but
+/// for a slipping wheel's contact, whose force carries its friction), and the biases `-A' u`.
+#[derive(Debug, Clone, Copy)]
+pub struct Constraints {
+    rows: [Row; MAX_ROWS],
+    a: [[f64; 5]; MAX_ROWS],
+    b: [[f64; 5]; MAX_ROWS],
+    bias: [f64; MAX_ROWS],
+    n: usize,
+}
+
+/// A solution in one mode: the accelerations `du` (or the velocities after an impulse) and the
+/// multiplier of each row.
+#[derive(Debug, Clone, Copy)]
+pub struct Solution {
+    pub du: [f64; 5],
+    rows: [Row; MAX_ROWS],
+    multipliers: [f64; MAX_ROWS],
+    n: usize,
+}
+
+impl Solution {
+    /// The multiplier of `row` (0 where the mode has no such row).
+    pub fn multiplier(&self, row: Row) -> f64 {
+        self.rows[..self.n].iter().position(|r| *r == row).map_or(0.0, |k| self.multipliers[k])
+    }
+}
+
+/// The rolling row of wheel `i` at `pose`: `t_i u` is the speed of its rim over the floor.
+pub fn rolling_row(frame: &Frame, pose: &Pose, i: usize) -> [f64; 5] {
+    let mut t = [1.0, 0.0, -pose.axles[i][1], 0.0, 0.0];
+    t[3 + i] = -frame.wheel_radius;
+    t
+}
+
+impl Constraints {
+    /// The rows of `mode` at `pose` for the pitch rate `pitch_rate`: per wheel on the floor its
+    /// contact `vy + Omega D_ix = 0` (bias `Omega^2 D_iy`) and, rolling, `t_i u = vx - Omega D_iy
+    /// - r_w omega_i = 0` (bias `Omega^2 D_ix`; slipping in sense `s`, the contact's force is
+    ///   `N_i (n_i - s mu t_i)` instead); per locked clutch `omega_i + Omega = 0` (one row for a
+    ///   body held on both axles, whose clutches turn alike).
+    pub fn of(frame: &Frame, pose: &Pose, mode: PlanarMode, pitch_rate: f64) -> Constraints {
+        let mut c = Constraints {
+            rows: [Row::Normal(0); MAX_ROWS],
+            a: [[0.0; 5]; MAX_ROWS],
+            b: [[0.0; 5]; MAX_ROWS],
+            bias: [0.0; MAX_ROWS],
+            n: 0,
+        };
+        let w2 = pitch_rate * pitch_rate;
+        for (i, d) in pose.axles.iter().enumerate() {
+            let normal = [0.0, 1.0, d[0], 0.0, 0.0];
+            let t = rolling_row(frame, pose, i);
+            match mode.wheels[i].contact {
+                Contact::Air => {}
+                Contact::Roll => {
+                    c.push(Row::Normal(i), normal, normal, w2 * d[1]);
+                    c.push(Row::Rolling(i), t, t, w2 * d[0]);
+                }
+                Contact::Slip(s) => {
+                    let force = std::array::from_fn(|k| normal[k] - f64::from(s) * frame.friction * t[k]);
+                    c.push(Row::Normal(i), normal, force, w2 * d[1]);
+                }
+            }
+        }
+        for i in (0..2).filter(|&i| mode.clutch_row(i)) {
+            let mut clutch = [0.0, 0.0, 1.0, 0.0, 0.0];
+            clutch[3 + i] = 1.0;
+            c.push(Row::Clutch(i), clutch, clutch, 0.0);
+        }
+        c
+    }
+
+    fn push(&mut self, row: Row, a: [f64; 5], b: [f64; 5], bias: f64) {
+        (self.rows[self.n], self.a[self.n], self.b[self.n], self.bias[self.n]) = (row, a, b, bias);
+        self.n += 1;
+    }
+
+    /// The accelerations under the applied generalized force `q` and the reactions:
+    /// `M du = q + B^T lambda`, `A du = bias`.
+    pub fn accelerate(&self, minv: &[f64; 5], q: &[f64; 5]) -> Solution {
+        let free: [f64; 5] = std::array::from_fn(|k| minv[k] * q[k]);
+        let rhs = std::array::from_fn(|j| self.bias[j] - dot(&self.a[j], &free));
+        self.solve(minv, free, rhs)
+    }
+
+    /// The response to the generalized force `q` without the biases: `M du = q + B^T lambda`,
+    /// `A du = 0` (where the rows stand still, the rates of the reactions for the rate of `q`).
+    pub fn respond(&self, minv: &[f64; 5], q: &[f64; 5]) -> Solution {
+        let free: [f64; 5] = std::array::from_fn(|k| minv[k] * q[k]);
+        let rhs = std::array::from_fn(|j| -dot(&self.a[j], &free));
+        self.solve(minv, free, rhs)
+    }
+
+    /// The velocities after the plastic impulses that bring `u` onto the rows:
+    /// `M (u+ - u) = B^T Λ`, `A u+ = 0`.
+    pub fn impulse(&self, minv: &[f64; 5], u: &[f64; 5]) -> Solution {
+        let rhs = std::array::from_fn(|j| -dot(&self.a[j], u));
+        self.solve(minv, *u, rhs)
+    }
+
+    /// `base + M^-1 B^T x` with `(A M^-1 B^T) x = rhs`.
+    fn solve(&self, minv: &[f64; 5], base: [f64; 5], rhs: [f64; MAX_ROWS]) -> Solution {
+        let n = self.n;
+        let mut s = [[0.0; MAX_ROWS]; MAX_ROWS];
+        for i in 0..n {
+            for j in 0..n {
+                s[i][j] = (0..5).map(|k| self.a[i][k] * minv[k] * self.b[j][k]).sum();
+            }
+        }
+        let mut x = rhs;
+        lu_solve(&mut s, &mut x, n);
+        let mut du = base;
+        for (k, v) in du.iter_mut().enumerate() {
+            *v += minv[k] * (0..n).map(|j| self.b[j][k] * x[j]).sum::<f64>();
+        }
+        Solution { du, rows: self.rows, multipliers: x, n }
+    }
+}
+
+fn dot(a: &[f64; 5], b: &[f64; 5]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Solves `S x = b` (the first `n` rows and columns) by Gaussian elimination with partial
+/// pivoting, overwriting `b` with `x` and `S` with its factors.
+fn lu_solve(s: &mut [[f64; MAX_ROWS]; MAX_ROWS], b: &mut [f64; MAX_ROWS], n: usize) {
+    for j in 0..n {
+        let p = (j..n).max_by(|&a, &c| s[a][j].abs().total_cmp(&s[c][j].abs())).unwrap_or(j);
+        s.swap(j, p);
+        b.swap(j, p);
+        for i in j + 1..n {
+            let f = s[i][j] / s[j][j];
+            for k in j..n {
+                s[i][k] -= f * s[j][k];
+            }
+            b[i] -= f * b[j];
+        }
+    }
+    for i in (0..n).rev() {
+        b[i] = (b[i] - (i + 1..n).map(|k| s[i][k] * b[k]).sum::<f64>()) / s[i][i];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lu_solves_a_small_system() {
+        let mut s = [[0.0; MAX_ROWS]; MAX_ROWS];
+        // S = [[1, 2, 0], [4, 5, 1], [0, 1, 3]], x = (1, -1, 2): b = (-1, 1, 5).
+        s[0][..3].copy_from_slice(&[1.0, 2.0, 0.0]);
+        s[1][..3].copy_from_slice(&[4.0, 5.0, 1.0]);
+        s[2][..3].copy_from_slice(&[0.0, 1.0, 3.0]);
+        let mut b = [-1.0, 1.0, 5.0, 0.0, 0.0];
+        lu_solve(&mut s, &mut b, 3);
+        for (x, want) in b.iter().zip([1.0, -1.0, 2.0]) {
+            assert!((x - want).abs() < 1e-14, "{b:?}");
+        }
+    }
+}
