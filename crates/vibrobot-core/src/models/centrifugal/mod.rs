@@ -23,7 +23,7 @@ pub mod motor;
 pub mod planar;
 pub mod unbalance;
 
-use crate::chassis::{EXCITER_HEIGHT, WHEELBASE, WHEEL_MASS, WHEEL_RADIUS};
+use crate::chassis::{EXCITER_HEIGHT, FRICTION, WHEELBASE, WHEEL_MASS, WHEEL_RADIUS};
 use crate::error::{ParamError, SimError};
 use crate::excitation::{reduced_phase, unread_by_source, Excitation, Level, Waveform, SOURCE, WAVEFORM};
 use crate::ground::{self, Body, Ground, GroundMode, GroundParams};
@@ -67,6 +67,7 @@ pub const SPEC: ModelSpec = ModelSpec {
         &WHEEL_MASS,
         &WHEELBASE,
         &EXCITER_HEIGHT,
+        &FRICTION,
     ],
     build: |v| {
         if v.word(&BODY) == "planar" {

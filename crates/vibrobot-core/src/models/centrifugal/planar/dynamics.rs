@@ -34,22 +34,34 @@ pub struct Constraints {
     b: [[f64; 5]; MAX_ROWS],
     bias: [f64; MAX_ROWS],
     n: usize,
+    /// `r_w` for a wheel that rolls with its clutch locked, whose rolling row is the frame's
+    /// (see [`Constraints::of`]); 0 otherwise.
+    frame_rolling: [f64; 2],
+}
+
+impl Row {
+    /// Where the row's multiplier sits in [`Solution`].
+    const fn slot(self) -> usize {
+        match self {
+            Row::Normal(i) => i,
+            Row::Rolling(i) => 2 + i,
+            Row::Clutch(i) => 4 + i,
+        }
+    }
 }
 
 /// A solution in one mode: the accelerations `du` (or the velocities after an impulse) and the
-/// multiplier of each row.
+/// multipliers, by [`Row::slot`] (0 for the rows the mode does not have).
 #[derive(Debug, Clone, Copy)]
 pub struct Solution {
     pub du: [f64; 5],
-    rows: [Row; MAX_ROWS],
-    multipliers: [f64; MAX_ROWS],
-    n: usize,
+    multipliers: [f64; 6],
 }
 
 impl Solution {
     /// The multiplier of `row` (0 where the mode has no such row).
     pub fn multiplier(&self, row: Row) -> f64 {
-        self.rows[..self.n].iter().position(|r| *r == row).map_or(0.0, |k| self.multipliers[k])
+        self.multipliers[row.slot()]
     }
 }
 
@@ -65,7 +77,11 @@ impl Constraints {
     /// contact `vy + Omega D_ix = 0` (bias `Omega^2 D_iy`) and, rolling, `t_i u = vx - Omega D_iy
     /// - r_w omega_i = 0` (bias `Omega^2 D_ix`; slipping in sense `s`, the contact's force is
     ///   `N_i (n_i - s mu t_i)` instead); per locked clutch `omega_i + Omega = 0` (one row for a
-    ///   body held on both axles, whose clutches turn alike).
+    ///   body held on both axles, whose clutches turn alike). A rolling wheel with a locked
+    ///   clutch takes `t_i + r_w c_i` (the frame's point at the contact at rest) for its rolling
+    ///   row: both rows act on the wheel's small spin inertia `J`, and together they would make
+    ///   `A M^-1 B^T` nearly singular by `1/J`; their multipliers are then `T_i` and
+    ///   `K_i - r_w T_i`.
     pub fn of(frame: &Frame, pose: &Pose, mode: PlanarMode, pitch_rate: f64) -> Constraints {
         let mut c = Constraints {
             rows: [Row::Normal(0); MAX_ROWS],
@@ -73,15 +89,20 @@ impl Constraints {
             b: [[0.0; 5]; MAX_ROWS],
             bias: [0.0; MAX_ROWS],
             n: 0,
+            frame_rolling: [0.0; 2],
         };
         let w2 = pitch_rate * pitch_rate;
         for (i, d) in pose.axles.iter().enumerate() {
             let normal = [0.0, 1.0, d[0], 0.0, 0.0];
-            let t = rolling_row(frame, pose, i);
+            let mut t = rolling_row(frame, pose, i);
             match mode.wheels[i].contact {
                 Contact::Air => {}
                 Contact::Roll => {
                     c.push(Row::Normal(i), normal, normal, w2 * d[1]);
+                    if mode.clutch_row(i) {
+                        c.frame_rolling[i] = frame.wheel_radius;
+                        (t[2], t[3 + i]) = (t[2] + frame.wheel_radius, 0.0);
+                    }
                     c.push(Row::Rolling(i), t, t, w2 * d[0]);
                 }
                 Contact::Slip(s) => {
@@ -126,22 +147,70 @@ impl Constraints {
         self.solve(minv, *u, rhs)
     }
 
+    /// The response to any applied force where the rows and their biases stand still (the
+    /// body level on both axles): `du = P q`, `lambda = R q`, from the responses to unit forces.
+    pub fn still(&self, minv: &[f64; 5]) -> Still {
+        let mut still = Still { p: [[0.0; 5]; 5], r: [[0.0; 5]; 6] };
+        for k in 0..5 {
+            let mut q = [0.0; 5];
+            q[k] = 1.0;
+            let unit = self.respond(minv, &q);
+            for i in 0..5 {
+                still.p[i][k] = unit.du[i];
+            }
+            for j in 0..6 {
+                still.r[j][k] = unit.multipliers[j];
+            }
+        }
+        still
+    }
+
     /// `base + M^-1 B^T x` with `(A M^-1 B^T) x = rhs`.
     fn solve(&self, minv: &[f64; 5], base: [f64; 5], rhs: [f64; MAX_ROWS]) -> Solution {
         let n = self.n;
+        // The rows' forces as accelerations, M^-1 B^T.
+        let mut wb = [[0.0; 5]; MAX_ROWS];
+        for (w, b) in wb.iter_mut().zip(&self.b).take(n) {
+            *w = std::array::from_fn(|k| minv[k] * b[k]);
+        }
         let mut s = [[0.0; MAX_ROWS]; MAX_ROWS];
         for i in 0..n {
             for j in 0..n {
-                s[i][j] = (0..5).map(|k| self.a[i][k] * minv[k] * self.b[j][k]).sum();
+                s[i][j] = dot(&self.a[i], &wb[j]);
             }
         }
         let mut x = rhs;
         lu_solve(&mut s, &mut x, n);
         let mut du = base;
-        for (k, v) in du.iter_mut().enumerate() {
-            *v += minv[k] * (0..n).map(|j| self.b[j][k] * x[j]).sum::<f64>();
+        for (w, x) in wb.iter().zip(x).take(n) {
+            for (v, w) in du.iter_mut().zip(w) {
+                *v += w * x;
+            }
         }
-        Solution { du, rows: self.rows, multipliers: x, n }
+        let mut multipliers = [0.0; 6];
+        for (row, x) in self.rows[..n].iter().zip(x) {
+            multipliers[row.slot()] = x;
+        }
+        for (i, rw) in self.frame_rolling.iter().enumerate() {
+            multipliers[Row::Clutch(i).slot()] += rw * multipliers[Row::Rolling(i).slot()];
+        }
+        Solution { du, multipliers }
+    }
+}
+
+/// A mode's response to the applied generalized force where its rows stand still
+/// ([`Constraints::still`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Still {
+    p: [[f64; 5]; 5],
+    /// By [`Row::slot`].
+    r: [[f64; 5]; 6],
+}
+
+impl Still {
+    /// The motion and the reactions under `q`.
+    pub fn apply(&self, q: &[f64; 5]) -> Solution {
+        Solution { du: self.p.map(|p| dot(&p, q)), multipliers: self.r.map(|r| dot(&r, q)) }
     }
 }
 

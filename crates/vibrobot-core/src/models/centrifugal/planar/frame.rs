@@ -48,6 +48,8 @@ pub struct Frame {
     pub axles: [[f64; 2]; 2],
     /// `d_E`, m.
     pub exciter: [f64; 2],
+    /// `M^-1`.
+    inverse_mass: [f64; 5],
 }
 
 /// The body pitched by `theta`: `D_f`, `D_r` and `D_E` in the ground's axes, m.
@@ -71,10 +73,13 @@ impl Frame {
         let half = 0.5 * b.wheelbase;
         let lever = b.exciter_height - g;
         let inertia = b.frame_inertia + b.m1 * g * g + b.m2 * lever * lever + wheels * (half * half + e * e);
+        let wheel_inertia = 2.0 * 0.4 * b.wheel_mass * b.wheel_radius * b.wheel_radius;
+        let (m, j) = (1.0 / mass, 1.0 / wheel_inertia);
         Frame {
             mass,
             inertia,
-            wheel_inertia: 2.0 * 0.4 * b.wheel_mass * b.wheel_radius * b.wheel_radius,
+            wheel_inertia,
+            inverse_mass: [m, m, 1.0 / inertia, j, j],
             wheel_radius: b.wheel_radius,
             friction: b.friction,
             axles: [[half, -e], [-half, -e]],
@@ -84,7 +89,8 @@ impl Frame {
 
     /// The offsets pitched by `theta`.
     pub fn pose(&self, theta: f64) -> Pose {
-        let sc = theta.sin_cos();
+        // Level on both axles, the frame does not pitch at all.
+        let sc = if theta == 0.0 { (0.0, 1.0) } else { theta.sin_cos() };
         Pose {
             axles: [rotate(sc, self.axles[0]), rotate(sc, self.axles[1])],
             exciter: rotate(sc, self.exciter),
@@ -98,9 +104,8 @@ impl Frame {
     }
 
     /// The inverse of the mass matrix, diagonal in `u = (vx, vy, Omega, omega_f, omega_r)`.
-    pub fn inverse_mass(&self) -> [f64; 5] {
-        let (m, j) = (1.0 / self.mass, 1.0 / self.wheel_inertia);
-        [m, m, 1.0 / self.inertia, j, j]
+    pub fn inverse_mass(&self) -> &[f64; 5] {
+        &self.inverse_mass
     }
 
     /// The kinetic energy at `u`, J.

@@ -145,7 +145,7 @@ use crate::spec::{BODY, GRAZE_SPEED, ROLLING_DAMPING, ROLLING_RESISTANCE};
 
 use super::unbalance::{Turn, Unbalance};
 use super::{harmonic, motor, CentrifugalParams};
-use dynamics::{rolling_row, Constraints, Row, Solution, U};
+use dynamics::{rolling_row, Constraints, Row, Solution, Still, U};
 use frame::{point_acceleration, point_velocity, Frame, Pose};
 pub use modes::{Contact, PlanarMode, Sense, Surface, Wheel, WHEEL_GRIP, WHEEL_LIFT_OFF, WHEEL_SLIP};
 
@@ -288,6 +288,10 @@ pub struct PlanarRobot {
     /// `g sin(alpha)`, `g cos(alpha)`, m/s^2.
     gs: f64,
     gc: f64,
+    /// The level pose, and each mode's response on both axles (`None`: a mode with a wheel off
+    /// the floor, or not valid).
+    level: Pose,
+    still: Box<[Option<Still>; modes::COUNT]>,
 }
 
 impl PlanarRobot {
@@ -330,6 +334,12 @@ impl PlanarRobot {
         };
         let ground = Ground::new(&GroundParams { flight: true, ..p.ground }, body)?;
         let alpha = p.ground.incline_deg.to_radians();
+        let level = frame.pose(0.0);
+        let still = Box::new(std::array::from_fn(|m| {
+            let mode = PlanarMode::of_index(m);
+            (mode.valid() && mode.contacts() == 2)
+                .then(|| Constraints::of(&frame, &level, mode, 0.0).still(frame.inverse_mass()))
+        }));
         Ok(PlanarRobot {
             params,
             frame,
@@ -338,6 +348,8 @@ impl PlanarRobot {
             rotor: Unbalance { m2: p.m2, r: p.r },
             gs: p.ground.g * alpha.sin(),
             gc: p.ground.g * alpha.cos(),
+            level,
+            still,
         })
     }
 
@@ -348,26 +360,30 @@ impl PlanarRobot {
         [f[0] - m * self.gs, f[1] - m * self.gc, d[0] * f[1] - d[1] * f[0], 0.0, 0.0]
     }
 
-    /// The pose, and the motion and reactions in `mode` at `(t, y)`.
+    /// The pose, and the motion and reactions in `mode` at `(t, y)`. On both axles the body is
+    /// level and its rows stand still, and the mode's response to the applied force is the one
+    /// computed at the start.
     fn solve(&self, mode: PlanarMode, t: f64, y: &[f64]) -> (Pose, Solution) {
+        let turn = Turn::at(&self.excitation, t);
+        if let Some(still) = &self.still[mode.index()] {
+            return (self.level, still.apply(&self.applied(&turn, &self.level)));
+        }
         let pose = self.frame.pose(y[4]);
-        let q = self.applied(&Turn::at(&self.excitation, t), &pose);
+        let q = self.applied(&turn, &pose);
         let rows = Constraints::of(&self.frame, &pose, mode, y[5]);
-        (pose, rows.accelerate(&self.frame.inverse_mass(), &q))
+        (pose, rows.accelerate(self.frame.inverse_mass(), &q))
     }
 
-    /// The rate of the clutch torque of the body held on both axles (`mode`), N m/s: at rest
-    /// the rows and their biases stand still, so the torque follows the rate of the bearing
-    /// force alone.
-    fn held_torque_rate(&self, mode: PlanarMode, t: f64, y: &[f64]) -> f64 {
-        let pose = self.frame.pose(y[4]);
+    /// The rate of the clutch torque of the body held on both axles (`mode`), N m/s: the rows
+    /// stand still, so the torque follows the rate of the bearing force alone.
+    fn held_torque_rate(&self, mode: PlanarMode, t: f64) -> f64 {
         let turn = Turn::at(&self.excitation, t);
         let f = self.rotor.bearing_force(&turn);
         let df = [-turn.w * f[1], turn.w * f[0]];
-        let d = pose.exciter;
+        let d = self.level.exciter;
         let q = [df[0], df[1], d[0] * df[1] - d[1] * df[0], 0.0, 0.0];
-        let rows = Constraints::of(&self.frame, &pose, mode, 0.0);
-        rows.respond(&self.frame.inverse_mass(), &q).multiplier(Row::Clutch(0))
+        let still = self.still[mode.index()].as_ref().expect("a held mode is on both axles");
+        still.apply(&q).multiplier(Row::Clutch(0))
     }
 
     /// The speed of wheel `i`'s rim over the floor, m/s.
@@ -431,7 +447,7 @@ impl HybridSystem for PlanarRobot {
                 Surface::Speed(i) => rw * (u[3 + i] + u[2]) + TOUCH,
                 Surface::SpeedMin(i) => rw * (sol.du[3 + i] + sol.du[2]),
                 Surface::Torque(i) => sol.multiplier(Row::Clutch(i)),
-                Surface::HeldMin => self.held_torque_rate(*mode, t, y),
+                Surface::HeldMin => self.held_torque_rate(*mode, t),
             };
         }
     }

@@ -169,7 +169,7 @@ impl PlanarRobot {
     fn project(&self, mode: PlanarMode, y: &mut [f64]) {
         let pose = self.frame.pose(y[4]);
         let rows = Constraints::of(&self.frame, &pose, mode, y[5]);
-        set_velocities(y, &rows.impulse(&self.frame.inverse_mass(), &velocities(y)).du);
+        set_velocities(y, &rows.impulse(self.frame.inverse_mass(), &velocities(y)).du);
     }
 
     /// Puts the wheels of `mode` that stand on the floor exactly on it, undoing the drift of
@@ -281,7 +281,7 @@ impl PlanarRobot {
         }
         let pose = self.frame.pose(y[4]);
         let (u, minv, mu) = (velocities(y), self.frame.inverse_mass(), self.frame.friction);
-        let impact = |m: PlanarMode| Constraints::of(&self.frame, &pose, m, y[5]).impulse(&minv, &u);
+        let impact = |m: PlanarMode| Constraints::of(&self.frame, &pose, m, y[5]).impulse(minv, &u);
         let hit = pick(mode, proposal, open, |m| {
             if !m.wheels[i].on_floor() {
                 return f64::INFINITY;
