@@ -29,11 +29,15 @@ pub enum Row {
 /// for a slipping wheel's contact, whose force carries its friction), and the biases `-A' u`.
 #[derive(Debug, Clone, Copy)]
 pub struct Constraints {
-    rows: [Row; MAX_ROWS],
+    /// Each row's [`Row::slot`].
+    slots: [u8; MAX_ROWS],
     a: [[f64; 5]; MAX_ROWS],
-    b: [[f64; 5]; MAX_ROWS],
+    /// The rows' forces as accelerations, `M^-1 B^T`.
+    wb: [[f64; 5]; MAX_ROWS],
     bias: [f64; MAX_ROWS],
     n: usize,
+    /// `M^-1`.
+    minv: [f64; 5],
     /// `r_w` for a wheel that rolls with its clutch locked, whose rolling row is the frame's
     /// (see [`Constraints::of`]); 0 otherwise.
     frame_rolling: [f64; 2],
@@ -83,12 +87,14 @@ impl Constraints {
     ///   `A M^-1 B^T` nearly singular by `1/J`; their multipliers are then `T_i` and
     ///   `K_i - r_w T_i`.
     pub fn of(frame: &Frame, pose: &Pose, mode: PlanarMode, pitch_rate: f64) -> Constraints {
+        let minv = frame.inverse_mass();
         let mut c = Constraints {
-            rows: [Row::Normal(0); MAX_ROWS],
+            slots: [0; MAX_ROWS],
             a: [[0.0; 5]; MAX_ROWS],
-            b: [[0.0; 5]; MAX_ROWS],
+            wb: [[0.0; 5]; MAX_ROWS],
             bias: [0.0; MAX_ROWS],
             n: 0,
+            minv: *minv,
             frame_rolling: [0.0; 2],
         };
         let w2 = pitch_rate * pitch_rate;
@@ -98,63 +104,65 @@ impl Constraints {
             match mode.wheels[i].contact {
                 Contact::Air => {}
                 Contact::Roll => {
-                    c.push(Row::Normal(i), normal, normal, w2 * d[1]);
+                    c.push(Row::Normal(i), normal, normal, w2 * d[1], minv);
                     if mode.clutch_row(i) {
                         c.frame_rolling[i] = frame.wheel_radius;
                         (t[2], t[3 + i]) = (t[2] + frame.wheel_radius, 0.0);
                     }
-                    c.push(Row::Rolling(i), t, t, w2 * d[0]);
+                    c.push(Row::Rolling(i), t, t, w2 * d[0], minv);
                 }
                 Contact::Slip(s) => {
                     let force = std::array::from_fn(|k| normal[k] - f64::from(s) * frame.friction * t[k]);
-                    c.push(Row::Normal(i), normal, force, w2 * d[1]);
+                    c.push(Row::Normal(i), normal, force, w2 * d[1], minv);
                 }
             }
         }
         for i in (0..2).filter(|&i| mode.clutch_row(i)) {
             let mut clutch = [0.0, 0.0, 1.0, 0.0, 0.0];
             clutch[3 + i] = 1.0;
-            c.push(Row::Clutch(i), clutch, clutch, 0.0);
+            c.push(Row::Clutch(i), clutch, clutch, 0.0, minv);
         }
         c
     }
 
-    fn push(&mut self, row: Row, a: [f64; 5], b: [f64; 5], bias: f64) {
-        (self.rows[self.n], self.a[self.n], self.b[self.n], self.bias[self.n]) = (row, a, b, bias);
+    fn push(&mut self, row: Row, a: [f64; 5], b: [f64; 5], bias: f64, minv: &[f64; 5]) {
+        let wb = std::array::from_fn(|k| minv[k] * b[k]);
+        (self.slots[self.n], self.a[self.n], self.wb[self.n], self.bias[self.n]) =
+            (row.slot() as u8, a, wb, bias);
         self.n += 1;
     }
 
     /// The accelerations under the applied generalized force `q` and the reactions:
     /// `M du = q + B^T lambda`, `A du = bias`.
-    pub fn accelerate(&self, minv: &[f64; 5], q: &[f64; 5]) -> Solution {
-        let free: [f64; 5] = std::array::from_fn(|k| minv[k] * q[k]);
+    pub fn accelerate(&self, q: &[f64; 5]) -> Solution {
+        let free: [f64; 5] = std::array::from_fn(|k| self.minv[k] * q[k]);
         let rhs = std::array::from_fn(|j| self.bias[j] - dot(&self.a[j], &free));
-        self.solve(minv, free, rhs)
+        self.solve(free, rhs)
     }
 
     /// The response to the generalized force `q` without the biases: `M du = q + B^T lambda`,
     /// `A du = 0` (where the rows stand still, the rates of the reactions for the rate of `q`).
-    pub fn respond(&self, minv: &[f64; 5], q: &[f64; 5]) -> Solution {
-        let free: [f64; 5] = std::array::from_fn(|k| minv[k] * q[k]);
+    pub fn respond(&self, q: &[f64; 5]) -> Solution {
+        let free: [f64; 5] = std::array::from_fn(|k| self.minv[k] * q[k]);
         let rhs = std::array::from_fn(|j| -dot(&self.a[j], &free));
-        self.solve(minv, free, rhs)
+        self.solve(free, rhs)
     }
 
     /// The velocities after the plastic impulses that bring `u` onto the rows:
     /// `M (u+ - u) = B^T Λ`, `A u+ = 0`.
-    pub fn impulse(&self, minv: &[f64; 5], u: &[f64; 5]) -> Solution {
+    pub fn impulse(&self, u: &[f64; 5]) -> Solution {
         let rhs = std::array::from_fn(|j| -dot(&self.a[j], u));
-        self.solve(minv, *u, rhs)
+        self.solve(*u, rhs)
     }
 
     /// The response to any applied force where the rows and their biases stand still (the
     /// body level on both axles): `du = P q`, `lambda = R q`, from the responses to unit forces.
-    pub fn still(&self, minv: &[f64; 5]) -> Still {
+    pub fn still(&self) -> Still {
         let mut still = Still { p: [[0.0; 5]; 5], r: [[0.0; 5]; 6] };
         for k in 0..5 {
             let mut q = [0.0; 5];
             q[k] = 1.0;
-            let unit = self.respond(minv, &q);
+            let unit = self.respond(&q);
             for i in 0..5 {
                 still.p[i][k] = unit.du[i];
             }
@@ -166,13 +174,8 @@ impl Constraints {
     }
 
     /// `base + M^-1 B^T x` with `(A M^-1 B^T) x = rhs`.
-    fn solve(&self, minv: &[f64; 5], base: [f64; 5], rhs: [f64; MAX_ROWS]) -> Solution {
-        let n = self.n;
-        // The rows' forces as accelerations, M^-1 B^T.
-        let mut wb = [[0.0; 5]; MAX_ROWS];
-        for (w, b) in wb.iter_mut().zip(&self.b).take(n) {
-            *w = std::array::from_fn(|k| minv[k] * b[k]);
-        }
+    fn solve(&self, base: [f64; 5], rhs: [f64; MAX_ROWS]) -> Solution {
+        let (n, wb) = (self.n, &self.wb);
         let mut s = [[0.0; MAX_ROWS]; MAX_ROWS];
         for i in 0..n {
             for j in 0..n {
@@ -188,8 +191,8 @@ impl Constraints {
             }
         }
         let mut multipliers = [0.0; 6];
-        for (row, x) in self.rows[..n].iter().zip(x) {
-            multipliers[row.slot()] = x;
+        for (slot, x) in self.slots[..n].iter().zip(x) {
+            multipliers[usize::from(*slot)] = x;
         }
         for (i, rw) in self.frame_rolling.iter().enumerate() {
             multipliers[Row::Clutch(i).slot()] += rw * multipliers[Row::Rolling(i).slot()];

@@ -337,8 +337,7 @@ impl PlanarRobot {
         let level = frame.pose(0.0);
         let still = Box::new(std::array::from_fn(|m| {
             let mode = PlanarMode::of_index(m);
-            (mode.valid() && mode.contacts() == 2)
-                .then(|| Constraints::of(&frame, &level, mode, 0.0).still(frame.inverse_mass()))
+            (mode.valid() && mode.contacts() == 2).then(|| Constraints::of(&frame, &level, mode, 0.0).still())
         }));
         Ok(PlanarRobot {
             params,
@@ -371,7 +370,7 @@ impl PlanarRobot {
         let pose = self.frame.pose(y[4]);
         let q = self.applied(&turn, &pose);
         let rows = Constraints::of(&self.frame, &pose, mode, y[5]);
-        (pose, rows.accelerate(self.frame.inverse_mass(), &q))
+        (pose, rows.accelerate(&q))
     }
 
     /// The rate of the clutch torque of the body held on both axles (`mode`), N m/s: the rows

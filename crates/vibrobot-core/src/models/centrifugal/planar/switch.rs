@@ -63,17 +63,17 @@ fn pick(
             |a: Wheel, b: Wheel| usize::from(a.contact != b.contact) + usize::from(a.locked != b.locked);
         differ(m.wheels[0], proposal.wheels[0]) + differ(m.wheels[1], proposal.wheels[1])
     };
-    let mut candidates: Vec<PlanarMode> =
-        (0..COUNT).map(PlanarMode::of_index).filter(|m| m.valid() && keeps(*m)).collect();
-    candidates.sort_by_key(|m| (distance(*m), m.index()));
     let mut best = (f64::INFINITY, proposal);
-    for m in candidates {
-        let v = violation(m);
-        if v == 0.0 {
-            return m;
-        }
-        if v < best.0 {
-            best = (v, m);
+    for d in 0..=4 {
+        let candidates = (0..COUNT).map(PlanarMode::of_index);
+        for m in candidates.filter(|m| m.valid() && keeps(*m) && distance(*m) == d) {
+            let v = violation(m);
+            if v == 0.0 {
+                return m;
+            }
+            if v < best.0 {
+                best = (v, m);
+            }
         }
     }
     best.1
@@ -169,7 +169,7 @@ impl PlanarRobot {
     fn project(&self, mode: PlanarMode, y: &mut [f64]) {
         let pose = self.frame.pose(y[4]);
         let rows = Constraints::of(&self.frame, &pose, mode, y[5]);
-        set_velocities(y, &rows.impulse(self.frame.inverse_mass(), &velocities(y)).du);
+        set_velocities(y, &rows.impulse(&velocities(y)).du);
     }
 
     /// Puts the wheels of `mode` that stand on the floor exactly on it, undoing the drift of
@@ -280,8 +280,8 @@ impl PlanarRobot {
             proposal.wheels[i].locked = proposal.wheels[j].locked;
         }
         let pose = self.frame.pose(y[4]);
-        let (u, minv, mu) = (velocities(y), self.frame.inverse_mass(), self.frame.friction);
-        let impact = |m: PlanarMode| Constraints::of(&self.frame, &pose, m, y[5]).impulse(minv, &u);
+        let (u, mu) = (velocities(y), self.frame.friction);
+        let impact = |m: PlanarMode| Constraints::of(&self.frame, &pose, m, y[5]).impulse(&u);
         let hit = pick(mode, proposal, open, |m| {
             if !m.wheels[i].on_floor() {
                 return f64::INFINITY;
