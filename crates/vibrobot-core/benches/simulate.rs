@@ -1,7 +1,8 @@
 //! `cargo bench -p vibrobot-core`: compute time of the paper's 3-s scenarios, and of the coil-
 //! and motor-driven robots of `scenarios/solenoid_coil_12v.toml`,
 //! `scenarios/centrifugal_motor_12v_gearmotor.toml`, `scenarios/motor_slope.toml` and
-//! `scenarios/motor_coulomb.toml` (their values repeated below; each run 3 s).
+//! `scenarios/motor_coulomb.toml` (their values repeated below; each run 3 s), and of the
+//! centrifugal robot's planar body below lift-off (6 Hz) and hopping (12 Hz).
 //!
 //! Each case is run `REPS` times after `WARMUP` untimed runs; the median and the fastest wall time are
 //! printed with the step and right-hand-side counts. "record" runs also sample the dense
@@ -24,7 +25,7 @@ use vibrobot_core::models::solenoid::{
     self, BodyInertia, SolenoidParams, SolenoidRobot, BODY_INERTIA, C1, DELTA0, K1,
 };
 use vibrobot_core::models::{centrifugal::motor, solenoid::coil};
-use vibrobot_core::spec::{Key, Value, Values, FREQUENCY, M2};
+use vibrobot_core::spec::{Key, Value, Values, BODY, FREQUENCY, M2};
 use vibrobot_core::{simulate, Method, Options, RecordOptions};
 
 const REPS: usize = 300;
@@ -183,6 +184,8 @@ fn main() {
     // scenarios/solenoid_damped.toml: Fig. 7's robot with plunger damping and rolling damping.
     let damped =
         Solenoid::new(SolenoidParams { c1: 0.5, damping_n_s_m: 2.0, ..SolenoidParams::default() }).unwrap();
+    let planar_6 = built(&centrifugal::SPEC, &[(&BODY, "planar")], &[], &[]);
+    let planar_12 = built(&centrifugal::SPEC, &[(&BODY, "planar")], &[(&FREQUENCY, 12.0)], &[]);
     println!("exact solver beside DOP853 at rtol = 1e-9, no observer, {REPS} interleaved pairs");
     versus("solenoid 6 Hz (Fig. 7), 3 s", &solenoid, 3.0);
     versus("solenoid_damped, 10 s", &damped, 10.0);
@@ -198,6 +201,8 @@ fn main() {
             bench("gearmotor, 5 deg slope", &motor_slope, m, keep);
             bench("gearmotor 70 rad/s, dry, flight", &motor_coulomb_flight, m, keep);
             bench("capsule 6 Hz (capsule_forward)", &capsule, m, keep);
+            bench("centrifugal planar body 6 Hz", &planar_6, m, keep);
+            bench("centrifugal planar body 12 Hz", &planar_12, m, keep);
         }
     }
 }

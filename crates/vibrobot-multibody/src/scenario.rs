@@ -21,10 +21,7 @@ pub fn params(s: &Scenario) -> Result<(MultibodyParams, Vec<String>), ScenarioEr
     notes.retain(|n| !MULTIBODY.iter().any(|k| n.starts_with(&format!("{} is ignored", k.path))));
     let v = &s.values;
     for key in [&BODY, &PITCH_INERTIA].into_iter().filter(|k| v.has(k)) {
-        notes.push(format!(
-            "{} is ignored by the multibody model (its frame is the box of the geometry keys)",
-            key.path
-        ));
+        notes.push(format!("{} is ignored by the multibody model (its frame is a box of mass m1)", key.path));
     }
     if v.has(&ROLLING_RESISTANCE) || v.has(&ROLLING_DAMPING) {
         notes.push(format!(

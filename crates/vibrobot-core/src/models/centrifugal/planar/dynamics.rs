@@ -177,9 +177,9 @@ impl Constraints {
     fn solve(&self, base: [f64; 5], rhs: [f64; MAX_ROWS]) -> Solution {
         let (n, wb) = (self.n, &self.wb);
         let mut s = [[0.0; MAX_ROWS]; MAX_ROWS];
-        for i in 0..n {
-            for j in 0..n {
-                s[i][j] = dot(&self.a[i], &wb[j]);
+        for (row, a) in s.iter_mut().zip(&self.a).take(n) {
+            for (entry, w) in row.iter_mut().zip(wb).take(n) {
+                *entry = dot(a, w);
             }
         }
         let mut x = rhs;
@@ -228,12 +228,14 @@ fn lu_solve(s: &mut [[f64; MAX_ROWS]; MAX_ROWS], b: &mut [f64; MAX_ROWS], n: usi
         let p = (j..n).max_by(|&a, &c| s[a][j].abs().total_cmp(&s[c][j].abs())).unwrap_or(j);
         s.swap(j, p);
         b.swap(j, p);
-        for i in j + 1..n {
-            let f = s[i][j] / s[j][j];
-            for k in j..n {
-                s[i][k] -= f * s[j][k];
+        let (pivot, below) = s.split_at_mut(j + 1);
+        let pivot = &pivot[j];
+        for (i, row) in below.iter_mut().enumerate().take(n - j - 1) {
+            let f = row[j] / pivot[j];
+            for (x, p) in row[j..n].iter_mut().zip(&pivot[j..n]) {
+                *x -= f * p;
             }
-            b[i] -= f * b[j];
+            b[j + 1 + i] -= f * b[j];
         }
     }
     for i in (0..n).rev() {

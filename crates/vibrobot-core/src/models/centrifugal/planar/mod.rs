@@ -6,7 +6,7 @@
 //!
 //! # Body
 //!
-//! The chassis is the multibody model's ([`crate::chassis`]; mass properties in [`frame`]):
+//! The chassis is the multibody model's ([`crate::chassis`]; mass properties in `frame.rs`):
 //! the frame (mass `m1`, pitch inertia `I_C` about its centre, key [`PITCH_INERTIA`]) carries
 //! the rotor's mass `m2` at the rotor axle, `h` above its centre, and two wheels per axle (each
 //! of mass `m_w` and radius `r_w`, a solid sphere) half the wheelbase `L` ahead and behind, `a`
@@ -45,7 +45,7 @@
 //! b = Omega^2 (D_iy, D_ix, 0) for the rows n_i, t_i, c_i               (the rows' -A' u)
 //! ```
 //!
-//! (`lambda = (A M^-1 B^T)^-1 (b - A M^-1 Q)`, [`dynamics`]; `mu` is `multibody.friction`).
+//! (`lambda = (A M^-1 B^T)^-1 (b - A M^-1 Q)`, `dynamics.rs`; `mu` is `multibody.friction`).
 //! The clutch lets a wheel turn only forward relative to the frame, `r_w (omega_i + Omega) >=
 //! 0`: for a rolling wheel the forward speed of the frame's point at the wheel's contact,
 //! `vx - Omega (D_iy - r_w)` (the axle's forward speed `vx - Omega D_iy`, up to the frame's own
@@ -55,8 +55,8 @@
 //! split of the held body's tangential force between its wheels is then not determined, and
 //! its friction cone is that of the pair, `|T_f + T_r| <= mu (N_f + N_r)`.
 //!
-//! Friction is needed, not only the multibody model's match: a rolling wheel with spin inertia
-//! takes a tangential force `T_i` from the floor whatever its load, and without a bound on it a
+//! Friction is needed for more than the match with the multibody model: a rolling wheel with
+//! spin inertia takes a tangential force `T_i` from the floor whatever its load, and without a bound on it a
 //! wheel whose load falls to zero can neither stay nor leave (leaving removes `T_i`'s moment,
 //! which pushes it back down). With the bound the wheel slips first, and leaves at `N_i = 0`
 //! with nothing to remove.
@@ -64,7 +64,7 @@
 //! # Modes and guards
 //!
 //! Each wheel rolls, slips forward or backward, or is off the floor, its clutch free or locked
-//! ([`modes`]). The guards of a mode, in order:
+//! (`modes.rs`). The guards of a mode, in order:
 //!
 //! ```text
 //! wheel rolling        N_i falling through 0; mu N_i +- T_i falling through 0     lift-off; slip
@@ -87,7 +87,7 @@
 //! `N_i >= 0`, rolling within the cone, slipping the way the rim moves (from rest: the way it
 //! starts to move), `K_i >= 0`; inactive ones with `h_i'' >= 0` or `omega_i' + Omega' >= 0`. It
 //! is a small complementarity problem, solved by trying the candidates nearest the event's own
-//! change first ([`switch`]). The velocities are first brought onto the rows they keep (the drift
+//! change first (`switch.rs`). The velocities are first brought onto the rows they keep (the drift
 //! of the integration; the plastic impulse of a lock or a grip), and the wheels on the floor are
 //! put on it. A lock whose clutch then needs no torque is a graze (the clutch stays free).
 //!
@@ -115,14 +115,36 @@
 //! `tau w` for the axle's acceleration. Rolling and locked rows do no work; a slipping wheel
 //! loses `mu N_i |t_i u|` (`friction_j`); the jumps lose what the energy chapter books.
 //!
+//! On both axles the body is level and its rows stand still, so each such mode's response to
+//! the applied force is a constant matrix, computed once (`dynamics.rs`).
+//!
 //! # Limits and refusals
 //!
-//! With massless wheels and a pitch inertia so large that the frame cannot pitch, the body is
-//! the point mass below lift-off (`M a1 = F_x` rolling, held otherwise): `tests/planar.rs`
-//! checks that the trajectories agree. Refused with an error naming the key: the DC motor
-//! (`excitation.source`), dry friction of the body (`ground.law = "coulomb"`), rolling
-//! resistance, and the solenoid robot (`robot.body`). The body leaves the floor wherever its
-//! loads fall to zero (`ground.flight` does not apply).
+//! With massless wheels, a pitch inertia so large that the frame cannot pitch and friction that
+//! never lets go, the body is the point mass below lift-off (`M a1 = F_x` rolling, held
+//! otherwise); on both rolling wheels it is the point mass of `m1 + m2 + 4 m_w (1 + 2/5)`:
+//! `tests/planar.rs` checks both against the point mass and its closed form. Refused with an
+//! error naming the key: the DC motor (`excitation.source`), dry friction of the body
+//! (`ground.law = "coulomb"`), rolling resistance, and the solenoid robot (`robot.body`). The
+//! body leaves the floor wherever its loads fall to zero (`ground.flight` does not apply).
+//!
+//! # Against the multibody model
+//!
+//! 3-s displacement of the paper's robot from rest, m (this model at DOP853, rtol 1e-9; the
+//! multibody model at its default step 1e-4 s; the study crate's `planar_vs_multibody`
+//! measurement, which the user guide's planar chapter tabulates in full):
+//!
+//! ```text
+//! f, Hz      9      9.5    10     10.5   11     11.5   12     12.5   13     13.5   14
+//! multibody  0.3678 0.3931 0.4096 0.4356 0.5430 0.7024 0.7591 0.8428 0.8548 0.7963 0.8217
+//! planar     0.3682 0.3935 0.4100 0.4349 0.5587 0.6613 0.7406 0.7883 0.7901 0.7924 0.7853
+//!   gap, %   +0.1   +0.1   +0.1   -0.2   +2.9   -5.8   -2.4   -6.5   -7.6   -0.5   -4.4
+//! point mass, flight, gap to multibody, %
+//!            +9.8   +9.8   +9.9   +9.7   -8.7   -25.5  -28.8  -32.6  -31.5  -23.8  -28.1
+//! ```
+//!
+//! (the multibody robot moves by up to 11 % between steps of 1e-4 and 2.5e-5 s above
+//! lift-off; with the rotor axle at the frame's centre this model stays within 5.3 % of it).
 
 mod dynamics;
 mod frame;
@@ -230,9 +252,10 @@ impl Default for PlanarParams {
     }
 }
 
-/// `expected` for a key whose `value` the planar body does not take.
-fn refused(key: &'static Key, value: &dyn std::fmt::Display, expected: &str) -> ParamError {
-    ParamError::new(key.path, value, format!("{expected} for {} = planar", BODY.path))
+/// The error of a key whose `value` the planar body does not take: it must be `expected`,
+/// and `why`.
+fn refused(key: &'static Key, value: &dyn std::fmt::Display, expected: &str, why: &str) -> ParamError {
+    ParamError::new(key.path, value, format!("{expected} for {} = planar ({why})", BODY.path))
 }
 
 /// Builds the planar body (the centrifugal spec's build for `robot.body = "planar"`): refuses
@@ -243,18 +266,19 @@ pub fn build(v: &Values) -> Result<Built, ParamError> {
         return Err(refused(
             &SOURCE,
             &source,
-            "force (the rotor at constant speed; the DC motor drives the point mass only)",
+            "force",
+            "the rotor at constant speed; the DC motor drives the point mass only",
         ));
     }
     harmonic(v)?;
     let law = v.word(&ground::LAW);
     if law != "clutch" {
-        return Err(refused(&ground::LAW, &law, "clutch (dry friction is the point mass's)"));
+        return Err(refused(&ground::LAW, &law, "clutch", "dry friction of the body is the point mass's"));
     }
     for key in [&ROLLING_RESISTANCE, &ROLLING_DAMPING] {
         let x = v.real(key);
         if x != 0.0 {
-            return Err(refused(key, &x, "0 (rolling resistance is the point mass's)"));
+            return Err(refused(key, &x, "0", "rolling resistance is the point mass's"));
         }
     }
     let mut built = Built::new(PlanarRobot::new(PlanarParams::from_values(v))?);
