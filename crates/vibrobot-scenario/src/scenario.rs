@@ -428,6 +428,8 @@ mod tests {
 [robot]
 kind = "solenoid"
 model = "lumped"
+body = "point"
+pitch_inertia_kg_m2 = 0.0024
 m1 = 1.05
 m2 = 0.1
 r = 0.028
