@@ -2,15 +2,19 @@
 //! and on both wheels the closed form with the wheels' inertia), its energy balance, its keys
 //! and what it refuses.
 
+use std::ops::ControlFlow;
+
 use vibrobot_core::chassis::{FRICTION, WHEEL_MASS, WHEEL_RADIUS};
+use vibrobot_core::driver::{Event, Observer, Segment};
 use vibrobot_core::energy::{EnergySummary, JumpLoss, Loss};
 use vibrobot_core::excitation::SOURCE;
 use vibrobot_core::ground::{self, INCLINE, LAW, LIFT_OFF};
 use vibrobot_core::model::Model;
+use vibrobot_core::model::Robot;
 use vibrobot_core::models::centrifugal::motor::{NO_LOAD_SPEED, ROTOR_INERTIA, STALL_TORQUE};
-use vibrobot_core::models::centrifugal::planar::{PlanarRobot, PITCH_INERTIA, WHEEL_SLIP};
+use vibrobot_core::models::centrifugal::planar::{PlanarMode, PlanarRobot, PITCH_INERTIA, WHEEL_SLIP};
 use vibrobot_core::spec::{Key, Value, Values, BODY, FREQUENCY, M1, M2, PHASE, R, ROLLING_RESISTANCE};
-use vibrobot_core::{reference, registry, Method, Options, RecordOptions, Run};
+use vibrobot_core::{reference, registry, simulate, Method, Options, RecordOptions, Run};
 
 /// The centrifugal robot of `body` with `reals` set (the rest at their defaults).
 fn robot(body: &'static str, reals: &[(&'static Key, f64)]) -> Model {
@@ -116,6 +120,53 @@ fn the_energy_balance_closes_through_hops_slips_and_landings() {
     assert!(out.summary.stats.event_count(WHEEL_SLIP) > 0);
     let friction = out.summary.energy.as_ref().unwrap().losses[Loss::Friction as usize].1;
     assert!(friction > 0.0, "slipping wheels lose energy to friction");
+}
+
+/// Sums, over the landings of a run, the frame's own energy lost: kinetic `1/2 u^T M u` and
+/// gravitational `M g y cos(alpha)` just before the jump less just after (the rotor's terms
+/// left out, which the drive's impulsive work keeps).
+struct FrameLoss<'r> {
+    robot: &'r PlanarRobot,
+    before: Vec<f64>,
+    lost: f64,
+}
+
+impl FrameLoss<'_> {
+    fn energy(&self, y: &[f64]) -> f64 {
+        let f = &self.robot.frame;
+        let g = self.robot.params.centrifugal.ground.g;
+        f.kinetic(&[y[1], y[3], y[5], y[6], y[7]]) + f.mass * g * y[2]
+    }
+}
+
+impl Observer<PlanarRobot> for FrameLoss<'_> {
+    fn on_step(&mut self, _: &PlanarRobot, _: &PlanarMode, segment: &impl Segment) -> ControlFlow<()> {
+        segment.eval(segment.t1(), &mut self.before);
+        ControlFlow::Continue(())
+    }
+
+    fn on_event(&mut self, event: &Event) {
+        if [ground::LANDING, ground::WHEEL_LANDING].contains(&event.kind) {
+            self.lost += self.energy(&self.before) - self.energy(&event.y);
+        }
+        self.before.clone_from(&event.y);
+    }
+}
+
+#[test]
+fn a_landing_loses_the_frames_energy_and_the_drive_keeps_the_rotors() {
+    // The energy account books a jump's loss as the stored energy lost plus the drive's
+    // impulsive work; with the rotor's work right, that is the frame's own energy lost.
+    for f in [11.0, 12.0, 14.0] {
+        let model = robot("planar", &[(&FREQUENCY, f)]);
+        let r: &PlanarRobot = model.downcast().unwrap();
+        let booked = run(&model, 3.0, &Options::default()).summary.energy.unwrap();
+        let booked = booked.losses.iter().find(|(n, _)| *n == JumpLoss::PlasticLanding.name()).unwrap().1;
+        let mut direct = FrameLoss { robot: r, before: r.rest_state(), lost: 0.0 };
+        simulate(r, 0.0, &r.rest_state(), 3.0, &Options::default(), &mut direct).unwrap();
+        println!("{f} Hz: landings lose {booked:.9} J booked, {:.9} J of the frame's energy", direct.lost);
+        assert!((booked - direct.lost).abs() < 1e-9 * booked, "{f} Hz: {booked} vs {}", direct.lost);
+    }
 }
 
 #[test]
