@@ -63,6 +63,11 @@ pub struct Solution {
 }
 
 impl Solution {
+    /// The motion without rows (off the floor, the clutches free): `du = M^-1 q`.
+    pub fn free(minv: &[f64; 5], q: &[f64; 5]) -> Solution {
+        Solution { du: std::array::from_fn(|k| minv[k] * q[k]), multipliers: [0.0; 6] }
+    }
+
     /// The multiplier of `row` (0 where the mode has no such row).
     pub fn multiplier(&self, row: Row) -> f64 {
         self.multipliers[row.slot()]
@@ -99,11 +104,15 @@ impl Constraints {
         };
         let w2 = pitch_rate * pitch_rate;
         for (i, d) in pose.axles.iter().enumerate() {
+            let sense = match mode.wheels[i].contact {
+                Contact::Air => continue,
+                Contact::Roll => None,
+                Contact::Slip(s) => Some(f64::from(s)),
+            };
             let normal = [0.0, 1.0, d[0], 0.0, 0.0];
             let mut t = rolling_row(frame, pose, i);
-            match mode.wheels[i].contact {
-                Contact::Air => {}
-                Contact::Roll => {
+            match sense {
+                None => {
                     c.push(Row::Normal(i), normal, normal, w2 * d[1], minv);
                     if mode.clutch_row(i) {
                         c.frame_rolling[i] = frame.wheel_radius;
@@ -111,8 +120,8 @@ impl Constraints {
                     }
                     c.push(Row::Rolling(i), t, t, w2 * d[0], minv);
                 }
-                Contact::Slip(s) => {
-                    let force = std::array::from_fn(|k| normal[k] - f64::from(s) * frame.friction * t[k]);
+                Some(s) => {
+                    let force = std::array::from_fn(|k| normal[k] - s * frame.friction * t[k]);
                     c.push(Row::Normal(i), normal, force, w2 * d[1], minv);
                 }
             }

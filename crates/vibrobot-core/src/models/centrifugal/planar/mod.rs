@@ -393,8 +393,12 @@ impl PlanarRobot {
         }
         let pose = self.frame.pose(y[4]);
         let q = self.applied(&turn, &pose);
-        let rows = Constraints::of(&self.frame, &pose, mode, y[5]);
-        (pose, rows.accelerate(&q))
+        if active_rows(mode) {
+            let rows = Constraints::of(&self.frame, &pose, mode, y[5]);
+            (pose, rows.accelerate(&q))
+        } else {
+            (pose, Solution::free(self.frame.inverse_mass(), &q))
+        }
     }
 
     /// The rate of the clutch torque of the body held on both axles (`mode`), N m/s: the rows
@@ -413,6 +417,11 @@ impl PlanarRobot {
     fn rim_speed(&self, pose: &Pose, i: usize, u: &[f64; 5]) -> f64 {
         rolling_row(&self.frame, pose, i).iter().zip(u).map(|(a, b)| a * b).sum()
     }
+}
+
+/// Whether `mode` has constraint rows: a wheel on the floor or a clutch locked.
+fn active_rows(mode: PlanarMode) -> bool {
+    mode.wheels.iter().any(|w| w.on_floor() || w.locked)
 }
 
 /// The generalized velocities of the state `y`.
