@@ -13,6 +13,7 @@ use vibrobot_core::model::Model;
 use vibrobot_core::model::Robot;
 use vibrobot_core::models::centrifugal::motor::{NO_LOAD_SPEED, ROTOR_INERTIA, STALL_TORQUE};
 use vibrobot_core::models::centrifugal::planar::{PlanarMode, PlanarRobot, PITCH_INERTIA, WHEEL_SLIP};
+use vibrobot_core::sensitivity::Parameter;
 use vibrobot_core::spec::{Key, Value, Values, BODY, FREQUENCY, M1, M2, PHASE, R, ROLLING_RESISTANCE};
 use vibrobot_core::{reference, registry, simulate, Method, Options, RecordOptions, Run};
 
@@ -166,6 +167,34 @@ fn a_landing_loses_the_frames_energy_and_the_drive_keeps_the_rotors() {
         simulate(r, 0.0, &r.rest_state(), 3.0, &Options::default(), &mut direct).unwrap();
         println!("{f} Hz: landings lose {booked:.9} J booked, {:.9} J of the frame's energy", direct.lost);
         assert!((booked - direct.lost).abs() < 1e-9 * booked, "{f} Hz: {booked} vs {}", direct.lost);
+    }
+}
+
+#[test]
+fn parameter_sensitivities_through_slips_and_hops_match_differences() {
+    // d y(1 s) / d m1 through every event (the saltation matrices of lift-offs, slips, locks and
+    // landings), against Richardson-extrapolated central differences of whole runs.
+    let p = 1.05;
+    for f in [6.0, 11.0, 12.0, 13.0] {
+        let at = |m1: f64| robot("planar", &[(&FREQUENCY, f), (&M1, m1)]);
+        let h = 1e-6 * p;
+        let (base, plus, minus) = (at(p), at(p + h), at(p - h));
+        let sens = base.parameter_sensitivity(
+            &[Parameter { plus: &plus, minus: &minus, h }],
+            1.0,
+            &Options::default(),
+        );
+        let dy_dp = sens.unwrap().dy_dp.remove(0);
+        let end = |m1: f64| run(&at(m1), 1.0, &tight()).summary.final_state;
+        let quotient = |step: f64| -> Vec<f64> {
+            end(p + step).iter().zip(end(p - step)).map(|(a, b)| (a - b) / (2.0 * step)).collect()
+        };
+        let (coarse, fine) = (quotient(1e-4 * p), quotient(0.5e-4 * p));
+        let fd: Vec<f64> = coarse.iter().zip(&fine).map(|(c, f)| (4.0 * f - c) / 3.0).collect();
+        let scale = fd.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let worst = dy_dp.iter().zip(&fd).map(|(a, b)| (a - b).abs() / scale).fold(0.0, f64::max);
+        println!("{f} Hz: dx1/dm1 {:.9} (differences {:.9}), worst component {worst:.1e}", dy_dp[0], fd[0]);
+        assert!(worst < 1e-6, "{f} Hz: {dy_dp:?} vs {fd:?}");
     }
 }
 

@@ -42,9 +42,13 @@ fn short(x: f64) -> f64 {
     (-x).max(0.0)
 }
 
+/// A candidate this close to consistent is (N, m/s^2, rad/s^2, N s): at the state an event has
+/// just crossed to, both sides of the surface are consistent but for round-off.
+const CONSISTENT: f64 = 1e-8;
+
 /// The valid mode that keeps `mode`'s elements outside `open` and has the least `violation`:
-/// the first with none, trying those nearest `proposal` (fewest wheels' contacts and clutches
-/// changed) first.
+/// the first within [`CONSISTENT`] of none, trying those nearest `proposal` (fewest wheels'
+/// contacts and clutches changed) first, so that at an event's surface the event's change wins.
 fn pick(
     mode: PlanarMode,
     proposal: PlanarMode,
@@ -68,7 +72,7 @@ fn pick(
         let candidates = (0..COUNT).map(PlanarMode::of_index);
         for m in candidates.filter(|m| m.valid() && keeps(*m) && distance(*m) == d) {
             let v = violation(m);
-            if v == 0.0 {
+            if v <= CONSISTENT {
                 return m;
             }
             if v < best.0 {
@@ -172,16 +176,12 @@ impl PlanarRobot {
         set_velocities(y, &rows.impulse(&velocities(y)).du);
     }
 
-    /// Puts the wheels of `mode` that stand on the floor exactly on it, undoing the drift of
-    /// the integration: on both, `y = theta = 0`; on one, `y` so that its clearance is 0.
+    /// Puts a body of `mode` with both wheels on the floor exactly on it, level: `y = theta =
+    /// 0`, undoing the drift of the integration (on one wheel the drift, of the order of the
+    /// tolerance, stays below the landing depth [`TOUCH`]).
     pub(super) fn place(&self, mode: PlanarMode, y: &mut [f64]) {
-        match (mode.wheels[0].on_floor(), mode.wheels[1].on_floor()) {
-            (true, true) => (y[2], y[4]) = (0.0, 0.0),
-            (true, false) | (false, true) => {
-                let i = usize::from(!mode.wheels[0].on_floor());
-                y[2] -= self.frame.clearance(&self.frame.pose(y[4]), i, y[2]);
-            }
-            (false, false) => {}
+        if mode.contacts() == 2 {
+            (y[2], y[4]) = (0.0, 0.0);
         }
     }
 
