@@ -87,9 +87,12 @@
 //! `N_i >= 0`, rolling within the cone, slipping the way the rim moves (from rest: the way it
 //! starts to move), `K_i >= 0`; inactive ones with `h_i'' >= 0` or `omega_i' + Omega' >= 0`. It
 //! is a small complementarity problem, solved by trying the candidates nearest the event's own
-//! change first (`switch.rs`). The velocities are first brought onto the rows they keep (the drift
-//! of the integration; the plastic impulse of a lock or a grip), and the wheels on the floor are
-//! put on it. A lock whose clutch then needs no torque is a graze (the clutch stays free).
+//! change first (`switch.rs`); at the state an event has just crossed to, both sides are
+//! consistent but for round-off, and a candidate within 1e-8 of consistent counts as such, so
+//! that the event's own change wins. The velocities are first brought onto the rows they keep
+//! (the drift of the integration; the plastic impulse of a lock or a grip), and a body on both
+//! wheels is put back on the floor, level. A lock whose clutch then needs no torque is a graze
+//! (the clutch stays free).
 //!
 //! Landing (plastic impact). The landing wheel's rows, the other wheel's if it is on the floor,
 //! and each clutch, locked or free, take impulses `Λ`:
@@ -145,6 +148,9 @@
 //!
 //! (the multibody robot moves by up to 11 % between steps of 1e-4 and 2.5e-5 s above
 //! lift-off; with the rotor axle at the frame's centre this model stays within 5.3 % of it).
+//!
+//! A 3-s run (sampled at 2000 Hz, release build) took 1.3 ms at 6 Hz, 5.6 ms at 12 Hz and
+//! 6.9 ms at 14 Hz (the fastest of 150 on a shared 2-core VM; the point mass 0.7–1.5 ms).
 
 mod dynamics;
 mod frame;
