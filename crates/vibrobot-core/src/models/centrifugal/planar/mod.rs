@@ -186,7 +186,7 @@ real_key!(
     "pitch inertia of the frame alone about its centre, planar body (default: the multibody model's 0.16 x 0.04 m frame box of mass m1)"
 );
 
-/// The keys only the planar body reads.
+/// The keys the planar body reads and the point mass does not.
 const PLANAR_KEYS: [&Key; 6] =
     [&PITCH_INERTIA, &WHEEL_RADIUS, &WHEEL_MASS, &WHEELBASE, &EXCITER_HEIGHT, &FRICTION];
 
