@@ -15,7 +15,8 @@
 //!   law, rolling), dry friction `mu_k W |v1|` (Coulomb law, slipping), the plunger damper
 //!   `c1 d'^2`, the buffer's damping `(F_c - k2 delta^n) delta'` (closed: the Kelvin–Voigt or
 //!   Hunt–Crossley damper; clamped: the elastic energy the rubber gives up while it pushes
-//!   nothing), the coil's `R i^2` and the bearing's `b Omega^2`;
+//!   nothing, booked exactly as the potential's difference over each step,
+//!   [`crate::model::Robot::step_losses`]), the coil's `R i^2` and the bearing's `b Omega^2`;
 //! - at jumps ([`JumpLoss`]): a reset of the state (a plastic landing's `y' := 0` with the
 //!   law's friction impulse; a clutch lock's `v1 := 0`, a diode's `i := 0`) loses
 //!   `E- + W_impulsive - E+`, booked at the jump, where `W_impulsive` is the work of a
@@ -196,7 +197,13 @@ impl Meter {
                 }
             }
         }
+        let mut exact = Power::default();
+        seg.eval(t0, &mut self.y);
         seg.eval(t1, &mut self.last_y);
+        robot.step_losses(mode, &self.y, &self.last_y, &mut exact);
+        for (acc, lost) in self.losses.iter_mut().zip(exact.loss) {
+            *acc += lost;
+        }
         if let Some(dt) = self.sample_dt {
             if self.samples.last().is_none_or(|s| t1 - s.t >= dt) {
                 let stored = robot.stored_energy(t1, &self.last_y).total() - self.start.total();

@@ -52,6 +52,10 @@ pub trait Robot: HybridSystem + Debug + Send + Sync + 'static {
     }
     /// The actuator's power and each dissipation rate in `mode` at `(t, y)`.
     fn power(&self, mode: &Self::Mode, t: f64, y: &[f64]) -> Power;
+    /// Losses over one step in `mode` from `y0` to `y1` that are a difference of a function of
+    /// the state, booked exactly rather than by quadrature of a rate in [`Self::power`] (whose
+    /// rate in that mode then leaves them out): added to `losses`, J, by [`crate::energy::Loss`].
+    fn step_losses(&self, _mode: &Self::Mode, _y0: &[f64], _y1: &[f64], _losses: &mut Power) {}
     /// The actuator's work in a jump at `t` from `before` to `after`, J: an impulse that a
     /// kinematic drive supplies to keep its prescribed motion (a finite force or torque
     /// supplies none, the default).

@@ -6,7 +6,7 @@ use std::f64::consts::TAU;
 use vibrobot_core::energy::Loss;
 use vibrobot_core::ground::{self, GroundParams, LawKind};
 use vibrobot_core::models::centrifugal::{CentrifugalParams, CentrifugalRobot};
-use vibrobot_core::models::solenoid::{SolenoidParams, SolenoidRobot};
+use vibrobot_core::models::solenoid::{ContactLaw, SolenoidParams, SolenoidRobot};
 use vibrobot_core::{run, Options, RecordOptions};
 
 fn record(sample_hz: f64) -> RecordOptions {
@@ -206,4 +206,30 @@ fn motor_on_dry_friction_and_in_flight_balances_its_energy() {
         assert_eq!(loss("plastic_landing_j") > 0.0, flight, "{name}, {law}");
         assert!(rel < 1e-7, "{name}, {law}: residual {:e} J is {rel:e} of the input work", e.residual_j);
     }
+}
+
+#[test]
+fn a_clamping_hunt_crossley_buffer_books_the_energy_it_gives_up_exactly() {
+    // Exponent n < 2 and a buffer that clamps (1 + lambda delta' < 0 as the plunger leaves):
+    // while clamped it pushes nothing and gives up its elastic energy k2 delta^(n+1) / (n+1),
+    // whose rate -k2 delta^n delta' is not smooth at delta = 0. Integrated by quadrature the
+    // account was left 3.9e-5 J short whatever the tolerance; booked as the difference of the
+    // potential over each step the residual falls with the tolerance.
+    let p = SolenoidParams {
+        k1: 22.0,
+        k2: 2402.811414134754,
+        contact_law: ContactLaw::HuntCrossley { exponent: 1.25, damping_s_m: 0.8 },
+        delta0: 0.009,
+        frequency_hz: 6.0,
+        amplitude_n: 12.0,
+        ..SolenoidParams::default()
+    };
+    let robot = SolenoidRobot::new(p).unwrap();
+    let opts = Options { rtol: 1e-12, ..Options::default() };
+    let out = run(&robot, 2.0, &opts, &record(100.0)).unwrap();
+    let clamps = out.events.iter().filter(|e| e.kind.name() == "contact_clamp").count();
+    let e = out.summary.energy.unwrap();
+    println!("{clamps} clamps, input {:e} J, residual {:e} J", e.input_work_j, e.residual_j);
+    assert!(clamps > 5, "{clamps} clamps");
+    assert!(e.residual_j.abs() < 1e-8, "residual {} J of {} J", e.residual_j, e.input_work_j);
 }

@@ -464,6 +464,11 @@ impl Robot for CoilSolenoidRobot {
         out
     }
 
+    fn step_losses(&self, mode: &CoilMode, y0: &[f64], y1: &[f64], losses: &mut Power) {
+        let mech = Self::unforced(&mode.mech);
+        self.mechanics.step_losses(&mech, &y0[..self.current], &y1[..self.current], losses);
+    }
+
     fn ground(&self) -> &Ground {
         &self.mechanics.ground
     }

@@ -777,15 +777,27 @@ impl Robot for SolenoidRobot {
         }
     }
 
-    /// The force's power `F (v1 - v2)`, the dampers' `c1 d'^2` and `(F_c - k2 delta^n) delta'`,
-    /// and the ground's losses.
+    /// The force's power `F (v1 - v2)`, the dampers' `c1 d'^2` and, closed,
+    /// `(F_c - k2 delta^n) delta'`, and the ground's losses. Clamped, the buffer's damping is
+    /// its elastic energy given up while it pushes nothing, booked exactly by
+    /// [`Robot::step_losses`] (its rate `-k2 delta^n delta'` is not smooth where `delta^n` is
+    /// not, and a quadrature of it converges slowly for `n < 2`).
     fn power(&self, mode: &SolenoidMode, t: f64, y: &[f64]) -> Power {
         let rate = y[3] - y[1];
         let mut out = Power { input: -self.excitation.force(t, mode.level) * rate, ..Power::default() };
         out.add(Loss::PlungerDamping, self.params.c1 * rate * rate);
-        out.add(Loss::BufferDamping, (self.contact(mode, y) - self.buffer_elastic(y).0) * rate);
+        if mode.contact == Contact::Closed {
+            out.add(Loss::BufferDamping, (self.buffer_law(y) - self.buffer_elastic(y).0) * rate);
+        }
         self.ground.losses(mode.ground, y[1], || self.ground.load.at(t), &mut out);
         out
+    }
+
+    /// Clamped: the buffer's elastic energy `U(delta)` given up, `U(y0) - U(y1)`.
+    fn step_losses(&self, mode: &SolenoidMode, y0: &[f64], y1: &[f64], losses: &mut Power) {
+        if mode.contact == Contact::Clamped {
+            losses.add(Loss::BufferDamping, self.buffer_elastic(y0).1 - self.buffer_elastic(y1).1);
+        }
     }
 
     fn title(&self) -> String {
