@@ -8,7 +8,8 @@
 //! mean_speed        = x1(t_end) / t_end
 //! steady_mean_speed = (x1(t_end) - x1(t_s)) / (t_end - t_s),  t_s = t_end - n T,
 //!                     n = max(1, floor(t_end / (2T)))  (the last half, whole periods)
-//! min/max speed, min/max acceleration: over the uniform samples (a1 from the mode's RHS)
+//! min/max speed, min/max acceleration: of the dense output of every step ([`crate::extrema`]),
+//!                     with the uniform samples (a1 from the mode's RHS)
 //! min_normal_load   = min of W(t) over [0, t_end], exact where W is a function of time
 //!                     alone; where it depends on the state (the DC motor), [`LoadWatch`]
 //! first_lift_off    = where W first falls through zero: the first `lift_off` event where
@@ -25,6 +26,7 @@ use crate::ground;
 use crate::driver::{simulate, Event, Observer, Options, Segment, Stats};
 use crate::energy::{EnergySample, EnergySummary, Meter, Metered};
 use crate::error::SimError;
+use crate::extrema::Extrema;
 use crate::hybrid::HybridSystem;
 use crate::model::{Model, Robot};
 use crate::registry::with_robot;
@@ -108,7 +110,7 @@ pub struct Run {
 /// What to record.
 #[derive(Debug, Clone, Copy)]
 pub struct RecordOptions {
-    /// Uniform output rate, Hz; the extrema of the summary are taken over these samples.
+    /// Uniform output rate, Hz (the summary's extrema are the dense output's, whatever it is).
     pub sample_hz: f64,
     /// Keep the samples (false: only the extrema are tracked).
     pub keep_samples: bool,
@@ -162,8 +164,7 @@ pub struct Recorder<'s> {
     probe_t: f64,
     probe_x: Option<f64>,
     sink: &'s mut dyn Sink,
-    v_range: (f64, f64),
-    a_range: (f64, f64),
+    extrema: Extrema,
     first_lift_off: Option<f64>,
     /// Start of the current flight, and the time spent in finished flights.
     flight_start: Option<f64>,
@@ -173,7 +174,7 @@ pub struct Recorder<'s> {
 }
 
 impl<'s> Recorder<'s> {
-    fn new(n: usize, t_end: f64, probe_t: f64, sample_hz: f64, sink: &'s mut dyn Sink) -> Self {
+    fn new(n: usize, t_end: f64, probe_t: f64, sample_hz: f64, period: f64, sink: &'s mut dyn Sink) -> Self {
         Recorder {
             dt: 1.0 / sample_hz,
             t_end,
@@ -181,8 +182,7 @@ impl<'s> Recorder<'s> {
             probe_t,
             probe_x: None,
             sink,
-            v_range: (f64::INFINITY, f64::NEG_INFINITY),
-            a_range: (f64::INFINITY, f64::NEG_INFINITY),
+            extrema: Extrema::new(period),
             first_lift_off: None,
             flight_start: None,
             airborne_s: 0.0,
@@ -195,6 +195,7 @@ impl<'s> Recorder<'s> {
 impl<S: HybridSystem> Observer<S> for Recorder<'_> {
     fn on_step(&mut self, sys: &S, mode: &S::Mode, dense: &impl Segment) -> ControlFlow<()> {
         let t1 = dense.t1();
+        self.extrema.step(dense);
         if self.probe_x.is_none() && self.probe_t <= t1 {
             dense.eval(self.probe_t.max(dense.t0()), &mut self.y);
             self.probe_x = Some(self.y[0]);
@@ -206,9 +207,8 @@ impl<S: HybridSystem> Observer<S> for Recorder<'_> {
             }
             dense.eval(ts, &mut self.y);
             sys.rhs(mode, ts, &self.y, &mut self.dy);
-            let (v, a) = (self.y[1], self.dy[1]);
-            self.v_range = (self.v_range.0.min(v), self.v_range.1.max(v));
-            self.a_range = (self.a_range.0.min(a), self.a_range.1.max(a));
+            let a = self.dy[1];
+            self.extrema.add(self.y[1], a);
             self.sink.sample(ts, &self.y, a)?;
             self.next += 1;
         }
@@ -398,7 +398,7 @@ pub fn run_into<R: Robot>(
     let period = robot.excitation().period();
     let t_s = steady_window_start(t_end, period);
     let names = robot.state_names();
-    let mut recorder = Recorder::new(names.len(), t_end, t_s, sample_hz, sink);
+    let mut recorder = Recorder::new(names.len(), t_end, t_s, sample_hz, period, sink);
     let y0 = robot.rest_state();
     if robot.ground().flies() && robot.normal_load(&robot.initial_mode(0.0, &y0), 0.0, &y0) <= 0.0 {
         // Off the floor from the start (no lift-off event): it left the floor at t = 0.
@@ -426,10 +426,10 @@ pub fn run_into<R: Robot>(
         mean_speed_m_s: if t_end > 0.0 { (x_end - y0[0]) / t_end } else { 0.0 },
         steady_mean_speed_m_s: steady,
         steady_window_start_s: t_s,
-        min_speed_m_s: recorder.v_range.0,
-        max_speed_m_s: recorder.v_range.1,
-        min_accel_m_s2: recorder.a_range.0,
-        max_accel_m_s2: recorder.a_range.1,
+        min_speed_m_s: recorder.extrema.speed.0,
+        max_speed_m_s: recorder.extrema.speed.1,
+        min_accel_m_s2: recorder.extrema.accel.0,
+        max_accel_m_s2: recorder.extrema.accel.1,
         final_state: out.y,
         stats: out.stats,
         ground: Some(GroundSummary {

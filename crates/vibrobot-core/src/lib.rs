@@ -43,6 +43,7 @@ pub mod error;
 pub mod events;
 pub mod exact;
 pub mod excitation;
+mod extrema;
 pub mod ground;
 pub mod hybrid;
 pub mod model;

@@ -110,6 +110,25 @@ impl Dense {
             }
         }
     }
+
+    /// Component `i` of the interpolant at `t` with its first and second time derivatives
+    /// (the bracket of [`Dense::eval`] differentiated along with it: each factor `th` or
+    /// `1 - th` has the derivative `+1` or `-1` in `th`).
+    pub fn eval_rates(&self, t: f64, i: usize) -> [f64; 3] {
+        let th = if self.h == 0.0 { 0.0 } else { (t - self.t0) / self.h };
+        let (stride, last) = (self.stride, self.rows - 1);
+        let (mut y, mut dy, mut d2y) = (self.r[last * stride + i], 0.0, 0.0);
+        for j in (0..last).rev() {
+            let (f, df) = if j & 1 == 0 { (th, 1.0) } else { (1.0 - th, -1.0) };
+            d2y = 2.0 * df * dy + f * d2y;
+            dy = df * y + f * dy;
+            y = self.r[j * stride + i] + f * y;
+        }
+        if self.h == 0.0 {
+            return [y, 0.0, 0.0];
+        }
+        [y, dy / self.h, d2y / (self.h * self.h)]
+    }
 }
 
 /// Width of the component blocks the combination loops work on (the state is padded to a

@@ -121,3 +121,41 @@ fn energy_balance_of_the_physical_model() {
     // The trapezoidal rule at 100 kHz limits this check (the residual measured is 1.0e-8 of e_max).
     assert!(worst < 1e-7 * e_max, "energy residual {worst:e} of {e_max:e} J");
 }
+
+#[test]
+fn speed_and_acceleration_extrema_are_the_trajectory_s_whatever_the_output_rate() {
+    // The summary's extrema come from the dense output of every step and the one-sided limits
+    // at events, not from the output samples: 50 Hz and 2 kHz output give the same figures,
+    // and 200-kHz samples of v1 and of the RHS's a1 approach them from below (the jumps of a1
+    // at the impacts are where the extrema of the square and pulse waveforms sit: the samples
+    // are short of them by up to the jerk times the sample spacing).
+    for (name, p) in variants() {
+        let robot = SolenoidRobot::new(p).unwrap();
+        let opts = Options { rtol: 1e-11, atol: 1e-14, ..Options::default() };
+        let at = |hz: f64| {
+            let rec = RecordOptions { sample_hz: hz, keep_samples: true, keep_events: false };
+            run(&robot, 3.0, &opts, &rec).unwrap()
+        };
+        let (coarse, fine, dense) = (at(50.0), at(2000.0), at(200_000.0));
+        let figures = |r: &Run| {
+            let s = &r.summary;
+            [s.min_speed_m_s, s.max_speed_m_s, s.min_accel_m_s2, s.max_accel_m_s2]
+        };
+        let (a, b) = (figures(&coarse), figures(&fine));
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - y).abs() <= 1e-12 * x.abs().max(1.0), "{name}: {a:?} at 50 Hz, {b:?} at 2 kHz");
+        }
+        let tr = &dense.trajectory;
+        let range =
+            |c: &[f64]| c.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |r, x| (r.0.min(*x), r.1.max(*x)));
+        let (v, acc) = (range(&tr.y[1]), range(&tr.a1));
+        let sampled = [v.0, v.1, acc.0, acc.1];
+        println!("{name}: extrema {b:?}, 200-kHz samples {sampled:?}");
+        for (k, (x, s)) in b.iter().zip(sampled).enumerate() {
+            let outward = if k % 2 == 0 { s - x } else { x - s };
+            let scale = x.abs().max(1e-3);
+            assert!(outward >= -1e-9 * scale, "{name}: figure {k} = {x} inside the samples' {s}");
+            assert!(outward <= 2e-3 * scale, "{name}: figure {k} = {x} far beyond the samples' {s}");
+        }
+    }
+}

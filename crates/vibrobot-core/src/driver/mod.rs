@@ -187,6 +187,9 @@ pub trait Segment {
     fn t1(&self) -> f64;
     /// The state at `t` (meant for `t0 <= t <= t1`), one value per component into `out`.
     fn eval(&self, t: f64, out: &mut [f64]);
+    /// Component `i` at `t` with its first and second time derivatives (of the same
+    /// interpolant as [`Segment::eval`]).
+    fn eval_rates(&self, t: f64, i: usize) -> [f64; 3];
 }
 
 impl Segment for Dense {
@@ -203,6 +206,10 @@ impl Segment for Dense {
     #[inline]
     fn eval(&self, t: f64, out: &mut [f64]) {
         Dense::eval(self, t, out);
+    }
+
+    fn eval_rates(&self, t: f64, i: usize) -> [f64; 3] {
+        Dense::eval_rates(self, t, i)
     }
 }
 

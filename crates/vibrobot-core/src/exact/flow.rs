@@ -123,6 +123,19 @@ impl ModeFlow {
         }
     }
 
+    /// Component `i` at `t0 + s h` with its first and second time derivatives, from the
+    /// coefficients of [`Self::series`] (Horner's scheme differentiated along).
+    pub fn series_rates(&self, series: &[f64], s: f64, i: usize) -> [f64; 3] {
+        let (mut y, mut dy, mut d2y) = (0.0, 0.0, 0.0);
+        for coeffs in series.chunks_exact(self.n).rev() {
+            d2y = d2y * s + 2.0 * dy;
+            dy = dy * s + y;
+            y = y * s + coeffs[i];
+        }
+        let h = self.h;
+        [y, dy / h, d2y / (h * h)]
+    }
+
     /// Bound on `|g_i - P_i|` on the substep from `z0`, where `P_i` is the Taylor polynomial
     /// of [`Self::guard_poly`]: `|c_i^T D|_1 tail(THETA) |D^-1 z0|_inf`.
     #[cfg(test)]

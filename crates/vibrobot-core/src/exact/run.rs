@@ -70,6 +70,11 @@ impl Segment for Piece<'_> {
         let series = self.series.get_or_init(|| self.flow.series(self.z0));
         self.flow.sum_series(series, (t - self.t0) / self.flow.h, out);
     }
+
+    fn eval_rates(&self, t: f64, i: usize) -> [f64; 3] {
+        let series = self.series.get_or_init(|| self.flow.series(self.z0));
+        self.flow.series_rates(series, (t - self.t0) / self.flow.h, i)
+    }
 }
 
 struct Run<'a, S: HybridSystem, O> {
