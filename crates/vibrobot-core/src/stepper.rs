@@ -15,45 +15,62 @@
 // The stage loops index several arrays in step with the formulas; zipped iterators would hide them.
 #![allow(clippy::needless_range_loop)]
 
+use crate::hybrid::HybridSystem;
 use crate::tableau::{Tableau, DOP853, DOPRI5};
 
 /// Which solver to use: a Runge–Kutta pair, or the closed-form flow of a model that is
-/// linear within each mode ([`crate::exact`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// linear within each mode ([`crate::exact`]), or whichever of the two applies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Method {
     /// Dormand–Prince 5(4), 4th-order dense output (`ode45`, SciPy `RK45`).
     Dopri5,
     /// Dormand–Prince 8(5,3), 7th-order dense output (SciPy `DOP853`).
+    #[default]
     Dop853,
-    /// Matrix exponentials and certified event location ([`crate::exact`]); no tableau.
+    /// Closed-form flows and certified event location ([`crate::exact`]); no tableau.
     Exact,
+    /// [`Method::Exact`] where the model is linear within each mode, [`Method::Dop853`]
+    /// otherwise ([`Method::for_system`]).
+    Auto,
 }
 
 impl Method {
-    /// The pair's tableau. Panics for [`Method::Exact`], which no stepper is built for (the
-    /// driver refuses it before building one).
+    /// The pair's tableau. Panics for [`Method::Exact`] and [`Method::Auto`], for which no
+    /// stepper is built (the driver refuses them before building one).
     pub fn tableau(self) -> &'static Tableau {
         match self {
             Method::Dopri5 => &DOPRI5,
             Method::Dop853 => &DOP853,
-            Method::Exact => panic!("the exact solver has no Runge-Kutta tableau"),
+            Method::Exact | Method::Auto => panic!("{} has no Runge-Kutta tableau", self.name()),
         }
     }
 
     /// Exponent order used by the step-size controller (`q + 1`, `q` the lower order).
-    /// Panics for [`Method::Exact`], as [`Method::tableau`].
+    /// Panics for [`Method::Exact`] and [`Method::Auto`], as [`Method::tableau`].
     pub fn error_exponent(self) -> f64 {
         match self {
             Method::Dopri5 => 5.0,
             Method::Dop853 => 8.0,
-            Method::Exact => panic!("the exact solver has no step-size controller"),
+            Method::Exact | Method::Auto => panic!("{} has no step-size controller", self.name()),
         }
     }
 
     pub fn name(self) -> &'static str {
         match self {
             Method::Exact => "exact",
+            Method::Auto => "auto",
             rk => rk.tableau().name,
+        }
+    }
+
+    /// The method that runs `sys`: [`Method::Auto`] becomes [`Method::Exact`] where `sys`
+    /// declares itself linear within its modes ([`HybridSystem::linear_in_modes`]),
+    /// [`Method::Dop853`] otherwise; any other method is itself.
+    pub fn for_system<S: HybridSystem + ?Sized>(self, sys: &S) -> Method {
+        match self {
+            Method::Auto if sys.linear_in_modes().is_ok() => Method::Exact,
+            Method::Auto => Method::Dop853,
+            m => m,
         }
     }
 }
@@ -272,7 +289,7 @@ impl Stepper {
         let sum_sq = |e: &[f64]| e.iter().enumerate().map(|(i, ei)| (ei / scale(i)).powi(2)).sum::<f64>();
         match self.method {
             Method::Dopri5 => (sum_sq(&self.err) / n).sqrt(),
-            Method::Dop853 | Method::Exact => {
+            Method::Dop853 | Method::Exact | Method::Auto => {
                 let (e5, e3) = (sum_sq(&self.err[..self.n]), sum_sq(&self.err[self.n..]));
                 let den = e5 + 0.01 * e3;
                 if den <= 0.0 {

@@ -311,3 +311,25 @@ fn models_nonlinear_within_a_mode_are_refused_by_name() {
     let refused = vibrobot_core::Driver::new(&robot, 0.0, &[0.0; 4], 1.0, &exact(), &mut d).err().unwrap();
     assert!(matches!(refused, SimError::InvalidOption { option: "method", .. }), "{refused}");
 }
+
+#[test]
+fn auto_runs_the_exact_solver_where_it_applies_and_dop853_elsewhere() {
+    let auto = Options { method: Method::Auto, ..Options::default() };
+    // The paper's solenoid robot is linear within each mode: auto is the exact solver, event
+    // for event and bit for bit.
+    let linear = SolenoidRobot::new(SolenoidParams::default()).unwrap();
+    let (a, e) = (run(&linear, 1.0, &auto, &RECORD).unwrap(), run(&linear, 1.0, &exact(), &RECORD).unwrap());
+    assert_eq!(a.summary.stats.method, Method::Exact);
+    assert_eq!((a.summary.final_state, a.events.len()), (e.summary.final_state, e.events.len()));
+    // A Hunt–Crossley buffer is not: auto is DOP853 with the same tolerances.
+    let p = SolenoidParams {
+        contact_law: ContactLaw::HuntCrossley { exponent: 1.5, damping_s_m: 0.1 },
+        ..SolenoidParams::default()
+    };
+    let nonlinear = SolenoidRobot::new(p).unwrap();
+    let a = run(&nonlinear, 1.0, &auto, &RECORD).unwrap();
+    let d = run(&nonlinear, 1.0, &Options::default(), &RECORD).unwrap();
+    assert_eq!(a.summary.stats.method, Method::Dop853);
+    assert_eq!(a.summary.final_state, d.summary.final_state);
+    assert_eq!(d.summary.stats.method, Method::Dop853);
+}

@@ -63,8 +63,8 @@ pub const METHOD: Key = key(
     "simulation.method",
     "-",
     DefaultValue::Word("dop853"),
-    Domain::Choice(&["dop853", "dopri5", "exact"]),
-    "Runge-Kutta pair, or exact: closed-form flows and certified events (models linear within each mode)",
+    Domain::Choice(&["dop853", "dopri5", "exact", "auto"]),
+    "Runge-Kutta pair; exact: closed-form flows and certified events (models linear within each mode); auto: exact where it applies, dop853 elsewhere (summary.json's integrator.method says which ran)",
 );
 pub const RTOL: Key = real(
     "simulation.rtol",

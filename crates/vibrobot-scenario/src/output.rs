@@ -353,7 +353,8 @@ pub fn summary_json(model: &Model, opts: &Options, run: &Run) -> Value {
     m.insert(
         "integrator".into(),
         json!({
-            "method": opts.method.name(),
+            "method": s.stats.method.name(),
+            "requested_method": opts.method.name(),
             "rtol": opts.rtol,
             "atol": opts.atol,
             "accepted_steps": s.stats.accepted_steps,

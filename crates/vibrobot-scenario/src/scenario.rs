@@ -348,6 +348,7 @@ impl Scenario {
             method: match v.word(&keys::METHOD) {
                 "dopri5" => Method::Dopri5,
                 "exact" => Method::Exact,
+                "auto" => Method::Auto,
                 _ => Method::Dop853,
             },
             rtol: v.real(&keys::RTOL),

@@ -141,6 +141,8 @@ pub struct Event {
 /// Work counters of one run.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Stats {
+    /// The method that ran (never [`Method::Auto`]).
+    pub method: Method,
     pub accepted_steps: u64,
     pub rejected_steps: u64,
     pub rhs_evals: u64,
@@ -291,7 +293,9 @@ pub(crate) fn overflow<S: HybridSystem>(sys: &S, t: f64, y: &[f64], dy: &[f64]) 
 }
 
 /// Integrates `sys` from `(t0, y0)` to `t_end`, reporting steps and events to `obs`: with
-/// the Runge–Kutta pair of the options, or with [`crate::exact`] for [`Method::Exact`].
+/// the Runge–Kutta pair of the options, or with [`crate::exact`] for [`Method::Exact`]
+/// ([`Method::Auto`]: whichever [`Method::for_system`] picks; the outcome's
+/// [`Stats::method`] says which ran).
 pub fn simulate<S: HybridSystem, O: Observer<S>>(
     sys: &S,
     t0: f64,
@@ -300,10 +304,11 @@ pub fn simulate<S: HybridSystem, O: Observer<S>>(
     opts: &Options,
     obs: &mut O,
 ) -> Result<Outcome<S::Mode>, SimError> {
-    if opts.method == Method::Exact {
-        return crate::exact::simulate(sys, t0, y0, t_end, opts, obs);
+    match opts.method.for_system(sys) {
+        Method::Exact => crate::exact::simulate(sys, t0, y0, t_end, opts, obs),
+        m if m == opts.method => Driver::new(sys, t0, y0, t_end, opts, obs)?.run(),
+        m => Driver::new(sys, t0, y0, t_end, &Options { method: m, ..opts.clone() }, obs)?.run(),
     }
-    Driver::new(sys, t0, y0, t_end, opts, obs)?.run()
 }
 
 /// An accepted step on `[t, t1]`, its dense output built.
@@ -362,14 +367,15 @@ impl<'a, S: HybridSystem, O: Observer<S>> Driver<'a, S, O> {
         obs: &'a mut O,
     ) -> Result<Self, SimError> {
         validate(opts, t0, t_end)?;
-        if opts.method == Method::Exact {
-            let expected = "a Runge-Kutta pair (the exact solver runs through simulate)";
-            return Err(SimError::InvalidOption { option: "method", value: "exact".into(), expected });
+        if let Method::Exact | Method::Auto = opts.method {
+            let expected = "a Runge-Kutta pair (exact and auto run through simulate)";
+            let value = opts.method.name().into();
+            return Err(SimError::InvalidOption { option: "method", value, expected });
         }
         assert_eq!(y0.len(), sys.dim(), "initial state has the wrong dimension");
         let n = sys.dim();
         let hmax = opts.max_step.unwrap_or_else(|| sys.max_step());
-        let mut stats = Stats::default();
+        let mut stats = Stats { method: opts.method, ..Stats::default() };
         let st = Stepper::new(opts.method, n, opts.rtol, opts.atol);
         let y = y0.to_vec();
         let sw = Switching::new(sys, t0, &y)?;

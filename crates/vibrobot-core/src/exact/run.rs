@@ -14,6 +14,7 @@ use crate::driver::{overflow, validate, Context, Observer, Options, Outcome, Seg
 use crate::driver::{Stats, StopReason, Switching};
 use crate::error::SimError;
 use crate::hybrid::{Direction, HybridSystem};
+use crate::stepper::Method;
 
 /// Integrates `sys` from `(t0, y0)` to `t_end` in closed form, reporting steps and events to
 /// `obs` as [`crate::driver::simulate`] does. Refuses a model that is not linear within its
@@ -124,7 +125,7 @@ impl<'a, S: HybridSystem, O: Observer<S>> Run<'a, S, O> {
             flows: Vec::new(),
             next_bp: sys.next_breakpoint(t0),
             steps_taken: 0,
-            stats: Stats::default(),
+            stats: Stats { method: Method::Exact, ..Stats::default() },
             z: Vec::new(),
         })
     }
