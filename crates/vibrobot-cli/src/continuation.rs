@@ -5,10 +5,15 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
+use std::sync::atomic::AtomicBool;
 use vibrobot_scenario::keys;
 use vibrobot_scenario::number::significant;
 use vibrobot_scenario::outdir::OutDir;
+
+use vibrobot_scenario::Scenario;
 use vibrobot_study::continuation::{branch_csv, branch_figure, continue_orbit, ContinuationOptions};
+use vibrobot_study::grid::Grid;
+use vibrobot_study::sweep::{Study, StudyOptions};
 
 use crate::out_path::default_out;
 
@@ -32,33 +37,59 @@ fn range(spec: &str) -> Result<(String, f64, f64)> {
     Ok((key.to_string(), num(a)?, num(b)?))
 }
 
+/// The mean speed of the attractor from rest at `n` points of `key = start..stop` (a sweep of
+/// the study crate; points that find no steady state are left out), for the figure's
+/// underlay.
+fn attractors(s: &Scenario, key: &str, start: f64, stop: f64, n: usize) -> Result<Vec<(f64, f64)>> {
+    if n == 0 {
+        return Ok(Vec::new());
+    }
+    let grid = Grid::parse(&[format!("{key}={start}:{stop}:{n}")], false)?;
+    let study = Study::of_scenario(s.clone(), "the continued scenario", grid, StudyOptions::default())?;
+    let indices: Vec<usize> = (0..study.grid.len()).collect();
+    let rows = study.run(&indices, &AtomicBool::new(false), &|| {});
+    Ok(rows
+        .into_iter()
+        .filter_map(|row| row.outcome.ok().map(|p| (row.values[0], p.steady.steady_mean_speed_m_s)))
+        .collect())
+}
+
+/// The settings of `vibrobot continue` besides the scenario and the range.
+pub struct Settings {
+    pub multiple: Option<usize>,
+    pub max_step: f64,
+    pub depth: usize,
+    /// Points of the figure's brute-force underlay.
+    pub underlay: usize,
+}
+
 pub fn run(
     path: &Path,
     vary: &str,
     sets: &[String],
-    multiple: Option<usize>,
-    max_step: f64,
+    settings: &Settings,
     out: Option<PathBuf>,
 ) -> Result<()> {
     let (key, start, stop) = range(vary)?;
-    if !(max_step.is_finite() && max_step > 0.0 && max_step <= 1.0) {
-        bail!("--max-step {max_step}: must be in (0, 1] (a fraction of the parameter range)");
-    }
-    if multiple == Some(0) {
-        bail!("--multiple 0: must be at least 1");
-    }
+    let Settings { multiple, max_step, depth, underlay } = *settings;
+    let opts =
+        ContinuationOptions { multiple, max_step, depth, ..ContinuationOptions::new(&key, start, stop) }
+            .checked()
+            .map_err(|e| {
+                anyhow::anyhow!("--{} {}: must be {}", e.name.replace('_', "-"), e.value, e.expected)
+            })?;
     let (s, model) = crate::files::load_lumped(path, sets)?;
-    let opts = ContinuationOptions { multiple, max_step, ..ContinuationOptions::new(&key, start, stop) };
     let started = Instant::now();
     let branches = continue_orbit(&s, &opts).context("continuation failed")?;
     let elapsed = started.elapsed();
+    let attractors = attractors(&s, &key, start, stop, underlay)?;
     let stem = path.file_stem().map_or("run".into(), |x| x.to_string_lossy().into_owned());
     let target = out.unwrap_or_else(|| default_out(path, Some("continue"), sets));
     let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;
     fs::write(dir.path("branch.csv"), branch_csv(&branches, &key, model.relative_names()))?;
     let against = vibrobot_study::figure::key_label(&key);
     let title = format!("Periodic orbits against {} ({stem})", vibrobot_study::figure::label_name(&against));
-    branch_figure(&dir.path("branch"), &title, &key, &branches)?;
+    branch_figure(&dir.path("branch"), &title, &key, &branches, &attractors)?;
     let written = dir.commit()?;
     let points: usize = branches.iter().map(|b| b.points.len()).sum();
     let periods: f64 = branches.iter().map(|b| b.periods_simulated).sum();

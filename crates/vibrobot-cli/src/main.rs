@@ -92,6 +92,14 @@ enum Command {
         /// Largest arclength step, as a fraction of the range.
         #[arg(long, default_value_t = 0.005)]
         max_step: f64,
+        /// Doublings the branch switching follows: 1 switches at the primary branch's period
+        /// doublings only, 3 follows the cascade to period 8n.
+        #[arg(long, default_value_t = 3, value_name = "N")]
+        depth: usize,
+        /// Points of the brute-force sweep (attractors from rest) drawn under the branches in
+        /// branch.png; 0: none.
+        #[arg(long, default_value_t = 60, value_name = "N")]
+        underlay: usize,
         /// Output directory [default: out/<scenario>-continue, with +KEY=VALUE appended for each --set].
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
@@ -199,8 +207,9 @@ fn main() -> ExitCode {
         Command::Orbit { scenario, set, multiple, tol, out } => {
             orbit::orbit(&scenario, &set, multiple, tol, out)
         }
-        Command::Continue { scenario, vary, set, multiple, max_step, out } => {
-            continuation::run(&scenario, &vary, &set, multiple, max_step, out)
+        Command::Continue { scenario, vary, set, multiple, max_step, depth, underlay, out } => {
+            let settings = continuation::Settings { multiple, max_step, depth, underlay };
+            continuation::run(&scenario, &vary, &set, &settings, out)
         }
         Command::Sweep { merge: Some(SweepCommand::Merge { parts, out }), .. } => study::merge(&parts, &out),
         Command::Sweep { args, .. } => study::sweep(&args),

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::{both, legend, msg, tick, Entry, Figure, Marker, PlotError, Style, LEGEND_BAND};
+use crate::{both, legend, legend_height, msg, tick, Entry, Figure, Marker, PlotError, Style};
 
 /// Viridis-like colour ramp (perceptually ordered, readable in grey), `u` in `[0, 1]`.
 fn ramp(u: f64) -> RGBColor {
@@ -82,7 +82,7 @@ impl Figure for Heatmap<'_> {
         let root = if entries.is_empty() {
             root
         } else {
-            let (band, rest) = root.split_vertically(LEGEND_BAND);
+            let (band, rest) = root.split_vertically(legend_height(&root, &entries)?);
             legend(&band, &entries)?;
             rest
         };

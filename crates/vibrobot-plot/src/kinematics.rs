@@ -7,8 +7,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::{
-    both, envelope, legend, msg, padded, tick, Entry, Figure, PlotError, Style, COLOURS, GRID_MAJOR,
-    GRID_MINOR, LEGEND_BAND, MINOR_LINES,
+    both, envelope, legend, legend_height, msg, padded, tick, Entry, Figure, PlotError, Style, COLOURS,
+    GRID_MAJOR, GRID_MINOR, MINOR_LINES,
 };
 
 /// One run to draw: its samples and the legend label.
@@ -35,7 +35,6 @@ impl Figure for Kinematics<'_> {
         let root = crate::titled(root, title)?;
         // A single run's label is a legend too where it says more than the title.
         let root = if series.len() > 1 || series.first().is_some_and(|s| s.label != title) {
-            let (band, rest) = root.split_vertically(LEGEND_BAND);
             let entries: Vec<Entry> = series
                 .iter()
                 .enumerate()
@@ -45,6 +44,7 @@ impl Figure for Kinematics<'_> {
                     colour: COLOURS[i % COLOURS.len()].to_rgba(),
                 })
                 .collect();
+            let (band, rest) = root.split_vertically(legend_height(&root, &entries)?);
             legend(&band, &entries)?;
             rest
         } else {

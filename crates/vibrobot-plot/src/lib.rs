@@ -54,14 +54,17 @@ pub struct PlotError {
     pub message: String,
 }
 
-/// Line colours, chosen to stay apart in print and for colour-blind readers (Okabe–Ito).
-pub(crate) const COLOURS: [RGBColor; 6] = [
+/// Line colours, chosen to stay apart in print and for colour-blind readers (Okabe–Ito), then
+/// two of ColorBrewer's Dark2 for a seventh and eighth series (a continuation's cascade).
+pub(crate) const COLOURS: [RGBColor; 8] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
     RGBColor(0, 158, 115),
     RGBColor(204, 121, 167),
     RGBColor(230, 159, 0),
     RGBColor(86, 180, 233),
+    RGBColor(117, 112, 179),
+    RGBColor(166, 118, 29),
 ];
 
 /// Grid lines at labelled ticks, and the finer ones between them.
@@ -185,40 +188,90 @@ pub(crate) struct Entry<'a> {
 /// Height of a legend band, pixels.
 pub(crate) const LEGEND_BAND: u32 = 30;
 
-/// Draws `entries` in one centred row across `band` (a strip above the axes, so the legend
-/// covers no data), each with a sample of its line, dashes or marker.
+/// Sample, gap after it and space between entries of a legend, pixels.
+const LEGEND_SAMPLE: i32 = 26;
+const LEGEND_GAP: i32 = 6;
+const LEGEND_SPACE: i32 = 28;
+
+fn legend_font() -> TextStyle<'static> {
+    ("sans-serif", 15).into_font().color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center))
+}
+
+/// The legend's entries in rows that fit `width` pixels: the index ranges of the rows, and
+/// each entry's width.
+fn legend_rows<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[Entry],
+    width: i32,
+) -> Result<(Vec<std::ops::Range<usize>>, Vec<i32>), String> {
+    let font = legend_font();
+    let widths: Vec<i32> = entries
+        .iter()
+        .map(|e| area.estimate_text_size(e.label, &font).map(|(w, _)| LEGEND_SAMPLE + LEGEND_GAP + w as i32))
+        .collect::<Result<_, _>>()
+        .map_err(msg)?;
+    let mut rows = Vec::new();
+    rows.push(0..0);
+    let mut used = 0;
+    for (i, w) in widths.iter().enumerate() {
+        let row = rows.last_mut().expect("a row");
+        if row.start < row.end && used + LEGEND_SPACE + w > width {
+            rows.push(i..i + 1);
+            used = *w;
+        } else {
+            used += if row.start == row.end { *w } else { LEGEND_SPACE + w };
+            row.end = i + 1;
+        }
+    }
+    Ok((rows, widths))
+}
+
+/// The height of the strip the legend of `entries` needs across `area`: [`LEGEND_BAND`] per
+/// row, as many rows as its entries need to fit the width.
+pub(crate) fn legend_height<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[Entry],
+) -> Result<u32, String> {
+    let width = area.dim_in_pixel().0 as i32 - 2 * LEGEND_SPACE;
+    Ok(LEGEND_BAND * legend_rows(area, entries, width)?.0.len() as u32)
+}
+
+/// Draws `entries` in centred rows across `band` (a strip above the axes, so the legend covers
+/// no data; as many rows as fit its height, see [`legend_height`]), each with a sample of its
+/// line, dashes or marker.
 pub(crate) fn legend<DB: DrawingBackend>(
     band: &DrawingArea<DB, Shift>,
     entries: &[Entry],
 ) -> Result<(), String> {
-    let anchor = Pos::new(HPos::Left, VPos::Center);
-    let font = ("sans-serif", 15).into_font().color(&BLACK).pos(anchor);
-    let (sample, gap, space) = (26, 6, 28);
-    let widths: Vec<i32> = entries
-        .iter()
-        .map(|e| band.estimate_text_size(e.label, &font).map(|(w, _)| sample + gap + w as i32))
-        .collect::<Result<_, _>>()
-        .map_err(msg)?;
-    let total = widths.iter().sum::<i32>() + space * (entries.len() as i32 - 1).max(0);
+    let font = legend_font();
     let (w, h) = band.dim_in_pixel();
-    let (mut x, y) = ((w as i32 - total) / 2, h as i32 / 2);
-    for (e, width) in entries.iter().zip(widths) {
-        let c = e.colour;
-        let centre = (x + sample / 2, y);
-        match e.style {
-            Style::Line => {
-                band.draw(&PathElement::new(vec![(x, y), (x + sample, y)], c.stroke_width(3))).map_err(msg)?
+    let (rows, widths) = legend_rows(band, entries, w as i32 - 2 * LEGEND_SPACE)?;
+    let row_height = h as i32 / rows.len().max(1) as i32;
+    for (r, row) in rows.iter().enumerate() {
+        let total = widths[row.clone()].iter().sum::<i32>() + LEGEND_SPACE * (row.len() as i32 - 1).max(0);
+        let (mut x, y) = ((w as i32 - total) / 2, row_height * r as i32 + row_height / 2);
+        for (e, width) in entries[row.clone()].iter().zip(&widths[row.clone()]) {
+            let c = e.colour;
+            let centre = (x + LEGEND_SAMPLE / 2, y);
+            match e.style {
+                Style::Line => band
+                    .draw(&PathElement::new(vec![(x, y), (x + LEGEND_SAMPLE, y)], c.stroke_width(3)))
+                    .map_err(msg)?,
+                Style::Reference | Style::Dashed => band
+                    .draw(&PathElement::new(vec![(x, y), (x + 10, y)], c.stroke_width(2)))
+                    .and(band.draw(&PathElement::new(
+                        vec![(x + 16, y), (x + LEGEND_SAMPLE, y)],
+                        c.stroke_width(2),
+                    )))
+                    .map_err(msg)?,
+                Style::Markers => marker::draw(band, Marker::Circle, centre, c)?,
+                Style::Underlay => band.draw(&Circle::new(centre, 2, c.filled())).map_err(msg)?,
+                Style::Shape(m) | Style::Mark(m) => marker::draw(band, m, centre, c)?,
+                Style::Reported => marker::draw(band, Marker::OpenDiamond, centre, c)?,
             }
-            Style::Reference | Style::Dashed => band
-                .draw(&PathElement::new(vec![(x, y), (x + 10, y)], c.stroke_width(2)))
-                .and(band.draw(&PathElement::new(vec![(x + 16, y), (x + sample, y)], c.stroke_width(2))))
-                .map_err(msg)?,
-            Style::Markers => marker::draw(band, Marker::Circle, centre, c)?,
-            Style::Shape(m) => marker::draw(band, m, centre, c)?,
-            Style::Reported => marker::draw(band, Marker::OpenDiamond, centre, c)?,
+            band.draw_text(e.label, &font, (x + LEGEND_SAMPLE + LEGEND_GAP, y)).map_err(msg)?;
+            x += width + LEGEND_SPACE;
         }
-        band.draw_text(e.label, &font, (x + sample + gap, y)).map_err(msg)?;
-        x += width + space;
     }
     Ok(())
 }

@@ -9,8 +9,8 @@ use plotters::prelude::*;
 
 use crate::marker::{self, Marker};
 use crate::{
-    both, legend, msg, padded, tick, Entry, Figure, PlotError, COLOURS, GRID_MAJOR, GRID_MINOR, LEGEND_BAND,
-    MINOR_LINES,
+    both, legend, legend_height, msg, padded, tick, Entry, Figure, PlotError, COLOURS, GRID_MAJOR,
+    GRID_MINOR, MINOR_LINES,
 };
 
 /// How a curve is drawn.
@@ -24,12 +24,18 @@ pub enum Style {
     Markers,
     /// Markers of another shape (so that kinds of points differ without colour).
     Shape(Marker),
+    /// Black markers of a shape, over everything: labelled points of the curves (a
+    /// continuation's folds and doublings), told apart by shape, not by a series colour.
+    Mark(Marker),
     /// A dashed dark line, for a reference (closed form), drawn over the data.
     Reference,
     /// Black open diamonds, over the data: values reported by a paper or measured, in every
     /// figure the same, so that no data colour means "the paper" in one figure and a
     /// frequency in another.
     Reported,
+    /// Small grey dots under everything else: a brute-force computation the curves are drawn
+    /// over (the attractors of a sweep under a continuation's branches).
+    Underlay,
 }
 
 /// One curve of an [`xy`] plot.
@@ -83,20 +89,24 @@ impl Style {
         match self {
             Style::Reference => Some(BLACK.mix(0.75)),
             Style::Reported => Some(BLACK.to_rgba()),
+            Style::Underlay => Some(RGBColor(150, 150, 150).to_rgba()),
+            Style::Mark(_) => Some(BLACK.to_rgba()),
             _ => None,
         }
     }
 
-    /// The drawing order: lines, then data markers, then references over them (so that dense
-    /// data never hides a closed form), then labelled points and reported values on top.
+    /// The drawing order: an underlay, lines, then data markers, then references over them (so
+    /// that dense data never hides a closed form), then labelled points and reported values on
+    /// top.
     fn layer(self) -> u8 {
         match self {
-            Style::Line => 0,
-            Style::Dashed => 1,
-            Style::Markers => 2,
-            Style::Reference => 3,
-            Style::Shape(_) => 4,
-            Style::Reported => 5,
+            Style::Underlay => 0,
+            Style::Line => 1,
+            Style::Dashed => 2,
+            Style::Markers => 3,
+            Style::Reference => 4,
+            Style::Shape(_) | Style::Mark(_) => 5,
+            Style::Reported => 6,
         }
     }
 }
@@ -139,7 +149,8 @@ impl Xy<'_> {
     {
         // References and reported values are black; the data series take colours by label,
         // figure-wide. Curves with the same label and style are pieces of one series: one
-        // colour, one legend entry.
+        // colour, one legend entry; so is a dashed curve with the label of a solid one (the
+        // series' unstable or uncertain stretches, whose meaning a legend-only curve states).
         let colours: Vec<RGBAColor> = axes.curves.iter().map(|c| palette.colour(&c.label, c.style)).collect();
         let colour = |i: usize| colours[i];
         let entries: Vec<Entry> = axes
@@ -147,9 +158,13 @@ impl Xy<'_> {
             .iter()
             .enumerate()
             .filter(|(i, c)| !axes.curves[..*i].iter().any(|o| o.label == c.label && o.style == c.style))
+            .filter(|(_, c)| {
+                c.style != Style::Dashed
+                    || !axes.curves.iter().any(|o| o.label == c.label && o.style == Style::Line)
+            })
             .map(|(i, c)| Entry { label: &c.label, style: c.style, colour: colour(i) })
             .collect();
-        let (band, area) = area.split_vertically(LEGEND_BAND);
+        let (band, area) = area.split_vertically(legend_height(area, &entries)?);
         legend(&band, &entries)?;
         let mut chart = ChartBuilder::on(&area)
             .margin(16)
@@ -197,8 +212,13 @@ impl Xy<'_> {
                         .map_err(msg)?;
                     continue;
                 }
+                Style::Underlay => {
+                    let dots = pts.into_iter().map(|p| Circle::new(p, 2, colour(i).filled()));
+                    chart.draw_series(dots).map_err(msg)?;
+                    continue;
+                }
                 Style::Markers => Marker::Circle,
-                Style::Shape(m) => m,
+                Style::Shape(m) | Style::Mark(m) => m,
                 Style::Reported => Marker::OpenDiamond,
             };
             for p in pts {

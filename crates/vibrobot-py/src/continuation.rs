@@ -47,36 +47,27 @@ fn branch<'py>(py: Python<'py>, b: &Branch, width: usize) -> PyResult<Bound<'py,
 
 /// The branches from `start` to `stop` of `key`, and the names of the section's components.
 #[pyfunction]
-#[pyo3(name = "continuation", signature = (scenario, key, start, stop, multiple, max_step))]
+#[pyo3(name = "continuation", signature = (scenario, key, range, multiple, max_step, depth))]
 pub fn branches<'py>(
     py: Python<'py>,
     scenario: &PyScenario,
     key: String,
-    start: f64,
-    stop: f64,
+    range: (f64, f64),
     multiple: Option<usize>,
     max_step: f64,
+    depth: usize,
 ) -> PyResult<(Vec<&'static str>, Vec<Bound<'py, PyDict>>)> {
+    let (start, stop) = range;
     if keys::find(&key).is_none() {
         let e = format!("key = {key:?}: no such key (see vibrobot.keys())");
         return Err(errors::scenario_error(py, e, Some(key), None));
     }
-    for (name, v) in [("start", start), ("stop", stop)] {
-        if !v.is_finite() {
-            return Err(PyValueError::new_err(format!("{name} = {v}: must be a finite number")));
-        }
-    }
-    if !(max_step.is_finite() && max_step > 0.0 && max_step <= 1.0) {
-        return Err(PyValueError::new_err(format!(
-            "max_step = {max_step}: must be in (0, 1] (a fraction of the parameter range)"
-        )));
-    }
-    if multiple == Some(0) {
-        return Err(PyValueError::new_err("multiple = 0: must be at least 1 (or None: the period found)"));
-    }
+    let opts =
+        ContinuationOptions { multiple, max_step, depth, ..ContinuationOptions::new(&key, start, stop) }
+            .checked()
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let s = &scenario.inner;
     let (model, _) = Model::from_scenario(s).map_err(|e| errors::scenario(py, &e))?;
-    let opts = ContinuationOptions { multiple, max_step, ..ContinuationOptions::new(&key, start, stop) };
     let found = py.detach(|| continue_orbit(s, &opts)).map_err(|e| match e {
         ContinuationError::Scenario(e) => errors::scenario(py, &e),
         ContinuationError::Simulation(e) => errors::simulation(py, &e),

@@ -60,7 +60,7 @@ def test_continuation_matches_the_command_line(run_cli):
     assert repr(c).startswith("<vibrobot.Continuation in excitation.frequency_hz: ")
     for r in round_trips(c):
         assert same_column(r.columns["mean_speed_m_s"], table["mean_speed_m_s"])
-    with pytest.raises(ValueError, match=r"max_step = 2.0: must be in \(0, 1\]"):
+    with pytest.raises(ValueError, match=r"max_step = 2: must be in \(0, 1\]"):
         vibrobot.continuation(s, "excitation.frequency_hz", 5.6, 6.0, max_step=2.0)
     with pytest.raises(vibrobot.ScenarioError, match="no such key"):
         vibrobot.continuation(s, "robot.mass", 1.0, 2.0)

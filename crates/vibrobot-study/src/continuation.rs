@@ -41,7 +41,7 @@ use vibrobot_scenario::output::Num;
 use vibrobot_scenario::registry::Neighbours;
 use vibrobot_scenario::{Model, Scenario, ScenarioError};
 
-use crate::sweep::StudyOptions;
+use crate::sweep::{OptionError, StudyOptions};
 
 /// Settings of a continuation.
 #[derive(Debug, Clone, PartialEq)]
@@ -64,8 +64,12 @@ pub struct ContinuationOptions {
     /// below `tol` for any `C` under 100), and its speed is the last evaluation's, corrected
     /// to first order along the step.
     pub step_tol: f64,
-    /// Switch onto the period-`2n` branch at each period doubling of the primary branch.
+    /// Switch onto the period-`2n` branch at each period doubling of a branch.
     pub switch: bool,
+    /// How many doublings deep the switching goes: 1 switches at the primary branch's
+    /// doublings only, 2 at those of the doubled branches too (period `n -> 2n -> 4n`), and so
+    /// on (a cascade).
+    pub depth: usize,
 }
 
 impl ContinuationOptions {
@@ -80,9 +84,39 @@ impl ContinuationOptions {
             tol: 1e-10,
             step_tol: 1e-6,
             switch: true,
+            depth: 3,
         }
     }
+
+    /// These settings, checked (the front ends name the options their own way, from the
+    /// error's `name`): the range's ends finite, `max_step` in `(0, 1]`, `multiple` at least 1,
+    /// `depth` at most [`MAX_DEPTH`].
+    pub fn checked(self) -> Result<Self, OptionError> {
+        let bad = |name, value: String, expected| Err(OptionError { name, value, expected });
+        for (name, v) in [("start", self.start), ("stop", self.stop)] {
+            if !v.is_finite() {
+                return bad(name, v.to_string(), "a finite number");
+            }
+        }
+        if !(self.max_step.is_finite() && self.max_step > 0.0 && self.max_step <= 1.0) {
+            return bad(
+                "max_step",
+                self.max_step.to_string(),
+                "in (0, 1] (a fraction of the parameter range)",
+            );
+        }
+        if self.multiple == Some(0) {
+            return bad("multiple", "0".into(), "at least 1 (or none: the period found)");
+        }
+        if self.depth > MAX_DEPTH {
+            return bad("depth", self.depth.to_string(), "at most 10 (period 1024 n)");
+        }
+        Ok(self)
+    }
 }
+
+/// The deepest cascade [`ContinuationOptions::checked`] accepts.
+pub const MAX_DEPTH: usize = 10;
 
 /// A special point between the previous branch point and this one.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -209,7 +243,9 @@ impl Eval {
 }
 
 /// Continues the orbit from `opts.start` to `opts.stop`: the primary branch first, then (with
-/// [`ContinuationOptions::switch`]) a period-`2n` branch from each of its period doublings.
+/// [`ContinuationOptions::switch`]) a period-`2n` branch from each of its period doublings,
+/// and from theirs in turn down to [`ContinuationOptions::depth`] doublings (a cascade); the
+/// branches come in the order they were found.
 pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Vec<Branch>, ContinuationError> {
     let range = opts.stop - opts.start;
     if range == 0.0 || !range.is_finite() {
@@ -246,41 +282,17 @@ pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Vec
     let t = tracer.tangent(&e.jac, &dir).ok_or(OrbitError::Singular)?;
     let t = if t[m] < 0.0 { -t } else { t };
     let start = tracer.point(&u, &e, e.speed, Vec::new());
-    let mut primary =
-        tracer.follow(multiple, format!("period-{multiple}"), vec![start], u, e, t, None, periods);
-    let mut branches = Vec::new();
-    if opts.switch {
-        // Where a doubled branch came back to the primary one: that doubling needs no switch.
-        let mut returned: Vec<f64> = Vec::new();
-        let mut notes = Vec::new();
-        let doublings: Vec<usize> = (1..primary.points.len())
-            .filter(|&i| primary.points[i].labels.contains(&Label::PeriodDoubling))
-            .collect();
-        for i in doublings {
-            let (a, b) = (&primary.points[i - 1], &primary.points[i]);
-            let reach = 2.0 * opts.max_step * range.abs();
-            let (lo, hi) = (a.parameter.min(b.parameter) - reach, a.parameter.max(b.parameter) + reach);
-            if returned.iter().any(|p| (lo..=hi).contains(p)) {
-                continue;
-            }
-            let mut spent = 0.0;
-            let doubled = tracer.switch(multiple, a, b, &mut spent);
-            primary.periods_simulated += spent;
-            match doubled {
-                Ok(d) => {
-                    if d.stopped.as_ref().is_some_and(|end| end.returned) {
-                        returned.extend(d.points.last().map(|p| p.parameter));
-                    }
-                    branches.push(d);
-                }
-                Err(err) => {
-                    notes.push(format!("no switch at the period doubling near {}: {err}", b.parameter))
-                }
-            }
+    let primary = tracer.follow(multiple, format!("period-{multiple}"), vec![start], u, e, t, None, periods);
+    let mut branches = vec![primary];
+    let mut next = 0;
+    while opts.switch && next < branches.len() {
+        let depth = (branches[next].multiple / multiple).trailing_zeros() as usize;
+        if depth < opts.depth {
+            let doubled = tracer.switch_all(&mut branches[next]);
+            branches.extend(doubled);
         }
-        primary.switch_failures = notes;
+        next += 1;
     }
-    branches.insert(0, primary);
     Ok(branches)
 }
 
@@ -523,12 +535,46 @@ impl Tracer<'_> {
         Branch { multiple, name, points, stopped, periods_simulated: periods, switch_failures: Vec::new() }
     }
 
+    /// The period-`2n` branches born at the period doublings of `branch` (a doubling that a
+    /// branch found earlier came back to needs no switch); the doublings where none was found
+    /// go into its `switch_failures`, the periods spent into its `periods_simulated`.
+    fn switch_all(&self, branch: &mut Branch) -> Vec<Branch> {
+        let (n, reach) = (branch.multiple, 2.0 * self.opts.max_step * self.range.abs());
+        let mut returned: Vec<f64> = Vec::new();
+        let mut doubled = Vec::new();
+        let doublings: Vec<usize> = (1..branch.points.len())
+            .filter(|&i| branch.points[i].labels.contains(&Label::PeriodDoubling))
+            .collect();
+        for i in doublings {
+            let (a, b) = (&branch.points[i - 1], &branch.points[i]);
+            let (lo, hi) = (a.parameter.min(b.parameter) - reach, a.parameter.max(b.parameter) + reach);
+            if returned.iter().any(|p| (lo..=hi).contains(p)) {
+                continue;
+            }
+            let mut spent = 0.0;
+            let found = self.switch(n, a, b, &mut spent);
+            branch.periods_simulated += spent;
+            match found {
+                Ok(d) => {
+                    if d.stopped.as_ref().is_some_and(|end| end.returned) {
+                        returned.extend(d.points.last().map(|p| p.parameter));
+                    }
+                    doubled.push(d);
+                }
+                Err(err) => branch
+                    .switch_failures
+                    .push(format!("no switch at the period doubling near {}: {err}", b.parameter)),
+            }
+        }
+        doubled
+    }
+
     /// The period-`2n` branch born at the period doubling of the period-`n` branch between
     /// its points `a` and `b`.
     ///
-    /// 1. The doubling: the root of `det(DP + I)` along the branch, by the secant method in
-    ///    the parameter (Newton on the `n`-map at each trial parameter: `DP - I` is regular
-    ///    there, the multiplier being -1).
+    /// 1. The doubling: the root of `det(DP + I)` along the branch, by regula falsi (Illinois)
+    ///    in the parameter inside the bracket of the two points (Newton on the `n`-map at each
+    ///    trial parameter: `DP - I` is regular there, the multiplier being -1).
     /// 2. The critical eigenvector `v`: the null vector of `DP + I` there (smallest singular
     ///    vector). At `(r*, q*)` the `2n`-map's `[F_r F_q]` has a two-dimensional null space,
     ///    the period-`n` tangent `t` and `(v, 0)`; the doubled branch leaves along
@@ -570,18 +616,29 @@ impl Tracer<'_> {
             }
             Err(OrbitError::NoConvergence { iterations: 20, residual: f64::NAN }.into())
         };
+        // The root of det(DP + I) between the two points, where it changes sign: regula falsi
+        // with the Illinois modification (the bracket is kept, so no trial leaves the interval
+        // between the points: an unguarded secant step once jumped to a negative frequency).
         let (mut q0, mut q1) = (ua[m], ub[m]);
         let (_, ea) = on_branch(q0, periods)?;
         let (mut u1, mut e1) = on_branch(q1, periods)?;
         let (mut g0, mut g1) = (pd_test(&ea.map.jacobian), pd_test(&e1.map.jacobian));
-        for _ in 0..12 {
-            if (q1 - q0).abs() <= 1e-10 || g1 == g0 {
+        if g0.signum() == g1.signum() {
+            return Err(ContinuationError::NoDoubledOrbit { value: self.param(q1) });
+        }
+        for _ in 0..40 {
+            if (q1 - q0).abs() <= 1e-10 || g1 == 0.0 {
                 break;
             }
             let q = q1 - g1 * (q1 - q0) / (g1 - g0);
             let (u, e) = on_branch(q, periods)?;
-            (q0, g0) = (q1, g1);
-            (q1, g1, u1, e1) = (q, pd_test(&e.map.jacobian), u, e);
+            let g = pd_test(&e.map.jacobian);
+            if g.signum() == g1.signum() {
+                g0 *= 0.5;
+            } else {
+                (q0, g0) = (q1, g1);
+            }
+            (q1, g1, u1, e1) = (q, g, u, e);
         }
         let (ustar, estar) = (u1, e1);
         let pd_param = self.param(ustar[m]);
@@ -669,23 +726,23 @@ pub fn stability_name(s: Stability) -> &'static str {
     }
 }
 
-/// `STEM.png/.svg`: mean speed against the parameter, every branch: the stable parts solid,
-/// each branch in its own colour, the unstable (or neutral) ones dashed (grey: the plot's dashed style is
-/// the reference line's), the labelled points marked.
+/// `STEM.png/.svg`: mean speed against the parameter, every branch in its own colour, its
+/// stable stretches solid and its unstable (or neutral) ones dashed in the same colour, the
+/// labelled points marked, over `attractors` (the mean speeds of the attractors a sweep from
+/// rest finds, `(parameter, speed)`; may be empty) in small grey dots.
 pub fn branch_figure(
     stem: &Path,
     title: &str,
     key: &str,
     branches: &[Branch],
+    attractors: &[(f64, f64)],
 ) -> Result<Vec<PathBuf>, PlotError> {
-    let mut runs: Vec<(String, bool, Vec<f64>, Vec<f64>)> = Vec::new();
+    let mut runs: Vec<(&str, bool, Vec<f64>, Vec<f64>)> = Vec::new();
     for b in branches {
         for (i, p) in b.points.iter().enumerate() {
             let stable = p.stability == Stability::Stable;
-            let new_run = i == 0 || runs.last().is_none_or(|r| r.1 != stable);
-            if new_run {
-                let label = if stable { b.name.clone() } else { "unstable or neutral".into() };
-                let mut run = (label, stable, Vec::new(), Vec::new());
+            if i == 0 || runs.last().is_none_or(|r| r.1 != stable) {
+                let mut run = (b.name.as_str(), stable, Vec::new(), Vec::new());
                 // Start where the previous run ended, so the curve has no gap.
                 if let Some(prev) = i.checked_sub(1).map(|j| &b.points[j]) {
                     run.2.push(prev.parameter);
@@ -698,15 +755,30 @@ pub fn branch_figure(
             run.3.push(p.mean_speed_m_s);
         }
     }
-    let mut curves: Vec<Curve> = runs
-        .iter()
-        .map(|(label, stable, x, y)| Curve {
-            label: label.clone(),
-            x,
-            y,
-            style: if *stable { Style::Line } else { Style::Reference },
-        })
-        .collect();
+    let (ax, ay): (Vec<f64>, Vec<f64>) = attractors.iter().copied().unzip();
+    let mut curves = Vec::new();
+    if !ax.is_empty() {
+        curves.push(Curve {
+            label: "attractor from rest (sweep)".into(),
+            x: &ax,
+            y: &ay,
+            style: Style::Underlay,
+        });
+    }
+    curves.extend(runs.iter().map(|(name, stable, x, y)| Curve {
+        label: name.to_string(),
+        x,
+        y,
+        style: if *stable { Style::Line } else { Style::Dashed },
+    }));
+    if runs.iter().any(|r| !r.1) {
+        curves.push(Curve {
+            label: "dashed: unstable or neutral".into(),
+            x: &[],
+            y: &[],
+            style: Style::Reference,
+        });
+    }
     // One marker shape per kind of bifurcation, so that they differ without colour.
     let kinds = [
         (Label::Fold, "fold", Marker::Triangle),
@@ -727,7 +799,7 @@ pub fn branch_figure(
         .filter(|(.., x, _)| !x.is_empty())
         .collect();
     for (name, marker, x, y) in &marked {
-        curves.push(Curve { label: name.to_string(), x, y, style: Style::Shape(*marker) });
+        curves.push(Curve { label: name.to_string(), x, y, style: Style::Mark(*marker) });
     }
     let x_label = crate::figure::key_label(key);
     xy(stem, title, &x_label, "mean speed over the orbit, m/s", &curves, Scale::default())

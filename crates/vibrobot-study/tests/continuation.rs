@@ -72,7 +72,7 @@ fn doubled_branches_start_at_the_doublings_and_have_the_brute_force_speeds() {
         .map(|w| (w[0].parameter, w[1].parameter))
         .collect();
     assert_eq!(doublings.len(), 2, "{doublings:?}");
-    let doubled: Vec<&Branch> = branches[1..].iter().collect();
+    let doubled: Vec<&Branch> = branches[1..].iter().filter(|b| b.multiple == 2).collect();
     assert_eq!(doubled.len(), 2, "one period-2 branch from each doubling");
     // The two section states of a period-2 orbit at parameter p: r and P_1(r).
     let gap = |p: f64, r: &[f64]| {
@@ -110,4 +110,42 @@ fn doubled_branches_start_at_the_doublings_and_have_the_brute_force_speeds() {
             p.parameter
         );
     }
+}
+
+/// The cascade: the period-2 branch from 5.83 Hz doubles again near 6.21 Hz, and the
+/// continuation switches onto the period-4 branch there (and on, to period 8, down to the
+/// default depth of three doublings). Its stable stretch has the speed of the period-4 motion
+/// from rest, which a brute-force simulation finds at 6.25 Hz.
+#[test]
+fn the_cascade_reaches_period_four_with_the_brute_force_speed() {
+    let s = damped();
+    let branches =
+        continue_orbit(&s, &ContinuationOptions::new("excitation.frequency_hz", 2.0, 12.0)).unwrap();
+    let multiples: Vec<usize> = branches.iter().map(|b| b.multiple).collect();
+    assert!(multiples.contains(&4) && multiples.contains(&8), "{multiples:?}");
+    let p = branches
+        .iter()
+        .filter(|b| b.multiple == 4)
+        .flat_map(|b| &b.points)
+        .filter(|p| p.stability == Stability::Stable)
+        .min_by(|a, b| (a.parameter - 6.25).abs().total_cmp(&(b.parameter - 6.25).abs()))
+        .expect("a stable period-4 point");
+    assert!((p.parameter - 6.25).abs() < 0.02, "the nearest stable period-4 point is at {} Hz", p.parameter);
+    let (period, speed) = brute_force(p.parameter, 1e-9);
+    assert_eq!(period, Periodicity::Periodic(4), "at {} Hz", p.parameter);
+    assert!(
+        (p.mean_speed_m_s - speed).abs() <= 1e-8 * speed,
+        "{} vs {speed} at {} Hz",
+        p.mean_speed_m_s,
+        p.parameter
+    );
+    // Depth 1 stops at period 2.
+    let shallow =
+        ContinuationOptions { depth: 1, ..ContinuationOptions::new("excitation.frequency_hz", 2.0, 12.0) };
+    let branches = continue_orbit(&s, &shallow).unwrap();
+    assert!(
+        branches.iter().all(|b| b.multiple <= 2),
+        "{:?}",
+        branches.iter().map(|b| &b.name).collect::<Vec<_>>()
+    );
 }

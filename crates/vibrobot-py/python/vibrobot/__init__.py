@@ -235,18 +235,20 @@ def continuation(
     *,
     multiple: Optional[int] = None,
     max_step: float = 0.005,
+    depth: int = 3,
 ) -> Continuation:
     """The periodic orbit followed in ``key`` from ``start`` to ``stop`` (pseudo-arclength
     continuation), as ``vibrobot continue --vary KEY=START:STOP``: the orbit starts from the
     attractor at ``start`` (period ``multiple``, None: the period found), steps are at most
     ``max_step`` of the range; folds, period doublings, torus bifurcations and changes of the
     event sequence are labelled, and a period-2n branch is followed from each period
-    doubling. Ctrl-C takes effect when the continuation ends.
+    doubling, and from theirs, ``depth`` doublings deep (1: the primary branch's only; 3:
+    on to period 8n). Ctrl-C takes effect when the continuation ends.
     """
     m = None if multiple is None else _whole("multiple", multiple)
-    if not 0 < max_step <= 1:
-        raise ValueError(f"max_step = {max_step!r}: must be in (0, 1] (a fraction of the parameter range)")
-    names, branches = _vibrobot.continuation(scenario, str(key), float(start), float(stop), m, float(max_step))
+    d = _whole("depth", depth)
+    span = (float(start), float(stop))
+    names, branches = _vibrobot.continuation(scenario, str(key), span, m, float(max_step), d)
     return Continuation(str(key), list(names), list(branches))
 
 
