@@ -10,7 +10,6 @@ mod multibody;
 mod optimize;
 mod orbit;
 mod out_path;
-mod report;
 mod reproduce;
 mod run;
 mod serve;

@@ -1,4 +1,5 @@
-//! `vibrobot reproduce`: the paper's scenarios, their figures and the reproduction report.
+//! `vibrobot reproduce`: the paper's scenarios, their figures and the reproduction report
+//! (computed by [`vibrobot_study::reproduction`]).
 //!
 //! The cases and the figures the paper reports come from the catalogue
 //! [`vibrobot_scenario::paper`] (the scenario files of `scenarios/`, compiled in), so the
@@ -13,11 +14,9 @@ use vibrobot_plot::{kinematics, stacked_xy, Axes, Curve, Scale, Style};
 use vibrobot_scenario::outdir::OutDir;
 use vibrobot_scenario::paper::{self, Calibration, Case, Measure, Printed};
 use vibrobot_scenario::{Model, Scenario};
-use vibrobot_study::fit::{self, FitProblem};
-use vibrobot_study::optimize::parse_bounds;
+use vibrobot_study::reproduction::{self, Calibrated};
 
 use crate::files;
-use crate::report;
 
 /// A finished case.
 struct Done {
@@ -84,24 +83,13 @@ fn speed_against_frequency(stem: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Fits `cal`'s keys to its points (4 starts, seed 1, as `vibrobot fit`'s defaults), finds
-/// the reach of each point, and writes the fit's files into `folder`.
-fn calibrate(cal: &'static Calibration, folder: &Path) -> Result<report::Calibrated> {
-    let origin = format!("scenarios/{}.toml", cal.points_path);
-    let points = fit::points::parse(cal.points, &origin)?;
-    let vary: Vec<String> = cal.vary.iter().map(|v| v.to_string()).collect();
-    let problem = FitProblem::points(cal.case.scenario(&[])?, parse_bounds(&vary)?, points, &origin)?;
-    let f = fit::fit(&problem, STARTS, SEED)?;
-    let reach = fit::reach(&problem, &f, STARTS, SEED);
+/// Calibrates `cal` ([`reproduction::calibrate`]) and writes the fit's files into `folder`.
+fn calibrate(cal: &'static Calibration, folder: &Path) -> Result<Calibrated> {
+    let c = reproduction::calibrate(cal)?;
     std::fs::create_dir_all(folder)?;
-    crate::fit::write(folder, &problem, &f)?;
-    Ok(report::Calibrated { calibration: cal, problem, fit: f, reach })
+    crate::fit::write(folder, &c.problem, &c.fit)?;
+    Ok(c)
 }
-
-/// Starts and seed of the calibrations, and of each point fitted alone (fewer starts there
-/// made a reachable point look unreachable: the solenoid's steady mean speed from 2).
-pub const STARTS: usize = 4;
-const SEED: u64 = 1;
 
 pub fn reproduce(out: &Path) -> Result<()> {
     let dir = OutDir::create(out).with_context(|| format!("creating output directory {}", out.display()))?;
@@ -171,7 +159,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
         );
         calibrated.push(c);
     }
-    let md = report::render(&cases, &variants) + &report::calibrated(&calibrated);
+    let md = reproduction::report(&cases, &variants, &calibrated);
     std::fs::write(dir.path("report.md"), md).context("writing report.md")?;
     let written = dir.commit().with_context(|| format!("moving output into {}", out.display()))?;
     println!(

@@ -13,6 +13,8 @@
 //! - [`optimize`]: the design that maximises or minimises a steady-state field, within bounds
 //!   and limits (CMA-ES);
 //! - [`fit`]: the parameters that best explain a measured trace (Levenberg–Marquardt);
+//! - [`reproduction`]: the paper's reported figures beside the model's, the notes on the gaps
+//!   and the calibrations to them, as `report.md` of `vibrobot reproduce`;
 //! - `compare` (feature `multibody`, which brings in rapier): the lumped models against the
 //!   multibody ones, the paper's cases or one scenario file.
 //!
@@ -31,6 +33,7 @@ pub mod grid;
 pub mod optimize;
 pub mod orbit;
 pub mod output;
+pub mod reproduction;
 pub mod shard;
 pub mod sweep;
 pub mod table;

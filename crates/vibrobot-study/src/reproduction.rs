@@ -1,15 +1,32 @@
-//! `report.md`: each figure the paper reports (the catalogue [`vibrobot_scenario::paper`])
-//! beside the number the model gives.
+//! The reproduction of the paper (`vibrobot reproduce`) as `report.md`: each figure the
+//! paper reports (the catalogue [`vibrobot_scenario::paper`]) beside the model's value of the
+//! measure it names (peak acceleration, speed range over the run or its steady window, final
+//! displacement, steady mean speed) and their ratio; the solenoid variants the paper leaves
+//! open; the notes on the gaps, with the numbers they rest on (the closed-form rolling
+//! acceleration and mean speed, the unbalance the paper's acceleration would need, the
+//! displacement ratios); and the calibrations: each robot's keys fitted to its reported
+//! figures ([`calibrate`]), with every point's residual and whether any value in range
+//! reproduces it alone.
 
 use std::fmt::Write;
 
+use thiserror::Error;
 use vibrobot_core::reference;
 use vibrobot_core::Run;
 use vibrobot_scenario::number::{fixed, signed, significant};
 use vibrobot_scenario::paper::{
     self, Calibration, Case, Measure, Printed, FIG5, FIG6_3HZ, FIG6_6HZ, FIG6_9HZ, FIG7, REPORTED,
 };
-use vibrobot_study::fit::{Data, Fit, FitProblem};
+use vibrobot_scenario::ScenarioError;
+
+use crate::fit::{self, Data, Fit, FitError, FitProblem};
+use crate::optimize::{parse_bounds, OptimizeError};
+
+/// Starts and seed of the calibrations (as `vibrobot fit`'s defaults), and of each point
+/// fitted alone (fewer starts there made a reachable point look unreachable: the solenoid's
+/// steady mean speed from 2).
+const STARTS: usize = 4;
+const SEED: u64 = 1;
 
 /// Speed range over the steady window (the last half of the run, whole periods).
 fn steady_speed_range(run: &Run) -> (f64, f64) {
@@ -57,8 +74,15 @@ fn measured(run: &Run, measure: Measure, case: &Case) -> (String, f64) {
     }
 }
 
-/// `report.md` of the paper's `cases` (name and run) and the solenoid `variants` (label and run).
-pub fn render(cases: &[(&str, &Run)], variants: &[(&str, &Run)]) -> String {
+/// `report.md`: the paper's `cases` (name and run), the solenoid `variants` (label and run)
+/// and, after them, the `calibrations`.
+pub fn report(cases: &[(&str, &Run)], variants: &[(&str, &Run)], calibrations: &[Calibrated]) -> String {
+    printed_parameters(cases, variants) + &calibrated(calibrations)
+}
+
+/// The reproduction with the printed parameters: the table of reported figures, the solenoid
+/// variants and the notes.
+fn printed_parameters(cases: &[(&str, &Run)], variants: &[(&str, &Run)]) -> String {
     let by = |case: &Case| cases.iter().find(|(n, _)| *n == case.name).expect("case ran").1;
     let mut md = String::new();
     let _ = writeln!(md, "# Reproduction of the paper's figures\n");
@@ -190,12 +214,35 @@ the impacts reach only about ±2 m/s².
 }
 
 /// A finished calibration: its catalogue entry, the problem, the fit and the reach of each
-/// point ([`vibrobot_study::fit::reach`]).
+/// point ([`fit::reach`]).
 pub struct Calibrated {
     pub calibration: &'static Calibration,
     pub problem: FitProblem,
     pub fit: Fit,
     pub reach: Vec<f64>,
+}
+
+/// A calibration that cannot be set up or fitted.
+#[derive(Debug, Error)]
+pub enum CalibrationError {
+    #[error(transparent)]
+    Bounds(#[from] OptimizeError),
+    #[error(transparent)]
+    Fit(#[from] FitError),
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+}
+
+/// Fits `cal`'s keys to its points (4 starts, seed 1) and finds the reach of each point (as
+/// many starts).
+pub fn calibrate(cal: &'static Calibration) -> Result<Calibrated, CalibrationError> {
+    let origin = format!("scenarios/{}.toml", cal.points_path);
+    let points = fit::points::parse(cal.points, &origin)?;
+    let vary: Vec<String> = cal.vary.iter().map(|v| v.to_string()).collect();
+    let problem = FitProblem::points(cal.case.scenario(&[])?, parse_bounds(&vary)?, points, &origin)?;
+    let f = fit::fit(&problem, STARTS, SEED)?;
+    let reach = fit::reach(&problem, &f, STARTS, SEED);
+    Ok(Calibrated { calibration: cal, problem, fit: f, reach })
 }
 
 /// `v` with 4 significant digits.
@@ -211,7 +258,7 @@ fn sig(v: f64) -> String {
 /// reproduction: per robot, the fitted keys with their standard errors, each reported point
 /// with the calibrated model's value and residual, and the points no value in range
 /// reproduces.
-pub fn calibrated(runs: &[Calibrated]) -> String {
+fn calibrated(runs: &[Calibrated]) -> String {
     let mut md = String::new();
     let _ = writeln!(
         md,
@@ -228,7 +275,7 @@ point fitted by itself ({} starts), given only where the joint fit leaves it out
 (— for the others), so \"no value in range reproduces\" means none that those starts found. A
 key fitted to one of its bounds has no standard error: the fit is held there. Files:
 `calibrated_<robot>/` (fit.json, fitted.toml, fit.png).",
-        crate::reproduce::STARTS
+        STARTS
     );
     for c in runs {
         let Data::Points(points) = &c.problem.data else { unreachable!("a calibration fits points") };
