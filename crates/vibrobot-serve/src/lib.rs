@@ -14,7 +14,9 @@
 //! - `POST /api/run` `{"scenario": {...}}`: samples, events, summary, unread keys and the
 //!   scenario's TOML (the keys given, nothing added);
 //! - `POST /api/sweep` `{"scenario": {...}, "key": K, "from": a, "to": b, "points": n}`: the
-//!   steady mean speed at `n` values of the real key `K`, one the model reads;
+//!   steady mean speed at `n` values of the real key `K`, one the model reads, as `vibrobot
+//!   sweep` finds it (the study crate's [`vibrobot_study::Study`], its default steady-state
+//!   settings, the scenario's `simulation.t_end_s` the time limit of each point);
 //! - `POST /api/csv` `{"scenario": {...}}`: the run's `timeseries.csv`.
 //!
 //! What the server guarantees:

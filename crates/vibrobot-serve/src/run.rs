@@ -1,22 +1,24 @@
-//! The computations of the API: a run that keeps its samples and events, and a sweep's
-//! runs; each bounded by its request's [`Budget`].
+//! The computations of the API: a run that keeps its samples and events, and a sweep (the
+//! study crate's); each bounded by its request's [`Budget`].
 
 use std::ops::ControlFlow;
+use std::sync::atomic::AtomicBool;
 
+use axum::http::StatusCode;
 use serde_json::{json, Value as JsonValue};
 use vibrobot_core::analysis::Sink;
-use vibrobot_core::spec::{Key, Value};
+use vibrobot_core::spec::Key;
 use vibrobot_core::{Budget, Event};
 use vibrobot_scenario::output::summary_json;
 use vibrobot_scenario::{Model, Scenario};
+use vibrobot_study::{Axis, Grid, PointError, Study, StudyOptions};
 
 use crate::bounds::RunSize;
 use crate::errors::ApiError;
 use crate::Limits;
 
-/// Keeps the samples and events of a run (or nothing, for a sweep point).
+/// Keeps the samples and events of a run.
 pub struct Collect {
-    keep: bool,
     max_events: usize,
     pub t: Vec<f64>,
     pub y: Vec<Vec<f64>>,
@@ -25,9 +27,8 @@ pub struct Collect {
 }
 
 impl Collect {
-    fn new(columns: usize, keep: bool, limits: &Limits) -> Self {
+    fn new(columns: usize, limits: &Limits) -> Self {
         Collect {
-            keep,
             max_events: limits.max_events,
             t: Vec::new(),
             y: vec![Vec::new(); columns],
@@ -39,18 +40,16 @@ impl Collect {
 
 impl Sink for Collect {
     fn sample(&mut self, t: f64, y: &[f64], a1: f64) -> ControlFlow<()> {
-        if self.keep {
-            self.t.push(t);
-            for (col, v) in self.y.iter_mut().zip(y) {
-                col.push(*v);
-            }
-            self.a1.push(a1);
+        self.t.push(t);
+        for (col, v) in self.y.iter_mut().zip(y) {
+            col.push(*v);
         }
+        self.a1.push(a1);
         ControlFlow::Continue(())
     }
 
     fn event(&mut self, event: &Event) {
-        if self.keep && self.events.len() < self.max_events {
+        if self.events.len() < self.max_events {
             self.events.push(event.clone());
         }
     }
@@ -77,7 +76,7 @@ fn model_of(s: &Scenario, limits: &Limits) -> Result<(Model, Vec<String>), ApiEr
 /// Runs `s` to its end within `budget`, keeping the samples.
 pub fn run_scenario(s: Scenario, limits: &Limits, budget: &Budget) -> Result<Done, ApiError> {
     let (model, notes) = model_of(&s, limits)?;
-    let mut sink = Collect::new(model.state_names().len(), true, limits);
+    let mut sink = Collect::new(model.state_names().len(), limits);
     let run = model
         .run_scenario_into_with_budget(&s, budget, &mut sink)
         .map_err(|e| ApiError::simulation(e, s.t_end(), limits.max_request_s))?;
@@ -85,9 +84,10 @@ pub fn run_scenario(s: Scenario, limits: &Limits, budget: &Budget) -> Result<Don
     Ok(Done { scenario: s, model, notes, summary, samples: sink })
 }
 
-/// The steady mean speed of `base` at each of `xs` of the real key `key`, within `budget`
-/// (one budget for the whole sweep), computed on `threads` threads (each takes every
-/// `threads`-th point); the first failing point, in sweep order, fails the sweep.
+/// The steady mean speed of `base` at each of `xs` of the real key `key`: the study crate's
+/// sweep ([`Study`], with `vibrobot sweep`'s steady-state settings) on `threads` threads,
+/// every point within `budget` (one budget for the whole sweep); the first failing point, in
+/// sweep order, fails the sweep.
 pub fn sweep_speeds(
     base: &Scenario,
     key: &'static Key,
@@ -96,46 +96,35 @@ pub fn sweep_speeds(
     limits: &Limits,
     budget: &Budget,
 ) -> Result<Vec<JsonValue>, ApiError> {
-    let point = |x: f64| -> Result<JsonValue, ApiError> {
-        let mut p = base.clone();
-        p.set(key.path, Value::Real(x)).map_err(|e| ApiError::scenario(e, |_| Some(json!(x))))?;
-        let (model, _) = model_of(&p, limits)?;
-        let mut sink = Collect::new(0, false, limits);
-        let run = model.run_scenario_into_with_budget(&p, budget, &mut sink).map_err(|e| {
-            let mut err = ApiError::simulation(e, p.t_end(), limits.max_request_s);
-            err.message = format!("at {} = {x}: {}", key.path, err.message);
-            err
-        })?;
-        Ok(json!({ "x": x, "steady_mean_speed_m_s": run.summary.steady_mean_speed_m_s }))
-    };
-    let threads = threads.clamp(1, xs.len().max(1));
-    let mut out: Vec<Option<Result<JsonValue, ApiError>>> = (0..xs.len()).map(|_| None).collect();
-    std::thread::scope(|scope| {
-        let workers: Vec<_> = (0..threads)
-            .map(|w| {
-                let point = &point;
-                scope.spawn(move || {
-                    let mut done = Vec::new();
-                    for i in (w..xs.len()).step_by(threads) {
-                        let r = point(xs[i]);
-                        let failed = r.is_err();
-                        done.push((i, r));
-                        if failed {
-                            break; // the sweep fails; its other points are of no use
-                        }
-                    }
-                    done
-                })
-            })
-            .collect();
-        for w in workers {
-            for (i, r) in w.join().expect("a sweep point does not panic") {
-                out[i] = Some(r);
+    let grid = Grid { axes: vec![Axis { key: key.path.to_string(), values: xs.to_vec() }] };
+    let study = Study::of_scenario(base.clone(), "request", grid, StudyOptions::default())
+        .map_err(|e| ApiError::bad("key", json!(key.path), e.to_string()))?
+        .within(budget.clone());
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.clamp(1, xs.len().max(1)))
+        .build()
+        .map_err(|e| ApiError::new(StatusCode::INTERNAL_SERVER_ERROR, format!("no sweep threads: {e}")))?;
+    let indices: Vec<usize> = (0..xs.len()).collect();
+    // Every point runs (the budget stops them all within one step): the flag of points skipped
+    // unstarted is never set.
+    let rows = pool.install(|| study.run(&indices, &AtomicBool::new(false), &|| {}));
+    rows.into_iter()
+        .map(|row| {
+            let x = row.values[0];
+            match row.outcome {
+                Ok(p) => Ok(json!({ "x": x, "steady_mean_speed_m_s": p.steady.steady_mean_speed_m_s })),
+                Err(PointError::Scenario(e)) => {
+                    Err(ApiError::scenario(e, |k| (k == key.path).then(|| json!(x))))
+                }
+                Err(PointError::Simulation(e)) => {
+                    let t_end = study.scenario(row.index).map_or(base.t_end(), |p| p.t_end());
+                    let mut err = ApiError::simulation(e, t_end, limits.max_request_s);
+                    err.message = format!("at {} = {x}: {}", key.path, err.message);
+                    Err(err)
+                }
             }
-        }
-    });
-    // A point is missing only after another failed: the first error in sweep order is answered.
-    out.into_iter().flatten().collect()
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -171,5 +160,9 @@ mod tests {
         let key = vibrobot_scenario::keys::find("excitation.frequency_hz").unwrap();
         let e = sweep_speeds(&fig7(), key, &[5.0, 6.0], 2, &limits, &cancelled).expect_err("cancelled");
         assert_eq!(e.stopped, Some(Stopped::Cancelled));
+        let e = sweep_speeds(&fig7(), key, &[5.0, 6.0], 2, &limits, &late).expect_err("out of time");
+        assert_eq!(e.stopped, Some(Stopped::OutOfTime));
+        assert!(e.message.starts_with("at excitation.frequency_hz = 5: the run was stopped"), "{e:?}");
+        assert!(sweep_speeds(&fig7(), key, &[5.0, 6.0], 2, &limits, &Budget::default()).is_ok());
     }
 }

@@ -8,8 +8,11 @@ use axum::http::{Request, StatusCode};
 use common::{call, call_json, http, shipped, spawn_server, with};
 use serde_json::{json, Value};
 use tower::ServiceExt;
+use vibrobot_core::Budget;
 use vibrobot_scenario::Scenario;
 use vibrobot_serve::{router, Limits};
+use vibrobot_study::sweep::steady_point;
+use vibrobot_study::StudyOptions;
 
 #[tokio::test]
 async fn the_page_and_its_files_are_served() {
@@ -134,8 +137,10 @@ async fn run_length_and_output_size_are_bounded() {
     assert!(out["error"].as_str().unwrap().contains("at most 3333 Hz"), "{out}");
 }
 
+/// The sweep is `vibrobot sweep`'s: each point the steady state of the study crate, which for
+/// this periodic motion is the speed a single run gives over the last half of its time.
 #[tokio::test]
-async fn a_sweep_gives_one_speed_per_point_matching_single_runs() {
+async fn a_sweep_gives_one_speed_per_point_as_the_study_and_single_runs_do() {
     let values = shipped("fig8_centrifugal_6hz_3s").await;
     let mut req = json!({ "scenario": values.clone(), "key": "excitation.frequency_hz", "from": 3.0, "to": 9.0, "points": 4 });
     let (status, out) = call_json("POST", "/api/sweep", Some(req.clone())).await;
@@ -145,7 +150,11 @@ async fn a_sweep_gives_one_speed_per_point_matching_single_runs() {
     assert_eq!(points[1]["x"], 5.0);
     let (_, five) =
         call_json("POST", "/api/run", Some(with(values, "excitation.frequency_hz", json!(5.0)))).await;
-    assert_eq!(points[1]["steady_mean_speed_m_s"], five["summary"]["steady_mean_speed_m_s"]);
+    let s = Scenario::parse(five["toml"].as_str().unwrap(), "5 Hz", &[]).unwrap();
+    let steady = steady_point(&s, &StudyOptions::default(), &Budget::default()).unwrap().steady;
+    assert_eq!(points[1]["steady_mean_speed_m_s"], steady.steady_mean_speed_m_s);
+    let run = five["summary"]["steady_mean_speed_m_s"].as_f64().unwrap();
+    assert!((run - steady.steady_mean_speed_m_s).abs() <= 1e-9 * run, "{run} against {steady:?}");
     req["points"] = json!(201);
     let (status, out) = call_json("POST", "/api/sweep", Some(req.clone())).await;
     assert_eq!(status, StatusCode::BAD_REQUEST);

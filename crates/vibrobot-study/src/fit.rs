@@ -36,7 +36,7 @@ use rayon::prelude::*;
 use serde_json::{json, Value as Json};
 use thiserror::Error;
 use vibrobot_core::spec::{self, Value};
-use vibrobot_core::Trajectory;
+use vibrobot_core::{Budget, Trajectory};
 use vibrobot_scenario::keys;
 use vibrobot_scenario::registry::Neighbours;
 use vibrobot_scenario::{Model, Scenario, ScenarioError};
@@ -331,7 +331,11 @@ impl FitProblem {
                 };
                 let steady = if group.clone().any(|p| p.measure == Measure::SteadyMeanSpeed) {
                     sf.set(keys::T_END.path, Value::Real(points::STEADY_T_MAX))?;
-                    Some(steady_point(&sf, &StudyOptions::default())?.steady.steady_mean_speed_m_s)
+                    Some(
+                        steady_point(&sf, &StudyOptions::default(), &Budget::default())?
+                            .steady
+                            .steady_mean_speed_m_s,
+                    )
                 } else {
                     None
                 };

@@ -31,6 +31,7 @@ use serde_json::{json, Value as Json};
 use thiserror::Error;
 use vibrobot_core::spec::{Domain, Key};
 use vibrobot_core::steady::SteadyState;
+use vibrobot_core::Budget;
 use vibrobot_scenario::keys;
 use vibrobot_scenario::output::Num;
 use vibrobot_scenario::{Scenario, ScenarioError};
@@ -352,7 +353,10 @@ impl Problem {
     /// [`Self::evaluate`], with the steady state (or why the run failed).
     pub fn evaluate_point(&self, u: &[f64]) -> (Evaluation, Result<SteadyState, String>) {
         let values: Vec<f64> = self.bounds.iter().zip(u).map(|(b, u)| b.value(*u)).collect();
-        let result = self.scenario(&values).map_err(Into::into).and_then(|s| steady_point(&s, &self.options));
+        let result = self
+            .scenario(&values)
+            .map_err(Into::into)
+            .and_then(|s| steady_point(&s, &self.options, &Budget::default()));
         let (objective, constrained, error) = match &result {
             Ok(p) => (
                 self.objective.field.value(p),

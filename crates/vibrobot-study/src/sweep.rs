@@ -11,7 +11,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use vibrobot_core::steady::{Periodicity, SteadyOptions, SteadyState};
-use vibrobot_core::SimError;
+use vibrobot_core::{Budget, Options, SimError};
 use vibrobot_scenario::{Model, Scenario, ScenarioError};
 
 use vibrobot_core::spec::Domain;
@@ -122,18 +122,21 @@ pub struct Source {
     pub table: toml::Table,
     /// Name of the base scenario in messages.
     pub origin: String,
-    /// `--set` overrides, as given.
+    /// Overrides (`key.path=value`), as given.
     pub sets: Vec<String>,
 }
 
-/// A study: a base scenario (checked once, with its overrides applied), a grid and the
-/// steady-state settings.
+/// A study: a base scenario (checked once, with its overrides applied), a grid, the
+/// steady-state settings and the budget of its runs.
 #[derive(Debug, Clone)]
 pub struct Study {
     pub base: Scenario,
     pub source: Source,
     pub grid: Grid,
     pub options: StudyOptions,
+    /// What stops every point's run from outside (none unless [`Study::within`] sets it): a
+    /// point whose run its flag or deadline stops gives that error.
+    pub budget: Budget,
 }
 
 /// What one point gave.
@@ -181,7 +184,13 @@ impl Study {
                 return Err(StudyError::NotNumeric { key: axis.key.clone(), message });
             }
         }
-        Ok(Study { base, source, grid, options })
+        Ok(Study { base, source, grid, options, budget: Budget::default() })
+    }
+
+    /// The study with its points' runs bounded by `budget` (a cancellation flag, a wall-clock
+    /// deadline): each stops within one step once the flag is set or the deadline passed.
+    pub fn within(self, budget: Budget) -> Study {
+        Study { budget, ..self }
     }
 
     /// The scenario at point `index` (the base with the point's values set, typed, and
@@ -199,8 +208,10 @@ impl Study {
     /// Runs point `index`.
     pub fn run_point(&self, index: usize) -> Row {
         let values = self.grid.point(index);
-        let outcome =
-            self.scenario(index).map_err(PointError::from).and_then(|s| steady_point(&s, &self.options));
+        let outcome = self
+            .scenario(index)
+            .map_err(PointError::from)
+            .and_then(|s| steady_point(&s, &self.options, &self.budget));
         Row { index, values, outcome }
     }
 
@@ -223,10 +234,16 @@ impl Study {
     }
 }
 
-/// The steady state of scenario `s` (a point of a sweep, or of an optimisation).
-pub fn steady_point(s: &Scenario, options: &StudyOptions) -> Result<PointResult, PointError> {
+/// The steady state of scenario `s` (a point of a sweep, or of an optimisation), its run
+/// bounded by `budget`.
+pub fn steady_point(
+    s: &Scenario,
+    options: &StudyOptions,
+    budget: &Budget,
+) -> Result<PointResult, PointError> {
     let (model, _) = Model::from_scenario(s)?;
-    let steady = model.steady(None, &s.options(), &options.steady(s), false)?;
+    let opts = Options { budget: budget.clone(), ..s.options() };
+    let steady = model.steady(None, &opts, &options.steady(s), false)?;
     Ok(PointResult { steady, reference_mean_speed: model.reference_mean_speed() })
 }
 
