@@ -8,7 +8,9 @@ use anyhow::{bail, Context, Result};
 use vibrobot_scenario::keys;
 use vibrobot_scenario::number::significant;
 use vibrobot_scenario::outdir::OutDir;
-use vibrobot_study::continuation::{branch_csv, branch_figure, continue_orbit, ContinuationOptions};
+use vibrobot_study::continuation::{
+    branch_csv, branch_figure, continue_orbit, ContinuationError, ContinuationOptions,
+};
 
 use crate::out_path::default_out;
 
@@ -50,7 +52,12 @@ pub fn run(
     let (s, model) = crate::files::load_lumped(path, sets)?;
     let opts = ContinuationOptions { multiple, max_step, ..ContinuationOptions::new(&key, start, stop) };
     let started = Instant::now();
-    let branches = continue_orbit(&s, &opts).context("continuation failed")?;
+    let branches = match continue_orbit(&s, &opts) {
+        Err(ContinuationError::NoPeriod { key, value, what }) => {
+            bail!("continuation failed: the motion from rest at {key} = {value} is {what}: give --multiple n")
+        }
+        found => found.context("continuation failed")?,
+    };
     let elapsed = started.elapsed();
     let stem = path.file_stem().map_or("run".into(), |x| x.to_string_lossy().into_owned());
     let target = out.unwrap_or_else(|| default_out(path, Some("continue"), sets));

@@ -12,6 +12,7 @@ use vibrobot_scenario::Scenario;
 use vibrobot_study::fit::{self, points, Data, Fit, FitProblem, Trace};
 use vibrobot_study::optimize::parse_bounds;
 
+use crate::flags::flagged;
 use crate::optimize::unit_suffix;
 use crate::out_path::default_out;
 
@@ -46,7 +47,7 @@ pub struct FitArgs {
 
 /// `vibrobot fit`.
 pub fn fit(a: &FitArgs) -> Result<()> {
-    let bounds = parse_bounds(&a.vary)?;
+    let bounds = parse_bounds(&a.vary).map_err(flagged)?;
     let path = a.data.as_ref().or(a.points.as_ref()).expect("clap requires one");
     let origin = path.display().to_string();
     let text = fs::read_to_string(path).with_context(|| format!("reading {origin}"))?;

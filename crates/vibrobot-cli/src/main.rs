@@ -4,6 +4,7 @@ mod continuation;
 mod examples;
 mod files;
 mod fit;
+mod flags;
 mod interrupt;
 #[cfg(feature = "multibody")]
 mod multibody;

@@ -14,6 +14,7 @@ use vibrobot_study::optimize::{
     self, figure, landscape, parse_bounds, Constraint, Objective, Problem, Settings, Stop,
 };
 
+use crate::flags::{flagged, setting};
 use crate::out_path::default_out;
 use crate::study::{pool, progress, SteadyArgs};
 
@@ -60,14 +61,15 @@ pub struct OptimizeArgs {
 
 /// `vibrobot optimize`.
 pub fn optimize(a: &OptimizeArgs) -> Result<()> {
-    let bounds = parse_bounds(&a.vary)?;
-    let objective = Objective::parse(&a.objective)?;
-    let constraints = a.constraint.iter().map(|c| Constraint::parse(c)).collect::<Result<Vec<_>, _>>()?;
+    let bounds = parse_bounds(&a.vary).map_err(flagged)?;
+    let objective = Objective::parse(&a.objective).map_err(flagged)?;
+    let constraints =
+        a.constraint.iter().map(|c| Constraint::parse(c)).collect::<Result<Vec<_>, _>>().map_err(flagged)?;
     let settings =
         Settings { seed: a.seed, evaluations: a.evaluations, polish: a.polish, ..Settings::default() };
-    settings.check(bounds.len())?;
+    settings.check(bounds.len()).map_err(setting)?;
     let base = Scenario::load(&a.scenario, &a.set)?;
-    let problem = Problem::new(base, bounds, objective, constraints, a.steady.options()?)?;
+    let problem = Problem::new(base, bounds, objective, constraints, a.steady.options()?).map_err(flagged)?;
     let target = a.out.clone().unwrap_or_else(|| default_out(&a.scenario, Some("optimize"), &a.set));
     let cancel = crate::interrupt::first_signal_cancels();
     let pool = pool(a.threads)?;

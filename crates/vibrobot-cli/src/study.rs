@@ -18,6 +18,7 @@ use vibrobot_study::shard::{self, Manifest, Shard};
 use vibrobot_study::table::{self, Table};
 use vibrobot_study::{Grid, Source, Study, StudyOptions};
 
+use crate::flags::{flagged, setting};
 use crate::out_path::default_out;
 
 /// Steady-state settings shared by `steady` and `sweep`.
@@ -42,9 +43,8 @@ pub struct SteadyArgs {
 
 impl SteadyArgs {
     pub(crate) fn options(&self) -> Result<StudyOptions> {
-        StudyOptions::new(self.tol, self.periods, self.state_tol, self.max_multiple, !self.full).map_err(
-            |e| anyhow::anyhow!("--{} {}: must be {}", e.name.replace('_', "-"), e.value, e.expected),
-        )
+        StudyOptions::new(self.tol, self.periods, self.state_tol, self.max_multiple, !self.full)
+            .map_err(setting)
     }
 }
 
@@ -133,7 +133,7 @@ pub(crate) fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
 }
 
 fn study(path: &Path, vary: &[String], log: bool, sets: &[String], options: StudyOptions) -> Result<Study> {
-    let grid = Grid::parse(vary, log)?;
+    let grid = Grid::parse(vary, log).map_err(flagged)?;
     let source = Source { table: read_table(path)?, origin: path.display().to_string(), sets: sets.to_vec() };
     Ok(Study::new(source, grid, options)?)
 }
@@ -154,7 +154,7 @@ pub fn sweep(a: &SweepArgs) -> Result<()> {
         bail!("vibrobot sweep needs at least one --vary KEY=SPEC");
     }
     let options = a.steady.options()?;
-    let shard = a.shard.as_deref().map(Shard::parse).transpose()?;
+    let shard = a.shard.as_deref().map(Shard::parse).transpose().map_err(flagged)?;
     let study = study(scenario, &a.vary, a.log, &a.set, options)?;
     let total = study.grid.len();
     let indices = match shard {

@@ -12,6 +12,7 @@ use vibrobot_study::optimize::{
     history_csv, optimize, optimum_json, Bound as KeyBounds, Constraint, Objective, OptimizeError, Problem,
     Settings, Stop,
 };
+use vibrobot_study::{Argument, ArgumentError, Flaw};
 
 use crate::convert::json;
 use crate::errors;
@@ -19,25 +20,24 @@ use crate::interrupt::watched_with;
 use crate::progress::{count, Reporter};
 use crate::scenario::PyScenario;
 
-/// An optimisation set-up error in the words of the Python arguments: the library's
-/// messages name the command line's options (`--vary`, ...), which become the arguments.
-fn setup_error(py: Python<'_>, e: &OptimizeError) -> PyErr {
+/// An optimisation set-up error in the words of the Python arguments: the library names an
+/// argument by what it is (``objective `fastest`: ...``), this by the argument it came from.
+fn setup_error(py: Python<'_>, e: OptimizeError) -> PyErr {
     match e {
-        OptimizeError::OutOfRange { source, .. } | OptimizeError::Scenario(source) => {
-            errors::scenario(py, source)
-        }
-        _ => {
-            let text = e.to_string();
-            let named = [
-                ("--objective ", "objective "),
-                ("--constraint ", "constraints: "),
-                ("--evaluations ", "evaluations = "),
-            ]
-            .iter()
-            .find_map(|(flag, arg)| text.strip_prefix(flag).map(|rest| format!("{arg}{rest}")));
-            PyValueError::new_err(named.unwrap_or(text))
-        }
+        OptimizeError::Argument(ArgumentError { flaw: Flaw::OutOfRange(source), .. })
+        | OptimizeError::Scenario(source) => errors::scenario(py, &source),
+        OptimizeError::Argument(a) => argument_error(&a),
+        e => PyValueError::new_err(e.to_string()),
     }
+}
+
+/// An objective or a constraint that cannot be read, named as `objective` or `constraints`.
+fn argument_error(a: &ArgumentError) -> PyErr {
+    PyValueError::new_err(match a.what {
+        Argument::Objective => format!("objective {}: {}", a.text, a.flaw),
+        Argument::Constraint => format!("constraints: {}: {}", a.text, a.flaw),
+        _ => a.to_string(),
+    })
 }
 
 /// The bounds of `vary` (key, low, high), checked: a key of the scenario that takes a
@@ -90,16 +90,16 @@ pub fn search<'py>(
 ) -> PyResult<(Bound<'py, PyAny>, String, bool)> {
     let options = crate::study::options(tol, periods, state_tol, max_multiple, full)?;
     let bounds = bounds(py, vary)?;
-    let objective = Objective::parse(objective).map_err(|e| setup_error(py, &e))?;
+    let objective = Objective::parse(objective).map_err(|e| argument_error(&e))?;
     let constraints = constraints
         .iter()
         .map(|c| Constraint::parse(c))
         .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| setup_error(py, &e))?;
+        .map_err(|e| argument_error(&e))?;
     let settings = Settings { seed, evaluations, polish, ..Settings::default() };
-    settings.check(bounds.len()).map_err(|e| setup_error(py, &e))?;
+    settings.check(bounds.len()).map_err(|e| PyValueError::new_err(e.to_string()))?;
     let problem = Problem::new(scenario.inner.clone(), bounds, objective, constraints, options)
-        .map_err(|e| setup_error(py, &e))?;
+        .map_err(|e| setup_error(py, e))?;
     let pool = crate::study::pool(threads)?;
     let done = AtomicUsize::new(0);
     let mut reporter = Reporter::new(&done, progress, evaluations);

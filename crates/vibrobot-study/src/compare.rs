@@ -86,7 +86,7 @@ pub fn run_title(s: &Scenario) -> String {
 enum Source {
     /// A paper case at a frequency.
     Paper(&'static Comparison),
-    /// A scenario file with the user's `--set` overrides.
+    /// A scenario file with the user's overrides (`key.path=value`).
     File(PathBuf, Vec<String>),
 }
 

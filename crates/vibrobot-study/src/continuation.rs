@@ -165,7 +165,9 @@ pub enum ContinuationError {
     Orbit(#[from] OrbitError),
     #[error("{key} cannot be varied: it does not take a number")]
     NotNumeric { key: String },
-    #[error("the motion from rest at {key} = {value} is {what}: give --multiple n")]
+    /// The motion from rest at the start is not periodic within the time limit: a period
+    /// multiple must be given (each front end names its own argument).
+    #[error("the motion from rest at {key} = {value} is {what}: give the period multiple n of the orbit to follow")]
     NoPeriod { key: String, value: f64, what: String },
     #[error(
         "no period-doubled orbit next to the period doubling at {value}: the corrector from both sides \

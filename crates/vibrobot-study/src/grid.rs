@@ -6,26 +6,30 @@ use thiserror::Error;
 use vibrobot_core::spec::{Domain, Key, Value};
 use vibrobot_scenario::keys;
 
-/// A bad `--vary` specification.
+use crate::argument::{AboutArgument, Argument, ArgumentError, Flaw};
+
+/// A grid that cannot be made: a range that cannot be read, none at all, or too many points.
 #[derive(Debug, Error, PartialEq)]
 pub enum GridError {
-    #[error(
-        "--vary {spec}: expected key.path=START:STOP:N, key.path=START:STOP:N:log or key.path=v1,v2,..."
-    )]
-    Syntax { spec: String },
-    #[error("--vary {spec}: no such key `{key}` (see `vibrobot keys`)")]
-    UnknownKey { spec: String, key: String },
-    #[error("--vary {spec}: `{value}` is not a number")]
-    NotNumeric { spec: String, value: String },
-    #[error("--vary {spec}: N = {n} points; N must be a whole number of at least 1")]
-    Count { spec: String, n: String },
-    #[error("--vary {spec}: a log scale needs START and STOP > 0 (got {start} and {stop})")]
-    LogRange { spec: String, start: f64, stop: f64 },
-    #[error("--vary {spec}: `{key}` is varied twice")]
-    Duplicate { spec: String, key: String },
+    #[error(transparent)]
+    Range(#[from] ArgumentError),
+    #[error("nothing to vary: a grid needs at least one range")]
+    Empty,
     #[error("the grid has {points} points; at most {max} are allowed")]
     TooLarge { points: u128, max: usize },
 }
+
+impl AboutArgument for GridError {
+    fn argument(&self) -> Option<&ArgumentError> {
+        match self {
+            GridError::Range(e) => Some(e),
+            _ => None,
+        }
+    }
+}
+
+/// The forms of a range.
+const FORMS: &str = "key.path=START:STOP:N, key.path=START:STOP:N:log or key.path=v1,v2,...";
 
 /// One varied key and its values.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -34,24 +38,27 @@ pub struct Axis {
     pub values: Vec<f64>,
 }
 
-fn number(spec: &str, s: &str) -> Result<f64, GridError> {
-    let v: f64 =
-        s.trim().parse().map_err(|_| GridError::NotNumeric { spec: spec.into(), value: s.trim().into() })?;
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(GridError::NotNumeric { spec: spec.into(), value: s.trim().into() })
+/// The error about the range `spec`.
+fn flawed(spec: &str, flaw: Flaw) -> ArgumentError {
+    ArgumentError::new(Argument::Range, spec, flaw)
+}
+
+fn number(spec: &str, s: &str) -> Result<f64, ArgumentError> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(flawed(spec, Flaw::NotANumber(s.trim().into()))),
     }
 }
 
 impl Axis {
     /// Parses `key=START:STOP:N`, `key=START:STOP:N:log` (or any range with `log`), or an
     /// explicit list `key=a,b,c`.
-    pub fn parse(spec: &str, log: bool) -> Result<Axis, GridError> {
-        let (key, rest) = spec.split_once('=').ok_or_else(|| GridError::Syntax { spec: spec.into() })?;
+    pub fn parse(spec: &str, log: bool) -> Result<Axis, ArgumentError> {
+        let syntax = || flawed(spec, Flaw::Syntax(FORMS));
+        let (key, rest) = spec.split_once('=').ok_or_else(syntax)?;
         let key = key.trim();
         if keys::find(key).is_none() {
-            return Err(GridError::UnknownKey { spec: spec.into(), key: key.into() });
+            return Err(flawed(spec, Flaw::UnknownKey(key.into())));
         }
         let parts: Vec<&str> = rest.split(':').collect();
         let values = match parts.as_slice() {
@@ -59,7 +66,7 @@ impl Axis {
             [start, stop, n] | [start, stop, n, _] => {
                 let log = log || parts.get(3).is_some_and(|s| s.trim() == "log");
                 if parts.len() == 4 && parts[3].trim() != "log" {
-                    return Err(GridError::Syntax { spec: spec.into() });
+                    return Err(syntax());
                 }
                 let (a, b) = (number(spec, start)?, number(spec, stop)?);
                 let count: usize = n
@@ -67,9 +74,9 @@ impl Axis {
                     .parse()
                     .ok()
                     .filter(|&c| c >= 1)
-                    .ok_or_else(|| GridError::Count { spec: spec.into(), n: n.trim().into() })?;
+                    .ok_or_else(|| flawed(spec, Flaw::Count(n.trim().into())))?;
                 if log && !(a > 0.0 && b > 0.0) {
-                    return Err(GridError::LogRange { spec: spec.into(), start: a, stop: b });
+                    return Err(flawed(spec, Flaw::LogRange { start: a, stop: b }));
                 }
                 (0..count)
                     .map(|i| {
@@ -82,7 +89,7 @@ impl Axis {
                     })
                     .collect()
             }
-            _ => return Err(GridError::Syntax { spec: spec.into() }),
+            _ => return Err(syntax()),
         };
         Ok(Axis { key: key.to_string(), values })
     }
@@ -98,18 +105,18 @@ pub struct Grid {
 pub const MAX_POINTS: usize = 50_000_000;
 
 impl Grid {
-    /// Parses every `--vary` spec (`log` applies to all ranges).
+    /// Parses every range (`log` applies to all of them); a key may appear once.
     pub fn parse(specs: &[String], log: bool) -> Result<Grid, GridError> {
         let mut axes: Vec<Axis> = Vec::new();
         for s in specs {
             let a = Axis::parse(s, log)?;
             if axes.iter().any(|b| b.key == a.key) {
-                return Err(GridError::Duplicate { spec: s.clone(), key: a.key });
+                return Err(flawed(s, Flaw::Duplicate(a.key)).into());
             }
             axes.push(a);
         }
         if axes.is_empty() {
-            return Err(GridError::Syntax { spec: String::new() });
+            return Err(GridError::Empty);
         }
         let points: u128 = axes.iter().map(|a| a.values.len() as u128).product();
         if points > MAX_POINTS as u128 {
@@ -178,24 +185,29 @@ mod tests {
         let e = |s: &str| Axis::parse(s, false).unwrap_err().to_string();
         assert_eq!(
             e("excitation.frequency_hz=1:2:0"),
-            "--vary excitation.frequency_hz=1:2:0: N = 0 points; N must be a whole number of at least 1"
+            "range `excitation.frequency_hz=1:2:0`: N = 0 points; N must be a whole number of at least 1"
         );
         assert_eq!(
             e("excitation.frequency_hz=1:2:2.5"),
-            "--vary excitation.frequency_hz=1:2:2.5: N = 2.5 points; N must be a whole number of at least 1"
+            "range `excitation.frequency_hz=1:2:2.5`: N = 2.5 points; N must be a whole number of at least 1"
         );
         assert_eq!(
             e("robot.mass=1:2:3"),
-            "--vary robot.mass=1:2:3: no such key `robot.mass` (see `vibrobot keys`)"
+            "range `robot.mass=1:2:3`: no such key `robot.mass` (see `vibrobot keys`)"
         );
-        assert_eq!(e("robot.m1=a:2:3"), "--vary robot.m1=a:2:3: `a` is not a number");
-        assert_eq!(e("robot.m1=1,x"), "--vary robot.m1=1,x: `x` is not a number");
-        assert_eq!(e("robot.m1"), "--vary robot.m1: expected key.path=START:STOP:N, key.path=START:STOP:N:log or key.path=v1,v2,...");
+        assert_eq!(e("robot.m1=a:2:3"), "range `robot.m1=a:2:3`: `a` is not a number");
+        assert_eq!(e("robot.m1=1,x"), "range `robot.m1=1,x`: `x` is not a number");
+        assert_eq!(e("robot.m1=1,inf"), "range `robot.m1=1,inf`: `inf` is not a number");
+        assert_eq!(e("robot.m1"), "range `robot.m1`: expected key.path=START:STOP:N, key.path=START:STOP:N:log or key.path=v1,v2,...");
         assert_eq!(
             Axis::parse("robot.m1=0:2:3", true).unwrap_err().to_string(),
-            "--vary robot.m1=0:2:3: a log scale needs START and STOP > 0 (got 0 and 2)"
+            "range `robot.m1=0:2:3`: a log scale needs START and STOP > 0 (got 0 and 2)"
         );
-        assert!(Grid::parse(&["robot.m1=1,2".into(), "robot.m1=3".into()], false).is_err());
+        assert_eq!(
+            Grid::parse(&["robot.m1=1,2".into(), "robot.m1=3".into()], false).unwrap_err().to_string(),
+            "range `robot.m1=3`: `robot.m1` is varied twice"
+        );
+        assert_eq!(Grid::parse(&[], false), Err(GridError::Empty));
     }
 
     #[test]

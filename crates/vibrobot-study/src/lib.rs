@@ -1,6 +1,8 @@
 //! # vibrobot-study
 //!
 //! Parameter studies over thousands of designs:
+//! - [`argument`]: the arguments a user writes (ranges, bounds, objectives, constraints,
+//!   shards) and what is wrong with one, for each front end to name in its own words;
 //! - [`grid`]: the varied keys and their values (`key=START:STOP:N[:log]`, `key=a,b,c`);
 //! - [`sweep`]: steady-state runs at every grid point, in parallel, in grid order;
 //! - [`table`]: the result table as CSV, one row per point;
@@ -22,6 +24,7 @@
 //! deterministic run, and rows are kept in grid order. Memory is bounded by the table: a
 //! point keeps its summary, never its trajectory.
 
+pub mod argument;
 pub mod bifurcation;
 pub mod columns;
 #[cfg(feature = "multibody")]
@@ -38,5 +41,6 @@ pub mod shard;
 pub mod sweep;
 pub mod table;
 
+pub use argument::{AboutArgument, Argument, ArgumentError, Flaw};
 pub use grid::{Axis, Grid, GridError};
 pub use sweep::{OptionError, PointError, Row, Source, Study, StudyOptions};

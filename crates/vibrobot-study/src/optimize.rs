@@ -36,43 +36,31 @@ use vibrobot_scenario::keys;
 use vibrobot_scenario::output::Num;
 use vibrobot_scenario::{Scenario, ScenarioError};
 
+use crate::argument::{AboutArgument, Argument, ArgumentError, Flaw};
 use crate::columns::{Getter, COLUMNS};
 use crate::grid::{value_for, Axis, Grid};
-use crate::sweep::{steady_point, PointResult, StudyOptions};
+use crate::sweep::{steady_point, OptionError, PointResult, StudyOptions};
 use cmaes::Cmaes;
 use polish::Polish;
 
-/// A bad optimisation or fit set-up; every message names the argument and the value.
+/// A bad optimisation or fit set-up; every message names the argument and its value.
 #[derive(Debug, Error, PartialEq)]
 pub enum OptimizeError {
-    #[error("--vary {spec}: expected KEY=LO:HI")]
-    BoundSyntax { spec: String },
-    #[error("--vary {spec}: no such key `{key}` (see `vibrobot keys`)")]
-    UnknownKey { spec: String, key: String },
-    #[error("{spec}: `{key}` cannot be varied: it does not take a number (it takes {takes})")]
-    NotNumeric { spec: String, key: String, takes: String },
-    #[error("--vary {spec}: `{value}` is not a number")]
-    NotANumber { spec: String, value: String },
-    #[error("--vary {spec}: the bounds are inverted or empty (LO = {lo} must be below HI = {hi})")]
-    Inverted { spec: String, lo: f64, hi: f64 },
-    #[error("--vary {spec}: `{key}` is varied twice")]
-    Duplicate { spec: String, key: String },
-    #[error("--vary {spec}: {source}")]
-    OutOfRange { spec: String, source: ScenarioError },
-    #[error("nothing to vary: give at least one --vary KEY=LO:HI")]
+    #[error(transparent)]
+    Argument(#[from] ArgumentError),
+    #[error("nothing to vary: give at least one key and its bounds")]
     NoBounds,
-    #[error("--objective {spec}: expected max:FIELD or min:FIELD")]
-    ObjectiveSyntax { spec: String },
-    #[error("{option} {spec}: no field `{field}`; the numeric fields are {}", field_names())]
-    UnknownField { option: &'static str, spec: String, field: String },
-    #[error("--constraint {spec}: expected FIELD<=VALUE or FIELD>=VALUE")]
-    ConstraintSyntax { spec: String },
-    #[error("--constraint {spec}: `{value}` is not a number")]
-    ConstraintValue { spec: String, value: String },
-    #[error("--evaluations {evaluations}: must be at least {min} (one generation)")]
-    Budget { evaluations: usize, min: usize },
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
+}
+
+impl AboutArgument for OptimizeError {
+    fn argument(&self) -> Option<&ArgumentError> {
+        match self {
+            OptimizeError::Argument(e) => Some(e),
+            _ => None,
+        }
+    }
 }
 
 /// A numeric result column of a steady state ([`COLUMNS`]: a number or a count).
@@ -117,8 +105,10 @@ fn fields() -> impl Iterator<Item = Field> {
     })
 }
 
-fn field_names() -> String {
-    fields().map(|f| f.name).collect::<Vec<_>>().join(", ")
+/// The flaw of a field name that is none of the numeric fields.
+fn unknown_field(name: &str) -> Flaw {
+    let known = fields().map(|f| f.name).collect::<Vec<_>>().join(", ");
+    Flaw::UnknownField { field: name.trim().into(), known }
 }
 
 fn number(s: &str) -> Option<f64> {
@@ -140,23 +130,21 @@ impl Bound {
     }
 
     /// Parses `KEY=LO:HI` (a key that takes a number, `LO < HI`).
-    pub fn parse(spec: &str) -> Result<Bound, OptimizeError> {
-        let syntax = || OptimizeError::BoundSyntax { spec: spec.into() };
+    pub fn parse(spec: &str) -> Result<Bound, ArgumentError> {
+        let flawed = |flaw| ArgumentError::new(Argument::Bounds, spec, flaw);
+        let syntax = || flawed(Flaw::Syntax("KEY=LO:HI"));
         let (name, range) = spec.split_once('=').ok_or_else(syntax)?;
         let (lo, hi) = range.split_once(':').ok_or_else(syntax)?;
         let name = name.trim();
-        let key = keys::find(name)
-            .ok_or_else(|| OptimizeError::UnknownKey { spec: spec.into(), key: name.into() })?;
+        let key = keys::find(name).ok_or_else(|| flawed(Flaw::UnknownKey(name.into())))?;
         if !matches!(key.domain, Domain::Real(_) | Domain::Count { .. }) {
             let takes = key.domain.describe();
-            return Err(OptimizeError::NotNumeric { spec: spec.into(), key: name.into(), takes });
+            return Err(flawed(Flaw::NotNumeric { key: name.into(), takes }));
         }
-        let num = |s: &str| {
-            number(s).ok_or_else(|| OptimizeError::NotANumber { spec: spec.into(), value: s.trim().into() })
-        };
+        let num = |s: &str| number(s).ok_or_else(|| flawed(Flaw::NotANumber(s.trim().into())));
         let (lo, hi) = (num(lo)?, num(hi)?);
         if lo >= hi {
-            return Err(OptimizeError::Inverted { spec: spec.into(), lo, hi });
+            return Err(flawed(Flaw::Inverted { lo, hi }));
         }
         Ok(Bound { key, lo, hi })
     }
@@ -181,13 +169,13 @@ impl Bound {
     }
 }
 
-/// Parses every `--vary KEY=LO:HI`; a key may appear once.
+/// Parses the bounds of every varied key, `KEY=LO:HI`; a key may appear once.
 pub fn parse_bounds(specs: &[String]) -> Result<Vec<Bound>, OptimizeError> {
     let mut bounds: Vec<Bound> = Vec::new();
     for s in specs {
         let b = Bound::parse(s)?;
         if bounds.iter().any(|c| c.key.path == b.key.path) {
-            return Err(OptimizeError::Duplicate { spec: s.clone(), key: b.key.path.into() });
+            return Err(ArgumentError::new(Argument::Bounds, s, Flaw::Duplicate(b.key.path.into())).into());
         }
         bounds.push(b);
     }
@@ -212,19 +200,16 @@ pub struct Objective {
 }
 
 impl Objective {
-    pub fn parse(spec: &str) -> Result<Objective, OptimizeError> {
-        let (sense, name) =
-            spec.split_once(':').ok_or_else(|| OptimizeError::ObjectiveSyntax { spec: spec.into() })?;
+    pub fn parse(spec: &str) -> Result<Objective, ArgumentError> {
+        let flawed = |flaw| ArgumentError::new(Argument::Objective, spec, flaw);
+        let syntax = || flawed(Flaw::Syntax("max:FIELD or min:FIELD"));
+        let (sense, name) = spec.split_once(':').ok_or_else(syntax)?;
         let sense = match sense.trim() {
             "max" => Sense::Max,
             "min" => Sense::Min,
-            _ => return Err(OptimizeError::ObjectiveSyntax { spec: spec.into() }),
+            _ => return Err(syntax()),
         };
-        let field = Field::find(name.trim()).ok_or_else(|| OptimizeError::UnknownField {
-            option: "--objective",
-            spec: spec.into(),
-            field: name.trim().into(),
-        })?;
+        let field = Field::find(name.trim()).ok_or_else(|| flawed(unknown_field(name)))?;
         Ok(Objective { sense, field })
     }
 
@@ -252,23 +237,17 @@ pub struct Constraint {
 }
 
 impl Constraint {
-    pub fn parse(spec: &str) -> Result<Constraint, OptimizeError> {
+    pub fn parse(spec: &str) -> Result<Constraint, ArgumentError> {
+        let flawed = |flaw| ArgumentError::new(Argument::Constraint, spec, flaw);
         let (name, limit, at_most) = if let Some((a, b)) = spec.split_once("<=") {
             (a, b, true)
         } else if let Some((a, b)) = spec.split_once(">=") {
             (a, b, false)
         } else {
-            return Err(OptimizeError::ConstraintSyntax { spec: spec.into() });
+            return Err(flawed(Flaw::Syntax("FIELD<=VALUE or FIELD>=VALUE")));
         };
-        let field = Field::find(name.trim()).ok_or_else(|| OptimizeError::UnknownField {
-            option: "--constraint",
-            spec: spec.into(),
-            field: name.trim().into(),
-        })?;
-        let limit = number(limit).ok_or_else(|| OptimizeError::ConstraintValue {
-            spec: spec.into(),
-            value: limit.trim().into(),
-        })?;
+        let field = Field::find(name.trim()).ok_or_else(|| flawed(unknown_field(name)))?;
+        let limit = number(limit).ok_or_else(|| flawed(Flaw::NotANumber(limit.trim().into())))?;
         Ok(Constraint { field, at_most, limit })
     }
 
@@ -332,7 +311,7 @@ impl Problem {
             for v in [b.lo, b.hi] {
                 base.clone()
                     .set(b.key.path, value_for(b.key, b.value(b.unit(v))))
-                    .map_err(|source| OptimizeError::OutOfRange { spec: b.spec(), source })?;
+                    .map_err(|e| ArgumentError::new(Argument::Bounds, &b.spec(), Flaw::OutOfRange(e)))?;
             }
         }
         Ok(Problem { base, bounds, objective, constraints, options })
@@ -403,10 +382,14 @@ pub struct Settings {
 
 impl Settings {
     /// Checks the budget against the first generation's size for `n` varied keys.
-    pub fn check(&self, n: usize) -> Result<(), OptimizeError> {
+    pub fn check(&self, n: usize) -> Result<(), OptionError> {
         let min = Cmaes::default_lambda(n);
         if self.evaluations < min {
-            return Err(OptimizeError::Budget { evaluations: self.evaluations, min });
+            return Err(OptionError {
+                name: "evaluations",
+                value: self.evaluations.to_string(),
+                expected: format!("at least {min} (one generation)"),
+            });
         }
         Ok(())
     }

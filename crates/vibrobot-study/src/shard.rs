@@ -17,6 +17,7 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use thiserror::Error;
 
+use crate::argument::{Argument, ArgumentError, Flaw};
 use crate::grid::Grid;
 use crate::sweep::{Study, StudyOptions};
 use crate::table::{self, Table, TableError};
@@ -28,13 +29,9 @@ pub struct Shard {
     pub count: usize,
 }
 
-/// Errors of shard specs and merging.
+/// Errors of merging.
 #[derive(Debug, Error, PartialEq)]
 pub enum ShardError {
-    #[error("--shard {spec}: expected I/N with whole numbers 0 <= I < N")]
-    Syntax { spec: String },
-    #[error("--shard {spec}: shard index {index} must be below the shard count {count}")]
-    Range { spec: String, index: usize, count: usize },
     #[error("cannot read {path}: {message}")]
     Read { path: String, message: String },
     #[error("{path}: not a part manifest: {message}")]
@@ -54,13 +51,15 @@ pub enum ShardError {
 }
 
 impl Shard {
-    pub fn parse(spec: &str) -> Result<Shard, ShardError> {
-        let err = || ShardError::Syntax { spec: spec.into() };
+    /// Parses `I/N`.
+    pub fn parse(spec: &str) -> Result<Shard, ArgumentError> {
+        let flawed = |flaw| ArgumentError::new(Argument::Shard, spec, flaw);
+        let err = || flawed(Flaw::Syntax("I/N with whole numbers 0 <= I < N"));
         let (i, n) = spec.split_once('/').ok_or_else(err)?;
         let index: usize = i.trim().parse().map_err(|_| err())?;
         let count: usize = n.trim().parse().map_err(|_| err())?;
         if count == 0 || index >= count {
-            return Err(ShardError::Range { spec: spec.into(), index, count });
+            return Err(flawed(Flaw::ShardIndex { index, count }));
         }
         Ok(Shard { index, count })
     }

@@ -67,15 +67,15 @@ impl Default for StudyOptions {
     }
 }
 
-/// A steady-state setting out of its range: its name (`tol`, `periods`, `state_tol`,
-/// `max_multiple`), the value and what it must be. Each front end names the setting its own
-/// way (`--state-tol`, `state_tol=`).
+/// A setting out of its range (a steady-state one, `tol`, `periods`, `state_tol`,
+/// `max_multiple`, or an optimisation's `evaluations`): its name, the value and what it must
+/// be. Each front end names the setting its own way (`--state-tol`, `state_tol=`).
 #[derive(Debug, Clone, thiserror::Error, PartialEq)]
 #[error("{name} = {value}: must be {expected}")]
 pub struct OptionError {
     pub name: &'static str,
     pub value: String,
-    pub expected: &'static str,
+    pub expected: String,
 }
 
 impl StudyOptions {
@@ -89,12 +89,16 @@ impl StudyOptions {
     ) -> Result<StudyOptions, OptionError> {
         for (name, v) in [("tol", tol), ("state_tol", state_tol)] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(OptionError { name, value: v.to_string(), expected: "a finite number > 0" });
+                return Err(OptionError {
+                    name,
+                    value: v.to_string(),
+                    expected: "a finite number > 0".into(),
+                });
             }
         }
         for (name, n) in [("periods", periods), ("max_multiple", max_multiple)] {
             if n < 1 {
-                return Err(OptionError { name, value: n.to_string(), expected: "at least 1" });
+                return Err(OptionError { name, value: n.to_string(), expected: "at least 1".into() });
             }
         }
         Ok(StudyOptions { tol, periods, state_tol, max_multiple, stop_early })

@@ -259,42 +259,46 @@ fn bad_input_is_named() {
     let bound = |s: &str| parse_bounds(&[s.to_string()]).unwrap_err().to_string();
     assert_eq!(
         bound("excitation.frequency_hz=12:2"),
-        "--vary excitation.frequency_hz=12:2: the bounds are inverted or empty (LO = 12 must be below HI = 2)"
+        "bounds `excitation.frequency_hz=12:2`: the bounds are inverted or empty (LO = 12 must be below HI = 2)"
     );
     assert_eq!(
         bound("robot.body_inertia=1:2"),
-        "robot.body_inertia=1:2: `robot.body_inertia` cannot be varied: it does not take a number (it takes paper, physical)"
+        "bounds `robot.body_inertia=1:2`: `robot.body_inertia` cannot be varied: it does not take a number (it takes paper, physical)"
     );
     assert_eq!(
         bound("robot.mass=1:2"),
-        "--vary robot.mass=1:2: no such key `robot.mass` (see `vibrobot keys`)"
+        "bounds `robot.mass=1:2`: no such key `robot.mass` (see `vibrobot keys`)"
     );
-    assert_eq!(bound("robot.m1=1"), "--vary robot.m1=1: expected KEY=LO:HI");
-    assert_eq!(bound("robot.m1=1:x"), "--vary robot.m1=1:x: `x` is not a number");
+    assert_eq!(bound("robot.m1=1"), "bounds `robot.m1=1`: expected KEY=LO:HI");
+    assert_eq!(bound("robot.m1=1:x"), "bounds `robot.m1=1:x`: `x` is not a number");
+    assert_eq!(
+        parse_bounds(&["robot.m1=1:2".into(), "robot.m1=3:4".into()]).unwrap_err().to_string(),
+        "bounds `robot.m1=3:4`: `robot.m1` is varied twice"
+    );
     assert_eq!(parse_bounds(&[]).unwrap_err(), OptimizeError::NoBounds);
     let objective = Objective::parse("max:speed").unwrap_err().to_string();
     assert!(
         objective.starts_with(
-            "--objective max:speed: no field `speed`; the numeric fields are steady_mean_speed_m_s, "
+            "objective `max:speed`: no field `speed`; the numeric fields are steady_mean_speed_m_s, "
         ),
         "{objective}"
     );
     assert_eq!(
         Objective::parse("fastest").unwrap_err().to_string(),
-        "--objective fastest: expected max:FIELD or min:FIELD"
+        "objective `fastest`: expected max:FIELD or min:FIELD"
     );
     assert_eq!(
         Constraint::parse("max_accel_m_s2<20").unwrap_err().to_string(),
-        "--constraint max_accel_m_s2<20: expected FIELD<=VALUE or FIELD>=VALUE"
+        "constraint `max_accel_m_s2<20`: expected FIELD<=VALUE or FIELD>=VALUE"
     );
     assert_eq!(
         Constraint::parse("max_accel_m_s2<=lots").unwrap_err().to_string(),
-        "--constraint max_accel_m_s2<=lots: `lots` is not a number"
+        "constraint `max_accel_m_s2<=lots`: `lots` is not a number"
     );
     assert!(Constraint::parse("accel<=2")
         .unwrap_err()
         .to_string()
-        .starts_with("--constraint accel<=2: no field `accel`"));
+        .starts_with("constraint `accel<=2`: no field `accel`"));
     let base = Scenario::parse(DAMPED, "solenoid_damped.toml", &[]).unwrap();
     let e = Problem::new(
         base,
@@ -307,10 +311,10 @@ fn bad_input_is_named() {
     .to_string();
     assert_eq!(
         e,
-        "--vary excitation.frequency_hz=-1:2: excitation.frequency_hz = -1: must be a finite number > 0"
+        "bounds `excitation.frequency_hz=-1:2`: excitation.frequency_hz = -1: must be a finite number > 0"
     );
     assert_eq!(
         Settings { evaluations: 3, ..Settings::default() }.check(2).unwrap_err().to_string(),
-        "--evaluations 3: must be at least 6 (one generation)"
+        "evaluations = 3: must be at least 6 (one generation)"
     );
 }

@@ -234,15 +234,15 @@ fn shard_specs_are_checked() {
     assert_eq!(Shard::parse("3/10").unwrap(), Shard { index: 3, count: 10 });
     assert_eq!(
         Shard::parse("10/10").unwrap_err().to_string(),
-        "--shard 10/10: shard index 10 must be below the shard count 10"
+        "shard `10/10`: shard index 10 must be below the shard count 10"
     );
     assert_eq!(
         Shard::parse("1/0").unwrap_err().to_string(),
-        "--shard 1/0: shard index 1 must be below the shard count 0"
+        "shard `1/0`: shard index 1 must be below the shard count 0"
     );
     assert_eq!(
         Shard::parse("a/3").unwrap_err().to_string(),
-        "--shard a/3: expected I/N with whole numbers 0 <= I < N"
+        "shard `a/3`: expected I/N with whole numbers 0 <= I < N"
     );
     assert_eq!(Shard { index: 1, count: 3 }.indices(8), vec![1, 4, 7]);
 }
