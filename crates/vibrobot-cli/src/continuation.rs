@@ -9,9 +9,10 @@ use std::sync::atomic::AtomicBool;
 use vibrobot_scenario::keys;
 use vibrobot_scenario::number::significant;
 use vibrobot_scenario::outdir::OutDir;
-
 use vibrobot_scenario::Scenario;
-use vibrobot_study::continuation::{branch_csv, branch_figure, continue_orbit, ContinuationOptions};
+use vibrobot_study::continuation::{
+    branch_csv, branch_figure, continue_orbit, ContinuationError, ContinuationOptions,
+};
 use vibrobot_study::grid::Grid;
 use vibrobot_study::sweep::{Study, StudyOptions};
 
@@ -80,7 +81,12 @@ pub fn run(
             })?;
     let (s, model) = crate::files::load_lumped(path, sets)?;
     let started = Instant::now();
-    let branches = continue_orbit(&s, &opts).context("continuation failed")?;
+    let branches = match continue_orbit(&s, &opts) {
+        Err(ContinuationError::NoPeriod { key, value, what }) => {
+            bail!("continuation failed: the motion from rest at {key} = {value} is {what}: give --multiple n")
+        }
+        found => found.context("continuation failed")?,
+    };
     let elapsed = started.elapsed();
     let attractors = attractors(&s, &key, start, stop, underlay)?;
     let stem = path.file_stem().map_or("run".into(), |x| x.to_string_lossy().into_owned());

@@ -4,13 +4,13 @@ mod continuation;
 mod examples;
 mod files;
 mod fit;
+mod flags;
 mod interrupt;
 #[cfg(feature = "multibody")]
 mod multibody;
 mod optimize;
 mod orbit;
 mod out_path;
-mod report;
 mod reproduce;
 mod run;
 mod serve;

@@ -92,7 +92,8 @@ impl ContinuationOptions {
     /// error's `name`): the range's ends finite, `max_step` in `(0, 1]`, `multiple` at least 1,
     /// `depth` at most [`MAX_DEPTH`].
     pub fn checked(self) -> Result<Self, OptionError> {
-        let bad = |name, value: String, expected| Err(OptionError { name, value, expected });
+        let bad =
+            |name, value: String, expected: &str| Err(OptionError { name, value, expected: expected.into() });
         for (name, v) in [("start", self.start), ("stop", self.stop)] {
             if !v.is_finite() {
                 return bad(name, v.to_string(), "a finite number");
@@ -199,7 +200,9 @@ pub enum ContinuationError {
     Orbit(#[from] OrbitError),
     #[error("{key} cannot be varied: it does not take a number")]
     NotNumeric { key: String },
-    #[error("the motion from rest at {key} = {value} is {what}: give --multiple n")]
+    /// The motion from rest at the start is not periodic within the time limit: a period
+    /// multiple must be given (each front end names its own argument).
+    #[error("the motion from rest at {key} = {value} is {what}: give the period multiple n of the orbit to follow")]
     NoPeriod { key: String, value: f64, what: String },
     #[error(
         "no period-doubled orbit next to the period doubling at {value}: the corrector from both sides \

@@ -1,6 +1,8 @@
 //! # vibrobot-study
 //!
 //! Parameter studies over thousands of designs:
+//! - [`argument`]: the arguments a user writes (ranges, bounds, objectives, constraints,
+//!   shards) and what is wrong with one, for each front end to name in its own words;
 //! - [`grid`]: the varied keys and their values (`key=START:STOP:N[:log]`, `key=a,b,c`);
 //! - [`sweep`]: steady-state runs at every grid point, in parallel, in grid order;
 //! - [`table`]: the result table as CSV, one row per point;
@@ -13,6 +15,8 @@
 //! - [`optimize`]: the design that maximises or minimises a steady-state field, within bounds
 //!   and limits (CMA-ES);
 //! - [`fit`]: the parameters that best explain a measured trace (Levenberg–Marquardt);
+//! - [`reproduction`]: the paper's reported figures beside the model's, the notes on the gaps
+//!   and the calibrations to them, as `report.md` of `vibrobot reproduce`;
 //! - `compare` (feature `multibody`, which brings in rapier): the lumped models against the
 //!   multibody ones, the paper's cases or one scenario file.
 //!
@@ -20,6 +24,7 @@
 //! deterministic run, and rows are kept in grid order. Memory is bounded by the table: a
 //! point keeps its summary, never its trajectory.
 
+pub mod argument;
 pub mod bifurcation;
 pub mod columns;
 #[cfg(feature = "multibody")]
@@ -31,9 +36,11 @@ pub mod grid;
 pub mod optimize;
 pub mod orbit;
 pub mod output;
+pub mod reproduction;
 pub mod shard;
 pub mod sweep;
 pub mod table;
 
+pub use argument::{AboutArgument, Argument, ArgumentError, Flaw};
 pub use grid::{Axis, Grid, GridError};
 pub use sweep::{OptionError, PointError, Row, Source, Study, StudyOptions};
