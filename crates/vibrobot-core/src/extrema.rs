@@ -41,7 +41,11 @@ impl Extrema {
 
     /// The extrema on one accepted step.
     pub fn step(&mut self, seg: &impl Segment) {
-        let (t0, t1) = (seg.t0(), seg.t1());
+        self.over(seg, seg.t0(), seg.t1());
+    }
+
+    /// The extrema on `[t0, t1]`, a part of the step `seg`.
+    pub fn over(&mut self, seg: &impl Segment, t0: f64, t1: f64) {
         let mut prev = (t0, seg.eval_rates(t0, 1));
         self.add(prev.1[0], prev.1[1]);
         if t1 <= t0 {

@@ -26,7 +26,8 @@
 //! limit. The transient ends at the first sample of the window that satisfied the test; the
 //! steady mean speed is `(x_k - x_(k-n)) / (nT)` for period-n motion, else the mean over the
 //! last `K` periods (converged) or over the last half of the run (time limit).
-//! Speed and acceleration extrema are taken at `sample_hz` over the steady window only.
+//! Speed and acceleration extrema are those of the dense output over the steady window only
+//! ([`crate::extrema`]).
 //!
 //! Energy over the steady motion: from the state at the last stroboscopic sample the run is
 //! continued, with the [`crate::energy`] account, over one steady period `nT` (periodic) or
@@ -37,6 +38,7 @@
 //! input power, and the last two are none. (The continuation is not part of the search: its steps are not counted in
 //! the statistics, and the search's inner loop carries no energy account.)
 
+use crate::extrema::Extrema;
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
@@ -61,8 +63,6 @@ pub struct SteadyOptions {
     pub max_multiple: usize,
     /// Time limit, s.
     pub t_max: f64,
-    /// Rate at which speed and acceleration extrema are sampled, Hz.
-    pub sample_hz: f64,
     /// Stop as soon as the motion is classified (else run to `t_max`, classify at the first
     /// detection and measure over everything after it).
     pub stop_early: bool,
@@ -76,7 +76,6 @@ impl Default for SteadyOptions {
             state_tol: 1e-6,
             max_multiple: 8,
             t_max: 100.0,
-            sample_hz: 2000.0,
             stop_early: true,
         }
     }
@@ -177,9 +176,8 @@ struct Stroboscope<'r, R: Robot> {
     x: Vec<f64>,
     rel: Vec<Vec<f64>>,
     scale: Vec<f64>,
-    /// Per period: (min v, max v, min a, max a) over the samples inside it.
-    extrema: Vec<[f64; 4]>,
-    next_sample: u64,
+    /// Per period: the extrema of `v1` and `a1` over it.
+    extrema: Vec<Extrema>,
     events: Vec<(f64, EventKind)>,
     decided: Option<(Periodicity, usize, usize)>,
     candidate: Option<Candidate>,
@@ -187,7 +185,6 @@ struct Stroboscope<'r, R: Robot> {
     /// Full state at the last stroboscopic sample.
     last: Vec<f64>,
     y: Vec<f64>,
-    dy: Vec<f64>,
 }
 
 impl<R: Robot> Stroboscope<'_, R> {
@@ -265,28 +262,20 @@ impl<R: Robot> Stroboscope<'_, R> {
 }
 
 impl<R: Robot> Observer<R> for Stroboscope<'_, R> {
-    fn on_step(
-        &mut self,
-        sys: &R,
-        mode: &<R as HybridSystem>::Mode,
-        dense: &impl Segment,
-    ) -> ControlFlow<()> {
+    fn on_step(&mut self, _: &R, _: &<R as HybridSystem>::Mode, dense: &impl Segment) -> ControlFlow<()> {
         let t1 = dense.t1();
-        let dt = 1.0 / self.opts.sample_hz;
+        // The step's pieces in each period it touches.
+        let (mut a, mut p) = (dense.t0(), (dense.t0() / self.period) as usize);
         loop {
-            let ts = self.next_sample as f64 * dt;
-            if ts > t1 {
+            let b = t1.min((p + 1) as f64 * self.period);
+            while self.extrema.len() <= p {
+                self.extrema.push(Extrema::new(self.period));
+            }
+            self.extrema[p].over(dense, a, b);
+            if b >= t1 {
                 break;
             }
-            dense.eval(ts, &mut self.y);
-            sys.rhs(mode, ts, &self.y, &mut self.dy);
-            let p = ((ts / self.period) as usize).min(self.extrema.len());
-            if p == self.extrema.len() {
-                self.extrema.push([f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY]);
-            }
-            let e = &mut self.extrema[p];
-            *e = [e[0].min(self.y[1]), e[1].max(self.y[1]), e[2].min(self.dy[1]), e[3].max(self.dy[1])];
-            self.next_sample += 1;
+            (a, p) = (b, p + 1);
         }
         loop {
             let tk = self.next_k as f64 * self.period;
@@ -332,9 +321,6 @@ pub fn steady_state<R: Robot>(
     if !(sopts.t_max > 0.0 && sopts.t_max.is_finite()) {
         return bad("t_max", &sopts.t_max, "a finite number > 0");
     }
-    if !(sopts.sample_hz > 0.0 && sopts.sample_hz.is_finite()) {
-        return bad("sample_hz", &sopts.sample_hz, "a finite number > 0");
-    }
     if sopts.periods == 0 {
         return bad("periods", &0, "at least 1");
     }
@@ -350,14 +336,12 @@ pub fn steady_state<R: Robot>(
         rel: Vec::new(),
         scale: vec![1e-9; nrel],
         extrema: Vec::new(),
-        next_sample: 0,
         events: Vec::new(),
         decided: None,
         candidate: None,
         converged_at: None,
         last: vec![0.0; n],
         y: vec![0.0; n],
-        dy: vec![0.0; n],
     };
     let start = y0.map_or_else(|| robot.rest_state(), <[f64]>::to_vec);
     let out = simulate(robot, 0.0, &start, sopts.t_max, opts, &mut obs)?;
@@ -383,7 +367,7 @@ pub fn steady_state<R: Robot>(
     let steady_periods = (k_last - window_start).max(1) as f64;
     let mut ext = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
     for e in obs.extrema.iter().take(k_last.max(1)).skip(window_start) {
-        ext = [ext[0].min(e[0]), ext[1].max(e[1]), ext[2].min(e[2]), ext[3].max(e[3])];
+        ext = [ext[0].min(e.speed.0), ext[1].max(e.speed.1), ext[2].min(e.accel.0), ext[3].max(e.accel.1)];
     }
     let t_window_end = k_last as f64 * period;
     let mut counts: BTreeMap<EventKind, u64> = BTreeMap::new();

@@ -39,7 +39,7 @@ pub enum StudyError {
 }
 
 /// Settings of the steady-state search at each point (the time limit is the scenario's
-/// `simulation.t_end_s`, the extrema rate its `output.sample_hz`).
+/// `simulation.t_end_s`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct StudyOptions {
     /// Relative tolerance on the per-period mean speed.
@@ -104,7 +104,7 @@ impl StudyOptions {
         Ok(StudyOptions { tol, periods, state_tol, max_multiple, stop_early })
     }
 
-    /// The core's steady-state options at scenario `s` (its time limit and extrema rate).
+    /// The core's steady-state options at scenario `s` (its time limit).
     pub fn steady(&self, s: &Scenario) -> SteadyOptions {
         SteadyOptions {
             tol: self.tol,
@@ -112,7 +112,6 @@ impl StudyOptions {
             state_tol: self.state_tol,
             max_multiple: self.max_multiple,
             t_max: s.t_end(),
-            sample_hz: s.sample_hz(),
             stop_early: self.stop_early,
         }
     }
