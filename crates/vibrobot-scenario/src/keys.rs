@@ -45,6 +45,7 @@ const fn real(
 }
 const COUNT_FROM_1: Domain = Domain::Count { min: 1, max: u64::MAX };
 
+/// Key `robot.model`.
 pub const MODEL: Key = key(
     "robot.model",
     "-",
@@ -52,6 +53,7 @@ pub const MODEL: Key = key(
     Domain::Choice(&["lumped", "multibody"]),
     "the paper's lumped equations, or the 3-D multibody model (vibrobot run and compare only)",
 );
+/// Key `simulation.t_end_s`.
 pub const T_END: Key = real(
     "simulation.t_end_s",
     "s",
@@ -59,6 +61,7 @@ pub const T_END: Key = real(
     Range::Positive,
     "simulated time, from rest at t = 0",
 );
+/// Key `simulation.method`.
 pub const METHOD: Key = key(
     "simulation.method",
     "-",
@@ -66,6 +69,7 @@ pub const METHOD: Key = key(
     Domain::Choice(&["dop853", "dopri5", "exact", "auto"]),
     "Runge-Kutta pair; exact: closed-form flows and certified events (models linear within each mode); auto: exact where it applies, dop853 elsewhere (summary.json's integrator.method says which ran)",
 );
+/// Key `simulation.rtol`.
 pub const RTOL: Key = real(
     "simulation.rtol",
     "-",
@@ -73,8 +77,10 @@ pub const RTOL: Key = real(
     Range::Interval { lo: MIN_RTOL, lo_open: false, hi: 0.1, hi_open: false },
     "relative tolerance (at least 10 machine epsilons)",
 );
+/// Key `simulation.atol`.
 pub const ATOL: Key =
     real("simulation.atol", "m, m/s", DefaultValue::Real(1e-12), Range::Positive, "absolute tolerance");
+/// Key `simulation.max_step_s`.
 pub const MAX_STEP: Key = real(
     "simulation.max_step_s",
     "s",
@@ -82,6 +88,7 @@ pub const MAX_STEP: Key = real(
     Range::Positive,
     "largest step (default: a quarter excitation period)",
 );
+/// Key `simulation.max_steps`.
 pub const MAX_STEPS: Key = key(
     "simulation.max_steps",
     "-",
@@ -89,6 +96,7 @@ pub const MAX_STEPS: Key = key(
     COUNT_FROM_1,
     "hard cap on steps; exceeding it is an error",
 );
+/// Key `simulation.guard_samples`.
 pub const GUARD_SAMPLES: Key = key(
     "simulation.guard_samples",
     "-",
@@ -96,6 +104,7 @@ pub const GUARD_SAMPLES: Key = key(
     Domain::Count { min: 0, max: 64 },
     "interior points per step where guards are checked",
 );
+/// Key `output.sample_hz`.
 pub const SAMPLE_HZ: Key = real(
     "output.sample_hz",
     "Hz",
@@ -103,8 +112,10 @@ pub const SAMPLE_HZ: Key = real(
     Range::Positive,
     "rate of the uniform samples in timeseries.csv",
 );
+/// Key `output.title`.
 pub const TITLE: Key =
     key("output.title", "-", DefaultValue::Derived("(from kind and f)"), Domain::Text, "figure title");
+/// Key `output.max_bytes`.
 pub const MAX_BYTES: Key = key(
     "output.max_bytes",
     "bytes",
@@ -114,8 +125,10 @@ pub const MAX_BYTES: Key = key(
 );
 
 // The multibody model's geometry and numerics (`robot.model = "multibody"`).
+/// Key `multibody.wheel_radius_m`.
 pub const WHEEL_RADIUS: Key =
     real("multibody.wheel_radius_m", "m", DefaultValue::Real(0.02), Range::Positive, "wheel radius");
+/// Key `multibody.wheel_mass_kg`.
 pub const WHEEL_MASS: Key = real(
     "multibody.wheel_mass_kg",
     "kg",
@@ -123,6 +136,7 @@ pub const WHEEL_MASS: Key = real(
     Range::Positive,
     "mass of one wheel (a solid sphere)",
 );
+/// Key `multibody.wheelbase_m`.
 pub const WHEELBASE: Key = real(
     "multibody.wheelbase_m",
     "m",
@@ -130,6 +144,7 @@ pub const WHEELBASE: Key = real(
     Range::Positive,
     "distance between front and rear axles",
 );
+/// Key `multibody.track_m`.
 pub const TRACK: Key = real(
     "multibody.track_m",
     "m",
@@ -137,6 +152,7 @@ pub const TRACK: Key = real(
     Range::Positive,
     "distance between left and right wheels",
 );
+/// Key `multibody.exciter_height_m`.
 pub const EXCITER_HEIGHT: Key = real(
     "multibody.exciter_height_m",
     "m",
@@ -144,6 +160,7 @@ pub const EXCITER_HEIGHT: Key = real(
     Range::Finite,
     "rotor axle / plunger line above the frame's centre",
 );
+/// Key `multibody.friction`.
 pub const FRICTION: Key = real(
     "multibody.friction",
     "-",
@@ -151,6 +168,7 @@ pub const FRICTION: Key = real(
     Range::Positive,
     "wheel-ground friction coefficient",
 );
+/// Key `multibody.time_step_s`.
 pub const TIME_STEP: Key = real(
     "multibody.time_step_s",
     "s",
@@ -158,6 +176,7 @@ pub const TIME_STEP: Key = real(
     Range::Interval { lo: 0.0, lo_open: true, hi: 0.01, hi_open: false },
     "time step of the physics engine",
 );
+/// Key `multibody.solver_iterations`.
 pub const SOLVER_ITERATIONS: Key = key(
     "multibody.solver_iterations",
     "-",
@@ -165,6 +184,7 @@ pub const SOLVER_ITERATIONS: Key = key(
     COUNT_FROM_1,
     "constraint solver iterations per step",
 );
+/// Key `multibody.rotor`.
 pub const ROTOR: Key = key(
     "multibody.rotor",
     "-",

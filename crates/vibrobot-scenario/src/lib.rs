@@ -9,6 +9,8 @@
 //! - [`paper`]: the paper's cases, printed parameters and reported figures;
 //! - [`number`]: numbers printed to the digits that mean something, never `-0`.
 
+#![warn(missing_docs)]
+
 pub mod keys;
 pub mod number;
 pub mod outdir;

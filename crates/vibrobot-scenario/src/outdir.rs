@@ -35,17 +35,31 @@ const MARKER_HEAD: &str =
 /// Errors of output directories.
 #[derive(Debug, Error)]
 pub enum OutDirError {
+    /// The output path ends in `..` or is a root.
     #[error("output path {path} has no final component")]
-    NoName { path: String },
+    NoName {
+        /// The output path as given.
+        path: String,
+    },
+    /// The output path exists and is not a directory vibrobot wrote.
     #[error(
         "{path} exists and is {what}; vibrobot replaces only directories it wrote (they hold a `.vibrobot` \
          file): choose another output path, or move {path} away yourself"
     )]
-    NotOurs { path: String, what: &'static str },
+    NotOurs {
+        /// The output path as given.
+        path: String,
+        /// What it is instead (`a file`, `a directory without the marker`, ...).
+        what: &'static str,
+    },
+    /// A file-system operation failed.
     #[error("{action} {path}")]
     Io {
+        /// What was being done (`creating`, `renaming`, ...).
         action: &'static str,
+        /// The path it was done to.
         path: String,
+        /// The operating system's error.
         #[source]
         source: io::Error,
     },
@@ -63,6 +77,8 @@ fn unfinished() -> MutexGuard<'static, Vec<PathBuf>> {
     UNFINISHED.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
+/// An output directory being written: a temporary sibling until [`OutDir::commit`] renames it
+/// to its target, removed if dropped uncommitted.
 pub struct OutDir {
     target: PathBuf,
     parent: PathBuf,

@@ -82,6 +82,7 @@ impl<W: Write> EventsWriter<W> {
         Ok(EventsWriter { w })
     }
 
+    /// Writes one event's row: time, kind, guard, then the state after its jump.
     pub fn event(&mut self, e: &Event) -> io::Result<()> {
         write!(self.w, "{},{},{}", Num(e.t), e.kind, e.guard)?;
         for v in &e.y {
@@ -128,9 +129,13 @@ pub fn write_events(path: &Path, run: &Run) -> io::Result<()> {
 /// for a figure by [`Decimator`].
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Decimated {
+    /// Time, s.
     pub t: Vec<f64>,
+    /// Body displacement `x1`, m.
     pub x: Vec<f64>,
+    /// Body speed `v1`, m/s.
     pub v: Vec<f64>,
+    /// Body acceleration `a1`, m/s^2.
     pub a: Vec<f64>,
     /// Whether samples were left out (false: the whole series).
     pub thinned: bool,
@@ -196,6 +201,7 @@ impl Decimator {
         }
     }
 
+    /// Takes one uniform sample in (kept or not by the thinning).
     pub fn push(&mut self, t: f64, x: f64, v: f64, a: f64) {
         let row = [t, x, v, a];
         self.count += 1;

@@ -13,7 +13,9 @@ pub struct Case {
     pub name: &'static str,
     /// The paper's figure.
     pub figure: &'static str,
+    /// Excitation frequency, Hz.
     pub frequency_hz: f64,
+    /// Simulated time, s.
     pub t_end_s: f64,
     /// The scenario file's text.
     pub toml: &'static str,
@@ -38,9 +40,13 @@ macro_rules! case {
     };
 }
 
+/// Fig. 5: the solenoid robot at 6 Hz over 1 s.
 pub const FIG5: Case = case!("fig5_solenoid_6hz_1s", "5", 6.0, 1.0);
+/// Fig. 6: the centrifugal robot at 3 Hz over 1 s.
 pub const FIG6_3HZ: Case = case!("fig6_centrifugal_3hz_1s", "6", 3.0, 1.0);
+/// Fig. 6: the centrifugal robot at 6 Hz over 1 s.
 pub const FIG6_6HZ: Case = case!("fig6_centrifugal_6hz_1s", "6", 6.0, 1.0);
+/// Fig. 6: the centrifugal robot at 9 Hz over 1 s.
 pub const FIG6_9HZ: Case = case!("fig6_centrifugal_9hz_1s", "6", 9.0, 1.0);
 /// SolidWorks Motion in the paper, at a frequency it does not state (6 Hz assumed).
 pub const FIG7: Case = case!("fig7_solenoid_6hz_3s", "7", 6.0, 3.0);
@@ -61,6 +67,7 @@ pub struct Printed {
     pub r: f64,
 }
 
+/// The masses and eccentricity the paper prints.
 pub const PRINTED: Printed = Printed { m1: 1.05, m2: 0.1, r: 0.028 };
 
 /// Variations of the solenoid case that the paper leaves open: label and `--set` overrides.
@@ -76,6 +83,7 @@ pub const SOLENOID_VARIANTS: [(&str, &[&str]); 4] = [
 /// and the keys fitted with their bounds (`KEY=LO:HI`, as `vibrobot fit --vary` takes them).
 #[derive(Debug)]
 pub struct Calibration {
+    /// The robot, in words (`centrifugal`, `solenoid`).
     pub robot: &'static str,
     /// The case whose scenario (printed parameters) the fit starts from.
     pub case: &'static Case,
@@ -83,6 +91,7 @@ pub struct Calibration {
     pub points_path: &'static str,
     /// The points file's text.
     pub points: &'static str,
+    /// The fitted keys with their bounds, `KEY=LO:HI`.
     pub vary: &'static [&'static str],
 }
 
@@ -109,8 +118,11 @@ pub const CALIBRATIONS: [Calibration; 2] = [
 /// A case of `vibrobot compare` (lumped against multibody): a paper case at a frequency.
 #[derive(Debug)]
 pub struct Comparison {
+    /// Name of the comparison's output folder and its rows.
     pub name: &'static str,
+    /// The paper case whose scenario both models run.
     pub case: &'static Case,
+    /// The frequency it is run at, Hz.
     pub frequency_hz: f64,
 }
 
@@ -143,6 +155,7 @@ pub enum Measure {
 pub struct Reported {
     /// Figure (and frequency), as the report's first column prints it.
     pub figure: &'static str,
+    /// The quantity, in words.
     pub quantity: &'static str,
     /// The paper's words.
     pub paper: &'static str,
@@ -150,6 +163,7 @@ pub struct Reported {
     pub value: f64,
     /// The case and measure it is set beside.
     pub case: &'static Case,
+    /// What of the run is set beside it.
     pub measure: Measure,
     /// The notes of `report.md` that explain a gap (letters).
     pub see: &'static str,

@@ -18,12 +18,16 @@ use crate::scenario::{Scenario, ScenarioError};
 /// `h = 1e-6 max(|value|, 1e-3)`: the members whose differences give `df/dp` and the guards'
 /// and jumps' `d/dp` of a parameter sensitivity.
 pub struct Neighbours {
+    /// The model at `value + h`.
     pub plus: Model,
+    /// The model at `value - h`.
     pub minus: Model,
+    /// The step `h`, in the key's unit.
     pub h: f64,
 }
 
 impl Neighbours {
+    /// The neighbours of scenario `s` in `key` about `value`.
     pub fn of(s: &Scenario, key: &str, value: f64) -> Result<Neighbours, ScenarioError> {
         let h = 1e-6 * value.abs().max(1e-3);
         let at = |v: f64| -> Result<Model, ScenarioError> {
@@ -44,6 +48,7 @@ impl Neighbours {
 /// A built model of a scenario, and the specification it was built from.
 #[derive(Debug)]
 pub struct Model {
+    /// The registry entry the model was built from.
     pub spec: &'static ModelSpec,
     model: CoreModel,
 }

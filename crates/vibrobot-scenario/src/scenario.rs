@@ -40,19 +40,54 @@ pub const NUMBER_BYTES: u64 = 25;
 /// What went wrong with a scenario.
 #[derive(Debug, Clone, Error, PartialEq)]
 pub enum ScenarioError {
+    /// The scenario file could not be read.
     #[error("cannot read scenario file {path}: {message}")]
-    Read { path: String, message: String },
+    Read {
+        /// The file.
+        path: String,
+        /// The operating system's error.
+        message: String,
+    },
+    /// The text is not TOML.
     #[error("{origin}: TOML syntax error: {message}")]
-    Syntax { origin: String, message: String },
+    Syntax {
+        /// Where the text came from (a file name, `the page`, ...).
+        origin: String,
+        /// The parser's error.
+        message: String,
+    },
+    /// A key is unknown or of the wrong type.
     #[error("{origin}: {key}: {message}")]
-    Field { origin: String, key: String, message: String },
+    Field {
+        /// Where the text came from.
+        origin: String,
+        /// The key's path.
+        key: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A value is out of its key's range, or breaks a rule between keys.
     #[error("{key} = {value}: {expected}")]
-    Invalid { key: String, value: String, expected: String },
+    Invalid {
+        /// The key's path.
+        key: String,
+        /// The value, as given.
+        value: String,
+        /// What the key takes.
+        expected: String,
+    },
+    /// An override `KEY=VALUE` is malformed.
     #[error("--set {arg}: {message}")]
-    Override { arg: String, message: String },
+    Override {
+        /// The override, as given.
+        arg: String,
+        /// What is wrong.
+        message: String,
+    },
 }
 
 impl ScenarioError {
+    /// The error of `key = value`, which must be `expected`.
     pub fn invalid(key: &str, value: impl fmt::Display, expected: impl Into<String>) -> Self {
         ScenarioError::Invalid { key: key.to_string(), value: value.to_string(), expected: expected.into() }
     }
@@ -290,14 +325,17 @@ impl Scenario {
         Ok(())
     }
 
+    /// `simulation.t_end_s`, s.
     pub fn t_end(&self) -> f64 {
         self.values.real(&keys::T_END)
     }
 
+    /// `output.sample_hz`, Hz.
     pub fn sample_hz(&self) -> f64 {
         self.values.real(&keys::SAMPLE_HZ)
     }
 
+    /// `output.max_bytes`.
     pub fn max_bytes(&self) -> u64 {
         self.values.count(&keys::MAX_BYTES)
     }
@@ -337,6 +375,7 @@ impl Scenario {
         ))
     }
 
+    /// `excitation.frequency_hz`, Hz.
     pub fn frequency_hz(&self) -> f64 {
         self.values.real(&vibrobot_core::spec::FREQUENCY)
     }
