@@ -37,10 +37,13 @@ use crate::sensitivity::{
 /// Uniform samples of a run: `t`, each state component, and the body acceleration `a1`.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Trajectory {
+    /// Names of the state components (the columns of `y`).
     pub names: Vec<&'static str>,
+    /// Sample times, s.
     pub t: Vec<f64>,
     /// `y[i][k]`: component `i` at sample `k`.
     pub y: Vec<Vec<f64>>,
+    /// Body acceleration `a1` at each sample, m/s^2 (from the mode's right-hand side).
     pub a1: Vec<f64>,
 }
 
@@ -50,10 +53,12 @@ impl Trajectory {
         Trajectory { names: names.to_vec(), y: vec![Vec::new(); names.len()], ..Default::default() }
     }
 
+    /// Number of samples.
     pub fn len(&self) -> usize {
         self.t.len()
     }
 
+    /// Whether there are no samples.
     pub fn is_empty(&self) -> bool {
         self.t.is_empty()
     }
@@ -67,17 +72,27 @@ impl Trajectory {
 /// Figures of one run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Summary {
+    /// Simulated time, s.
     pub t_end_s: f64,
+    /// `x1(t_end)`, m.
     pub final_displacement_m: f64,
+    /// `x1(t_end) / t_end`, m/s.
     pub mean_speed_m_s: f64,
+    /// Mean speed over the steady window (the last half, in whole periods), m/s.
     pub steady_mean_speed_m_s: f64,
     /// Start of the steady-speed window, s.
     pub steady_window_start_s: f64,
+    /// Least body speed, m/s (of the dense output, see [`crate::extrema`]).
     pub min_speed_m_s: f64,
+    /// Greatest body speed, m/s.
     pub max_speed_m_s: f64,
+    /// Least body acceleration, m/s^2.
     pub min_accel_m_s2: f64,
+    /// Greatest body acceleration, m/s^2.
     pub max_accel_m_s2: f64,
+    /// The state at `t_end`.
     pub final_state: Vec<f64>,
+    /// Work counters and the method that ran.
     pub stats: Stats,
     /// The figures of the contact with the floor (`None`: a run of another engine).
     pub ground: Option<GroundSummary>,
@@ -99,8 +114,11 @@ pub struct GroundSummary {
 /// A finished run.
 #[derive(Debug, Clone)]
 pub struct Run {
+    /// The uniform samples (empty unless kept).
     pub trajectory: Trajectory,
+    /// The event log (empty unless kept).
     pub events: Vec<Event>,
+    /// The summary figures.
     pub summary: Summary,
     /// The cumulative energy account at step ends, about `energy_hz` apart (empty unless
     /// asked for, see [`run_into`]).

@@ -92,7 +92,9 @@ impl EnergySummary {
 /// One sample of the cumulative account (for the energy figure).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EnergySample {
+    /// Time, s.
     pub t: f64,
+    /// Input work so far, J.
     pub input_j: f64,
     /// Cumulative losses: continuous by [`Loss::ALL`], then jump by [`JumpLoss::ALL`].
     pub losses_j: [f64; 9],
@@ -101,6 +103,7 @@ pub struct EnergySample {
 }
 
 impl EnergySample {
+    /// `W_in - ΔE - Σ D` so far, J.
     pub fn residual_j(&self) -> f64 {
         self.input_j - self.stored_j - self.losses_j.iter().sum::<f64>()
     }
@@ -133,6 +136,7 @@ pub struct Meter {
     y: Vec<f64>,
     /// Samples of the account at `sample_dt` intervals, if asked for.
     sample_dt: Option<f64>,
+    /// The account at the sampled instants.
     pub samples: Vec<EnergySample>,
 }
 
@@ -256,7 +260,9 @@ impl Meter {
 
 /// Runs an [`Observer`] and a [`Meter`] side by side.
 pub struct Metered<'m, O> {
+    /// The observer that gets every step and event too.
     pub inner: &'m mut O,
+    /// The account.
     pub meter: &'m mut Meter,
 }
 

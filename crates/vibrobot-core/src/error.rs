@@ -43,40 +43,109 @@ pub struct ModelFault {
 /// Why a run failed.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum SimError {
+    /// The step size fell below its floor.
     #[error("step size {h:e} s too small at t = {t} s (tolerances too tight, or a singularity)")]
-    StepSizeTooSmall { t: f64, h: f64 },
+    StepSizeTooSmall {
+        /// Time, s.
+        t: f64,
+        /// The step size, s.
+        h: f64,
+    },
+    /// The step limit was reached.
     #[error("step limit of {max_steps} steps reached at t = {t} s (raise simulation.max_steps)")]
-    TooManySteps { t: f64, max_steps: u64 },
+    TooManySteps {
+        /// Time, s.
+        t: f64,
+        /// The limit.
+        max_steps: u64,
+    },
+    /// Events of one guard too close together (Zeno behaviour).
     #[error(
         "chattering at t = {t} s: {events} events of guard `{guard}` within {window:e} s of each \
          other (Zeno behaviour; the model has no regularisation for it)"
     )]
-    Chattering { t: f64, guard: &'static str, events: u32, window: f64 },
+    Chattering {
+        /// Time, s.
+        t: f64,
+        /// The guard that keeps firing.
+        guard: &'static str,
+        /// Events of it in the window.
+        events: u32,
+        /// The window, s.
+        window: f64,
+    },
+    /// A state component became NaN or infinite.
     #[error("state became non-finite at t = {t} s")]
-    NonFinite { t: f64 },
+    NonFinite {
+        /// Time, s.
+        t: f64,
+    },
+    /// A component or rate beyond what the error norm can represent.
     #[error(
         "{what} reached {value:e} at t = {t} s, beyond what the integrator can represent (|value| > \
          1e150): a parameter is implausibly large (a force amplitude, a stiffness) or a mass \
          implausibly small"
     )]
-    Overflow { t: f64, what: String, value: f64 },
+    Overflow {
+        /// Time, s.
+        t: f64,
+        /// The component or rate, by name.
+        what: String,
+        /// Its value.
+        value: f64,
+    },
+    /// An integrator option out of its range.
     #[error("invalid option: {option} = {value}: must be {expected}")]
-    InvalidOption { option: &'static str, value: String, expected: &'static str },
+    InvalidOption {
+        /// The option's name.
+        option: &'static str,
+        /// Its value, as given.
+        value: String,
+        /// What it takes.
+        expected: &'static str,
+    },
     /// A solver the model cannot use: `option = value` is not available with `reason` (the
     /// scenario setting that rules it out, in words).
     #[error("{option} = {value}: not available with {reason}")]
-    Unsupported { option: &'static str, value: &'static str, reason: String },
+    Unsupported {
+        /// The option (`simulation.method`).
+        option: &'static str,
+        /// Its value (`exact`).
+        value: &'static str,
+        /// The setting that rules it out, in words.
+        reason: String,
+    },
+    /// The exact solver could not decide a guard on a step.
     #[error(
         "the exact solver could not certify guard `{guard}` on the step from t = {t} s (its \
          bounds failed to exclude or isolate a crossing; use simulation.method = dop853)"
     )]
-    Uncertified { t: f64, guard: &'static str },
+    Uncertified {
+        /// Start of the step, s.
+        t: f64,
+        /// The guard.
+        guard: &'static str,
+    },
+    /// The budget's cancel flag was set.
     #[error("run cancelled at t = {t} s")]
-    Cancelled { t: f64 },
+    Cancelled {
+        /// Time reached, s.
+        t: f64,
+    },
+    /// The budget's deadline passed.
     #[error("run stopped at t = {t} s: its wall-clock budget is spent")]
-    OutOfTime { t: f64 },
+    OutOfTime {
+        /// Time reached, s.
+        t: f64,
+    },
+    /// The model cannot go on (a fault of the robot, not of the integrator).
     #[error("{}", fault.message)]
-    Model { t: f64, fault: ModelFault },
+    Model {
+        /// Time, s.
+        t: f64,
+        /// What happened.
+        fault: ModelFault,
+    },
 }
 
 impl SimError {

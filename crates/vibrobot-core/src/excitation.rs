@@ -64,13 +64,16 @@ pub fn unread_by_source(v: &Values, keys: &[&Key]) -> Vec<String> {
 /// Shape of the driving force over one period.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Waveform {
+    /// `cos(w t + phi0)`.
     Harmonic,
     /// Push-pull square wave: `+F0` for a fraction `duty` of each period, `-F0` otherwise.
     Square {
+        /// Fraction of the period spent at the first level, in (0, 1].
         duty: f64,
     },
     /// One-way pulses: `F0` for a fraction `duty` of each period, `0` otherwise.
     Pulse {
+        /// Fraction of the period spent at the first level, in (0, 1].
         duty: f64,
     },
 }
@@ -93,6 +96,7 @@ impl Waveform {
         }
     }
 
+    /// The waveform's word for `excitation.waveform`.
     pub fn name(&self) -> &'static str {
         match self {
             Waveform::Harmonic => "harmonic",
@@ -122,14 +126,17 @@ pub struct Excitation {
     pub frequency_hz: f64,
     /// Phase `phi`, rad (see [`reduced_phase`]).
     pub phase_rad: f64,
+    /// The waveform.
     pub waveform: Waveform,
 }
 
 impl Excitation {
+    /// Angular frequency `w = 2 pi f`, rad/s.
     pub fn omega(&self) -> f64 {
         TAU * self.frequency_hz
     }
 
+    /// Period `1 / f`, s.
     pub fn period(&self) -> f64 {
         1.0 / self.frequency_hz
     }

@@ -38,7 +38,9 @@ impl Direction {
 /// A guard of a mode: its name (the same surface keeps its name across modes) and direction.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Guard {
+    /// The guard surface's name, as the event log prints it.
     pub name: &'static str,
+    /// The direction of crossing that fires it.
     pub direction: Direction,
 }
 
@@ -81,6 +83,7 @@ impl GuardList {
         GuardList { guards, len: a.len() + b.len() }
     }
 
+    /// The guards, in order.
     pub const fn as_slice(&self) -> &[Guard] {
         self.guards.split_at(self.len).0
     }
@@ -90,12 +93,15 @@ impl GuardList {
 /// (`None`: the crossing needed no action and is not logged).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Jump<M> {
+    /// The mode after the jump.
     pub mode: M,
+    /// The event, if it is logged.
     pub kind: Option<EventKind>,
 }
 
 /// A hybrid system the [`crate::driver`] can integrate.
 pub trait HybridSystem {
+    /// The discrete state.
     type Mode: Copy + PartialEq + Debug;
 
     /// Dimension of the continuous state.

@@ -36,6 +36,8 @@
 //! assert!(run.summary.final_displacement_m > 0.0, "the clutch lets it move forward only");
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod analysis;
 pub mod driver;
 pub mod energy;

@@ -91,7 +91,9 @@ impl ModelSpec {
 /// A built model, and notes on given keys it does not use.
 #[derive(Debug)]
 pub struct Built {
+    /// The model.
     pub model: Model,
+    /// Notes on given keys the model does not read.
     pub notes: Vec<String>,
 }
 

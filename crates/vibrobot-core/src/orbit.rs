@@ -39,6 +39,7 @@ pub struct OrbitOptions {
     pub multiple: usize,
     /// Converged when `|P(r) - r| <= tol (1 + |r|)` (max norm).
     pub tol: f64,
+    /// Most Newton iterations.
     pub max_iterations: usize,
 }
 
@@ -51,15 +52,18 @@ impl Default for OrbitOptions {
 /// Stability of an orbit, from its largest multiplier modulus.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Stability {
+    /// Every multiplier inside the unit circle.
     Stable,
     /// A multiplier on the unit circle (within 1e-6): no decay in that direction.
     Neutral,
+    /// A multiplier outside it.
     Unstable,
 }
 
 /// A periodic orbit.
 #[derive(Debug, Clone)]
 pub struct Orbit {
+    /// Period multiple `n`.
     pub multiple: usize,
     /// Full state at `t = 0` of the section (positions as `L r`).
     pub state: Vec<f64>,
@@ -69,11 +73,13 @@ pub struct Orbit {
     pub mean_speed_m_s: f64,
     /// Floquet multipliers `(re, im)`, largest modulus first.
     pub multipliers: Vec<(f64, f64)>,
+    /// From the multipliers.
     pub stability: Stability,
     /// The events of one orbit: time from the section, kind.
     pub events: Vec<(f64, EventKind)>,
     /// Events crossed almost tangentially on the orbit (the map is not differentiable there).
     pub tangential_events: u64,
+    /// Newton iterations taken.
     pub iterations: usize,
     /// `|P(r) - r|` at the returned point (max norm).
     pub residual: f64,
@@ -89,19 +95,31 @@ impl Orbit {
 /// Why no orbit was found.
 #[derive(Debug, Clone, Error, PartialEq)]
 pub enum OrbitError {
+    /// A run of the map failed.
     #[error(transparent)]
     Simulation(#[from] SimError),
+    /// Newton's iteration did not converge.
     #[error(
         "Newton did not converge in {iterations} iterations (residual {residual:e}); start nearer the orbit"
     )]
-    NoConvergence { iterations: usize, residual: f64 },
+    NoConvergence {
+        /// Iterations taken.
+        iterations: usize,
+        /// The last residual.
+        residual: f64,
+    },
+    /// `DP - I` is singular.
     #[error(
         "the Newton matrix DP - I is singular (a multiplier at 1): the fixed point is not isolated \
          (a fold, or a continuum of orbits)"
     )]
     Singular,
+    /// A period multiple of 0.
     #[error("period multiple {multiple}: must be at least 1")]
-    Multiple { multiple: usize },
+    Multiple {
+        /// The multiple given.
+        multiple: usize,
+    },
 }
 
 /// Collects the events of a run.
@@ -151,6 +169,7 @@ pub struct MapEval {
     pub advance_parameters: Vec<f64>,
     /// The events on the way: time, kind.
     pub events: Vec<(f64, EventKind)>,
+    /// Events met tangentially on the orbit (grazes): there the map is not smooth.
     pub tangential_events: u64,
     /// Of each parameter: see [`crate::sensitivity::Variational::moved_breakpoints`].
     pub moved_breakpoints: Vec<u64>,
@@ -182,6 +201,7 @@ pub struct Section {
 }
 
 impl Section {
+    /// The stroboscopic section of `robot`.
     pub fn of<R: Robot>(robot: &R) -> Section {
         let (r, l) = projections(robot);
         Section { r, l }

@@ -58,8 +58,10 @@ pub enum JumpLoss {
 }
 
 impl JumpLoss {
+    /// Every jump loss, in the order of the losses after the continuous ones.
     pub const ALL: [JumpLoss; 2] = [JumpLoss::PlasticLanding, JumpLoss::OtherResets];
 
+    /// Its name in `summary.json`.
     pub fn name(self) -> &'static str {
         match self {
             JumpLoss::PlasticLanding => "plastic_landing_j",
@@ -71,13 +73,18 @@ impl JumpLoss {
 /// Stored energies at one instant, J.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Stored {
+    /// Kinetic energy, J.
     pub kinetic: f64,
+    /// Elastic energy of the springs and the buffer, J.
     pub elastic: f64,
+    /// Magnetic energy of the coil, J.
     pub magnetic: f64,
+    /// Potential energy of gravity, J.
     pub gravitational: f64,
 }
 
 impl Stored {
+    /// The sum, J.
     pub fn total(&self) -> f64 {
         self.kinetic + self.elastic + self.magnetic + self.gravitational
     }
@@ -96,12 +103,14 @@ impl Stored {
 /// The actuator's power and each dissipation rate at one instant, W.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Power {
+    /// The actuator's power, W.
     pub input: f64,
     /// By [`Loss::ALL`].
     pub loss: [f64; 7],
 }
 
 impl Power {
+    /// Adds `rate` (W) to `loss`.
     pub fn add(&mut self, loss: Loss, rate: f64) {
         self.loss[loss as usize] += rate;
     }

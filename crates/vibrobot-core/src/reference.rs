@@ -105,6 +105,7 @@ pub fn release_windows(m: f64, f0: f64, frequency_hz: f64, ratio: f64, t_end: f6
 
 /// Plunger damping `c1` and viscous rolling damping of the damped solenoid robot, N s/m.
 pub const DAMPED_SOLENOID_C1: f64 = 0.5;
+/// Its viscous rolling resistance, N s/m.
 pub const DAMPED_SOLENOID_ROLLING_DAMPING: f64 = 2.0;
 
 /// The damped solenoid robot at `frequency_hz` (plunger damping 0.5 N s/m, rolling damping
@@ -211,6 +212,7 @@ pub fn solenoid_brute_force(p: &SolenoidParams, t_end: f64, h: f64, hold: f64) -
 /// `k`-th impact is at `t_1 (1 + 2 (e + ... + e^(k-1)))`, `t_1 = sqrt(2/g)`: the oracle of the
 /// driver's event location and of the sensitivities through impacts.
 pub struct BouncingBall {
+    /// Coefficient of restitution.
     pub e: f64,
 }
 

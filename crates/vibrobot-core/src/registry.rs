@@ -47,7 +47,9 @@ pub(crate) use with_robot;
 /// The parameters of a lumped model that a multibody model of the same robot takes over.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Counterpart {
+    /// The centrifugal robot's.
     Centrifugal(CentrifugalParams),
+    /// The solenoid robot's.
     Solenoid(SolenoidParams),
 }
 

@@ -61,7 +61,9 @@ const TANGENTIAL: f64 = 1e-9;
 /// A scalar parameter of a family of systems: its members at `p - h` and `p + h` (built from
 /// the same scenario with only that value changed), for the parameter sensitivity.
 pub struct Parameter<'a, S: ?Sized> {
+    /// The system at `p - h`.
     pub minus: &'a S,
+    /// The system at `p + h`.
     pub plus: &'a S,
     /// Half the difference of the parameter between `plus` and `minus` (> 0).
     pub h: f64,
@@ -184,6 +186,7 @@ impl<'a, S: HybridSystem> Variational<'a, S> {
 /// Sensitivities of one run: the final state and `S(t_end)`.
 #[derive(Debug, Clone)]
 pub struct Sensitivity {
+    /// The state.
     pub y: Vec<f64>,
     /// `dy(t_end) / dy(t0)`, row-major: `matrix[i][j] = dy_i / dy0_j`.
     pub matrix: Vec<Vec<f64>>,
@@ -398,7 +401,9 @@ pub struct SampledSensitivity {
     /// `drate_dp[k][i] = d(dy/dt)/dp_k = J dy/dp_k + df/dp_k` (its component of `v1` is the
     /// sensitivity of `a1`), all in the mode of the step there.
     pub y: Vec<Vec<f64>>,
+    /// `dy/dp` at each sample, by parameter.
     pub dy_dp: Vec<Vec<Vec<f64>>>,
+    /// `d(dy/dt)/dp` at each sample, by parameter.
     pub drate_dp: Vec<Vec<Vec<f64>>>,
     /// Of each parameter: see [`Variational::moved_breakpoints`].
     pub moved_breakpoints: Vec<u64>,

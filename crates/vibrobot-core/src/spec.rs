@@ -15,11 +15,15 @@ use crate::error::ParamError;
 /// A typed parameter value.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Value {
+    /// A real number.
     Real(f64),
+    /// A whole number.
     Count(u64),
+    /// `true` or `false`.
     Flag(bool),
     /// One of a key's choices.
     Word(&'static str),
+    /// Free text.
     Text(String),
 }
 
@@ -45,18 +49,31 @@ pub enum Range {
     /// `>= 0`.
     NonNegative,
     /// An interval; `open` ends exclude the bound.
-    Interval { lo: f64, lo_open: bool, hi: f64, hi_open: bool },
+    Interval {
+        /// Lower bound.
+        lo: f64,
+        /// Whether the lower bound is excluded.
+        lo_open: bool,
+        /// Upper bound.
+        hi: f64,
+        /// Whether the upper bound is excluded.
+        hi_open: bool,
+    },
 }
 
 /// What kind of value a key takes, and which values are valid.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Domain {
+    /// A real number in the range.
     Real(Range),
     /// A whole number in `min ..= max`.
     Count {
+        /// The smallest valid number.
         min: u64,
+        /// The largest valid number.
         max: u64,
     },
+    /// `true` or `false`.
     Flag,
     /// One word of a fixed list.
     Choice(&'static [&'static str]),
@@ -67,9 +84,13 @@ pub enum Domain {
 /// A key's default.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum DefaultValue {
+    /// A real number.
     Real(f64),
+    /// A whole number.
     Count(u64),
+    /// `true` or `false`.
     Flag(bool),
+    /// One of the key's choices.
     Word(&'static str),
     /// Computed from other keys (the text says how), or absent.
     Derived(&'static str),
@@ -82,8 +103,11 @@ pub enum DefaultValue {
 pub struct Key {
     /// `section.name`, as in the scenario file.
     pub path: &'static str,
+    /// Its unit (`-`: none).
     pub unit: &'static str,
+    /// Its value where absent.
     pub default: DefaultValue,
+    /// What it takes.
     pub domain: Domain,
     /// One line.
     pub meaning: &'static str,
@@ -288,6 +312,7 @@ pub struct Values {
 }
 
 impl Values {
+    /// No values: every key at its default.
     pub fn new() -> Values {
         Values::default()
     }
@@ -367,8 +392,11 @@ pub fn required(v: &Values, key: &'static Key, condition: &str) -> Result<f64, P
     v.real_opt(key).ok_or_else(|| ParamError::new(key.path, &"(missing)", format!("given when {condition}")))
 }
 
+/// `real_key!(NAME, "section.key", "unit", default, range, "meaning")`: a documented constant
+/// of a real key.
 macro_rules! real_key {
     ($name:ident, $path:literal, $unit:literal, $default:expr, $range:expr, $meaning:literal) => {
+        #[doc = concat!("Key `", $path, "` (", $unit, "): ", $meaning, ".")]
         pub const $name: Key = Key {
             path: $path,
             unit: $unit,

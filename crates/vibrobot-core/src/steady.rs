@@ -93,6 +93,7 @@ pub enum Periodicity {
 }
 
 impl Periodicity {
+    /// `period-n`, `not periodic` or `undecided`.
     pub fn label(&self) -> String {
         match self {
             Periodicity::Periodic(n) => format!("period-{n}"),
@@ -105,20 +106,27 @@ impl Periodicity {
 /// Result of a steady-state search.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SteadyState {
+    /// What the motion settled into.
     pub periodicity: Periodicity,
     /// Whether the mean speed converged (always true for a periodic motion).
     pub converged: bool,
     /// End of the transient, s.
     pub transient_s: f64,
+    /// Mean speed of the steady motion, m/s.
     pub steady_mean_speed_m_s: f64,
+    /// Least body speed over the steady window, m/s.
     pub min_speed_m_s: f64,
+    /// Greatest body speed over it, m/s.
     pub max_speed_m_s: f64,
+    /// Least body acceleration over it, m/s^2.
     pub min_accel_m_s2: f64,
+    /// Greatest body acceleration over it, m/s^2.
     pub max_accel_m_s2: f64,
     /// Events per excitation period in the steady window, by kind.
     pub events_per_period: BTreeMap<EventKind, f64>,
     /// Simulated time, s.
     pub t_end_s: f64,
+    /// Work counters of the search.
     pub stats: Stats,
     /// Stroboscopic samples `(t_k, state)` kept when asked for (bifurcation diagrams).
     pub strobe: Vec<(f64, Vec<f64>)>,

@@ -55,6 +55,7 @@ impl Method {
         }
     }
 
+    /// The method's word for `simulation.method`.
     pub fn name(self) -> &'static str {
         match self {
             Method::Exact => "exact",
@@ -85,7 +86,9 @@ impl Method {
 /// rows `h * sum_j d_j k_j` from the tableau. The factors alternate `th`, `1 - th`.
 #[derive(Debug, Clone)]
 pub struct Dense {
+    /// Start of the step, s.
     pub t0: f64,
+    /// Size of the step, s.
     pub h: f64,
     /// End of the interval on which the interpolant is used (`t0 + h`, or an event time).
     pub t_end: f64,
@@ -182,6 +185,7 @@ fn combine(k: &[f64], stride: usize, row: &[(usize, f64)], h: f64, base: Option<
 /// blocks of four (the padding stays zero), and each linear combination
 /// `y0 + h sum_j w_j k_j` runs over the non-zero weights only, four components at a time.
 pub struct Stepper {
+    /// The pair.
     pub method: Method,
     n: usize,
     stride: usize,
@@ -199,6 +203,7 @@ pub struct Stepper {
     pub f1: Vec<f64>,
     /// Error estimates, one block of `n` per estimator of the tableau.
     err: Vec<f64>,
+    /// The continuous extension of the last step.
     pub dense: Dense,
     t0: f64,
     h: f64,

@@ -24,6 +24,7 @@
 /// An explicit Runge–Kutta tableau with its embedded error estimators and dense output.
 #[derive(Debug)]
 pub struct Tableau {
+    /// The pair's name (`dop853`, `dopri5`).
     pub name: &'static str,
     /// Order of the propagated solution `y1`.
     pub order: u32,

@@ -59,6 +59,7 @@ pub(crate) use switching::{Context, Switching};
 /// Integrator settings. `Options::default()` is DOP853 at `rtol = 1e-9`, `atol = 1e-12`.
 #[derive(Debug, Clone)]
 pub struct Options {
+    /// The solver.
     pub method: Method,
     /// Relative tolerance (> 0).
     pub rtol: f64,
@@ -130,11 +131,13 @@ impl Default for Options {
 /// A located switching event, with the state after the jump.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Event {
+    /// Time, s.
     pub t: f64,
     /// What happened.
     pub kind: EventKind,
     /// The guard surface that was crossed.
     pub guard: &'static str,
+    /// The state (after the event's jump, for an event).
     pub y: Vec<f64>,
 }
 
@@ -143,13 +146,18 @@ pub struct Event {
 pub struct Stats {
     /// The method that ran (never [`Method::Auto`]).
     pub method: Method,
+    /// Steps accepted.
     pub accepted_steps: u64,
+    /// Steps rejected by the error control.
     pub rejected_steps: u64,
+    /// Right-hand-side evaluations.
     pub rhs_evals: u64,
+    /// Events of each kind.
     pub events: BTreeMap<EventKind, u64>,
 }
 
 impl Stats {
+    /// Events of `kind`.
     pub fn event_count(&self, kind: EventKind) -> u64 {
         self.events.get(&kind).copied().unwrap_or(0)
     }
@@ -172,10 +180,15 @@ pub enum StopReason {
 /// Final state and statistics.
 #[derive(Debug, Clone)]
 pub struct Outcome<M> {
+    /// Time, s.
     pub t: f64,
+    /// The state (after the event's jump, for an event).
     pub y: Vec<f64>,
+    /// The final mode.
     pub mode: M,
+    /// Why the run ended.
     pub stop: StopReason,
+    /// Work counters.
     pub stats: Stats,
 }
 

@@ -124,9 +124,11 @@ pub struct Coulomb {
     pub body_mass: f64,
     /// Static and kinetic coefficients against forward motion.
     pub mu_s: f64,
+    /// Kinetic coefficient against forward motion.
     pub mu_k: f64,
     /// Static and kinetic coefficients against backward motion.
     pub mu_s_back: f64,
+    /// Kinetic coefficient against backward motion.
     pub mu_k_back: f64,
 }
 

@@ -131,13 +131,13 @@ macro_rules! ground_laws {
         /// The law a [`Ground`] applies.
         #[derive(Debug, Clone, Copy, PartialEq)]
         pub enum Law {
-            $($variant($law),)+
+            $(#[doc = concat!("The law [`", stringify!($law), "`].")] $variant($law),)+
         }
 
         /// The body's mode on (or over) the ground.
         #[derive(Debug, Clone, Copy, PartialEq, Eq)]
         pub enum GroundMode {
-            $($variant(<$law as GroundLaw>::Mode),)+
+            $(#[doc = concat!("A mode of [`", stringify!($law), "`], on the floor.")] $variant(<$law as GroundLaw>::Mode),)+
             /// Off the floor (`ground.flight = true` only).
             Airborne,
         }

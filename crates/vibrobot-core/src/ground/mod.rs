@@ -107,8 +107,11 @@ pub struct GroundParams {
     pub law: LawKind,
     /// [`MU_S`], [`MU_K`], [`MU_S_BACK`], [`MU_K_BACK`] (coulomb).
     pub mu_s: f64,
+    /// [`MU_K`].
     pub mu_k: f64,
+    /// [`MU_S_BACK`].
     pub mu_s_back: f64,
+    /// [`MU_K_BACK`].
     pub mu_k_back: f64,
     /// Slope `alpha`, degrees ([`INCLINE`]).
     pub incline_deg: f64,
@@ -201,11 +204,14 @@ pub struct NormalLoad {
     pub static_n: f64,
     /// Amplitude of the exciter's upward force, N (0: none).
     pub lift_n: f64,
+    /// Angular frequency of the exciter's upward force, rad/s.
     pub omega: f64,
+    /// Its phase, rad.
     pub phase: f64,
 }
 
 impl NormalLoad {
+    /// `W(t)`, N.
     pub fn at(&self, t: f64) -> f64 {
         if self.lift_n == 0.0 {
             self.static_n
@@ -214,6 +220,7 @@ impl NormalLoad {
         }
     }
 
+    /// `dW/dt`, N/s.
     pub fn rate(&self, t: f64) -> f64 {
         if self.lift_n == 0.0 {
             0.0
@@ -264,13 +271,17 @@ pub struct Body {
     pub carried_mass: f64,
     /// The exciter's upward force `F_y = lift_n sin(omega t + phase)`.
     pub lift_n: f64,
+    /// Angular frequency of the exciter's upward force, rad/s.
     pub omega: f64,
+    /// Its phase, rad.
     pub phase: f64,
     /// The robot's own state components (the height follows them in flight).
     pub dim: usize,
     /// Rolling resistance and graze threshold (clutch law).
     pub resistance_n: f64,
+    /// Viscous rolling resistance `c_r`, N s/m (clutch law).
     pub damping_n_s_m: f64,
+    /// The clutch's graze threshold, m/s.
     pub graze_speed: f64,
 }
 
@@ -289,7 +300,9 @@ static GUARD_TABLE: [[GuardList; 2]; GroundMode::COUNT] = GroundMode::GUARDS;
 /// A ground law with the normal load it carries.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ground {
+    /// The law and its parameters.
     pub law: Law,
+    /// The normal load (its static part only where the robot computes `W` from its state).
     pub load: NormalLoad,
     /// `g sin(alpha)`: gravity along the slope per unit mass, m/s^2 (the robot subtracts
     /// `m g sin(alpha)` from the active force on each of its masses).
@@ -575,9 +588,13 @@ fn lift_off_error(t: f64, w: f64) -> SimError {
 /// const`, and in flight `y'' = ay_per_w W`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Response {
+    /// `d a1 / dP`, 1/kg.
     pub a1_per_p: f64,
+    /// `d a1 / dv1`, 1/s.
     pub a1_per_v1: f64,
+    /// `d a1 / dW`, 1/kg.
     pub a1_per_w: f64,
+    /// `d y'' / dW`, 1/kg (in flight).
     pub ay_per_w: f64,
 }
 

@@ -140,14 +140,17 @@ impl Default for CentrifugalParams {
 /// The centrifugal robot as a hybrid system with modes [`GroundMode`].
 #[derive(Debug, Clone)]
 pub struct CentrifugalRobot {
+    /// Its parameters.
     pub params: CentrifugalParams,
     /// Total mass `M = m1 + m2`, kg.
     pub total_mass: f64,
+    /// The ground it stands on.
     pub ground: Ground,
     excitation: Excitation,
 }
 
 impl CentrifugalRobot {
+    /// The robot of `params`, checked.
     pub fn new(params: CentrifugalParams) -> Result<Self, ParamError> {
         for (key, v) in params.keyed() {
             check_real(key, v)?;

@@ -227,6 +227,7 @@ impl MotorParams {
 /// The motor-driven centrifugal robot as a hybrid system with modes [`GroundMode`].
 #[derive(Debug, Clone)]
 pub struct MotorRobot {
+    /// Its parameters.
     pub params: MotorParams,
     /// Total mass `M = m1 + m2`, kg.
     pub total_mass: f64,
@@ -302,6 +303,7 @@ impl Loads for Held<'_> {
 }
 
 impl MotorRobot {
+    /// The robot of `params`, checked (Painlevé's bound on dry friction included).
     pub fn new(params: MotorParams) -> Result<Self, ParamError> {
         for (key, v) in params.keyed() {
             check_real(key, v)?;

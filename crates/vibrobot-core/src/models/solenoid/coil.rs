@@ -180,6 +180,7 @@ pub struct CoilParams {
     /// The mechanics and the voltage waveform: the solenoid robot's parameters (its force
     /// amplitude is not used).
     pub mechanics: SolenoidParams,
+    /// The coil and its drive.
     pub coil: Coil,
 }
 
@@ -211,7 +212,9 @@ pub enum CoilState {
 /// the circuit's.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct CoilMode {
+    /// The mechanics' mode.
     pub mech: SolenoidMode,
+    /// The coil's: conducting or idle.
     pub coil: CoilState,
 }
 
@@ -241,6 +244,7 @@ fn joined(mech: &'static [Guard], coil: Guard) -> &'static [Guard] {
 /// The coil-driven solenoid robot.
 #[derive(Debug, Clone)]
 pub struct CoilSolenoidRobot {
+    /// Its parameters.
     pub params: CoilParams,
     /// The mechanics, with their own force held at zero.
     mechanics: SolenoidRobot,
@@ -253,6 +257,7 @@ pub struct CoilSolenoidRobot {
 }
 
 impl CoilSolenoidRobot {
+    /// The robot of `params`, checked.
     pub fn new(params: CoilParams) -> Result<Self, ParamError> {
         for (key, v) in params.coil.keyed() {
             check_real(key, v)?;

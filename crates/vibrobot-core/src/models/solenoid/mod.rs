@@ -351,7 +351,9 @@ pub enum Contact {
 /// Mode of the solenoid robot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SolenoidMode {
+    /// The body's mode on the ground.
     pub ground: GroundMode,
+    /// The buffer's.
     pub contact: Contact,
     /// Active level of a piecewise waveform.
     pub level: Level,
@@ -457,9 +459,11 @@ impl Default for SolenoidParams {
 /// The solenoid robot as a hybrid system.
 #[derive(Debug, Clone)]
 pub struct SolenoidRobot {
+    /// Its parameters.
     pub params: SolenoidParams,
     /// Body inertia `M_b`, kg.
     pub body_mass: f64,
+    /// The ground it stands on.
     pub ground: Ground,
     excitation: Excitation,
 }
@@ -496,6 +500,7 @@ static GUARDS: [[[GuardList; 4]; 2]; GroundMode::COUNT] = {
 };
 
 impl SolenoidRobot {
+    /// The robot of `params`, checked.
     pub fn new(params: SolenoidParams) -> Result<Self, ParamError> {
         for (key, v) in params.keyed() {
             check_real(key, v)?;
