@@ -15,7 +15,7 @@ use crate::driver::Segment;
 
 /// Running extrema of `v1` and `a1`.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Extrema {
+pub struct Extrema {
     spacing: f64,
     /// `(min, max)` of `v1`, m/s.
     pub speed: (f64, f64),

@@ -20,7 +20,7 @@
 //! 5. **The registry**, [`registry`]: the list of model specifications and the one place that
 //!    knows every robot type (`with_robot!`).
 //! 6. **The analyses**, written once over every model, each adding its [`Model`] methods in its
-//!    own file: [`analysis`] (a run and its summary), [`energy`] (the energy balance),
+//!    own file: [`analysis`] (a run and its summary, its extrema by [`extrema`]), [`energy`] (the energy balance),
 //!    [`steady`] (transient, steady mean speed, periodicity), [`orbit`] (periodic orbits and
 //!    their Floquet multipliers); and [`reference`](mod@reference), closed-form solutions used
 //!    as oracles.
@@ -45,7 +45,7 @@ pub mod error;
 pub mod events;
 pub mod exact;
 pub mod excitation;
-mod extrema;
+pub mod extrema;
 pub mod ground;
 pub mod hybrid;
 pub mod model;
