@@ -23,7 +23,7 @@ use std::ops::ControlFlow;
 
 use crate::ground;
 
-use crate::driver::{simulate, Event, Observer, Options, Segment, Stats};
+use crate::driver::{Event, Observer, Options, Segment, Stats};
 use crate::energy::{EnergySample, EnergySummary, Meter, Metered};
 use crate::error::SimError;
 use crate::extrema::Extrema;
@@ -33,6 +33,7 @@ use crate::registry::with_robot;
 use crate::sensitivity::{
     parameter_sensitivity, parameter_sensitivity_at, Parameter, ParameterSensitivity, SampledSensitivity,
 };
+use crate::solve::simulate;
 
 /// Uniform samples of a run: `t`, each state component, and the body acceleration `a1`.
 #[derive(Debug, Clone, Default, PartialEq)]

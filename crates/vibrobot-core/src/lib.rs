@@ -55,6 +55,7 @@ pub mod power;
 pub mod reference;
 pub mod registry;
 pub mod sensitivity;
+pub mod solve;
 pub mod spec;
 pub mod steady;
 pub mod stepper;
@@ -64,7 +65,8 @@ pub mod tableau;
 pub use ground::clutch;
 
 pub use analysis::{run, GroundSummary, RecordOptions, Run, Summary, Trajectory};
-pub use driver::{simulate, Budget, Driver, Event, Observer, Options, Segment, Stats, StopReason};
+pub use driver::{Budget, Driver, Event, Observer, Options, Segment, Stats, StopReason};
 pub use error::{ParamError, SimError};
 pub use model::Model;
+pub use solve::simulate;
 pub use stepper::Method;

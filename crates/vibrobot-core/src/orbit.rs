@@ -24,13 +24,14 @@ use nalgebra::DMatrix;
 use thiserror::Error;
 
 use crate::analysis::families;
-use crate::driver::{simulate, Event, Observer, Options, Segment};
+use crate::driver::{Event, Observer, Options, Segment};
 use crate::error::SimError;
 use crate::events::EventKind;
 use crate::hybrid::HybridSystem;
 use crate::model::{Model, Robot};
 use crate::registry::with_robot;
 use crate::sensitivity::{Parameter, Variational};
+use crate::solve::simulate;
 
 /// Settings of the Newton iteration.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -33,10 +33,9 @@ pub fn centrifugal(m1: f64, m2: f64, r: f64, frequency_hz: f64, t: f64) -> (f64,
     }
 }
 
-/// Steady mean speed of the centrifugal robot, `m2 r w / (m1 + m2)`, m/s.
-pub fn centrifugal_mean_speed(m1: f64, m2: f64, r: f64, frequency_hz: f64) -> f64 {
-    m2 * r * 2.0 * PI * frequency_hz / (m1 + m2)
-}
+/// Steady mean speed of the centrifugal robot, `m2 r w / (m1 + m2)`, m/s (the model's own
+/// closed form, which it reports as its reference).
+pub use crate::models::centrifugal::closed_form_mean_speed as centrifugal_mean_speed;
 
 /// First clutch lock and release of the centrifugal robot from rest, `(T/2, 3T/4)`, s.
 pub fn centrifugal_first_stick(frequency_hz: f64) -> (f64, f64) {

@@ -49,9 +49,10 @@ use std::cell::{Cell, RefCell};
 
 use std::ops::ControlFlow;
 
-use crate::driver::{simulate, NoObserver, Observer, Options, Segment};
+use crate::driver::{NoObserver, Observer, Options, Segment};
 use crate::error::SimError;
 use crate::hybrid::{Guard, HybridSystem, Jump};
+use crate::solve::simulate;
 
 /// Relative size of the difference steps.
 const EPS: f64 = 1e-7;

@@ -42,13 +42,14 @@ use crate::extrema::Extrema;
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
-use crate::driver::{simulate, Event, NoObserver, Observer, Options, Segment, Stats};
+use crate::driver::{Event, NoObserver, Observer, Options, Segment, Stats};
 use crate::energy::{Meter, Metered};
 use crate::error::SimError;
 use crate::events::{EventClass, EventKind};
 use crate::hybrid::HybridSystem;
 use crate::model::{Model, Robot};
 use crate::registry::with_robot;
+use crate::solve::simulate;
 
 /// Settings of the steady-state search.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -33,7 +33,8 @@
 //! location (`first_crossing`, ITP `locate`, `carry`). Observers see each accepted step as a
 //! [`Segment`], not as the Runge–Kutta dense output, so that other solver families can feed them.
 //!
-//! [`simulate`] runs to the end; [`Driver`] is the same run taken one step at a time. The
+//! [`Driver::run`] runs to the end (as [`crate::solve::simulate`] does for a Runge–Kutta
+//! method); [`Driver::step`] takes the same run one step at a time. The
 //! [`Budget`] of the options (a cancellation flag, a wall-clock deadline) is checked before
 //! every attempted step, so a run stops within one step of being cancelled.
 
@@ -305,25 +306,6 @@ pub(crate) fn overflow<S: HybridSystem>(sys: &S, t: f64, y: &[f64], dy: &[f64]) 
     Ok(())
 }
 
-/// Integrates `sys` from `(t0, y0)` to `t_end`, reporting steps and events to `obs`: with
-/// the Runge–Kutta pair of the options, or with [`crate::exact`] for [`Method::Exact`]
-/// ([`Method::Auto`]: whichever [`Method::for_system`] picks; the outcome's
-/// [`Stats::method`] says which ran).
-pub fn simulate<S: HybridSystem, O: Observer<S>>(
-    sys: &S,
-    t0: f64,
-    y0: &[f64],
-    t_end: f64,
-    opts: &Options,
-    obs: &mut O,
-) -> Result<Outcome<S::Mode>, SimError> {
-    match opts.method.for_system(sys) {
-        Method::Exact => crate::exact::simulate(sys, t0, y0, t_end, opts, obs),
-        m if m == opts.method => Driver::new(sys, t0, y0, t_end, opts, obs)?.run(),
-        m => Driver::new(sys, t0, y0, t_end, &Options { method: m, ..opts.clone() }, obs)?.run(),
-    }
-}
-
 /// An accepted step on `[t, t1]`, its dense output built.
 struct Accepted {
     /// Its size as attempted (`t1 - t` up to rounding when it lands).
@@ -336,7 +318,7 @@ struct Accepted {
     h_next: f64,
 }
 
-/// One run of [`simulate`], taken a step at a time: [`Driver::step`] attempts one step
+/// One Runge–Kutta run of [`crate::solve::simulate`], taken a step at a time: [`Driver::step`] attempts one step
 /// (accepted or rejected, an event handled) and says whether the run has ended; in between the
 /// caller may read [`Driver::t`], [`Driver::state`] and [`Driver::mode`] and stop whenever it
 /// likes ([`Driver::finish`]). Each step of the algorithm is a method.
@@ -425,8 +407,8 @@ impl<'a, S: HybridSystem, O: Observer<S>> Driver<'a, S, O> {
         })
     }
 
-    /// The main loop: [`Self::step`] until the run stops.
-    fn run(mut self) -> Result<Outcome<S::Mode>, SimError> {
+    /// The whole run: [`Self::step`] until it stops.
+    pub fn run(mut self) -> Result<Outcome<S::Mode>, SimError> {
         loop {
             if let Some(stop) = self.step()? {
                 return Ok(self.finish(stop));
@@ -662,6 +644,7 @@ mod tests {
     use super::*;
     use crate::hybrid::{Direction, Guard, Jump};
     use crate::reference::{BouncingBall as Ball, BALL_G as G};
+    use crate::solve::simulate;
 
     /// Recording observer.
     #[derive(Default)]

@@ -17,7 +17,7 @@ use crate::hybrid::{Direction, HybridSystem};
 use crate::stepper::Method;
 
 /// Integrates `sys` from `(t0, y0)` to `t_end` in closed form, reporting steps and events to
-/// `obs` as [`crate::driver::simulate`] does. Refuses a model that is not linear within its
+/// `obs` as [`crate::solve::simulate`] does. Refuses a model that is not linear within its
 /// modes ([`SimError::Unsupported`], naming the setting).
 pub fn simulate<S: HybridSystem, O: Observer<S>>(
     sys: &S,

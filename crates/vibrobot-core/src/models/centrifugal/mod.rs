@@ -76,6 +76,13 @@ pub const SPEC: ModelSpec = ModelSpec {
     },
 };
 
+/// Steady mean speed of the paper's robot on the clutch, flat and without rolling resistance,
+/// `m2 r w / (m1 + m2)`, m/s: from `3T/4` on `v1 = (A/w)(1 + sin(w t))`, `A = m2 r w^2 / M`,
+/// grazes zero once a period and never sticks again (the guide's robots chapter derives it).
+pub fn closed_form_mean_speed(m1: f64, m2: f64, r: f64, frequency_hz: f64) -> f64 {
+    m2 * r * std::f64::consts::TAU * frequency_hz / (m1 + m2)
+}
+
 /// Parameters of the centrifugal robot (units, defaults and ranges: the keys named).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CentrifugalParams {
@@ -334,7 +341,7 @@ impl Robot for CentrifugalRobot {
             && p.ground.law == ground::LawKind::Clutch
             && p.ground.incline_deg == 0.0
             && !(p.ground.flight && self.ground.load.static_n <= self.ground.load.lift_n))
-            .then(|| crate::reference::centrifugal_mean_speed(p.m1, p.m2, p.r, p.frequency_hz))
+            .then(|| closed_form_mean_speed(p.m1, p.m2, p.r, p.frequency_hz))
     }
 
     fn excitation(&self) -> &Excitation {
