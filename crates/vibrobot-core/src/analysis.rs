@@ -1,15 +1,16 @@
 //! Running a robot model and summarising the motion.
 //!
-//! [`Recorder`] observes a run: it samples the dense output at a uniform rate into a [`Sink`]
-//! (which may keep the samples, as [`run`] does, or write them out as they come, as
-//! `vibrobot run` does), passes the events on, and tracks the figures of the summary:
+//! [`Recorder`] observes a run: it samples the dense output at a uniform rate (or at given
+//! times, [`run_at`]) into a [`Sink`] (which may keep the samples, as [`run`] does, or write
+//! them out as they come, as `vibrobot run` does), passes the events on, and tracks the
+//! figures of the summary:
 //!
 //! ```text
 //! mean_speed        = x1(t_end) / t_end
 //! steady_mean_speed = (x1(t_end) - x1(t_s)) / (t_end - t_s),  t_s = t_end - n T,
 //!                     n = max(1, floor(t_end / (2T)))  (the last half, whole periods)
 //! min/max speed, min/max acceleration: of the dense output of every step ([`crate::extrema`]),
-//!                     with the uniform samples (a1 from the mode's RHS)
+//!                     with the samples (a1 from the mode's RHS)
 //! min_normal_load   = min of W(t) over [0, t_end], exact where W is a function of time
 //!                     alone; where it depends on the state (the DC motor), [`LoadWatch`]
 //! first_lift_off    = where W first falls through zero: the first `lift_off` event where
@@ -174,12 +175,84 @@ impl Sink for Keep {
     }
 }
 
-/// Observer behind [`run_into`]: samples the dense output at a uniform rate into a [`Sink`],
-/// passes the events on, and tracks the extrema and the steady-window probe of the summary.
+/// When a [`Recorder`] samples the dense output: `t = k dt` for `k = next, next + 1, ...`, or
+/// `times[next..]`. A time between two steps is taken from the step that ends there (before
+/// an event's jump).
+enum Times<'t> {
+    Uniform { dt: f64, next: u64 },
+    Given { times: &'t [f64], next: usize },
+}
+
+impl Times<'_> {
+    /// The next time to sample, if any is left.
+    fn peek(&self) -> Option<f64> {
+        match self {
+            Times::Uniform { dt, next } => Some(*next as f64 * dt),
+            Times::Given { times, next } => times.get(*next).copied(),
+        }
+    }
+
+    fn advance(&mut self) {
+        match self {
+            Times::Uniform { next, .. } => *next += 1,
+            Times::Given { next, .. } => *next += 1,
+        }
+    }
+}
+
+/// What makes sample times unfit for a run over `[0, t_end]` ([`check_times`]): the index of
+/// the first time at fault.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TimesFlaw {
+    /// Not a finite number.
+    NotFinite(usize),
+    /// Not greater than the time before it.
+    NotIncreasing(usize),
+    /// Outside `[0, t_end]`.
+    OutsideSpan(usize),
+}
+
+impl TimesFlaw {
+    /// The index of the time at fault.
+    pub fn index(self) -> usize {
+        match self {
+            TimesFlaw::NotFinite(i) | TimesFlaw::NotIncreasing(i) | TimesFlaw::OutsideSpan(i) => i,
+        }
+    }
+
+    /// What that time must be, in words.
+    pub fn expected(self) -> &'static str {
+        match self {
+            TimesFlaw::NotFinite(_) => "a finite number",
+            TimesFlaw::NotIncreasing(_) => "greater than the time before it",
+            TimesFlaw::OutsideSpan(_) => "within [0, t_end]",
+        }
+    }
+}
+
+/// Whether `times` can sample a run over `[0, t_end]` ([`run_at`]): finite, increasing and
+/// within the span; else the first time at fault.
+pub fn check_times(times: &[f64], t_end: f64) -> Result<(), TimesFlaw> {
+    for (i, &t) in times.iter().enumerate() {
+        if !t.is_finite() {
+            return Err(TimesFlaw::NotFinite(i));
+        }
+        if i > 0 && t <= times[i - 1] {
+            return Err(TimesFlaw::NotIncreasing(i));
+        }
+        if !(0.0..=t_end).contains(&t) {
+            return Err(TimesFlaw::OutsideSpan(i));
+        }
+    }
+    Ok(())
+}
+
+/// Observer behind [`run_into`] and [`run_at`]: samples the dense output at a uniform rate or
+/// at given times into a [`Sink`], passes the events on, and tracks the extrema and the
+/// steady-window probe of the summary.
 pub struct Recorder<'s> {
-    dt: f64,
+    times: Times<'s>,
     t_end: f64,
-    next: u64,
     probe_t: f64,
     probe_x: Option<f64>,
     sink: &'s mut dyn Sink,
@@ -193,11 +266,17 @@ pub struct Recorder<'s> {
 }
 
 impl<'s> Recorder<'s> {
-    fn new(n: usize, t_end: f64, probe_t: f64, sample_hz: f64, period: f64, sink: &'s mut dyn Sink) -> Self {
+    fn new(
+        n: usize,
+        t_end: f64,
+        probe_t: f64,
+        times: Times<'s>,
+        period: f64,
+        sink: &'s mut dyn Sink,
+    ) -> Self {
         Recorder {
-            dt: 1.0 / sample_hz,
+            times,
             t_end,
-            next: 0,
             probe_t,
             probe_x: None,
             sink,
@@ -219,17 +298,13 @@ impl<S: HybridSystem> Observer<S> for Recorder<'_> {
             dense.eval(self.probe_t.max(dense.t0()), &mut self.y);
             self.probe_x = Some(self.y[0]);
         }
-        loop {
-            let ts = self.next as f64 * self.dt;
-            if ts > t1 || ts > self.t_end {
-                break;
-            }
+        while let Some(ts) = self.times.peek().filter(|&ts| ts <= t1 && ts <= self.t_end) {
             dense.eval(ts, &mut self.y);
             sys.rhs(mode, ts, &self.y, &mut self.dy);
             let a = self.dy[1];
             self.extrema.add(self.y[1], a);
             self.sink.sample(ts, &self.y, a)?;
-            self.next += 1;
+            self.times.advance();
         }
         ControlFlow::Continue(())
     }
@@ -383,13 +458,38 @@ pub fn steady_window_start(t_end: f64, period: f64) -> f64 {
 
 /// Runs `robot` from rest over `[0, t_end]`, keeping in memory what `rec` asks for.
 pub fn run<R: Robot>(robot: &R, t_end: f64, opts: &Options, rec: &RecordOptions) -> Result<Run, SimError> {
+    kept(robot, rec.keep_samples, rec.keep_events, |keep| {
+        run_into(robot, t_end, opts, rec.sample_hz, None, keep)
+    })
+}
+
+/// Runs `robot` from rest over `[0, t_end]`, keeping the events and the samples at `times`
+/// (increasing, within `[0, t_end]`: see [`check_times`]) instead of uniform ones: the dense
+/// output there, as [`run`] samples it. The summary is [`run`]'s, its extrema taking in these
+/// samples instead of the uniform ones.
+pub fn run_at<R: Robot>(robot: &R, t_end: f64, opts: &Options, times: &[f64]) -> Result<Run, SimError> {
+    check_times(times, t_end).map_err(|flaw| SimError::InvalidOption {
+        option: "times",
+        value: format!("{} (times[{}])", times[flaw.index()], flaw.index()),
+        expected: flaw.expected(),
+    })?;
+    kept(robot, true, true, |keep| record(robot, t_end, opts, Times::Given { times, next: 0 }, None, keep))
+}
+
+/// The run of `go` into a [`Keep`] sink, with what it kept.
+fn kept<R: Robot>(
+    robot: &R,
+    keep_samples: bool,
+    keep_events: bool,
+    go: impl FnOnce(&mut Keep) -> Result<Run, SimError>,
+) -> Result<Run, SimError> {
     let mut keep = Keep {
-        keep_samples: rec.keep_samples,
-        keep_events: rec.keep_events,
+        keep_samples,
+        keep_events,
         trajectory: Trajectory::empty(robot.state_names()),
         events: Vec::new(),
     };
-    let summary = run_into(robot, t_end, opts, rec.sample_hz, None, &mut keep)?.summary;
+    let summary = go(&mut keep)?.summary;
     Ok(Run { trajectory: keep.trajectory, events: keep.events, summary, energy: Vec::new() })
 }
 
@@ -414,10 +514,22 @@ pub fn run_into<R: Robot>(
             expected: "a finite number > 0",
         });
     }
+    record(robot, t_end, opts, Times::Uniform { dt: 1.0 / sample_hz, next: 0 }, energy_hz, sink)
+}
+
+/// [`run_into`] with its samples at `times`.
+fn record<R: Robot>(
+    robot: &R,
+    t_end: f64,
+    opts: &Options,
+    times: Times<'_>,
+    energy_hz: Option<f64>,
+    sink: &mut dyn Sink,
+) -> Result<Run, SimError> {
     let period = robot.excitation().period();
     let t_s = steady_window_start(t_end, period);
     let names = robot.state_names();
-    let mut recorder = Recorder::new(names.len(), t_end, t_s, sample_hz, period, sink);
+    let mut recorder = Recorder::new(names.len(), t_end, t_s, times, period, sink);
     let y0 = robot.rest_state();
     if robot.ground().flies() && robot.normal_load(&robot.initial_mode(0.0, &y0), 0.0, &y0) <= 0.0 {
         // Off the floor from the start (no lift-off event): it left the floor at t = 0.
@@ -476,6 +588,11 @@ impl Model {
     /// Runs from rest over `[0, t_end]` (see [`run`]).
     pub fn run(&self, t_end: f64, opts: &Options, rec: &RecordOptions) -> Result<Run, SimError> {
         with_robot!(self, r => run(r, t_end, opts, rec))
+    }
+
+    /// Runs from rest over `[0, t_end]`, sampled at `times` (see [`run_at`]).
+    pub fn run_at(&self, t_end: f64, opts: &Options, times: &[f64]) -> Result<Run, SimError> {
+        with_robot!(self, r => run_at(r, t_end, opts, times))
     }
 
     /// Runs from rest, streaming samples and events into `sink` (see [`run_into`]).

@@ -1,12 +1,15 @@
-//! A run of a scenario: the uniform samples as numpy arrays (the columns of
-//! `timeseries.csv`), the event log (the columns of `events.csv`) and the `summary.json` of
-//! `vibrobot run` as a dict, made by the same library calls as the command line.
+//! A run of a scenario: the uniform samples (or those at the times `t_eval`) as numpy arrays
+//! (the columns of `timeseries.csv`), the event log (the columns of `events.csv`) and the
+//! `summary.json` of `vibrobot run` as a dict, made by the same library calls as the command
+//! line.
 
 use std::time::Instant;
 
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArrayMethods};
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyDict, PyFloat, PyList};
+use vibrobot_core::analysis::{check_times, TimesFlaw};
 use vibrobot_core::{Event, Run};
 use vibrobot_scenario::output::summary_json;
 use vibrobot_scenario::{Model, Scenario};
@@ -15,9 +18,16 @@ use crate::convert::json;
 use crate::errors;
 use crate::interrupt::{cancellable, watched_or_raise};
 
-/// Runs `s` with the interpreter lock released and wraps the result in `vibrobot.RunResult`.
-pub fn run<'py>(py: Python<'py>, s: &Scenario) -> PyResult<Bound<'py, PyAny>> {
-    let (run, summary, notes, compute_s) = if s.is_multibody() { multibody(py, s)? } else { lumped(py, s)? };
+/// Runs `s` with the interpreter lock released and wraps the result in `vibrobot.RunResult`:
+/// sampled at `output.sample_hz`, or at the times `t_eval` (lumped models only).
+pub fn run<'py>(
+    py: Python<'py>,
+    s: &Scenario,
+    t_eval: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let times = t_eval.map(|given| sample_times(given, s)).transpose()?;
+    let (run, summary, notes, compute_s) =
+        if s.is_multibody() { multibody(py, s)? } else { lumped(py, s, times.as_deref())? };
     let names = run.trajectory.names.clone();
     let columns = columns(py, run.trajectory)?;
     let events = events(py, &names, run.events)?;
@@ -27,14 +37,57 @@ pub fn run<'py>(py: Python<'py>, s: &Scenario) -> PyResult<Bound<'py, PyAny>> {
 
 type Outcome = (Run, serde_json::Value, Vec<String>, f64);
 
-fn lumped(py: Python<'_>, s: &Scenario) -> PyResult<Outcome> {
+/// `t_eval` as the sample times of a run of `s`: numbers (float64) in one dimension, finite,
+/// increasing and within `[0, simulation.t_end_s]`; the multibody model, which has no dense
+/// output, takes none. Errors name `t_eval` and the value given.
+fn sample_times(given: &Bound<'_, PyAny>, s: &Scenario) -> PyResult<Vec<f64>> {
+    let py = given.py();
+    let shown = given.repr().map_or_else(|_| "?".to_string(), |r| r.to_string());
+    if s.is_multibody() {
+        return Err(PyValueError::new_err(format!(
+            "t_eval = {shown}: the multibody model has no dense output (it is sampled at output.sample_hz)"
+        )));
+    }
+    let numbers = py
+        .import("numpy")?
+        .call_method1("asarray", (given, "float64"))
+        .map_err(|_| PyTypeError::new_err(format!("t_eval = {shown}: must be a sequence of times (s)")))?;
+    let array = numbers.cast::<PyArray1<f64>>().map_err(|_| {
+        let shape = numbers
+            .getattr("shape")
+            .and_then(|d| d.repr())
+            .map_or_else(|_| "?".to_string(), |r| r.to_string());
+        PyValueError::new_err(format!("t_eval = {shown}: must be one-dimensional (got shape {shape})"))
+    })?;
+    let times = array.to_vec()?;
+    check_times(&times, s.t_end()).map_err(|flaw| {
+        let i = flaw.index();
+        let at = PyFloat::new(py, times[i]).repr().map_or_else(|_| times[i].to_string(), |r| r.to_string());
+        let expected = match flaw {
+            TimesFlaw::OutsideSpan(_) => format!("within [0, simulation.t_end_s = {}]", s.t_end()),
+            TimesFlaw::NotIncreasing(_) => format!("greater than t_eval[{}]", i - 1),
+            TimesFlaw::NotFinite(_) => flaw.expected().to_string(),
+        };
+        PyValueError::new_err(format!("t_eval = {shown}: t_eval[{i}] = {at} must be {expected}"))
+    })?;
+    Ok(times)
+}
+
+fn lumped(py: Python<'_>, s: &Scenario, times: Option<&[f64]>) -> PyResult<Outcome> {
     let (model, notes) = Model::from_scenario(s).map_err(|e| errors::scenario(py, &e))?;
-    s.check_output_size(model.state_names().len() + 2).map_err(|e| errors::scenario(py, &e))?;
-    // The scenario's run (`Model::run_scenario`), with Ctrl-C stopping it.
+    if times.is_none() {
+        s.check_output_size(model.state_names().len() + 2).map_err(|e| errors::scenario(py, &e))?;
+    }
+    // The scenario's run (`Model::run_scenario`), or the same at the times given, with Ctrl-C
+    // stopping it.
     let (run, secs) = watched_or_raise(py, |cancel| {
         let started = Instant::now();
         let options = cancellable(s.options(), cancel);
-        (model.run(s.t_end(), &options, &s.record_options()), started.elapsed().as_secs_f64())
+        let run = match times {
+            Some(times) => model.run_at(s.t_end(), &options, times),
+            None => model.run(s.t_end(), &options, &s.record_options()),
+        };
+        (run, started.elapsed().as_secs_f64())
     })?;
     let run = run.map_err(|e| errors::simulation(py, &e))?;
     let summary = summary_json(&model, &s.options(), &run);

@@ -192,9 +192,11 @@ impl PyScenario {
         self.inner.t_end()
     }
 
-    /// Runs the scenario from rest over `[0, simulation.t_end_s]` (see `vibrobot.RunResult`).
-    fn run<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        crate::run::run(py, &self.inner)
+    /// Runs the scenario from rest over `[0, simulation.t_end_s]` (see `vibrobot.RunResult`),
+    /// sampled at `output.sample_hz`, or at the times `t_eval` (s, increasing) where given.
+    #[pyo3(signature = (*, t_eval=None))]
+    fn run<'py>(&self, py: Python<'py>, t_eval: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyAny>> {
+        crate::run::run(py, &self.inner, t_eval)
     }
 
     fn __repr__(&self) -> String {

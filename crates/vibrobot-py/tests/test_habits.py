@@ -1,6 +1,7 @@
 """Results behave like Python objects: pandas takes a table as it is, column names that
-`df.query` reads, columns listed by dir() (tab completion), a package namespace without
-the modules it imports, useful reprs, and progress reports of a sweep."""
+`df.query` reads, a grid sweep as an xarray Dataset, columns listed by dir() (tab
+completion), a package namespace without the modules it imports, useful reprs, and
+progress reports of a sweep."""
 
 import numpy as np
 import pytest
@@ -37,6 +38,55 @@ def test_short_names_work_in_query(table):
         "point": "point", "robot.m1": "robot_m1", "ground.m1": "ground_m1"}
     r = vibrobot.Scenario.load(FIG6).run()
     assert list(r.to_pandas(names="short").columns) == ["t", "x1", "v1", "a1"]
+
+
+def test_a_grid_sweep_is_an_xarray_dataset_on_its_grid(table):
+    xr = pytest.importorskip("xarray")
+    ds = table.to_xarray()
+    assert isinstance(ds, xr.Dataset)
+    assert dict(ds.sizes) == {"excitation.frequency_hz": 2, "robot.m2": 2}
+    assert ds["excitation.frequency_hz"].values.tolist() == [3.0, 6.0]
+    assert ds["robot.m2"].values.tolist() == [0.05, 0.1]
+    assert "point" not in ds and "periodicity" not in ds and "error" not in ds
+    assert {"steady_mean_speed_m_s", "period_multiple", "converged", "rhs_evals"} <= set(ds.data_vars)
+    assert ds["period_multiple"].dtype == np.int64 and ds["converged"].dtype == bool
+    for i in range(table.rows):
+        f, m2 = table["excitation.frequency_hz"][i], table["robot.m2"][i]
+        cell = ds.sel({"excitation.frequency_hz": f, "robot.m2": m2})
+        for k in ds.data_vars:
+            assert same_column(np.atleast_1d(cell[k].values), table[k][i : i + 1]), k
+    short = table.to_xarray(names="short")
+    assert list(short.dims) == ["frequency_hz", "m2"]
+    assert short.steady_mean_speed_m_s.sel(frequency_hz=6.0, m2=0.1) == ds["steady_mean_speed_m_s"][1, 1]
+    with pytest.raises(ValueError, match="names = 'dotted': must be 'full'"):
+        table.to_xarray(names="dotted")
+
+
+def test_points_without_a_row_are_nan_on_the_grid():
+    pytest.importorskip("xarray")
+    s = vibrobot.Scenario.load(FIG6)
+    vary = {"excitation.frequency_hz": [3.0, 4.0, 5.0], "robot.m2": [0.05, 0.1]}
+    part = vibrobot.sweep(s, vary, points=[5, 0])
+    ds = part.to_xarray()
+    speed = ds["steady_mean_speed_m_s"].values
+    assert speed.shape == (3, 2) and np.isnan(speed).sum() == 4
+    assert speed[0, 0] == part["steady_mean_speed_m_s"][1] and speed[2, 1] == part["steady_mean_speed_m_s"][0]
+    assert ds["period_multiple"].dtype == np.float64 and np.isnan(ds["period_multiple"].values[1, 0])
+
+
+def test_to_xarray_without_xarray_says_how_to_install_it(table, monkeypatch):
+    import builtins
+
+    real_import = builtins.__import__
+
+    def no_xarray(name, *args, **kwargs):
+        if name == "xarray":
+            raise ImportError(name)
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_xarray)
+    with pytest.raises(ImportError, match=r"^to_xarray\(\) needs xarray: pip install xarray$"):
+        table.to_xarray()
 
 
 def test_columns_are_in_dir_and_attributes(table):

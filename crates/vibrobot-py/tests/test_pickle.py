@@ -46,6 +46,7 @@ def test_a_table_a_steady_state_and_a_diagram_pickle_and_deep_copy():
     t = vibrobot.sweep(s, {"excitation.frequency_hz": [3.0, 6.0]})
     for c in copies(t):
         assert isinstance(c, vibrobot.Table) and c.points == t.points and list(c) == list(t)
+        assert list(c.axes) == list(t.axes) and same_column(c.axes["excitation.frequency_hz"], t.axes["excitation.frequency_hz"])
         for k in t:
             assert same_column(c[k], t[k]), k
     st = vibrobot.steady(s)

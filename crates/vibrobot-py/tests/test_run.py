@@ -1,4 +1,5 @@
-"""`Scenario.run()` against `vibrobot run`: the same numbers bit for bit, and the scenario
+"""`Scenario.run()` against `vibrobot run`: the same numbers bit for bit, the samples at
+given times (`t_eval`), success and message as SciPy's results have them, and the scenario
 API (load, from_dict, with_, to_toml, pickling)."""
 
 import math
@@ -105,3 +106,67 @@ def test_multibody_run_matches_the_command_line(run_cli, tmp_path):
     assert r.names == header
     for h in header:
         assert same_bits(r.columns[h], numbers(cols[h])), h
+
+
+def test_t_eval_samples_the_dense_output_at_the_times_given():
+    s = vibrobot.Scenario.load(SCENARIOS / "fig5_solenoid_6hz_1s.toml")
+    uniform = s.run()
+    picked = [0, 1, 333, 1000, 1999, 2000]
+    times = uniform.t[picked]
+    r = s.run(t_eval=times)
+    assert r.names == uniform.names and len(r) == len(times)
+    assert same_bits(r.t, times)
+    for n in r.names:
+        assert same_bits(r[n], uniform[n][picked]), n
+    # The same run: its events and summary, the extrema apart (they take in the samples).
+    assert same_bits(r.events["t"], uniform.events["t"])
+    extrema = {"min_speed_m_s", "max_speed_m_s", "min_accel_m_s2", "max_accel_m_s2"}
+    assert {k: v for k, v in r.summary.items() if k not in extrema} == {
+        k: v for k, v in uniform.summary.items() if k not in extrema}
+    for k in extrema:
+        assert r.summary[k] == pytest.approx(uniform.summary[k], rel=1e-9), k
+    # Times between the uniform samples, as a list; the last one is the end of the run.
+    between = s.run(t_eval=[0.0123, 0.5, 0.98765, 1.0])
+    assert between.t.tolist() == [0.0123, 0.5, 0.98765, 1.0]
+    assert between.x1[-1] == pytest.approx(uniform.summary["final_state"]["x1"], rel=1e-12)
+    assert between.x1[1] == uniform.x1[1000]
+    assert len(s.run(t_eval=[])) == 0
+
+
+def test_t_eval_is_exempt_from_the_output_size_limit():
+    s = vibrobot.Scenario.load(SCENARIOS / "fig6_centrifugal_6hz_1s.toml").with_({"output.max_bytes": 1000})
+    assert len(s.run(t_eval=np.linspace(0, 1, 5))) == 5
+
+
+@pytest.mark.parametrize(
+    "t_eval, error, message",
+    [
+        ([0.5, 0.2], ValueError, r"^t_eval = \[0.5, 0.2\]: t_eval\[1\] = 0.2 must be greater than t_eval\[0\]$"),
+        ([0.5, 0.5], ValueError, r"^t_eval = \[0.5, 0.5\]: t_eval\[1\] = 0.5 must be greater than t_eval\[0\]$"),
+        ([0.1, float("nan")], ValueError, r"^t_eval = \[0.1, nan\]: t_eval\[1\] = nan must be a finite number$"),
+        (np.array([0.0, 2.0]), ValueError,
+         r"^t_eval = array\(\[0., 2.\]\): t_eval\[1\] = 2.0 must be within \[0, simulation.t_end_s = 1\]$"),
+        ([-0.1], ValueError, r"^t_eval = \[-0.1\]: t_eval\[0\] = -0.1 must be within \[0, simulation.t_end_s = 1\]$"),
+        ([[0.1, 0.2]], ValueError, r"^t_eval = \[\[0.1, 0.2\]\]: must be one-dimensional \(got shape \(1, 2\)\)$"),
+        ("soon", TypeError, r"^t_eval = 'soon': must be a sequence of times \(s\)$"),
+        (0.5, ValueError, r"^t_eval = 0.5: must be one-dimensional \(got shape \(\)\)$"),
+    ],
+)
+def test_bad_t_eval_is_named_with_the_value_given(t_eval, error, message):
+    s = vibrobot.Scenario.load(SCENARIOS / "fig6_centrifugal_6hz_1s.toml")
+    with pytest.raises(error, match=message):
+        s.run(t_eval=t_eval)
+
+
+def test_the_multibody_model_takes_no_t_eval():
+    s = vibrobot.Scenario.load(SCENARIOS / "fig6_centrifugal_6hz_1s.toml", set=['robot.model="multibody"'])
+    with pytest.raises(ValueError, match=r"^t_eval = \[0.1\]: the multibody model has no dense output"):
+        s.run(t_eval=[0.1])
+
+
+def test_a_run_says_success_and_message_as_scipy_does():
+    r = vibrobot.Scenario.load(SCENARIOS / "fig6_centrifugal_6hz_1s.toml").run(t_eval=[0.5])
+    assert r.success is True
+    assert r.message == "the run reached simulation.t_end_s = 1 s"
+    again = pickle.loads(pickle.dumps(r))
+    assert (again.success, again.message) == (r.success, r.message)

@@ -187,7 +187,7 @@ def sweep(
     count = len(pts) if pts is not None else math.prod(len(a) for _, a in axes)
     report = _progress(progress, count, "sweep")
     columns, total, interrupt = _vibrobot.sweep(scenario, axes, pts, _threads(threads), report, **opts)
-    table = Table(columns, total)
+    table = Table(columns, total, dict(axes))
     if interrupt is not None:
         if isinstance(interrupt, KeyboardInterrupt):
             raise SweepInterrupted(table) from interrupt

@@ -43,9 +43,11 @@ class Scenario:
     @property
     def t_end_s(self) -> float:
         """``simulation.t_end_s``: simulated time, s."""
-    def run(self) -> RunResult:
-        """Runs from rest over ``[0, simulation.t_end_s]`` (lumped or multibody model);
-        raises ScenarioError or SimulationError."""
+    def run(self, *, t_eval: Optional[npt.ArrayLike] = None) -> RunResult:
+        """Runs from rest over ``[0, simulation.t_end_s]`` (lumped or multibody model),
+        sampled at ``output.sample_hz``, or at the times ``t_eval`` (s: finite, increasing,
+        within the span; lumped model only) from the dense output; raises ScenarioError or
+        SimulationError."""
     def __eq__(self, other: object) -> bool: ...
 
 def keys() -> List[Dict[str, str]]:

@@ -13,6 +13,14 @@ def _pandas() -> Any:
     return pandas
 
 
+def _xarray() -> Any:
+    try:
+        import xarray
+    except ImportError as e:  # pragma: no cover - depends on the environment
+        raise ImportError("to_xarray() needs xarray: pip install xarray") from e
+    return xarray
+
+
 def short_names(names: Sequence[str]) -> Dict[str, str]:
     """Column names usable as Python identifiers (``df.query``, attribute access): a scenario
     key loses its section (``excitation.frequency_hz`` -> ``frequency_hz``), unless another
@@ -57,17 +65,25 @@ class RunResult(_Columns):
     """One run from rest over ``[0, simulation.t_end_s]``.
 
     Columns (numpy float64 arrays, one value per uniform sample at ``output.sample_hz``,
-    ``t = k / sample_hz``), as in ``timeseries.csv``:
+    ``t = k / sample_hz``, as in ``timeseries.csv``; or, for ``run(t_eval=times)``, one per
+    time of ``t_eval``, read off the integrator's dense output, ``t`` equal to ``t_eval``):
 
     - ``t``: time, s;
     - ``x1``, ``v1``, ``a1``: body displacement (m), speed (m/s) and acceleration (m/s^2);
     - the model's other state components: ``x2``, ``v2`` (plunger, m and m/s) for the
       solenoid robot; the multibody model's own columns.
 
-    ``events`` is the event log (``events.csv``) as a structured array with fields ``t``
-    (s), ``kind``, ``guard`` and the state after each event; ``summary`` is the dict of
-    ``summary.json`` (the same numbers as ``vibrobot run``); ``notes`` lists given keys the
-    model ignores; ``compute_s`` is the wall time of the simulation in Rust, s.
+    A sample at the instant of an event is the state just before its jump. ``events`` is
+    the event log (``events.csv``) as a structured array with fields ``t`` (s), ``kind``,
+    ``guard`` and the state after each event; ``summary`` is the dict of ``summary.json``
+    (the same numbers as ``vibrobot run``; with ``t_eval``, its speed and acceleration
+    extrema take in those samples instead of the uniform ones); ``notes`` lists given keys
+    the model ignores; ``compute_s`` is the wall time of the simulation in Rust, s.
+
+    ``success`` and ``message``, as in SciPy's ``OdeResult``: a run returned here reached
+    ``simulation.t_end_s`` (True, and the message says so); a run that fails raises
+    :class:`vibrobot.SimulationError`, and Ctrl-C raises ``KeyboardInterrupt``, without a
+    partial result.
     """
 
     def __init__(
@@ -84,6 +100,8 @@ class RunResult(_Columns):
         self.summary = summary
         self.notes = notes
         self.compute_s = compute_s
+        self.success = True
+        self.message = f"the run reached simulation.t_end_s = {summary['t_end_s']:g} s"
 
     @property
     def names(self) -> List[str]:
@@ -148,12 +166,14 @@ class Table(_Columns, Dict[str, np.ndarray]):
     - ``accepted_steps``, ``rejected_steps``, ``rhs_evals`` (int64, 0 where the point failed);
     - ``error`` (text, empty unless the point failed).
 
-    ``points`` is the number of points of the whole grid; ``rows`` the number of rows here.
+    ``points`` is the number of points of the whole grid; ``rows`` the number of rows here;
+    ``axes`` the grid: each varied key and its values, in the order of ``vary``.
     """
 
-    def __init__(self, columns: Mapping[str, Any], points: int) -> None:
+    def __init__(self, columns: Mapping[str, Any], points: int, axes: Mapping[str, np.ndarray]) -> None:
         super().__init__((k, np.asarray(v, dtype=str) if isinstance(v, list) else v) for k, v in columns.items())
         self.points = points
+        self.axes = {k: np.asarray(v, dtype=np.float64) for k, v in axes.items()}
 
     def _column_map(self) -> Optional[Mapping[str, Any]]:
         return self
@@ -172,6 +192,33 @@ class Table(_Columns, Dict[str, np.ndarray]):
         identifiers for ``df.query`` (see :func:`short_names`)."""
         return _pandas().DataFrame(_renamed(self, names))
 
+    def to_xarray(self, names: str = "full") -> Any:
+        """The table on its grid as an ``xarray.Dataset`` (needs xarray): one dimension per
+        varied key, whose values are its coordinate, and each numeric or boolean column
+        (``steady_mean_speed_m_s``, ``period_multiple``, ``converged``, ...) as a data
+        variable of the grid's shape; ``point`` and the text columns (``periodicity``,
+        ``error``) stay in the table. A grid point without a row (a chunk, an interrupted
+        sweep) is NaN, the variables then all float64. ``names="short"`` gives identifiers
+        (``ds.frequency_hz``, see :func:`short_names`)."""
+        xr = _xarray()
+        dims = list(self.axes)
+        shape = tuple(len(v) for v in self.axes.values())
+        at = np.unravel_index(self["point"], shape)
+        complete = self.rows == self.points
+        variables = {}
+        for key, column in self.items():
+            if key == "point" or key in self.axes or column.dtype.kind not in "biuf":
+                continue
+            grid = np.empty(shape, dtype=column.dtype) if complete else np.full(shape, np.nan)
+            grid[at] = column
+            variables[key] = grid
+        given = [*dims, *variables]
+        name = dict(zip(given, _renamed(dict.fromkeys(given), names)))
+        return xr.Dataset(
+            {name[k]: ([name[d] for d in dims], grid) for k, grid in variables.items()},
+            coords={name[d]: self.axes[d] for d in dims},
+        )
+
     @staticmethod
     def concat(parts: Sequence["Table"]) -> "Table":
         """The rows of ``parts`` (of one grid) in grid order."""
@@ -179,7 +226,7 @@ class Table(_Columns, Dict[str, np.ndarray]):
             raise ValueError("Table.concat needs at least one part")
         columns = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
         order = np.argsort(columns["point"], kind="stable")
-        return Table({k: v[order] for k, v in columns.items()}, parts[0].points)
+        return Table({k: v[order] for k, v in columns.items()}, parts[0].points, parts[0].axes)
 
     def __repr__(self) -> str:
         return f"<vibrobot.Table {self.rows} of {self.points} points, columns {', '.join(self)}>"
