@@ -176,8 +176,8 @@ impl Sink for Keep {
 }
 
 /// When a [`Recorder`] samples the dense output: `t = k dt` for `k = next, next + 1, ...`, or
-/// `times[next..]`. A time between two steps is taken from the step that ends there (before
-/// an event's jump).
+/// `times[next..]`, each from the first step that reaches it (so the instant of an event, which
+/// the step before it ends just short of, gives the state after the jump).
 enum Times<'t> {
     Uniform { dt: f64, next: u64 },
     Given { times: &'t [f64], next: usize },

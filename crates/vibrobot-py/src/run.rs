@@ -42,24 +42,24 @@ type Outcome = (Run, serde_json::Value, Vec<String>, f64);
 /// output, takes none. Errors name `t_eval` and the value given.
 fn sample_times(given: &Bound<'_, PyAny>, s: &Scenario) -> PyResult<Vec<f64>> {
     let py = given.py();
-    let shown = given.repr().map_or_else(|_| "?".to_string(), |r| r.to_string());
+    let shown = || given.repr().map_or_else(|_| "?".to_string(), |r| r.to_string());
     if s.is_multibody() {
         return Err(PyValueError::new_err(format!(
-            "t_eval = {shown}: the multibody model has no dense output (it is sampled at output.sample_hz)"
+            "t_eval = {}: the multibody model has no dense output (it is sampled at output.sample_hz)",
+            shown()
         )));
     }
-    let numbers = py
-        .import("numpy")?
-        .call_method1("asarray", (given, "float64"))
-        .map_err(|_| PyTypeError::new_err(format!("t_eval = {shown}: must be a sequence of times (s)")))?;
+    let numbers = py.import("numpy")?.call_method1("asarray", (given, "float64")).map_err(|_| {
+        PyTypeError::new_err(format!("t_eval = {}: must be a sequence of times (s)", shown()))
+    })?;
     let array = numbers.cast::<PyArray1<f64>>().map_err(|_| {
         let shape = numbers
             .getattr("shape")
             .and_then(|d| d.repr())
             .map_or_else(|_| "?".to_string(), |r| r.to_string());
-        PyValueError::new_err(format!("t_eval = {shown}: must be one-dimensional (got shape {shape})"))
+        PyValueError::new_err(format!("t_eval = {}: must be one-dimensional (got shape {shape})", shown()))
     })?;
-    let times = array.to_vec()?;
+    let times = array.readonly().as_array().to_vec(); // any strides (a view, a field of a record array)
     check_times(&times, s.t_end()).map_err(|flaw| {
         let i = flaw.index();
         let at = PyFloat::new(py, times[i]).repr().map_or_else(|_| times[i].to_string(), |r| r.to_string());
@@ -68,7 +68,7 @@ fn sample_times(given: &Bound<'_, PyAny>, s: &Scenario) -> PyResult<Vec<f64>> {
             TimesFlaw::NotIncreasing(_) => format!("greater than t_eval[{}]", i - 1),
             TimesFlaw::NotFinite(_) => flaw.expected().to_string(),
         };
-        PyValueError::new_err(format!("t_eval = {shown}: t_eval[{i}] = {at} must be {expected}"))
+        PyValueError::new_err(format!("t_eval = {}: t_eval[{i}] = {at} must be {expected}", shown()))
     })?;
     Ok(times)
 }

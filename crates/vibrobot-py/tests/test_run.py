@@ -131,6 +131,24 @@ def test_t_eval_samples_the_dense_output_at_the_times_given():
     assert between.x1[-1] == pytest.approx(uniform.summary["final_state"]["x1"], rel=1e-12)
     assert between.x1[1] == uniform.x1[1000]
     assert len(s.run(t_eval=[])) == 0
+    # A strided view (every 500th sample, a field of a structured array) as it is.
+    assert same_bits(s.run(t_eval=uniform.t[::500]).v2, uniform.v2[::500])
+    assert same_bits(s.run(t_eval=uniform.events["t"][:3]).t, uniform.events["t"][:3])
+
+
+def test_t_eval_at_an_event_gives_the_state_after_its_jump():
+    # Fig. 6 at 12 Hz with r = 8 cm: the robot lifts off and lands (plastically: y and vy
+    # jump to zero) every period.
+    s = vibrobot.Scenario.load(SCENARIOS / "fig6_centrifugal_6hz_1s.toml").with_(
+        {"ground.flight": True, "robot.r": 0.08, "excitation.frequency_hz": 12.0})
+    events = s.run().events
+    landings = events[events["kind"] == "landing"]
+    assert len(landings) >= 2
+    r = s.run(t_eval=landings["t"])
+    for n in ("x1", "v1", "y", "vy"):
+        assert same_bits(r[n], landings[n]), n
+    before = s.run(t_eval=landings["t"] - 1e-6)
+    assert np.all(before.vy < 0), "falling just before"
 
 
 def test_t_eval_is_exempt_from_the_output_size_limit():

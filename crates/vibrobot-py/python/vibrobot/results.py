@@ -73,7 +73,7 @@ class RunResult(_Columns):
     - the model's other state components: ``x2``, ``v2`` (plunger, m and m/s) for the
       solenoid robot; the multibody model's own columns.
 
-    A sample at the instant of an event is the state just before its jump. ``events`` is
+    A sample at the instant of an event is the state after its jump. ``events`` is
     the event log (``events.csv``) as a structured array with fields ``t`` (s), ``kind``,
     ``guard`` and the state after each event; ``summary`` is the dict of ``summary.json``
     (the same numbers as ``vibrobot run``; with ``t_eval``, its speed and acceleration
