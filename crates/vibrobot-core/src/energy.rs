@@ -15,7 +15,8 @@
 //!   law, rolling), dry friction `mu_k W |v1|` (Coulomb law, slipping), the plunger damper
 //!   `c1 d'^2`, the buffer's damping `(F_c - k2 delta^n) delta'` (closed: the Kelvin–Voigt or
 //!   Hunt–Crossley damper; clamped: the elastic energy the rubber gives up while it pushes
-//!   nothing), the coil's `R i^2` and the bearing's `b Omega^2`;
+//!   nothing, booked exactly as the potential's difference over each step,
+//!   [`crate::model::Robot::step_losses`]), the coil's `R i^2` and the bearing's `b Omega^2`;
 //! - at jumps ([`JumpLoss`]): a reset of the state (a plastic landing's `y' := 0` with the
 //!   law's friction impulse; a clutch lock's `v1 := 0`, a diode's `i := 0`) loses
 //!   `E- + W_impulsive - E+`, booked at the jump, where `W_impulsive` is the work of a
@@ -91,7 +92,9 @@ impl EnergySummary {
 /// One sample of the cumulative account (for the energy figure).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EnergySample {
+    /// Time, s.
     pub t: f64,
+    /// Input work so far, J.
     pub input_j: f64,
     /// Cumulative losses: continuous by [`Loss::ALL`], then jump by [`JumpLoss::ALL`].
     pub losses_j: [f64; 9],
@@ -100,6 +103,7 @@ pub struct EnergySample {
 }
 
 impl EnergySample {
+    /// `W_in - ΔE - Σ D` so far, J.
     pub fn residual_j(&self) -> f64 {
         self.input_j - self.stored_j - self.losses_j.iter().sum::<f64>()
     }
@@ -132,6 +136,7 @@ pub struct Meter {
     y: Vec<f64>,
     /// Samples of the account at `sample_dt` intervals, if asked for.
     sample_dt: Option<f64>,
+    /// The account at the sampled instants.
     pub samples: Vec<EnergySample>,
 }
 
@@ -196,7 +201,13 @@ impl Meter {
                 }
             }
         }
+        let mut exact = Power::default();
+        seg.eval(t0, &mut self.y);
         seg.eval(t1, &mut self.last_y);
+        robot.step_losses(mode, &self.y, &self.last_y, &mut exact);
+        for (acc, lost) in self.losses.iter_mut().zip(exact.loss) {
+            *acc += lost;
+        }
         if let Some(dt) = self.sample_dt {
             if self.samples.last().is_none_or(|s| t1 - s.t >= dt) {
                 let stored = robot.stored_energy(t1, &self.last_y).total() - self.start.total();
@@ -250,7 +261,9 @@ impl Meter {
 
 /// Runs an [`Observer`] and a [`Meter`] side by side.
 pub struct Metered<'m, O> {
+    /// The observer that gets every step and event too.
     pub inner: &'m mut O,
+    /// The account.
     pub meter: &'m mut Meter,
 }
 

@@ -21,7 +21,7 @@
 //! 5. **The registry**, [`registry`]: the list of model specifications and the one place that
 //!    knows every robot type (`with_robot!`).
 //! 6. **The analyses**, written once over every model, each adding its [`Model`] methods in its
-//!    own file: [`analysis`] (a run and its summary), [`energy`] (the energy balance),
+//!    own file: [`analysis`] (a run and its summary, its extrema by [`extrema`]), [`energy`] (the energy balance),
 //!    [`steady`] (transient, steady mean speed, periodicity), [`orbit`] (periodic orbits and
 //!    their Floquet multipliers); and [`reference`](mod@reference), closed-form solutions used
 //!    as oracles.
@@ -37,6 +37,8 @@
 //! assert!(run.summary.final_displacement_m > 0.0, "the clutch lets it move forward only");
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod analysis;
 pub mod chassis;
 pub mod driver;
@@ -45,6 +47,7 @@ pub mod error;
 pub mod events;
 pub mod exact;
 pub mod excitation;
+pub mod extrema;
 pub mod ground;
 pub mod hybrid;
 pub mod model;
@@ -54,6 +57,7 @@ pub mod power;
 pub mod reference;
 pub mod registry;
 pub mod sensitivity;
+pub mod solve;
 pub mod spec;
 pub mod steady;
 pub mod stepper;
@@ -63,7 +67,8 @@ pub mod tableau;
 pub use ground::clutch;
 
 pub use analysis::{run, GroundSummary, RecordOptions, Run, Summary, Trajectory};
-pub use driver::{simulate, Budget, Driver, Event, Observer, Options, Segment, Stats, StopReason};
+pub use driver::{Budget, Driver, Event, Observer, Options, Segment, Stats, StopReason};
 pub use error::{ParamError, SimError};
 pub use model::Model;
+pub use solve::simulate;
 pub use stepper::Method;

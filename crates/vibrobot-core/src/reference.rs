@@ -33,10 +33,9 @@ pub fn centrifugal(m1: f64, m2: f64, r: f64, frequency_hz: f64, t: f64) -> (f64,
     }
 }
 
-/// Steady mean speed of the centrifugal robot, `m2 r w / (m1 + m2)`, m/s.
-pub fn centrifugal_mean_speed(m1: f64, m2: f64, r: f64, frequency_hz: f64) -> f64 {
-    m2 * r * 2.0 * PI * frequency_hz / (m1 + m2)
-}
+/// Steady mean speed of the centrifugal robot, `m2 r w / (m1 + m2)`, m/s (the model's own
+/// closed form, which it reports as its reference).
+pub use crate::models::centrifugal::closed_form_mean_speed as centrifugal_mean_speed;
 
 /// First clutch lock and release of the centrifugal robot from rest, `(T/2, 3T/4)`, s.
 pub fn centrifugal_first_stick(frequency_hz: f64) -> (f64, f64) {
@@ -105,6 +104,7 @@ pub fn release_windows(m: f64, f0: f64, frequency_hz: f64, ratio: f64, t_end: f6
 
 /// Plunger damping `c1` and viscous rolling damping of the damped solenoid robot, N s/m.
 pub const DAMPED_SOLENOID_C1: f64 = 0.5;
+/// Its viscous rolling resistance, N s/m.
 pub const DAMPED_SOLENOID_ROLLING_DAMPING: f64 = 2.0;
 
 /// The damped solenoid robot at `frequency_hz` (plunger damping 0.5 N s/m, rolling damping
@@ -211,6 +211,7 @@ pub fn solenoid_brute_force(p: &SolenoidParams, t_end: f64, h: f64, hold: f64) -
 /// `k`-th impact is at `t_1 (1 + 2 (e + ... + e^(k-1)))`, `t_1 = sqrt(2/g)`: the oracle of the
 /// driver's event location and of the sensitivities through impacts.
 pub struct BouncingBall {
+    /// Coefficient of restitution.
     pub e: f64,
 }
 

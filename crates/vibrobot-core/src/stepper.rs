@@ -15,45 +15,63 @@
 // The stage loops index several arrays in step with the formulas; zipped iterators would hide them.
 #![allow(clippy::needless_range_loop)]
 
+use crate::hybrid::HybridSystem;
 use crate::tableau::{Tableau, DOP853, DOPRI5};
 
 /// Which solver to use: a Runge–Kutta pair, or the closed-form flow of a model that is
-/// linear within each mode ([`crate::exact`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// linear within each mode ([`crate::exact`]), or whichever of the two applies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Method {
     /// Dormand–Prince 5(4), 4th-order dense output (`ode45`, SciPy `RK45`).
     Dopri5,
     /// Dormand–Prince 8(5,3), 7th-order dense output (SciPy `DOP853`).
+    #[default]
     Dop853,
-    /// Matrix exponentials and certified event location ([`crate::exact`]); no tableau.
+    /// Closed-form flows and certified event location ([`crate::exact`]); no tableau.
     Exact,
+    /// [`Method::Exact`] where the model is linear within each mode, [`Method::Dop853`]
+    /// otherwise ([`Method::for_system`]).
+    Auto,
 }
 
 impl Method {
-    /// The pair's tableau. Panics for [`Method::Exact`], which no stepper is built for (the
-    /// driver refuses it before building one).
+    /// The pair's tableau. Panics for [`Method::Exact`] and [`Method::Auto`], for which no
+    /// stepper is built (the driver refuses them before building one).
     pub fn tableau(self) -> &'static Tableau {
         match self {
             Method::Dopri5 => &DOPRI5,
             Method::Dop853 => &DOP853,
-            Method::Exact => panic!("the exact solver has no Runge-Kutta tableau"),
+            Method::Exact | Method::Auto => panic!("{} has no Runge-Kutta tableau", self.name()),
         }
     }
 
     /// Exponent order used by the step-size controller (`q + 1`, `q` the lower order).
-    /// Panics for [`Method::Exact`], as [`Method::tableau`].
+    /// Panics for [`Method::Exact`] and [`Method::Auto`], as [`Method::tableau`].
     pub fn error_exponent(self) -> f64 {
         match self {
             Method::Dopri5 => 5.0,
             Method::Dop853 => 8.0,
-            Method::Exact => panic!("the exact solver has no step-size controller"),
+            Method::Exact | Method::Auto => panic!("{} has no step-size controller", self.name()),
         }
     }
 
+    /// The method's word for `simulation.method`.
     pub fn name(self) -> &'static str {
         match self {
             Method::Exact => "exact",
+            Method::Auto => "auto",
             rk => rk.tableau().name,
+        }
+    }
+
+    /// The method that runs `sys`: [`Method::Auto`] becomes [`Method::Exact`] where `sys`
+    /// declares itself linear within its modes ([`HybridSystem::linear_in_modes`]),
+    /// [`Method::Dop853`] otherwise; any other method is itself.
+    pub fn for_system<S: HybridSystem + ?Sized>(self, sys: &S) -> Method {
+        match self {
+            Method::Auto if sys.linear_in_modes().is_ok() => Method::Exact,
+            Method::Auto => Method::Dop853,
+            m => m,
         }
     }
 }
@@ -68,7 +86,9 @@ impl Method {
 /// rows `h * sum_j d_j k_j` from the tableau. The factors alternate `th`, `1 - th`.
 #[derive(Debug, Clone)]
 pub struct Dense {
+    /// Start of the step, s.
     pub t0: f64,
+    /// Size of the step, s.
     pub h: f64,
     /// End of the interval on which the interpolant is used (`t0 + h`, or an event time).
     pub t_end: f64,
@@ -110,6 +130,25 @@ impl Dense {
             }
         }
     }
+
+    /// Component `i` of the interpolant at `t` with its first and second time derivatives
+    /// (the bracket of [`Dense::eval`] differentiated along with it: each factor `th` or
+    /// `1 - th` has the derivative `+1` or `-1` in `th`).
+    pub fn eval_rates(&self, t: f64, i: usize) -> [f64; 3] {
+        let th = if self.h == 0.0 { 0.0 } else { (t - self.t0) / self.h };
+        let (stride, last) = (self.stride, self.rows - 1);
+        let (mut y, mut dy, mut d2y) = (self.r[last * stride + i], 0.0, 0.0);
+        for j in (0..last).rev() {
+            let (f, df) = if j & 1 == 0 { (th, 1.0) } else { (1.0 - th, -1.0) };
+            d2y = 2.0 * df * dy + f * d2y;
+            dy = df * y + f * dy;
+            y = self.r[j * stride + i] + f * y;
+        }
+        if self.h == 0.0 {
+            return [y, 0.0, 0.0];
+        }
+        [y, dy / self.h, d2y / (self.h * self.h)]
+    }
 }
 
 /// Width of the component blocks the combination loops work on (the state is padded to a
@@ -146,6 +185,7 @@ fn combine(k: &[f64], stride: usize, row: &[(usize, f64)], h: f64, base: Option<
 /// blocks of four (the padding stays zero), and each linear combination
 /// `y0 + h sum_j w_j k_j` runs over the non-zero weights only, four components at a time.
 pub struct Stepper {
+    /// The pair.
     pub method: Method,
     n: usize,
     stride: usize,
@@ -163,6 +203,7 @@ pub struct Stepper {
     pub f1: Vec<f64>,
     /// Error estimates, one block of `n` per estimator of the tableau.
     err: Vec<f64>,
+    /// The continuous extension of the last step.
     pub dense: Dense,
     t0: f64,
     h: f64,
@@ -253,7 +294,7 @@ impl Stepper {
         let sum_sq = |e: &[f64]| e.iter().enumerate().map(|(i, ei)| (ei / scale(i)).powi(2)).sum::<f64>();
         match self.method {
             Method::Dopri5 => (sum_sq(&self.err) / n).sqrt(),
-            Method::Dop853 | Method::Exact => {
+            Method::Dop853 | Method::Exact | Method::Auto => {
                 let (e5, e3) = (sum_sq(&self.err[..self.n]), sum_sq(&self.err[self.n..]));
                 let den = e5 + 0.01 * e3;
                 if den <= 0.0 {

@@ -33,7 +33,8 @@
 //! location (`first_crossing`, ITP `locate`, `carry`). Observers see each accepted step as a
 //! [`Segment`], not as the Runge–Kutta dense output, so that other solver families can feed them.
 //!
-//! [`simulate`] runs to the end; [`Driver`] is the same run taken one step at a time. The
+//! [`Driver::run`] runs to the end (as [`crate::solve::simulate`] does for a Runge–Kutta
+//! method); [`Driver::step`] takes the same run one step at a time. The
 //! [`Budget`] of the options (a cancellation flag, a wall-clock deadline) is checked before
 //! every attempted step, so a run stops within one step of being cancelled.
 
@@ -59,6 +60,7 @@ pub(crate) use switching::{Context, Switching};
 /// Integrator settings. `Options::default()` is DOP853 at `rtol = 1e-9`, `atol = 1e-12`.
 #[derive(Debug, Clone)]
 pub struct Options {
+    /// The solver.
     pub method: Method,
     /// Relative tolerance (> 0).
     pub rtol: f64,
@@ -130,24 +132,33 @@ impl Default for Options {
 /// A located switching event, with the state after the jump.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Event {
+    /// Time, s.
     pub t: f64,
     /// What happened.
     pub kind: EventKind,
     /// The guard surface that was crossed.
     pub guard: &'static str,
+    /// The state (after the event's jump, for an event).
     pub y: Vec<f64>,
 }
 
 /// Work counters of one run.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Stats {
+    /// The method that ran (never [`Method::Auto`]).
+    pub method: Method,
+    /// Steps accepted.
     pub accepted_steps: u64,
+    /// Steps rejected by the error control.
     pub rejected_steps: u64,
+    /// Right-hand-side evaluations.
     pub rhs_evals: u64,
+    /// Events of each kind.
     pub events: BTreeMap<EventKind, u64>,
 }
 
 impl Stats {
+    /// Events of `kind`.
     pub fn event_count(&self, kind: EventKind) -> u64 {
         self.events.get(&kind).copied().unwrap_or(0)
     }
@@ -170,10 +181,15 @@ pub enum StopReason {
 /// Final state and statistics.
 #[derive(Debug, Clone)]
 pub struct Outcome<M> {
+    /// Time, s.
     pub t: f64,
+    /// The state (after the event's jump, for an event).
     pub y: Vec<f64>,
+    /// The final mode.
     pub mode: M,
+    /// Why the run ended.
     pub stop: StopReason,
+    /// Work counters.
     pub stats: Stats,
 }
 
@@ -187,6 +203,9 @@ pub trait Segment {
     fn t1(&self) -> f64;
     /// The state at `t` (meant for `t0 <= t <= t1`), one value per component into `out`.
     fn eval(&self, t: f64, out: &mut [f64]);
+    /// Component `i` at `t` with its first and second time derivatives (of the same
+    /// interpolant as [`Segment::eval`]).
+    fn eval_rates(&self, t: f64, i: usize) -> [f64; 3];
 }
 
 impl Segment for Dense {
@@ -203,6 +222,10 @@ impl Segment for Dense {
     #[inline]
     fn eval(&self, t: f64, out: &mut [f64]) {
         Dense::eval(self, t, out);
+    }
+
+    fn eval_rates(&self, t: f64, i: usize) -> [f64; 3] {
+        Dense::eval_rates(self, t, i)
     }
 }
 
@@ -283,22 +306,6 @@ pub(crate) fn overflow<S: HybridSystem>(sys: &S, t: f64, y: &[f64], dy: &[f64]) 
     Ok(())
 }
 
-/// Integrates `sys` from `(t0, y0)` to `t_end`, reporting steps and events to `obs`: with
-/// the Runge–Kutta pair of the options, or with [`crate::exact`] for [`Method::Exact`].
-pub fn simulate<S: HybridSystem, O: Observer<S>>(
-    sys: &S,
-    t0: f64,
-    y0: &[f64],
-    t_end: f64,
-    opts: &Options,
-    obs: &mut O,
-) -> Result<Outcome<S::Mode>, SimError> {
-    if opts.method == Method::Exact {
-        return crate::exact::simulate(sys, t0, y0, t_end, opts, obs);
-    }
-    Driver::new(sys, t0, y0, t_end, opts, obs)?.run()
-}
-
 /// An accepted step on `[t, t1]`, its dense output built.
 struct Accepted {
     /// Its size as attempted (`t1 - t` up to rounding when it lands).
@@ -311,7 +318,7 @@ struct Accepted {
     h_next: f64,
 }
 
-/// One run of [`simulate`], taken a step at a time: [`Driver::step`] attempts one step
+/// One Runge–Kutta run of [`crate::solve::simulate`], taken a step at a time: [`Driver::step`] attempts one step
 /// (accepted or rejected, an event handled) and says whether the run has ended; in between the
 /// caller may read [`Driver::t`], [`Driver::state`] and [`Driver::mode`] and stop whenever it
 /// likes ([`Driver::finish`]). Each step of the algorithm is a method.
@@ -355,14 +362,15 @@ impl<'a, S: HybridSystem, O: Observer<S>> Driver<'a, S, O> {
         obs: &'a mut O,
     ) -> Result<Self, SimError> {
         validate(opts, t0, t_end)?;
-        if opts.method == Method::Exact {
-            let expected = "a Runge-Kutta pair (the exact solver runs through simulate)";
-            return Err(SimError::InvalidOption { option: "method", value: "exact".into(), expected });
+        if let Method::Exact | Method::Auto = opts.method {
+            let expected = "a Runge-Kutta pair (exact and auto run through simulate)";
+            let value = opts.method.name().into();
+            return Err(SimError::InvalidOption { option: "method", value, expected });
         }
         assert_eq!(y0.len(), sys.dim(), "initial state has the wrong dimension");
         let n = sys.dim();
         let hmax = opts.max_step.unwrap_or_else(|| sys.max_step());
-        let mut stats = Stats::default();
+        let mut stats = Stats { method: opts.method, ..Stats::default() };
         let st = Stepper::new(opts.method, n, opts.rtol, opts.atol);
         let y = y0.to_vec();
         let sw = Switching::new(sys, t0, &y)?;
@@ -399,8 +407,8 @@ impl<'a, S: HybridSystem, O: Observer<S>> Driver<'a, S, O> {
         })
     }
 
-    /// The main loop: [`Self::step`] until the run stops.
-    fn run(mut self) -> Result<Outcome<S::Mode>, SimError> {
+    /// The whole run: [`Self::step`] until it stops.
+    pub fn run(mut self) -> Result<Outcome<S::Mode>, SimError> {
         loop {
             if let Some(stop) = self.step()? {
                 return Ok(self.finish(stop));
@@ -636,6 +644,7 @@ mod tests {
     use super::*;
     use crate::hybrid::{Direction, Guard, Jump};
     use crate::reference::{BouncingBall as Ball, BALL_G as G};
+    use crate::solve::simulate;
 
     /// Recording observer.
     #[derive(Default)]

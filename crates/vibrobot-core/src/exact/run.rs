@@ -14,9 +14,10 @@ use crate::driver::{overflow, validate, Context, Observer, Options, Outcome, Seg
 use crate::driver::{Stats, StopReason, Switching};
 use crate::error::SimError;
 use crate::hybrid::{Direction, HybridSystem};
+use crate::stepper::Method;
 
 /// Integrates `sys` from `(t0, y0)` to `t_end` in closed form, reporting steps and events to
-/// `obs` as [`crate::driver::simulate`] does. Refuses a model that is not linear within its
+/// `obs` as [`crate::solve::simulate`] does. Refuses a model that is not linear within its
 /// modes ([`SimError::Unsupported`], naming the setting).
 pub fn simulate<S: HybridSystem, O: Observer<S>>(
     sys: &S,
@@ -70,6 +71,11 @@ impl Segment for Piece<'_> {
         let series = self.series.get_or_init(|| self.flow.series(self.z0));
         self.flow.sum_series(series, (t - self.t0) / self.flow.h, out);
     }
+
+    fn eval_rates(&self, t: f64, i: usize) -> [f64; 3] {
+        let series = self.series.get_or_init(|| self.flow.series(self.z0));
+        self.flow.series_rates(series, (t - self.t0) / self.flow.h, i)
+    }
 }
 
 struct Run<'a, S: HybridSystem, O> {
@@ -119,7 +125,7 @@ impl<'a, S: HybridSystem, O: Observer<S>> Run<'a, S, O> {
             flows: Vec::new(),
             next_bp: sys.next_breakpoint(t0),
             steps_taken: 0,
-            stats: Stats::default(),
+            stats: Stats { method: Method::Exact, ..Stats::default() },
             z: Vec::new(),
         })
     }

@@ -29,8 +29,11 @@ pub struct Unbalance {
 /// The rotor's angle at one instant: `sin(phi)`, `cos(phi)` and the rate `w`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Turn {
+    /// `sin(phi)`.
     pub sin: f64,
+    /// `cos(phi)`.
     pub cos: f64,
+    /// `w`, rad/s.
     pub w: f64,
 }
 

@@ -308,7 +308,9 @@ const NAMES: [&str; 8] = ["x1", "v1", "y", "vy", "pitch", "pitch_rate", "spin_fr
 /// The centrifugal robot on its planar body, as a hybrid system with modes [`PlanarMode`].
 #[derive(Debug, Clone)]
 pub struct PlanarRobot {
+    /// The parameters it was built from.
     pub params: PlanarParams,
+    /// Its mass properties and the places of its axles.
     pub frame: Frame,
     /// The ground's normal load and flight, for the summary (the body's own contacts do the
     /// rest).
@@ -325,6 +327,7 @@ pub struct PlanarRobot {
 }
 
 impl PlanarRobot {
+    /// The robot of `params`, each value checked against its key.
     pub fn new(params: PlanarParams) -> Result<Self, ParamError> {
         let p = &params.centrifugal;
         // The point mass's checks, then the planar body's keys.

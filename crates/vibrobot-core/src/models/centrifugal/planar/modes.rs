@@ -18,6 +18,7 @@ pub type Sense = i8;
 /// A wheel's contact with the floor.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Contact {
+    /// Off the floor.
     Air,
     /// On the floor, rolling without slip.
     Roll,
@@ -28,6 +29,7 @@ pub enum Contact {
 /// The state of one axle's wheels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Wheel {
+    /// How it touches the floor.
     pub contact: Contact,
     /// The clutch locked: the wheel turns with the frame.
     pub locked: bool,
@@ -56,10 +58,12 @@ impl Wheel {
         2 * contact + self.locked as usize
     }
 
+    /// Whether it is on the floor (rolling or slipping).
     pub const fn on_floor(self) -> bool {
         !matches!(self.contact, Contact::Air)
     }
 
+    /// Whether it rolls on the floor without slip.
     pub const fn rolls(self) -> bool {
         matches!(self.contact, Contact::Roll)
     }
@@ -69,6 +73,7 @@ impl Wheel {
 /// two rolling wheels turn alike and their clutches lock and release together.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct PlanarMode {
+    /// The front and the rear wheels.
     pub wheels: [Wheel; 2],
 }
 
