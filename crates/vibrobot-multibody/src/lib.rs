@@ -13,6 +13,8 @@
 //! - [`scenario`]: the multibody model of a scenario file, and its `summary.json`;
 //! - [`animation`]: an animated SVG side view.
 
+#![warn(missing_docs)]
+
 pub mod animation;
 pub mod params;
 pub mod robot;

@@ -32,13 +32,17 @@ pub enum RotorModel {
 /// The exciter and its own parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Exciter {
+    /// An unbalanced rotor turning at the excitation frequency about a lateral axle.
     Centrifugal {
         /// Unbalanced mass, kg.
         m2: f64,
         /// Eccentricity, m.
         r: f64,
+        /// Which components of the bearing force act on the frame.
         rotor: RotorModel,
     },
+    /// A plunger on a prismatic joint along the frame, with its return spring, its
+    /// one-sided buffer and the solenoid force.
     Solenoid {
         /// Plunger mass, kg.
         m2: f64,
@@ -54,6 +58,7 @@ pub enum Exciter {
         delta0: f64,
         /// Force amplitude `F0`, N.
         amplitude_n: f64,
+        /// Waveform of the solenoid force.
         waveform: Waveform,
     },
 }
@@ -78,6 +83,7 @@ impl Exciter {
 /// defaults and ranges: the keys named.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MultibodyParams {
+    /// The exciter and its parameters.
     pub exciter: Exciter,
     /// Frame (body) mass `m1`, kg ([`M1`]).
     pub m1: f64,
@@ -199,8 +205,13 @@ impl MultibodyParams {
 /// A bad multibody parameter, or a run that failed.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum MultibodyError {
+    /// A parameter out of its key's range.
     #[error(transparent)]
     Param(#[from] ParamError),
+    /// The frame's position or speed became NaN or infinite.
     #[error("the multibody simulation became non-finite at t = {t} s")]
-    NonFinite { t: f64 },
+    NonFinite {
+        /// Time of the step, s.
+        t: f64,
+    },
 }

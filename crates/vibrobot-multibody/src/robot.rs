@@ -38,12 +38,17 @@ struct Wheel {
 /// What one step measured.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Measure {
+    /// Position of the frame's centre along `x`, m.
     pub x1: f64,
+    /// Speed of the frame's centre along `x`, m/s.
     pub v1: f64,
+    /// Height of the frame's centre above the ground, m.
     pub height: f64,
+    /// The frame's rotation about the lateral axis `z`, rad (positive: nose up).
     pub pitch: f64,
-    /// Plunger position and speed along x (solenoid).
+    /// Plunger position along `x`, m (solenoid; 0 for the centrifugal robot).
     pub x2: f64,
+    /// Plunger speed along `x`, m/s (solenoid; 0 for the centrifugal robot).
     pub v2: f64,
     /// Normal load of each wheel, N.
     pub loads: [f64; 4],
@@ -72,6 +77,7 @@ fn chassis_groups() -> InteractionGroups {
 }
 
 impl Robot3d {
+    /// The robot `p` in a new rapier world, settled on the ground under gravity.
     pub fn new(p: &MultibodyParams) -> Robot3d {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, -GRAVITY, 0.0);

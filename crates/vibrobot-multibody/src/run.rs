@@ -9,9 +9,13 @@ use crate::robot::Robot3d;
 /// One frame of the side-view animation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Frame {
+    /// Time, s.
     pub t: f64,
+    /// Position of the frame's centre along `x`, m.
     pub x1: f64,
+    /// Height of the frame's centre above the ground, m.
     pub height: f64,
+    /// The frame's pitch about the lateral axis, rad (positive: nose up).
     pub pitch: f64,
     /// Rotor angle (rad) or plunger displacement (m).
     pub exciter: f64,

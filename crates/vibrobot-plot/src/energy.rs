@@ -8,13 +8,16 @@ use crate::{stacked_xy, Axes, Curve, PlotError, Scale, Style};
 
 /// The cumulative account of a run, sampled at times `t` (J).
 pub struct Account<'a> {
+    /// Sample times, s.
     pub t: &'a [f64],
+    /// The actuator's cumulative work, J.
     pub input: &'a [f64],
     /// Each loss by name, cumulative; those below `1e-9` of the largest input work are left
     /// out of the stack (they stay in the sum that meets the input work).
     pub losses: &'a [(&'a str, Vec<f64>)],
     /// Stored energy minus that at the start.
     pub stored: &'a [f64],
+    /// The balance residual: input work minus losses minus stored-energy change, J.
     pub residual: &'a [f64],
 }
 

@@ -27,14 +27,19 @@ fn ramp(u: f64) -> RGBColor {
 /// A value over a 2-D grid: `values[iy * xs.len() + ix]` at `(xs[ix], ys[iy])`, `None`
 /// where a point has no value (drawn grey, explained by `missing` in a legend above the map).
 pub struct Map<'a> {
+    /// Label of the x axis, with its unit.
     pub x_label: &'a str,
+    /// Label of the y axis, with its unit.
     pub y_label: &'a str,
     /// Label of the colour bar.
     pub value_label: &'a str,
     /// What a grey cell means (`the run failed`, `a constraint fails`).
     pub missing: &'a str,
+    /// The grid's x values (columns of cells).
     pub xs: &'a [f64],
+    /// The grid's y values (rows of cells).
     pub ys: &'a [f64],
+    /// `xs.len() * ys.len()` values, x fastest.
     pub values: &'a [Option<f64>],
 }
 

@@ -13,7 +13,9 @@ use crate::{
 
 /// One run to draw: its samples and the legend label.
 pub struct Series<'a> {
+    /// The legend label.
     pub label: String,
+    /// Sample times, s.
     pub t: &'a [f64],
     /// Body acceleration, m/s².
     pub a: &'a [f64],

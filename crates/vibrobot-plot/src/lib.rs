@@ -16,6 +16,8 @@
 //! sit in a band of their own above the axes, so they never cover data; tick labels carry
 //! only the decimals their spacing needs.
 
+#![warn(missing_docs)]
+
 mod energy;
 mod envelope;
 mod heatmap;
@@ -50,7 +52,9 @@ static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
 #[derive(Debug, Error)]
 #[error("cannot draw figure {path}: {message}")]
 pub struct PlotError {
+    /// The figure's file (or its stem) that was being written.
     pub path: PathBuf,
+    /// What went wrong.
     pub message: String,
 }
 

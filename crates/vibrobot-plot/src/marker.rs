@@ -8,9 +8,13 @@ use crate::msg;
 /// The shape of a point marker.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Marker {
+    /// A filled circle.
     Circle,
+    /// A filled square.
     Square,
+    /// A filled triangle, point up.
     Triangle,
+    /// A filled diamond.
     Diamond,
     /// An open diamond: a reported (measured or published) value, not a computed one.
     OpenDiamond,

@@ -9,7 +9,9 @@ use crate::{both, msg, padded, tick, Figure, PlotError, COLOURS, GRID_MAJOR, GRI
 
 /// One panel: a y label and the `(parameter, value)` points.
 pub struct Panel {
+    /// Label of the panel's y axis, with its unit.
     pub y_label: String,
+    /// The points, `(parameter, value)`, in any order.
     pub points: Vec<(f64, f64)>,
 }
 

@@ -16,6 +16,7 @@ use crate::{
 /// How a curve is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Style {
+    /// A solid line in the series' colour.
     Line,
     /// A dashed line in the series' colour, over the solid lines (so that a curve that lies on
     /// another stays visible).
@@ -40,22 +41,30 @@ pub enum Style {
 
 /// One curve of an [`xy`] plot.
 pub struct Curve<'a> {
+    /// Legend label; curves of one label share its colour, and the legend lists it once.
     pub label: String,
+    /// The x values.
     pub x: &'a [f64],
+    /// The y values, one per x value.
     pub y: &'a [f64],
+    /// How it is drawn.
     pub style: Style,
 }
 
 /// Linear or logarithmic axes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Scale {
+    /// A logarithmic x axis.
     pub log_x: bool,
+    /// A logarithmic y axis.
     pub log_y: bool,
 }
 
 /// One panel of a [`stacked_xy`] figure: its y axis and the curves drawn against it.
 pub struct Axes<'a> {
+    /// Label of the panel's y axis, with its unit.
     pub y_label: &'a str,
+    /// The panel's curves.
     pub curves: &'a [Curve<'a>],
 }
 

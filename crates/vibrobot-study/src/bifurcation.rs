@@ -29,6 +29,7 @@ pub struct BifurcationOptions {
 /// Samples at one parameter value.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Column {
+    /// The varied key's value, in its unit.
     pub value: f64,
     /// `samples[k][i]`: component `i` of the relative state at sample `k`.
     pub outcome: Result<Vec<Vec<f64>>, PointError>,

@@ -39,9 +39,11 @@ impl Getter {
 /// A result column: its name in `sweep.csv`, its label in figures and how its value is read.
 #[derive(Debug, Clone, Copy)]
 pub struct Column {
+    /// The column's name in `sweep.csv`, with its unit (`steady_mean_speed_m_s`).
     pub name: &'static str,
     /// The axis label of figures, with the unit as the figures write it.
     pub label: &'static str,
+    /// How the column's value is read from a point's result.
     pub get: Getter,
 }
 

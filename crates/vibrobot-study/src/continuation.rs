@@ -48,7 +48,10 @@ use crate::sweep::{OptionError, StudyOptions};
 pub struct ContinuationOptions {
     /// The scenario key continued in.
     pub key: String,
+    /// The key's value where the branch starts (at the attractor from rest there), in the
+    /// key's unit.
     pub start: f64,
+    /// The key's value where the branch ends, in its unit; may be below `start`.
     pub stop: f64,
     /// Period multiple of the orbit (default: the period a simulation from rest finds at
     /// `start`).
@@ -73,6 +76,9 @@ pub struct ContinuationOptions {
 }
 
 impl ContinuationOptions {
+    /// The defaults for continuing in `key` from `start` to `stop`: the period found at
+    /// `start`, `max_step` 0.005, `max_points` 5000, `tol` 1e-10, `step_tol` 1e-6, switching
+    /// at period doublings 3 deep.
     pub fn new(key: &str, start: f64, stop: f64) -> Self {
         ContinuationOptions {
             key: key.to_string(),
@@ -122,13 +128,19 @@ pub const MAX_DEPTH: usize = 10;
 /// A special point between the previous branch point and this one.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Label {
+    /// `dp/ds` changed sign: a multiplier went through +1.
     Fold,
+    /// `det(DP + I)` changed sign: a real multiplier went through -1.
     PeriodDoubling,
+    /// The number of complex multipliers outside the unit circle changed.
     Torus,
+    /// The sequence of events on the orbit changed (a grazing, a stick phase appearing or
+    /// vanishing).
     EventSequence,
 }
 
 impl Label {
+    /// `fold`, `period_doubling`, `torus` or `event_sequence`, as `branch.csv` writes it.
     pub fn name(&self) -> &'static str {
         match self {
             Label::Fold => "fold",
@@ -142,12 +154,15 @@ impl Label {
 /// One point of a branch.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BranchPoint {
+    /// The continued key's value, in its unit.
     pub parameter: f64,
+    /// Mean speed of the body over the orbit, m/s.
     pub mean_speed_m_s: f64,
     /// Relative state at the section.
     pub relative: Vec<f64>,
     /// Floquet multipliers `(re, im)`, largest modulus first.
     pub multipliers: Vec<(f64, f64)>,
+    /// The orbit's stability, from the multipliers' moduli.
     pub stability: Stability,
     /// The kinds of the events of one orbit, in order.
     pub events: Vec<EventKind>,
@@ -158,10 +173,12 @@ pub struct BranchPoint {
 /// A branch and why it ended.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Branch {
+    /// Period multiple `n`: the orbit repeats after `n` excitation periods.
     pub multiple: usize,
     /// `period-n` for the primary branch, `period-2n from P` for one switched onto at
     /// the period doubling at parameter `P` (the `branch` column of `branch.csv`).
     pub name: String,
+    /// Its points, in order along the branch.
     pub points: Vec<BranchPoint>,
     /// `None`: the branch reached the end of the range.
     pub stopped: Option<End>,
@@ -192,25 +209,50 @@ impl End {
 /// Why no branch could start.
 #[derive(Debug, Error)]
 pub enum ContinuationError {
+    /// The scenario is invalid, or refuses the key's value at `start`.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
+    /// The run from rest at `start` failed.
     #[error(transparent)]
     Simulation(#[from] SimError),
+    /// Newton's method found no periodic orbit at `start`.
     #[error(transparent)]
     Orbit(#[from] OrbitError),
+    /// A continued key that does not take a number, for a front end that checks it first;
+    /// [`continue_orbit`] itself reports such a key as [`ContinuationError::Scenario`].
     #[error("{key} cannot be varied: it does not take a number")]
-    NotNumeric { key: String },
+    NotNumeric {
+        /// The key's path.
+        key: String,
+    },
     /// The motion from rest at the start is not periodic within the time limit: a period
     /// multiple must be given (each front end names its own argument).
     #[error("the motion from rest at {key} = {value} is {what}: give the period multiple n of the orbit to follow")]
-    NoPeriod { key: String, value: f64, what: String },
+    NoPeriod {
+        /// The continued key.
+        key: String,
+        /// Its value at the start, in its unit.
+        value: f64,
+        /// What the motion is instead: `not periodic` or `undecided`.
+        what: String,
+    },
+    /// No period-doubled orbit was found next to a period doubling.
     #[error(
         "no period-doubled orbit next to the period doubling at {value}: the corrector from both sides \
          of the critical eigenvector failed or came back to the undoubled orbit"
     )]
-    NoDoubledOrbit { value: f64 },
+    NoDoubledOrbit {
+        /// The key's value at the period doubling.
+        value: f64,
+    },
+    /// `start` equals `stop` (or their difference is not finite).
     #[error("the range {start}..{stop} is empty")]
-    EmptyRange { start: f64, stop: f64 },
+    EmptyRange {
+        /// The range's start.
+        start: f64,
+        /// The range's end.
+        stop: f64,
+    },
 }
 
 /// The model at parameter value `p`.
@@ -721,6 +763,7 @@ pub fn branch_csv(branches: &[Branch], key: &str, relative_names: &[&str]) -> St
     String::from_utf8(w.into_inner().expect("flushing to memory")).expect("CSV of UTF-8 fields")
 }
 
+/// `stable`, `neutral` or `unstable`, as `branch.csv` writes it.
 pub fn stability_name(s: Stability) -> &'static str {
     match s {
         Stability::Stable => "stable",

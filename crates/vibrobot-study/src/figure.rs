@@ -14,8 +14,10 @@ use crate::table::Table;
 /// A figure that could not be drawn.
 #[derive(Debug, Error)]
 pub enum FigureError {
+    /// The table lacks a column the figure plots (its name).
     #[error("the table has no column {0:?}")]
     MissingColumn(String),
+    /// The figure could not be drawn or written.
     #[error(transparent)]
     Plot(#[from] PlotError),
 }

@@ -51,50 +51,206 @@ pub use points::{Measure, Point};
 pub const COLUMNS: [&str; 4] = ["x1", "v1", "a1", "x2"];
 
 /// A trace that cannot be fitted, or a fit that cannot start.
+///
+/// In every variant, `origin` names the trace or points file (or the data) as the messages
+/// give it; `place` names a point within a points file (`[[point]] 2`, `row 3`, `top level`).
 #[derive(Debug, Error, PartialEq)]
 pub enum FitError {
+    /// The CSV reader refused the text (a trace or a CSV points file).
     #[error("{origin}: {message}")]
-    Csv { origin: String, message: String },
+    Csv {
+        /// The trace or file.
+        origin: String,
+        /// The reader's message.
+        message: String,
+    },
+    /// The trace has no column `t`.
     #[error("{origin}: no column `t`")]
-    NoTime { origin: String },
+    NoTime {
+        /// The trace.
+        origin: String,
+    },
+    /// The trace has none of the columns of [`COLUMNS`].
     #[error("{origin}: none of the fitted columns {} (columns: {found})", COLUMNS.join(", "))]
-    NoColumns { origin: String, found: String },
+    NoColumns {
+        /// The trace.
+        origin: String,
+        /// The header it has, comma-separated.
+        found: String,
+    },
+    /// A cell of the trace is not a finite number.
     #[error("{origin}: row {row}, column {column}: `{value}` is not a finite number")]
-    NotFinite { origin: String, row: usize, column: String, value: String },
+    NotFinite {
+        /// The trace.
+        origin: String,
+        /// Data row, from 1 (the header not counted).
+        row: usize,
+        /// Column name.
+        column: String,
+        /// The cell's text.
+        value: String,
+    },
+    /// The times of the trace do not strictly increase.
     #[error("{origin}: row {row}: t = {t} s does not increase (the row before has {previous} s)")]
-    Unsorted { origin: String, row: usize, t: f64, previous: f64 },
+    Unsorted {
+        /// The trace.
+        origin: String,
+        /// Data row, from 1.
+        row: usize,
+        /// Its time, s.
+        t: f64,
+        /// The time of the row before, s (`>= t`).
+        previous: f64,
+    },
+    /// No more values than fitted parameters (or a trace of fewer than two times).
     #[error(
         "{origin}: {values} values for {parameters} parameters; a fit needs more values than parameters"
     )]
-    TooShort { origin: String, values: usize, parameters: usize },
+    TooShort {
+        /// The trace or points file.
+        origin: String,
+        /// Fitted values: times × columns of a trace, or points.
+        values: usize,
+        /// Fitted keys.
+        parameters: usize,
+    },
+    /// A fitted column is not a state of the scenario's model (`a1` always is).
     #[error("{origin}: column {column}: the {kind} robot has no such state")]
-    NotInModel { origin: String, column: String, kind: &'static str },
+    NotInModel {
+        /// The trace or points file.
+        origin: String,
+        /// The column, e.g. `x2`.
+        column: String,
+        /// The model's kind, e.g. `centrifugal`.
+        kind: &'static str,
+    },
+    /// A points file whose name ends in neither `.toml` nor `.csv`.
     #[error("{origin}: the format follows the extension, .toml or .csv")]
-    PointsFormat { origin: String },
+    PointsFormat {
+        /// The points file.
+        origin: String,
+    },
+    /// A TOML points file that does not parse, or a `[[point]]` that is not a table.
     #[error("{origin}: {message}")]
-    Toml { origin: String, message: String },
+    Toml {
+        /// The points file.
+        origin: String,
+        /// The parser's message, or what is wrong.
+        message: String,
+    },
+    /// A points file without a point.
     #[error("{origin}: no points")]
-    NoPoints { origin: String },
+    NoPoints {
+        /// The points file.
+        origin: String,
+    },
+    /// A CSV points file without one of the required columns (`quantity`, `value`,
+    /// `tolerance`).
     #[error("{origin}: no column `{column}`")]
-    MissingColumn { origin: String, column: String },
+    MissingColumn {
+        /// The points file.
+        origin: String,
+        /// The missing column.
+        column: String,
+    },
+    /// A key a point (or the file's top level) may not have.
     #[error("{origin}: {place}: unknown key `{key}`")]
-    UnknownKey { origin: String, place: String, key: String },
+    UnknownKey {
+        /// The points file.
+        origin: String,
+        /// The point, or `top level`.
+        place: String,
+        /// The key as written.
+        key: String,
+    },
+    /// A point without `quantity`.
     #[error("{origin}: {place}: no `quantity`")]
-    NoQuantity { origin: String, place: String },
+    NoQuantity {
+        /// The points file.
+        origin: String,
+        /// The point.
+        place: String,
+    },
+    /// A point without a key that its quantity needs (`t_s`, `from_s`, `to_s`, or a required
+    /// one).
     #[error("{origin}: {place}: quantity `{quantity}` needs `{key}`")]
-    MissingKey { origin: String, place: String, key: String, quantity: String },
+    MissingKey {
+        /// The points file.
+        origin: String,
+        /// The point.
+        place: String,
+        /// The missing key.
+        key: String,
+        /// The point's quantity as written.
+        quantity: String,
+    },
+    /// A time key (`t_s`, `from_s`, `to_s`) that the point's quantity does not use.
     #[error("{origin}: {place}: quantity `{quantity}` takes no `{key}`")]
-    UnusedKey { origin: String, place: String, key: String, quantity: String },
+    UnusedKey {
+        /// The points file.
+        origin: String,
+        /// The point.
+        place: String,
+        /// The unused key.
+        key: String,
+        /// The point's quantity.
+        quantity: String,
+    },
+    /// A quantity that is none of [`points::quantities`].
     #[error("{origin}: {place}: unknown quantity `{value}` (known: {known})")]
-    UnknownQuantity { origin: String, place: String, value: String, known: String },
+    UnknownQuantity {
+        /// The points file.
+        origin: String,
+        /// The point.
+        place: String,
+        /// The quantity as written.
+        value: String,
+        /// The known quantities, comma-separated.
+        known: String,
+    },
+    /// A numeric key of a point that is not a finite number.
     #[error("{origin}: {place}, {key}: `{value}` is not a finite number")]
-    PointNotFinite { origin: String, place: String, key: String, value: String },
+    PointNotFinite {
+        /// The points file.
+        origin: String,
+        /// The point.
+        place: String,
+        /// The key.
+        key: String,
+        /// Its text.
+        value: String,
+    },
+    /// A numeric key of a point out of its range (`t_s >= 0`, `frequency_hz > 0`,
+    /// `tolerance > 0`).
     #[error("{origin}: {place}, {key} = {value}: must be {expected}")]
-    PointOutOfRange { origin: String, place: String, key: &'static str, value: f64, expected: &'static str },
+    PointOutOfRange {
+        /// The points file.
+        origin: String,
+        /// The point.
+        place: String,
+        /// The key.
+        key: &'static str,
+        /// Its value, in the key's unit.
+        value: f64,
+        /// The range, e.g. `> 0`.
+        expected: &'static str,
+    },
+    /// A minimum's or maximum's window that is not `0 <= from_s < to_s`.
     #[error("{origin}: {place}: window from_s = {from} s to to_s = {to} s; needs 0 <= from_s < to_s")]
-    Window { origin: String, place: String, from: f64, to: f64 },
+    Window {
+        /// The points file.
+        origin: String,
+        /// The point.
+        place: String,
+        /// Window start, s.
+        from: f64,
+        /// Window end, s.
+        to: f64,
+    },
+    /// The model failed at every start; the error is that of the first start.
     #[error("the model failed at every start: {0}")]
     Failed(PointError),
+    /// The base scenario refused a fitted value, or its model cannot be built.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
 }
@@ -102,15 +258,21 @@ pub enum FitError {
 /// A fitted column: its name, values and weights.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Column {
+    /// One of [`COLUMNS`].
     pub name: &'static str,
+    /// Measured values, one per time of the trace, SI units (m, m/s, m/s²).
     pub values: Vec<f64>,
+    /// Weight of each value, `1/σ²` in the inverse square of the column's unit (the
+    /// trace's `w_<name>` column; 1 without one).
     pub weights: Vec<f64>,
 }
 
 /// A measured trace.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trace {
+    /// Times, s, strictly increasing.
     pub t: Vec<f64>,
+    /// The fitted columns, in the order of [`COLUMNS`], each as long as `t`.
     pub columns: Vec<Column>,
 }
 
@@ -166,6 +328,7 @@ impl Trace {
         self.t.len() * self.columns.len()
     }
 
+    /// Whether the trace has no time.
     pub fn is_empty(&self) -> bool {
         self.t.is_empty()
     }
@@ -199,8 +362,12 @@ pub enum Data {
 /// A calibration problem: the base scenario, the fitted keys and their bounds, the data.
 #[derive(Debug, Clone)]
 pub struct FitProblem {
+    /// The scenario the fitted keys are set in; the other keys keep its values (a trace's
+    /// problem sets `simulation.t_end_s` to the trace's last time).
     pub base: Scenario,
+    /// The fitted keys and their bounds, in the order of the parameter vector `x`.
     pub bounds: Vec<Bound>,
+    /// The trace or the points.
     pub data: Data,
     /// Name of the data in messages.
     pub origin: String,
@@ -269,6 +436,7 @@ impl FitProblem {
         }
     }
 
+    /// Whether there is no fitted value.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
@@ -471,8 +639,12 @@ fn samples<'a>(tr: &'a Trajectory, column: &str) -> &'a [f64] {
 /// A finished fit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Fit {
+    /// The fitted values, one per bound, in the keys' units.
     pub x: Vec<f64>,
+    /// Standard error of each value, `sqrt(cov_jj)`, in its key's unit (NaN where `JᵀJ`
+    /// is singular).
     pub standard_errors: Vec<f64>,
+    /// Correlation matrix of the values, `n × n`, in `[-1, 1]` (NaN where `JᵀJ` is singular).
     pub correlation: Vec<Vec<f64>>,
     /// The residuals at `x` (of points: each point's normalised residual).
     pub residuals: Vec<f64>,
@@ -480,8 +652,9 @@ pub struct Fit {
     pub residual_norm: f64,
     /// Degrees of freedom, `m − n`.
     pub dof: usize,
-    /// Starts tried, and LM iterations of the best.
+    /// Starts tried.
     pub starts: usize,
+    /// Levenberg–Marquardt iterations of the best start.
     pub iterations: usize,
     /// Of each parameter, whether its Jacobian column at `x` came from the sensitivity
     /// (else central differences).

@@ -11,12 +11,20 @@ use crate::argument::{AboutArgument, Argument, ArgumentError, Flaw};
 /// A grid that cannot be made: a range that cannot be read, none at all, or too many points.
 #[derive(Debug, Error, PartialEq)]
 pub enum GridError {
+    /// A range that cannot be read, or a key given twice.
     #[error(transparent)]
     Range(#[from] ArgumentError),
+    /// No range given.
     #[error("nothing to vary: a grid needs at least one range")]
     Empty,
+    /// More points than [`MAX_POINTS`].
     #[error("the grid has {points} points; at most {max} are allowed")]
-    TooLarge { points: u128, max: usize },
+    TooLarge {
+        /// Points of the grid asked for (the product of the axes' lengths).
+        points: u128,
+        /// [`MAX_POINTS`].
+        max: usize,
+    },
 }
 
 impl AboutArgument for GridError {
@@ -34,7 +42,10 @@ const FORMS: &str = "key.path=START:STOP:N, key.path=START:STOP:N:log or key.pat
 /// One varied key and its values.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Axis {
+    /// The key's path, e.g. `excitation.frequency_hz`.
     pub key: String,
+    /// Its values, in the key's unit, in the order given (a range: from START to STOP,
+    /// evenly spaced, or geometrically with `log`; a single value of START if `N = 1`).
     pub values: Vec<f64>,
 }
 
@@ -98,6 +109,7 @@ impl Axis {
 /// The full grid: the Cartesian product of its axes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Grid {
+    /// The varied keys, each once; the first varies slowest.
     pub axes: Vec<Axis>,
 }
 
@@ -130,6 +142,7 @@ impl Grid {
         self.axes.iter().map(|a| a.values.len()).product()
     }
 
+    /// Whether the grid has no point (an axis has no value).
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }

@@ -24,6 +24,8 @@
 //! deterministic run, and rows are kept in grid order. Memory is bounded by the table: a
 //! point keeps its summary, never its trajectory.
 
+#![warn(missing_docs)]
+
 pub mod argument;
 pub mod bifurcation;
 pub mod columns;

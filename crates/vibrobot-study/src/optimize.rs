@@ -46,10 +46,13 @@ use polish::Polish;
 /// A bad optimisation or fit set-up; every message names the argument and its value.
 #[derive(Debug, Error, PartialEq)]
 pub enum OptimizeError {
+    /// A bound, objective or constraint that does not parse, or a bound that its key refuses.
     #[error(transparent)]
     Argument(#[from] ArgumentError),
+    /// No bound given.
     #[error("nothing to vary: give at least one key and its bounds")]
     NoBounds,
+    /// The base scenario is invalid.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
 }
@@ -66,6 +69,7 @@ impl AboutArgument for OptimizeError {
 /// A numeric result column of a steady state ([`COLUMNS`]: a number or a count).
 #[derive(Debug, Clone, Copy)]
 pub struct Field {
+    /// The column's name in `sweep.csv`, e.g. `steady_mean_speed_m_s`.
     pub name: &'static str,
     /// The axis label of figures (`steady mean speed, m/s`).
     pub label: &'static str,
@@ -118,8 +122,11 @@ fn number(s: &str) -> Option<f64> {
 /// One varied key and its bounds.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bound {
+    /// The varied key; it takes a real number or a count.
     pub key: &'static Key,
+    /// Lower bound, in the key's unit.
     pub lo: f64,
+    /// Upper bound, in the key's unit (`> lo`).
     pub hi: f64,
 }
 
@@ -188,18 +195,23 @@ pub fn parse_bounds(specs: &[String]) -> Result<Vec<Bound>, OptimizeError> {
 /// Maximise or minimise.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Sense {
+    /// Maximise (`max:FIELD`).
     Max,
+    /// Minimise (`min:FIELD`).
     Min,
 }
 
 /// What to optimise: `max:FIELD` or `min:FIELD`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Objective {
+    /// Maximise or minimise.
     pub sense: Sense,
+    /// The field optimised.
     pub field: Field,
 }
 
 impl Objective {
+    /// Parses `max:FIELD` or `min:FIELD` (a numeric field of `sweep.csv`).
     pub fn parse(spec: &str) -> Result<Objective, ArgumentError> {
         let flawed = |flaw| ArgumentError::new(Argument::Objective, spec, flaw);
         let syntax = || flawed(Flaw::Syntax("max:FIELD or min:FIELD"));
@@ -230,13 +242,16 @@ impl Objective {
 /// A limit on a field: `FIELD<=V` or `FIELD>=V`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Constraint {
+    /// The limited field.
     pub field: Field,
     /// `true` for `<=`.
     pub at_most: bool,
+    /// The limit, in the field's unit.
     pub limit: f64,
 }
 
 impl Constraint {
+    /// Parses `FIELD<=V` or `FIELD>=V` (a numeric field of `sweep.csv`, a finite number).
     pub fn parse(spec: &str) -> Result<Constraint, ArgumentError> {
         let flawed = |flaw| ArgumentError::new(Argument::Constraint, spec, flaw);
         let (name, limit, at_most) = if let Some((a, b)) = spec.split_once("<=") {
@@ -269,10 +284,15 @@ impl Constraint {
 /// An optimisation problem: the base scenario, the bounds, the objective and the limits.
 #[derive(Debug, Clone)]
 pub struct Problem {
+    /// The scenario the varied keys are set in.
     pub base: Scenario,
+    /// The varied keys and their bounds, in the order of a point's coordinates.
     pub bounds: Vec<Bound>,
+    /// What is maximised or minimised.
     pub objective: Objective,
+    /// The limits every returned optimum meets.
     pub constraints: Vec<Constraint>,
+    /// The steady-state settings of every evaluation (its time limit the scenario's).
     pub options: StudyOptions,
 }
 
@@ -281,8 +301,9 @@ pub struct Problem {
 pub struct Evaluation {
     /// The point in the unit box.
     pub u: Vec<f64>,
-    /// The values of the varied keys.
+    /// The values of the varied keys, in their units.
     pub values: Vec<f64>,
+    /// The objective field's value (`None`: the run failed or the field has no value).
     pub objective: Option<f64>,
     /// The value of each constrained field.
     pub constrained: Vec<Option<f64>>,
@@ -293,6 +314,7 @@ pub struct Evaluation {
 }
 
 impl Evaluation {
+    /// Whether the point meets every constraint and has an objective value.
     pub fn feasible(&self) -> bool {
         self.violation == 0.0 && self.objective.is_some()
     }
@@ -369,14 +391,17 @@ impl Problem {
 /// Settings of the search.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Settings {
+    /// Seed of the generator of every sample and restart mean (default 1).
     pub seed: u64,
-    /// Evaluation budget (no generation is started that would exceed it).
+    /// Evaluation budget (no generation is started that would exceed it; default 1000).
+    /// The polish's evaluations are not counted in it.
     pub evaluations: usize,
-    /// Initial step size in the unit box.
+    /// Initial step size in the unit box (default 0.3).
     pub sigma0: f64,
-    /// A run restarts once its largest coordinate standard deviation (unit box) is below this.
+    /// A run restarts once its largest coordinate standard deviation (unit box) is below this
+    /// (default 1e-7).
     pub tol_x: f64,
-    /// Iterations of the gradient polish after the search ([`polish`]; 0: none).
+    /// Iterations of the gradient polish after the search ([`polish`]; 0: none; default 50).
     pub polish: usize,
 }
 
@@ -416,11 +441,13 @@ pub enum Stage {
 /// One evaluation, in order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Record {
+    /// The search or the polish.
     pub stage: Stage,
     /// From 0; restart `r` has population `λ₀ 2^r` (of the polish: the search's last).
     pub restart: usize,
     /// The search's generation, or the polish's iteration.
     pub generation: usize,
+    /// The point and what it gave.
     pub evaluation: Evaluation,
 }
 
@@ -436,6 +463,7 @@ pub enum Stop {
 /// The result of a search: every evaluation and the best feasible one.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Outcome {
+    /// Every evaluation, the search's then the polish's, in the order they were made.
     pub history: Vec<Record>,
     /// Index into `history` of the best feasible point (none if no point was feasible).
     pub best: Option<usize>,
@@ -446,6 +474,7 @@ pub struct Outcome {
 }
 
 impl Outcome {
+    /// The best feasible evaluation (`None` if no point was feasible).
     pub fn best(&self) -> Option<&Evaluation> {
         self.best.map(|i| &self.history[i].evaluation)
     }
@@ -545,6 +574,7 @@ fn search(
 /// The objective over a coarse grid of the bounds.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Landscape {
+    /// The grid of the varied keys, in their units, the bounds included.
     pub grid: Grid,
     /// At each grid point (row-major, first key slowest); `None` where the point fails a
     /// constraint or its run.

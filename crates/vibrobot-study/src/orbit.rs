@@ -19,23 +19,32 @@ pub const TRACE_SAMPLES: usize = 1000;
 /// A periodic orbit found from the attractor, with one period of its time history.
 #[derive(Debug, Clone)]
 pub struct Found {
+    /// The orbit: its section state, period multiple, multipliers, speed.
     pub orbit: Orbit,
-    /// The steady mean speed of the simulation from rest, where its period is the orbit's.
+    /// The steady mean speed of the simulation from rest, m/s, where its period is the orbit's.
     pub steady_speed: Option<f64>,
     /// `TRACE_SAMPLES + 1` instants over one orbit, s, and the full state at each.
     pub t: Vec<f64>,
+    /// `y[k]`: the full state at `t[k]`, components in the model's state order.
     pub y: Vec<Vec<f64>>,
 }
 
 /// Why no orbit was found.
 #[derive(Debug, Clone, thiserror::Error, PartialEq)]
 pub enum FindError {
+    /// The simulation from rest failed.
     #[error("simulation failed: {0}")]
     Simulation(#[from] SimError),
     /// The motion from rest is not periodic within the time limit: a period multiple must
     /// be given (each front end names its own argument).
     #[error("the motion from rest is {motion} within simulation.t_end_s = {t_end} s: give a period multiple to look for a period-n orbit near where it ended")]
-    NoPeriod { motion: String, t_end: f64 },
+    NoPeriod {
+        /// What the motion is instead: `not periodic` or `undecided`.
+        motion: String,
+        /// The time limit, `simulation.t_end_s`, s.
+        t_end: f64,
+    },
+    /// Newton's method found no periodic orbit near where the simulation ended.
     #[error("no periodic orbit: {0}")]
     Orbit(#[from] OrbitError),
 }

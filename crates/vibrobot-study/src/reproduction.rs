@@ -216,19 +216,27 @@ the impacts reach only about ±2 m/s².
 /// A finished calibration: its catalogue entry, the problem, the fit and the reach of each
 /// point ([`fit::reach`]).
 pub struct Calibrated {
+    /// The catalogue entry: the case, its points file and the fitted keys' bounds.
     pub calibration: &'static Calibration,
+    /// The points fit it made.
     pub problem: FitProblem,
+    /// The fit.
     pub fit: Fit,
+    /// Of each point, the least `|normalised residual|` found for it alone ([`fit::reach`]):
+    /// above 1, no value in the bounds reproduces it.
     pub reach: Vec<f64>,
 }
 
 /// A calibration that cannot be set up or fitted.
 #[derive(Debug, Error)]
 pub enum CalibrationError {
+    /// The catalogue's bounds do not parse.
     #[error(transparent)]
     Bounds(#[from] OptimizeError),
+    /// The points do not parse, or the fit cannot start or failed.
     #[error(transparent)]
     Fit(#[from] FitError),
+    /// The case's scenario is invalid.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
 }

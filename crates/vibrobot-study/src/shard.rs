@@ -25,29 +25,82 @@ use crate::table::{self, Table, TableError};
 /// Shard `index` of `count`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Shard {
+    /// This shard, `0 <= index < count`.
     pub index: usize,
+    /// Number of shards, at least 1.
     pub count: usize,
 }
 
 /// Errors of merging.
 #[derive(Debug, Error, PartialEq)]
 pub enum ShardError {
+    /// A file or directory that cannot be read.
     #[error("cannot read {path}: {message}")]
-    Read { path: String, message: String },
+    Read {
+        /// The file or directory.
+        path: String,
+        /// The system's message.
+        message: String,
+    },
+    /// A part's `.json` that is not a manifest, or one that names no shard.
     #[error("{path}: not a part manifest: {message}")]
-    Manifest { path: String, message: String },
+    Manifest {
+        /// The manifest file.
+        path: String,
+        /// The parser's message, or what is missing.
+        message: String,
+    },
+    /// A manifest that disagrees with the first part's.
     #[error("{path} does not match {first}: different {what}")]
-    Mismatch { path: String, first: String, what: &'static str },
+    Mismatch {
+        /// The disagreeing manifest.
+        path: String,
+        /// The first part's manifest.
+        first: String,
+        /// What differs: the vibrobot version, the scenario hash or grid, the shard count.
+        what: &'static str,
+    },
+    /// A part CSV that is not a table.
     #[error("{path}, {error}")]
-    Table { path: String, error: TableError },
+    Table {
+        /// The part file.
+        path: String,
+        /// What is wrong with it.
+        error: TableError,
+    },
+    /// A part whose header is not the grid's.
     #[error("{path}: header {found:?} is not the table's header {expected:?}")]
-    Header { path: String, expected: String, found: String },
+    Header {
+        /// The part file.
+        path: String,
+        /// The grid's header, comma-separated.
+        expected: String,
+        /// The part's header, comma-separated.
+        found: String,
+    },
+    /// A row whose `point` is not a grid index of its shard, or is given twice.
     #[error("{path}, row {row}: {message}")]
-    Row { path: String, row: u64, message: String },
+    Row {
+        /// The part file.
+        path: String,
+        /// Data row, from 1.
+        row: u64,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// No part file among the inputs.
     #[error("no part files given (part-*.csv with their .json manifests)")]
     Empty,
+    /// A shard missing, given twice, or incomplete (its run was interrupted).
     #[error("shard {index} of {count} is {problem}")]
-    Coverage { index: usize, count: usize, problem: &'static str },
+    Coverage {
+        /// The shard's index.
+        index: usize,
+        /// The shard count.
+        count: usize,
+        /// `missing`, `given twice` or `incomplete (interrupted run)`.
+        problem: &'static str,
+    },
 }
 
 impl Shard {
@@ -78,15 +131,21 @@ impl Shard {
 /// What a table was computed from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Manifest {
+    /// Version of the vibrobot crates that computed the table.
     pub vibrobot_version: String,
     /// SHA-256 of the base scenario, the overrides, the grid and the settings.
     pub scenario_hash: String,
     /// The base scenario as given.
     pub scenario: String,
+    /// The overrides (`key.path=value`), as given.
     pub sets: Vec<String>,
+    /// The whole grid (of every shard).
     pub grid: Grid,
+    /// The steady-state settings.
     pub options: StudyOptions,
+    /// Points of the whole grid.
     pub points: usize,
+    /// The shard this table is (`None`: the whole grid, or a merge).
     pub shard: Option<Shard>,
     /// Rows in this table.
     pub rows: usize,
@@ -95,6 +154,8 @@ pub struct Manifest {
 }
 
 impl Manifest {
+    /// The manifest of `rows` rows of `study`, of `shard` (or of the whole grid), computed by
+    /// this version; `interrupted` if the run stopped before all its points finished.
     pub fn new(study: &Study, shard: Option<Shard>, rows: usize, interrupted: bool) -> Manifest {
         let scenario = toml::to_string(&study.source.table).expect("a TOML table serialises");
         let identity = serde_json::json!({
@@ -115,6 +176,7 @@ impl Manifest {
         }
     }
 
+    /// Pretty-printed JSON, with a final newline: the part's `.json` file.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("a manifest serialises") + "\n"
     }

@@ -23,8 +23,10 @@ use crate::grid::{value_for, Grid};
 /// invalid, or its simulation failed. The row keeps the message; the study goes on.
 #[derive(Debug, Clone, thiserror::Error, PartialEq)]
 pub enum PointError {
+    /// The point's values make an invalid scenario, or its model cannot be built.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
+    /// The point's run failed (or its budget stopped it).
     #[error(transparent)]
     Simulation(#[from] SimError),
 }
@@ -32,10 +34,17 @@ pub enum PointError {
 /// A study that cannot start.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum StudyError {
+    /// The base scenario, with its overrides, is invalid.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
+    /// A varied key takes neither a real number nor a count.
     #[error("{key} cannot be varied: it does not take a number ({message})")]
-    NotNumeric { key: String, message: String },
+    NotNumeric {
+        /// The key's path.
+        key: String,
+        /// What it takes instead (`it takes …`).
+        message: String,
+    },
 }
 
 /// Settings of the steady-state search at each point (the time limit is the scenario's
@@ -73,8 +82,11 @@ impl Default for StudyOptions {
 #[derive(Debug, Clone, thiserror::Error, PartialEq)]
 #[error("{name} = {value}: must be {expected}")]
 pub struct OptionError {
+    /// The setting's name in the library (`tol`, `state_tol`, `evaluations`, …).
     pub name: &'static str,
+    /// The value given, as text.
     pub value: String,
+    /// What it must be, e.g. `a finite number > 0`.
     pub expected: String,
 }
 
@@ -133,9 +145,13 @@ pub struct Source {
 /// steady-state settings and the budget of its runs.
 #[derive(Debug, Clone)]
 pub struct Study {
+    /// The base scenario, overrides applied and checked; each point sets its values in it.
     pub base: Scenario,
+    /// Where the base came from, for the manifest.
     pub source: Source,
+    /// The varied keys and their values.
     pub grid: Grid,
+    /// The steady-state settings of every point.
     pub options: StudyOptions,
     /// What stops every point's run from outside (none unless [`Study::within`] sets it): a
     /// point whose run its flag or deadline stops gives that error.
@@ -145,16 +161,20 @@ pub struct Study {
 /// What one point gave.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PointResult {
+    /// The steady-state search's result (the fields of `steady.json`).
     pub steady: SteadyState,
-    /// Closed-form steady mean speed, where the model has one.
+    /// Closed-form steady mean speed, m/s, where the model has one.
     pub reference_mean_speed: Option<f64>,
 }
 
 /// One row of the result table.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
+    /// The point's grid index (row-major, the last axis fastest).
     pub index: usize,
+    /// The point's value of each axis, in the order of the grid's axes, in the keys' units.
     pub values: Vec<f64>,
+    /// Its result, or why it has none.
     pub outcome: Result<PointResult, PointError>,
 }
 

@@ -65,7 +65,9 @@ pub fn render(grid: &Grid, rows: &[Row]) -> String {
 /// A table: header names and the text fields of each row.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
+    /// The column names.
     pub header: Vec<String>,
+    /// The fields of each row, as text, as many as the header's.
     pub rows: Vec<Vec<String>>,
 }
 
@@ -77,6 +79,7 @@ pub struct TableError {
     pub row: u64,
     /// Line of the file where the row starts, from 1.
     pub line: u64,
+    /// What is wrong with the row.
     pub message: String,
 }
 

@@ -31,14 +31,17 @@ pub type Columns<'a> = &'a (dyn Fn(&[f64]) -> Vec<Option<Vec<f64>>> + Sync);
 /// A converged (or stopped) run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solution {
+    /// The parameters reached, within the bounds.
     pub x: Vec<f64>,
     /// `Σ r_i²` at `x`.
     pub cost: f64,
+    /// The residuals `r_i` at `x`.
     pub residuals: Vec<f64>,
     /// The Jacobian at `x` (rows: residuals).
     pub jacobian: DMatrix<f64>,
     /// Which columns of `jacobian` came from the caller's [`Columns`].
     pub given_columns: Vec<bool>,
+    /// Iterations taken (at most [`MAX_ITERATIONS`]).
     pub iterations: usize,
 }
 

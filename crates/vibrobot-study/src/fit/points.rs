@@ -47,12 +47,31 @@ const REQUIRED: [&str; 3] = ["quantity", "value", "tolerance"];
 /// What of a run a point is compared with.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Measure {
-    /// A state (or `a1`) at a time.
-    At { column: &'static str, t: f64 },
+    /// A state (or `a1`) at a time, interpolated linearly between the run's samples.
+    At {
+        /// `x1`, `v1`, `a1` or `x2`.
+        column: &'static str,
+        /// Time from rest, s (`>= 0`).
+        t: f64,
+    },
     /// The least sample of a column in a window.
-    Min { column: &'static str, from: f64, to: f64 },
+    Min {
+        /// `x1`, `v1`, `a1` or `x2`.
+        column: &'static str,
+        /// Window start, s (`>= 0`).
+        from: f64,
+        /// Window end, s (`> from`).
+        to: f64,
+    },
     /// The greatest sample of a column in a window.
-    Max { column: &'static str, from: f64, to: f64 },
+    Max {
+        /// `x1`, `v1`, `a1` or `x2`.
+        column: &'static str,
+        /// Window start, s (`>= 0`).
+        from: f64,
+        /// Window end, s (`> from`).
+        to: f64,
+    },
     /// The steady mean speed.
     SteadyMeanSpeed,
 }
@@ -96,11 +115,15 @@ impl Measure {
 /// A reported point.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Point {
+    /// The quantity and its time or window.
     pub measure: Measure,
     /// Frequency of its run (`None`: the scenario's).
     pub frequency_hz: Option<f64>,
+    /// The reported number, in the measure's unit ([`Measure::unit`]).
     pub value: f64,
+    /// Its tolerance, same unit, `> 0`: the residual is `(model − value) / tolerance`.
     pub tolerance: f64,
+    /// Where it is reported (free text; empty if not given).
     pub source: String,
 }
 

@@ -97,6 +97,7 @@ impl Cmaes {
         }
     }
 
+    /// The population size `λ`: points per generation.
     pub fn lambda(&self) -> usize {
         self.lambda
     }

@@ -101,13 +101,15 @@ impl Status {
 /// What the polish did.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Polish {
+    /// How it ended.
     pub status: Status,
     /// Accepted steps.
     pub iterations: usize,
     /// Trial points it evaluated (added to the history).
     pub evaluations: usize,
-    /// The objective at its start (the search's best) and at its end.
+    /// The objective at its start (the search's best), in the field's unit.
     pub before: Option<f64>,
+    /// The objective at its end, in the field's unit.
     pub after: Option<f64>,
     /// `d objective / d key` at its end point, in key units.
     pub gradient: Option<Vec<f64>>,
