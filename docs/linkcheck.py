@@ -1,10 +1,14 @@
 #!/usr/bin/env python3
 """Fails on a broken internal link or a missing image.
 
-    python3 docs/linkcheck.py              # the built guide (docs/book) and the top-level Markdown
+    python3 docs/linkcheck.py                  # the built guide (docs/book) and the top-level Markdown
+    python3 docs/linkcheck.py --no-python-api  # the same, links into docs/book/python-api/ skipped
 
-In the built guide (run `mdbook build docs` first), every relative `href` and `src` of every
-HTML page must name a file inside the book, and every `#fragment` an `id` of its page. In
+In the built guide (run `mdbook build docs` first, then `docs/pyapi.sh`, which writes the
+Python API reference into `docs/book/python-api/`), every relative `href` and `src` of every
+HTML page must name a file inside the book, and every `#fragment` an `id` of its page. With
+`--no-python-api` (a guide built without the Python package) the links into that folder are
+counted, not followed, and its pages (if any) are not read; every other link is checked. In
 README.md, CONTRIBUTING.md and CHANGELOG.md, every relative link and image must name a file
 of the repository. Links with a scheme (https:, mailto:) are not followed. Python stdlib only.
 """
@@ -17,6 +21,7 @@ from urllib.parse import unquote, urlsplit
 
 ROOT = Path(__file__).resolve().parent.parent
 BOOK = ROOT / "docs" / "book"
+PYTHON_API = BOOK / "python-api"
 TOP_LEVEL = ["README.md", "CONTRIBUTING.md", "CHANGELOG.md"]
 
 
@@ -38,12 +43,17 @@ def external(ref):
     return bool(parts.scheme) or ref.startswith("//")
 
 
-def check_book(errors):
+def check_book(errors, python_api=True):
+    """Checks the built guide; returns the number of pages read and of links skipped."""
     if not BOOK.is_dir():
         errors.append(f"{BOOK} is missing: run `mdbook build docs` first")
-        return 0
+        return 0, 0
+    api = PYTHON_API.resolve()
+    skipped = 0
     pages = {}
     for html in BOOK.rglob("*.html"):
+        if not python_api and api in html.resolve().parents:
+            continue
         page = Page()
         page.feed(html.read_text(encoding="utf-8"))
         pages[html.resolve()] = page
@@ -56,6 +66,13 @@ def check_book(errors):
             parts = urlsplit(ref)
             target = html if not parts.path else (html.parent / unquote(parts.path)).resolve()
             name = f"{html.relative_to(BOOK)}: <{tag}> {ref}"
+            if api in target.parents or target == api:
+                if not python_api:
+                    skipped += 1
+                    continue
+                if not PYTHON_API.is_dir():
+                    errors.append(f"{name}: {PYTHON_API} is missing: run `docs/pyapi.sh PYTHON` after `mdbook build docs`")
+                    continue
             if BOOK.resolve() not in target.parents and target != BOOK.resolve():
                 errors.append(f"{name}: points outside the book")
             elif target.is_dir():
@@ -67,7 +84,7 @@ def check_book(errors):
                 ids = pages[target].ids if target in pages else set()
                 if unquote(parts.fragment) not in ids:
                     errors.append(f"{name}: no id '{parts.fragment}' in {target.name}")
-    return len(pages)
+    return len(pages), skipped
 
 
 LINK = re.compile(r"!?\[[^\]]*\]\(([^)\s]+)(?:\s+\"[^\"]*\")?\)")
@@ -89,8 +106,13 @@ def check_markdown(errors):
 
 
 def main():
+    args = sys.argv[1:]
+    if any(a != "--no-python-api" for a in args):
+        print("usage: python3 docs/linkcheck.py [--no-python-api]", file=sys.stderr)
+        return 2
+    python_api = "--no-python-api" not in args
     errors = []
-    pages = check_book(errors)
+    pages, skipped = check_book(errors, python_api)
     check_markdown(errors)
     errors = list(dict.fromkeys(errors))  # a page may repeat a link (e.g. an image and its caption)
     for e in errors:
@@ -98,7 +120,8 @@ def main():
     if errors:
         print(f"linkcheck: {len(errors)} broken link(s) or image(s)", file=sys.stderr)
         return 1
-    print(f"linkcheck: {pages} pages of the guide and {len(TOP_LEVEL)} top-level files, no broken link or image")
+    note = f" ({skipped} link(s) into python-api/ not followed)" if skipped else ""
+    print(f"linkcheck: {pages} pages of the guide and {len(TOP_LEVEL)} top-level files, no broken link or image{note}")
     return 0
 
 

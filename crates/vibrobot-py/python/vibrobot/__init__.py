@@ -204,8 +204,8 @@ def bifurcation(
     samples: int = 40,
     continuation: bool = False,
 ) -> Bifurcation:
-    """Stroboscopic samples of the relative state against ``key``, as ``vibrobot
-    bifurcation``: at each value, ``skip`` excitation periods are discarded, then
+    """Stroboscopic samples of the relative state against ``key``, as
+    ``vibrobot bifurcation``: at each value, ``skip`` excitation periods are discarded, then
     ``samples`` samples are taken one period apart. Each value starts from rest (in
     parallel), or with ``continuation`` from the previous value's final state (in order).
     """
@@ -215,8 +215,8 @@ def bifurcation(
 
 
 def orbit(scenario: Scenario, *, multiple: Optional[int] = None, tol: float = 1e-10) -> Orbit:
-    """The periodic orbit near the attractor a simulation from rest reaches, as ``vibrobot
-    orbit`` finds it: Newton on the period-``multiple`` stroboscopic map (None: the period
+    """The periodic orbit near the attractor a simulation from rest reaches, as
+    ``vibrobot orbit`` finds it: Newton on the period-``multiple`` stroboscopic map (None: the period
     the simulation finds) from where the simulation ended, to ``tol`` on
     ``|P(r) - r| / (1 + |r|)``. ``simulation.t_end_s`` limits that simulation. Raises
     ValueError where the motion is not periodic and no ``multiple`` is given, and
@@ -269,8 +269,8 @@ def optimize(
     max_multiple: Optional[int] = None,
     full: bool = False,
 ) -> Optimum:
-    """The design that maximises or minimises a steady-state field, as ``vibrobot
-    optimize``: ``vary`` maps each key to its bounds ``(low, high)``; ``objective`` is
+    """The design that maximises or minimises a steady-state field, as
+    ``vibrobot optimize``: ``vary`` maps each key to its bounds ``(low, high)``; ``objective`` is
     ``"max:FIELD"`` or ``"min:FIELD"`` (a numeric column of :func:`sweep`'s table);
     ``constraints`` are ``"FIELD<=V"`` or ``"FIELD>=V"``. CMA-ES with restarts from
     ``seed`` within ``evaluations`` steady-state runs, then ``polish`` iterations of a

@@ -185,6 +185,7 @@ class Table(_Columns, Dict[str, np.ndarray]):
 
     @property
     def rows(self) -> int:
+        """The number of rows here (of grid points run; ``points`` counts the whole grid)."""
         return len(self["point"])
 
     def to_pandas(self, names: str = "full") -> Any:
