@@ -45,7 +45,7 @@ def public(module):
 for module in (vibrobot, vibrobot.distributed):
     for name, obj in public(module):
         if not (inspect.isclass(obj) or callable(obj)):
-            continue  # a constant: pdoc takes its `#:` comment
+            continue  # a constant: pdoc shows the docstring under its assignment, if any
         if not (obj.__doc__ or "").strip():
             missing.append(f"{module.__name__}.{name}")
         if inspect.isclass(obj):

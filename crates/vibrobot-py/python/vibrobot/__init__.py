@@ -56,8 +56,8 @@ def __dir__() -> list:
     return sorted([*__all__, "distributed", "errors", "results"])
 
 
-#: The steady-state settings used when an argument is None (those of ``vibrobot steady``).
 STEADY_DEFAULTS: Mapping[str, Any] = dict(_vibrobot.STEADY_DEFAULTS)
+"""The steady-state settings used when an argument is None (those of ``vibrobot steady``)."""
 
 
 def _options(tol: Optional[float], periods: Optional[int], state_tol: Optional[float],
