@@ -212,10 +212,11 @@ pub enum ContinuationError {
     /// The scenario is invalid, or refuses the key's value at `start`.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
-    /// The run from rest at `start` failed.
+    /// A run at `start` failed (the one from rest or one of the orbit's).
     #[error(transparent)]
     Simulation(#[from] SimError),
-    /// Newton's method found no periodic orbit at `start`.
+    /// No periodic orbit at `start` (Newton's method failed), or no tangent to the branch
+    /// there.
     #[error(transparent)]
     Orbit(#[from] OrbitError),
     /// A continued key that does not take a number, for a front end that checks it first;

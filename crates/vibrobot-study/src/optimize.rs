@@ -46,7 +46,8 @@ use polish::Polish;
 /// A bad optimisation or fit set-up; every message names the argument and its value.
 #[derive(Debug, Error, PartialEq)]
 pub enum OptimizeError {
-    /// A bound, objective or constraint that does not parse, or a bound that its key refuses.
+    /// A bound, objective or constraint that does not parse, a key bounded twice, or a bound
+    /// that its key refuses.
     #[error(transparent)]
     Argument(#[from] ArgumentError),
     /// No bound given.
