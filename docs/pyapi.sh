@@ -12,8 +12,13 @@
 # classes) has a docstring of its own,
 # so that a new function without one fails here rather than showing up empty.
 set -euo pipefail
-cd "$(dirname "$0")/.."
 python=${1:?usage: docs/pyapi.sh PYTHON (an interpreter with the vibrobot wheel and pdoc installed)}
+if [[ $python == */* ]]; then
+  # A path, relative to the caller's directory: made absolute (symlinks kept, so a virtual
+  # environment's interpreter stays its own) before the script changes directory.
+  python="$(cd "$(dirname "$python")" && pwd)/$(basename "$python")"
+fi
+cd "$(dirname "$0")/.."
 book="$PWD/docs/book"
 out="$book/python-api"
 if [[ ! -f "$book/index.html" ]]; then
