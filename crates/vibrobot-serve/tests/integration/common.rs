@@ -1,6 +1,5 @@
 //! Helpers of the API tests: requests through the router (no socket) and over a loopback
 //! socket to a served instance.
-#![allow(dead_code)] // each test file uses some of them
 
 use std::net::SocketAddr;
 

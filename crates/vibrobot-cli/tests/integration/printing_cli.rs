@@ -2,23 +2,10 @@
 //! a continued branch in words, one line where no browser opens, and each subcommand's own
 //! `--help` examples.
 
+use crate::common::{bin, scenario, stdout};
 use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_vibrobot"))
-}
-
-fn ok(args: &[&str]) -> String {
-    let o: Output = bin().args(args).output().unwrap();
-    assert!(o.status.success(), "vibrobot {args:?} failed: {}", String::from_utf8_lossy(&o.stderr));
-    String::from_utf8(o.stdout).unwrap()
-}
-
-fn scenario(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name).to_string_lossy().into_owned()
-}
+use std::process::Stdio;
 
 fn out(dir: &Path, name: &str) -> String {
     dir.join(name).to_string_lossy().into_owned()
@@ -28,7 +15,7 @@ fn out(dir: &Path, name: &str) -> String {
 fn a_round_off_minimum_prints_as_zero() {
     // The 9-Hz robot's least speed is a round-off below zero (-1e-17 m/s or so).
     let tmp = tempfile::tempdir().unwrap();
-    let printed = ok(&["run", &scenario("fig6_centrifugal_9hz_1s.toml"), "--out", &out(tmp.path(), "r")]);
+    let printed = stdout(&["run", &scenario("fig6_centrifugal_9hz_1s.toml"), "--out", &out(tmp.path(), "r")]);
     assert!(printed.contains("speed 0 .. 0.275367 m/s"), "{printed}");
     assert!(!printed.contains("-0.0"), "{printed}");
 }
@@ -36,7 +23,7 @@ fn a_round_off_minimum_prints_as_zero() {
 #[test]
 fn the_end_of_a_branch_is_said_in_words() {
     let tmp = tempfile::tempdir().unwrap();
-    let printed = ok(&[
+    let printed = stdout(&[
         "continue",
         &scenario("solenoid_damped.toml"),
         "--vary",
@@ -62,7 +49,7 @@ fn optimize_and_fit_print_meaningful_digits_with_units() {
     let o = out(tmp.path(), "o");
     let args: Vec<&str> =
         ["optimize", &c].into_iter().chain(search.split(' ')).chain(["--out", &o]).collect();
-    let printed = ok(&args);
+    let printed = stdout(&args);
     let first = printed.lines().next().unwrap();
     // Six significant digits, with units (full precision stays in optimum.json).
     assert!(first.starts_with("steady_mean_speed_m_s = 0.0"), "{first}");
@@ -72,7 +59,7 @@ fn optimize_and_fit_print_meaningful_digits_with_units() {
     for w in words.windows(2).filter(|w| w[0] == "=") {
         assert!(digits(w[1]) <= 8, "{} in {first}", w[1]);
     }
-    let printed = ok(&[
+    let printed = stdout(&[
         "fit",
         &c,
         "--points",
@@ -135,7 +122,7 @@ fn serve_open_without_a_browser_says_so_in_one_line() {
 
 #[test]
 fn each_subcommand_shows_its_own_examples() {
-    let top = ok(&["--help"]);
+    let top = stdout(&["--help"]);
     assert!(top.lines().count() < 45, "a short overview:\n{top}");
     let subcommands = [
         "run",
@@ -150,7 +137,7 @@ fn each_subcommand_shows_its_own_examples() {
         "serve",
     ];
     for sub in subcommands {
-        let help = ok(&[sub, "--help"]);
+        let help = stdout(&[sub, "--help"]);
         let examples = help.split("Examples:").nth(1).unwrap_or_else(|| panic!("{sub}: no examples"));
         let lines: Vec<&str> = examples.lines().filter(|l| l.trim_start().starts_with("vibrobot ")).collect();
         assert!(!lines.is_empty(), "{sub}");

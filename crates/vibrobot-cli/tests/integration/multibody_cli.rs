@@ -1,17 +1,10 @@
 //! `vibrobot run` with the multibody model, and `vibrobot compare`.
 #![cfg(feature = "multibody")]
 
+use crate::common::{scenario, vibrobot};
 use std::fs;
 use std::path::Path;
 use std::process::{Command, Output};
-
-fn vibrobot(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vibrobot")).args(args).output().unwrap()
-}
-
-fn scenario(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name).to_string_lossy().into_owned()
-}
 
 #[test]
 fn multibody_run_writes_the_lumped_files_and_more() {

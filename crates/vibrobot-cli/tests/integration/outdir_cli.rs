@@ -1,37 +1,16 @@
 //! Output directories from the command line: what `--out` may replace, and what a killed run leaves.
 
+use crate::common::{bin, ok, p, scenario, vibrobot};
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output};
+use std::process::{Child, Command};
 use std::time::{Duration, Instant};
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_vibrobot"))
-}
-
-fn scenario(name: &str) -> String {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name);
-    path.to_str().unwrap().to_string()
-}
-
-fn p(path: &Path) -> &str {
-    path.to_str().unwrap()
-}
-
-fn vibrobot(args: &[&str]) -> Output {
-    bin().args(args).output().unwrap()
-}
 
 fn names(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> =
         fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
     v.sort();
     v
-}
-
-fn ok(args: &[&str]) {
-    let o = vibrobot(args);
-    assert!(o.status.success(), "vibrobot {args:?} failed: {}", String::from_utf8_lossy(&o.stderr));
 }
 
 /// Writes the two shards of a three-point sweep into `parts`.

@@ -1,10 +1,8 @@
 //! The server's bounds on what a request computes: steps, step size, samples of runs and
 //! sweeps, keys the model reads; and the TOML of a run holds the user's keys only.
 
-mod common;
-
+use crate::common::{call_json, refused, shipped, with};
 use axum::http::StatusCode;
-use common::{call_json, refused, shipped, with};
 use serde_json::{json, Value};
 use vibrobot_serve::Limits;
 
@@ -106,7 +104,7 @@ async fn the_toml_of_a_run_holds_only_the_keys_given() {
     assert_eq!(
         toml,
         vibrobot_scenario::Scenario::parse(
-            include_str!("../../../scenarios/fig7_solenoid_6hz_3s.toml"),
+            include_str!("../../../../scenarios/fig7_solenoid_6hz_3s.toml"),
             "fig7",
             &[]
         )

@@ -1,23 +1,8 @@
 //! `vibrobot optimize` and `vibrobot fit` from the command line: the files they write, the
 //! fitted scenario that `vibrobot run` accepts, and errors that name the bad argument.
 
+use crate::common::{ok, scenario, vibrobot};
 use std::fs;
-use std::path::Path;
-use std::process::{Command, Output};
-
-fn vibrobot(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vibrobot")).args(args).output().unwrap()
-}
-
-fn ok(args: &[&str]) -> Output {
-    let out = vibrobot(args);
-    assert!(out.status.success(), "vibrobot {args:?}: {}", String::from_utf8_lossy(&out.stderr));
-    out
-}
-
-fn scenario(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name).to_string_lossy().into_owned()
-}
 
 #[test]
 fn optimize_writes_optimum_history_and_figures() {

@@ -1,26 +1,9 @@
 //! `vibrobot steady`, `sweep`, `sweep merge` and `bifurcation` from the command line.
 
+use crate::common::{ok, p, scenario, vibrobot};
 use std::fs;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn vibrobot(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vibrobot")).args(args).output().unwrap()
-}
-
-fn ok(args: &[&str]) -> Output {
-    let out = vibrobot(args);
-    assert!(out.status.success(), "vibrobot {args:?}: {}", String::from_utf8_lossy(&out.stderr));
-    out
-}
-
-fn scenario(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name).to_string_lossy().into_owned()
-}
-
-fn p(path: &Path) -> &str {
-    path.to_str().unwrap()
-}
+use std::path::PathBuf;
+use std::process::Command;
 
 #[test]
 fn sweep_writes_table_manifest_and_figure() {

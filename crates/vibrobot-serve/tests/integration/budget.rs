@@ -5,11 +5,10 @@
 //! No assertion here is a wall-clock pass mark: the times are printed, and the ceilings only
 //! catch a hang (a run that was not stopped would compute for tens of seconds).
 
-mod common;
-
 use std::time::{Duration, Instant};
 
-use common::{http, request_head, shipped, spawn_server, wait_for_status, with};
+use crate::common;
+use crate::common::{http, request_head, shipped, spawn_server, wait_for_status, with};
 use serde_json::{json, Value};
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use vibrobot_serve::Limits;

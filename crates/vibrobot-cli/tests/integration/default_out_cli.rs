@@ -1,6 +1,7 @@
 //! Default output directories: a run with `--set` overrides never replaces the scenario
 //! file's own output directory.
 
+use crate::common::scenario;
 use std::fs;
 use std::path::Path;
 use std::process::{Command, Output};
@@ -13,10 +14,6 @@ fn ok(cwd: &Path, args: &[&str]) -> String {
     let o = vibrobot(cwd, args);
     assert!(o.status.success(), "vibrobot {args:?} failed: {}", String::from_utf8_lossy(&o.stderr));
     String::from_utf8(o.stdout).unwrap()
-}
-
-fn scenario(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name).to_string_lossy().into_owned()
 }
 
 fn frequency(summary: &Path) -> f64 {

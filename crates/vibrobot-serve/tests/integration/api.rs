@@ -1,11 +1,9 @@
 //! The server's API, through its router (no socket) and, for concurrency and cancellation,
 //! over a real loopback socket.
 
-mod common;
-
+use crate::common::{call, call_json, http, shipped, spawn_server, with};
 use axum::body::Body;
 use axum::http::{Request, StatusCode};
-use common::{call, call_json, http, shipped, spawn_server, with};
 use serde_json::{json, Value};
 use tower::ServiceExt;
 use vibrobot_core::Budget;
@@ -17,7 +15,7 @@ use vibrobot_study::StudyOptions;
 #[tokio::test]
 async fn the_page_and_its_files_are_served() {
     // Every file the page refers to.
-    let page = include_str!("../web/index.html");
+    let page = include_str!("../../web/index.html");
     let mut files = vec![("/", "text/html")];
     for (attr, mime) in [("src=\"", "text/javascript"), ("href=\"", "text/css")] {
         for part in page.split(attr).skip(1) {
@@ -73,7 +71,7 @@ async fn a_run_answers_the_same_as_the_library_and_its_toml_runs_again() {
     assert_eq!(out["series"]["t"].as_array().unwrap().len(), 6001);
     assert_eq!(out["states"], json!(["x1", "v1", "x2", "v2"]));
     assert!(!out["events"].as_array().unwrap().is_empty());
-    let text = include_str!("../../../scenarios/fig7_solenoid_6hz_3s.toml");
+    let text = include_str!("../../../../scenarios/fig7_solenoid_6hz_3s.toml");
     let s = Scenario::parse(text, "fig7", &[]).unwrap();
     let (model, _) = vibrobot_scenario::Model::from_scenario(&s).unwrap();
     let lib = model.run_scenario(&s).unwrap();

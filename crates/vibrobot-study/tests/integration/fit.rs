@@ -9,7 +9,7 @@ use vibrobot_study::fit::{fit, FitProblem, Trace};
 use vibrobot_study::optimize::cmaes::standard_normal;
 use vibrobot_study::optimize::parse_bounds;
 
-const DAMPED: &str = include_str!("../../../scenarios/solenoid_damped.toml");
+const DAMPED: &str = include_str!("../../../../scenarios/solenoid_damped.toml");
 const TRUE: [f64; 3] = [3.979, 0.5, 2.0];
 const VARY: [&str; 3] = ["excitation.amplitude_n=2:6", "robot.c1=0.1:2", "robot.rolling_damping_n_s_m=0.5:5"];
 /// Noise of x1 (m) and v1 (m/s).

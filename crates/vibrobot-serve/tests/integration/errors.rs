@@ -1,9 +1,7 @@
 //! Every refusal and failure of the API is JSON `{"error", "key", "value"}` with its status.
 
-mod common;
-
+use crate::common::{call_raw, refused, shipped, with};
 use axum::http::StatusCode;
-use common::{call_raw, refused, shipped, with};
 use serde_json::{json, Value};
 use vibrobot_serve::Limits;
 

@@ -1,24 +1,10 @@
 //! The `vibrobot` binary on the shipped scenarios and on bad input.
 
 use std::fs;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
+use crate::common::{bin, ok, scenario_path};
 use serde_json::Value;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_vibrobot"))
-}
-
-fn scenario(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name)
-}
-
-fn run_ok(args: &[&str]) -> Output {
-    let out = bin().args(args).output().unwrap();
-    assert!(out.status.success(), "vibrobot {args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
-    out
-}
 
 struct Csv {
     header: Vec<String>,
@@ -40,7 +26,7 @@ fn summary(dir: &Path) -> Value {
 #[test]
 fn every_shipped_scenario_runs_and_writes_its_files() {
     let tmp = tempfile::tempdir().unwrap();
-    let mut names: Vec<String> = fs::read_dir(scenario(""))
+    let mut names: Vec<String> = fs::read_dir(scenario_path(""))
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .filter(|n| n.ends_with(".toml"))
@@ -49,7 +35,7 @@ fn every_shipped_scenario_runs_and_writes_its_files() {
     assert!(names.len() >= 7);
     for name in names {
         let out = tmp.path().join(&name);
-        run_ok(&["run", scenario(&name).to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        ok(&["run", scenario_path(&name).to_str().unwrap(), "--out", out.to_str().unwrap()]);
         let s = summary(&out);
         let t_end = s["t_end_s"].as_f64().unwrap();
         let ts = read_csv(&out.join("timeseries.csv"));
@@ -114,11 +100,11 @@ fn every_shipped_scenario_runs_and_writes_its_files() {
 #[test]
 fn set_overrides_a_value_and_output_is_deterministic() {
     let tmp = tempfile::tempdir().unwrap();
-    let sc = scenario("fig6_centrifugal_6hz_1s.toml");
+    let sc = scenario_path("fig6_centrifugal_6hz_1s.toml");
     let a = tmp.path().join("a");
     let b = tmp.path().join("b");
     for d in [&a, &b] {
-        run_ok(&[
+        ok(&[
             "run",
             sc.to_str().unwrap(),
             "--set",
@@ -133,7 +119,7 @@ fn set_overrides_a_value_and_output_is_deterministic() {
     }
     // The resolved scenario written beside the data reproduces the run.
     let c = tmp.path().join("c");
-    run_ok(&["run", a.join("scenario.toml").to_str().unwrap(), "--out", c.to_str().unwrap()]);
+    ok(&["run", a.join("scenario.toml").to_str().unwrap(), "--out", c.to_str().unwrap()]);
     assert_eq!(fs::read(a.join("timeseries.csv")).unwrap(), fs::read(c.join("timeseries.csv")).unwrap());
 }
 
@@ -141,7 +127,7 @@ fn set_overrides_a_value_and_output_is_deterministic() {
 fn reproduce_writes_figures_and_report() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("repro");
-    run_ok(&["reproduce", "--out", out.to_str().unwrap()]);
+    ok(&["reproduce", "--out", out.to_str().unwrap()]);
     for f in ["fig5_solenoid", "fig6_centrifugal", "fig7_solenoid", "fig8_centrifugal", "speed_vs_frequency"]
     {
         assert!(out.join(format!("{f}.png")).exists() && out.join(format!("{f}.svg")).exists(), "{f}");
@@ -174,7 +160,7 @@ fn reproduce_writes_figures_and_report() {
 
 #[test]
 fn keys_lists_every_key() {
-    let out = run_ok(&["keys"]);
+    let out = ok(&["keys"]);
     let text = String::from_utf8(out.stdout).unwrap();
     for k in ["robot.kind", "robot.delta0", "excitation.duty", "simulation.rtol", "output.sample_hz"] {
         assert!(text.contains(&format!("`{k}`")), "{k}");
@@ -197,7 +183,7 @@ fn a_closed_pipe_ends_the_program_without_a_panic() {
 
 #[test]
 fn help_shows_examples() {
-    let out = run_ok(&["run", "--help"]);
+    let out = ok(&["run", "--help"]);
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.contains("Examples:") && text.contains("--set excitation.frequency_hz=9"));
 }
@@ -313,8 +299,8 @@ fn bad_input_is_rejected_with_a_clear_message() {
 fn a_failed_run_leaves_an_existing_output_alone() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("keep");
-    let sc = scenario("fig6_centrifugal_3hz_1s.toml");
-    run_ok(&["run", sc.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let sc = scenario_path("fig6_centrifugal_3hz_1s.toml");
+    ok(&["run", sc.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     let before = fs::read(out.join("summary.json")).unwrap();
     let bad = bin()
         .args(["run", sc.to_str().unwrap(), "--set", "robot.m1=-2", "--out", out.to_str().unwrap()])
@@ -327,7 +313,7 @@ fn a_failed_run_leaves_an_existing_output_alone() {
 #[test]
 fn step_limit_is_reported() {
     let tmp = tempfile::tempdir().unwrap();
-    let sc = scenario("fig7_solenoid_6hz_3s.toml");
+    let sc = scenario_path("fig7_solenoid_6hz_3s.toml");
     let out = bin()
         .args(["run", sc.to_str().unwrap(), "--set", "simulation.max_steps=50", "--out"])
         .arg(tmp.path().join("x"))
@@ -344,7 +330,7 @@ fn step_limit_is_reported() {
 fn guide_key_reference_is_current() {
     let page = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/src/reference/keys.md");
     let page = fs::read_to_string(page).unwrap();
-    let keys = String::from_utf8(run_ok(&["keys"]).stdout).unwrap();
+    let keys = String::from_utf8(ok(&["keys"]).stdout).unwrap();
     assert!(
         page.ends_with(&keys),
         "docs/src/reference/keys.md differs from `vibrobot keys`: run docs/keys.sh"
@@ -360,8 +346,8 @@ fn streamed_timeseries_equals_the_kept_samples() {
     let tmp = tempfile::tempdir().unwrap();
     for name in ["fig7_solenoid_6hz_3s.toml", "fig6_centrifugal_9hz_1s.toml"] {
         let out = tmp.path().join(name);
-        run_ok(&["run", scenario(name).to_str().unwrap(), "--out", out.to_str().unwrap()]);
-        let s = Scenario::load(&scenario(name), &[]).unwrap();
+        ok(&["run", scenario_path(name).to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        let s = Scenario::load(&scenario_path(name), &[]).unwrap();
         let tr = Model::from_scenario(&s).unwrap().0.run_scenario(&s).unwrap().trajectory;
         let mut expected =
             ["t", "x1", "v1", "a1"].iter().chain(&tr.names[2..]).copied().collect::<Vec<_>>().join(",");
@@ -399,15 +385,8 @@ fn output_size_limit_refuses_before_anything_is_written() {
     );
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("fits");
-    let sc = scenario("fig6_centrifugal_6hz_1s.toml");
-    run_ok(&[
-        "run",
-        sc.to_str().unwrap(),
-        "--set",
-        "output.max_bytes=200100",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let sc = scenario_path("fig6_centrifugal_6hz_1s.toml");
+    ok(&["run", sc.to_str().unwrap(), "--set", "output.max_bytes=200100", "--out", out.to_str().unwrap()]);
     assert!(fs::metadata(out.join("timeseries.csv")).unwrap().len() <= 200100);
 }
 
@@ -437,7 +416,7 @@ fn peak_rss_mb(args: &[&str]) -> f64 {
 #[test]
 fn memory_is_flat_in_the_run_length() {
     let tmp = tempfile::tempdir().unwrap();
-    let sc = scenario("fig8_centrifugal_6hz_3s.toml");
+    let sc = scenario_path("fig8_centrifugal_6hz_3s.toml");
     let peak = |t_end: &str| {
         let out = tmp.path().join(t_end);
         let t = format!("simulation.t_end_s={t_end}");

@@ -2,22 +2,9 @@
 //! names and units from the key registry, legends that say what each mark is, and report.md
 //! defining its codes before the table uses them.
 
+use crate::common::{ok, p, scenario};
 use std::fs;
 use std::path::Path;
-use std::process::Command;
-
-fn ok(args: &[&str]) {
-    let o = Command::new(env!("CARGO_BIN_EXE_vibrobot")).args(args).output().unwrap();
-    assert!(o.status.success(), "vibrobot {args:?} failed: {}", String::from_utf8_lossy(&o.stderr));
-}
-
-fn scenario(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name).to_string_lossy().into_owned()
-}
-
-fn p(path: &Path) -> &str {
-    path.to_str().unwrap()
-}
 
 /// The text of an SVG figure, its markup's entities decoded.
 fn svg_text(path: &Path) -> String {

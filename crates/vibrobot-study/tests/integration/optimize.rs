@@ -13,7 +13,7 @@ use vibrobot_study::optimize::{
 };
 use vibrobot_study::StudyOptions;
 
-const DAMPED: &str = include_str!("../../../scenarios/solenoid_damped.toml");
+const DAMPED: &str = include_str!("../../../../scenarios/solenoid_damped.toml");
 
 fn problem(vary: &[&str], objective: &str, constraints: &[&str]) -> Problem {
     problem_with(&[], vary, objective, constraints)
