@@ -29,6 +29,7 @@ use crate::energy::{EnergySample, EnergySummary, Meter, Metered};
 use crate::error::SimError;
 use crate::extrema::Extrema;
 use crate::hybrid::HybridSystem;
+use crate::initial::Start;
 use crate::model::{Model, Robot};
 use crate::registry::with_robot;
 use crate::sensitivity::{
@@ -200,7 +201,7 @@ impl Times<'_> {
     }
 }
 
-/// What makes sample times unfit for a run over `[0, t_end]` ([`check_times`]): the index of
+/// What makes sample times unfit for a run over `[t0, t0 + t_end]` ([`check_times`]): the index of
 /// the first time at fault.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TimesFlaw {
@@ -208,7 +209,7 @@ pub enum TimesFlaw {
     NotFinite(usize),
     /// Not greater than the time before it.
     NotIncreasing(usize),
-    /// Outside `[0, t_end]`.
+    /// Outside the run's span `[t0, t0 + t_end]`.
     OutsideSpan(usize),
 }
 
@@ -225,14 +226,14 @@ impl TimesFlaw {
         match self {
             TimesFlaw::NotFinite(_) => "a finite number",
             TimesFlaw::NotIncreasing(_) => "greater than the time before it",
-            TimesFlaw::OutsideSpan(_) => "within [0, t_end]",
+            TimesFlaw::OutsideSpan(_) => "within [t0, t0 + t_end]",
         }
     }
 }
 
-/// Whether `times` can sample a run over `[0, t_end]` ([`run_at`]): finite, increasing and
-/// within the span; else the first time at fault.
-pub fn check_times(times: &[f64], t_end: f64) -> Result<(), TimesFlaw> {
+/// Whether `times` can sample a run over `[t0, t0 + t_end]` ([`run_at`]): finite, increasing
+/// and within the span; else the first time at fault.
+pub fn check_times(times: &[f64], t0: f64, t_end: f64) -> Result<(), TimesFlaw> {
     for (i, &t) in times.iter().enumerate() {
         if !t.is_finite() {
             return Err(TimesFlaw::NotFinite(i));
@@ -240,7 +241,7 @@ pub fn check_times(times: &[f64], t_end: f64) -> Result<(), TimesFlaw> {
         if i > 0 && t <= times[i - 1] {
             return Err(TimesFlaw::NotIncreasing(i));
         }
-        if !(0.0..=t_end).contains(&t) {
+        if !(t0..=t0 + t_end).contains(&t) {
             return Err(TimesFlaw::OutsideSpan(i));
         }
     }
@@ -449,8 +450,8 @@ impl<R: Robot, O: Observer<R>> Observer<R> for Watched<'_, O> {
     }
 }
 
-/// Start of the steady-speed window: the last half of the run, in whole periods (at least one;
-/// the whole run if it is shorter than one period).
+/// Start of the steady-speed window, from the start of the run: the last half of the run, in
+/// whole periods (at least one; the whole run if it is shorter than one period).
 pub fn steady_window_start(t_end: f64, period: f64) -> f64 {
     let n = (t_end / (2.0 * period)).floor().max(1.0);
     (t_end - n * period).max(0.0)
@@ -458,22 +459,41 @@ pub fn steady_window_start(t_end: f64, period: f64) -> f64 {
 
 /// Runs `robot` from rest over `[0, t_end]`, keeping in memory what `rec` asks for.
 pub fn run<R: Robot>(robot: &R, t_end: f64, opts: &Options, rec: &RecordOptions) -> Result<Run, SimError> {
+    run_from(robot, &Start::rest(robot), t_end, opts, rec)
+}
+
+/// Runs `robot` from `start` over `[t0, t0 + t_end]`, keeping in memory what `rec` asks for.
+pub fn run_from<R: Robot>(
+    robot: &R,
+    start: &Start,
+    t_end: f64,
+    opts: &Options,
+    rec: &RecordOptions,
+) -> Result<Run, SimError> {
     kept(robot, rec.keep_samples, rec.keep_events, |keep| {
-        run_into(robot, t_end, opts, rec.sample_hz, None, keep)
+        run_into(robot, start, t_end, opts, rec.sample_hz, None, keep)
     })
 }
 
-/// Runs `robot` from rest over `[0, t_end]`, keeping the events and the samples at `times`
-/// (increasing, within `[0, t_end]`: see [`check_times`]) instead of uniform ones: the dense
-/// output there, as [`run`] samples it. The summary is [`run`]'s, its extrema taking in these
-/// samples instead of the uniform ones.
-pub fn run_at<R: Robot>(robot: &R, t_end: f64, opts: &Options, times: &[f64]) -> Result<Run, SimError> {
-    check_times(times, t_end).map_err(|flaw| SimError::InvalidOption {
+/// Runs `robot` from `start` over `[t0, t0 + t_end]`, keeping the events and the samples at
+/// `times` (increasing, within that span: see [`check_times`]) instead of uniform ones: the
+/// dense output there, as [`run`] samples it. The summary is [`run`]'s, its extrema taking in
+/// these samples instead of the uniform ones.
+pub fn run_at<R: Robot>(
+    robot: &R,
+    start: &Start,
+    t_end: f64,
+    opts: &Options,
+    times: &[f64],
+) -> Result<Run, SimError> {
+    check_times(times, start.t, t_end).map_err(|flaw| SimError::InvalidOption {
         option: "times",
         value: format!("{} (times[{}])", times[flaw.index()], flaw.index()),
         expected: flaw.expected(),
     })?;
-    kept(robot, true, true, |keep| record(robot, t_end, opts, Times::Given { times, next: 0 }, None, keep))
+    kept(robot, true, true, |keep| {
+        record(robot, start, t_end, opts, Times::Given { times, next: 0 }, None, keep)
+    })
 }
 
 /// The run of `go` into a [`Keep`] sink, with what it kept.
@@ -493,14 +513,16 @@ fn kept<R: Robot>(
     Ok(Run { trajectory: keep.trajectory, events: keep.events, summary, energy: Vec::new() })
 }
 
-/// Runs `robot` from rest over `[0, t_end]`, handing the uniform samples (at `sample_hz`) and
-/// the events to `sink` as they are produced, so memory does not grow with the run length.
+/// Runs `robot` from `start` over `[t0, t0 + t_end]`, handing the uniform samples (at
+/// `sample_hz`, `t = k / sample_hz` from the first at or after `t0`) and the events to `sink`
+/// as they are produced, so memory does not grow with the run length.
 /// The returned [`Run`] holds the summary and the state names; its samples and events are
 /// empty. If the sink stops the run, the summary describes the run up to that point.
 /// `energy_hz` keeps the cumulative energy account at step ends about that often, for the
 /// energy figure ([`Run::energy`]).
 pub fn run_into<R: Robot>(
     robot: &R,
+    start: &Start,
     t_end: f64,
     opts: &Options,
     sample_hz: f64,
@@ -514,12 +536,18 @@ pub fn run_into<R: Robot>(
             expected: "a finite number > 0",
         });
     }
-    record(robot, t_end, opts, Times::Uniform { dt: 1.0 / sample_hz, next: 0 }, energy_hz, sink)
+    let dt = 1.0 / sample_hz;
+    // The first k with k dt >= t0 (the quotient's rounding corrected either way).
+    let mut first = (start.t / dt).ceil() as u64;
+    first -= u64::from(first > 0 && (first - 1) as f64 * dt >= start.t);
+    first += u64::from((first as f64 * dt) < start.t);
+    record(robot, start, t_end, opts, Times::Uniform { dt, next: first }, energy_hz, sink)
 }
 
 /// [`run_into`] with its samples at `times`.
 fn record<R: Robot>(
     robot: &R,
+    start: &Start,
     t_end: f64,
     opts: &Options,
     times: Times<'_>,
@@ -529,20 +557,21 @@ fn record<R: Robot>(
     let period = robot.excitation().period();
     let t_s = steady_window_start(t_end, period);
     let names = robot.state_names();
-    let mut recorder = Recorder::new(names.len(), t_end, t_s, times, period, sink);
-    let y0 = robot.rest_state();
-    if robot.ground().flies() && robot.normal_load(&robot.initial_mode(0.0, &y0), 0.0, &y0) <= 0.0 {
-        // Off the floor from the start (no lift-off event): it left the floor at t = 0.
-        recorder.flight_start = Some(0.0);
-        recorder.first_lift_off = Some(0.0);
+    let (t0, y0) = (start.t, &start.y[..]);
+    let t1 = t0 + t_end;
+    let mut recorder = Recorder::new(names.len(), t1, t0 + t_s, times, period, sink);
+    if robot.ground().flies() && robot.normal_load(&robot.initial_mode(t0, y0), t0, y0) <= 0.0 {
+        // Off the floor from the start (no lift-off event): it left the floor at t0.
+        recorder.flight_start = Some(t0);
+        recorder.first_lift_off = Some(t0);
     }
-    let mut meter = Meter::new(robot, 0.0, &y0, energy_hz.map(|hz| 1.0 / hz));
+    let mut meter = Meter::new(robot, t0, y0, energy_hz.map(|hz| 1.0 / hz));
     let mut metered = Metered { inner: &mut recorder, meter: &mut meter };
     let mut watch = LoadWatch::new(period, names.len());
     let out = if robot.ground().load_from_state() {
-        simulate(robot, 0.0, &y0, t_end, opts, &mut Watched { inner: &mut metered, watch: &mut watch })?
+        simulate(robot, t0, y0, t1, opts, &mut Watched { inner: &mut metered, watch: &mut watch })?
     } else {
-        simulate(robot, 0.0, &y0, t_end, opts, &mut metered)?
+        simulate(robot, t0, y0, t1, opts, &mut metered)?
     };
     let energy = meter.finish(robot, out.t, &out.y);
     let x_end = out.y[0];
@@ -550,13 +579,13 @@ fn record<R: Robot>(
     let steady = if t_end > t_s { (x_end - x_s) / (t_end - t_s) } else { 0.0 };
     let ground = robot.ground();
     let airborne_s = recorder.airborne_s + recorder.flight_start.map_or(0.0, |t0| out.t - t0);
-    let airborne_fraction = ground.flies().then(|| if out.t > 0.0 { airborne_s / out.t } else { 0.0 });
+    let airborne_fraction = ground.flies().then(|| if out.t > t0 { airborne_s / (out.t - t0) } else { 0.0 });
     let summary = Summary {
         t_end_s: t_end,
         final_displacement_m: x_end - y0[0],
         mean_speed_m_s: if t_end > 0.0 { (x_end - y0[0]) / t_end } else { 0.0 },
         steady_mean_speed_m_s: steady,
-        steady_window_start_s: t_s,
+        steady_window_start_s: t0 + t_s,
         min_speed_m_s: recorder.extrema.speed.0,
         max_speed_m_s: recorder.extrema.speed.1,
         min_accel_m_s2: recorder.extrema.accel.0,
@@ -567,14 +596,14 @@ fn record<R: Robot>(
             min_normal_load_n: if ground.load_from_state() {
                 watch.min
             } else {
-                ground.load.min_over(0.0, out.t)
+                ground.load.min_over(t0, out.t)
             },
             first_lift_off_s: if ground.watches_lift() {
                 recorder.first_lift_off
             } else if ground.load_from_state() {
                 watch.first_zero
             } else {
-                ground.load.first_zero(0.0, out.t)
+                ground.load.first_zero(t0, out.t)
             },
             airborne_fraction,
         }),
@@ -583,19 +612,22 @@ fn record<R: Robot>(
     Ok(Run { trajectory: Trajectory::empty(names), events: Vec::new(), summary, energy: meter.samples })
 }
 
-/// Runs of a built model from rest, and their sensitivities to parameters.
+/// Runs of a built model from its start ([`Model::start`]: at rest at `t = 0` unless the
+/// `initial.*` keys say otherwise), and their sensitivities to parameters.
 impl Model {
-    /// Runs from rest over `[0, t_end]` (see [`run`]).
+    /// Runs from the start over `[t0, t0 + t_end]` (see [`run_from`]).
     pub fn run(&self, t_end: f64, opts: &Options, rec: &RecordOptions) -> Result<Run, SimError> {
-        with_robot!(self, r => run(r, t_end, opts, rec))
+        let start = self.start();
+        with_robot!(self, r => run_from(r, &start, t_end, opts, rec))
     }
 
-    /// Runs from rest over `[0, t_end]`, sampled at `times` (see [`run_at`]).
+    /// Runs from the start over `[t0, t0 + t_end]`, sampled at `times` (see [`run_at`]).
     pub fn run_at(&self, t_end: f64, opts: &Options, times: &[f64]) -> Result<Run, SimError> {
-        with_robot!(self, r => run_at(r, t_end, opts, times))
+        let start = self.start();
+        with_robot!(self, r => run_at(r, &start, t_end, opts, times))
     }
 
-    /// Runs from rest, streaming samples and events into `sink` (see [`run_into`]).
+    /// Runs from the start, streaming samples and events into `sink` (see [`run_into`]).
     pub fn run_into(
         &self,
         t_end: f64,
@@ -604,10 +636,11 @@ impl Model {
         energy_hz: Option<f64>,
         sink: &mut dyn Sink,
     ) -> Result<Run, SimError> {
-        with_robot!(self, r => run_into(r, t_end, opts, sample_hz, energy_hz, sink))
+        let start = self.start();
+        with_robot!(self, r => run_into(r, &start, t_end, opts, sample_hz, energy_hz, sink))
     }
 
-    /// The sensitivities of the run from rest over `[0, t_end]` to the parameters `params`
+    /// The sensitivities of the run from the start over `[t0, t0 + t_end]` to the parameters `params`
     /// (each a family of models built from the same scenario with one value moved), in one
     /// run (see [`parameter_sensitivity`]).
     pub fn parameter_sensitivity(
@@ -616,7 +649,8 @@ impl Model {
         t_end: f64,
         opts: &Options,
     ) -> Result<ParameterSensitivity, SimError> {
-        with_robot!(self, r => parameter_sensitivity(r, families(r, params)?, 0.0, &r.rest_state(), t_end, opts))
+        let Start { t, y } = self.start();
+        with_robot!(self, r => parameter_sensitivity(r, families(r, params)?, t, &y, t + t_end, opts))
     }
 
     /// [`Self::parameter_sensitivity`] sampled at `times` (see [`parameter_sensitivity_at`]).
@@ -626,7 +660,8 @@ impl Model {
         times: &[f64],
         opts: &Options,
     ) -> Result<SampledSensitivity, SimError> {
-        with_robot!(self, r => parameter_sensitivity_at(r, families(r, params)?, 0.0, &r.rest_state(), times, opts))
+        let Start { t, y } = self.start();
+        with_robot!(self, r => parameter_sensitivity_at(r, families(r, params)?, t, &y, times, opts))
     }
 }
 

@@ -50,6 +50,7 @@ pub mod excitation;
 pub mod extrema;
 pub mod ground;
 pub mod hybrid;
+pub mod initial;
 pub mod model;
 pub mod models;
 pub mod orbit;

@@ -16,6 +16,7 @@ use crate::error::ParamError;
 use crate::excitation::Excitation;
 use crate::ground::Ground;
 use crate::hybrid::HybridSystem;
+use crate::initial::{Start, StateFlaw};
 use crate::power::{Power, Stored};
 use crate::spec::{Key, Value, Values};
 
@@ -62,6 +63,13 @@ pub trait Robot: HybridSystem + Debug + Send + Sync + 'static {
     fn impulsive_work(&self, _t: f64, _before: &[f64], _after: &[f64]) -> f64 {
         0.0
     }
+    /// Whether `y` at `t` can start a run, beyond its components being finite: the component
+    /// at fault and what it must be where the equations do not cover it (a height below the
+    /// floor, a current against the diode). Checked for the `initial.*` keys
+    /// ([`crate::initial`]); the default takes every finite state.
+    fn check_start(&self, _t: f64, _y: &[f64]) -> Result<(), StateFlaw> {
+        Ok(())
+    }
 }
 
 /// A model's specification: one entry of [`crate::registry::MODELS`].
@@ -71,7 +79,8 @@ pub struct ModelSpec {
     /// The keys the model reads.
     pub keys: &'static [&'static Key],
     /// Builds the model from checked values (absent keys at their defaults); checks the
-    /// model's own cross-key rules.
+    /// model's own cross-key rules. The `initial.*` keys are read by
+    /// [`crate::registry::build`], which calls this.
     pub build: fn(&Values) -> Result<Built, ParamError>,
 }
 
@@ -107,11 +116,17 @@ impl Built {
 /// A built robot of any kind. The analyses add their methods to it in their own files
 /// (`run` in [`crate::analysis`], `steady` in [`crate::steady`], `orbit` in [`crate::orbit`],
 /// ...); [`crate::registry`] adds the robot's own properties. Its `Debug` is the robot's.
-pub struct Model(Box<dyn Erased>);
+///
+/// It also holds where its runs start: at rest at `t = 0` unless [`Model::starting_at`] (the
+/// `initial.*` keys, [`crate::registry::build`]) says otherwise.
+pub struct Model {
+    robot: Box<dyn Erased>,
+    start: Option<Start>,
+}
 
 impl Debug for Model {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        self.0.fmt(f)
+        self.robot.fmt(f)
     }
 }
 
@@ -133,16 +148,27 @@ impl<R: Robot> Erased for R {
 impl Model {
     /// `robot`, type-erased.
     pub fn new(robot: impl Robot) -> Model {
-        Model(Box::new(robot))
+        Model { robot: Box::new(robot), start: None }
+    }
+
+    /// The model with its runs starting at `start` (`None`: at rest at `t = 0`); the state is
+    /// the caller's to check ([`Start::of`] does).
+    pub fn starting_at(self, start: Option<Start>) -> Model {
+        Model { start, ..self }
+    }
+
+    /// Where the model's runs start, if not at rest at `t = 0`.
+    pub fn given_start(&self) -> Option<&Start> {
+        self.start.as_ref()
     }
 
     /// `robot.kind` of the model.
     pub fn kind(&self) -> &'static str {
-        self.0.kind()
+        self.robot.kind()
     }
 
     /// The robot, if it is of type `R`.
     pub fn downcast<R: Robot>(&self) -> Option<&R> {
-        self.0.as_any().downcast_ref::<R>()
+        self.robot.as_any().downcast_ref::<R>()
     }
 }

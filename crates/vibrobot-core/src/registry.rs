@@ -9,13 +9,15 @@
 //! [`crate::models`], its spec in [`MODELS`] (a new `robot.kind`) and its line in
 //! `with_robot!`.
 
+use crate::error::ParamError;
+use crate::initial::Start;
 use crate::model::Robot;
 pub use crate::model::{Built, Model, ModelSpec};
 use crate::models::centrifugal::planar::PlanarRobot;
 use crate::models::centrifugal::{CentrifugalParams, CentrifugalRobot};
 use crate::models::solenoid::{ContactLaw, SolenoidParams, SolenoidRobot};
 use crate::models::{centrifugal, solenoid};
-use crate::spec::Value;
+use crate::spec::{Value, Values};
 
 /// Every lumped model, in the order the docs list them.
 pub static MODELS: &[&ModelSpec] = &[&centrifugal::SPEC, &solenoid::SPEC];
@@ -47,6 +49,14 @@ macro_rules! with_robot {
 }
 pub(crate) use with_robot;
 
+/// Builds `spec`'s model from `v` ([`ModelSpec::build`]) with its runs starting where the
+/// `initial.*` keys of `v` say ([`Start::of`]: at rest at `t = 0` when none is given).
+pub fn build(spec: &ModelSpec, v: &Values) -> Result<Built, ParamError> {
+    let built = (spec.build)(v)?;
+    let start = with_robot!(&built.model, r => Start::of(r, v))?;
+    Ok(Built { model: built.model.starting_at(start), notes: built.notes })
+}
+
 /// The parameters of a lumped model that a multibody model of the same robot takes over.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Counterpart {
@@ -76,6 +86,12 @@ impl Model {
     /// State at rest at `t = 0`.
     pub fn rest_state(&self) -> Vec<f64> {
         with_robot!(self, r => r.rest_state())
+    }
+
+    /// Where the model's runs start: the `initial.*` keys' time and state, else at rest at
+    /// `t = 0`.
+    pub fn start(&self) -> Start {
+        self.given_start().cloned().unwrap_or_else(|| with_robot!(self, r => Start::rest(r)))
     }
 
     /// Excitation period, s.
@@ -119,7 +135,6 @@ mod tests {
     use crate::driver::Options;
     use crate::error::SimError;
     use crate::sensitivity::Parameter;
-    use crate::spec::Values;
 
     #[test]
     fn every_model_builds_from_defaults_and_names_its_kind() {

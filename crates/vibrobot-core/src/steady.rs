@@ -487,9 +487,12 @@ pub fn stroboscope<R: Robot>(
     Ok((obs.samples, obs.last))
 }
 
-/// Steady states of a built model.
+/// Steady states of a built model. These sample the stroboscopic map at `t = kT` from
+/// `t = 0`: without a state `y0` they start from the model's state at `t = 0`, its
+/// `initial.*` state if given (else at rest), and refuse a start time `initial.t_s` other
+/// than 0.
 impl Model {
-    /// Steady-state search from `y0` (at rest when `None`; see [`steady_state`]).
+    /// Steady-state search from `y0` (the model's start when `None`; see [`steady_state`]).
     pub fn steady(
         &self,
         y0: Option<&[f64]>,
@@ -497,10 +500,12 @@ impl Model {
         sopts: &SteadyOptions,
         keep_strobe: bool,
     ) -> Result<SteadyState, SimError> {
-        with_robot!(self, r => steady_state(r, y0, opts, sopts, keep_strobe))
+        let start = self.start_at_zero(y0)?;
+        with_robot!(self, r => steady_state(r, start.as_deref(), opts, sopts, keep_strobe))
     }
 
-    /// `count` stroboscopic samples after `skip` periods (see [`stroboscope`]).
+    /// `count` stroboscopic samples after `skip` periods from `y0` (the model's start when
+    /// `None`; see [`stroboscope`]).
     pub fn stroboscope(
         &self,
         y0: Option<&[f64]>,
@@ -508,6 +513,23 @@ impl Model {
         skip: usize,
         count: usize,
     ) -> Result<(Vec<Vec<f64>>, Vec<f64>), SimError> {
-        with_robot!(self, r => stroboscope(r, y0, opts, skip, count))
+        let start = self.start_at_zero(y0)?;
+        with_robot!(self, r => stroboscope(r, start.as_deref(), opts, skip, count))
+    }
+
+    /// The state at `t = 0` to start from: `y0`, else the `initial.*` state (`None`: at rest);
+    /// an `initial.t_s` other than 0 is an error.
+    fn start_at_zero(&self, y0: Option<&[f64]>) -> Result<Option<Vec<f64>>, SimError> {
+        match (y0, self.given_start()) {
+            (Some(y), _) => Ok(Some(y.to_vec())),
+            (None, None) => Ok(None),
+            (None, Some(start)) if start.t == 0.0 => Ok(Some(start.y.clone())),
+            (None, Some(start)) => Err(SimError::InvalidOption {
+                option: crate::initial::T0.path,
+                value: start.t.to_string(),
+                expected: "0 for a steady-state study (its stroboscope samples t = kT from t = 0; \
+                           the initial.* state applies there)",
+            }),
+        }
     }
 }

@@ -2,6 +2,7 @@
 
 use vibrobot_core::analysis::{check_times, run_at, TimesFlaw};
 use vibrobot_core::clutch::{GRAZE, GRAZE_END, LOCK, RELEASE};
+use vibrobot_core::initial::Start;
 use vibrobot_core::models::centrifugal::{CentrifugalParams, CentrifugalRobot};
 use vibrobot_core::reference;
 use vibrobot_core::{run, Method, Options, RecordOptions, SimError};
@@ -56,7 +57,7 @@ fn samples_at_given_times() {
     let uniform = run(&robot, 1.0, &opts, &rec(500.0)).unwrap().trajectory;
     let picked = [0, 7, 250, 499, 500];
     let times: Vec<f64> = picked.iter().map(|&k| uniform.t[k]).collect();
-    let at = run_at(&robot, 1.0, &opts, &times).unwrap();
+    let at = run_at(&robot, &Start::rest(&robot), 1.0, &opts, &times).unwrap();
     assert_eq!(at.trajectory.t, times);
     for (j, &k) in picked.iter().enumerate() {
         assert_eq!(at.trajectory.a1[j].to_bits(), uniform.a1[k].to_bits());
@@ -65,16 +66,16 @@ fn samples_at_given_times() {
         }
     }
     let between = [0.0123, 0.3141, 0.777];
-    let tr = run_at(&robot, 1.0, &opts, &between).unwrap().trajectory;
+    let tr = run_at(&robot, &Start::rest(&robot), 1.0, &opts, &between).unwrap().trajectory;
     let v_scale = 2.0 * reference::centrifugal_mean_speed(p.m1, p.m2, p.r, p.frequency_hz);
     for (k, &t) in between.iter().enumerate() {
         let (_, v) = reference::centrifugal(p.m1, p.m2, p.r, p.frequency_hz, t);
         assert!((tr.column("v1").unwrap()[k] - v).abs() < 1e-8 * v_scale, "v1 at {t}");
     }
-    assert_eq!(check_times(&[0.1, 0.1], 1.0), Err(TimesFlaw::NotIncreasing(1)));
-    assert_eq!(check_times(&[f64::NAN], 1.0), Err(TimesFlaw::NotFinite(0)));
-    assert_eq!(check_times(&[0.5, 1.5], 1.0), Err(TimesFlaw::OutsideSpan(1)));
-    let refused = run_at(&robot, 1.0, &opts, &[0.5, 0.2]).unwrap_err();
+    assert_eq!(check_times(&[0.1, 0.1], 0.0, 1.0), Err(TimesFlaw::NotIncreasing(1)));
+    assert_eq!(check_times(&[f64::NAN], 0.0, 1.0), Err(TimesFlaw::NotFinite(0)));
+    assert_eq!(check_times(&[0.5, 1.5], 0.0, 1.0), Err(TimesFlaw::OutsideSpan(1)));
+    let refused = run_at(&robot, &Start::rest(&robot), 1.0, &opts, &[0.5, 0.2]).unwrap_err();
     assert!(matches!(refused, SimError::InvalidOption { option: "times", .. }), "{refused}");
     assert_eq!(
         refused.to_string(),

@@ -17,6 +17,13 @@ use crate::run::MultibodyRun;
 /// and notes on what the multibody model does not use.
 pub fn params(s: &Scenario) -> Result<(MultibodyParams, Vec<String>), ScenarioError> {
     let (lumped, mut notes) = Model::lumped_counterpart(s)?;
+    if let Some((path, value)) = s.values.iter().find(|(path, _)| path.starts_with("initial.")) {
+        return Err(ScenarioError::invalid(
+            path,
+            value,
+            "applies to the lumped model only (the multibody model starts at rest at t = 0)",
+        ));
+    }
     // The lumped model's notes on the geometry keys are its own: the multibody model reads them.
     notes.retain(|n| !MULTIBODY.iter().any(|k| n.starts_with(&format!("{} is ignored", k.path))));
     let v = &s.values;

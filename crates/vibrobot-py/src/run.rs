@@ -38,7 +38,7 @@ pub fn run<'py>(
 type Outcome = (Run, serde_json::Value, Vec<String>, f64);
 
 /// `t_eval` as the sample times of a run of `s`: numbers (float64) in one dimension, finite,
-/// increasing and within `[0, simulation.t_end_s]`; the multibody model, which has no dense
+/// increasing and within the run's span `[initial.t_s, initial.t_s + simulation.t_end_s]`; the multibody model, which has no dense
 /// output, takes none. Errors name `t_eval` and the value given.
 fn sample_times(given: &Bound<'_, PyAny>, s: &Scenario) -> PyResult<Vec<f64>> {
     let py = given.py();
@@ -60,11 +60,18 @@ fn sample_times(given: &Bound<'_, PyAny>, s: &Scenario) -> PyResult<Vec<f64>> {
         PyValueError::new_err(format!("t_eval = {}: must be one-dimensional (got shape {shape})", shown()))
     })?;
     let times = array.readonly().as_array().to_vec(); // any strides (a view, a field of a record array)
-    check_times(&times, s.t_end()).map_err(|flaw| {
+    check_times(&times, s.t_start(), s.t_end()).map_err(|flaw| {
         let i = flaw.index();
         let at = PyFloat::new(py, times[i]).repr().map_or_else(|_| times[i].to_string(), |r| r.to_string());
         let expected = match flaw {
-            TimesFlaw::OutsideSpan(_) => format!("within [0, simulation.t_end_s = {}]", s.t_end()),
+            TimesFlaw::OutsideSpan(_) if s.t_start() == 0.0 => {
+                format!("within [0, simulation.t_end_s = {}]", s.t_end())
+            }
+            TimesFlaw::OutsideSpan(_) => format!(
+                "within [initial.t_s, initial.t_s + simulation.t_end_s] = [{}, {}]",
+                s.t_start(),
+                s.t_start() + s.t_end()
+            ),
             TimesFlaw::NotIncreasing(_) => format!("greater than t_eval[{}]", i - 1),
             TimesFlaw::NotFinite(_) => flaw.expected().to_string(),
         };

@@ -1,5 +1,7 @@
 //! Every scenario key: the scenario's own (which model, integrator, output, multibody
-//! geometry) and the keys of every registered model ([`vibrobot_core::registry::MODELS`]).
+//! geometry), the keys of every registered model ([`vibrobot_core::registry::MODELS`]) and
+//! the initial state's ([`vibrobot_core::initial`]: one key per state component of any model;
+//! a key whose component the built model does not have is an error, not a note).
 //!
 //! [`all`] is the one list the key table (`vibrobot keys`, the guide's key page), unknown-key
 //! rejection and `--set`/`--vary` checks read.
@@ -7,12 +9,13 @@
 use std::sync::LazyLock;
 
 use vibrobot_core::driver::MIN_RTOL;
+use vibrobot_core::initial;
 use vibrobot_core::registry::MODELS;
 use vibrobot_core::spec::{DefaultValue, Domain, Key, Range};
 
 /// The sections of a scenario file, in the order the table lists them.
-pub const SECTIONS: [&str; 8] =
-    ["robot", "ground", "excitation", "coil", "motor", "simulation", "output", "multibody"];
+pub const SECTIONS: [&str; 9] =
+    ["robot", "ground", "excitation", "coil", "motor", "initial", "simulation", "output", "multibody"];
 
 static KINDS: LazyLock<Vec<&'static str>> = LazyLock::new(|| MODELS.iter().map(|m| m.kind).collect());
 
@@ -59,7 +62,7 @@ pub const T_END: Key = real(
     "s",
     DefaultValue::Real(1.0),
     Range::Positive,
-    "simulated time, from rest at t = 0",
+    "simulated time span, from the start (initial.t_s, default 0; at rest unless initial.* keys say otherwise)",
 );
 /// Key `simulation.method`.
 pub const METHOD: Key = key(
@@ -192,7 +195,7 @@ pub const MULTIBODY: [&Key; 9] = [
 static ALL: LazyLock<Vec<&'static Key>> = LazyLock::new(|| {
     let mut keys: Vec<&'static Key> = vec![&*KIND];
     let models = MODELS.iter().flat_map(|m| m.keys.iter().copied());
-    for k in OWN.into_iter().chain(models) {
+    for k in OWN.into_iter().chain(models).chain(initial::KEYS) {
         if !keys.iter().any(|o| o.path == k.path) {
             keys.push(k);
         }
@@ -220,9 +223,10 @@ pub fn names_in(section: &str) -> Vec<&'static str> {
     all().iter().filter_map(|k| k.path.strip_prefix(section)?.strip_prefix('.')).collect()
 }
 
-/// Whether `key` is the scenario's own (read whatever the model).
+/// Whether `key` is the scenario's own (read whatever the model; the `initial.*` keys are
+/// checked against the state of the model built).
 pub fn is_own(key: &Key) -> bool {
-    key.path == KIND.path || OWN.iter().any(|k| k.path == key.path)
+    key.path == KIND.path || OWN.iter().chain(&initial::KEYS).any(|k| k.path == key.path)
 }
 
 /// The key table as Markdown (`vibrobot keys`, and the guide's `docs/src/reference/keys.md`).

@@ -16,6 +16,7 @@ use std::path::Path;
 use serde_json::{json, Value};
 use vibrobot_core::analysis::Sink;
 use vibrobot_core::energy::EnergySummary;
+use vibrobot_core::initial::Start;
 use vibrobot_core::{Event, Options, Run, Trajectory};
 
 use crate::registry::Model;
@@ -341,10 +342,15 @@ pub fn motion_json(run: &Run) -> serde_json::Map<String, Value> {
     }
 }
 
-/// The content of `summary.json` of a lumped run.
+/// The content of `summary.json` of a lumped run; `final_state_keys` holds its final time and
+/// state as `initial.*` keys, the overrides that continue it.
 pub fn summary_json(model: &Model, opts: &Options, run: &Run) -> Value {
     let s = &run.summary;
     let mut m = motion_json(run);
+    let end = Start { t: model.start().t + s.t_end_s, y: s.final_state.clone() };
+    let keys: serde_json::Map<String, Value> =
+        end.keys(&run.trajectory.names).into_iter().map(|(k, v)| (k.to_string(), json!(v))).collect();
+    m.insert("final_state_keys".into(), Value::Object(keys));
     m.insert("robot".into(), json!(model.kind()));
     m.insert("model".into(), json!("lumped"));
     m.insert("parameters".into(), model.parameters_json());

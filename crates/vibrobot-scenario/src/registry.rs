@@ -6,7 +6,7 @@
 use serde_json::{json, Value as Json};
 use vibrobot_core::analysis::Sink;
 use vibrobot_core::model::Model as CoreModel;
-use vibrobot_core::registry::{ModelSpec, MODELS};
+use vibrobot_core::registry::{self, ModelSpec, MODELS};
 use vibrobot_core::sensitivity::Parameter;
 use vibrobot_core::spec::Value;
 use vibrobot_core::{Budget, Options, Run, SimError};
@@ -85,7 +85,7 @@ impl Model {
     /// physical parameters from it).
     pub fn lumped_counterpart(s: &Scenario) -> Result<(Model, Vec<String>), ScenarioError> {
         let spec = s.model;
-        let built = (spec.build)(&s.values)?;
+        let built = registry::build(spec, &s.values)?;
         let mut notes = Vec::new();
         for (path, _) in s.values.iter() {
             let key = keys::find(path).expect("given keys are known");
@@ -99,7 +99,8 @@ impl Model {
         Ok((Model { spec, model: built.model }, notes))
     }
 
-    /// Runs the scenario's time span with its integrator and output settings.
+    /// Runs the scenario's time span from its start (the `initial.*` keys, else at rest at
+    /// `t = 0`) with its integrator and output settings.
     pub fn run_scenario(&self, s: &Scenario) -> Result<Run, SimError> {
         self.model.run(s.t_end(), &s.options(), &s.record_options())
     }

@@ -330,6 +330,11 @@ impl Scenario {
         self.values.real(&keys::T_END)
     }
 
+    /// `initial.t_s`, s: the time at the start of the run.
+    pub fn t_start(&self) -> f64 {
+        self.values.real(&vibrobot_core::initial::T0)
+    }
+
     /// `output.sample_hz`, Hz.
     pub fn sample_hz(&self) -> f64 {
         self.values.real(&keys::SAMPLE_HZ)

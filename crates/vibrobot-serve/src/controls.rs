@@ -3,6 +3,7 @@
 //! with its chosen source, ground law, contact law and waveform.
 
 use serde_json::{json, Value as JsonValue};
+use vibrobot_core::initial;
 use vibrobot_core::spec::{DefaultValue, Domain, Key, Range, Value};
 use vibrobot_scenario::registry::json_of;
 use vibrobot_scenario::{keys, Model, Scenario};
@@ -132,7 +133,8 @@ fn probes(key: &Key) -> Vec<Value> {
 
 /// The keys of `s`'s model that it does not read with `s`'s values (the coil's keys under
 /// `excitation.source = force`, the friction coefficients under the clutch law...): the keys
-/// the model's build notes as ignored once every key is given. Empty when that build fails.
+/// the model's build notes as ignored once every key is given, and the `initial.*` keys of
+/// components its state lacks. Empty when that build fails.
 pub fn unread(s: &Scenario) -> Vec<&'static str> {
     let ignored =
         |p: &Scenario| -> Option<Vec<String>> { Model::from_scenario(p).ok().map(|(_, notes)| notes) };
@@ -170,6 +172,10 @@ pub fn unread(s: &Scenario) -> Vec<&'static str> {
         if notes.is_some_and(|n| noted(&n, key.path)) {
             out.push(key.path);
         }
+    }
+    if let Ok((model, _)) = Model::from_scenario(&full) {
+        let own: Vec<&str> = model.state_names().iter().map(|n| initial::key_of(n).path).collect();
+        out.extend(initial::STATE_KEYS.iter().map(|(_, k)| k.path).filter(|p| !own.contains(p)));
     }
     out
 }

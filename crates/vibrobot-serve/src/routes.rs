@@ -19,8 +19,10 @@ use crate::controls::{key_json, unit_text, unread};
 use crate::errors::ApiError;
 use crate::run::{run_scenario, sweep_speeds, Done};
 use crate::{AppState, SCENARIOS};
+use vibrobot_core::initial;
 
-/// The page's controls of each model: its own keys, then the run length.
+/// The page's controls of each model: its own keys, the initial state's (those of components
+/// the model's state lacks are among the unread keys), then the run length.
 pub async fn models(State(state): State<AppState>) -> Json<JsonValue> {
     let list: Vec<JsonValue> = MODELS
         .iter()
@@ -29,6 +31,7 @@ pub async fn models(State(state): State<AppState>) -> Json<JsonValue> {
                 .keys
                 .iter()
                 .copied()
+                .chain(initial::KEYS)
                 .chain([&keys::T_END])
                 .map(|k| key_json(k, m.kind, &state.limits))
                 .collect();

@@ -3,7 +3,7 @@
 // refused at its control and nothing runs.
 "use strict";
 
-const SECTIONS = { robot: "Robot", excitation: "Excitation", coil: "Coil (source = coil)", motor: "Motor (source = motor)", ground: "Ground", simulation: "Simulation", output: "Output" };
+const SECTIONS = { robot: "Robot", excitation: "Excitation", coil: "Coil (source = coil)", motor: "Motor (source = motor)", ground: "Ground", initial: "Initial state (empty: at rest)", simulation: "Simulation", output: "Output" };
 const SWEEP_FIELDS = ["key", "from", "to", "points"];
 // A number as typed: digits with at most one point, an optional exponent.
 const NUMBER = /^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;

@@ -62,11 +62,13 @@ class _Columns:
 
 
 class RunResult(_Columns):
-    """One run from rest over ``[0, simulation.t_end_s]``.
+    """One run from its start over ``[t0, t0 + simulation.t_end_s]``: at rest at ``t0 = 0``
+    unless the scenario's ``initial.*`` keys give the state and ``initial.t_s`` the time.
 
     Columns (numpy float64 arrays, one value per uniform sample at ``output.sample_hz``,
-    ``t = k / sample_hz``, as in ``timeseries.csv``; or, for ``run(t_eval=times)``, one per
-    time of ``t_eval``, read off the integrator's dense output, ``t`` equal to ``t_eval``):
+    ``t = k / sample_hz`` from the first at or after ``t0``, as in ``timeseries.csv``; or, for
+    ``run(t_eval=times)``, one per time of ``t_eval``, read off the integrator's dense output,
+    ``t`` equal to ``t_eval``):
 
     - ``t``: time, s;
     - ``x1``, ``v1``, ``a1``: body displacement (m), speed (m/s) and acceleration (m/s^2);
@@ -116,6 +118,16 @@ class RunResult(_Columns):
 
     def __len__(self) -> int:
         return len(self.columns["t"])
+
+    @property
+    def final_state(self) -> Dict[str, float]:
+        """The final time and state as ``initial.*`` keys (``summary["final_state_keys"]``):
+        overrides that continue the run, ``scenario.with_(r.final_state).run()`` covering the
+        next ``simulation.t_end_s``. Lumped models only (the multibody model starts at rest)."""
+        keys = self.summary.get("final_state_keys")
+        if keys is None:
+            raise ValueError("final_state: the multibody model's runs cannot be continued (it starts at rest)")
+        return dict(keys)
 
     @property
     def events(self) -> np.ndarray:

@@ -28,6 +28,7 @@ use crate::error::{ParamError, SimError};
 use crate::excitation::{reduced_phase, unread_by_source, Excitation, Level, Waveform, SOURCE, WAVEFORM};
 use crate::ground::{self, Body, Ground, GroundMode, GroundParams};
 use crate::hybrid::{Guard, HybridSystem, Jump};
+use crate::initial::{above_floor, StateFlaw};
 use crate::model::{Built, ModelSpec, Robot};
 use crate::power::{Power, Stored};
 use crate::spec::{check_real, Key, Value, Values, BODY};
@@ -292,6 +293,14 @@ impl HybridSystem for CentrifugalRobot {
 
 impl Robot for CentrifugalRobot {
     const KIND: &'static str = SPEC.kind;
+
+    /// In flight, the height `y` must not be below the floor.
+    fn check_start(&self, _t: f64, y: &[f64]) -> Result<(), StateFlaw> {
+        if self.ground.flies() {
+            above_floor(y, 2)?;
+        }
+        Ok(())
+    }
 
     /// The unbalance at `(x1 + r cos(phi), y + r sin(phi))` turning at `w` (as the user guide's
     /// energy chapter writes it, with the height `y` and its rate in flight): kinetic

@@ -86,6 +86,7 @@ use crate::error::{ParamError, SimError};
 use crate::excitation::{reduced_phase, unread_by_source, Excitation, Waveform, SOURCE, WAVEFORM};
 use crate::ground::{self, Body, Ground, GroundMode, GroundParams, Landing, LawKind, Loads, Response};
 use crate::hybrid::{Guard, HybridSystem, Jump};
+use crate::initial::{above_floor, StateFlaw};
 use crate::model::{Built, Robot};
 use crate::power::{Loss, Power, Stored};
 use crate::spec::{check_real, real_key, required, DefaultValue, Domain, Key, Range, Value, Values};
@@ -532,6 +533,14 @@ impl HybridSystem for MotorRobot {
 
 impl Robot for MotorRobot {
     const KIND: &'static str = super::SPEC.kind;
+
+    /// In flight, the height `y` must not be below the floor.
+    fn check_start(&self, _t: f64, y: &[f64]) -> Result<(), StateFlaw> {
+        if self.ground.flies() {
+            above_floor(y, 4)?;
+        }
+        Ok(())
+    }
 
     /// Kinetic `1/2 M (v1^2 + vy^2) - m2 r sin(phi) v1 Omega + m2 r cos(phi) vy Omega +
     /// 1/2 J_a Omega^2`, gravitational `M g (x1 sin(alpha) + y cos(alpha)) + m2 g r sin(phi + alpha)`

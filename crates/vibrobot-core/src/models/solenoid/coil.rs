@@ -43,6 +43,7 @@ use crate::events::{EventClass, EventKind};
 use crate::excitation::{reduced_phase, unread_by_source, Excitation, Level, Waveform, SOURCE};
 use crate::ground::{Ground, GroundParams};
 use crate::hybrid::{Direction, Guard, HybridSystem, Jump};
+use crate::initial::StateFlaw;
 use crate::model::{Built, Robot};
 use crate::power::{Loss, Power, Stored};
 use crate::spec::{check_real, real_key, required, DefaultValue, Domain, Key, Range, Value, Values, R};
@@ -451,6 +452,23 @@ impl HybridSystem for CoilSolenoidRobot {
 
 impl Robot for CoilSolenoidRobot {
     const KIND: &'static str = super::SPEC.kind;
+
+    /// The mechanics' checks, and an open magnetic gap `s0 + x2 - x1 > 0` (the model has no
+    /// end stop at the pole piece).
+    fn check_start(&self, t: f64, y: &[f64]) -> Result<(), StateFlaw> {
+        self.mechanics.check_start(t, &y[..self.current])?;
+        if self.gap(y) > 0.0 {
+            return Ok(());
+        }
+        Err(StateFlaw {
+            index: 2,
+            expected: format!(
+                "> x1 - coil.gap0_m = {} (the magnetic gap coil.gap0_m + x2 - x1 open; it is {})",
+                y[0] - self.params.coil.gap0_m,
+                self.gap(y)
+            ),
+        })
+    }
 
     /// The mechanics' energies and the coil's magnetic energy `1/2 L(s) i^2`.
     fn stored_energy(&self, t: f64, y: &[f64]) -> Stored {

@@ -59,6 +59,7 @@ use crate::excitation::{
 };
 use crate::ground::{self, Body, Ground, GroundMode, GroundParams};
 use crate::hybrid::{Direction, Guard, GuardList, HybridSystem, Jump};
+use crate::initial::{above_floor, StateFlaw};
 use crate::model::{Built, ModelSpec, Robot};
 use crate::power::{Loss, Power, Stored};
 use crate::spec::{check_real, real_key, DefaultValue, Domain, Key, Range, Value, Values};
@@ -772,6 +773,14 @@ impl HybridSystem for SolenoidRobot {
 
 impl Robot for SolenoidRobot {
     const KIND: &'static str = SPEC.kind;
+
+    /// In flight, the height `y` must not be below the floor.
+    fn check_start(&self, _t: f64, y: &[f64]) -> Result<(), StateFlaw> {
+        if self.ground.flies() {
+            above_floor(y, 4)?;
+        }
+        Ok(())
+    }
 
     /// Kinetic `1/2 M_b v1^2 + 1/2 m2 v2^2 (+ 1/2 M_g vy^2 in flight)`, elastic
     /// `1/2 k1 d^2` plus the buffer's potential, gravitational

@@ -166,6 +166,7 @@ use crate::error::ParamError;
 use crate::excitation::{reduced_phase, unread_by_source, Excitation, Waveform, SOURCE};
 use crate::ground::{self, Body, Ground, GroundParams};
 use crate::hybrid::{Guard, HybridSystem, Jump};
+use crate::initial::StateFlaw;
 use crate::model::{Built, Robot};
 use crate::power::{Loss, Power, Stored};
 use crate::spec::{check_real, real_key, DefaultValue, Domain, Key, Range, Value, Values};
@@ -534,6 +535,23 @@ impl HybridSystem for PlanarRobot {
 
 impl Robot for PlanarRobot {
     const KIND: &'static str = super::SPEC.kind;
+
+    /// Both axles' wheels on or above the floor: clearance `h_i >= 0` at the pitch given.
+    fn check_start(&self, _t: f64, y: &[f64]) -> Result<(), StateFlaw> {
+        let pose = self.frame.pose(y[4]);
+        let lowest = (0..2).map(|i| self.frame.clearance(&pose, i, y[2])).fold(f64::INFINITY, f64::min);
+        if lowest >= 0.0 {
+            return Ok(());
+        }
+        Err(StateFlaw {
+            index: 2,
+            expected: format!(
+                "a height at which both axles' wheels are on or above the floor at pitch {} rad \
+                 (the lower is {} m below it)",
+                y[4], -lowest
+            ),
+        })
+    }
 
     /// The body's kinetic and gravitational energy with the rotor's terms at its axle.
     fn stored_energy(&self, t: f64, y: &[f64]) -> Stored {
