@@ -175,6 +175,12 @@ mod tests {
             }
             let b = (model(kind).unwrap().build)(&v).map_err(|e| e.to_string()).unwrap();
             assert_eq!(b.model.state_names()[0], "x1", "{kind} with {source}");
+            // Every component has its initial.* key, in the air too (a panic otherwise).
+            v.set(&crate::ground::FLIGHT, Value::Flag(true)).unwrap();
+            let flying = (model(kind).unwrap().build)(&v).map_err(|e| e.to_string()).unwrap().model;
+            for name in b.model.state_names().iter().chain(flying.state_names()) {
+                crate::initial::key_of(name);
+            }
             types.insert(format!("{:?}", b.model).split([' ', '{', '(']).next().unwrap().to_string());
         }
         assert_eq!(types.len(), 5, "five robot types: {types:?}");
