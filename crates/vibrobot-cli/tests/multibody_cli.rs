@@ -46,6 +46,15 @@ fn multibody_run_writes_the_lumped_files_and_more() {
 }
 
 #[test]
+fn the_multibody_model_refuses_an_initial_state() {
+    let sc = scenario("fig7_solenoid_6hz_3s.toml");
+    let o = vibrobot(&["run", &sc, "--set", "robot.model=multibody", "--set", "initial.v1_m_s=0.1"]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("initial.v1_m_s = 0.1: applies to the lumped model only"), "{err}");
+}
+
+#[test]
 fn compare_writes_table_figures_and_animations() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("cmp");

@@ -106,13 +106,19 @@ fn flying(mut v: Values) -> Values {
 fn a_run_continued_from_its_final_state_is_the_longer_run() {
     let t = 0.55; // 3.3 periods at 6 Hz: not a whole number of them
     for (what, kind, v, timed) in robots() {
-        let whole = run(&built(kind, &v), 2.0 * t).summary;
+        let long = run(&built(kind, &v), 2.0 * t);
+        let whole = &long.summary;
         let first = run(&built(kind, &v), t);
         let names = &first.trajectory.names;
         let end = Start { t, y: first.summary.final_state.clone() };
         assert_eq!(end.keys(names)[0], ("initial.t_s", t), "{what}");
         let continued = run(&built(kind, &from(&v, &end.keys(names))), t);
-        assert_eq!(continued.trajectory.t[0], t, "{what}: samples continue on the k/sample_hz grid");
+        let later = long.trajectory.t.iter().position(|&s| s >= t).unwrap();
+        assert_eq!(
+            continued.trajectory.t,
+            long.trajectory.t[later..],
+            "{what}: the longer run's sample times"
+        );
         let scale = whole.final_state.iter().fold(1.0f64, |m, y| m.max(y.abs()));
         for (i, (a, b)) in continued.summary.final_state.iter().zip(&whole.final_state).enumerate() {
             assert!((a - b).abs() <= 1e-7 * scale, "{what}: {} is {a}, the whole run's {b}", names[i]);
