@@ -1,5 +1,9 @@
 //! Running a robot model and summarising the motion.
 //!
+//! A run covers `[t0, t0 + t_end]` from its start ([`crate::initial::Start`]: at rest at
+//! `t0 = 0` unless the `initial.*` keys say otherwise); below, `x1(t_end)` is the state at its
+//! end, and the displacements and times are counted from `t0`.
+//!
 //! [`Recorder`] observes a run: it samples the dense output at a uniform rate (or at given
 //! times, [`run_at`]) into a [`Sink`] (which may keep the samples, as [`run`] does, or write
 //! them out as they come, as `vibrobot run` does), passes the events on, and tracks the

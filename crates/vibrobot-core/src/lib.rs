@@ -16,7 +16,8 @@
 //!    too), [`excitation`], [`ground`] (the laws [`ground::clutch`] and
 //!    [`ground::coulomb`], lift-off and flight), [`power`] (the energy terms a model reports).
 //! 3. **The model interface**, [`model`]: what a robot implements ([`model::Robot`]), its
-//!    registration ([`model::ModelSpec`]) and the built, type-erased [`Model`].
+//!    registration ([`model::ModelSpec`]) and the built, type-erased [`Model`]; [`initial`],
+//!    where a run starts (the `initial.*` keys).
 //! 4. **The models**, [`models`]: the paper's two robots, one folder each with their drives.
 //! 5. **The registry**, [`registry`]: the list of model specifications and the one place that
 //!    knows every robot type (`with_robot!`).
