@@ -26,12 +26,16 @@ use crate::error::ParamError;
 use crate::model::Robot;
 use crate::spec::{real_key, DefaultValue, Domain, Key, Range, Values};
 
+/// Latest accepted start time, s: at `1e6` s one ulp of a time is `1.2e-10` s, still far
+/// below any step or event tolerance (beyond, the clock itself would coarsen the run).
+pub const MAX_START_S: f64 = 1e6;
+
 real_key!(
     T0,
     "initial.t_s",
     "s",
     DefaultValue::Real(0.0),
-    Range::NonNegative,
+    Range::Interval { lo: 0.0, lo_open: false, hi: MAX_START_S, hi_open: false },
     "time at the start of the run; the run covers [t0, t0 + simulation.t_end_s] and the excitation is that of a run from t = 0 at those times"
 );
 real_key!(

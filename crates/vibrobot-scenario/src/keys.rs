@@ -62,7 +62,7 @@ pub const T_END: Key = real(
     "s",
     DefaultValue::Real(1.0),
     Range::Positive,
-    "simulated time span, from the start (initial.t_s, default 0; at rest unless initial.* keys say otherwise)",
+    "simulated time, from the start at initial.t_s (default 0; at rest unless initial.* keys say otherwise)",
 );
 /// Key `simulation.method`.
 pub const METHOD: Key = key(

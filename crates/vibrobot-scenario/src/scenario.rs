@@ -520,6 +520,21 @@ no_load_speed_rad_s = 55.0
 rotor_inertia_kg_m2 = 5e-4
 bearing_damping_nm_s = 0.0
 start_speed_rad_s = 0.0
+[initial]
+t_s = 0.0
+x1_m = 0.0
+v1_m_s = 0.0
+x2_m = 0.0
+v2_m_s = 0.0
+i_a = 0.0
+phi_rad = 0.0
+omega_rad_s = 0.0
+y_m = 0.0
+vy_m_s = 0.0
+pitch_rad = 0.0
+pitch_rate_rad_s = 0.0
+spin_front_rad_s = 0.0
+spin_rear_rad_s = 0.0
 [simulation]
 t_end_s = 1.0
 method = "dop853"

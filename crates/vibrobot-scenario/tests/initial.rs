@@ -52,7 +52,7 @@ fn a_key_the_model_lacks_or_a_bad_value_is_refused_naming_it() {
     let e = scenario(CENTRIFUGAL, &["initial.v1_m_s=nan"]).unwrap_err();
     assert_eq!(e, "initial.v1_m_s = NaN: must be a finite number");
     let e = scenario(CENTRIFUGAL, &["initial.t_s=-1"]).unwrap_err();
-    assert_eq!(e, "initial.t_s = -1: must be a finite number >= 0");
+    assert_eq!(e, "initial.t_s = -1: must be in [0, 1e6]");
     let e = scenario(&format!("{CENTRIFUGAL}[ground]\nflight = true\n[initial]\ny_m = -0.5\n"), &[])
         .and_then(|s| model(&s))
         .unwrap_err();
