@@ -203,4 +203,20 @@ mod tests {
         assert_eq!(label(coil("coil.a_m"), "solenoid"), "gap length scale a of L [m]");
         assert_eq!(label(coil("coil.resistance_ohm"), "solenoid"), "coil resistance R [Ω]");
     }
+
+    #[test]
+    fn initial_keys_of_components_the_state_lacks_are_unread() {
+        let unread_of = |kind: &str| {
+            unread(&Scenario::parse(&format!("[robot]\nkind = \"{kind}\"\n"), "test", &[]).unwrap())
+        };
+        let centrifugal = unread_of("centrifugal");
+        for path in ["initial.x2_m", "initial.i_a", "initial.y_m", "initial.pitch_rad"] {
+            assert!(centrifugal.contains(&path), "{path}: {centrifugal:?}");
+        }
+        for path in ["initial.t_s", "initial.x1_m", "initial.v1_m_s"] {
+            assert!(!centrifugal.contains(&path), "{path}");
+        }
+        let solenoid = unread_of("solenoid");
+        assert!(!solenoid.contains(&"initial.x2_m") && solenoid.contains(&"initial.i_a"), "{solenoid:?}");
+    }
 }
