@@ -18,7 +18,7 @@
 //! min_normal_load   = min of W(t) over [0, t_end], exact where W is a function of time
 //!                     alone; where it depends on the state (the DC motor), [`LoadWatch`]
 //! first_lift_off    = where W first falls through zero: the first `lift_off` event where
-//!                     the ground watches W (0 for a robot in the air from the start), else
+//!                     the ground watches W (t0 for a robot in the air from the start), else
 //!                     the closed form of W, or [`LoadWatch`]
 //! airborne_fraction = time between `lift_off` and `landing` events / t_end (in flight only)
 //! energy            = the balance of [`crate::energy`]: input work, losses, stored energy
@@ -79,15 +79,15 @@ impl Trajectory {
 /// Figures of one run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Summary {
-    /// Simulated time, s.
+    /// Simulated time, s (the run's span, from its start `t0`).
     pub t_end_s: f64,
-    /// `x1(t_end)`, m.
+    /// `x1` at the end less `x1(t0)`, m.
     pub final_displacement_m: f64,
-    /// `x1(t_end) / t_end`, m/s.
+    /// The final displacement over `t_end_s`, m/s.
     pub mean_speed_m_s: f64,
     /// Mean speed over the steady window (the last half, in whole periods), m/s.
     pub steady_mean_speed_m_s: f64,
-    /// Start of the steady-speed window, s.
+    /// Start of the steady-speed window, s (a time, `t0` and after).
     pub steady_window_start_s: f64,
     /// Least body speed, m/s (of the dense output, see [`crate::extrema`]).
     pub min_speed_m_s: f64,
@@ -97,7 +97,7 @@ pub struct Summary {
     pub min_accel_m_s2: f64,
     /// Greatest body acceleration, m/s^2.
     pub max_accel_m_s2: f64,
-    /// The state at `t_end`.
+    /// The state at the end, `t0 + t_end_s`.
     pub final_state: Vec<f64>,
     /// Work counters and the method that ran.
     pub stats: Stats,

@@ -192,7 +192,8 @@ impl PyScenario {
         self.inner.t_end()
     }
 
-    /// Runs the scenario from rest over `[0, simulation.t_end_s]` (see `vibrobot.RunResult`),
+    /// Runs the scenario from rest over `[0, simulation.t_end_s]`, or from its `initial.*` state
+    /// over `[initial.t_s, initial.t_s + simulation.t_end_s]` (see `vibrobot.RunResult`),
     /// sampled at `output.sample_hz`, or at the times `t_eval` (s, increasing) where given.
     #[pyo3(signature = (*, t_eval=None))]
     fn run<'py>(&self, py: Python<'py>, t_eval: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyAny>> {

@@ -44,7 +44,8 @@ class Scenario:
     def t_end_s(self) -> float:
         """``simulation.t_end_s``: simulated time, s."""
     def run(self, *, t_eval: Optional[npt.ArrayLike] = None) -> RunResult:
-        """Runs from rest over ``[0, simulation.t_end_s]`` (lumped or multibody model),
+        """Runs from rest over ``[0, simulation.t_end_s]`` (lumped or multibody model), or from
+        the ``initial.*`` state over ``[initial.t_s, initial.t_s + simulation.t_end_s]``,
         sampled at ``output.sample_hz``, or at the times ``t_eval`` (s: finite, increasing,
         within the span; lumped model only) from the dense output; raises ScenarioError or
         SimulationError."""
