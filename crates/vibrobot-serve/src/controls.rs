@@ -3,6 +3,7 @@
 //! with its chosen source, ground law, contact law and waveform.
 
 use serde_json::{json, Value as JsonValue};
+use vibrobot_core::initial;
 use vibrobot_core::spec::{DefaultValue, Domain, Key, Range, Value};
 use vibrobot_scenario::registry::json_of;
 use vibrobot_scenario::{keys, Model, Scenario};
@@ -132,7 +133,8 @@ fn probes(key: &Key) -> Vec<Value> {
 
 /// The keys of `s`'s model that it does not read with `s`'s values (the coil's keys under
 /// `excitation.source = force`, the friction coefficients under the clutch law...): the keys
-/// the model's build notes as ignored once every key is given. Empty when that build fails.
+/// the model's build notes as ignored once every key is given, and the `initial.*` keys of
+/// components its state lacks. Empty when that build fails.
 pub fn unread(s: &Scenario) -> Vec<&'static str> {
     let ignored =
         |p: &Scenario| -> Option<Vec<String>> { Model::from_scenario(p).ok().map(|(_, notes)| notes) };
@@ -171,6 +173,10 @@ pub fn unread(s: &Scenario) -> Vec<&'static str> {
             out.push(key.path);
         }
     }
+    if let Ok((model, _)) = Model::from_scenario(&full) {
+        let own: Vec<&str> = model.state_names().iter().map(|n| initial::key_of(n).path).collect();
+        out.extend(initial::STATE_KEYS.iter().map(|(_, k)| k.path).filter(|p| !own.contains(p)));
+    }
     out
 }
 
@@ -196,5 +202,21 @@ mod tests {
         };
         assert_eq!(label(coil("coil.a_m"), "solenoid"), "gap length scale a of L [m]");
         assert_eq!(label(coil("coil.resistance_ohm"), "solenoid"), "coil resistance R [Ω]");
+    }
+
+    #[test]
+    fn initial_keys_of_components_the_state_lacks_are_unread() {
+        let unread_of = |kind: &str| {
+            unread(&Scenario::parse(&format!("[robot]\nkind = \"{kind}\"\n"), "test", &[]).unwrap())
+        };
+        let centrifugal = unread_of("centrifugal");
+        for path in ["initial.x2_m", "initial.i_a", "initial.y_m", "initial.pitch_rad"] {
+            assert!(centrifugal.contains(&path), "{path}: {centrifugal:?}");
+        }
+        for path in ["initial.t_s", "initial.x1_m", "initial.v1_m_s"] {
+            assert!(!centrifugal.contains(&path), "{path}");
+        }
+        let solenoid = unread_of("solenoid");
+        assert!(!solenoid.contains(&"initial.x2_m") && solenoid.contains(&"initial.i_a"), "{solenoid:?}");
     }
 }
