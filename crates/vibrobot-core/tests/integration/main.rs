@@ -11,6 +11,7 @@ mod cost;
 mod energy;
 mod exact;
 mod ground;
+mod initial;
 mod motor;
 mod orbit;
 mod planar;

@@ -7,4 +7,5 @@
 mod energy;
 mod exact;
 mod fuzz;
+mod initial;
 mod sensitivity;
