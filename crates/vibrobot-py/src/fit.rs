@@ -6,10 +6,12 @@ use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use vibrobot_core::Budget;
 use vibrobot_study::fit::{self, points, FitError, FitProblem, Trace};
 
 use crate::convert::json;
 use crate::errors;
+use crate::interrupt::watched_or_raise;
 use crate::scenario::PyScenario;
 
 /// A fit that cannot start or failed at every start.
@@ -54,7 +56,12 @@ pub fn fitted<'py>(
         }
     }
     .map_err(|e| fit_error(py, &e))?;
-    let f = py.detach(|| fit::fit(&problem, starts, seed)).map_err(|e| fit_error(py, &e))?;
+    let (problem, f) = watched_or_raise(py, |cancel| {
+        let problem = problem.within(Budget { cancel: Some(cancel.clone()), ..Budget::default() });
+        let f = fit::fit(&problem, starts, seed);
+        (problem.within(Budget::default()), f)
+    })?;
+    let f = f.map_err(|e| fit_error(py, &e))?;
     let fields = json(py, &fit::fit_json(&problem, &f))?;
     let scenario = problem.scenario(&f.x).map_err(|e| errors::scenario(py, &e))?;
     let prediction = match &problem.data {

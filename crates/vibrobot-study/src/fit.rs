@@ -36,7 +36,7 @@ use rayon::prelude::*;
 use serde_json::{json, Value as Json};
 use thiserror::Error;
 use vibrobot_core::spec::{self, Value};
-use vibrobot_core::{Budget, Trajectory};
+use vibrobot_core::{Budget, Options, Trajectory};
 use vibrobot_scenario::keys;
 use vibrobot_scenario::registry::Neighbours;
 use vibrobot_scenario::{Model, Scenario, ScenarioError};
@@ -371,6 +371,9 @@ pub struct FitProblem {
     pub data: Data,
     /// Name of the data in messages.
     pub origin: String,
+    /// Every run's budget (a cancel flag, a deadline; none by default, [`FitProblem::within`]):
+    /// once it is spent each run fails at its next step, and so does the fit.
+    pub budget: Budget,
 }
 
 impl FitProblem {
@@ -412,7 +415,7 @@ impl FitProblem {
         origin: &str,
         columns: &[&'static str],
     ) -> Result<FitProblem, FitError> {
-        let p = FitProblem { base, bounds, data, origin: origin.into() };
+        let p = FitProblem { base, bounds, data, origin: origin.into(), budget: Budget::default() };
         let (values, parameters) = (p.len(), p.bounds.len());
         if values <= parameters {
             return Err(FitError::TooShort { origin: origin.into(), values, parameters });
@@ -426,6 +429,16 @@ impl FitProblem {
             });
         }
         Ok(p)
+    }
+
+    /// The problem with every run bounded by `budget` (Ctrl-C's cancel flag, a deadline).
+    pub fn within(self, budget: Budget) -> FitProblem {
+        FitProblem { budget, ..self }
+    }
+
+    /// The integrator options of scenario `s` under the problem's budget.
+    fn options(&self, s: &Scenario) -> Options {
+        Options { budget: self.budget.clone(), ..s.options() }
     }
 
     /// Number of fitted values.
@@ -454,7 +467,7 @@ impl FitProblem {
     pub fn predict_trace(&self, trace: &Trace, x: &[f64]) -> Result<Vec<Vec<f64>>, PointError> {
         let s = self.scenario(x)?;
         let (model, _) = Model::from_scenario(&s)?;
-        let run = model.run_scenario(&s)?;
+        let run = model.run(s.t_end(), &self.options(&s), &s.record_options())?;
         let tr = &run.trajectory;
         Ok(trace
             .columns
@@ -493,14 +506,14 @@ impl FitProblem {
                     Some(t) => {
                         sf.set(keys::T_END.path, Value::Real(t))?;
                         let (model, _) = Model::from_scenario(&sf)?;
-                        Some(model.run_scenario(&sf)?.trajectory)
+                        Some(model.run(sf.t_end(), &self.options(&sf), &sf.record_options())?.trajectory)
                     }
                     None => None,
                 };
                 let steady = if group.clone().any(|p| p.measure == Measure::SteadyMeanSpeed) {
                     sf.set(keys::T_END.path, Value::Real(points::STEADY_T_MAX))?;
                     Some(
-                        steady_point(&sf, &StudyOptions::default(), &Budget::default())?
+                        steady_point(&sf, &StudyOptions::default(), &self.budget)?
                             .steady
                             .steady_mean_speed_m_s,
                     )
@@ -577,7 +590,8 @@ impl FitProblem {
             .collect();
         at.sort_by(f64::total_cmp);
         at.dedup();
-        let sens = model.parameter_sensitivity_at(&Neighbours::parameters(&near), &at, &s.options()).ok()?;
+        let sens =
+            model.parameter_sensitivity_at(&Neighbours::parameters(&near), &at, &self.options(&s)).ok()?;
         if sens.y.len() < at.len() {
             return None;
         }

@@ -318,7 +318,8 @@ def fit(
     ``data``: the trace, a CSV file (path) or columns (a dict or DataFrame of ``t`` in s
     and any of ``x1``, ``v1``, ``a1``, ``x2``, with optional weights ``w_x1``, ...); the run
     spans the trace. ``points``: reported points instead, a TOML or CSV file (path) as
-    ``vibrobot fit --points`` reads. Ctrl-C takes effect when the fit ends.
+    ``vibrobot fit --points`` reads. Ctrl-C stops the fit at its runs' next integrator step
+    and raises KeyboardInterrupt.
     """
     import os
 
