@@ -43,6 +43,8 @@ use vibrobot_scenario::{Model, Scenario, ScenarioError};
 
 use crate::sweep::{OptionError, StudyOptions};
 
+pub mod two_parameter;
+
 /// Settings of a continuation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ContinuationOptions {
@@ -325,7 +327,7 @@ pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Vec
     let e = tracer.eval(&u, multiple, &mut periods)?;
     let mut dir = DVector::zeros(m + 1);
     dir[m] = 1.0;
-    let t = tracer.tangent(&e.jac, &dir).ok_or(OrbitError::Singular)?;
+    let t = tangent(&e.jac, &dir).ok_or(OrbitError::Singular)?;
     let t = if t[m] < 0.0 { -t } else { t };
     let start = tracer.point(&u, &e, e.speed, Vec::new());
     let primary = tracer.follow(multiple, format!("period-{multiple}"), vec![start], u, e, t, None, periods);
@@ -347,15 +349,34 @@ pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Vec
 /// is not smooth, the usual end of a branch of a hybrid system.
 fn corrector_failed(points: &[BranchPoint]) -> String {
     let near = points.iter().rev().take(5).find(|p| p.labels.contains(&Label::EventSequence));
-    match near {
-        Some(p) => format!(
-            "the corrector did not converge next to the change of the event sequence at {}, where the \
-             map is not smooth; the branch is followed no further",
-            vibrobot_scenario::number::significant(p.parameter, 6)
+    failure_near(near.map(|p| vibrobot_scenario::number::significant(p.parameter, 6)), "branch")
+}
+
+/// [`corrector_failed`]'s words of a `what` (`branch`, `curve`), given where the nearby change
+/// of the event sequence is (if there is one): `at` names the place.
+fn failure_near(at: Option<String>, what: &str) -> String {
+    match at {
+        Some(at) => format!(
+            "the corrector did not converge next to the change of the event sequence at {at}, where the \
+             map is not smooth; the {what} is followed no further"
         ),
-        None => "the corrector did not converge even at the smallest step; the branch is followed no further"
-            .into(),
+        None => format!(
+            "the corrector did not converge even at the smallest step; the {what} is followed no further"
+        ),
     }
+}
+
+/// The unit null vector of the `k x (k + 1)` matrix `jac` (of a curve's defining equations)
+/// with a positive component along `prev`: the curve's tangent.
+fn tangent(jac: &DMatrix<f64>, prev: &DVector<f64>) -> Option<DVector<f64>> {
+    let k = jac.nrows();
+    let mut a = DMatrix::zeros(k + 1, k + 1);
+    a.view_mut((0, 0), (k, k + 1)).copy_from(jac);
+    a.row_mut(k).copy_from(&prev.transpose());
+    let mut b = DVector::zeros(k + 1);
+    b[k] = 1.0;
+    let t = a.lu().solve(&b)?;
+    Some(&t / t.norm())
 }
 
 /// What the continuation of any branch shares: the family, the settings, the unknowns' size.
@@ -406,18 +427,6 @@ impl Tracer<'_> {
                 .chain([(dadvance / period - speed * dperiod / period) * range]),
         );
         Ok(Eval { f, jac, map: ev, speed, speed_gradient })
-    }
-
-    /// The unit null vector of `[F_r F_q]` with a positive component along `prev`.
-    fn tangent(&self, jac: &DMatrix<f64>, prev: &DVector<f64>) -> Option<DVector<f64>> {
-        let m = self.m;
-        let mut a = DMatrix::zeros(m + 1, m + 1);
-        a.view_mut((0, 0), (m, m + 1)).copy_from(jac);
-        a.row_mut(m).copy_from(&prev.transpose());
-        let mut b = DVector::zeros(m + 1);
-        b[m] = 1.0;
-        let t = a.lu().solve(&b)?;
-        Some(&t / t.norm())
     }
 
     fn point(&self, u: &DVector<f64>, e: &Eval, speed: f64, labels: Vec<Label>) -> BranchPoint {
@@ -528,7 +537,7 @@ impl Tracer<'_> {
                 }
                 continue;
             };
-            let Some(mut t_new) = self.tangent(&ev.jac, &t) else {
+            let Some(mut t_new) = tangent(&ev.jac, &t) else {
                 stopped = Some(End::at(self.param(v[m]), "the tangent is singular here"));
                 break;
             };
@@ -615,28 +624,18 @@ impl Tracer<'_> {
         doubled
     }
 
-    /// The period-`2n` branch born at the period doubling of the period-`n` branch between
-    /// its points `a` and `b`.
-    ///
-    /// 1. The doubling: the root of `det(DP + I)` along the branch, by regula falsi (Illinois)
-    ///    in the parameter inside the bracket of the two points (Newton on the `n`-map at each
-    ///    trial parameter: `DP - I` is regular there, the multiplier being -1).
-    /// 2. The critical eigenvector `v`: the null vector of `DP + I` there (smallest singular
-    ///    vector). At `(r*, q*)` the `2n`-map's `[F_r F_q]` has a two-dimensional null space,
-    ///    the period-`n` tangent `t` and `(v, 0)`; the doubled branch leaves along
-    ///    `w = (v, 0) - ((v, 0) . t) t`.
-    /// 3. Its first point: the corrector from `u* + eps w` on the hyperplane normal to `w`
-    ///    (`eps = 1e-3 (1 + |r*|)`), rejected if it is the period-`n` orbit (its two section
-    ///    states `nT` apart coincide), the other side `-eps w` tried then.
-    /// 4. Then pseudo-arclength away from the doubling ([`Tracer::follow`]). The branch's first
-    ///    point is the doubling itself, labelled `period_doubling`.
-    fn switch(
+    /// The period doubling of the period-`n` branch between its points `a` and `b`: the
+    /// root of `det(DP + I)` along the branch, by regula falsi (Illinois) in the parameter
+    /// inside the bracket of the two points (Newton on the `n`-map at each trial parameter:
+    /// `DP - I` is regular there, the multiplier being -1), to `1e-10` in `q`. The point
+    /// `u* = (r*, q*)` and its evaluation.
+    fn doubling(
         &self,
         n: usize,
         a: &BranchPoint,
         b: &BranchPoint,
         periods: &mut f64,
-    ) -> Result<Branch, ContinuationError> {
+    ) -> Result<(DVector<f64>, Eval), ContinuationError> {
         let m = self.m;
         let u_of = |p: &BranchPoint| {
             DVector::from_iterator(
@@ -686,7 +685,31 @@ impl Tracer<'_> {
             }
             (q1, g1, u1, e1) = (q, g, u, e);
         }
-        let (ustar, estar) = (u1, e1);
+        Ok((u1, e1))
+    }
+
+    /// The period-`2n` branch born at the period doubling of the period-`n` branch between
+    /// its points `a` and `b`.
+    ///
+    /// 1. The doubling ([`Tracer::doubling`]).
+    /// 2. The critical eigenvector `v`: the null vector of `DP + I` there (smallest singular
+    ///    vector). At `(r*, q*)` the `2n`-map's `[F_r F_q]` has a two-dimensional null space,
+    ///    the period-`n` tangent `t` and `(v, 0)`; the doubled branch leaves along
+    ///    `w = (v, 0) - ((v, 0) . t) t`.
+    /// 3. Its first point: the corrector from `u* + eps w` on the hyperplane normal to `w`
+    ///    (`eps = 1e-3 (1 + |r*|)`), rejected if it is the period-`n` orbit (its two section
+    ///    states `nT` apart coincide), the other side `-eps w` tried then.
+    /// 4. Then pseudo-arclength away from the doubling ([`Tracer::follow`]). The branch's first
+    ///    point is the doubling itself, labelled `period_doubling`.
+    fn switch(
+        &self,
+        n: usize,
+        a: &BranchPoint,
+        b: &BranchPoint,
+        periods: &mut f64,
+    ) -> Result<Branch, ContinuationError> {
+        let m = self.m;
+        let (ustar, estar) = self.doubling(n, a, b, periods)?;
         let pd_param = self.param(ustar[m]);
         let svd = (&estar.map.jacobian + DMatrix::identity(m, m)).svd(false, true);
         let v_t = svd.v_t.expect("asked for V^T");
@@ -695,7 +718,7 @@ impl Tracer<'_> {
         w.rows_mut(0, m).copy_from(&v_t.row(k).transpose());
         let mut along = DVector::zeros(m + 1);
         along[m] = 1.0;
-        let t1 = self.tangent(&estar.jac, &along).ok_or(OrbitError::Singular)?;
+        let t1 = tangent(&estar.jac, &along).ok_or(OrbitError::Singular)?;
         w -= &t1 * w.dot(&t1);
         w /= w.norm();
 
@@ -715,7 +738,7 @@ impl Tracer<'_> {
             }
         }
         let (u, speed, e, dir) = start.ok_or(ContinuationError::NoDoubledOrbit { value: pd_param })?;
-        let t = self.tangent(&e.jac, &dir).ok_or(OrbitError::Singular)?;
+        let t = tangent(&e.jac, &dir).ok_or(OrbitError::Singular)?;
         let first = self.point(&u, &e, speed, Vec::new());
         let name = format!("period-{doubled} from {pd_param:.4}");
         let branch = self.follow(doubled, name, vec![pd_point, first], u, e, t, Some(n), *periods);

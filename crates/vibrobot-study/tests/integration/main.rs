@@ -5,6 +5,7 @@
 //! together; each module is one subject.
 
 mod continuation;
+mod curve;
 mod fit;
 mod optimize;
 mod planar_vs_multibody;
