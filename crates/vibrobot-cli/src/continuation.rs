@@ -1,4 +1,5 @@
-//! `vibrobot continue`: a periodic orbit followed in one parameter.
+//! `vibrobot continue`: a periodic orbit followed in one parameter, or its period doublings
+//! followed in two (`--follow period-doubling`).
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -10,6 +11,9 @@ use vibrobot_scenario::keys;
 use vibrobot_scenario::number::significant;
 use vibrobot_scenario::outdir::OutDir;
 use vibrobot_scenario::Scenario;
+use vibrobot_study::continuation::two_parameter::{
+    curves_csv, curves_figure, doubling_curves, period_map, CurveOptions,
+};
 use vibrobot_study::continuation::{
     branch_csv, branch_figure, continue_orbit, ContinuationError, ContinuationOptions,
 };
@@ -58,21 +62,34 @@ fn attractors(s: &Scenario, key: &str, start: f64, stop: f64, n: usize) -> Resul
 /// The settings of `vibrobot continue` besides the scenario and the range.
 pub struct Settings {
     pub multiple: Option<usize>,
-    pub max_step: f64,
+    /// Largest step (the default of each mode where not given).
+    pub max_step: Option<f64>,
     pub depth: usize,
-    /// Points of the figure's brute-force underlay.
-    pub underlay: usize,
+    /// Points of the figure's brute-force underlay (per side of the map with --follow).
+    pub underlay: Option<usize>,
 }
 
 pub fn run(
     path: &Path,
-    vary: &str,
+    vary: &[String],
+    follow: Option<&str>,
     sets: &[String],
     settings: &Settings,
     out: Option<PathBuf>,
 ) -> Result<()> {
+    let vary = match (vary, follow) {
+        ([one], None) => one,
+        (_, None) => bail!("--vary: {} ranges given; one, or two with --follow period-doubling", vary.len()),
+        ([a, b], Some("period-doubling")) => return curves(path, [a, b], sets, settings, out),
+        (_, Some("period-doubling")) => {
+            bail!("--follow period-doubling: needs two --vary ranges (the plane), {} given", vary.len())
+        }
+        (_, Some(other)) => bail!("--follow {other}: expected period-doubling"),
+    };
     let (key, start, stop) = range(vary)?;
     let Settings { multiple, max_step, depth, underlay } = *settings;
+    let max_step = max_step.unwrap_or(ContinuationOptions::new(&key, start, stop).max_step);
+    let underlay = underlay.unwrap_or(60);
     let opts =
         ContinuationOptions { multiple, max_step, depth, ..ContinuationOptions::new(&key, start, stop) }
             .checked()
@@ -120,4 +137,91 @@ pub fn run(
     }
     println!("  wrote {}", written.display());
     Ok(())
+}
+
+/// `vibrobot continue --follow period-doubling`: the period-doubling curves in the plane of the
+/// two ranges, `curves.csv` and `curves.png/.svg` over the brute-force period map.
+fn curves(
+    path: &Path,
+    vary: [&String; 2],
+    sets: &[String],
+    settings: &Settings,
+    out: Option<PathBuf>,
+) -> Result<()> {
+    let (k1, a1, b1) = range(vary[0])?;
+    let (k2, a2, b2) = range(vary[1])?;
+    if k1 == k2 {
+        bail!("--vary {}: the two ranges vary the same key", vary[1]);
+    }
+    for (spec, a, b) in [(vary[0], a1, b1), (vary[1], a2, b2)] {
+        if a == b {
+            bail!("--vary {spec}: the range is empty");
+        }
+    }
+    let defaults = CurveOptions::new(&k1, (a1, b1), &k2, (a2, b2));
+    let opts = CurveOptions {
+        first: ContinuationOptions { multiple: settings.multiple, ..defaults.first.clone() },
+        max_step: settings.max_step.unwrap_or(defaults.max_step),
+        ..defaults
+    }
+    .checked()
+    .map_err(crate::flags::setting)?;
+    let (s, model) = crate::files::load_lumped(path, sets)?;
+    let started = Instant::now();
+    let found = match doubling_curves(&s, &opts) {
+        Err(ContinuationError::NoPeriod { key, value, what }) => {
+            bail!("continuation failed: the motion from rest at {key} = {value} is {what}: give --multiple n")
+        }
+        found => found.context("continuation failed")?,
+    };
+    let elapsed = started.elapsed();
+    let n = settings.underlay.unwrap_or(30);
+    let map = if n == 0 { None } else { Some(period_map(&s, [&k1, &k2], [(a1, b1), (a2, b2)], n)?) };
+    let stem = path.file_stem().map_or("run".into(), |x| x.to_string_lossy().into_owned());
+    let target = out.unwrap_or_else(|| default_out(path, Some("continue"), sets));
+    let dir = OutDir::create(&target).with_context(|| format!("creating {}", target.display()))?;
+    fs::write(dir.path("curves.csv"), curves_csv(&found.curves, [&k1, &k2], model.relative_names()))?;
+    let title = format!("Period-doubling curves ({stem})");
+    curves_figure(&dir.path("curves"), &title, [&k1, &k2], &found.curves, map.as_ref())?;
+    let written = dir.commit()?;
+    let points: usize = found.curves.iter().map(|c| c.points.len()).sum();
+    let periods: f64 =
+        found.branch.periods_simulated + found.curves.iter().map(|c| c.periods_simulated).sum::<f64>();
+    println!(
+        "{} period-doubling curve(s) from the {} branch in {k1} = {a1}..{b1} at {k2} = {}: {points} points in \
+         {:.2} s ({periods:.0} periods simulated)",
+        found.curves.len(),
+        found.branch.name,
+        short(found.second_start),
+        elapsed.as_secs_f64(),
+    );
+    let at = |p: [f64; 2]| format!("{k1} = {}, {k2} = {}", short(p[0]), short(p[1]));
+    for c in &found.curves {
+        println!("{}: {} points ({:.0} periods)", c.name, c.points.len(), c.periods_simulated);
+        for p in c.points.iter().filter(|p| !p.labels.is_empty()) {
+            let labels: Vec<&str> = p.labels.iter().map(|l| l.name()).collect();
+            println!("  {}: {}", at(p.parameters), labels.join(", "));
+        }
+        for end in &c.ends {
+            println!("  ends at {}: {}", at(end.parameters), end.reason);
+        }
+    }
+    if let Some(map) = &map {
+        println!(
+            "  period map under the curves: {n} x {n} runs from rest ({} periodic)",
+            map.periods.iter().flatten().count()
+        );
+    }
+    println!("  wrote {}", written.display());
+    Ok(())
+}
+
+/// `v` to 6 significant digits without trailing zeros (`0.009`, `5.83065`).
+fn short(v: f64) -> String {
+    let s = significant(v, 6);
+    if s.contains('.') && !s.contains('e') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
 }

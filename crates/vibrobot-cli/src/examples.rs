@@ -36,7 +36,9 @@ Examples:
 pub const CONTINUE: &str = "\
 Examples:
   vibrobot continue scenarios/solenoid_damped.toml --vary excitation.frequency_hz=3:7   # branch, bifurcations
-  vibrobot continue scenarios/solenoid_damped.toml --vary robot.delta0=0.006:0.012 --max-step 0.01";
+  vibrobot continue scenarios/solenoid_damped.toml --vary robot.delta0=0.006:0.012 --max-step 0.01
+  vibrobot continue scenarios/solenoid_damped.toml --vary excitation.frequency_hz=2:12 \
+    --vary robot.delta0=0.002:0.02 --follow period-doubling   # period-1/period-2 borders";
 
 pub const STEADY: &str = "\
 Examples:

@@ -80,26 +80,32 @@ enum Command {
     Continue {
         /// Scenario file (TOML); the orbit starts from the attractor at START.
         scenario: PathBuf,
-        /// The parameter and its range: KEY=START:STOP.
-        #[arg(long, value_name = "KEY=START:STOP")]
-        vary: String,
+        /// The parameter and its range: KEY=START:STOP; twice, with `--follow period-doubling`,
+        /// the plane of two parameters.
+        #[arg(long, value_name = "KEY=START:STOP", required = true)]
+        vary: Vec<String>,
+        /// In the plane of the two --vary ranges, follow the curves of the period doublings the
+        /// continuation in the first finds at the second's scenario value: `period-doubling`.
+        #[arg(long, value_name = "WHAT")]
+        follow: Option<String>,
         /// Override a scenario value (repeatable).
         #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
         set: Vec<String>,
         /// Period multiple n of the orbit [default: the period the simulation finds at START].
         #[arg(long)]
         multiple: Option<usize>,
-        /// Largest arclength step, as a fraction of the range.
-        #[arg(long, default_value_t = 0.005)]
-        max_step: f64,
+        /// Largest arclength step, as a fraction of the range [default: 0.005; along a curve of
+        /// --follow, 0.02 of the box's sides].
+        #[arg(long)]
+        max_step: Option<f64>,
         /// Doublings the branch switching follows: 1 switches at the primary branch's period
         /// doublings only, 3 follows the cascade to period 8n.
         #[arg(long, default_value_t = 3, value_name = "N")]
         depth: usize,
         /// Points of the brute-force sweep (attractors from rest) drawn under the branches in
-        /// branch.png; 0: none.
-        #[arg(long, default_value_t = 60, value_name = "N")]
-        underlay: usize,
+        /// branch.png; 0: none [default: 60; with --follow, an N x N period map under curves.png, 30].
+        #[arg(long, value_name = "N")]
+        underlay: Option<usize>,
         /// Output directory [default: out/<scenario>-continue, with +KEY=VALUE appended for each --set].
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
@@ -207,9 +213,9 @@ fn main() -> ExitCode {
         Command::Orbit { scenario, set, multiple, tol, out } => {
             orbit::orbit(&scenario, &set, multiple, tol, out)
         }
-        Command::Continue { scenario, vary, set, multiple, max_step, depth, underlay, out } => {
+        Command::Continue { scenario, vary, follow, set, multiple, max_step, depth, underlay, out } => {
             let settings = continuation::Settings { multiple, max_step, depth, underlay };
-            continuation::run(&scenario, &vary, &set, &settings, out)
+            continuation::run(&scenario, &vary, follow.as_deref(), &set, &settings, out)
         }
         Command::Sweep { merge: Some(SweepCommand::Merge { parts, out }), .. } => study::merge(&parts, &out),
         Command::Sweep { args, .. } => study::sweep(&args),

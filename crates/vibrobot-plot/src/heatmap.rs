@@ -43,12 +43,26 @@ pub struct Map<'a> {
     pub values: &'a [Option<f64>],
 }
 
+/// A curve drawn over a map as a line, in its own colour, named in the legend.
+pub struct Overlay<'a> {
+    /// Its legend entry.
+    pub label: &'a str,
+    /// Its points `(x, y)`, in order along it.
+    pub points: &'a [(f64, f64)],
+}
+
 struct Heatmap<'a> {
     title: &'a str,
     map: &'a Map<'a>,
     /// Points drawn as a line with markers over the map (an optimiser's path), last one ringed.
     path: &'a [(f64, f64)],
+    /// Curves drawn over the map.
+    curves: &'a [Overlay<'a>],
 }
+
+/// The colours of the curves over a map: clear of the ramp's blues, greens and yellow.
+const OVERLAY_COLOURS: [RGBColor; 4] =
+    [RGBColor(213, 94, 0), RGBColor(204, 121, 167), RGBColor(255, 255, 255), RGBColor(0, 0, 0)];
 
 /// Cell edges around sorted centres (midpoints, extended at both ends).
 fn edges(c: &[f64]) -> Vec<f64> {
@@ -83,6 +97,9 @@ impl Figure for Heatmap<'_> {
                 colour: ink.to_rgba(),
             });
             entries.push(Entry { label: "best (ringed)", style: Style::Markers, colour: ink.to_rgba() });
+        }
+        for (c, colour) in self.curves.iter().zip(OVERLAY_COLOURS.iter().cycle()) {
+            entries.push(Entry { label: c.label, style: Style::Line, colour: colour.to_rgba() });
         }
         let root = if entries.is_empty() {
             root
@@ -139,6 +156,16 @@ impl Figure for Heatmap<'_> {
                 ])
                 .map_err(msg)?;
         }
+        for (c, colour) in self.curves.iter().zip(OVERLAY_COLOURS.iter().cycle()) {
+            // A dark or light casing, so that the line stands out on every colour of the ramp.
+            let casing = if *colour == WHITE { BLACK } else { WHITE };
+            chart
+                .draw_series(LineSeries::new(c.points.iter().copied(), casing.stroke_width(6)))
+                .map_err(msg)?;
+            chart
+                .draw_series(LineSeries::new(c.points.iter().copied(), colour.stroke_width(3)))
+                .map_err(msg)?;
+        }
 
         let mut cb = ChartBuilder::on(&bar)
             .margin_top(12)
@@ -185,10 +212,26 @@ pub fn heatmap_with_path(
     map: &Map,
     path: &[(f64, f64)],
 ) -> Result<Vec<PathBuf>, PlotError> {
+    draw(stem, &Heatmap { title, map, path, curves: &[] })
+}
+
+/// Writes `STEM.png` and `STEM.svg`: the map with a colour bar, and `curves` drawn over it, each
+/// in its own colour and named in the legend.
+pub fn heatmap_with_curves(
+    stem: &Path,
+    title: &str,
+    map: &Map,
+    curves: &[Overlay],
+) -> Result<Vec<PathBuf>, PlotError> {
+    draw(stem, &Heatmap { title, map, path: &[], curves })
+}
+
+fn draw(stem: &Path, figure: &Heatmap) -> Result<Vec<PathBuf>, PlotError> {
+    let map = figure.map;
     if map.xs.is_empty() || map.ys.is_empty() || map.values.len() != map.xs.len() * map.ys.len() {
         return Err(PlotError { path: stem.to_path_buf(), message: "grid and values do not match".into() });
     }
-    both(stem, (1200, 900), &Heatmap { title, map, path })
+    both(stem, (1200, 900), figure)
 }
 
 #[cfg(test)]

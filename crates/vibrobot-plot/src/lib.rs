@@ -39,7 +39,7 @@ use plotters::style::{register_font, FontStyle};
 use thiserror::Error;
 
 pub use energy::{energy, Account};
-pub use heatmap::{heatmap, heatmap_with_path, Map};
+pub use heatmap::{heatmap, heatmap_with_curves, heatmap_with_path, Map, Overlay};
 pub use kinematics::{kinematics, Series};
 pub use marker::Marker;
 pub use scatter::{scatter, Panel};

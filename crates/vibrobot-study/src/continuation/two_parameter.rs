@@ -215,6 +215,7 @@ pub fn doubling_curves(base: &Scenario, opts: &CurveOptions) -> Result<DoublingC
         base,
         keys: [&first.key, &opts.second],
         start: [first.start, a2],
+        stop: [first.stop, b2],
         range: [range1, b2 - a2],
         m,
         n,
@@ -299,6 +300,8 @@ struct Plane<'a> {
     base: &'a Scenario,
     keys: [&'a str; 2],
     start: [f64; 2],
+    stop: [f64; 2],
+    /// `stop - start`.
     range: [f64; 2],
     /// Size of the relative state.
     m: usize,
@@ -311,8 +314,8 @@ impl Plane<'_> {
     /// The keys' values at `u` (the ends of the ranges exactly at `q = 0` and `q = 1`).
     fn params(&self, u: &DVector<f64>) -> [f64; 2] {
         let at = |k: usize| {
-            let (a, q) = (self.start[k], u[self.m + k]);
-            a * (1.0 - q) + (a + self.range[k]) * q
+            let q = u[self.m + k];
+            self.start[k] * (1.0 - q) + self.stop[k] * q
         };
         [at(0), at(1)]
     }
@@ -617,4 +620,103 @@ pub fn curves_csv(curves: &[DoublingCurve], keys: [&str; 2], relative_names: &[&
         }
     }
     String::from_utf8(w.into_inner().expect("flushing to memory")).expect("CSV of UTF-8 fields")
+}
+
+/// The period of the motion from rest over an `n x n` grid of the box: the brute-force picture
+/// the curves are drawn over.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PeriodMap {
+    /// The first key's grid values.
+    pub xs: Vec<f64>,
+    /// The second key's grid values.
+    pub ys: Vec<f64>,
+    /// `periods[iy * xs.len() + ix]`: the period multiple at `(xs[ix], ys[iy])`; `None` where
+    /// the motion is not periodic, undecided or the run failed.
+    pub periods: Vec<Option<f64>>,
+}
+
+/// The [`PeriodMap`] of `base` over `n` (at least 1) values of each of `keys` in `ranges`
+/// (inclusive, evenly spaced): one steady-state run from rest per point ([`crate::sweep::Study`], in parallel,
+/// with the default steady-state settings and the scenario's time limit).
+pub fn period_map(
+    base: &Scenario,
+    keys: [&str; 2],
+    ranges: [(f64, f64); 2],
+    n: usize,
+) -> Result<PeriodMap, crate::sweep::StudyError> {
+    let axis = |k: usize| {
+        let (a, b) = ranges[k];
+        let values =
+            (0..n).map(|i| if n == 1 { a } else { a + (b - a) * i as f64 / (n - 1) as f64 }).collect();
+        crate::grid::Axis { key: keys[k].to_string(), values }
+    };
+    let grid = crate::grid::Grid { axes: vec![axis(0), axis(1)] };
+    let study = crate::sweep::Study::of_scenario(
+        base.clone(),
+        "the continued scenario",
+        grid,
+        crate::sweep::StudyOptions::default(),
+    )?;
+    let (xs, ys) = (study.grid.axes[0].values.clone(), study.grid.axes[1].values.clone());
+    let indices: Vec<usize> = (0..study.grid.len()).collect();
+    let mut periods = vec![None; xs.len() * ys.len()];
+    // Rows come in grid order, the first key slowest.
+    for row in study.run(&indices, &std::sync::atomic::AtomicBool::new(false), &|| {}) {
+        if let Ok(p) = &row.outcome {
+            if let vibrobot_core::steady::Periodicity::Periodic(k) = p.steady.periodicity {
+                periods[(row.index % ys.len()) * xs.len() + row.index / ys.len()] = Some(k as f64);
+            }
+        }
+    }
+    Ok(PeriodMap { xs, ys, periods })
+}
+
+/// `STEM.png/.svg`: the curves in the plane of `keys`, each in its own colour, over `map` (or
+/// alone on plain axes without one).
+pub fn curves_figure(
+    stem: &std::path::Path,
+    title: &str,
+    keys: [&str; 2],
+    curves: &[DoublingCurve],
+    map: Option<&PeriodMap>,
+) -> Result<Vec<std::path::PathBuf>, vibrobot_plot::PlotError> {
+    let (x_label, y_label) = (crate::figure::key_label(keys[0]), crate::figure::key_label(keys[1]));
+    let points: Vec<Vec<(f64, f64)>> = curves
+        .iter()
+        .map(|c| c.points.iter().map(|p| (p.parameters[0], p.parameters[1])).collect())
+        .collect();
+    let labels: Vec<String> = curves.iter().map(|c| format!("period doubling: {}", c.name)).collect();
+    match map {
+        Some(map) => {
+            let overlays: Vec<vibrobot_plot::Overlay> = labels
+                .iter()
+                .zip(&points)
+                .map(|(label, points)| vibrobot_plot::Overlay { label, points })
+                .collect();
+            let m = vibrobot_plot::Map {
+                x_label: &x_label,
+                y_label: &y_label,
+                value_label: "period n of the motion from rest (sweep)",
+                missing: "not periodic, undecided or failed (sweep)",
+                xs: &map.xs,
+                ys: &map.ys,
+                values: &map.periods,
+            };
+            vibrobot_plot::heatmap_with_curves(stem, title, &m, &overlays)
+        }
+        None => {
+            let xy: Vec<(Vec<f64>, Vec<f64>)> = points.iter().map(|p| p.iter().copied().unzip()).collect();
+            let lines: Vec<vibrobot_plot::Curve> = labels
+                .iter()
+                .zip(&xy)
+                .map(|(label, (x, y))| vibrobot_plot::Curve {
+                    label: label.clone(),
+                    x,
+                    y,
+                    style: vibrobot_plot::Style::Line,
+                })
+                .collect();
+            vibrobot_plot::xy(stem, title, &x_label, &y_label, &lines, vibrobot_plot::Scale::default())
+        }
+    }
 }
