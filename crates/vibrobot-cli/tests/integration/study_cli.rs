@@ -270,3 +270,62 @@ fn continue_follows_the_branch_and_labels_the_period_doubling() {
         .unwrap();
     assert!(String::from_utf8_lossy(&bad.stderr).contains("expected KEY=START:STOP"));
 }
+
+#[test]
+fn continue_follows_period_doublings_in_two_parameters() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("curves");
+    let sc = scenario("solenoid_damped.toml");
+    let (f, gap) = ("excitation.frequency_hz=2:12", "robot.delta0=0.006:0.012");
+    let o = ok(&["continue", &sc, "--vary", f, "--vary", gap, "--follow", "period-doubling"]
+        .into_iter()
+        .chain(["--underlay", "4", "--out", p(&out)])
+        .collect::<Vec<_>>());
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("2 period-doubling curve(s) from the period-1 branch"), "{text}");
+    let csv = fs::read_to_string(out.join("curves.csv")).unwrap();
+    assert!(csv.starts_with(
+        "curve,excitation.frequency_hz,robot.delta0,section_v1,section_d,section_v2,multiplier_re,multiplier_im,\
+         multiplier_distance,test_function,events,label\n"
+    ));
+    let at_gap: Vec<f64> = csv
+        .lines()
+        .skip(1)
+        .filter(|l| l.split(',').nth(2) == Some("0.009"))
+        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(at_gap.len(), 2, "each curve starts at the scenario's gap: {csv}");
+    assert!((at_gap[0] - 5.8306).abs() < 1e-4 && (at_gap[1] - 11.1858).abs() < 1e-4, "{at_gap:?}");
+    assert!(out.join("curves.png").exists() && out.join("curves.svg").exists());
+    // Bad input names the flag and value, and writes nothing.
+    for (args, says) in [
+        (
+            vec!["--vary", f, "--vary", gap],
+            "--vary: 2 ranges given; one, or two with --follow period-doubling",
+        ),
+        (
+            vec!["--vary", f, "--follow", "period-doubling"],
+            "--follow period-doubling: needs two --vary ranges",
+        ),
+        (vec!["--vary", f, "--vary", gap, "--follow", "folds"], "--follow folds: expected period-doubling"),
+        (vec!["--vary", f, "--vary", "robot.delta0=0.01:0.01", "--follow", "period-doubling"], "is empty"),
+        (
+            vec!["--vary", f, "--vary", "robot.nope=1:2", "--follow", "period-doubling"],
+            "no such key `robot.nope`",
+        ),
+        (
+            vec!["--vary", f, "--vary", gap, "--follow", "period-doubling", "--max-step", "2"],
+            "--max-step 2: must be",
+        ),
+    ] {
+        let bad_out = tmp.path().join("bad");
+        let o = vibrobot(&[&["continue", &sc][..], &args, &["--out", p(&bad_out)]].concat());
+        assert!(!o.status.success());
+        assert!(
+            String::from_utf8_lossy(&o.stderr).contains(says),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(!bad_out.exists(), "{args:?} wrote {}", bad_out.display());
+    }
+}
