@@ -56,6 +56,10 @@ take out/orbit/orbit-phase.png orbit_phase.png
 v continue scenarios/solenoid_damped.toml --vary excitation.frequency_hz=2:12 \
   --set simulation.t_end_s=200 --out out/continue
 take out/continue/branch.png continuation.png
+v continue scenarios/solenoid_damped.toml --vary excitation.frequency_hz=2:12 \
+  --vary robot.delta0=0.002:0.02 --follow period-doubling --underlay 60 \
+  --set simulation.t_end_s=200 --out out/curves
+take out/curves/curves.png continuation_curves.png
 v optimize scenarios/solenoid_damped.toml --vary excitation.frequency_hz=2:12 \
   --vary robot.delta0=0.002:0.02 --objective max:steady_mean_speed_m_s \
   --constraint 'max_accel_m_s2<=40' --seed 1 --evaluations 1000 --out out/optimize

@@ -112,6 +112,8 @@ impl Figure for Heatmap<'_> {
         let finite = m.values.iter().flatten().copied().filter(|v| v.is_finite());
         let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
         let (lo, hi) = if lo.is_finite() { (lo, if hi > lo { hi } else { lo + 1.0 }) } else { (0.0, 1.0) };
+        // Counts (a period multiple) label the colour bar at whole numbers only.
+        let integers = m.values.iter().flatten().all(|v| v.fract() == 0.0);
         let (ex, ey) = (edges(m.xs), edges(m.ys));
         let (x_span, y_span) = (ex[ex.len() - 1] - ex[0], ey[ey.len() - 1] - ey[0]);
         let mut chart = ChartBuilder::on(&main)
@@ -183,7 +185,13 @@ impl Figure for Heatmap<'_> {
             .disable_x_axis()
             .set_tick_mark_size(LabelAreaPosition::Right, 5)
             .y_desc(m.value_label)
-            .y_label_formatter(&|v| tick(*v, hi - lo))
+            .y_label_formatter(&|v| {
+                if integers && v.fract() != 0.0 {
+                    String::new()
+                } else {
+                    tick(*v, hi - lo)
+                }
+            })
             .label_style(("sans-serif", 14))
             .axis_desc_style(("sans-serif", 16))
             .draw()

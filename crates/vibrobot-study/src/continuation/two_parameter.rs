@@ -671,8 +671,8 @@ pub fn period_map(
     Ok(PeriodMap { xs, ys, periods })
 }
 
-/// `STEM.png/.svg`: the curves in the plane of `keys`, each in its own colour, over `map` (or
-/// alone on plain axes without one).
+/// `STEM.png/.svg`: the curves in the plane of `keys`, each in its own colour, over `map` (its
+/// colour `log2 n` of the period `n`), or alone on plain axes without one.
 pub fn curves_figure(
     stem: &std::path::Path,
     title: &str,
@@ -693,14 +693,16 @@ pub fn curves_figure(
                 .zip(&points)
                 .map(|(label, points)| vibrobot_plot::Overlay { label, points })
                 .collect();
+            // log2 n: periods 1, 2, 4 and 8 evenly apart on the colour ramp.
+            let values: Vec<Option<f64>> = map.periods.iter().map(|n| n.map(f64::log2)).collect();
             let m = vibrobot_plot::Map {
                 x_label: &x_label,
                 y_label: &y_label,
-                value_label: "period n of the motion from rest (sweep)",
+                value_label: "log₂ n, n the period of the motion from rest (sweep)",
                 missing: "not periodic, undecided or failed (sweep)",
                 xs: &map.xs,
                 ys: &map.ys,
-                values: &map.periods,
+                values: &values,
             };
             vibrobot_plot::heatmap_with_curves(stem, title, &m, &overlays)
         }
