@@ -30,12 +30,12 @@
 //! From a point `u` with unit tangent `t` (the null vector of `J`), the predictor
 //! `u + sigma t`, bent by the curve's curvature as on a branch, with `sigma = ds /
 //! max(|(t_q1, t_q2)|, 0.1)` (`ds` a step in the box's plane), is corrected by Newton on
-//! `(F, g, t . (u - u_pred)) = 0` with `g`'s row of `J` from the last curve point (a chord in
-//! that row only; `F`'s rows are exact at every iteration), so one corrector iteration is one
-//! run. It stops when `|F|` and `|g|` are below `tol (1 + |r|)`, or when its step is below
-//! `step_tol (1 + |r|)` (the point is then evaluated once more, so that its multipliers are its
-//! own). Step control as on a branch: `ds` grows by 1.3 after a corrector of at most 3
-//! iterations and halves after a failed one.
+//! `(F, g, t . (u - u_pred)) = 0` with `g`'s row of `J` from the last curve point, updated by
+//! Broyden's rule after each iteration (`F`'s rows are exact at every iteration), so one
+//! corrector iteration is one run. It stops when `|F| <= tol (1 + |r|)` and
+//! `|g| <= 1e-8 (1 + |r|)`, so a point's multipliers are its own run's. Step control as on a
+//! branch: `ds` grows by 1.3 after a corrector of at most 3 iterations and halves after a
+//! failed one (at most 10 iterations).
 //!
 //! Start: the one-parameter continuation in `p1` over its range at `p2 = p2_0` (the scenario's
 //! value of `p2`, or `a2` where that lies outside the range), without branch switching. Each
@@ -69,8 +69,8 @@ use crate::sweep::OptionError;
 #[derive(Debug, Clone, PartialEq)]
 pub struct CurveOptions {
     /// The one-parameter continuation in the first key over its range (`start..stop`: the box's
-    /// first side) that finds the doublings; its `multiple`, `tol`, `step_tol` and `max_points`
-    /// (per half of a curve) serve the curves too. Its branch switching is not used.
+    /// first side) that finds the doublings; its `multiple`, `tol` and `max_points` (per half
+    /// of a curve) serve the curves too. Its branch switching is not used.
     pub first: ContinuationOptions,
     /// The second key.
     pub second: String,
@@ -311,11 +311,15 @@ struct Plane<'a> {
 }
 
 impl Plane<'_> {
-    /// The keys' values at `u` (the ends of the ranges exactly at `q = 0` and `q = 1`).
+    /// The keys' values at `u` (the range's stop exactly at `q = 1`).
     fn params(&self, u: &DVector<f64>) -> [f64; 2] {
         let at = |k: usize| {
             let q = u[self.m + k];
-            self.start[k] * (1.0 - q) + self.stop[k] * q
+            if q == 1.0 {
+                self.stop[k]
+            } else {
+                self.start[k] + q * self.range[k]
+            }
         };
         [at(0), at(1)]
     }

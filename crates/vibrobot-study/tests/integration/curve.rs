@@ -52,7 +52,11 @@ fn curves_pass_through_the_one_parameter_doublings() {
     let curves = curves();
     assert_eq!(curves.len(), doublings.len(), "one curve per doubling of the period-1 branch");
     for (c, f) in curves.iter().zip(&doublings) {
-        let at = c.points.iter().find(|p| p.parameters[1] == 0.009).expect("a point at the scenario's gap");
+        let at = c
+            .points
+            .iter()
+            .find(|p| (p.parameters[1] - 0.009).abs() <= 1e-15)
+            .expect("a point at the scenario's gap");
         assert!((at.parameters[0] - f).abs() <= 1e-5, "{}: {} Hz against {f} Hz", c.name, at.parameters[0]);
         assert_eq!(c.ends.len(), 2);
         for end in &c.ends {
@@ -93,39 +97,32 @@ fn curves_follow_the_brute_force_period_border() {
     let curves = curves();
     let c = &curves[0];
     for gap in [0.005, 0.012, 0.018] {
-        {
-            let f = frequency_at(c, gap).expect("the curve crosses the box");
-            let mut s = damped(300.0);
-            s.set(GAP, Value::Real(gap)).unwrap();
-            let spec = format!("{F}={}:{}:21", f - 10.0 * h, f + 10.0 * h);
-            let grid = Grid::parse(&[spec], false).unwrap();
-            let options = StudyOptions { state_tol: 1e-8, ..StudyOptions::default() };
-            let study = Study::of_scenario(s, "the damped solenoid", grid, options).unwrap();
-            let indices: Vec<usize> = (0..study.grid.len()).collect();
-            // Period 1 or not; undecided points left out.
-            let decided: Vec<(f64, bool)> = study
-                .run(&indices, &AtomicBool::new(false), &|| {})
-                .into_iter()
-                .filter_map(|row| match row.outcome.ok()?.steady.periodicity {
-                    Periodicity::Periodic(n) => Some((row.values[0], n == 1)),
-                    Periodicity::NotPeriodic => Some((row.values[0], false)),
-                    Periodicity::Undecided => None,
-                })
-                .collect();
-            let changes: Vec<(f64, f64)> =
-                decided.windows(2).filter(|w| w[0].1 != w[1].1).map(|w| (w[0].0, w[1].0)).collect();
-            assert_eq!(
-                changes.len(),
-                1,
-                "{} at gap {gap}: period changes {changes:?} in {decided:?}",
-                c.name
-            );
-            let (lo, hi) = changes[0];
-            assert!(
-                f >= lo - h && f <= hi + h,
-                "{} at gap {gap}: the curve at {f} Hz, the brute-force border between {lo} and {hi} Hz",
-                c.name
-            );
-        }
+        let f = frequency_at(c, gap).expect("the curve crosses the box");
+        let mut s = damped(300.0);
+        s.set(GAP, Value::Real(gap)).unwrap();
+        let spec = format!("{F}={}:{}:21", f - 10.0 * h, f + 10.0 * h);
+        let grid = Grid::parse(&[spec], false).unwrap();
+        let options = StudyOptions { state_tol: 1e-8, ..StudyOptions::default() };
+        let study = Study::of_scenario(s, "the damped solenoid", grid, options).unwrap();
+        let indices: Vec<usize> = (0..study.grid.len()).collect();
+        // Period 1 or not; undecided points left out.
+        let decided: Vec<(f64, bool)> = study
+            .run(&indices, &AtomicBool::new(false), &|| {})
+            .into_iter()
+            .filter_map(|row| match row.outcome.ok()?.steady.periodicity {
+                Periodicity::Periodic(n) => Some((row.values[0], n == 1)),
+                Periodicity::NotPeriodic => Some((row.values[0], false)),
+                Periodicity::Undecided => None,
+            })
+            .collect();
+        let changes: Vec<(f64, f64)> =
+            decided.windows(2).filter(|w| w[0].1 != w[1].1).map(|w| (w[0].0, w[1].0)).collect();
+        assert_eq!(changes.len(), 1, "{} at gap {gap}: period changes {changes:?} in {decided:?}", c.name);
+        let (lo, hi) = changes[0];
+        assert!(
+            f >= lo - h && f <= hi + h,
+            "{} at gap {gap}: the curve at {f} Hz, the brute-force border between {lo} and {hi} Hz",
+            c.name
+        );
     }
 }
