@@ -39,9 +39,10 @@
 //!
 //! Start: the one-parameter continuation in `p1` over its range at `p2 = p2_0` (the scenario's
 //! value of `p2`, or `a2` where that lies outside the range), without branch switching. Each
-//! period doubling of its primary branch, located there ([`Tracer::doubling`]), is corrected
-//! onto the curve at fixed `p2 = p2_0`, then followed towards both ends of `p2`'s range (the one
-//! into the box where `p2_0` is an end). Each half ends at the box's edge (its last point placed
+//! period doubling of its primary branch, located there (regula falsi on `det(DP + I)`, as for
+//! the branch switching of [`super::continue_orbit`]), is corrected onto the curve at fixed
+//! `p2 = p2_0`, then followed towards both ends of `p2`'s range (the one into the box where
+//! `p2_0` is an end). Each half ends at the box's edge (its last point placed
 //! on the edge), where the corrector fails even at the smallest step (next to a change of the
 //! event sequence the map is not smooth: a doubling meeting a grazing, say), or after
 //! `max_points` points.
@@ -724,5 +725,29 @@ pub fn curves_figure(
                 .collect();
             vibrobot_plot::xy(stem, title, &x_label, &y_label, &lines, vibrobot_plot::Scale::default())
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `g` is zero exactly at a singular `A`, of the scale of its smallest singular value
+    /// nearby, and `-w^T A_z v` is its derivative.
+    #[test]
+    fn the_bordered_test_function_vanishes_where_dp_plus_i_is_singular() {
+        let a = |s: f64| DMatrix::from_row_slice(3, 3, &[s, 0.0, 0.0, 0.3, 2.0, 0.5, 0.1, 0.0, 1.5]);
+        let borders = Borders::of(&a(1e-3));
+        assert!(borders.test(&a(0.0)).unwrap().abs() <= 1e-3 * 1e-3, "{:?}", borders.test(&a(0.0)));
+        let (g, h) = (borders.test(&a(1e-3)).unwrap(), 1e-7);
+        let sigma = a(1e-3).singular_values().min();
+        assert!((g.abs() - sigma).abs() <= 0.01 * sigma, "g = {g}, smallest singular value {sigma}");
+        let (v, _) = bordered(&a(1e-3), &borders.b, &borders.c).unwrap();
+        let (w, _) = bordered(&a(1e-3).transpose(), &borders.c, &borders.b).unwrap();
+        let mut da = DMatrix::zeros(3, 3);
+        da[(0, 0)] = 1.0;
+        let formula = -w.dot(&(da * &v));
+        let difference = (borders.test(&a(1e-3 + h)).unwrap() - g) / h;
+        assert!((formula - difference).abs() <= 1e-5 * difference.abs(), "{formula} against {difference}");
     }
 }
