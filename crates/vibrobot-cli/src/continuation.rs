@@ -206,6 +206,9 @@ fn curves(
             println!("  ends at {}: {}", at(end.parameters), end.reason);
         }
     }
+    for why in &found.failures {
+        println!("  {why}");
+    }
     if let Some(map) = &map {
         println!(
             "  period map under the curves: {n} x {n} runs from rest ({} periodic)",

@@ -41,8 +41,8 @@
 //! value of `p2`, or `a2` where that lies outside the range), without branch switching. Each
 //! period doubling of its primary branch, located there (regula falsi on `det(DP + I)`, as for
 //! the branch switching of [`super::continue_orbit`]), is corrected onto the curve at fixed
-//! `p2 = p2_0`, then followed towards both ends of `p2`'s range (the one into the box where
-//! `p2_0` is an end). Each half ends at the box's edge (its last point placed
+//! `p2 = p2_0` (a doubling where that fails is reported in [`DoublingCurves::failures`]), then
+//! followed towards both ends of `p2`'s range (the one into the box where `p2_0` is an end). Each half ends at the box's edge (its last point placed
 //! on the edge), where the corrector fails even at the smallest step (next to a change of the
 //! event sequence the map is not smooth: a doubling meeting a grazing, say), or after
 //! `max_points` points.
@@ -175,6 +175,8 @@ pub struct DoublingCurves {
     pub branch: Branch,
     /// One curve per period doubling of that branch, in the branch's order.
     pub curves: Vec<DoublingCurve>,
+    /// The doublings of the branch where no curve could start, and why.
+    pub failures: Vec<String>,
 }
 
 /// Forward-difference step of `A_z`, in `q` (and in `r` relative to `1 + |r|`).
@@ -223,16 +225,22 @@ pub fn doubling_curves(base: &Scenario, opts: &CurveOptions) -> Result<DoublingC
         opts,
     };
     let q2_0 = (p2_0 - a2) / (b2 - a2);
-    let mut curves = Vec::new();
+    let (mut curves, mut failures) = (Vec::new(), Vec::new());
     for i in (1..branch.points.len()).filter(|&i| branch.points[i].labels.contains(&Label::PeriodDoubling)) {
         let mut periods = 0.0;
-        let (ustar, _) = tracer.doubling(n, &branch.points[i - 1], &branch.points[i], &mut periods)?;
-        let u0 = DVector::from_iterator(m + 2, ustar.iter().copied().chain([q2_0]));
-        let mut curve = plane.curve(u0, &mut periods)?;
-        curve.periods_simulated = periods;
-        curves.push(curve);
+        let (a, b) = (&branch.points[i - 1], &branch.points[i]);
+        let found = tracer.doubling(n, a, b, &mut periods).and_then(|(ustar, _)| {
+            let u0 = DVector::from_iterator(m + 2, ustar.iter().copied().chain([q2_0]));
+            plane.curve(u0, &mut periods)
+        });
+        match found {
+            Ok(curve) => curves.push(DoublingCurve { periods_simulated: periods, ..curve }),
+            Err(err) => {
+                failures.push(format!("no curve from the period doubling near {}: {err}", b.parameter))
+            }
+        }
     }
-    Ok(DoublingCurves { second_start: p2_0, branch, curves })
+    Ok(DoublingCurves { second_start: p2_0, branch, curves, failures })
 }
 
 /// `A = DP + I`.

@@ -24,6 +24,7 @@ fn curves() -> Vec<DoublingCurve> {
     let opts = CurveOptions::new(F, (2.0, 12.0), GAP, (0.002, 0.02)).checked().unwrap();
     let found = doubling_curves(&damped(10.0), &opts).unwrap();
     assert_eq!(found.second_start, 0.009, "the scenario's own gap");
+    assert!(found.failures.is_empty(), "{:?}", found.failures);
     found.curves
 }
 
