@@ -187,7 +187,8 @@ const DIFFERENCE: f64 = 1e-5;
 /// `tol` on some curves; `curves.csv` reports how near -1 the multiplier then is.
 const TEST_TOL: f64 = 1e-8;
 
-/// Most corrector iterations (a chord in `g`'s row converges linearly).
+/// Most corrector iterations (with `g`'s row updated by Broyden's rule, convergence is
+/// superlinear, not quadratic).
 const MAX_ITERATIONS: usize = 10;
 
 /// The period-doubling curves through the doublings of the first key's primary branch at the
@@ -197,8 +198,9 @@ pub fn doubling_curves(base: &Scenario, opts: &CurveOptions) -> Result<DoublingC
     if a2 == b2 || !(b2 - a2).is_finite() {
         return Err(ContinuationError::EmptyRange { start: a2, stop: b2 });
     }
-    let key = vibrobot_scenario::keys::find(&opts.second)
-        .ok_or_else(|| vibrobot_scenario::ScenarioError::invalid(&opts.second, "?", "a scenario key"))?;
+    let key = vibrobot_scenario::keys::find(&opts.second).ok_or_else(|| {
+        vibrobot_scenario::ScenarioError::invalid(&opts.second, "(no such key)", "a key of `vibrobot keys`")
+    })?;
     let given = base
         .values
         .real_opt(key)
