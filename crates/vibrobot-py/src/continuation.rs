@@ -5,12 +5,14 @@ use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use vibrobot_core::Budget;
 use vibrobot_scenario::{keys, Model};
 use vibrobot_study::continuation::{
     continue_orbit, stability_name, Branch, ContinuationError, ContinuationOptions,
 };
 
 use crate::errors;
+use crate::interrupt::watched_or_raise;
 use crate::scenario::PyScenario;
 
 /// A branch by column: `parameter`, `mean_speed_m_s`, `section` (points x components),
@@ -68,7 +70,11 @@ pub fn branches<'py>(
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let s = &scenario.inner;
     let (model, _) = Model::from_scenario(s).map_err(|e| errors::scenario(py, &e))?;
-    let found = py.detach(|| continue_orbit(s, &opts)).map_err(|e| match e {
+    let found = watched_or_raise(py, |cancel| {
+        let budget = Budget { cancel: Some(cancel.clone()), ..Budget::default() };
+        continue_orbit(s, &ContinuationOptions { budget, ..opts })
+    })?;
+    let found = found.map_err(|e| match e {
         ContinuationError::Scenario(e) => errors::scenario(py, &e),
         ContinuationError::Simulation(e) => errors::simulation(py, &e),
         ContinuationError::NoPeriod { key, value, what } => PyValueError::new_err(format!(

@@ -1,9 +1,9 @@
-"""Ctrl-C stops a run, a steady state, a bifurcation diagram, an orbit search and a fit at the
-next integrator step (a sweep, which lets its points under way finish, is tested in
-test_study.py; an optimisation, which keeps its best point, below): a Python
+"""Ctrl-C stops a run, a steady state, a bifurcation diagram, an orbit search, a continuation
+and a fit at the next integrator step (a sweep, which lets its points under way finish, is
+tested in test_study.py; an optimisation, which keeps its best point, below): a Python
 process running one is sent SIGINT and must end with KeyboardInterrupt instead of finishing
-the call. Each call below would take minutes;
-the ceiling only catches a hang (the machine may be loaded), it is no time limit."""
+the call. Each call below would take minutes; the ceiling only catches a hang (the machine
+may be loaded), it is no time limit."""
 
 import _thread
 import signal
@@ -33,6 +33,8 @@ CALLS = {
     "bifurcation": "vibrobot.bifurcation(s, 'excitation.frequency_hz', [5.0, 6.0], skip=10**8, samples=1)",
     # Newton on the map of 10^7 periods: each evaluation runs 1.7e6 s.
     "orbit": "vibrobot.orbit(s, multiple=10**7)",
+    # The first orbit, at the range's start, on the map of 10^7 periods.
+    "continuation": "vibrobot.continuation(s, 'excitation.frequency_hz', 5.0, 6.0, multiple=10**7)",
     # A trace that spans 10^6 s: each of the fit's runs (and sensitivities) spans it too.
     "fit": "vibrobot.fit(s, {'robot.m1': (0.5, 2.0)}, data={'t': np.array([0.0, 5e5, 1e6]), 'x1': np.zeros(3)}, starts=1)",
 }

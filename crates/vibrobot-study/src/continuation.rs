@@ -35,7 +35,7 @@ use vibrobot_core::events::EventKind;
 use vibrobot_core::orbit::{MapEval, OrbitError, OrbitOptions, Stability};
 use vibrobot_core::spec::Value;
 use vibrobot_core::steady::Periodicity;
-use vibrobot_core::SimError;
+use vibrobot_core::{Budget, Options, SimError};
 use vibrobot_plot::{xy, Curve, Marker, PlotError, Scale, Style};
 use vibrobot_scenario::output::Num;
 use vibrobot_scenario::registry::Neighbours;
@@ -46,7 +46,7 @@ use crate::sweep::{OptionError, StudyOptions};
 pub mod two_parameter;
 
 /// Settings of a continuation.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct ContinuationOptions {
     /// The scenario key continued in.
     pub key: String,
@@ -75,6 +75,9 @@ pub struct ContinuationOptions {
     /// doublings only, 2 at those of the doubled branches too (period `n -> 2n -> 4n`), and so
     /// on (a cascade).
     pub depth: usize,
+    /// Every run's budget (a cancel flag, a deadline; none by default): once it is spent the
+    /// runs fail at their next step, the branches end there, and the continuation returns.
+    pub budget: Budget,
 }
 
 impl ContinuationOptions {
@@ -93,7 +96,13 @@ impl ContinuationOptions {
             step_tol: 1e-6,
             switch: true,
             depth: 3,
+            budget: Budget::default(),
         }
+    }
+
+    /// The integrator options of scenario `s` under the continuation's budget.
+    pub(crate) fn run_options(&self, s: &Scenario) -> Options {
+        Options { budget: self.budget.clone(), ..s.options() }
     }
 
     /// These settings, checked (the front ends name the options their own way, from the
@@ -304,7 +313,7 @@ pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Vec
 
     // The start: the attractor from rest, then Newton.
     let (s0, model0) = family.at(opts.start)?;
-    let st = model0.steady(None, &s0.options(), &StudyOptions::default().steady(&s0), false)?;
+    let st = model0.steady(None, &opts.run_options(&s0), &StudyOptions::default().steady(&s0), false)?;
     periods += st.t_end_s / model0.period();
     let multiple = match (opts.multiple, st.periodicity) {
         (Some(n), _) => n,
@@ -318,7 +327,7 @@ pub fn continue_orbit(base: &Scenario, opts: &ContinuationOptions) -> Result<Vec
         }
     };
     let oopts = OrbitOptions { multiple, tol: opts.tol, ..OrbitOptions::default() };
-    let first = model0.orbit(&st.strobe_state, &s0.options(), &oopts)?;
+    let first = model0.orbit(&st.strobe_state, &opts.run_options(&s0), &oopts)?;
     periods += (first.iterations + 1) as f64 * multiple as f64;
     let m = first.relative.len();
     let tracer = Tracer { family, opts, range, m };
@@ -404,7 +413,7 @@ impl Tracer<'_> {
             &Neighbours::parameters(std::slice::from_ref(&near)),
             &r,
             multiple,
-            &s.options(),
+            &self.opts.run_options(&s),
         )?;
         *periods += multiple as f64;
         let f = DVector::from_iterator(m, ev.image.iter().zip(&r).map(|(a, b)| a - b));
@@ -486,7 +495,7 @@ impl Tracer<'_> {
     ) -> Result<DVector<f64>, ContinuationError> {
         let r: Vec<f64> = u.rows(0, self.m).iter().copied().collect();
         let (s, model) = self.family.at(self.param(u[self.m]))?;
-        let image = model.map(&r, n, &s.options())?;
+        let image = model.map(&r, n, &self.opts.run_options(&s))?;
         *periods += n as f64;
         Ok(DVector::from_iterator(self.m, r.iter().zip(&image).map(|(a, b)| a - b)))
     }

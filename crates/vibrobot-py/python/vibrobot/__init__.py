@@ -243,7 +243,8 @@ def continuation(
     ``max_step`` of the range; folds, period doublings, torus bifurcations and changes of the
     event sequence are labelled, and a period-2n branch is followed from each period
     doubling, and from theirs, ``depth`` doublings deep (1: the primary branch's only; 3:
-    on to period 8n). Ctrl-C takes effect when the continuation ends.
+    on to period 8n). Ctrl-C stops it at its runs' next integrator step and raises
+    KeyboardInterrupt.
     """
     m = None if multiple is None else _whole("multiple", multiple)
     d = _whole("depth", depth)

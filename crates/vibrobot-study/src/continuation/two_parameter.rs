@@ -67,7 +67,7 @@ use super::{
 use crate::sweep::OptionError;
 
 /// Settings of the period-doubling curves in a plane of two keys.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct CurveOptions {
     /// The one-parameter continuation in the first key over its range (`start..stop`: the box's
     /// first side) that finds the doublings; its `multiple`, `tol` and `max_points` (per half
@@ -352,7 +352,12 @@ impl Plane<'_> {
         let r: Vec<f64> = u.rows(0, m).iter().copied().collect();
         let (s, model) = self.at(p)?;
         let near = [Neighbours::of(&s, self.keys[0], p[0])?, Neighbours::of(&s, self.keys[1], p[1])?];
-        let map = model.map_eval_with_parameters(&Neighbours::parameters(&near), &r, self.n, &s.options())?;
+        let map = model.map_eval_with_parameters(
+            &Neighbours::parameters(&near),
+            &r,
+            self.n,
+            &self.opts.first.run_options(&s),
+        )?;
         *periods += self.n as f64;
         let f = DVector::from_iterator(m, map.image.iter().zip(&r).map(|(a, b)| a - b));
         let mut jac = DMatrix::zeros(m, m + 2);
@@ -379,7 +384,7 @@ impl Plane<'_> {
         let (w, _) = bordered(&a.transpose(), &borders.c, &borders.b).ok_or(OrbitError::Singular)?;
         let r: Vec<f64> = u.rows(0, m).iter().copied().collect();
         let (s, model) = self.at(self.params(u))?;
-        let sopts = s.options();
+        let sopts = self.opts.first.run_options(&s);
         let column = |j: usize| -> Result<f64, ContinuationError> {
             let (jacobian, h) = if j < m {
                 let h = DIFFERENCE * self.scale(u);
@@ -390,7 +395,7 @@ impl Plane<'_> {
                 let mut moved = u.clone();
                 moved[j] += DIFFERENCE;
                 let (s, model) = self.at(self.params(&moved))?;
-                (model.map_eval(&r, self.n, &s.options())?.jacobian, DIFFERENCE)
+                (model.map_eval(&r, self.n, &self.opts.first.run_options(&s))?.jacobian, DIFFERENCE)
             };
             // A(z + h) - A(z) = DP(z + h) - DP(z).
             let da = jacobian + DMatrix::identity(m, m) - a;
