@@ -8,6 +8,22 @@
 //! - [`outdir`]: an output directory that appears whole or not at all;
 //! - [`paper`]: the paper's cases, printed parameters and reported figures;
 //! - [`number`]: numbers printed to the digits that mean something, never `-0`.
+//!
+//! A scenario from its text, with one override as `--set` gives it, built and run; a key no
+//! model knows is refused by name:
+//!
+//! ```
+//! use vibrobot_scenario::{Model, Scenario};
+//!
+//! let text = "[robot]\nkind = \"centrifugal\"\n\n[simulation]\nt_end_s = 1.0\n";
+//! let s = Scenario::parse(text, "example.toml", &["excitation.frequency_hz=9".into()]).unwrap();
+//! let (model, _notes) = Model::from_scenario(&s).unwrap();
+//! let run = model.run_scenario(&s).unwrap();
+//! assert!(run.summary.final_displacement_m > 0.0, "the clutch lets it roll forward only");
+//!
+//! let wrong = Scenario::parse("[robot]\nmass = 1.0\n", "wrong.toml", &[]).unwrap_err();
+//! assert!(wrong.to_string().contains("robot.mass"), "{wrong}");
+//! ```
 
 #![warn(missing_docs)]
 

@@ -23,6 +23,25 @@
 //! Results do not depend on the number of threads: every point is an independent,
 //! deterministic run, and rows are kept in grid order. Memory is bounded by the table: a
 //! point keeps its summary, never its trajectory.
+//!
+//! A sweep of the centrifugal robot's frequency, each point's steady mean speed against the
+//! model's closed form:
+//!
+//! ```
+//! use std::sync::atomic::AtomicBool;
+//! use vibrobot_scenario::Scenario;
+//! use vibrobot_study::{Grid, Study, StudyOptions};
+//!
+//! let base = Scenario::parse("[robot]\nkind = \"centrifugal\"\n", "example.toml", &[]).unwrap();
+//! let grid = Grid::parse(&["excitation.frequency_hz=3:9:3".into()], false).unwrap();
+//! let study = Study::of_scenario(base, "example", grid, StudyOptions::default()).unwrap();
+//! let rows = study.run(&[0, 1, 2], &AtomicBool::new(false), &|| {});
+//! for row in &rows {
+//!     let point = row.outcome.as_ref().unwrap();
+//!     let (speed, exact) = (point.steady.steady_mean_speed_m_s, point.reference_mean_speed.unwrap());
+//!     assert!((speed - exact).abs() <= 1e-6 * exact, "{} Hz: {speed} against {exact}", row.values[0]);
+//! }
+//! ```
 
 #![warn(missing_docs)]
 
