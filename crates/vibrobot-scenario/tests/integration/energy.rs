@@ -1,19 +1,13 @@
 //! The energy balance on every shipped scenario: input work = stored-energy change + losses,
 //! to integrator tolerance.
 
-use std::path::Path;
-
 use vibrobot_scenario::{Model, Scenario};
+
+use crate::common::shipped;
 
 #[test]
 fn every_shipped_scenario_balances_its_energy() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
-    let mut names: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    names.sort();
+    let names = shipped();
     assert!(names.len() >= 10);
     for path in names {
         let s = Scenario::load(&path, &[]).unwrap();

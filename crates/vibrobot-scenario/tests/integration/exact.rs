@@ -1,30 +1,19 @@
 //! The exact solver on every shipped scenario: where it applies, the same event sequence and
 //! final state as DOP853 at `rtol = 1e-12`; where it does not, a refusal that names the setting.
 
-use std::path::Path;
-
 use vibrobot_core::SimError;
 use vibrobot_scenario::{Model, Scenario};
+
+use crate::common::shipped;
 
 /// Largest relative difference in event times and the final state against DOP853 at
 /// `rtol = 1e-12` (that run's own error is about 1e-12).
 const AGREE: f64 = 1e-10;
 
-fn scenarios() -> Vec<std::path::PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
-    let mut names: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    names.sort();
-    names
-}
-
 #[test]
 fn exact_agrees_with_dop853_or_refuses_by_name() {
     let mut compared = Vec::new();
-    for path in scenarios() {
+    for path in shipped() {
         let name = path.file_name().unwrap().to_string_lossy().to_string();
         let reference =
             Scenario::load(&path, &["simulation.rtol=1e-12".into(), "simulation.atol=1e-15".into()]).unwrap();

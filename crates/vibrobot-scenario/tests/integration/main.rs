@@ -4,6 +4,7 @@
 //! One binary per crate links the library once and runs every test on the test threads
 //! together; each module is one subject.
 
+mod common;
 mod energy;
 mod exact;
 mod fuzz;

@@ -8,6 +8,8 @@ use vibrobot_scenario::keys;
 use vibrobot_scenario::registry::Neighbours;
 use vibrobot_scenario::{Model, Scenario};
 
+use crate::common::shipped;
+
 /// The scenario cut to `t_end` seconds, at its own tolerances.
 fn load(path: &Path, t_end: f64) -> Scenario {
     Scenario::load(path, &[format!("simulation.t_end_s={t_end}")]).unwrap()
@@ -64,10 +66,7 @@ fn check(s: &Scenario, key: &str, tol: f64) -> f64 {
 
 #[test]
 fn parameter_sensitivities_match_differences_on_every_shipped_scenario() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
-    let mut paths: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
-    paths.sort();
-    for path in paths.iter().filter(|p| p.extension().is_some_and(|e| e == "toml")) {
+    for path in &shipped() {
         let source = load(path, 1.0).values.word(keys::find("excitation.source").unwrap());
         let s = load(path, 1.0);
         let square = s.values.word(keys::find("excitation.waveform").unwrap()) != "harmonic";
