@@ -22,4 +22,4 @@ pub mod run;
 pub mod scenario;
 
 pub use params::{Exciter, MultibodyError, MultibodyParams, RotorModel, GRAVITY};
-pub use run::{simulate, MultibodyRun};
+pub use run::{simulate, simulate_within, MultibodyRun};

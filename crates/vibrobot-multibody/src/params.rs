@@ -5,6 +5,7 @@ use vibrobot_core::error::ParamError;
 use vibrobot_core::excitation::{reduced_phase, Waveform};
 use vibrobot_core::models::solenoid::{SolenoidParams, AMPLITUDE, C1, C2, DELTA0, K1, K2};
 use vibrobot_core::spec::{check_real, Key, Value, Values, FREQUENCY, M1, M2, R};
+use vibrobot_core::SimError;
 use vibrobot_scenario::keys::{
     EXCITER_HEIGHT, FRICTION, SOLVER_ITERATIONS, TIME_STEP, TRACK, WHEELBASE, WHEEL_MASS, WHEEL_RADIUS,
 };
@@ -214,4 +215,7 @@ pub enum MultibodyError {
         /// Time of the step, s.
         t: f64,
     },
+    /// The run's budget was spent (its cancel flag set, its deadline passed).
+    #[error(transparent)]
+    Budget(SimError),
 }

@@ -1,7 +1,7 @@
 //! Running a multibody robot and recording what the lumped models cannot show.
 
 use vibrobot_core::analysis::steady_window_start;
-use vibrobot_core::{Run, Stats, Summary, Trajectory};
+use vibrobot_core::{Budget, Run, Stats, Summary, Trajectory};
 
 use crate::params::{Exciter, MultibodyError, MultibodyParams};
 use crate::robot::Robot3d;
@@ -53,6 +53,18 @@ pub fn simulate(
     sample_hz: f64,
     fps: f64,
 ) -> Result<MultibodyRun, MultibodyError> {
+    simulate_within(p, t_end, sample_hz, fps, &Budget::default())
+}
+
+/// [`simulate`] bounded by `budget` (a cancel flag, a deadline): the run stops within one
+/// step once it is spent, with [`MultibodyError::Budget`].
+pub fn simulate_within(
+    p: &MultibodyParams,
+    t_end: f64,
+    sample_hz: f64,
+    fps: f64,
+    budget: &Budget,
+) -> Result<MultibodyRun, MultibodyError> {
     p.validate()?;
     let solenoid = matches!(p.exciter, Exciter::Solenoid { .. });
     let names: Vec<&'static str> =
@@ -92,6 +104,7 @@ pub fn simulate(
         exciter: start.exciter,
     });
     for k in 1..=steps {
+        budget.check(k, robot.time()).map_err(MultibodyError::Budget)?;
         let m = robot.step();
         if !(m.x1.is_finite() && m.v1.is_finite()) {
             return Err(MultibodyError::NonFinite { t: robot.time() });

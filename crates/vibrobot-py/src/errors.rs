@@ -71,5 +71,6 @@ pub fn multibody(py: Python<'_>, e: &MultibodyError) -> PyErr {
             "SimulationError",
             (format!("multibody simulation failed: {e}"), Some(*t), None::<&str>),
         ),
+        MultibodyError::Budget(e) => simulation(py, e),
     }
 }

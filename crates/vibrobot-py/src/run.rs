@@ -10,7 +10,7 @@ use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyFloat, PyList};
 use vibrobot_core::analysis::{check_times, TimesFlaw};
-use vibrobot_core::{Event, Run};
+use vibrobot_core::{Budget, Event, Run};
 use vibrobot_scenario::output::summary_json;
 use vibrobot_scenario::{Model, Scenario};
 
@@ -107,10 +107,12 @@ fn multibody(py: Python<'_>, s: &Scenario) -> PyResult<Outcome> {
     // Animation frames are not returned: one frame per run is drawn (they do not enter the
     // physics or the summary).
     let fps = 1.0 / s.t_end();
-    let (mb, secs) = py.detach(|| {
+    let (mb, secs) = watched_or_raise(py, |cancel| {
         let started = Instant::now();
-        (vibrobot_multibody::simulate(&p, s.t_end(), s.sample_hz(), fps), started.elapsed().as_secs_f64())
-    });
+        let budget = Budget { cancel: Some(cancel.clone()), ..Budget::default() };
+        let mb = vibrobot_multibody::simulate_within(&p, s.t_end(), s.sample_hz(), fps, &budget);
+        (mb, started.elapsed().as_secs_f64())
+    })?;
     let mb = mb.map_err(|e| errors::multibody(py, &e))?;
     let summary = summary_json(&p, s, &mb);
     Ok((mb.run, summary, notes, secs))

@@ -1,4 +1,4 @@
-"""Ctrl-C stops a run, a steady state, a bifurcation diagram, an orbit search, a continuation
+"""Ctrl-C stops a run (lumped or multibody), a steady state, a bifurcation diagram, an orbit search, a continuation
 and a fit at the next integrator step (a sweep, which lets its points under way finish, is
 tested in test_study.py; an optimisation, which keeps its best point, below): a Python
 process running one is sent SIGINT and must end with KeyboardInterrupt instead of finishing
@@ -29,6 +29,8 @@ print("started", flush=True)
 
 CALLS = {
     "run": "s.run()",
+    # 10^10 steps of the multibody engine at its 1e-4 s.
+    "multibody run": "s.with_({'robot.model': 'multibody'}).run()",
     "steady": "vibrobot.steady(s, full=True)",
     "bifurcation": "vibrobot.bifurcation(s, 'excitation.frequency_hz', [5.0, 6.0], skip=10**8, samples=1)",
     # Newton on the map of 10^7 periods: each evaluation runs 1.7e6 s.

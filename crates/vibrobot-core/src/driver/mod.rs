@@ -98,8 +98,10 @@ impl Budget {
     /// Steps between two readings of the clock (a reading costs about as much as a step).
     const CLOCK_EVERY: u64 = 64;
 
-    /// The budget's verdict before attempt number `step` at time `t`.
-    pub(crate) fn check(&self, step: u64, t: f64) -> Result<(), SimError> {
+    /// The budget's verdict before attempt number `step` at time `t` (the clock is read every
+    /// 64th step): [`SimError::Cancelled`] once the flag is set, [`SimError::OutOfTime`] past
+    /// the deadline.
+    pub fn check(&self, step: u64, t: f64) -> Result<(), SimError> {
         if self.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed)) {
             return Err(SimError::Cancelled { t });
         }
