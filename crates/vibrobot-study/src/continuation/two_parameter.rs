@@ -42,10 +42,10 @@
 //! period doubling of its primary branch, located there (regula falsi on `det(DP + I)`, as for
 //! the branch switching of [`super::continue_orbit`]), is corrected onto the curve at fixed
 //! `p2 = p2_0` (a doubling where that fails is reported in [`DoublingCurves::failures`]), then
-//! followed towards both ends of `p2`'s range (the one into the box where `p2_0` is an end). Each half ends at the box's edge (its last point placed
-//! on the edge), where the corrector fails even at the smallest step (next to a change of the
-//! event sequence the map is not smooth: a doubling meeting a grazing, say), or after
-//! `max_points` points.
+//! followed towards both ends of `p2`'s range (the one into the box where `p2_0` is an end).
+//! Each half ends at the box's edge (its last point placed on the edge), where the corrector
+//! fails even at the smallest step (next to a change of the event sequence the map is not
+//! smooth: a doubling meeting a grazing, say), or after `max_points` points.
 //!
 //! Labels: `event_sequence` between consecutive points whose orbits' event sequences differ:
 //! there the doubling meets a discontinuity-induced bifurcation (a grazing, a stick phase
