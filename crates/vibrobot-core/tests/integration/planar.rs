@@ -12,7 +12,9 @@ use vibrobot_core::ground::{self, INCLINE, LAW, LIFT_OFF};
 use vibrobot_core::model::Model;
 use vibrobot_core::model::Robot;
 use vibrobot_core::models::centrifugal::motor::{NO_LOAD_SPEED, ROTOR_INERTIA, STALL_TORQUE};
-use vibrobot_core::models::centrifugal::planar::{PlanarMode, PlanarRobot, PITCH_INERTIA, WHEEL_SLIP};
+use vibrobot_core::models::centrifugal::planar::{
+    PlanarMode, PlanarRobot, PITCH_INERTIA, WHEEL_GRIP, WHEEL_SLIP,
+};
 use vibrobot_core::sensitivity::Parameter;
 use vibrobot_core::spec::{Key, Value, Values, BODY, FREQUENCY, M1, M2, PHASE, R, ROLLING_RESISTANCE};
 use vibrobot_core::{reference, registry, simulate, Method, Options, RecordOptions, Run};
@@ -121,6 +123,29 @@ fn the_energy_balance_closes_through_hops_slips_and_landings() {
     assert!(out.summary.stats.event_count(WHEEL_SLIP) > 0);
     let friction = out.summary.energy.as_ref().unwrap().losses[Loss::Friction as usize].1;
     assert!(friction > 0.0, "slipping wheels lose energy to friction");
+}
+
+/// Just below lift-off a wheel slips while its load is small, and its rim comes to rest while
+/// its clutch overruns (the wheel spinning forward relative to the decelerating frame): it grips
+/// again, and neither that clutch's rate nor a lock of a spinning clutch may enter the choice of
+/// the next mode. (Before, the overrunning clutch was taken for one about to turn backward, and
+/// the body went on with a spinning clutch "locked": at 9.9 Hz it gained 2.2 J from nothing and
+/// reached 1.8 m/s.)
+#[test]
+fn a_wheel_that_stops_slipping_while_its_clutch_overruns_grips() {
+    let speed = |out: &Run| out.summary.mean_speed_m_s;
+    let slow = run(&robot("planar", &[(&FREQUENCY, 9.8)]), 1.0, &Options::default());
+    for f in [9.9, 9.94, 10.0] {
+        let out = run(&robot("planar", &[(&FREQUENCY, f)]), 1.0, &Options::default());
+        let e = out.summary.energy.as_ref().unwrap();
+        // Absolute: the net input work over 1 s is only about 4e-4 J here.
+        assert!(e.residual_j.abs() < 1e-9, "{f} Hz: {e:?}");
+        // At 9.9 Hz each slip ends in a grip (20 in 1 s); from 9.94 Hz on some in a lift-off.
+        let grips = out.summary.stats.event_count(WHEEL_GRIP);
+        assert!(f > 9.9 || grips >= 10, "{f} Hz: {:?}", out.summary.stats.events);
+        // Measured 0.1299 m/s at 9.8 Hz and 0.1302 … 0.1312 m/s at 9.9 … 10 Hz.
+        assert!((speed(&out) / speed(&slow) - 1.0).abs() < 0.02, "{f} Hz: {} m/s", speed(&out));
+    }
 }
 
 /// Sums, over the landings of a run, the frame's own energy lost: kinetic `1/2 u^T M u` and

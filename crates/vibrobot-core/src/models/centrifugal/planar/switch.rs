@@ -108,7 +108,9 @@ impl PlanarRobot {
     /// `open` (0: consistent): on the floor `N_i >= 0`, rolling within the friction cone
     /// (`|T_i| <= mu N_i`, for a held body on its two wheels together) at rest on the floor,
     /// slipping in the sense of the rim's motion (or of its rate, from rest); off it `h_i'' >= 0`;
-    /// a locked clutch `K_i >= 0`, a free one `omega_i' + Omega' >= 0`.
+    /// a locked clutch at rest relative to the frame with `K_i >= 0`, a free one at rest
+    /// `omega_i' + Omega' >= 0` (one that overruns, turning forward relative to the frame, is
+    /// free whatever its rate).
     fn violation(&self, m: PlanarMode, open: u8, pose: &Pose, y: &[f64], sol: &Solution) -> f64 {
         let u = velocities(y);
         let mu = self.frame.friction;
@@ -133,9 +135,16 @@ impl PlanarRobot {
                 };
             }
             if open & clutch_bit(i) != 0 {
-                bad += if m.clutch_row(i) {
+                let turning = self.frame.wheel_radius * (u[3 + i] + u[2]) > TOUCH;
+                bad += if m.wheels[i].locked && turning {
+                    // An overrunning clutch locks only once its wheel has stopped turning
+                    // forward relative to the frame (the plastic impulse of a lock has done so).
+                    f64::INFINITY
+                } else if m.clutch_row(i) {
                     short(sol.multiplier(Row::Clutch(i)))
-                } else if m.wheels[i].locked {
+                } else if m.wheels[i].locked || turning {
+                    // Held on both axles the rear clutch has no row of its own; a free clutch
+                    // that overruns has no condition on its rate.
                     0.0
                 } else {
                     short(sol.du[3 + i] + sol.du[2])
