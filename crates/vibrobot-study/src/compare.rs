@@ -107,10 +107,10 @@ impl Source {
         }
     }
 
-    /// The case's lumped scenario and model, `extra` on top; with `flight`, allowed to leave
-    /// the floor (`ground.flight = true`).
+    /// The case's lumped scenario and model on the point-mass body (whatever body the file
+    /// names), `extra` on top; with `flight`, allowed to leave the floor (`ground.flight = true`).
     fn lumped(&self, name: &str, flight: bool, extra: &[String]) -> Result<(Scenario, Model)> {
-        let mut all = vec!["robot.model=lumped".to_string()];
+        let mut all = vec!["robot.model=lumped".to_string(), "robot.body=point".to_string()];
         if flight {
             all.push("ground.flight=true".into());
         }
@@ -118,6 +118,14 @@ impl Source {
         let s = self.scenario(name, &all)?;
         let (model, _) = Model::from_scenario(&s)?;
         Ok((s, model))
+    }
+
+    /// The case's lumped robot on the planar body (`robot.body = "planar"`), `extra` on top,
+    /// or why that body does not take the scenario (a motor drive, the Coulomb law, …).
+    fn planar(&self, name: &str, extra: &[String]) -> Result<(Scenario, Model), String> {
+        let mut all = vec!["robot.body=planar".to_string()];
+        all.extend_from_slice(extra);
+        self.lumped(name, false, &all).map_err(|e| format!("{e:#}"))
     }
 }
 
@@ -128,6 +136,9 @@ struct Case<'a> {
     lumped: (Scenario, Model),
     /// The same lumped robot with flight, run where the first one's normal load falls below zero.
     flight: (Scenario, Model),
+    /// The centrifugal robot on the planar body, or why it does not apply (`None`: a solenoid
+    /// robot, which has no planar body).
+    planar: Option<Result<(Scenario, Model), String>>,
     mb_s: Scenario,
     p: MultibodyParams,
 }
@@ -200,7 +211,11 @@ pub fn compare(
         for n in notes {
             observer.note(&format!("{name}: {n}"));
         }
-        cases.push(Case { name, source, lumped, flight, mb_s, p });
+        let planar = matches!(p.exciter, Exciter::Centrifugal { .. }).then(|| source.planar(name, &[]));
+        if let Some(Err(e)) = &planar {
+            observer.note(&format!("{name}: no planar body ({e})"));
+        }
+        cases.push(Case { name, source, lumped, flight, planar, mb_s, p });
     }
     let lift_off_case = cases.iter().position(|c| matches!(c.p.exciter, Exciter::Centrifugal { .. }));
     observer.planned(cases.len() + lift_off_case.map_or(0, |i| lift_off_steps(&cases[i])));
@@ -223,6 +238,12 @@ pub fn compare(
         } else {
             None
         };
+        let planar_run = match &case.planar {
+            Some(Ok((s, model))) => {
+                Some(model.run_scenario(s).with_context(|| format!("{name}: planar lumped run failed"))?)
+            }
+            _ => None,
+        };
         let p = &case.p;
         let mb = case.simulate(p)?;
         note_findings(&mut found, p, &case.lumped.1, &mb);
@@ -230,20 +251,23 @@ pub fn compare(
         let f = p.frequency_hz;
         // Lumped and multibody keep their colours in every figure; flight comes third.
         let mut overlaid = vec![series("lumped".into(), &lumped_run), series("multibody".into(), &mb.run)];
-        let title = if let Some(fr) = &flight_run {
+        if let Some(fr) = &flight_run {
             overlaid.push(series("lumped, flight".into(), fr));
-            format!(
-                "{} robot at {f} Hz, {} s: lumped without and with flight, and multibody",
-                capitalised(case.lumped.1.kind()),
-                case.mb_s.t_end()
-            )
-        } else {
-            format!(
-                "{} robot at {f} Hz, {} s: lumped and multibody",
-                capitalised(case.lumped.1.kind()),
-                case.mb_s.t_end()
-            )
+        }
+        if let Some(pr) = &planar_run {
+            overlaid.push(series("lumped, planar".into(), pr));
+        }
+        let lumped_kinds = match (flight_run.is_some(), planar_run.is_some()) {
+            (false, false) => "lumped and",
+            (true, false) => "lumped without and with flight, and",
+            (false, true) => "lumped point mass and planar body, and",
+            (true, true) => "lumped point mass without and with flight, planar body, and",
         };
+        let title = format!(
+            "{} robot at {f} Hz, {} s: {lumped_kinds} multibody",
+            capitalised(case.lumped.1.kind()),
+            case.mb_s.t_end()
+        );
         kinematics(&dir.path(name), &title, &overlaid)?;
         fs::write(dir.path(&format!("{name}_animation.svg")), animation(p, &mb, &title))?;
         write_run(&dir.root().join(name), &case.mb_s, p, &mb, &title)?;
@@ -263,7 +287,22 @@ pub fn compare(
                 signed(flight_gap, 1)
             );
             row(&mut md, name, "lumped, flight", fr, &extra);
-            found.lifting.push(Lifting { frequency_hz: f, lumped_gap, flight_gap, centred_gap: None });
+            let planar_gap = planar_run.as_ref().map(|pr| gap(pr.summary.final_displacement_m, x_mb));
+            found.lifting.push(Lifting {
+                frequency_hz: f,
+                lumped_gap,
+                flight_gap,
+                centred_gap: None,
+                planar_gap,
+            });
+        }
+        if let Some(pr) = &planar_run {
+            let extra = format!(
+                "airborne {:.1} %, displacement {} % vs multibody",
+                100.0 * airborne(pr),
+                signed(gap(pr.summary.final_displacement_m, x_mb), 1)
+            );
+            row(&mut md, name, "lumped, planar", pr, &extra);
         }
         let extra = format!(
             "airborne {:.1} %, clutch slip ≤ {:.1e} rad",
@@ -286,11 +325,15 @@ pub fn compare(
         }
         observer.end();
         observer.case(&format!(
-            "{name:<16} lumped {} m{}, multibody {} m",
+            "{name:<16} lumped {} m{}{}, multibody {} m",
             fixed(lumped_run.summary.final_displacement_m, 4),
             flight_run.as_ref().map_or(String::new(), |fr| format!(
                 ", lumped with flight {} m",
                 fixed(fr.summary.final_displacement_m, 4)
+            )),
+            planar_run.as_ref().map_or(String::new(), |pr| format!(
+                ", planar {} m",
+                fixed(pr.summary.final_displacement_m, 4)
             )),
             fixed(x_mb, 4),
         ));

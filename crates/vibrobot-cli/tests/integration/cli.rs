@@ -49,14 +49,22 @@ fn every_shipped_scenario_runs_and_writes_its_files() {
             "motor" => expect.extend(["phi", "omega"]),
             _ => {}
         }
-        if s["parameters"]["flight"] == true {
+        let planar = s["parameters"]["body"] == "planar";
+        if planar {
+            expect.extend(["y", "vy", "pitch", "pitch_rate", "spin_front", "spin_rear"]);
+        } else if s["parameters"]["flight"] == true {
             expect.extend(["y", "vy"]);
         }
         assert_eq!(ts.header, expect, "{name}");
         // Uniform samples at 2000 Hz from 0 to t_end inclusive.
         assert_eq!(ts.rows.len(), (t_end * 2000.0).round() as usize + 1, "{name}");
         let col = |c: usize| ts.rows.iter().map(move |r| r[c].parse::<f64>().unwrap());
-        if s["parameters"]["ground_law"] == "clutch" {
+        // The planar frame's centre can move back as it pitches; its clutches keep each wheel's
+        // spin relative to the frame, `spin + pitch_rate`, from turning backward.
+        if planar {
+            let relative = |c| col(c).zip(col(7)).map(|(w, pitch_rate)| w + pitch_rate);
+            assert!(relative(8).chain(relative(9)).all(|w| w >= -1e-12), "{name}: clutch invariant");
+        } else if s["parameters"]["ground_law"] == "clutch" {
             assert!(col(2).all(|v| v >= -1e-15), "{name}: clutch invariant on every sample");
         } else {
             assert!(col(2).any(|v| v < 0.0), "{name}: dry friction lets the body slide back");
@@ -83,7 +91,7 @@ fn every_shipped_scenario_runs_and_writes_its_files() {
         // The closed form is the prescribed-speed rotor's on the flat under the clutch law (a
         // motor's speed is a state).
         let paper_ground = s["parameters"]["ground_law"] == "clutch" && s["parameters"]["incline_deg"] == 0.0;
-        if !solenoid && source == "force" && paper_ground {
+        if !solenoid && !planar && source == "force" && paper_ground {
             let p = &s["parameters"];
             let (m1, m2, r, f) = (
                 p["m1_kg"].as_f64().unwrap(),

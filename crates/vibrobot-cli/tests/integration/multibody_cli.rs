@@ -55,8 +55,15 @@ fn compare_writes_table_figures_and_animations() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let md = fs::read_to_string(out.join("compare.md")).unwrap();
     for case in ["centrifugal_3hz", "centrifugal_6hz", "centrifugal_9hz", "solenoid_6hz"] {
-        // None of the paper's cases lifts off: no row of the lumped robot with flight.
-        assert_eq!(md.matches(&format!("| {case} |")).count(), 2, "{case}: lumped and multibody rows");
+        // None of the paper's cases lifts off: no row of the lumped robot with flight. The
+        // centrifugal robot runs on the planar body too; the solenoid robot has none.
+        let planar = case.starts_with("centrifugal");
+        assert_eq!(
+            md.matches(&format!("| {case} | lumped, planar |")).count(),
+            usize::from(planar),
+            "{case}"
+        );
+        assert_eq!(md.matches(&format!("| {case} |")).count(), 2 + usize::from(planar), "{case}: rows");
         assert!(!md.contains(&format!("| {case} | lumped, flight |")), "{case}");
         assert!(
             out.join(format!("{case}.png")).exists() && out.join(format!("{case}_animation.svg")).exists()
@@ -117,7 +124,11 @@ fn compare_one_scenario_above_lift_off() {
     let rows: Vec<&str> = md.lines().filter(|l| l.starts_with("| fig8_centrifugal_6hz_3s |")).collect();
     let models: Vec<&str> = rows.iter().map(|r| r.split('|').nth(2).unwrap().trim()).collect();
     // 12 Hz is above the 10.1-Hz lumped lift-off: the lumped robot with flight joins the table.
-    assert_eq!(models, ["lumped", "lumped, flight", "multibody", "multibody, axle at centre"], "{md}");
+    assert_eq!(
+        models,
+        ["lumped", "lumped, flight", "lumped, planar", "multibody", "multibody, axle at centre"],
+        "{md}"
+    );
     for r in &rows {
         assert_eq!(r.split('|').count(), 11, "nine columns: {r}");
         assert_eq!(r.split('|').nth(3).unwrap().trim(), "1", "duration column: {r}");
@@ -127,14 +138,17 @@ fn compare_one_scenario_above_lift_off() {
     // The lumped robot with flight against the multibody one: measured -24.9 % (1 s; -28.8 %
     // over 3 s). Flight does not close the gap: the rotor force 30 mm above the frame's centre
     // pitches the multibody frame.
-    assert!(gap(x[1], x[2]) > 0.2, "{md}");
+    assert!(gap(x[1], x[3]) > 0.2, "{md}");
     // With the axle at the centre (no pitching moment) the gap is 8.7 % (1 s; 5.3 % over 3 s),
     // below the 9.7 % by which the wheels' inertia alone separates the two on the floor
     // (`1 / 0.9113 - 1`): without pitching the hopping robot is no farther off than a rolling one.
-    assert!(gap(x[1], x[3]) < 0.097, "{md}");
+    assert!(gap(x[1], x[4]) < 0.097, "{md}");
+    // The planar body pitches and carries the wheels: +2.3 % (1 s; -2.4 % over 3 s).
+    assert!(gap(x[2], x[3]) < 0.05, "{md}");
     assert!(md.contains("at 12 Hz it hops"), "{md}");
     assert!(rows[1].contains("airborne 52.4 %"), "{}", rows[1]);
-    assert!(!rows[2].contains("airborne 0.0 %"), "{}", rows[2]);
+    assert!(rows[2].contains("airborne 37.0 %"), "{}", rows[2]);
+    assert!(!rows[3].contains("airborne 0.0 %"), "{}", rows[3]);
     assert!(!md.contains("**Solenoid.**"), "no solenoid case, no solenoid paragraph");
     assert!(out.join("fig8_centrifugal_6hz_3s.png").exists());
     // The sweep across lift-off: 9 to 14 Hz by 0.5 Hz, the figure beside it.

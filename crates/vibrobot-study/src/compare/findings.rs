@@ -11,12 +11,13 @@ use super::lift_off::lumped_lift_off_hz;
 
 /// A lifting case: its frequency, the gaps (%) of the lumped displacement without and with flight
 /// to the multibody one, and of the multibody one with the axle at the centre to the lumped
-/// one with flight.
+/// one with flight, and of the planar body's to the multibody one.
 pub(super) struct Lifting {
     pub(super) frequency_hz: f64,
     pub(super) lumped_gap: f64,
     pub(super) flight_gap: f64,
     pub(super) centred_gap: Option<f64>,
+    pub(super) planar_gap: Option<f64>,
 }
 
 /// The centrifugal cases run.
@@ -116,6 +117,13 @@ pub(super) fn explanation(found: &Findings) -> String {
   (`multibody.exciter_height_m = 0`), so that the rotor force cannot pitch the frame, the
   lumped displacement with flight is {c:+.1} % from the multibody one: the pitching makes
   the difference"
+            );
+        }
+        if let Some(g) = l.planar_gap {
+            let _ = write!(
+                md,
+                ". The planar body (`robot.body = \"planar\"`), a lumped frame that pitches on two
+  axles with spinning wheels, is {g:+.1} % from the multibody robot"
             );
         }
         md += ".\n";

@@ -65,6 +65,8 @@ struct Point {
     /// lift-off without flight).
     lumped: Option<f64>,
     flight: (f64, f64),
+    /// The planar body (`None`: it does not take the scenario).
+    planar: Option<(f64, f64)>,
     mb: (f64, f64),
     /// The multibody robot with the axle at the frame's centre (`None`: it is there already).
     centred: Option<(f64, f64)>,
@@ -105,6 +107,30 @@ fn parting(points: &[Point]) -> String {
     s
 }
 
+/// What the planar body showed across lift-off: its largest gap to the multibody robot and
+/// where, or why it did not run.
+fn planar_finding(case: &Case, points: &[Point]) -> String {
+    match &case.planar {
+        Some(Err(e)) => format!("\nThe planar body does not take this scenario: {e}.\n"),
+        None => String::new(),
+        Some(Ok(_)) => {
+            let gaps = points.iter().filter_map(|q| q.planar.map(|p| (q.frequency_hz, gap(p.0, q.mb.0))));
+            let Some((f, g)) = gaps.clone().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())) else {
+                return String::new();
+            };
+            let within = gaps.clone().filter(|(_, g)| g.abs() <= 5.0).count();
+            format!(
+                "\nThe planar lumped body (`robot.body = \"planar\"`) pitches, lifts each axle on its own \
+                 and carries the wheels' mass and spin: across these frequencies it stays within \
+                 {:.1} % of the multibody robot (largest gap {g:+.1} % at {f} Hz; within 5 % at {within} of \
+                 {} frequencies).\n",
+                g.abs(),
+                gaps.count()
+            )
+        }
+    }
+}
+
 /// The section "Across lift-off" of `compare.md`, and its figure `lift_off.png`: the robot of
 /// `case` from 0.85 to 1.4 times the lumped lift-off frequency, the lumped model without and
 /// with flight, the multibody model as given and with the rotor axle at the frame's centre.
@@ -132,6 +158,19 @@ pub(super) fn across_lift_off(case: &Case, dir: &OutDir, observer: &dyn Observer
             .with_context(|| format!("{} at {f} Hz: lumped run with flight failed", case.name))?;
         Ok((run.summary.mean_speed_m_s, airborne(&run)))
     };
+    let planar = |f: f64| -> Result<Option<(f64, f64)>> {
+        let Some(Ok(_)) = &case.planar else {
+            return Ok(None);
+        };
+        let (s, model) = case
+            .source
+            .planar(case.name, &[format!("excitation.frequency_hz={f}")])
+            .map_err(anyhow::Error::msg)?;
+        let run = model
+            .run_scenario(&s)
+            .with_context(|| format!("{} at {f} Hz: planar lumped run failed", case.name))?;
+        Ok(Some((run.summary.mean_speed_m_s, airborne(&run))))
+    };
     let mut points = Vec::new();
     for f in frequencies(f_lift, 1.0) {
         observer.begin(&format!("{} across lift-off, {f} Hz", case.name));
@@ -142,12 +181,14 @@ pub(super) fn across_lift_off(case: &Case, dir: &OutDir, observer: &dyn Observer
             frequency_hz: f,
             lumped: held(f)?,
             flight: flying(f)?,
+            planar: planar(f)?,
             mb: mb_point(&case.simulate(&p)?),
             centred: centred.as_ref().map(mb_point),
         });
     }
     let fine = frequencies(f_lift, 5.0);
-    let (mut held_f, mut held_v, mut flight_v) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut held_f, mut held_v, mut flight_v, mut planar_f, mut planar_v) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for &f in &fine {
         observer.begin(&format!("{}, lumped across lift-off, {f} Hz", case.name));
         observer.end();
@@ -156,6 +197,10 @@ pub(super) fn across_lift_off(case: &Case, dir: &OutDir, observer: &dyn Observer
             held_v.push(v);
         }
         flight_v.push(flying(f)?.0);
+        if let Some((v, _)) = planar(f)? {
+            planar_f.push(f);
+            planar_v.push(v);
+        }
     }
     let coarse: Vec<f64> = points.iter().map(|q| q.frequency_hz).collect();
     let mb_v: Vec<f64> = points.iter().map(|q| q.mb.0).collect();
@@ -163,7 +208,7 @@ pub(super) fn across_lift_off(case: &Case, dir: &OutDir, observer: &dyn Observer
         points.iter().filter_map(|q| q.centred.map(|c| (q.frequency_hz, c.0))).unzip();
     // Where two series coincide both stay visible: the lumped line is dashed over the one with
     // flight, the axle-at-centre points are open diamonds around the multibody dots.
-    let all_v = || held_v.iter().chain(&mb_v).chain(&flight_v).chain(&centred_v).copied();
+    let all_v = || held_v.iter().chain(&mb_v).chain(&flight_v).chain(&centred_v).chain(&planar_v).copied();
     let (lo, hi) = all_v().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
     let lift_label = format!("lumped lift-off, {f_lift:.2} Hz");
     let mut curves = vec![
@@ -171,6 +216,9 @@ pub(super) fn across_lift_off(case: &Case, dir: &OutDir, observer: &dyn Observer
         Curve { label: "multibody".into(), x: &coarse, y: &mb_v, style: Style::Markers },
         Curve { label: "lumped, flight".into(), x: &fine, y: &flight_v, style: Style::Line },
     ];
+    if !planar_f.is_empty() {
+        curves.push(Curve { label: "lumped, planar".into(), x: &planar_f, y: &planar_v, style: Style::Line });
+    }
     if !centred_f.is_empty() {
         curves.push(Curve {
             label: "multibody, axle at centre".into(),
@@ -196,7 +244,7 @@ pub(super) fn across_lift_off(case: &Case, dir: &OutDir, observer: &dyn Observer
         case.name,
         case.mb_s.t_end()
     );
-    md += "| f, Hz | lumped, m/s | lumped, flight, m/s | multibody, m/s | axle at centre, m/s | airborne: lumped, flight | multibody | axle at centre | lumped vs multibody | lumped, flight vs multibody | lumped, flight vs axle at centre |\n";
+    md += "| f, Hz | lumped, m/s | lumped, flight, m/s | planar, m/s | multibody, m/s | axle at centre, m/s | airborne: flight, planar, multibody, axle at centre | lumped vs multibody | lumped, flight vs multibody | planar vs multibody | lumped, flight vs axle at centre |\n";
     md += "|---|---|---|---|---|---|---|---|---|---|---|\n";
     let gap_cell = |v: Option<f64>, to: Option<f64>| match (v, to) {
         (Some(v), Some(to)) => format!("{} %", signed(gap(v, to), 1)),
@@ -204,19 +252,21 @@ pub(super) fn across_lift_off(case: &Case, dir: &OutDir, observer: &dyn Observer
     };
     for q in &points {
         let centred = q.centred.map(|c| c.0);
+        let airborne = [Some(q.flight.1), q.planar.map(|p| p.1), Some(q.mb.1), q.centred.map(|c| c.1)]
+            .map(percent_cell)
+            .join(", ");
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {airborne} | {} | {} | {} | {} |",
             q.frequency_hz,
             speed_cell(q.lumped),
             fixed(q.flight.0, 4),
+            speed_cell(q.planar.map(|p| p.0)),
             fixed(q.mb.0, 4),
             speed_cell(centred),
-            percent_cell(Some(q.flight.1)),
-            percent_cell(Some(q.mb.1)),
-            percent_cell(q.centred.map(|c| c.1)),
             gap_cell(q.lumped, Some(q.mb.0)),
             gap_cell(Some(q.flight.0), Some(q.mb.0)),
+            gap_cell(q.planar.map(|p| p.0), Some(q.mb.0)),
             gap_cell(Some(q.flight.0), centred),
         );
     }
@@ -234,6 +284,7 @@ pub(super) fn across_lift_off(case: &Case, dir: &OutDir, observer: &dyn Observer
          in the air and as it lands; with the axle at the centre (last column) {}.",
         parting(&points)
     );
+    md += &planar_finding(case, &points);
     Ok(md)
 }
 
