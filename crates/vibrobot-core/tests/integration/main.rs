@@ -15,6 +15,7 @@ mod initial;
 mod motor;
 mod orbit;
 mod planar;
+mod planar_reference;
 mod properties;
 mod release_windows;
 mod sensitivity;
