@@ -15,8 +15,8 @@
 //! time (s). The cases:
 //! - below lift-off, 6 and 9 Hz over 1 s: both axles stay down and level, one lock and one
 //!   release (measured: states to 3e-12, event times to 7e-14 s);
-//! - hopping, 11 and 12 Hz over 1 s (68 and 83 events), 12 Hz over 3 s (227 events) and
-//!   13 Hz over 0.5 s (51 events): lift-offs of one wheel and both, landings, slips and clutch
+//! - hopping, 11 and 12 Hz over 1 s (68 and 83 events), 12 Hz over 3 s (227 events), 13 and
+//!   14 Hz over 0.5 s (51 and 60 events): lift-offs of one wheel and both, landings, slips and clutch
 //!   locks and releases (measured: states to 2e-10, event times to 2e-13 s). At 13 Hz the
 //!   clutch of the wheel on the floor locks after some landings with its forward speed
 //!   nearly tangent to the guard, so that the pitch rate after those locks is ill-conditioned
@@ -29,6 +29,17 @@
 //!   10.5 Hz (just above lift-off).
 //!
 //! The reference's own error is measured by halving its step (`reference_step_halved`).
+//!
+//! Not resolved: a grip that leaves both wheels rolling with one clutch locked (10 Hz, ignored
+//! test `grip_into_the_held_body_at_10_hz`); and above 14 Hz the event logs differ where a
+//! wheel leaves the floor at the penetration `d` of its own landing, so that its landing guard
+//! `h_i + d` starts at zero to round-off instead of at `d`: the library then logs a second
+//! `wheel_landing` 8e-14 s after the first (15, 16 Hz; the states agree to 3e-10), and at
+//! 18 Hz a `landing` 2.4e-12 s after a `lift_off` (0.1079 s), after which it keeps the rear
+//! wheel on the floor for 0.83 ms where the slipping contact needs a normal load falling from
+//! zero at 1.7e3 N/s (-0.28 N after 0.16 ms): the lift-off guard `N_i` starts below zero
+//! there and is not seen to fall through it. The reference lets the wheel go, and the
+//! motions part (by up to 3e-2, SI units, in the states sampled to 0.5 s).
 
 mod model;
 
@@ -148,8 +159,8 @@ fn below_lift_off_both_axles_stay_down() {
 }
 
 #[test]
-fn hopping_at_11_12_and_13_hz() {
-    for (f, t_end) in [(11.0, 1.0), (12.0, 1.0), (13.0, 0.5)] {
+fn hopping_at_11_to_14_hz() {
+    for (f, t_end) in [(11.0, 1.0), (12.0, 1.0), (13.0, 0.5), (14.0, 0.5)] {
         let (a, (_, events)) = compare(&format!("{f} Hz"), &Params::paper(f), t_end);
         assert!(a.events > 35, "{f} Hz: {} events", a.events);
         for kind in ["lift_off", "landing", "wheel_lift_off", "wheel_landing", "wheel_slip", "clutch_lock"] {
@@ -199,4 +210,17 @@ fn reference_step_halved() {
     let a = agreement(&reference(&p, 1.0, &times, STEP), &reference(&p, 1.0, &times, STEP / 2.0));
     eprintln!("the reference's step halved: {a:?}");
     assert!(a.samples < 0.1 * TOL && a.after_events < 0.1 * TOL && a.event_times < 1e-12, "{a:?}");
+}
+
+/// Not resolved: at 10 Hz the held body skids on its rear wheel (its clutch locked) after a
+/// lock at 0.05 s; the front clutch releases at 0.0519397 s and the rear wheel grips 2.3e-6 s
+/// later, leaving both wheels rolling with one clutch locked. The reference (which lets the
+/// pair's clutches change together there) puts the body at rest on both locked clutches; the
+/// library holds it too (its next event is the release at 0.075 s) but keeps `v1` = 9.87e-10
+/// m/s and both spins at 4.94e-8 rad/s, off the held rows, so that `x1` creeps by 2.3e-11 m
+/// until the release. The states after that grip differ by 4.9e-8 rad/s.
+#[test]
+#[ignore = "the library's held body keeps the grip's speed: 4.9e-8 rad/s in the spins"]
+fn grip_into_the_held_body_at_10_hz() {
+    compare("10 Hz", &Params::paper(10.0), 0.5);
 }

@@ -2,6 +2,18 @@
 //! selection and landing impulses, and a fixed-step sixth-order Runge–Kutta integrator with
 //! event location by bisection, written from the user guide's planar chapter and the planar
 //! module's documentation (none of the library's integrator, driver or model code is used).
+//!
+//! Where the documentation leaves a choice open, the smallest reading taken here:
+//! - every jump is a plastic impulse `M (u+ - u-) = B^T L`, `A u+ = 0` onto the rows kept (as
+//!   the landing's), slipping rows with their friction;
+//! - the start chooses among all modes (the wheels on the floor, the clutches at rest);
+//! - a graze keeps the lock's impulse (the clutch's speed stays at zero);
+//! - the pair of rolling wheels' clutches is one element: a grip that leaves both wheels
+//!   rolling with one clutch locked lets the other lock with it;
+//! - a guard is watched while it is above zero at a step's start; a minimum found below zero
+//!   gives the crossing before it;
+//! - among candidates as near as each other, the order of enumeration (never needed in the
+//!   tests' cases); the 1e-8 of consistency in SI units for every condition.
 
 /// The chassis constant that is no key: the axles are 10 mm below the frame's centre.
 const AXLE_BELOW_CENTRE: f64 = 0.01;
@@ -564,8 +576,11 @@ impl Body {
                 vec![target.wheel[i]]
             }
         };
+        // Two rolling wheels' clutches are one element: a grip that leaves both wheels rolling
+        // with one clutch locked lets the other lock with it (the docs leave this case open).
+        let pair = target.both_rolling() && (target.locked.contains(&true) || current.locked.contains(&true));
         let clutch_options = |i: usize| -> Vec<bool> {
-            if target.locked[i] || current.locked[i] {
+            if target.locked[i] || current.locked[i] || pair {
                 vec![target.locked[i], !target.locked[i]]
             } else {
                 vec![false]
