@@ -37,8 +37,9 @@
 //! `wheel_landing` 8e-14 s after the first (15, 16 Hz; the states agree to 3e-10), and at
 //! 18 Hz a `landing` 2.4e-12 s after a `lift_off` (0.1079 s), after which it keeps the rear
 //! wheel on the floor for 0.83 ms where the slipping contact needs a normal load falling from
-//! zero at 1.7e3 N/s (-0.28 N after 0.16 ms): the lift-off guard `N_i` starts below zero
-//! there and is not seen to fall through it. The reference lets the wheel go, and the
+//! zero at 1.7e3 N/s (-0.28 N after 0.16 ms): the contact is accepted at the landing with
+//! `N_i` = -5.5e-9 N (within the 1e-8 of consistent), and the lift-off guard `N_i` then starts
+//! below zero and is not seen to fall through it. The reference lets the wheel go, and the
 //! motions part (by up to 3e-2, SI units, in the states sampled to 0.5 s).
 
 mod model;
@@ -218,7 +219,11 @@ fn reference_step_halved() {
 /// pair's clutches change together there) puts the body at rest on both locked clutches; the
 /// library holds it too (its next event is the release at 0.075 s) but keeps `v1` = 9.87e-10
 /// m/s and both spins at 4.94e-8 rad/s, off the held rows, so that `x1` creeps by 2.3e-11 m
-/// until the release. The states after that grip differ by 4.9e-8 rad/s.
+/// until the release. The states after that grip differ by 4.9e-8 rad/s. In the library the
+/// grip (`stop` in the planar model's `switch.rs`) proposes the gripping wheel's clutch in the
+/// other's state (free), projects the velocities onto that proposal's rows (the grip's impulse
+/// spins the rear wheel up to `v1 / r_w` instead of stopping the body), then settles on the
+/// held mode, whose rows the velocities are not brought onto.
 #[test]
 #[ignore = "the library's held body keeps the grip's speed: 4.9e-8 rad/s in the spins"]
 fn grip_into_the_held_body_at_10_hz() {
