@@ -16,9 +16,9 @@
 //! - below lift-off, 6 and 9 Hz over 1 s: both axles stay down and level, one lock and one
 //!   release (measured: states to 3e-12, event times to 7e-14 s);
 //! - hopping, 11 and 12 Hz over 1 s (68 and 83 events), 12 Hz over 3 s (227 events), 13 and
-//!   14 Hz over 0.5 s (51 and 60 events): lift-offs of one wheel and both, landings, slips and clutch
-//!   locks and releases (measured: states to 2e-10, event times to 3e-13 s). At 13 Hz the
-//!   clutch of the wheel on the floor locks after some landings with its forward speed
+//!   14 Hz over 0.5 s (51 and 60 events): lift-offs of one wheel and both, landings, slips and
+//!   clutch locks and releases (measured: states to 2e-10, event times to 3e-13 s). At 13 and
+//!   14 Hz the clutch of the wheel on the floor locks after some landings with its forward speed
 //!   nearly tangent to the guard, so that the pitch rate after those locks is ill-conditioned
 //!   (event times move by 1e-11 s with the reference's step, the pitch rate then by 1e-9 rad/s):
 //!   the comparison stops at 0.5 s, before the first of them (0.526 s; at 14 Hz, 0.560 s);
