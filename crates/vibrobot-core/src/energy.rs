@@ -221,10 +221,10 @@ impl Meter {
         }
     }
 
-    /// One event (after its jump): a landing (of the body or of one of its wheels) names the
-    /// jump it follows.
+    /// One event (after its jump): a landing (of the body or of one of its wheels, or a wheel's
+    /// touch in flight) names the jump it follows.
     pub fn event(&mut self, event: &Event) {
-        if event.kind == ground::LANDING || event.kind == ground::WHEEL_LANDING {
+        if [ground::LANDING, ground::WHEEL_LANDING, ground::WHEEL_TOUCH].contains(&event.kind) {
             self.landing = true;
         }
     }

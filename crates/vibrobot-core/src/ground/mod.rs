@@ -76,6 +76,9 @@ pub const LANDING: EventKind = EventKind::new("landing", EventClass::Impact);
 /// A body on several contacts puts a second one down (plastically) while another is on the
 /// floor (the planar body's second wheel).
 pub const WHEEL_LANDING: EventKind = EventKind::new("wheel_landing", EventClass::Impact);
+/// A wheel of a body in flight touches the floor and leaves it at once: the plastic impact only
+/// stopped its fall, and no wheel stays on the floor (the planar body, pitching).
+pub const WHEEL_TOUCH: EventKind = EventKind::new("wheel_touch", EventClass::Impact);
 
 /// Key `ground.law`.
 pub const LAW: Key = Key {

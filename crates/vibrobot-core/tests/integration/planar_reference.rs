@@ -30,17 +30,13 @@
 //!
 //! The reference's own error is measured by halving its step (`reference_step_halved`).
 //!
-//! Not resolved: a grip that leaves both wheels rolling with one clutch locked (10 Hz, ignored
-//! test `grip_into_the_held_body_at_10_hz`); and above 14 Hz the event logs differ where a
-//! wheel leaves the floor at the penetration `d` of its own landing, so that its landing guard
-//! `h_i + d` starts at zero to round-off instead of at `d`: the library then logs a second
-//! `wheel_landing` 8e-14 s after the first (15, 16 Hz; the states agree to 3e-10), and at
-//! 18 Hz a `landing` 2.4e-12 s after a `lift_off` (0.1079 s), after which it keeps the rear
-//! wheel on the floor for 0.83 ms where the slipping contact needs a normal load falling from
-//! zero at 1.7e3 N/s (-0.28 N after 0.16 ms): the contact is accepted at the landing with
-//! `N_i` = -5.5e-9 N (within the 1e-8 of consistent), and the lift-off guard `N_i` then starts
-//! below zero and is not seen to fall through it. The reference lets the wheel go, and the
-//! motions part (by up to 3e-2, SI units, in the states sampled to 0.5 s).
+//! - near and far above lift-off: 9.9 and 10 Hz over 1 s and 0.5 s (rims that stop slipping
+//!   while their clutches overrun; a grip into the body held on both axles), 15, 16 and 18 Hz
+//!   over 0.5 s (wheels that leave the floor at once after landing alone, touches in flight).
+//!   These cases found four faults of the library, mended since (the planar chapter of the
+//!   user guide lists them); the reference took the documentation's rules as they now read.
+//!
+//! Measured with the mended library: states to 7e-10 (15 Hz), event times to 8e-13 s.
 
 mod model;
 
@@ -213,19 +209,21 @@ fn reference_step_halved() {
     assert!(a.samples < 0.1 * TOL && a.after_events < 0.1 * TOL && a.event_times < 1e-12, "{a:?}");
 }
 
-/// Not resolved: at 10 Hz the held body skids on its rear wheel (its clutch locked) after a
-/// lock at 0.05 s; the front clutch releases at 0.0519397 s and the rear wheel grips 2.3e-6 s
-/// later, leaving both wheels rolling with one clutch locked. The reference (which lets the
-/// pair's clutches change together there) puts the body at rest on both locked clutches; the
-/// library holds it too (its next event is the release at 0.075 s) but keeps `v1` = 9.87e-10
-/// m/s and both spins at 4.94e-8 rad/s, off the held rows, so that `x1` creeps by 2.3e-11 m
-/// until the release. The states after that grip differ by 4.9e-8 rad/s. In the library the
-/// grip (`stop` in the planar model's `switch.rs`) proposes the gripping wheel's clutch in the
-/// other's state (free), projects the velocities onto that proposal's rows (the grip's impulse
-/// spins the rear wheel up to `v1 / r_w` instead of stopping the body), then settles on the
-/// held mode, whose rows the velocities are not brought onto.
+/// At 10 Hz the held body skids on its rear wheel (its clutch locked) after a lock at 0.05 s;
+/// the front clutch releases at 0.0519397 s and the rear wheel grips 2.3e-6 s later, leaving
+/// both wheels rolling with one clutch locked: the pair settles held on both clutches, the body
+/// at rest (the library once kept the grip's `v1` = 9.9e-10 m/s off the held rows).
 #[test]
-#[ignore = "the library's held body keeps the grip's speed: 4.9e-8 rad/s in the spins"]
 fn grip_into_the_held_body_at_10_hz() {
     compare("10 Hz", &Params::paper(10.0), 0.5);
+}
+
+/// Just below lift-off a wheel's rim stops slipping while its clutch overruns (9.9 Hz), and
+/// above 14 Hz wheels leave the floor soon after landing alone (15–18 Hz).
+#[test]
+fn slips_near_lift_off_and_hops_above_14_hz() {
+    compare("9.9 Hz", &Params::paper(9.9), 1.0);
+    for f in [15.0, 16.0, 18.0] {
+        compare(&format!("{f} Hz"), &Params::paper(f), 0.5);
+    }
 }

@@ -427,8 +427,8 @@ impl Body {
         let mu = self.mu;
         if mode.held() {
             let (n, tt) = (ev.n[0] + ev.n[1], ev.t[0] + ev.t[1]);
-            g.push((Guard::LiftOff(0), ev.n[0], None));
-            g.push((Guard::LiftOff(1), ev.n[1], None));
+            g.push((Guard::LiftOff(0), ev.n[0] + CONSISTENT, None));
+            g.push((Guard::LiftOff(1), ev.n[1] + CONSISTENT, None));
             g.push((Guard::PairSlip(-1), mu * n - tt, None));
             g.push((Guard::PairSlip(1), mu * n + tt, None));
             g.push((Guard::PairRelease, ev.k[0], None));
@@ -437,12 +437,12 @@ impl Body {
         for i in 0..2 {
             match mode.wheel[i] {
                 Wheel::Roll => {
-                    g.push((Guard::LiftOff(i), ev.n[i], None));
+                    g.push((Guard::LiftOff(i), ev.n[i] + CONSISTENT, None));
                     g.push((Guard::Slip(i, -1), mu * ev.n[i] - ev.t[i], None));
                     g.push((Guard::Slip(i, 1), mu * ev.n[i] + ev.t[i], None));
                 }
                 Wheel::Slip(s) => {
-                    g.push((Guard::LiftOff(i), ev.n[i], None));
+                    g.push((Guard::LiftOff(i), ev.n[i] + CONSISTENT, None));
                     g.push((Guard::Grip(i), s as f64 * self.slip_speed(i, y) + D, None));
                 }
                 Wheel::Off => {
@@ -664,6 +664,8 @@ impl Body {
             let ok_free = (0..2).all(|k| m.locked[k] || self.clutch_speed(k, &trial) >= -AT_REST);
             if ok_impulses && ok_slip && ok_open && ok_free {
                 *y = trial;
+                // The landing wheel is put on the floor from the depth `d` it was found at.
+                y[2] -= self.clearance(i, y);
                 return m;
             }
         }
@@ -721,6 +723,8 @@ impl Body {
         let kind = match guard {
             Guard::Lock(i) if !next.locked[i] => "clutch_graze",
             Guard::PairLock if next.locked != [true, true] => "clutch_graze",
+            // A touch-down from flight that leaves no wheel on the floor.
+            Guard::Landing(_) if kind == "landing" && !next.on_floor(0) && !next.on_floor(1) => "wheel_touch",
             _ => kind,
         };
         (next, kind)

@@ -67,16 +67,17 @@
 //! (`modes.rs`). The guards of a mode, in order:
 //!
 //! ```text
-//! wheel rolling        N_i falling through 0; mu N_i +- T_i falling through 0     lift-off; slip
-//!   (held on both)     N_i; mu (N_f + N_r) +- (T_f + T_r)
-//! wheel slipping       N_i falling through 0; s t_i u + d falling to 0          lift-off; grip
+//! wheel rolling        N_i + e falling through 0; mu N_i +- T_i falling through 0  lift-off; slip
+//!   (held on both)     N_i + e; mu (N_f + N_r) +- (T_f + T_r)
+//! wheel slipping       N_i + e falling through 0; s t_i u + d falling to 0      lift-off; grip
 //! wheel off the floor  h_i + d falling to 0; h_i' rising through 0             landing; its minimum
 //! clutch free          r_w (omega_i + Omega) + d falling to 0; its rate rising  lock; its minimum
 //! clutch locked        K_i falling through 0 (held on both: also its rate rising)  release; its minimum
 //! ```
 //!
 //! (`d` = 1e-9 m or m/s, so that a guard that has just been left at round-off on the wrong side
-//! is still seen to cross; a minimum is a guard so that a crossing and return between the guard
+//! is still seen to cross, and `e` = 1e-8 N, the tolerance of consistent below, so that a load
+//! accepted slightly below zero is still seen to fall through it; a minimum is a guard so that a crossing and return between the guard
 //! samples is found: a landing where `h_i + d < 0` there, a lock where the speed is below `-d`,
 //! a release where `K_i < 0`).
 //!
@@ -85,13 +86,17 @@
 //! At an event the next mode is the consistent one among those that differ only in the event's
 //! element and the active ones (the wheels on the floor, the locked clutches): active rows with
 //! `N_i >= 0`, rolling within the cone, slipping the way the rim moves (from rest: the way it
-//! starts to move), `K_i >= 0`; inactive ones with `h_i'' >= 0` or `omega_i' + Omega' >= 0`. It
+//! starts to move), `K_i >= 0` on a clutch at rest relative to the frame (a clutch that
+//! overruns, `omega_i + Omega > 0`, cannot lock); inactive ones with `h_i'' >= 0` at the floor,
+//! and a free clutch at rest with `omega_i' + Omega' >= 0` (one that overruns is free whatever
+//! its rate). It
 //! is a small complementarity problem, solved by trying the candidates nearest the event's own
 //! change first (`switch.rs`); at the state an event has just crossed to, both sides are
 //! consistent but for round-off, and a candidate within 1e-8 of consistent counts as such, so
 //! that the event's own change wins. The velocities are first brought onto the rows they keep
-//! (the drift of the integration; the plastic impulse of a lock or a grip), and a body on both
-//! wheels is put back on the floor, level. A lock whose clutch then needs no torque is a graze
+//! (the drift of the integration; the plastic impulse of a lock or a grip; a grip that settles
+//! on another mode, such as the body held on both axles, onto that mode's rows), and a body on
+//! both wheels is put back on the floor, level. A lock whose clutch then needs no torque is a graze
 //! (the clutch stays free).
 //!
 //! Landing (plastic impact). The landing wheel's rows, the other wheel's if it is on the floor,
@@ -105,10 +110,12 @@
 //!
 //! and the motion goes on from the consistent mode at `u+`. The kinetic energy lost is
 //! `1/2 (u+ - u-)^T M (u+ - u-)` (with sliding friction, more); the drive's impulsive work
-//! `w Λphi` ([`super::unbalance`]) keeps the rotor's speed. A touch-down from flight that leaves
-//! no wheel on the floor only stopped a fall. Events: `lift_off` (the last wheel leaves the
-//! floor), `wheel_lift_off` (one of two), `landing` (the first wheel touches down from flight),
-//! `wheel_landing` (the second), `wheel_slip`, `wheel_grip`, `clutch_lock`, `clutch_graze`,
+//! `w Λphi` ([`super::unbalance`]) keeps the rotor's speed. The landing wheel is put on the
+//! floor from the depth `d` it was found at (so that, leaving at once, its landing guard starts
+//! at `d`). A touch-down from flight that leaves no wheel on the floor only stopped a fall
+//! (`wheel_touch`). Events: `lift_off` (the last wheel leaves the floor), `wheel_lift_off` (one
+//! of two), `landing` (the first wheel touches down from flight), `wheel_landing` (the second),
+//! `wheel_touch`, `wheel_slip`, `wheel_grip`, `clutch_lock`, `clutch_graze`,
 //! `clutch_release`.
 //!
 //! # Energy
@@ -157,7 +164,7 @@ mod frame;
 mod modes;
 mod switch;
 
-use switch::TOUCH;
+use switch::{CONSISTENT, TOUCH};
 
 use crate::chassis::{
     EXCITER_HEIGHT, FRAME_HEIGHT, FRAME_LENGTH, FRICTION, WHEELBASE, WHEEL_MASS, WHEEL_RADIUS,
@@ -472,7 +479,9 @@ impl HybridSystem for PlanarRobot {
         let (rw, mu) = (self.frame.wheel_radius, self.frame.friction);
         for (value, surface) in out.iter_mut().zip(mode.surfaces()) {
             *value = match *surface {
-                Surface::Load(i) => sol.multiplier(Row::Normal(i)),
+                // A load accepted within CONSISTENT of zero at the last event is still seen
+                // to fall through its guard.
+                Surface::Load(i) => sol.multiplier(Row::Normal(i)) + CONSISTENT,
                 Surface::Grip(i, s) => {
                     mu * sol.multiplier(Row::Normal(i)) + f64::from(s) * sol.multiplier(Row::Rolling(i))
                 }

@@ -9,7 +9,7 @@ use super::modes::{Contact, PlanarMode, Wheel, COUNT, WHEEL_GRIP, WHEEL_LIFT_OFF
 use super::{set_velocities, velocities, PlanarRobot};
 use crate::events::EventKind;
 use crate::ground::clutch::{GRAZE, LOCK, RELEASE};
-use crate::ground::{LANDING, LIFT_OFF, WHEEL_LANDING};
+use crate::ground::{LANDING, LIFT_OFF, WHEEL_LANDING, WHEEL_TOUCH};
 use crate::hybrid::Jump;
 
 /// A rim slower than this over the floor (m/s) rolls; a clutch slower than this (m/s at the
@@ -44,7 +44,7 @@ fn short(x: f64) -> f64 {
 
 /// A candidate this close to consistent is (N, m/s^2, rad/s^2, N s): at the state an event has
 /// just crossed to, both sides of the surface are consistent but for round-off.
-const CONSISTENT: f64 = 1e-8;
+pub const CONSISTENT: f64 = 1e-8;
 
 /// The valid mode that keeps `mode`'s elements outside `open` and has the least `violation`:
 /// the first within [`CONSISTENT`] of none, trying those nearest `proposal` (fewest wheels'
@@ -256,6 +256,11 @@ impl PlanarRobot {
         }
         self.project(proposal, y);
         let next = self.settle(mode, proposal, open, t, y);
+        if next != proposal {
+            // Onto the rows of the mode it settles on (a grip that leaves the body held on both
+            // axles stops it).
+            self.project(next, y);
+        }
         let own = if next.wheels[i].rolls() { WHEEL_GRIP } else { WHEEL_SLIP };
         named(mode, next, Some(own))
     }
@@ -324,9 +329,12 @@ impl PlanarRobot {
             bad
         });
         set_velocities(y, &impact(hit).du);
+        // On the floor from the depth `TOUCH` it was found at, so that if it leaves again at
+        // once its landing guard starts at `TOUCH`, not at zero.
+        y[2] -= self.frame.clearance(&pose, i, y[2]);
         let next = self.settle(hit, hit, active(hit), t, y);
         // A touch-down from flight that leaves no wheel on the floor only stopped the fall.
-        named(mode, next, (mode.contacts() > 0).then_some(WHEEL_LANDING))
+        named(mode, next, Some(if mode.contacts() > 0 { WHEEL_LANDING } else { WHEEL_TOUCH }))
     }
 }
 
