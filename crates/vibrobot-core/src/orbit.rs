@@ -12,7 +12,9 @@
 //! (r_k+1 = r_k - (DP - I)^-1 (P(r_k) - r_k))
 //! ```
 //!
-//! ([`crate::sensitivity`]). The Floquet multipliers are the eigenvalues of `DP` at the fixed
+//! ([`crate::sensitivity`]): single shooting. For `n > 1` the orbit may instead be solved as its
+//! `n` section states joined by the one-period map ([`Shooting::Multiple`],
+//! [`multiple_shooting`]), which keeps each Newton block one period long. The Floquet multipliers are the eigenvalues of `DP` at the fixed
 //! point; the orbit is stable when all lie inside the unit circle. Two degenerate cases are
 //! reported, not hidden: a clutch lock resets `v1 := 0`, so that direction has multiplier
 //! exactly 0; the undamped solenoid keeps its plunger's free oscillation forever, so it has
@@ -33,6 +35,37 @@ use crate::registry::with_robot;
 use crate::sensitivity::{Parameter, Variational};
 use crate::solve::simulate;
 
+mod multiple_shooting;
+
+pub use multiple_shooting::{multiple_shooting, sections};
+
+/// How Newton's method poses a period-`n` orbit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Shooting {
+    /// One unknown section state `r`: `P^n(r) - r = 0` with the `n`-period map.
+    #[default]
+    Single,
+    /// The `n` section states `r_0..r_(n-1)` of the orbit's periods: `P(r_i) - r_(i+1) = 0`
+    /// (indices mod `n`) with the one-period map (see [`multiple_shooting`]); the same
+    /// system as [`Shooting::Single`] for `n = 1`.
+    Multiple,
+}
+
+impl Shooting {
+    /// `single` or `multiple`, as the front ends spell it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Shooting::Single => "single",
+            Shooting::Multiple => "multiple",
+        }
+    }
+
+    /// The shooting named `name` (see [`Self::name`]).
+    pub fn parse(name: &str) -> Option<Shooting> {
+        [Shooting::Single, Shooting::Multiple].into_iter().find(|s| s.name() == name)
+    }
+}
+
 /// Settings of the Newton iteration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OrbitOptions {
@@ -42,11 +75,13 @@ pub struct OrbitOptions {
     pub tol: f64,
     /// Most Newton iterations.
     pub max_iterations: usize,
+    /// Single or multiple shooting.
+    pub shooting: Shooting,
 }
 
 impl Default for OrbitOptions {
     fn default() -> Self {
-        OrbitOptions { multiple: 1, tol: 1e-10, max_iterations: 30 }
+        OrbitOptions { multiple: 1, tol: 1e-10, max_iterations: 30, shooting: Shooting::Single }
     }
 }
 
@@ -82,8 +117,11 @@ pub struct Orbit {
     pub tangential_events: u64,
     /// Newton iterations taken.
     pub iterations: usize,
-    /// `|P(r) - r|` at the returned point (max norm).
+    /// `|P^n(r) - r|` at the returned point (max norm); of multiple shooting, the largest
+    /// `|P(r_i) - r_(i+1)|`.
     pub residual: f64,
+    /// How Newton's method posed it.
+    pub shooting: Shooting,
 }
 
 impl Orbit {
@@ -115,6 +153,14 @@ pub enum OrbitError {
          (a fold, or a continuum of orbits)"
     )]
     Singular,
+    /// A multiple-shooting guess of another number of section states than the period multiple.
+    #[error("{given} section states for a period-{multiple} orbit: multiple shooting needs one per period")]
+    Sections {
+        /// States given.
+        given: usize,
+        /// The period multiple.
+        multiple: usize,
+    },
     /// A period multiple of 0.
     #[error("period multiple {multiple}: must be at least 1")]
     Multiple {
@@ -180,19 +226,25 @@ impl MapEval {
     /// The Floquet multipliers (eigenvalues of `DP`), largest modulus first, and the stability
     /// they give.
     pub fn multipliers(&self) -> (Vec<(f64, f64)>, Stability) {
-        let mut multipliers: Vec<(f64, f64)> =
-            self.jacobian.complex_eigenvalues().iter().map(|z| (z.re, z.im)).collect();
-        multipliers.sort_by(|a, b| b.0.hypot(b.1).total_cmp(&a.0.hypot(a.1)));
-        let largest = multipliers.first().map_or(0.0, |z| z.0.hypot(z.1));
-        let stability = if (largest - 1.0).abs() <= 1e-6 {
-            Stability::Neutral
-        } else if largest < 1.0 {
-            Stability::Stable
-        } else {
-            Stability::Unstable
-        };
-        (multipliers, stability)
+        multipliers(&self.jacobian)
     }
+}
+
+/// The eigenvalues of the monodromy matrix `jacobian`, largest modulus first, and the
+/// stability they give.
+fn multipliers(jacobian: &DMatrix<f64>) -> (Vec<(f64, f64)>, Stability) {
+    let mut multipliers: Vec<(f64, f64)> =
+        jacobian.complex_eigenvalues().iter().map(|z| (z.re, z.im)).collect();
+    multipliers.sort_by(|a, b| b.0.hypot(b.1).total_cmp(&a.0.hypot(a.1)));
+    let largest = multipliers.first().map_or(0.0, |z| z.0.hypot(z.1));
+    let stability = if (largest - 1.0).abs() <= 1e-6 {
+        Stability::Neutral
+    } else if largest < 1.0 {
+        Stability::Stable
+    } else {
+        Stability::Unstable
+    };
+    (multipliers, stability)
 }
 
 /// The relative state of a full state (`R y`) and the full state of a relative one (`L r`).
@@ -280,7 +332,8 @@ pub fn map<R: Robot>(robot: &R, rel: &[f64], multiple: usize, opts: &Options) ->
 }
 
 /// Finds the period-`multiple` orbit near the full state `guess` (at a section `t = kT`),
-/// with its multipliers.
+/// with its multipliers: by single shooting from `guess`, or by multiple shooting from
+/// `guess` and its images under the one-period map ([`sections`]).
 pub fn periodic_orbit<R: Robot>(
     robot: &R,
     guess: &[f64],
@@ -290,6 +343,21 @@ pub fn periodic_orbit<R: Robot>(
     if oopts.multiple == 0 {
         return Err(OrbitError::Multiple { multiple: 0 });
     }
+    match oopts.shooting {
+        Shooting::Single => single_shooting(robot, guess, opts, oopts),
+        Shooting::Multiple => {
+            multiple_shooting(robot, &sections(robot, guess, oopts.multiple, opts)?, opts, oopts)
+        }
+    }
+}
+
+/// Newton on `P^n(r) - r = 0` from `guess`.
+fn single_shooting<R: Robot>(
+    robot: &R,
+    guess: &[f64],
+    opts: &Options,
+    oopts: &OrbitOptions,
+) -> Result<Orbit, OrbitError> {
     let period = oopts.multiple as f64 * robot.excitation().period();
     let mut r = DMatrix::from_vec(robot.relative_state(guess).len(), 1, Section::of(robot).relative(guess));
     let m = r.nrows();
@@ -311,6 +379,7 @@ pub fn periodic_orbit<R: Robot>(
                 tangential_events: ev.tangential_events,
                 iterations: iteration,
                 residual,
+                shooting: Shooting::Single,
             });
         }
         if iteration == oopts.max_iterations {
@@ -392,6 +461,22 @@ impl Model {
     /// The periodic orbit near the full state `guess` (see [`periodic_orbit`]).
     pub fn orbit(&self, guess: &[f64], opts: &Options, oopts: &OrbitOptions) -> Result<Orbit, OrbitError> {
         with_robot!(self, r => periodic_orbit(r, guess, opts, oopts))
+    }
+
+    /// The periodic orbit through the full section states `sections` by multiple shooting (see
+    /// [`multiple_shooting`]).
+    pub fn orbit_through(
+        &self,
+        sections: &[Vec<f64>],
+        opts: &Options,
+        oopts: &OrbitOptions,
+    ) -> Result<Orbit, OrbitError> {
+        with_robot!(self, r => multiple_shooting(r, sections, opts, oopts))
+    }
+
+    /// `y` and its images under the one-period map, `count` states (see [`sections`]).
+    pub fn sections(&self, y: &[f64], count: usize, opts: &Options) -> Result<Vec<Vec<f64>>, SimError> {
+        with_robot!(self, r => sections(r, y, count, opts))
     }
 
     /// `count + 1` evenly spaced states of the run from `y0` over `[0, t_end]` (see [`trace`]).

@@ -13,6 +13,7 @@ mod exact;
 mod ground;
 mod initial;
 mod motor;
+mod multiple_shooting;
 mod orbit;
 mod planar;
 mod properties;
