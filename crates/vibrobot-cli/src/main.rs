@@ -70,6 +70,14 @@ enum Command {
         /// Newton tolerance on |P(r) - r| / (1 + |r|).
         #[arg(long, default_value_t = 1e-10)]
         tol: f64,
+        /// `single`: Newton on the n-period map from one section state; `multiple`: on the
+        /// orbit's n section states joined by the one-period map (unstable or long periods).
+        #[arg(long, value_name = "HOW", default_value = "single")]
+        shooting: String,
+        /// Where Newton starts: `attractor`, where the run from the scenario's start ends;
+        /// `initial`, the scenario's `initial.*` state itself (no run; period 1 unless --multiple).
+        #[arg(long, value_name = "FROM", default_value = "attractor")]
+        guess: String,
         /// Output directory [default: out/<scenario>-orbit, with +KEY=VALUE appended for each --set].
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
@@ -210,8 +218,8 @@ fn main() -> ExitCode {
         Command::Run { scenario, set, out } => run::run(&scenario, &set, out),
         Command::Reproduce { out } => reproduce::reproduce(&out),
         Command::Steady { scenario, set, steady, out } => study::steady(&scenario, &set, &steady, out),
-        Command::Orbit { scenario, set, multiple, tol, out } => {
-            orbit::orbit(&scenario, &set, multiple, tol, out)
+        Command::Orbit { scenario, set, multiple, tol, shooting, guess, out } => {
+            orbit::orbit(&scenario, &set, &orbit::Flags { multiple, tol, shooting, guess }, out)
         }
         Command::Continue { scenario, vary, follow, set, multiple, max_step, depth, underlay, out } => {
             let settings = continuation::Settings { multiple, max_step, depth, underlay };

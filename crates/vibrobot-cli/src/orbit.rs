@@ -1,36 +1,48 @@
-//! `vibrobot orbit`: the periodic orbit near the attractor a simulation reaches from rest.
+//! `vibrobot orbit`: the periodic orbit near the attractor a simulation reaches from rest (or
+//! near the scenario's initial state), by single or multiple shooting.
 
 use std::fs;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
+use vibrobot_core::orbit::Shooting;
 use vibrobot_scenario::number::fixed;
 use vibrobot_scenario::outdir::OutDir;
-use vibrobot_study::orbit::{orbit_figures, orbit_json, FindError, Found};
+use vibrobot_study::orbit::{orbit_figures, orbit_json, FindError, Found, Guess, Search};
 
 use crate::out_path::default_out;
 
-pub fn orbit(
-    path: &Path,
-    sets: &[String],
-    multiple: Option<usize>,
-    tol: f64,
-    out: Option<PathBuf>,
-) -> Result<()> {
+/// The flags of `vibrobot orbit` besides the scenario, its `--set`s and `--out`.
+pub struct Flags {
+    pub multiple: Option<usize>,
+    pub tol: f64,
+    pub shooting: String,
+    pub guess: String,
+}
+
+pub fn orbit(path: &Path, sets: &[String], flags: &Flags, out: Option<PathBuf>) -> Result<()> {
+    let Flags { multiple, tol, .. } = *flags;
     if !(tol.is_finite() && tol > 0.0) {
         bail!("--tol {tol}: must be a finite number > 0");
     }
     if multiple == Some(0) {
         bail!("--multiple 0: must be at least 1");
     }
+    let Some(shooting) = Shooting::parse(&flags.shooting) else {
+        bail!("--shooting {}: expected single or multiple", flags.shooting);
+    };
+    let Some(guess) = Guess::parse(&flags.guess) else {
+        bail!("--guess {}: expected attractor or initial", flags.guess);
+    };
     let (s, model) = crate::files::load_lumped(path, sets)?;
-    // The attractor from rest is the start.
-    let found = vibrobot_study::orbit::find(&s, &model, multiple, tol, &s.options());
+    let search = Search { multiple, tol, shooting, guess };
+    let found = vibrobot_study::orbit::find(&s, &model, &search, &s.options());
     let Found { orbit, steady_speed, t, y } = match found {
         Err(FindError::NoPeriod { motion, t_end }) => bail!(
             "the motion from rest is {motion} within simulation.t_end_s = {t_end} s: give --multiple n to look for a period-n orbit near where it ended"
         ),
-        found => found?,
+        // The error's text holds its source's already.
+        found => found.map_err(|e| anyhow::anyhow!("{e}"))?,
     };
     let n = orbit.multiple;
     let target = out.unwrap_or_else(|| default_out(path, Some("orbit"), sets));
@@ -42,11 +54,12 @@ pub fn orbit(
     let written = dir.commit()?;
     let moduli: Vec<String> = orbit.multipliers.iter().map(|z| format!("{:.6}", z.0.hypot(z.1))).collect();
     println!(
-        "period-{n} orbit: mean speed {} m/s, |multipliers| [{}], {:?}, {} Newton iterations (residual {:.1e})",
+        "period-{n} orbit: mean speed {} m/s, |multipliers| [{}], {:?}, {} Newton iterations of {} shooting (residual {:.1e})",
         fixed(orbit.mean_speed_m_s, 9),
         moduli.join(", "),
         orbit.stability,
         orbit.iterations,
+        orbit.shooting.name(),
         orbit.residual
     );
     if orbit.on_unit_circle() > 0 {

@@ -519,7 +519,7 @@ impl Model {
 
     /// The state at `t = 0` to start from: `y0`, else the `initial.*` state (`None`: at rest);
     /// an `initial.t_s` other than 0 is an error.
-    fn start_at_zero(&self, y0: Option<&[f64]>) -> Result<Option<Vec<f64>>, SimError> {
+    pub fn start_at_zero(&self, y0: Option<&[f64]>) -> Result<Option<Vec<f64>>, SimError> {
         match (y0, self.given_start()) {
             (Some(y), _) => Ok(Some(y.to_vec())),
             (None, None) => Ok(None),

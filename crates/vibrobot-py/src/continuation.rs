@@ -19,7 +19,7 @@ use crate::scenario::PyScenario;
 /// `multiplier_re`, `multiplier_im` (points x multipliers), `stability`, `events` and
 /// `labels` (text, `;`-joined as in `branch.csv`), and the branch's `name`, `multiple`,
 /// `stopped`, `periods_simulated` and `switch_failures`.
-fn branch<'py>(py: Python<'py>, b: &Branch, width: usize) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn branch<'py>(py: Python<'py>, b: &Branch, width: usize) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let n = b.points.len();
     let matrix = |f: &dyn Fn(&vibrobot_study::continuation::BranchPoint) -> Vec<f64>, w: usize| {
@@ -74,7 +74,16 @@ pub fn branches<'py>(
         let budget = Budget { cancel: Some(cancel.clone()), ..Budget::default() };
         continue_orbit(s, &ContinuationOptions { budget, ..opts })
     })?;
-    let found = found.map_err(|e| match e {
+    let found = found.map_err(|e| continuation_error(py, e))?;
+    let names = model.relative_names();
+    let out = found.iter().map(|b| branch(py, b, names.len())).collect::<PyResult<Vec<_>>>()?;
+    Ok((names.to_vec(), out))
+}
+
+/// A continuation's error as the exception of `vibrobot.errors` it is: the scenario's, a run's,
+/// a ValueError for a setting (the period not found at the start names `multiple=n`).
+pub(crate) fn continuation_error(py: Python<'_>, e: ContinuationError) -> PyErr {
+    match e {
         ContinuationError::Scenario(e) => errors::scenario(py, &e),
         ContinuationError::Simulation(e) => errors::simulation(py, &e),
         ContinuationError::NoPeriod { key, value, what } => PyValueError::new_err(format!(
@@ -84,8 +93,5 @@ pub fn branches<'py>(
             PyValueError::new_err(e.to_string())
         }
         e => errors::simulation_message(py, format!("continuation failed: {e}")),
-    })?;
-    let names = model.relative_names();
-    let out = found.iter().map(|b| branch(py, b, names.len())).collect::<PyResult<Vec<_>>>()?;
-    Ok((names.to_vec(), out))
+    }
 }

@@ -7,7 +7,8 @@
 //!   the `summary.json` of `vibrobot run` as a dict;
 //! - [`study`]: `steady`, `sweep` and `bifurcation` of `vibrobot-study`;
 //! - [`orbit`]: the periodic orbit of `vibrobot orbit`;
-//! - [`continuation`]: the branches of `vibrobot continue`;
+//! - [`continuation`]: the branches of `vibrobot continue`; [`curves`]: its period-doubling
+//!   curves in a plane (`--follow period-doubling`);
 //! - [`optimize`]: the optimum of `vibrobot optimize`; [`fit`]: the fit of `vibrobot fit`;
 //! - [`interrupt`]: Ctrl-C during a long call; [`progress`]: its progress reports;
 //! - [`errors`]: Rust errors as the exceptions of `vibrobot.errors`;
@@ -20,6 +21,7 @@ use pyo3::prelude::*;
 
 mod continuation;
 mod convert;
+mod curves;
 mod errors;
 mod fit;
 mod interrupt;
@@ -38,6 +40,7 @@ fn _vibrobot(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(study::bifurcation_diagram, m)?)?;
     m.add_function(wrap_pyfunction!(orbit::periodic_orbit, m)?)?;
     m.add_function(wrap_pyfunction!(continuation::branches, m)?)?;
+    m.add_function(wrap_pyfunction!(curves::curves, m)?)?;
     m.add_function(wrap_pyfunction!(optimize::search, m)?)?;
     m.add_function(wrap_pyfunction!(fit::fitted, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::key_table, m)?)?;

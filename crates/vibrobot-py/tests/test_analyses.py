@@ -1,6 +1,7 @@
-"""orbit, continuation, optimize and fit against `vibrobot orbit`, `continue`, `optimize`
-and `fit`: the same numbers bit for bit (orbit.json, branch.csv, optimum.json and
-history.csv, fit.json and fitted.toml field by field), and results that pickle."""
+"""orbit, continuation, doubling_curves, optimize and fit against `vibrobot orbit`,
+`continue` (one parameter and `--follow period-doubling`), `optimize` and `fit`: the same
+numbers bit for bit (orbit.json, branch.csv, curves.csv, optimum.json and history.csv, fit.json
+and fitted.toml field by field), and results that pickle."""
 
 import copy
 import pickle
@@ -41,6 +42,26 @@ def test_orbit_matches_the_command_line(run_cli):
         vibrobot.orbit(vibrobot.Scenario.load(DAMPED), multiple=-1)
 
 
+def test_orbit_by_multiple_shooting_matches_the_command_line(run_cli):
+    # The unstable period-1 orbit at 9 Hz seen as period 3, from a state 10 % off it.
+    sets = [
+        "excitation.frequency_hz=9", "initial.x1_m=-0.0056480", "initial.v1_m_s=0.069401",
+        "initial.x2_m=0.0056480", "initial.v2_m_s=-0.042449",
+    ]
+    flags = ["--guess", "initial", "--multiple", "3", "--shooting", "multiple"]
+    out = run_cli("orbit", str(DAMPED), *[a for s in sets for a in ("--set", s)], *flags)
+    s = vibrobot.Scenario.load(DAMPED, set=sets)
+    o = vibrobot.orbit(s, multiple=3, shooting="multiple", guess="initial")
+    assert dict(o) == read_json(out / "orbit.json")
+    assert o.shooting == "multiple" and o.stability == "unstable"
+    assert o.simulated_steady_mean_speed_m_s is None
+    assert abs(o.section_relative_state["v1"] - 0.0771125) < 1e-6
+    with pytest.raises(ValueError, match=r"^shooting = \"double\": expected \"single\" or \"multiple\""):
+        vibrobot.orbit(s, shooting="double")
+    with pytest.raises(ValueError, match=r"^guess = \"rest\": expected \"attractor\" or \"initial\""):
+        vibrobot.orbit(s, guess="rest")
+
+
 def test_continuation_matches_the_command_line(run_cli):
     out = run_cli(
         "continue", str(DAMPED), "--vary", "excitation.frequency_hz=5.6:6", "--max-step", "0.05",
@@ -64,6 +85,37 @@ def test_continuation_matches_the_command_line(run_cli):
         vibrobot.continuation(s, "excitation.frequency_hz", 5.6, 6.0, max_step=2.0)
     with pytest.raises(vibrobot.ScenarioError, match="no such key"):
         vibrobot.continuation(s, "robot.mass", 1.0, 2.0)
+
+
+def test_doubling_curves_match_the_command_line(run_cli):
+    f, gap = ("excitation.frequency_hz", (5.6, 11.5)), ("robot.delta0", (0.0085, 0.0095))
+    out = run_cli(
+        "continue", str(DAMPED), "--vary", "excitation.frequency_hz=5.6:11.5", "--vary", "robot.delta0=0.0085:0.0095",
+        "--follow", "period-doubling", "--max-step", "0.1", "--underlay", "0",
+    )
+    s = vibrobot.Scenario.load(DAMPED)
+    d = vibrobot.doubling_curves(s, dict([f, gap]), max_step=0.1)
+    header, cols = read_csv(out / "curves.csv")
+    table = d.columns
+    assert list(table) == header
+    for h in header:
+        if table[h].dtype == np.float64:
+            assert same_bits(table[h], numbers(cols[h])), h
+        else:
+            assert list(table[h]) == cols[h], h
+    assert [c["name"] for c in d.curves] == ["period-1 to 2 from 5.8306", "period-1 to 2 from 11.1858"]
+    assert d.keys == ("excitation.frequency_hz", "robot.delta0") and d.second_start == 0.009
+    assert d.branch["name"] == "period-1" and d.failures == []
+    assert all(e["edge"] for c in d.curves for e in c["ends"])
+    assert repr(d).startswith("<vibrobot.DoublingCurves in excitation.frequency_hz x robot.delta0: 2 curve(s)")
+    for r in round_trips(d):
+        assert same_column(r.columns["test_function"], table["test_function"])
+    with pytest.raises(ValueError, match=r"^vary: 1 keys given; the curves need two"):
+        vibrobot.doubling_curves(s, dict([f]))
+    with pytest.raises(ValueError, match=r"max_step = 2: must be in \(0, 1\]"):
+        vibrobot.doubling_curves(s, dict([f, gap]), max_step=2.0)
+    with pytest.raises(vibrobot.ScenarioError, match="vary robot.mass: no such key"):
+        vibrobot.doubling_curves(s, dict([f, ("robot.mass", (1, 2))]))
 
 
 def test_optimize_matches_the_command_line(run_cli):

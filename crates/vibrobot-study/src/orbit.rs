@@ -1,11 +1,12 @@
-//! The periodic orbit near the attractor a simulation reaches from rest ([`find`], as
-//! `vibrobot orbit` and Python's `vibrobot.orbit` search it), and its files: `orbit.json` and
-//! the figure of one orbit.
+//! The periodic orbit near the attractor a simulation reaches from rest, or near the
+//! scenario's initial state ([`find`], as `vibrobot orbit` and Python's `vibrobot.orbit` search
+//! it), by single or multiple shooting, and its files: `orbit.json` and the figure of one
+//! orbit.
 
 use std::path::{Path, PathBuf};
 
 use serde_json::{json, Value as Json};
-use vibrobot_core::orbit::{Orbit, OrbitError, OrbitOptions, Stability};
+use vibrobot_core::orbit::{Orbit, OrbitError, OrbitOptions, Shooting, Stability};
 use vibrobot_core::steady::Periodicity;
 use vibrobot_core::{Options, SimError};
 use vibrobot_plot::{stacked_xy, xy, Axes, Curve, PlotError, Scale, Style};
@@ -21,7 +22,8 @@ pub const TRACE_SAMPLES: usize = 1000;
 pub struct Found {
     /// The orbit: its section state, period multiple, multipliers, speed.
     pub orbit: Orbit,
-    /// The steady mean speed of the simulation from rest, m/s, where its period is the orbit's.
+    /// The steady mean speed of the simulation from rest, m/s, where its period is the orbit's
+    /// (none from [`Guess::Initial`]: no simulation).
     pub steady_speed: Option<f64>,
     /// `TRACE_SAMPLES + 1` instants over one orbit, s, and the full state at each.
     pub t: Vec<f64>,
@@ -49,37 +51,95 @@ pub enum FindError {
     Orbit(#[from] OrbitError),
 }
 
-/// The period-`multiple` orbit (default: the period the simulation from rest finds) near
-/// where the simulation from rest of `s` ends, Newton to `tol`; every run with `opts` (the
-/// scenario's integrator options, perhaps with a budget).
-pub fn find(
-    s: &Scenario,
-    model: &Model,
-    multiple: Option<usize>,
-    tol: f64,
-    opts: &Options,
-) -> Result<Found, FindError> {
-    let st = model.steady(None, opts, &StudyOptions::default().steady(s), false)?;
-    let found = match st.periodicity {
-        Periodicity::Periodic(n) => Some(n),
-        _ => None,
+/// Where Newton's method starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Guess {
+    /// Where the simulation from the scenario's start (at rest, or its `initial.*` state)
+    /// ends, `simulation.t_end_s` or the steady state earlier; multiple shooting takes that
+    /// run's section states, continued `n - 1` periods.
+    #[default]
+    Attractor,
+    /// The scenario's start itself (`initial.*`, at `initial.t_s = 0`), with no run first;
+    /// multiple shooting takes it and its images under the one-period map. The period
+    /// multiple is 1 unless given.
+    Initial,
+}
+
+impl Guess {
+    /// `attractor` or `initial`, as the front ends spell it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Guess::Attractor => "attractor",
+            Guess::Initial => "initial",
+        }
+    }
+
+    /// The guess named `name` (see [`Self::name`]).
+    pub fn parse(name: &str) -> Option<Guess> {
+        [Guess::Attractor, Guess::Initial].into_iter().find(|g| g.name() == name)
+    }
+}
+
+/// What [`find`] looks for and how.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Search {
+    /// Period multiple `n` (default: the period the simulation from rest finds; with
+    /// [`Guess::Initial`], 1).
+    pub multiple: Option<usize>,
+    /// Newton tolerance (see [`OrbitOptions::tol`]).
+    pub tol: f64,
+    /// Single or multiple shooting.
+    pub shooting: Shooting,
+    /// Where Newton starts.
+    pub guess: Guess,
+}
+
+impl Default for Search {
+    /// The period found, tolerance 1e-10, single shooting from the attractor.
+    fn default() -> Self {
+        Search { multiple: None, tol: 1e-10, shooting: Shooting::Single, guess: Guess::Attractor }
+    }
+}
+
+/// The orbit `search` asks for in `s`, every run with `opts` (the scenario's integrator
+/// options, perhaps with a budget): from the attractor, the period-`multiple` orbit (default:
+/// the period the simulation from rest finds) near where that simulation ends; from the
+/// initial state, the period-`multiple` orbit (default 1) near it.
+pub fn find(s: &Scenario, model: &Model, search: &Search, opts: &Options) -> Result<Found, FindError> {
+    let (guess, n, steady_speed) = match search.guess {
+        Guess::Initial => {
+            let start = model.start_at_zero(None)?.unwrap_or_else(|| model.rest_state());
+            (start, search.multiple.unwrap_or(1), None)
+        }
+        Guess::Attractor => {
+            let st = model.steady(None, opts, &StudyOptions::default().steady(s), false)?;
+            let found = match st.periodicity {
+                Periodicity::Periodic(n) => Some(n),
+                _ => None,
+            };
+            let n = match (search.multiple, found) {
+                (Some(m), _) => m,
+                (None, Some(n)) => n,
+                (None, None) => {
+                    return Err(FindError::NoPeriod { motion: st.periodicity.label(), t_end: s.t_end() })
+                }
+            };
+            let speed = found.filter(|&m| m == n).map(|_| st.steady_mean_speed_m_s);
+            (st.strobe_state, n, speed)
+        }
     };
-    let n = match (multiple, found) {
-        (Some(m), _) => m,
-        (None, Some(n)) => n,
-        (None, None) => return Err(FindError::NoPeriod { motion: st.periodicity.label(), t_end: s.t_end() }),
-    };
-    let oopts = OrbitOptions { multiple: n, tol, ..OrbitOptions::default() };
-    let orbit = model.orbit(&st.strobe_state, opts, &oopts)?;
+    let oopts =
+        OrbitOptions { multiple: n, tol: search.tol, shooting: search.shooting, ..OrbitOptions::default() };
+    let orbit = model.orbit(&guess, opts, &oopts)?;
     let (t, y) = model.trace(&orbit.state, n as f64 * model.period(), opts, TRACE_SAMPLES)?;
-    let steady_speed = found.filter(|&m| m == n).map(|_| st.steady_mean_speed_m_s);
     Ok(Found { orbit, steady_speed, t, y })
 }
 
 use crate::figure::component_label;
 
 /// `orbit.json`: the section state, the period multiple, the mean speed, the event sequence,
-/// the Floquet multipliers and the stability of an orbit, with what Newton's method did.
+/// the Floquet multipliers and the stability of an orbit, with what Newton's method did (its
+/// shooting, iterations and residual).
 pub fn orbit_json(model: &Model, orbit: &Orbit, steady_speed: Option<f64>) -> Json {
     let names = model.state_names();
     let state: serde_json::Map<String, Json> =
@@ -110,6 +170,7 @@ pub fn orbit_json(model: &Model, orbit: &Orbit, steady_speed: Option<f64>) -> Js
         "multipliers_on_unit_circle": orbit.on_unit_circle(),
         "events": events,
         "tangential_events": orbit.tangential_events,
+        "shooting": orbit.shooting.name(),
         "newton_iterations": orbit.iterations,
         "residual": orbit.residual,
     })

@@ -236,6 +236,72 @@ fn orbit_finds_the_period_three_orbit_and_its_multipliers() {
     assert!(String::from_utf8_lossy(&bad.stderr).contains("give --multiple n"));
 }
 
+/// `--shooting multiple` finds the 10 Hz period-3 orbit from the run's section states, and
+/// with `--guess initial` the unstable period-1 orbit at 9 Hz seen as period 3 from a state
+/// 10 % off it (no run first); a bad value names its flag.
+#[test]
+fn orbit_by_multiple_shooting_from_the_attractor_and_from_the_initial_state() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sc = scenario("solenoid_damped.toml");
+    let run = |name: &str, args: &[&str]| {
+        let out = tmp.path().join(name);
+        let o = Command::new(env!("CARGO_BIN_EXE_vibrobot"))
+            .args(["orbit", &sc])
+            .args(args)
+            .args(["--out", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        (o, out)
+    };
+    let json = |out: &std::path::Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(out.join("orbit.json")).unwrap()).unwrap()
+    };
+    let at_10 = ["--set", "excitation.frequency_hz=10", "--set", "simulation.t_end_s=200", "--multiple", "3"];
+    let (o, out) = run("multiple", &[&at_10[..], &["--shooting", "multiple"]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("Newton iterations of multiple shooting"));
+    let j = json(&out);
+    assert_eq!(j["shooting"], "multiple");
+    assert_eq!(j["stability"], "stable");
+    assert!((j["mean_speed_m_s"].as_f64().unwrap() - 0.0837004).abs() < 1e-7);
+    let (o, out) = run("single", &at_10);
+    assert!(o.status.success());
+    assert_eq!(json(&out)["shooting"], "single");
+    // The period-1 orbit at 9 Hz is (x1, v1, x2, v2) = (-0.0051346, 0.0771125, 0.0051346,
+    // -0.0471653), multiplier -4.99; the start is each component 10 % off.
+    let initial = [
+        "--set",
+        "excitation.frequency_hz=9",
+        "--set",
+        "initial.x1_m=-0.0056480",
+        "--set",
+        "initial.v1_m_s=0.069401",
+        "--set",
+        "initial.x2_m=0.0056480",
+        "--set",
+        "initial.v2_m_s=-0.042449",
+    ];
+    let (o, out) = run(
+        "initial",
+        &[&initial[..], &["--guess", "initial", "--multiple", "3", "--shooting", "multiple"]].concat(),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j = json(&out);
+    assert_eq!(j["stability"], "unstable");
+    assert!(j["simulated_steady_mean_speed_m_s"].is_null());
+    assert!((j["section_relative_state"]["v1"].as_f64().unwrap() - 0.0771125).abs() < 1e-6, "{j}");
+    let m0 = j["multipliers"][0]["modulus"].as_f64().unwrap();
+    assert!((m0 - 4.9868f64.powi(3)).abs() < 0.1, "{m0}");
+    for (flag, value, words) in [
+        ("--shooting", "double", "--shooting double: expected single or multiple"),
+        ("--guess", "rest", "--guess rest: expected attractor or initial"),
+    ] {
+        let (o, _) = run("bad", &[flag, value]);
+        assert!(!o.status.success());
+        assert!(String::from_utf8_lossy(&o.stderr).contains(words), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+}
+
 #[test]
 fn continue_follows_the_branch_and_labels_the_period_doubling() {
     let tmp = tempfile::tempdir().unwrap();

@@ -22,7 +22,7 @@ import numpy as np
 from . import _vibrobot
 from ._vibrobot import Scenario, __version__, keys
 from .errors import OptimizeInterrupted, ScenarioError, SimulationError, SweepInterrupted
-from .results import Bifurcation, Continuation, Fit, Optimum, Orbit, RunResult, Steady, Table
+from .results import Bifurcation, Continuation, DoublingCurves, Fit, Optimum, Orbit, RunResult, Steady, Table
 
 __all__ = [
     "Scenario",
@@ -36,6 +36,7 @@ __all__ = [
     "Bifurcation",
     "Orbit",
     "Continuation",
+    "DoublingCurves",
     "Optimum",
     "Fit",
     "steady",
@@ -43,6 +44,7 @@ __all__ = [
     "bifurcation",
     "orbit",
     "continuation",
+    "doubling_curves",
     "optimize",
     "fit",
     "grid_points",
@@ -214,16 +216,30 @@ def bifurcation(
     return Bifurcation(k, np.array(a), list(names), array, list(errors))
 
 
-def orbit(scenario: Scenario, *, multiple: Optional[int] = None, tol: float = 1e-10) -> Orbit:
+def orbit(
+    scenario: Scenario,
+    *,
+    multiple: Optional[int] = None,
+    tol: float = 1e-10,
+    shooting: str = "single",
+    guess: str = "attractor",
+) -> Orbit:
     """The periodic orbit near the attractor a simulation from rest reaches, as
     ``vibrobot orbit`` finds it: Newton on the period-``multiple`` stroboscopic map (None: the period
     the simulation finds) from where the simulation ended, to ``tol`` on
-    ``|P(r) - r| / (1 + |r|)``. ``simulation.t_end_s`` limits that simulation. Raises
-    ValueError where the motion is not periodic and no ``multiple`` is given, and
-    :class:`SimulationError` where no orbit is found.
+    ``|P(r) - r| / (1 + |r|)``. ``simulation.t_end_s`` limits that simulation.
+
+    ``shooting="multiple"`` solves for the orbit's ``multiple`` section states joined by the
+    one-period map instead (multiple shooting, ``--shooting multiple``): for unstable orbits and
+    long periods, whose ``multiple``-period map stretches a guess's error too far for single
+    shooting. ``guess="initial"`` starts Newton at the scenario's ``initial.*`` state itself,
+    with no simulation first (period 1 unless ``multiple`` is given; ``--guess initial``):
+    the way to an unstable orbit no simulation settles on. Raises ValueError where the motion
+    is not periodic and no ``multiple`` is given, and :class:`SimulationError` where no orbit
+    is found.
     """
     m = None if multiple is None else _whole("multiple", multiple)
-    fields, trace = _vibrobot.orbit(scenario, m, float(tol))
+    fields, trace = _vibrobot.orbit(scenario, m, float(tol), str(shooting), str(guess))
     return Orbit(fields, trace)
 
 
@@ -251,6 +267,35 @@ def continuation(
     span = (float(start), float(stop))
     names, branches = _vibrobot.continuation(scenario, str(key), span, m, float(max_step), d)
     return Continuation(str(key), list(names), list(branches))
+
+
+def doubling_curves(
+    scenario: Scenario,
+    vary: Mapping[str, Sequence[float]],
+    *,
+    multiple: Optional[int] = None,
+    max_step: float = 0.02,
+) -> DoublingCurves:
+    """The period-doubling curves in the plane of two keys, as ``vibrobot continue --vary
+    A=START:STOP --vary B=START:STOP --follow period-doubling``: ``vary`` maps the two keys, in
+    that order, to their ranges ``(start, stop)``. The orbit (period ``multiple``, None: the
+    period a simulation from rest finds) is continued in the first key at the second's
+    scenario value (its range's start where that lies outside it); from each period doubling
+    of that branch the curve along which a multiplier stays at -1 is followed in both keys to
+    the box's edges, in steps of at most ``max_step`` of its sides; where its orbit's event
+    sequence changes it is labelled ``event_sequence``. The numbers are those of
+    ``curves.csv`` bit for bit. Ctrl-C stops it at its runs' next integrator step and raises
+    KeyboardInterrupt.
+    """
+    bounds = _bounds(vary)
+    if len(bounds) != 2:
+        raise ValueError(f"vary: {len(bounds)} keys given; the curves need two (the plane)")
+    m = None if multiple is None else _whole("multiple", multiple)
+    names, start, branch, curves, failures = _vibrobot.doubling_curves(
+        scenario, bounds[0], bounds[1], m, float(max_step)
+    )
+    keys_ = (bounds[0][0], bounds[1][0])
+    return DoublingCurves(keys_, list(names), float(start), dict(branch), list(curves), list(failures))
 
 
 def optimize(

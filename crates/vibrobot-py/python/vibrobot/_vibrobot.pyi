@@ -78,11 +78,18 @@ def bifurcation(
     continuation: bool,
 ) -> Tuple[List[str], npt.NDArray[np.float64], List[Optional[str]]]: ...
 def orbit(
-    scenario: Scenario, multiple: Optional[int], tol: float
+    scenario: Scenario, multiple: Optional[int], tol: float, shooting: str, guess: str
 ) -> Tuple[Dict[str, Any], Dict[str, npt.NDArray[np.float64]]]: ...
 def continuation(
-    scenario: Scenario, key: str, start: float, stop: float, multiple: Optional[int], max_step: float
+    scenario: Scenario, key: str, range: Tuple[float, float], multiple: Optional[int], max_step: float, depth: int
 ) -> Tuple[List[str], List[Dict[str, Any]]]: ...
+def doubling_curves(
+    scenario: Scenario,
+    first: Tuple[str, float, float],
+    second: Tuple[str, float, float],
+    multiple: Optional[int],
+    max_step: float,
+) -> Tuple[List[str], float, Dict[str, Any], List[Dict[str, Any]], List[str]]: ...
 def optimize(
     scenario: Scenario,
     vary: List[Tuple[str, float, float]],

@@ -312,7 +312,9 @@ class Orbit(_Columns, Dict[str, Any]):
     ``simulated_steady_mean_speed_m_s`` (m/s, None unless the simulation from rest found
     this period), ``multipliers`` (``re``, ``im``, ``modulus``), ``stability``,
     ``multipliers_on_unit_circle``, ``events`` (``t_s`` from the section, ``kind``),
-    ``tangential_events``, ``newton_iterations``, ``residual``, ``robot``, ``parameters``.
+    ``tangential_events``, ``shooting`` (``single``, ``multiple``), ``newton_iterations``,
+    ``residual`` (of multiple shooting, the largest mismatch ``|P(r_i) - r_(i+1)|`` of its
+    sections), ``robot``, ``parameters``.
 
     ``trace`` holds one period of the state by column (``t`` in s from the section, then
     the model's state: ``x1`` m, ``v1`` m/s, ...), 1001 samples; ``floquet`` the
@@ -393,6 +395,71 @@ class Continuation:
     def __repr__(self) -> str:
         parts = ", ".join(f"{b['name']}: {len(b['parameter'])} points" for b in self.branches)
         return f"<vibrobot.Continuation in {self.key}: {len(self.branches)} branch(es) ({parts})>"
+
+
+class DoublingCurves:
+    """Period-doubling curves in the plane of two keys (``vibrobot continue --follow
+    period-doubling``): ``keys`` (the two, in order), ``names`` (the section's components),
+    ``second_start`` (the second key's value where the curves start), ``branch`` (the branch
+    in the first key there, a dict as :class:`Continuation`'s), ``failures`` (the doublings
+    where no curve started, and why) and ``curves``, one dict per doubling of the branch. A
+    curve holds ``name`` (``period-n to 2n from P``), ``multiple``, ``ends`` (each half's end:
+    ``parameters``, ``reason``, ``edge``: whether it reached the box's edge),
+    ``periods_simulated`` and, one entry per point: ``parameters`` (points x 2, the keys'
+    units), ``section`` (points x components: the relative state of the period-n orbit),
+    ``critical_re``, ``critical_im`` (the multiplier nearest -1) and ``critical_distance``
+    (its distance from -1), ``test_function``, ``multiplier_re`` and ``multiplier_im``
+    (points x multipliers, largest modulus first), ``events`` and ``labels``
+    (``;``-joined).
+
+    ``columns`` (and :meth:`to_pandas`) are the rows of ``curves.csv``, all curves."""
+
+    def __init__(
+        self,
+        keys: Sequence[str],
+        names: List[str],
+        second_start: float,
+        branch: Dict[str, Any],
+        curves: List[Dict[str, Any]],
+        failures: List[str],
+    ) -> None:
+        self.keys = tuple(keys)
+        self.names = names
+        self.second_start = second_start
+        self.branch = branch
+        self.curves = curves
+        self.failures = failures
+
+    @property
+    def columns(self) -> Dict[str, np.ndarray]:
+        """The columns of ``curves.csv``: ``curve``, the two keys, ``section_<name>``,
+        ``multiplier_re``, ``multiplier_im`` (the multiplier nearest -1),
+        ``multiplier_distance``, ``test_function``, ``events``, ``label``."""
+        cs = self.curves
+        cat = lambda f: np.concatenate([np.asarray(f(c)) for c in cs]) if cs else np.array([])  # noqa: E731
+        out: Dict[str, np.ndarray] = {"curve": cat(lambda c: np.array([c["name"]] * len(c["critical_re"]), dtype=str))}
+        for i, key in enumerate(self.keys):
+            out[key] = cat(lambda c: c["parameters"][:, i])
+        for i, n in enumerate(self.names):
+            out[f"section_{n}"] = cat(lambda c: c["section"][:, i])
+        for name, field in (
+            ("multiplier_re", "critical_re"),
+            ("multiplier_im", "critical_im"),
+            ("multiplier_distance", "critical_distance"),
+            ("test_function", "test_function"),
+        ):
+            out[name] = cat(lambda c: c[field])
+        for name, field in (("events", "events"), ("label", "labels")):
+            out[name] = cat(lambda c: np.array(c[field], dtype=str))
+        return out
+
+    def to_pandas(self, names: str = "full") -> Any:
+        """The rows of ``curves.csv`` as a DataFrame (needs pandas)."""
+        return _pandas().DataFrame(_renamed(self.columns, names))
+
+    def __repr__(self) -> str:
+        parts = ", ".join(f"{c['name']}: {len(c['critical_re'])} points" for c in self.curves)
+        return f"<vibrobot.DoublingCurves in {self.keys[0]} x {self.keys[1]}: {len(self.curves)} curve(s) ({parts})>"
 
 
 def _csv_columns(text: str) -> Dict[str, np.ndarray]:
