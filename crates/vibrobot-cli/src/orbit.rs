@@ -5,7 +5,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
-use vibrobot_core::orbit::Shooting;
+use vibrobot_core::orbit::{Shooting, MAX_SECTIONS};
 use vibrobot_scenario::number::fixed;
 use vibrobot_scenario::outdir::OutDir;
 use vibrobot_study::orbit::{orbit_figures, orbit_json, FindError, Found, Guess, Search};
@@ -31,6 +31,11 @@ pub fn orbit(path: &Path, sets: &[String], flags: &Flags, out: Option<PathBuf>) 
     let Some(shooting) = Shooting::parse(&flags.shooting) else {
         bail!("--shooting {}: expected single or multiple", flags.shooting);
     };
+    if let (Shooting::Multiple, Some(n)) = (shooting, multiple) {
+        if n > MAX_SECTIONS {
+            bail!("--multiple {n} with --shooting multiple: must be at most {MAX_SECTIONS} (its Newton matrix is dense)");
+        }
+    }
     let Some(guess) = Guess::parse(&flags.guess) else {
         bail!("--guess {}: expected attractor or initial", flags.guess);
     };

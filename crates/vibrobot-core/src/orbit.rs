@@ -37,7 +37,7 @@ use crate::solve::simulate;
 
 mod multiple_shooting;
 
-pub use multiple_shooting::{multiple_shooting, sections};
+pub use multiple_shooting::{multiple_shooting, sections, MAX_SECTIONS};
 
 /// How Newton's method poses a period-`n` orbit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -158,6 +158,15 @@ pub enum OrbitError {
     Sections {
         /// States given.
         given: usize,
+        /// The period multiple.
+        multiple: usize,
+    },
+    /// A period multiple above [`MAX_SECTIONS`] for multiple shooting.
+    #[error(
+        "period multiple {multiple}: multiple shooting takes at most {max} periods (its Newton matrix is dense)",
+        max = MAX_SECTIONS
+    )]
+    TooManySections {
         /// The period multiple.
         multiple: usize,
     },
@@ -345,6 +354,9 @@ pub fn periodic_orbit<R: Robot>(
     }
     match oopts.shooting {
         Shooting::Single => single_shooting(robot, guess, opts, oopts),
+        Shooting::Multiple if oopts.multiple > MAX_SECTIONS => {
+            Err(OrbitError::TooManySections { multiple: oopts.multiple })
+        }
         Shooting::Multiple => {
             multiple_shooting(robot, &sections(robot, guess, oopts.multiple, opts)?, opts, oopts)
         }

@@ -56,6 +56,8 @@ def test_orbit_by_multiple_shooting_matches_the_command_line(run_cli):
     assert o.shooting == "multiple" and o.stability == "unstable"
     assert o.simulated_steady_mean_speed_m_s is None
     assert abs(o.section_relative_state["v1"] - 0.0771125) < 1e-6
+    with pytest.raises(vibrobot.SimulationError, match=r"period multiple 257: multiple shooting takes at most 256"):
+        vibrobot.orbit(s, multiple=257, shooting="multiple", guess="initial")
     with pytest.raises(ValueError, match=r"^shooting = \"double\": expected \"single\" or \"multiple\""):
         vibrobot.orbit(s, shooting="double")
     with pytest.raises(ValueError, match=r"^guess = \"rest\": expected \"attractor\" or \"initial\""):

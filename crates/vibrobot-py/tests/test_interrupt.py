@@ -37,6 +37,8 @@ CALLS = {
     "orbit": "vibrobot.orbit(s, multiple=10**7)",
     # The first orbit, at the range's start, on the map of 10^7 periods.
     "continuation": "vibrobot.continuation(s, 'excitation.frequency_hz', 5.0, 6.0, multiple=10**7)",
+    # As the continuation, in the plane of frequency and radius.
+    "doubling_curves": "vibrobot.doubling_curves(s, {'excitation.frequency_hz': (5.0, 6.0), 'robot.r': (0.01, 0.05)}, multiple=10**7)",
     # A trace that spans 10^6 s: each of the fit's runs (and sensitivities) spans it too.
     "fit": "vibrobot.fit(s, {'robot.m1': (0.5, 2.0)}, data={'t': np.array([0.0, 5e5, 1e6]), 'x1': np.zeros(3)}, starts=1)",
 }

@@ -20,7 +20,8 @@
 //! eigenvalues of the monodromy `DP(r_(n-1)) ... DP(r_0)`, which is `D(P^n)(r_0)` by the chain
 //! rule; `DG` is singular exactly where that has a multiplier 1 (`DG v = 0` is `v_(i+1) =
 //! DP(r_i) v_i` with `v_0` a fixed vector of the monodromy). For `n = 1` the system, and every
-//! iterate, is single shooting's.
+//! iterate, is single shooting's. The dense matrix holds `(n m)^2` numbers and its
+//! factorisation takes `(n m)^3` operations, so `n` is at most [`MAX_SECTIONS`].
 
 use nalgebra::{DMatrix, DVector};
 
@@ -29,6 +30,10 @@ use crate::driver::{NoObserver, Options};
 use crate::error::SimError;
 use crate::model::Robot;
 use crate::solve::simulate;
+
+/// The most sections (the period multiple) multiple shooting takes: at 256 and `m = 3` its
+/// Newton matrix is 768 x 768 (4.7 MB), factored in about 0.3 G operations.
+pub const MAX_SECTIONS: usize = 256;
 
 /// `count` full section states (at least one): `y` and its images under the one-period flow,
 /// `y, phi_T(y), phi_T(phi_T(y)), ..` (a multiple-shooting guess from one state; from the end
@@ -60,6 +65,9 @@ pub fn multiple_shooting<R: Robot>(
     let n = oopts.multiple;
     if n == 0 {
         return Err(OrbitError::Multiple { multiple: 0 });
+    }
+    if n > MAX_SECTIONS {
+        return Err(OrbitError::TooManySections { multiple: n });
     }
     if guess.len() != n {
         return Err(OrbitError::Sections { given: guess.len(), multiple: n });

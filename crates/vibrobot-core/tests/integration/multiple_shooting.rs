@@ -6,6 +6,7 @@ use vibrobot_core::model::Robot;
 use vibrobot_core::models::solenoid::SolenoidRobot;
 use vibrobot_core::orbit::{
     multiple_shooting, periodic_orbit, sections, Orbit, OrbitError, OrbitOptions, Shooting, Stability,
+    MAX_SECTIONS,
 };
 use vibrobot_core::reference::damped_solenoid_scenario;
 use vibrobot_core::steady::{steady_state, SteadyOptions};
@@ -128,7 +129,8 @@ fn multiple_and_single_shooting_find_the_same_orbit() {
     }
 }
 
-/// A guess of the wrong number of sections is refused, naming both numbers.
+/// A guess of the wrong number of sections is refused, naming both numbers, and so is a
+/// period beyond what the dense Newton matrix takes.
 #[test]
 fn a_guess_needs_one_section_per_period() {
     let robot = damped(10.0);
@@ -137,4 +139,11 @@ fn a_guess_needs_one_section_per_period() {
         .unwrap_err();
     assert_eq!(e, OrbitError::Sections { given: 2, multiple: 3 });
     assert!(e.to_string().contains("2 section states for a period-3 orbit"), "{e}");
+    let many = shooting(MAX_SECTIONS + 1, Shooting::Multiple);
+    let e = periodic_orbit(&robot, &robot.rest_state(), &Options::default(), &many).unwrap_err();
+    assert_eq!(e, OrbitError::TooManySections { multiple: 257 });
+    assert!(
+        e.to_string().contains("period multiple 257: multiple shooting takes at most 256 periods"),
+        "{e}"
+    );
 }
