@@ -53,7 +53,6 @@ use crate::events::EventKind;
 use crate::hybrid::HybridSystem;
 use crate::stepper::{Dense, Method, Stepper};
 use control::{initial_step, Controller};
-pub(crate) use locate::locate;
 use locate::{first_crossing, Crossing};
 pub(crate) use switching::{Context, Switching};
 
