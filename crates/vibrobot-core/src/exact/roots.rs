@@ -101,7 +101,7 @@ fn decide(q: &Poly) -> Piece {
         // The peak: where -Q' rises through zero, with rate -Q''.
         let fall = |u: f64| {
             let [_, rate, curve] = eval_rates(q, u);
-            [-rate, -curve]
+            [-rate, -curve, 0.0]
         };
         let (a, b) = newton(fall, 0.0, -start_rate, 1.0, -end_rate, PEAK_TOL);
         let (qa, qb) = (eval(q, a), eval(q, b));
@@ -125,26 +125,23 @@ pub fn refine(p: &Poly, l: f64, r: f64, tol: f64) -> (f64, f64) {
     if fr <= 0.0 {
         return (r, r);
     }
-    let f = |s: f64| {
-        let [v, rate, _] = eval_rates(p, s);
-        [v, rate]
-    };
-    newton(f, l, fl, r, fr, tol)
+    newton(|s| eval_rates(p, s), l, fl, r, fr, tol)
 }
 
 /// The bracket `(a, b)`, `f(a) <= 0 < f(b)`, at most `tol` wide, of a crossing of `f` in
-/// `[a, b]`, where `f(x) = [value, rate]`: Newton's method from the end nearer the surface,
-/// bisection instead where a step leaves the bracket or is not half the Newton step before
+/// `[a, b]`, where `f(x) = [value, rate, curvature]`: Halley's method (Newton's where the
+/// curvature is given as 0) from the end nearer the surface, bisection instead where a step
+/// leaves the bracket or is not half the step before
 /// (so at least every second probe halves the bracket). Once a Newton step is below
 /// `tol / 2` its target `x*` is bracketed by `x* - tol / 4` and `x* + 0.7 tol`: the end past
 /// the surface (where the event is placed) is then a good part of the tolerance beyond the
 /// crossing, not within the rounding of the state there.
-fn newton(f: impl Fn(f64) -> [f64; 2], mut a: f64, fa: f64, mut b: f64, fb: f64, tol: f64) -> (f64, f64) {
+fn newton(f: impl Fn(f64) -> [f64; 3], mut a: f64, fa: f64, mut b: f64, fb: f64, tol: f64) -> (f64, f64) {
     let mut x = if -fa < fb { a } else { b };
     // The last Newton step, infinite after a bisection.
     let mut last = f64::INFINITY;
     let probe = |x: f64, a: &mut f64, b: &mut f64| {
-        let [v, rate] = f(x);
+        let [v, rate, curve] = f(x);
         if x > *a && x < *b {
             if v > 0.0 {
                 *b = x;
@@ -152,14 +149,15 @@ fn newton(f: impl Fn(f64) -> [f64; 2], mut a: f64, fa: f64, mut b: f64, fb: f64,
                 *a = x;
             }
         }
-        (v, rate)
+        [v, rate, curve]
     };
     for _ in 0..MAX_REFINE {
-        let (v, rate) = probe(x, &mut a, &mut b);
+        let [v, rate, curve] = probe(x, &mut a, &mut b);
         if b - a <= tol {
             break;
         }
-        let step = -v / rate;
+        // Halley's step (Newton's where the curvature is not given, as 0).
+        let step = -2.0 * v * rate / (2.0 * rate * rate - v * curve);
         if step.abs() < 0.5 * tol {
             let target = (x + step).clamp(a, b);
             probe(target - 0.25 * tol, &mut a, &mut b);
