@@ -63,7 +63,7 @@
 //! - otherwise the piece is halved.
 //!
 //! Each guard is searched up to the end of the earliest piece found so far; only the pieces
-//! that can hold the first crossing are then refined (`refine`: Newton's method kept inside
+//! that can hold the first crossing are then refined (`refine`: Halley's method kept inside
 //! the bracket, bisecting where it does not converge).
 //!
 //! **Guarantee.** Assuming the model's premise (its rhs and guards affine in `z` within

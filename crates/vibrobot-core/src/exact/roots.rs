@@ -1,7 +1,7 @@
 //! Certified first crossing of a polynomial on an interval: each piece of the interval is
 //! either proved free of crossings (from enclosures of the polynomial, of its slope or of its
 //! curvature), or found to hold exactly one ([`isolate`]), which is then located to the
-//! tolerance ([`refine`]: Newton's method kept inside the bracket); pieces where no enclosure
+//! tolerance ([`refine`]: Halley's method kept inside the bracket); pieces where no enclosure
 //! decides are halved, left first.
 
 use super::poly::{eval, eval_rate, eval_rates, range, shift, Poly};
@@ -103,7 +103,7 @@ fn decide(q: &Poly) -> Piece {
             let [_, rate, curve] = eval_rates(q, u);
             [-rate, -curve, 0.0]
         };
-        let (a, b) = newton(fall, 0.0, -start_rate, 1.0, -end_rate, PEAK_TOL);
+        let (a, b) = halley(fall, 0.0, -start_rate, 1.0, -end_rate, PEAK_TOL);
         let (qa, qb) = (eval(q, a), eval(q, b));
         return match (qa > 0.0, qb > 0.0) {
             (true, _) => Piece::Rises { until: a },
@@ -125,20 +125,20 @@ pub fn refine(p: &Poly, l: f64, r: f64, tol: f64) -> (f64, f64) {
     if fr <= 0.0 {
         return (r, r);
     }
-    newton(|s| eval_rates(p, s), l, fl, r, fr, tol)
+    halley(|s| eval_rates(p, s), l, fl, r, fr, tol)
 }
 
 /// The bracket `(a, b)`, `f(a) <= 0 < f(b)`, at most `tol` wide, of a crossing of `f` in
 /// `[a, b]`, where `f(x) = [value, rate, curvature]`: Halley's method (Newton's where the
 /// curvature is given as 0) from the end nearer the surface, bisection instead where a step
 /// leaves the bracket or is not half the step before
-/// (so at least every second probe halves the bracket). Once a Newton step is below
+/// (so at least every second probe halves the bracket). Once a step is below
 /// `tol / 2` its target `x*` is bracketed by `x* - tol / 4` and `x* + 0.7 tol`: the end past
 /// the surface (where the event is placed) is then a good part of the tolerance beyond the
 /// crossing, not within the rounding of the state there.
-fn newton(f: impl Fn(f64) -> [f64; 3], mut a: f64, fa: f64, mut b: f64, fb: f64, tol: f64) -> (f64, f64) {
+fn halley(f: impl Fn(f64) -> [f64; 3], mut a: f64, fa: f64, mut b: f64, fb: f64, tol: f64) -> (f64, f64) {
     let mut x = if -fa < fb { a } else { b };
-    // The last Newton step, infinite after a bisection.
+    // The last step of Halley's (or Newton's), infinite after a bisection.
     let mut last = f64::INFINITY;
     let probe = |x: f64, a: &mut f64, b: &mut f64| {
         let [v, rate, curve] = f(x);
