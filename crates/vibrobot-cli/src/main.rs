@@ -67,7 +67,7 @@ enum Command {
         /// Period multiple n of the orbit [default: the period the simulation finds].
         #[arg(long)]
         multiple: Option<usize>,
-        /// Newton tolerance on |P(r) - r| / (1 + |r|).
+        /// Newton tolerance on |P(r) - r| / (1 + |r|) (multiple shooting: on max |P(r_i) - r_(i+1)| / (1 + max |r_i|)).
         #[arg(long, default_value_t = 1e-10)]
         tol: f64,
         /// `single`: Newton on the n-period map from one section state; `multiple`: on the

@@ -14,12 +14,17 @@ use crate::out_path::default_out;
 
 /// The flags of `vibrobot orbit` besides the scenario, its `--set`s and `--out`.
 pub struct Flags {
+    /// `--multiple`: the period multiple (`None`: the period the run from rest finds).
     pub multiple: Option<usize>,
+    /// `--tol`: Newton's tolerance.
     pub tol: f64,
+    /// `--shooting`: `single` or `multiple`.
     pub shooting: String,
+    /// `--guess`: `attractor` (a run from rest first) or `initial` (the scenario's state).
     pub guess: String,
 }
 
+/// `vibrobot orbit SCENARIO`: the periodic orbit, its multipliers, `orbit.json` and figures.
 pub fn orbit(path: &Path, sets: &[String], flags: &Flags, out: Option<PathBuf>) -> Result<()> {
     let Flags { multiple, tol, .. } = *flags;
     if !(tol.is_finite() && tol > 0.0) {

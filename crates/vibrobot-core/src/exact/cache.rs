@@ -20,7 +20,12 @@ thread_local! {
 
 /// The flow of `affine` on substeps of at most `h_max`, built or found.
 pub fn flow(affine: &Affine, h_max: f64) -> Rc<ModeFlow> {
-    let key: Vec<u64> = affine.a.iter().chain(&affine.c).chain([&h_max]).map(|v| v.to_bits()).collect();
+    // The lengths first, so that no two systems share a key.
+    let lengths = [affine.a.len() as u64, affine.c.len() as u64];
+    let key: Vec<u64> = lengths
+        .into_iter()
+        .chain(affine.a.iter().chain(&affine.c).chain([&h_max]).map(|v| v.to_bits()))
+        .collect();
     BUILT.with_borrow_mut(|built| {
         if let Some((_, f)) = built.iter().find(|(k, _)| *k == key) {
             return f.clone();

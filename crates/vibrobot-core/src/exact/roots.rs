@@ -14,8 +14,9 @@ const MAX_PIECES: usize = 4096;
 /// flat to second order, so this is far finer than it needs to be.
 const PEAK_TOL: f64 = 1e-12;
 
-/// Most iterations of [`refine`]: with a bisection at least every second one, twice
-/// bisection's count from a whole substep to the tolerance (about 45), and more.
+/// Most iterations of [`refine`]: each step is at most half the one before or a bisection, so
+/// the steps fall below the tolerance within about bisection's count from a whole substep
+/// (about 45); a bracket still wider is bisected to it after them.
 const MAX_REFINE: usize = 200;
 
 /// The piece that holds the first crossing of `P` from `<= 0` to `> 0` in `[from, to]`, where
@@ -131,8 +132,8 @@ pub fn refine(p: &Poly, l: f64, r: f64, tol: f64) -> (f64, f64) {
 /// The bracket `(a, b)`, `f(a) <= 0 < f(b)`, at most `tol` wide, of a crossing of `f` in
 /// `[a, b]`, where `f(x) = [value, rate, curvature]`: Halley's method (Newton's where the
 /// curvature is given as 0) from the end nearer the surface, bisection instead where a step
-/// leaves the bracket or is not half the step before
-/// (so at least every second probe halves the bracket). Once a step is below
+/// leaves the bracket or is not at most half the step before (so the steps shrink at least
+/// geometrically; should the iterations run out, bisection finishes). Once a step is below
 /// `tol / 2` its target `x*` is bracketed by `x* - tol / 4` and `x* + 0.7 tol`: the end past
 /// the surface (where the event is placed) is then a good part of the tolerance beyond the
 /// crossing, not within the rounding of the state there.
@@ -171,6 +172,14 @@ fn halley(f: impl Fn(f64) -> [f64; 3], mut a: f64, fa: f64, mut b: f64, fb: f64,
         } else {
             (x, last) = (0.5 * (a + b), f64::INFINITY);
         }
+    }
+    // Bisection to the tolerance, should the iterations have run out (never seen); bounded,
+    // as a bracket of adjacent numbers cannot be halved.
+    for _ in 0..64 {
+        if b - a <= tol {
+            break;
+        }
+        probe(0.5 * (a + b), &mut a, &mut b);
     }
     (a, b)
 }

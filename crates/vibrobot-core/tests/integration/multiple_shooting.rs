@@ -101,10 +101,11 @@ fn unstable_period_one_orbit_from_a_ten_percent_perturbation() {
     assert!(distance(&through.relative, &orbit.relative) < 1e-9);
 }
 
-/// Where both converge they find the same orbit: to the bit for period 1, and to 1e-10 for
-/// periods 2 and 3 with the integrator and Newton tightened (the two solve `P^n` integrated
-/// in one run against `n` runs of `P` restarted at each section, which differ by the
-/// integrator's error, about `rtol` at the default 1e-9).
+/// Where both converge they find the same orbit, to 1e-10 with the integrator and Newton
+/// tightened (for period 1 the two are one iteration, checked bit for bit in the test above;
+/// for periods 2 and 3 they solve `P^n` integrated in one run against `n` runs of `P`
+/// restarted at each section, which differ by the integrator's error, about `rtol` at the
+/// default 1e-9).
 #[test]
 fn multiple_and_single_shooting_find_the_same_orbit() {
     let opts = Options { rtol: 1e-12, atol: 1e-15, ..Options::default() };

@@ -172,7 +172,7 @@ impl Observer<PlanarRobot> for FrameLoss<'_> {
     }
 
     fn on_event(&mut self, event: &Event) {
-        if [ground::LANDING, ground::WHEEL_LANDING].contains(&event.kind) {
+        if [ground::LANDING, ground::WHEEL_LANDING, ground::WHEEL_TOUCH].contains(&event.kind) {
             self.lost += self.energy(&self.before) - self.energy(&event.y);
         }
         self.before.clone_from(&event.y);
@@ -183,10 +183,14 @@ impl Observer<PlanarRobot> for FrameLoss<'_> {
 fn a_landing_loses_the_frames_energy_and_the_drive_keeps_the_rotors() {
     // The energy account books a jump's loss as the stored energy lost plus the drive's
     // impulsive work; with the rotor's work right, that is the frame's own energy lost.
-    for f in [11.0, 12.0, 14.0] {
+    // At 17 Hz wheels also touch the floor in flight and leave it at once (`wheel_touch`).
+    for f in [11.0, 12.0, 14.0, 17.0] {
         let model = robot("planar", &[(&FREQUENCY, f)]);
         let r: &PlanarRobot = model.downcast().unwrap();
-        let booked = run(&model, 3.0, &Options::default()).summary.energy.unwrap();
+        let out = run(&model, 3.0, &Options::default());
+        let touches = out.summary.stats.event_count(ground::WHEEL_TOUCH);
+        assert!(f < 17.0 || touches > 0, "{f} Hz: {:?}", out.summary.stats.events);
+        let booked = out.summary.energy.unwrap();
         let booked = booked.losses.iter().find(|(n, _)| *n == JumpLoss::PlasticLanding.name()).unwrap().1;
         let mut direct = FrameLoss { robot: r, before: r.rest_state(), lost: 0.0 };
         simulate(r, 0.0, &r.rest_state(), 3.0, &Options::default(), &mut direct).unwrap();

@@ -26,15 +26,14 @@
 //! - on slopes of +4 and -4 degrees at 12 Hz over 1 s;
 //! - other regimes over 1 s: starts held by the clutches (6 Hz, phase 2.5 rad) and in the air
 //!   (12 Hz, phase 2 rad), friction 0.3, the rotor axle 30 mm below the frame's centre,
-//!   10.5 Hz (just above lift-off).
-//!
-//! The reference's own error is measured by halving its step (`reference_step_halved`).
-//!
-//! - near and far above lift-off: 9.9 and 10 Hz over 1 s and 0.5 s (rims that stop slipping
+//!   10.5 Hz (just above lift-off);
+//! - near lift-off and far above it: 9.9 and 10 Hz over 1 s and 0.5 s (rims that stop slipping
 //!   while their clutches overrun; a grip into the body held on both axles), 15, 16 and 18 Hz
 //!   over 0.5 s (wheels that leave the floor at once after landing alone, touches in flight).
 //!   These cases found four faults of the library, mended since (the planar chapter of the
 //!   user guide lists them); the reference took the documentation's rules as they now read.
+//!
+//! The reference's own error is measured by halving its step (`reference_step_halved`).
 //!
 //! Measured with the mended library: states to 7e-10 (15 Hz), event times to 8e-13 s.
 

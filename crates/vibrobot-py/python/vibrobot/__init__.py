@@ -227,7 +227,8 @@ def orbit(
     """The periodic orbit near the attractor a simulation from rest reaches, as
     ``vibrobot orbit`` finds it: Newton on the period-``multiple`` stroboscopic map (None: the period
     the simulation finds) from where the simulation ended, to ``tol`` on
-    ``|P(r) - r| / (1 + |r|)``. ``simulation.t_end_s`` limits that simulation.
+    ``|P(r) - r| / (1 + |r|)`` (multiple shooting: ``max |P(r_i) - r_(i+1)| / (1 + max |r_i|)``).
+    ``simulation.t_end_s`` limits that simulation.
 
     ``shooting="multiple"`` solves for the orbit's ``multiple`` section states joined by the
     one-period map instead (multiple shooting, ``--shooting multiple``): for unstable orbits and

@@ -132,8 +132,9 @@ fn planar_finding(case: &Case, points: &[Point]) -> String {
 }
 
 /// The section "Across lift-off" of `compare.md`, and its figure `lift_off.png`: the robot of
-/// `case` from 0.85 to 1.4 times the lumped lift-off frequency, the lumped model without and
-/// with flight, the multibody model as given and with the rotor axle at the frame's centre.
+/// `case` from 0.85 to 1.4 times the lumped lift-off frequency: the lumped point mass without
+/// and with flight, the planar body (where it takes the scenario), the multibody model as given
+/// and with the rotor axle at the frame's centre.
 pub(super) fn across_lift_off(case: &Case, dir: &OutDir, observer: &dyn Observer) -> Result<String> {
     let Some(f_lift) = lift_off_hz(case) else {
         return Ok(String::new());

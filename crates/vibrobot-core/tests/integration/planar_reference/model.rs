@@ -725,6 +725,8 @@ impl Body {
             Guard::PairLock if next.locked != [true, true] => "clutch_graze",
             // A touch-down from flight that leaves no wheel on the floor.
             Guard::Landing(_) if kind == "landing" && !next.on_floor(0) && !next.on_floor(1) => "wheel_touch",
+            // A wheel landing beside the other that leaves neither on the floor: the body leaves.
+            Guard::Landing(_) if !next.on_floor(0) && !next.on_floor(1) => "lift_off",
             _ => kind,
         };
         (next, kind)
