@@ -28,7 +28,7 @@ pub(super) struct Crossing {
 /// it into a shrinking window around the midpoint, so it converges superlinearly on simple
 /// roots and never needs more than one evaluation beyond bisection's count, also at the
 /// nearly tangent crossings of a graze where regula falsi stalls.
-pub(super) fn locate(
+pub(crate) fn locate(
     g: &mut impl FnMut(f64) -> f64,
     dir: Direction,
     mut a: f64,

@@ -53,6 +53,7 @@ use crate::events::EventKind;
 use crate::hybrid::HybridSystem;
 use crate::stepper::{Dense, Method, Stepper};
 use control::{initial_step, Controller};
+pub(crate) use locate::locate;
 use locate::{first_crossing, Crossing};
 pub(crate) use switching::{Context, Switching};
 

@@ -5,20 +5,18 @@ use super::poly::{Poly, LEN};
 use super::system::{balance, balanced_norm, Affine, DEGREE, THETA};
 
 /// One mode's flow on substeps of length `h`: `z(t0 + s h) = sum_k s^k T_k z(t0)` for
-/// `0 <= s <= 1`, with `T_k = (A h)^k / k!`. The matrices are stored by column of `z`, so that
-/// each product with `z(t0)` is a sum of scaled columns (no dependent chain of additions).
+/// `0 <= s <= 1`, with `T_k = (A h)^k / k!`.
 pub struct ModeFlow {
     pub n: usize,
     pub m: usize,
     /// Substep, s: `THETA / |D^-1 A D|_inf`, at most the largest step allowed.
     pub h: f64,
-    /// The first `n` rows of each `T_k`, `k = 0..=DEGREE`, by column `j` of `z`:
-    /// `(T_k)_ij` at `(j * LEN + k) * n + i`.
+    /// The first `n` rows of each `T_k`, `k = 0..=DEGREE` (`n x m` each, row-major).
     taylor: Vec<f64>,
-    /// The first `n` rows of `sum_k T_k`, the flow over a whole substep: `(.)_ij` at `j * n + i`.
+    /// The first `n` rows of `sum_k T_k`: the flow over a whole substep.
     whole: Vec<f64>,
-    /// `(c_i^T T_k)_j` for guard `i`, column `j`, degree `k`: at `i * m + j`, entry `k`.
-    guard_cols: Vec<Poly>,
+    /// `c_i^T T_k` for guard `i`, degree `k`: `ng x LEN x m`.
+    guard_rows: Vec<f64>,
     /// Balancing scales `D` and `|c_i^T D|_1` per guard, for [`Self::remainder`] (which the
     /// tests evaluate; the run relies on its bound, stated in the module doc).
     #[cfg_attr(not(test), allow(dead_code))]
@@ -44,29 +42,30 @@ impl ModeFlow {
         }
         let mut taylor = vec![0.0; LEN * n * m];
         let mut whole = vec![0.0; n * m];
-        let mut guard_cols = vec![[0.0; LEN]; ng * m];
+        let mut guard_rows = vec![0.0; ng * LEN * m];
         let mut next = vec![0.0; m * m];
         for k in 0..LEN {
             for i in 0..m {
                 for j in 0..m {
                     let t = s[i * m + j] * scale[i] / scale[j];
                     if i < n {
-                        taylor[(j * LEN + k) * n + i] = t;
-                        whole[j * n + i] += t;
-                    }
-                    for g in 0..ng {
-                        guard_cols[g * m + j][k] += affine.c[g * m + i] * t;
+                        taylor[(k * n + i) * m + j] = t;
+                        whole[i * m + j] += t;
                     }
                 }
             }
+            for g in 0..ng {
+                let c = &affine.c[g * m..(g + 1) * m];
+                for j in 0..m {
+                    let t: f64 = (0..m).map(|i| c[i] * s[i * m + j] * scale[i] / scale[j]).sum();
+                    guard_rows[(g * LEN + k) * m + j] = t;
+                }
+            }
             if k < DEGREE {
-                next.fill(0.0);
                 for i in 0..m {
-                    for l in 0..m {
-                        let f = s[i * m + l] / (k + 1) as f64;
-                        for j in 0..m {
-                            next[i * m + j] += f * ah[l * m + j];
-                        }
+                    for j in 0..m {
+                        next[i * m + j] =
+                            (0..m).map(|l| s[i * m + l] * ah[l * m + j]).sum::<f64>() / (k + 1) as f64;
                     }
                 }
                 std::mem::swap(&mut s, &mut next);
@@ -74,60 +73,43 @@ impl ModeFlow {
         }
         let guard_norms =
             (0..ng).map(|g| (0..m).map(|j| (affine.c[g * m + j] * scale[j]).abs()).sum()).collect();
-        ModeFlow { n, m, h, taylor, whole, guard_cols, scale, guard_norms }
+        ModeFlow { n, m, h, taylor, whole, guard_rows, scale, guard_norms }
     }
 
     /// Taylor coefficients in `s` of guard `i` on the substep from `z0`.
     pub fn guard_poly(&self, i: usize, z0: &[f64], out: &mut Poly) {
-        *out = [0.0; LEN];
-        for (col, &zj) in self.guard_cols[i * self.m..(i + 1) * self.m].iter().zip(z0) {
-            for (c, a) in out.iter_mut().zip(col) {
-                *c += a * zj;
-            }
+        let m = self.m;
+        for (k, c) in out.iter_mut().enumerate() {
+            let row = &self.guard_rows[(i * LEN + k) * m..(i * LEN + k + 1) * m];
+            *c = row.iter().zip(z0).map(|(a, b)| a * b).sum();
         }
     }
 
     /// The state after the whole substep from `z0`.
     pub fn advance(&self, z0: &[f64], y: &mut [f64]) {
-        let n = self.n;
-        y[..n].fill(0.0);
-        for (col, &zj) in self.whole.chunks_exact(n).zip(z0) {
-            for (v, a) in y.iter_mut().zip(col) {
-                *v += a * zj;
-            }
+        let m = self.m;
+        for (i, v) in y.iter_mut().enumerate().take(self.n) {
+            *v = self.whole[i * m..(i + 1) * m].iter().zip(z0).map(|(a, b)| a * b).sum();
         }
     }
 
-    /// The state at `t0 + s h` from `z0`, `0 <= s <= 1`; `work` holds [`Self::series_len`]
-    /// values.
-    pub fn state_at(&self, z0: &[f64], s: f64, y: &mut [f64], work: &mut [f64]) {
-        self.series_into(z0, work);
-        self.sum_series(work, s, y);
-    }
-
-    /// Length of the state's Taylor coefficients on a substep.
-    pub fn series_len(&self) -> usize {
-        LEN * self.n
+    /// The state at `t0 + s h` from `z0`, `0 <= s <= 1`.
+    pub fn state_at(&self, z0: &[f64], s: f64, y: &mut [f64]) {
+        let (n, m) = (self.n, self.m);
+        y[..n].fill(0.0);
+        for k in (0..LEN).rev() {
+            for (i, v) in y.iter_mut().enumerate().take(n) {
+                let row = &self.taylor[(k * n + i) * m..(k * n + i + 1) * m];
+                *v = *v * s + row.iter().zip(z0).map(|(a, b)| a * b).sum::<f64>();
+            }
+        }
     }
 
     /// The state's Taylor coefficients on the substep from `z0`: `T_k z0` (first `n` rows),
     /// `LEN x n`, for [`Self::sum_series`] at many instants.
     pub fn series(&self, z0: &[f64]) -> Vec<f64> {
-        let mut out = vec![0.0; self.series_len()];
-        self.series_into(z0, &mut out);
-        out
-    }
-
-    /// [`Self::series`] into `out`.
-    fn series_into(&self, z0: &[f64], out: &mut [f64]) {
-        let len = self.series_len();
-        let out = &mut out[..len];
-        out.fill(0.0);
-        for (col, &zj) in self.taylor.chunks_exact(len).zip(z0) {
-            for (v, a) in out.iter_mut().zip(col) {
-                *v += a * zj;
-            }
-        }
+        let m = self.m;
+        self.taylor.chunks_exact(m).map(|row| row.iter().zip(z0).map(|(a, b)| a * b).sum()).collect()
     }
 
     /// The state at `t0 + s h` from the coefficients of [`Self::series`].
@@ -192,7 +174,7 @@ mod tests {
             let z0 = augmented(&y, w, t);
             flow.guard_poly(0, &z0, &mut p);
             let mut inside = [0.0; 2];
-            flow.state_at(&z0, 0.37, &mut inside, &mut vec![0.0; flow.series_len()]);
+            flow.state_at(&z0, 0.37, &mut inside);
             let series = flow.series(&z0);
             let mut summed = [0.0; 2];
             flow.sum_series(&series, 0.37, &mut summed);

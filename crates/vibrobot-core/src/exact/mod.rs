@@ -41,9 +41,7 @@
 //! Each mode's `A` is balanced (`D^-1 A D`, `D` diagonal powers of two) and its substep is
 //! `h = THETA / |D^-1 A D|_inf` (at most the model's step bound). On a substep from `z0`,
 //! `z(t0 + s h) = sum_{k <= K} s^k T_k z0` with `T_k = (A h)^k / k!`, `K =`
-//! [`system::DEGREE`]; the matrices are computed once per mode and reused, also by later runs
-//! on the same thread that meet the same mode data (`cache.rs`, keyed by the bits of `A`, `C`
-//! and the step bound). The truncation
+//! [`system::DEGREE`]; the matrices are computed once per mode and reused. The truncation
 //! error is below `tail(THETA) |D^-1 z0|_inf` (2.4e-18 relative, [`system::tail`]), far
 //! below the round-off of one step; the forcing components of `z` are reset from `t` at every
 //! substep, so its phase does not drift.
@@ -53,7 +51,7 @@
 //! On each substep each guard is the polynomial `P_i(s) = sum_k s^k c_i^T T_k z0`, within
 //! `R_i = |c_i^T D|_1 tail(THETA) |D^-1 z0|_inf` of the exact guard
 //! (`ModeFlow::remainder` in `flow.rs`). For each guard, oriented so that a crossing is `P` rising
-//! through zero, `isolate` (in `roots.rs`) covers the substep by pieces, halving left first;
+//! through zero, `first_crossing` (in `roots.rs`) covers the substep by pieces, halving left first;
 //! on each piece enclosures of `P`, `P'` and `P''` from its shifted coefficients (quadratic
 //! bounds of the tail, widened for rounding) decide one of:
 //! - `P <= 0` throughout (no crossing), or `P` monotone (the ends decide), or `P` convex (the
@@ -62,14 +60,10 @@
 //!   tangency) is located and `P` tested there;
 //! - otherwise the piece is halved.
 //!
-//! Each guard is searched up to the end of the earliest piece found so far; only the pieces
-//! that can hold the first crossing are then refined (`refine`: Halley's method kept inside
-//! the bracket, bisecting where it does not converge).
-//!
 //! **Guarantee.** Assuming the model's premise (its rhs and guards affine in `z` within
 //! each mode, checked at a generic point), every crossing of `P_i` on the substep is found
-//! and the first is returned, located to four ulps of `t` (the option `event_tol` is the
-//! Runge–Kutta driver's), except an excursion past the surface that lasts less than that; the exact guard
+//! and the first is returned, located by ITP to four ulps of `t` (the option `event_tol` is the Runge–Kutta
+//! driver's), except an excursion past the surface that lasts less than that; the exact guard
 //! differs from `P_i` by at most `R_i` plus the rounding of its coefficients (about `1e-16`
 //! relative), so every excursion of the exact guard deeper than that is an excursion of
 //! `P_i`. A search that does not decide within 4096 pieces stops the run with
@@ -83,7 +77,6 @@
 //! What it covers: see each model's `linear_in_modes`; anything else is refused with
 //! [`crate::SimError::Unsupported`] naming the setting.
 
-mod cache;
 mod flow;
 mod poly;
 mod roots;

@@ -19,17 +19,6 @@ pub fn eval_rate(c: &Poly, s: f64) -> f64 {
     (1..LEN).rev().fold(0.0, |acc, k| acc * s + k as f64 * c[k])
 }
 
-/// `[P(s), P'(s), P''(s)]` (Horner's scheme differentiated along).
-pub fn eval_rates(c: &Poly, s: f64) -> [f64; 3] {
-    let (mut p, mut dp, mut d2p) = (0.0, 0.0, 0.0);
-    for &a in c.iter().rev() {
-        d2p = d2p * s + 2.0 * dp;
-        dp = dp * s + p;
-        p = p * s + a;
-    }
-    [p, dp, d2p]
-}
-
 /// The coefficients of `Q(u) = P(l + w u)` (Taylor shift by repeated synthetic division,
 /// then the scaling by `w^k`).
 pub fn shift(c: &Poly, l: f64, w: f64) -> Poly {
@@ -55,30 +44,16 @@ pub fn shift(c: &Poly, l: f64, w: f64) -> Poly {
 /// extremes at the ends. Widened by `4 LEN eps sum |d_i|` for the rounding of the shift and
 /// of these sums.
 pub fn range(c: &Poly, j: usize) -> (f64, f64) {
-    let falling = &FALLING[j];
-    let d = |i: usize| c[i + j] * falling[i + j];
+    let d = |i: usize| {
+        let k = i + j;
+        let falling: f64 = ((k - j + 1)..=k).map(|x| x as f64).product();
+        c[k] * falling
+    };
     let (d0, d1) = (d(0), d(1));
-    // Four partial sums: independent chains of additions.
-    let mut parts = [0.0; 4];
-    for i in 2..LEN - j {
-        parts[i % 4] += d(i).abs();
-    }
-    let s = (parts[0] + parts[1]) + (parts[2] + parts[3]);
+    let s: f64 = (2..LEN - j).map(|i| d(i).abs()).sum();
     let slack = 4.0 * LEN as f64 * f64::EPSILON * (d0.abs() + d1.abs() + s);
     (d0.min(d0 + d1 - s) - slack, d0.max(d0 + d1 + s) + slack)
 }
-
-/// `FALLING[j][k] = k (k - 1) ... (k - j + 1)`: the factor of `c_k` in the `j`-th derivative.
-const FALLING: [[f64; LEN]; 3] = {
-    let mut f = [[1.0; LEN]; 3];
-    let mut k = 0;
-    while k < LEN {
-        f[1][k] = k as f64;
-        f[2][k] = (k * k.saturating_sub(1)) as f64;
-        k += 1;
-    }
-    f
-};
 
 #[cfg(test)]
 mod tests {
@@ -95,10 +70,6 @@ mod tests {
         for u in [0.0, 0.2, 0.77, 1.0] {
             assert!((eval(&q, u) - eval(&c, l + w * u)).abs() < 1e-15);
             assert!((eval_rate(&q, u) - w * eval_rate(&c, l + w * u)).abs() < 1e-15);
-            let [v, dv, d2v] = eval_rates(&q, u);
-            assert!((v - eval(&q, u)).abs() < 1e-15 && (dv - eval_rate(&q, u)).abs() < 1e-14);
-            let h = 1e-5;
-            assert!((d2v - (eval_rate(&q, u + h) - eval_rate(&q, u - h)) / (2.0 * h)).abs() < 1e-8);
         }
         for j in 0..3 {
             let (lo, hi) = range(&q, j);

@@ -6,11 +6,10 @@ use std::cell::OnceCell;
 use std::ops::ControlFlow;
 use std::rc::Rc;
 
-use super::cache;
 use super::flow::ModeFlow;
-use super::poly::{eval, Poly, LEN};
-use super::roots::{isolate, refine};
-use super::system::{augment, Affine};
+use super::poly::{Poly, LEN};
+use super::roots::first_crossing;
+use super::system::{augmented, Affine};
 use crate::driver::{overflow, validate, Context, Observer, Options, Outcome, Segment};
 use crate::driver::{Stats, StopReason, Switching};
 use crate::error::SimError;
@@ -98,14 +97,6 @@ struct Run<'a, S: HybridSystem, O> {
     steps_taken: u64,
     stats: Stats,
     z: Vec<f64>,
-    /// Work space of the state's Taylor coefficients.
-    work: Vec<f64>,
-    /// Each guard's polynomial on the current substep.
-    polys: Vec<Poly>,
-    /// Pieces `(guard, l, r)` that hold each guard's first crossing on the current substep.
-    candidates: Vec<(usize, f64, f64)>,
-    /// Work space of [`isolate`].
-    stack: Vec<(f64, f64)>,
 }
 
 impl<'a, S: HybridSystem, O: Observer<S>> Run<'a, S, O> {
@@ -136,10 +127,6 @@ impl<'a, S: HybridSystem, O: Observer<S>> Run<'a, S, O> {
             steps_taken: 0,
             stats: Stats { method: Method::Exact, ..Stats::default() },
             z: Vec::new(),
-            work: Vec::new(),
-            polys: Vec::new(),
-            candidates: Vec::new(),
-            stack: Vec::new(),
         })
     }
 
@@ -150,9 +137,7 @@ impl<'a, S: HybridSystem, O: Observer<S>> Run<'a, S, O> {
             return Ok(f.clone());
         }
         let affine = Affine::of(self.sys, &mode, self.w).map_err(|r| refusal(format!("this model: {r}")))?;
-        let flow = cache::flow(&affine, self.h_max);
-        self.polys.resize(self.polys.len().max(self.sw.guards.len()), [0.0; LEN]);
-        self.work.resize(self.work.len().max(flow.series_len()), 0.0);
+        let flow = Rc::new(ModeFlow::new(&affine, self.h_max));
         self.flows.push((mode, flow.clone()));
         Ok(flow)
     }
@@ -174,7 +159,7 @@ impl<'a, S: HybridSystem, O: Observer<S>> Run<'a, S, O> {
         let t_stop = self.t_end.min(self.next_bp);
         let lands = t + flow.h >= t_stop;
         let s_end = if lands { (t_stop - t) / flow.h } else { 1.0 };
-        augment(&self.y, self.w, t, &mut self.z);
+        self.z = augmented(&self.y, self.w, t);
         // To machine precision: four ulps of t (the option `event_tol` is the Runge–Kutta
         // driver's).
         let tol = 4.0 * f64::EPSILON * t_stop.abs().max(f64::MIN_POSITIVE) / flow.h;
@@ -184,7 +169,7 @@ impl<'a, S: HybridSystem, O: Observer<S>> Run<'a, S, O> {
             Some((index, before, past)) => {
                 let piece = Piece::new(t, t + before * flow.h, &flow, &self.z);
                 let cf = self.obs.on_step(self.sys, &self.sw.mode, &piece);
-                flow.state_at(&self.z, past, &mut self.y, &mut self.work);
+                flow.state_at(&self.z, past, &mut self.y);
                 self.t = (t + past * flow.h).min(t_stop);
                 overflow(self.sys, self.t, &self.y, &[])?;
                 if cf.is_continue() {
@@ -201,7 +186,7 @@ impl<'a, S: HybridSystem, O: Observer<S>> Run<'a, S, O> {
             }
             None => {
                 let t1 = if lands {
-                    flow.state_at(&self.z, s_end, &mut self.y, &mut self.work);
+                    flow.state_at(&self.z, s_end, &mut self.y);
                     t_stop
                 } else {
                     flow.advance(&self.z, &mut self.y);
@@ -234,19 +219,16 @@ impl<'a, S: HybridSystem, O: Observer<S>> Run<'a, S, O> {
     /// `(guard, before, past)`; ties go to the guard listed first. Each guard's polynomial
     /// starts from its value in `g_prev` (carried across a jump, as the Runge–Kutta driver's
     /// first sample): a guard that starts past its surface must come back before it can cross.
-    /// Each guard's first crossing is isolated on a piece, searched only up to the end of the
-    /// earliest piece so far; only the pieces that can hold the first crossing are refined.
     fn first_crossing(
-        &mut self,
+        &self,
         flow: &ModeFlow,
         s_end: f64,
         tol: f64,
     ) -> Result<Option<(usize, f64, f64)>, SimError> {
-        self.candidates.clear();
-        let mut limit = s_end;
+        let mut best: Option<(usize, f64, f64)> = None;
+        let mut p: Poly = [0.0; LEN];
         for (i, guard) in self.sw.guards.iter().enumerate() {
-            let p = &mut self.polys[i];
-            flow.guard_poly(i, &self.z, p);
+            flow.guard_poly(i, &self.z, &mut p);
             if guard.direction == Direction::Down {
                 p.iter_mut().for_each(|c| *c = -*c);
             }
@@ -254,34 +236,20 @@ impl<'a, S: HybridSystem, O: Observer<S>> Run<'a, S, O> {
                 Direction::Up => self.sw.g_prev[i],
                 Direction::Down => -self.sw.g_prev[i],
             };
+            let limit = best.map_or(s_end, |b| b.2);
             let uncertified = |_| SimError::Uncertified { t: self.t, guard: guard.name };
             let mut from = 0.0;
             if p[0] > 0.0 {
-                let back = (*p).map(|c| -c);
-                match isolate(&back, 0.0, limit, tol, &mut self.stack).map_err(uncertified)? {
-                    // Past the surface until it comes back; below it at `r` (where `back`
-                    // is past), with no crossing of `p` in between.
-                    Some((_, r)) if eval(&back, r) > 0.0 => from = r,
-                    Some((l, r)) => from = refine(&back, l, r, tol).1,
+                let back = p.map(|c| -c);
+                match first_crossing(&back, 0.0, limit, tol).map_err(uncertified)? {
+                    Some((_, past)) => from = past,
                     None => continue,
                 }
             }
-            if let Some((l, r)) = isolate(p, from, limit, tol, &mut self.stack).map_err(uncertified)? {
-                limit = limit.min(r);
-                self.candidates.push((i, l, r));
-            }
-        }
-        // Refined in order of their starts; a piece that starts after the earliest crossing
-        // refined so far cannot hold the first.
-        self.candidates.sort_by(|x, y| x.1.total_cmp(&y.1));
-        let mut best: Option<(usize, f64, f64)> = None;
-        for &(i, l, r) in &self.candidates {
-            if best.is_some_and(|b| l > b.2) {
-                break;
-            }
-            let (before, past) = refine(&self.polys[i], l, r, tol);
-            if best.is_none_or(|b| past < b.2 || (past == b.2 && i < b.0)) {
-                best = Some((i, before, past));
+            if let Some((before, past)) = first_crossing(&p, from, limit, tol).map_err(uncertified)? {
+                if best.is_none_or(|b| past < b.2) {
+                    best = Some((i, before, past));
+                }
             }
         }
         Ok(best)

@@ -141,17 +141,10 @@ impl Affine {
 
 /// The augmented state `[y, cos(w t), sin(w t), 1]` at `t`.
 pub fn augmented(y: &[f64], w: f64, t: f64) -> Vec<f64> {
-    let mut z = Vec::new();
-    augment(y, w, t, &mut z);
-    z
-}
-
-/// [`augmented`] into `z`, reusing its storage.
-pub fn augment(y: &[f64], w: f64, t: f64, z: &mut Vec<f64>) {
+    let mut z = y.to_vec();
     let (s, c) = (w * t).sin_cos();
-    z.clear();
-    z.extend_from_slice(y);
     z.extend([c, s, 1.0]);
+    z
 }
 
 /// Diagonal similarity `D` (powers of two) that balances `a` (`m x m`, row-major), so that
