@@ -22,6 +22,17 @@ def round_trips(x):
         yield c
 
 
+def same_as_csv(table, path):
+    """`table`'s columns are those of the CSV file at `path`, numbers bit for bit."""
+    header, cols = read_csv(path)
+    assert list(table) == header
+    for h in header:
+        if table[h].dtype == np.float64:
+            assert same_bits(table[h], numbers(cols[h])), h
+        else:
+            assert list(table[h]) == cols[h], h
+
+
 def test_orbit_matches_the_command_line(run_cli):
     sets = ["excitation.frequency_hz=10", "simulation.t_end_s=200"]
     out = run_cli("orbit", str(DAMPED), *[a for s in sets for a in ("--set", s)])
@@ -71,14 +82,8 @@ def test_continuation_matches_the_command_line(run_cli):
     )
     s = vibrobot.Scenario.load(DAMPED, set=["simulation.t_end_s=200"])
     c = vibrobot.continuation(s, "excitation.frequency_hz", 5.6, 6.0, max_step=0.05)
-    header, cols = read_csv(out / "branch.csv")
     table = c.columns
-    assert list(table) == header
-    for h in header:
-        if table[h].dtype == np.float64:
-            assert same_bits(table[h], numbers(cols[h])), h
-        else:
-            assert list(table[h]) == cols[h], h
+    same_as_csv(table, out / "branch.csv")
     assert "period_doubling" in ";".join(table["label"])
     assert repr(c).startswith("<vibrobot.Continuation in excitation.frequency_hz: ")
     for r in round_trips(c):
@@ -97,14 +102,8 @@ def test_doubling_curves_match_the_command_line(run_cli):
     )
     s = vibrobot.Scenario.load(DAMPED)
     d = vibrobot.doubling_curves(s, dict([f, gap]), max_step=0.1)
-    header, cols = read_csv(out / "curves.csv")
     table = d.columns
-    assert list(table) == header
-    for h in header:
-        if table[h].dtype == np.float64:
-            assert same_bits(table[h], numbers(cols[h])), h
-        else:
-            assert list(table[h]) == cols[h], h
+    same_as_csv(table, out / "curves.csv")
     assert [c["name"] for c in d.curves] == ["period-1 to 2 from 5.8306", "period-1 to 2 from 11.1858"]
     assert d.keys == ("excitation.frequency_hz", "robot.delta0") and d.second_start == 0.009
     assert d.branch["name"] == "period-1" and d.failures == []
